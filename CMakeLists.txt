@@ -1,0 +1,34 @@
+# cellcal: joint bundle adjustment for robot work cells. One library per source folder, dependencies in one
+# direction: problems <- solver <- io <- tools. Everything comes from Debian packages; nothing is downloaded.
+cmake_minimum_required(VERSION 3.18)
+project(cellcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d imgproc imgcodecs aruco)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(problems)
+add_subdirectory(solver)
+add_subdirectory(io)
+add_subdirectory(tools)
+
+option(CELLCAL_BUILD_TESTS "Build the tests" ON)
+if(CELLCAL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

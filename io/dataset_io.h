@@ -1,0 +1,29 @@
+// Reading and writing cellcal datasets (docs/format.md): a directory with cell.yaml, snapshots.csv,
+// observations.csv and optionally truth.yaml. Readers validate everything and throw InputError / InputErrors
+// naming the file, line and field; writers are atomic (a dataset directory appears whole or not at all).
+#pragma once
+
+#include <string>
+
+#include "problems/cell.h"
+
+namespace cellcal {
+
+constexpr int kFormatVersion = 1;
+
+// Reads DIR/cell.yaml and the files it names. Throws InputError or InputErrors.
+Dataset ReadDataset(const std::string& dir);
+// Reads a truth or result file (same schema). `dataset`, when given, is used to check frame names.
+Truth ReadTruth(const std::string& path);
+
+// Writes the dataset (and truth.yaml when `truth` is given) into `dir`, replacing a previous dataset there.
+// Refuses (InputError) a `dir` that exists and is neither empty nor a cellcal dataset.
+void WriteDataset(const std::string& dir, const Dataset& dataset, const Truth* truth);
+
+// Text of each file, for writers that want them separately (and for tests).
+std::string CellYamlText(const Dataset& dataset);
+std::string SnapshotsCsvText(const Dataset& dataset);
+std::string ObservationsCsvText(const Dataset& dataset);
+std::string TruthYamlText(const Truth& truth, const std::string& kind = "truth");
+
+}  // namespace cellcal

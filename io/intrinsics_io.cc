@@ -1,0 +1,86 @@
+// Readers for OpenCV FileStorage and ROS camera_info intrinsics files.
+#include "io/intrinsics_io.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/core.hpp>
+
+#include "io/errors.h"
+#include "io/yaml_field.h"
+
+namespace cellcal {
+namespace {
+
+void CheckIntrinsics(const CameraIntrinsics& in, const std::string& file) {
+  if (in.width_px <= 0 || in.height_px <= 0) throw InputError(file, 0, "image_width/image_height", "expected positive image size in pixels");
+  if (!(in.fx_px > 0 && in.fy_px > 0 && std::isfinite(in.cx_px) && std::isfinite(in.cy_px)))
+    throw InputError(file, 0, "camera_matrix", "expected fx > 0, fy > 0 and finite cx, cy");
+  if (!IsValidDistortionCount(static_cast<int>(in.distortion.size())))
+    throw InputError(file, 0, "distortion_coefficients",
+                     "expected 0, 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(in.distortion.size()));
+  for (double d : in.distortion)
+    if (!std::isfinite(d)) throw InputError(file, 0, "distortion_coefficients", "expected finite numbers");
+}
+
+CameraIntrinsics ReadOpenCv(const std::string& path, const std::string& name) {
+  CameraIntrinsics in;
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw InputError(name, 0, "", "cannot open as OpenCV FileStorage");
+    cv::Mat k, d;
+    fs["camera_matrix"] >> k;
+    fs["distortion_coefficients"] >> d;
+    if (k.empty()) throw InputError(name, 0, "camera_matrix", "missing field (expected a 3x3 matrix)");
+    if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
+    k.convertTo(k, CV_64F);
+    in.fx_px = k.at<double>(0, 0), in.fy_px = k.at<double>(1, 1), in.cx_px = k.at<double>(0, 2), in.cy_px = k.at<double>(1, 2);
+    if (!d.empty()) {
+      d.convertTo(d, CV_64F);
+      d = d.reshape(1, 1);
+      for (int i = 0; i < d.cols; ++i) in.distortion.push_back(d.at<double>(0, i));
+    }
+    const cv::FileNode w = fs["image_width"], h = fs["image_height"];
+    if (w.empty() || h.empty()) throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
+    in.width_px = static_cast<int>(w.real());
+    in.height_px = static_cast<int>(h.real());
+  } catch (const cv::Exception& e) {
+    throw InputError(name, 0, "", std::string("not a readable OpenCV FileStorage file: ") + e.msg);
+  }
+  CheckIntrinsics(in, name);
+  return in;
+}
+
+CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
+  const YamlField root = YamlField::Load(path, name);
+  CameraIntrinsics in;
+  in.width_px = root.Get("image_width").AsInt();
+  in.height_px = root.Get("image_height").AsInt();
+  const YamlField k = root.Get("camera_matrix");
+  const std::vector<double> kv = k.Get("data").AsDoubles(9);
+  in.fx_px = kv[0], in.fy_px = kv[4], in.cx_px = kv[2], in.cy_px = kv[5];
+  if (auto model = root.Find("distortion_model")) {
+    const std::string m = model->AsString();
+    if (m != "plumb_bob" && m != "rational_polynomial")
+      model->Fail("expected plumb_bob or rational_polynomial (OpenCV's model), got '" + m + "'");
+  }
+  if (auto d = root.Find("distortion_coefficients")) in.distortion = d->Get("data").AsDoubles();
+  // ROS writes plumb_bob with 5 and rational_polynomial with 8 coefficients, both in OpenCV's order.
+  CheckIntrinsics(in, name);
+  return in;
+}
+
+}  // namespace
+
+CameraIntrinsics ReadIntrinsicsFile(const std::string& path, IntrinsicsFormat format, const std::string& name) {
+  if (format == IntrinsicsFormat::kAuto) {
+    std::ifstream f(path);
+    if (!f) throw InputError(name, 0, "", "cannot open the intrinsics file");
+    std::string first;
+    std::getline(f, first);
+    format = (first.rfind("%YAML", 0) == 0 || first.rfind("<?xml", 0) == 0) ? IntrinsicsFormat::kOpenCv : IntrinsicsFormat::kRos;
+  }
+  return format == IntrinsicsFormat::kOpenCv ? ReadOpenCv(path, name) : ReadRos(path, name);
+}
+
+}  // namespace cellcal

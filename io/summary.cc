@@ -1,0 +1,80 @@
+// Implementation of Summarize (see summary.h).
+#include "io/summary.h"
+
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace cellcal {
+
+DatasetSummary Summarize(const Dataset& d) {
+  const Cell& c = d.cell;
+  std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0), per_session(c.sessions.size(), 0);
+  std::vector<std::set<int>> images_per_camera(c.cameras.size());
+  // (camera, target, session) -> snapshots in which a fixed camera saw a static target.
+  std::map<std::tuple<int, int, int>, std::set<int>> static_views;
+  for (const Observation& o : d.observations) {
+    ++per_camera[o.camera];
+    ++per_target[o.target];
+    const int session = d.snapshots[o.snapshot].session;
+    ++per_session[session];
+    images_per_camera[o.camera].insert(o.snapshot);
+    if (c.cameras[o.camera].mount.kind == MountKind::kWorld && c.targets[o.target].mount.IsStatic())
+      static_views[{o.camera, o.target, session}].insert(o.snapshot);
+  }
+  std::vector<std::string> warnings;
+  for (size_t i = 0; i < c.cameras.size(); ++i)
+    if (per_camera[i] == 0) warnings.push_back("camera '" + c.cameras[i].name + "' has no observations");
+  for (size_t i = 0; i < c.targets.size(); ++i)
+    if (per_target[i] == 0) warnings.push_back("target '" + c.targets[i].name + "' is never observed");
+  for (const auto& [key, snaps] : static_views)
+    if (snaps.size() > 1)
+      warnings.push_back("fixed camera '" + c.cameras[std::get<0>(key)].name + "' sees static target '" +
+                         c.targets[std::get<1>(key)].name + "' in " + std::to_string(snaps.size()) + " snapshots of session '" +
+                         c.sessions[std::get<2>(key)] + "': the same scene, whose corner errors repeat; keep one image per session");
+
+  DatasetSummary s;
+  nlohmann::json& j = s.json;
+  j["valid"] = true;
+  j["format"] = c.format_version;
+  j["cameras"] = c.cameras.size();
+  j["targets"] = c.targets.size();
+  j["objects"] = c.objects.size();
+  j["boards"] = c.boards.size();
+  j["sessions"] = c.sessions.size();
+  j["snapshots"] = d.snapshots.size();
+  j["observations"] = d.observations.size();
+  j["robot"] = c.robot.present;
+  for (size_t i = 0; i < c.cameras.size(); ++i)
+    j["observations_per_camera"][c.cameras[i].name] = {{"mount", c.cameras[i].mount.ToString()},
+                                                       {"points", per_camera[i]},
+                                                       {"images", images_per_camera[i].size()}};
+  for (size_t i = 0; i < c.targets.size(); ++i)
+    j["observations_per_target"][c.targets[i].name] = {{"kind", TargetKindName(c.targets[i].geometry.kind)},
+                                                       {"mount", c.targets[i].mount.ToString()},
+                                                       {"points", per_target[i]}};
+  for (size_t i = 0; i < c.sessions.size(); ++i) j["observations_per_session"][c.sessions[i]] = per_session[i];
+  j["warnings"] = warnings;
+
+  std::ostringstream t;
+  t << "dataset: format " << c.format_version << ", " << c.cameras.size() << " cameras, " << c.targets.size() << " targets, "
+    << c.objects.size() << " objects, " << c.boards.size() << " boards, " << c.sessions.size() << " sessions, "
+    << d.snapshots.size() << " snapshots" << (c.robot.present ? " with robot poses" : " (no robot)") << ", "
+    << d.observations.size() << " point observations\n";
+  t << "cameras:\n";
+  for (size_t i = 0; i < c.cameras.size(); ++i)
+    t << "  " << c.cameras[i].name << " (on " << c.cameras[i].mount.ToString() << ", " << c.cameras[i].intrinsics.width_px << "x"
+      << c.cameras[i].intrinsics.height_px << " px, noise " << c.cameras[i].pixel_noise_px << " px): " << per_camera[i]
+      << " points in " << images_per_camera[i].size() << " images\n";
+  t << "targets:\n";
+  for (size_t i = 0; i < c.targets.size(); ++i)
+    t << "  " << c.targets[i].name << " (" << TargetKindName(c.targets[i].geometry.kind) << " on " << c.targets[i].mount.ToString()
+      << "): " << per_target[i] << " points\n";
+  t << "sessions:\n";
+  for (size_t i = 0; i < c.sessions.size(); ++i) t << "  " << c.sessions[i] << ": " << per_session[i] << " points\n";
+  for (const auto& w : warnings) t << "warning: " << w << "\n";
+  s.text = t.str();
+  return s;
+}
+
+}  // namespace cellcal

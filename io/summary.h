@@ -1,0 +1,20 @@
+// What a dataset holds, for `cellcal validate`: counts per camera, per target and per session, and warnings
+// about things that read fine but will not help a calibration (an unseen camera, a repeated static image).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "problems/cell.h"
+
+namespace cellcal {
+
+struct DatasetSummary {
+  nlohmann::json json;  // keys: cameras, targets, objects, sessions, snapshots, observations (counts) + details
+  std::string text;     // the same for people
+};
+
+DatasetSummary Summarize(const Dataset& dataset);
+
+}  // namespace cellcal

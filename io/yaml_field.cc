@@ -1,0 +1,272 @@
+// Implementation of YamlField: typed, checked access to YAML with file/line/field error messages.
+#include "io/yaml_field.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+namespace cellcal {
+
+YamlField::YamlField(YAML::Node node, std::string file, std::string path, int fallback_line)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), fallback_line_(fallback_line) {}
+
+YamlField YamlField::Load(const std::string& path, const std::string& display_name) {
+  std::ifstream in(path);
+  if (!in) throw InputError(display_name, 0, "", "cannot open the file (does it exist and is it readable?)");
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsDefined() || root.IsNull()) throw InputError(display_name, 0, "", "the file is empty (expected a YAML map)");
+    if (!root.IsMap()) throw InputError(display_name, 1, "", "expected a YAML map at the top level");
+    return YamlField(root, display_name, "", 1);
+  } catch (const YAML::Exception& e) {
+    throw InputError(display_name, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+int YamlField::line() const {
+  if (node_.IsDefined() && !node_.Mark().is_null()) return node_.Mark().line + 1;
+  return fallback_line_;
+}
+
+void YamlField::Fail(const std::string& message) const {
+  throw InputError(file_, line(), path_.empty() ? "(top level)" : path_, message);
+}
+
+std::optional<YamlField> YamlField::Find(const std::string& key) const {
+  if (!node_.IsMap()) Fail("expected a map with field '" + key + "'");
+  YAML::Node child = node_[key];
+  if (!child.IsDefined()) return std::nullopt;
+  return YamlField(child, file_, path_.empty() ? key : path_ + "." + key, line());
+}
+
+bool YamlField::Has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YamlField YamlField::Get(const std::string& key) const {
+  auto f = Find(key);
+  if (!f) throw InputError(file_, line(), path_.empty() ? key : path_ + "." + key, "missing field");
+  return *f;
+}
+
+std::vector<YamlField> YamlField::Elements() const {
+  if (!node_.IsSequence()) Fail("expected a list");
+  std::vector<YamlField> out;
+  for (size_t i = 0; i < node_.size(); ++i)
+    out.emplace_back(node_[i], file_, path_ + "[" + std::to_string(i) + "]", line());
+  return out;
+}
+
+void YamlField::CheckKeys(const std::vector<std::string>& allowed) const {
+  if (!node_.IsMap()) Fail("expected a map");
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == key;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      YamlField(it->second, file_, path_.empty() ? key : path_ + "." + key, line())
+          .Fail("unknown field (expected one of: " + list + ")");
+    }
+  }
+}
+
+void YamlField::CheckKeys(std::initializer_list<const char*> allowed) const {
+  CheckKeys(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+std::string YamlField::AsString() const {
+  if (!node_.IsScalar()) Fail("expected a text value");
+  return node_.Scalar();
+}
+
+std::string YamlField::AsName() const {
+  const std::string s = AsString();
+  if (s.empty()) Fail("expected a non-empty name");
+  for (char c : s)
+    if (c == ' ' || c == '\t' || c == '/' || c == '@' || c == ',' || c == '"')
+      Fail("expected a name without spaces, '/', '@', ',' or quotes, got '" + s + "'");
+  return s;
+}
+
+double YamlField::AsDouble() const {
+  if (!node_.IsScalar()) Fail("expected a number");
+  double v;
+  try {
+    v = node_.as<double>();
+  } catch (const YAML::Exception&) {
+    Fail("expected a number, got '" + node_.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) Fail("expected a finite number, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+double YamlField::AsPositive() const {
+  const double v = AsDouble();
+  if (!(v > 0)) Fail("expected a positive number, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+double YamlField::AsNonNegative() const {
+  const double v = AsDouble();
+  if (!(v >= 0)) Fail("expected a number >= 0, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+int YamlField::AsInt() const {
+  if (!node_.IsScalar()) Fail("expected an integer");
+  try {
+    return node_.as<int>();
+  } catch (const YAML::Exception&) {
+    Fail("expected an integer, got '" + node_.Scalar() + "'");
+  }
+}
+
+bool YamlField::AsBool() const {
+  if (!node_.IsScalar()) Fail("expected true or false");
+  try {
+    return node_.as<bool>();
+  } catch (const YAML::Exception&) {
+    Fail("expected true or false, got '" + node_.Scalar() + "'");
+  }
+}
+
+std::vector<double> YamlField::AsDoubles(int expected_size) const {
+  if (!node_.IsSequence()) Fail(expected_size > 0 ? "expected a list of " + std::to_string(expected_size) + " numbers" : "expected a list of numbers");
+  if (expected_size >= 0 && static_cast<int>(node_.size()) != expected_size)
+    Fail("expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(node_.size()));
+  std::vector<double> v;
+  for (const YamlField& e : Elements()) v.push_back(e.AsDouble());
+  return v;
+}
+
+double YamlField::LengthField(const std::string& key, bool positive) const {
+  auto v = OptionalLengthField(key, positive);
+  if (!v) throw InputError(file_, line(), (path_.empty() ? "" : path_ + ".") + key + "_m",
+                           "missing field (give " + key + "_m in metres or " + key + "_mm in millimetres)");
+  return *v;
+}
+
+std::optional<double> YamlField::OptionalLengthField(const std::string& key, bool positive) const {
+  const bool m = Has(key + "_m"), mm = Has(key + "_mm");
+  if (m && mm) Get(key + "_mm").Fail("give " + key + "_m or " + key + "_mm, not both");
+  if (!m && !mm) return std::nullopt;
+  const YamlField f = Get(m ? key + "_m" : key + "_mm");
+  const double v = positive ? f.AsPositive() : f.AsDouble();
+  return m ? v : v * 1e-3;
+}
+
+const char* RotationTypeName(RotationType t) {
+  switch (t) {
+    case RotationType::kQuaternionWxyz: return "quaternion_wxyz";
+    case RotationType::kQuaternionXyzw: return "quaternion_xyzw";
+    case RotationType::kRotationVectorRad: return "rotation_vector_rad";
+    case RotationType::kRotationVectorDeg: return "rotation_vector_deg";
+    case RotationType::kEulerRad: return "euler_rad";
+    case RotationType::kEulerDeg: return "euler_deg";
+  }
+  return "?";
+}
+
+std::optional<RotationType> RotationTypeFromName(const std::string& name) {
+  for (RotationType t : {RotationType::kQuaternionWxyz, RotationType::kQuaternionXyzw, RotationType::kRotationVectorRad,
+                         RotationType::kRotationVectorDeg, RotationType::kEulerRad, RotationType::kEulerDeg})
+    if (name == RotationTypeName(t)) return t;
+  return std::nullopt;
+}
+
+std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c, const double* v, std::string* error) {
+  for (int i = 0; i < c.NumValues(); ++i)
+    if (!std::isfinite(v[i])) {
+      *error = "expected finite numbers";
+      return std::nullopt;
+    }
+  switch (c.type) {
+    case RotationType::kQuaternionWxyz:
+    case RotationType::kQuaternionXyzw: {
+      const Eigen::Quaterniond q = c.type == RotationType::kQuaternionWxyz ? Eigen::Quaterniond(v[0], v[1], v[2], v[3])
+                                                                           : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
+      const double n = q.norm();
+      if (std::abs(n - 1.0) > 1e-6) {
+        *error = "expected a unit quaternion (norm 1 within 1e-6), got norm " + std::to_string(n);
+        return std::nullopt;
+      }
+      return q.normalized();
+    }
+    case RotationType::kRotationVectorRad:
+    case RotationType::kRotationVectorDeg: {
+      const double s = c.type == RotationType::kRotationVectorDeg ? DegToRad(1.0) : 1.0;
+      return QuaternionFromRotationVector(Eigen::Vector3d(v[0], v[1], v[2]) * s);
+    }
+    case RotationType::kEulerRad:
+    case RotationType::kEulerDeg: {
+      const double s = c.type == RotationType::kEulerDeg ? DegToRad(1.0) : 1.0;
+      return QuaternionFromEuler(c.euler_sequence, c.euler_frame, Eigen::Vector3d(v[0], v[1], v[2]) * s);
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+// Reads euler_sequence / euler_frame from `f` into `c`.
+void ReadEulerSpec(const YamlField& f, RotationConvention* c) {
+  const YamlField seq = f.Get("euler_sequence");
+  c->euler_sequence = seq.AsString();
+  if (!IsValidEulerSequence(c->euler_sequence))
+    seq.Fail("expected three axis letters from X, Y, Z with no two consecutive alike (e.g. ZYX), got '" +
+             c->euler_sequence + "'");
+  const YamlField frame = f.Get("euler_frame");
+  const std::string fr = frame.AsString();
+  if (fr == "intrinsic") c->euler_frame = EulerFrame::kIntrinsic;
+  else if (fr == "extrinsic") c->euler_frame = EulerFrame::kExtrinsic;
+  else frame.Fail("expected intrinsic or extrinsic, got '" + fr + "'");
+}
+}  // namespace
+
+RotationConvention YamlField::AsRotationConvention() const {
+  RotationConvention c;
+  const YamlField r = Get("rotation");
+  const auto t = RotationTypeFromName(r.AsString());
+  if (!t) r.Fail("expected one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg; got '" + r.AsString() + "'");
+  c.type = *t;
+  if (c.type == RotationType::kEulerDeg || c.type == RotationType::kEulerRad) ReadEulerSpec(*this, &c);
+  return c;
+}
+
+Pose YamlField::AsPose() const {
+  if (!IsMap()) Fail("expected a pose map {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]} (see docs/format.md)");
+  CheckKeys({"translation_m", "translation_mm", "quaternion_wxyz", "quaternion_xyzw", "rotation_vector_rad",
+             "rotation_vector_deg", "euler_rad", "euler_deg", "euler_sequence", "euler_frame", "matrix"});
+  const bool m = Has("translation_m"), mm = Has("translation_mm");
+  if (m == mm) Fail(m ? "give translation_m or translation_mm, not both" : "missing field translation_m (or translation_mm)");
+  const std::vector<double> t = Get(m ? "translation_m" : "translation_mm").AsDoubles(3);
+  const double scale = m ? 1.0 : 1e-3;
+  std::vector<std::string> rot_keys;
+  for (const char* k : {"quaternion_wxyz", "quaternion_xyzw", "rotation_vector_rad", "rotation_vector_deg", "euler_rad",
+                        "euler_deg", "matrix"})
+    if (Has(k)) rot_keys.push_back(k);
+  if (rot_keys.size() != 1)
+    Fail(rot_keys.empty() ? "missing rotation (one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg, matrix)"
+                          : "give exactly one rotation field, got " + rot_keys[0] + " and " + rot_keys[1]);
+  const YamlField rf = Get(rot_keys[0]);
+  Eigen::Quaterniond q;
+  if (rot_keys[0] == "matrix") {
+    const std::vector<double> v = rf.AsDoubles(9);
+    Eigen::Matrix3d r;
+    r << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0)
+      rf.Fail("expected a rotation matrix (orthonormal within 1e-6, determinant +1), row-major");
+    q = Eigen::Quaterniond(r).normalized();
+  } else {
+    RotationConvention c;
+    c.type = *RotationTypeFromName(rot_keys[0]);
+    if (c.type == RotationType::kEulerDeg || c.type == RotationType::kEulerRad) ReadEulerSpec(*this, &c);
+    const std::vector<double> v = rf.AsDoubles(c.NumValues());
+    std::string error;
+    auto r = RotationFromValues(c, v.data(), &error);
+    if (!r) rf.Fail(error);
+    q = *r;
+  }
+  return Pose(q, Eigen::Vector3d(t[0], t[1], t[2]) * scale);
+}
+
+}  // namespace cellcal

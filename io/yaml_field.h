@@ -1,0 +1,77 @@
+// A YAML node that knows its file and its path in the document ("cameras[1].intrinsics.fx_px"), so that every
+// failed check produces an InputError naming the file, line, field and expectation. Also reads poses written in
+// any declared convention (translation_m / translation_mm; quaternion_wxyz, quaternion_xyzw,
+// rotation_vector_rad / _deg, euler_rad / _deg with euler_sequence and euler_frame, matrix).
+#pragma once
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "io/errors.h"
+#include "problems/cell.h"
+
+namespace cellcal {
+
+class YamlField {
+ public:
+  YamlField(YAML::Node node, std::string file, std::string path, int fallback_line = 0);
+
+  // Loads a YAML file; a missing file or a syntax error becomes an InputError.
+  static YamlField Load(const std::string& path, const std::string& display_name);
+
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  int line() const;
+  bool IsMap() const { return node_.IsMap(); }
+  bool IsSequence() const { return node_.IsSequence(); }
+  bool IsScalar() const { return node_.IsScalar(); }
+  bool IsNull() const { return !node_.IsDefined() || node_.IsNull(); }
+  const YAML::Node& node() const { return node_; }
+
+  [[noreturn]] void Fail(const std::string& message) const;
+  // Child `key` of a map; fails "missing field" when absent.
+  YamlField Get(const std::string& key) const;
+  std::optional<YamlField> Find(const std::string& key) const;
+  bool Has(const std::string& key) const;
+  // Elements of a sequence (fails when not a sequence).
+  std::vector<YamlField> Elements() const;
+  // Fails on any key not in `allowed` (catches typos such as pixel_nosie_px).
+  void CheckKeys(std::initializer_list<const char*> allowed) const;
+  void CheckKeys(const std::vector<std::string>& allowed) const;
+
+  std::string AsString() const;
+  std::string AsName() const;  // non-empty, no whitespace, no '/', '@' or ','
+  double AsDouble() const;     // finite
+  double AsPositive() const;
+  double AsNonNegative() const;
+  int AsInt() const;
+  bool AsBool() const;
+  std::vector<double> AsDoubles(int expected_size = -1) const;  // finite values
+
+  // A pose map (see the file comment). `Pose` rotation is normalised; a quaternion whose norm is off by more
+  // than 1e-6 is refused. Translation is returned in metres.
+  Pose AsPose() const;
+  // A rotation convention map: {rotation: quaternion_wxyz | ... , euler_sequence: ZYX, euler_frame: intrinsic}.
+  RotationConvention AsRotationConvention() const;
+  // A length given as KEY_m or KEY_mm (exactly one); returns metres.
+  double LengthField(const std::string& key, bool positive = true) const;
+  std::optional<double> OptionalLengthField(const std::string& key, bool positive = true) const;
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  int fallback_line_;
+};
+
+// Rotation from the values of a declared convention (also used by the CSV reader).
+// Returns nullopt with `error` set when the values are not a valid rotation.
+std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c, const double* values, std::string* error);
+const char* RotationTypeName(RotationType t);
+std::optional<RotationType> RotationTypeFromName(const std::string& name);
+
+}  // namespace cellcal

@@ -1,0 +1,151 @@
+// The cell model as plain data: cameras and targets mounted on frames (world, flange, objects, free boards),
+// robot snapshots grouped in sessions, and the observations that tie them together (MODEL.md). Also the frame set
+// that truth files and results share: every frame by name, its parent and its pose in the parent.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "problems/camera_model.h"
+#include "problems/geometry.h"
+#include "problems/targets.h"
+
+namespace cellcal {
+
+// What a camera or a target is rigidly attached to.
+enum class MountKind { kWorld, kFlange, kObject, kBoard };
+struct Mount {
+  MountKind kind = MountKind::kWorld;
+  std::string name;  // object or board name; empty for world and flange
+  std::string ToString() const;  // "world", "flange", "object/NAME", "board/NAME"
+  static std::optional<Mount> Parse(const std::string& text);
+  bool operator==(const Mount& o) const { return kind == o.kind && name == o.name; }
+  // Static within a session (world or object): a fixed camera sees it once per session.
+  bool IsStatic() const { return kind == MountKind::kWorld || kind == MountKind::kObject; }
+};
+
+struct Camera {
+  std::string name;
+  Mount mount;  // world (a global camera) or flange (the arm camera)
+  CameraIntrinsics intrinsics;
+  double pixel_noise_px = 1.0;  // 1-sigma per image axis
+  std::optional<Pose> mount_from_camera;  // an initial guess, or the value when `fixed`
+  bool fixed = false;                     // e.g. camera 0 defining `world` in a rig without a robot
+};
+
+// How a target's offset on its mount is known.
+enum class OffsetPrior {
+  kFree,   // unknown
+  kPrior,  // nominal (CAD) value with a placement tolerance
+  kFixed,  // known exactly (held at the nominal value)
+};
+
+struct Target {
+  std::string name;
+  TargetGeometry geometry;
+  Mount mount;
+  std::optional<Pose> mount_from_target;  // nominal (CAD) offset; required for kPrior and kFixed
+  OffsetPrior prior = OffsetPrior::kFree;
+  double prior_sigma_translation_m = 0;  // kPrior: 1-sigma per axis
+  double prior_sigma_rotation_rad = 0;   // kPrior: 1-sigma per axis
+};
+
+enum class LengthUnit { kMetre, kMillimetre };
+inline double MetresPerUnit(LengthUnit u) { return u == LengthUnit::kMetre ? 1.0 : 1e-3; }
+
+// How rotations are written in a file.
+enum class RotationType { kQuaternionWxyz, kQuaternionXyzw, kRotationVectorRad, kRotationVectorDeg, kEulerRad, kEulerDeg };
+struct RotationConvention {
+  RotationType type = RotationType::kQuaternionWxyz;
+  std::string euler_sequence;  // for Euler types
+  EulerFrame euler_frame = EulerFrame::kIntrinsic;
+  int NumValues() const {
+    return type == RotationType::kQuaternionWxyz || type == RotationType::kQuaternionXyzw ? 4 : 3;
+  }
+};
+
+struct Robot {
+  bool present = false;
+  double noise_translation_m = 0;  // 1-sigma per axis of the reported flange pose (repeatability)
+  double noise_rotation_rad = 0;
+  LengthUnit pose_length_unit = LengthUnit::kMetre;  // how snapshots.csv writes the flange poses
+  RotationConvention pose_rotation;
+};
+
+struct Cell {
+  int format_version = 1;
+  std::vector<Camera> cameras;
+  std::vector<Target> targets;
+  std::vector<std::string> objects;
+  std::vector<std::string> boards;
+  std::vector<std::string> sessions;
+  Robot robot;
+
+  int CameraIndex(const std::string& name) const;  // -1 if absent
+  int TargetIndex(const std::string& name) const;
+  int SessionIndex(const std::string& name) const;
+};
+
+struct Snapshot {
+  int id = 0;
+  int session = 0;                           // index into Cell::sessions
+  std::optional<Pose> measured_world_from_flange;  // as reported by the robot controller
+};
+
+struct Observation {
+  int snapshot = 0;  // index into Dataset::snapshots
+  int camera = 0;    // index into Cell::cameras
+  int target = 0;    // index into Cell::targets
+  int point = 0;     // point id within the target
+  double u_px = 0, v_px = 0;
+};
+
+struct Dataset {
+  Cell cell;
+  std::vector<Snapshot> snapshots;
+  std::vector<Observation> observations;
+  int SnapshotIndex(int id) const;  // -1 if absent
+};
+
+// ----- Frames shared by truth files and results -----
+enum class FrameKind { kCamera, kHandEye, kTarget, kObject, kFlange, kBoard };
+const char* FrameKindName(FrameKind kind);
+std::optional<FrameKind> FrameKindFromName(const std::string& name);
+
+struct Frame {
+  std::string name;    // unique; see the *FrameName helpers
+  FrameKind kind = FrameKind::kCamera;
+  std::string parent;  // "world", "flange", "object/NAME", ...
+  Pose parent_from_frame;
+};
+
+// Frame names: "camera/NAME", "target/NAME", "object/NAME@SESSION", "flange@SNAPSHOT_ID", "board/NAME@SNAPSHOT_ID".
+std::string CameraFrameName(const std::string& camera);
+std::string TargetFrameName(const std::string& target);
+std::string ObjectFrameName(const std::string& object, const std::string& session);
+std::string FlangeFrameName(int snapshot_id);
+std::string BoardFrameName(const std::string& board, int snapshot_id);
+
+struct FrameSet {
+  std::vector<Frame> frames;
+  const Frame* Find(const std::string& name) const;
+};
+
+// An injected outlier, as the simulator records it in truth.yaml.
+struct OutlierRecord {
+  int snapshot_id = 0;
+  std::string camera, target;  // `target` is the label in the observation file
+  int point = 0;
+  std::string kind;            // "wrong_pixel" or "swapped_id"
+};
+
+struct Truth {
+  FrameSet frames;
+  std::vector<OutlierRecord> outliers;
+  std::map<std::string, std::string> provenance;  // scenario, seed, overrides ...
+  std::map<std::string, double> pixel_noise_px;   // simulated noise per camera (may differ from the declared one)
+};
+
+}  // namespace cellcal

@@ -1,0 +1,25 @@
+# tests/: GoogleTest suites registered with CTest. Slow studies carry the label "slow" and stay out of CI's default
+# run (ctest -LE slow). Shared real data is found through CELLCAL_SHARED_DIR; tests that need it skip without it.
+include(GoogleTest)
+set(CELLCAL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared data folder (brief, real datasets)")
+
+function(cellcal_test name)
+  add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE cellcal_io GTest::gtest GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    CELLCAL_BINARY="$<TARGET_FILE:cellcal>"
+    CELLCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CELLCAL_SHARED_DIR="${CELLCAL_SHARED_DIR}")
+  add_dependencies(${name} cellcal)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+cellcal_test(geometry_test)
+cellcal_test(camera_model_test opencv_calib3d opencv_core Ceres::ceres)
+cellcal_test(targets_test opencv_aruco opencv_calib3d opencv_core)
+cellcal_test(simulator_test)
+cellcal_test(dataset_io_test)
+cellcal_test(malformed_dataset_test)
+cellcal_test(intrinsics_io_test opencv_core)
+cellcal_test(cli_test)

@@ -1,0 +1,221 @@
+// The simulator against ground truth: every observation reprojects under truth within its camera's noise (and to
+// 1e-5 px when noise-free), obeys the visibility rules (checked here independently), a fixed camera sees a static
+// target once per session, the injected outliers are where truth.yaml says, noise has the declared size, and the
+// same seed gives the same bytes.
+#include "problems/simulator.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "io/dataset_io.h"
+#include "solver/frame_poses.h"
+
+namespace cellcal {
+namespace {
+
+const std::vector<std::string> kSmallScenarios = {"paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object"};
+
+// Residual of each observation under truth, divided by the simulated noise.
+std::vector<double> NormalisedResiduals(const Simulation& sim, std::vector<Eigen::Vector2d>* raw = nullptr) {
+  const FramePoses poses(sim.dataset, sim.truth.frames);
+  const auto r = ReprojectionResiduals(sim.dataset, poses);
+  if (raw) *raw = r;
+  std::vector<double> out;
+  for (size_t i = 0; i < r.size(); ++i) {
+    const double sigma = sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
+    out.push_back(r[i].norm() / std::max(sigma, 1e-12));
+  }
+  return out;
+}
+
+class EveryScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryScenario, ObservationsReprojectWithinTheirNoiseUnderTruth) {
+  const Simulation sim = Simulate(GetParam(), 3, {});
+  ASSERT_GT(sim.dataset.observations.size(), 200u);
+  EXPECT_TRUE(sim.truth.outliers.empty());
+  std::vector<Eigen::Vector2d> r;
+  NormalisedResiduals(sim, &r);
+  double sum_sq = 0, worst = 0;
+  for (size_t i = 0; i < r.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(r[i].x())) << "observation " << i << " projects behind its camera under truth";
+    const double sigma = sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
+    sum_sq += r[i].squaredNorm() / (sigma * sigma);
+    worst = std::max(worst, r[i].cwiseAbs().maxCoeff() / sigma);
+  }
+  const double rms_ratio = std::sqrt(sum_sq / (2.0 * r.size()));  // per axis, should be 1
+  EXPECT_GT(rms_ratio, 0.9);
+  EXPECT_LT(rms_ratio, 1.1);
+  EXPECT_LT(worst, 5.5);  // Gaussian per axis: beyond 5.5 sigma is a bug, not bad luck
+}
+
+TEST_P(EveryScenario, NoiseFreePixelsAreExactUnderTruth) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0.0;
+  const Simulation sim = Simulate(GetParam(), 4, ov);
+  const auto r = ReprojectionResiduals(sim.dataset, FramePoses(sim.dataset, sim.truth.frames));
+  double worst = 0;
+  for (const auto& e : r) worst = std::max(worst, e.cwiseAbs().maxCoeff());
+  EXPECT_LT(worst, 1e-5);  // pixels are written to 1e-6 px
+  // The declared noise stays a positive whitening scale; truth records the real 0.
+  for (const Camera& c : sim.dataset.cell.cameras) {
+    EXPECT_GT(c.pixel_noise_px, 0);
+    EXPECT_EQ(sim.truth.pixel_noise_px.at(c.name), 0.0);
+  }
+}
+
+TEST_P(EveryScenario, ObservationsObeyTheVisibilityRules) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0.0;
+  const Simulation sim = Simulate(GetParam(), 5, ov);
+  const Dataset& d = sim.dataset;
+  const FramePoses poses(d, sim.truth.frames);
+  const double cos_max = std::cos(DegToRad(kMaxViewAngleDeg));
+  std::map<std::tuple<int, int, int>, std::set<int>> static_views;
+  for (const Observation& o : d.observations) {
+    const Camera& cam = d.cell.cameras[o.camera];
+    const Target& t = d.cell.targets[o.target];
+    const Pose camera_from_target = poses.WorldFromCamera(o.camera, o.snapshot).Inverse() * poses.WorldFromTarget(o.target, o.snapshot);
+    Eigen::Vector3d p;
+    for (const auto& tp : t.geometry.Points())
+      if (tp.id == o.point) p = camera_from_target * tp.position_m;
+    ASSERT_GT(p.z(), 0) << "behind camera " << cam.name;
+    EXPECT_GT(p.norm(), 0.1);
+    EXPECT_LT(p.norm(), 6.0);
+    if (auto n = t.geometry.FrontNormal()) {
+      const Eigen::Vector3d n_cam = camera_from_target.rotation * *n;
+      EXPECT_GT(n_cam.dot(-p.normalized()), cos_max) << t.name << " seen from behind or edge-on by " << cam.name;
+    }
+    EXPECT_GE(o.u_px, kImageMarginPx - 1e-6);
+    EXPECT_LE(o.u_px, cam.intrinsics.width_px - 1 - kImageMarginPx + 1e-6);
+    EXPECT_GE(o.v_px, kImageMarginPx - 1e-6);
+    EXPECT_LE(o.v_px, cam.intrinsics.height_px - 1 - kImageMarginPx + 1e-6);
+    if (cam.mount.kind == MountKind::kWorld && t.mount.IsStatic())
+      static_views[{o.camera, o.target, d.snapshots[o.snapshot].session}].insert(o.snapshot);
+  }
+  // A fixed camera looking at a static target: one image per session, not one per snapshot.
+  for (const auto& [key, snaps] : static_views) EXPECT_EQ(snaps.size(), 1u);
+  // Markers are detected whole: 4 corners or none per image.
+  std::map<std::tuple<int, int, int>, int> corners;
+  for (const Observation& o : d.observations)
+    if (d.cell.targets[o.target].geometry.kind == TargetKind::kMarker) ++corners[{o.snapshot, o.camera, o.target}];
+  for (const auto& [key, n] : corners) EXPECT_EQ(n, 4);
+}
+
+TEST_P(EveryScenario, SameSeedSameBytesOtherSeedOtherBytes) {
+  const Simulation a = Simulate(GetParam(), 11, {}), b = Simulate(GetParam(), 11, {}), c = Simulate(GetParam(), 12, {});
+  EXPECT_EQ(CellYamlText(a.dataset), CellYamlText(b.dataset));
+  EXPECT_EQ(SnapshotsCsvText(a.dataset), SnapshotsCsvText(b.dataset));
+  EXPECT_EQ(ObservationsCsvText(a.dataset), ObservationsCsvText(b.dataset));
+  EXPECT_EQ(TruthYamlText(a.truth), TruthYamlText(b.truth));
+  EXPECT_NE(ObservationsCsvText(a.dataset), ObservationsCsvText(c.dataset));
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, EveryScenario, ::testing::ValuesIn(kSmallScenarios));
+
+TEST(Simulator, RobotAndMarkerNoiseHaveTheDeclaredSize) {
+  SimulationOverrides ov;
+  ov.snapshots = 400;
+  ov.robot_noise_mm = 0.2;
+  ov.robot_noise_deg = 0.02;
+  const Simulation sim = Simulate("paper_cell", 6, ov);
+  const Dataset& d = sim.dataset;
+  EXPECT_DOUBLE_EQ(d.cell.robot.noise_translation_m, 0.2e-3);
+  double sum_t = 0, sum_r = 0;
+  for (const Snapshot& s : d.snapshots) {
+    const Pose truth = sim.truth.frames.Find(FlangeFrameName(s.id))->parent_from_frame;
+    const Vector6d e = LogPose(truth.Inverse() * *s.measured_world_from_flange);
+    sum_r += e.head<3>().squaredNorm();
+    sum_t += e.tail<3>().squaredNorm();
+  }
+  const double n = 3.0 * d.snapshots.size();
+  EXPECT_NEAR(std::sqrt(sum_t / n) / 0.2e-3, 1.0, 0.1);
+  EXPECT_NEAR(std::sqrt(sum_r / n) / DegToRad(0.02), 1.0, 0.1);
+  // Marker offsets: truth = CAD perturbed by the placement tolerance declared in cell.yaml.
+  int markers = 0;
+  for (const Target& t : d.cell.targets) {
+    if (t.mount.kind != MountKind::kObject) continue;
+    ++markers;
+    ASSERT_EQ(t.prior, OffsetPrior::kPrior);
+    EXPECT_DOUBLE_EQ(t.prior_sigma_translation_m, 0.5e-3);
+    const Pose truth = sim.truth.frames.Find(TargetFrameName(t.name))->parent_from_frame;
+    const Vector6d e = LogPose(t.mount_from_target->Inverse() * truth);
+    EXPECT_GT(e.tail<3>().norm(), 0);
+    EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), 5 * 0.5e-3);
+    EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), 5 * DegToRad(0.3));
+  }
+  EXPECT_EQ(markers, 6);
+}
+
+TEST(Simulator, OutliersAreWhereTruthSaysTheyAre) {
+  SimulationOverrides ov;
+  ov.outliers = 0.1;
+  const Simulation sim = Simulate("multi_object", 7, ov);
+  const Dataset& d = sim.dataset;
+  const double fraction = static_cast<double>(sim.truth.outliers.size()) / d.observations.size();
+  EXPECT_GT(fraction, 0.05);
+  EXPECT_LT(fraction, 0.15);
+  std::set<std::string> kinds;
+  std::set<std::tuple<int, std::string, std::string, int>> listed;
+  for (const auto& o : sim.truth.outliers) {
+    kinds.insert(o.kind);
+    listed.insert({o.snapshot_id, o.camera, o.target, o.point});
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"swapped_id", "wrong_pixel"}));
+  const auto r = NormalisedResiduals(sim);
+  int listed_far = 0;
+  for (size_t i = 0; i < r.size(); ++i) {
+    const Observation& o = d.observations[i];
+    const bool is_outlier = listed.count({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name, d.cell.targets[o.target].name, o.point});
+    if (is_outlier) listed_far += r[i] > 6.0;
+    else EXPECT_LT(r[i], 7.0) << "observation " << i << " is far from truth but not listed as an outlier";
+  }
+  EXPECT_GT(listed_far, 0.95 * sim.truth.outliers.size());
+}
+
+TEST(Simulator, LargeCellHasAMillionObservations) {
+  const Simulation sim = Simulate("large_cell", 1, {});
+  const Dataset& d = sim.dataset;
+  EXPECT_GE(d.observations.size(), 1000000u);
+  EXPECT_EQ(d.cell.cameras.size(), 9u);
+  EXPECT_EQ(d.cell.objects.size(), 10u);
+  int markers = 0;
+  for (const Target& t : d.cell.targets) markers += t.geometry.kind == TargetKind::kMarker;
+  EXPECT_EQ(markers, 200);
+  EXPECT_EQ(d.snapshots.size(), 2000u);
+  // Every camera sees something.
+  std::vector<int> per_camera(d.cell.cameras.size(), 0);
+  for (const Observation& o : d.observations) ++per_camera[o.camera];
+  for (int n : per_camera) EXPECT_GT(n, 1000);
+}
+
+TEST(Simulator, BadOverridesAndScenariosAreRefused) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = -1;
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
+  ov = {};
+  ov.outliers = 0.9;
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
+  ov = {};
+  ov.snapshots = 0;
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
+  EXPECT_THROW(Simulate("no_such_cell", 1, {}), std::invalid_argument);
+}
+
+TEST(Simulator, MultiObjectMovesOneObjectBetweenSessions) {
+  const Simulation sim = Simulate("multi_object", 2, {});
+  ASSERT_EQ(sim.dataset.cell.sessions.size(), 2u);
+  int moved = 0;
+  for (const std::string& o : sim.dataset.cell.objects) {
+    const Pose a = sim.truth.frames.Find(ObjectFrameName(o, "session_0"))->parent_from_frame;
+    const Pose b = sim.truth.frames.Find(ObjectFrameName(o, "session_1"))->parent_from_frame;
+    moved += (a.translation - b.translation).norm() > 0.01;
+  }
+  EXPECT_EQ(moved, 1);
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -1,0 +1,40 @@
+// `cellcal simulate --scenario=NAME --seed=N --out=DIR [overrides]`: writes a simulated dataset and truth.yaml.
+#include <iostream>
+#include <stdexcept>
+
+#include "io/dataset_io.h"
+#include "problems/simulator.h"
+#include "tools/commands.h"
+#include "tools/flags.h"
+
+namespace cellcal {
+
+int RunSimulate() {
+  if (FLAGS_out.empty()) {
+    std::cerr << "error: --out: missing (expected the directory to write the dataset into)\n";
+    return kExitBadInput;
+  }
+  SimulationOverrides ov;
+  if (FlagGiven("pixel_noise")) ov.pixel_noise_px = FLAGS_pixel_noise;
+  if (FlagGiven("robot_noise_mm")) ov.robot_noise_mm = FLAGS_robot_noise_mm;
+  if (FlagGiven("robot_noise_deg")) ov.robot_noise_deg = FLAGS_robot_noise_deg;
+  if (FlagGiven("marker_noise_mm")) ov.marker_noise_mm = FLAGS_marker_noise_mm;
+  if (FlagGiven("marker_noise_deg")) ov.marker_noise_deg = FLAGS_marker_noise_deg;
+  if (FlagGiven("outliers")) ov.outliers = FLAGS_outliers;
+  if (FlagGiven("snapshots")) ov.snapshots = FLAGS_snapshots;
+  Simulation sim;
+  try {
+    sim = Simulate(FLAGS_scenario, FLAGS_seed, ov);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  WriteDataset(FLAGS_out, sim.dataset, &sim.truth);
+  std::cout << "simulated " << FLAGS_scenario << " (seed " << FLAGS_seed << "): " << sim.dataset.cell.cameras.size()
+            << " cameras, " << sim.dataset.cell.targets.size() << " targets, " << sim.dataset.snapshots.size() << " snapshots, "
+            << sim.dataset.observations.size() << " point observations, " << sim.truth.outliers.size() << " outliers -> "
+            << FLAGS_out << "\n";
+  return kExitOk;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,22 @@
+// Command-line flags of the `cellcal` binary, declared once so each command file can read the ones it owns.
+#pragma once
+
+#include <gflags/gflags.h>
+
+DECLARE_string(dataset);
+DECLARE_bool(json);
+DECLARE_string(scenario);
+DECLARE_uint64(seed);
+DECLARE_string(out);
+DECLARE_double(pixel_noise);
+DECLARE_double(robot_noise_mm);
+DECLARE_double(robot_noise_deg);
+DECLARE_double(marker_noise_mm);
+DECLARE_double(marker_noise_deg);
+DECLARE_double(outliers);
+DECLARE_int32(snapshots);
+
+namespace cellcal {
+// True when the user gave the flag on the command line.
+inline bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
+}  // namespace cellcal

@@ -1,0 +1,117 @@
+// The `cellcal` binary: one executable with subcommands (`cellcal <command> --flags`). It checks that every flag
+// given belongs to the command, answers --help per command, and maps exceptions to exit codes.
+#include <cstring>
+#include <iostream>
+#include <set>
+
+#include <yaml-cpp/exceptions.h>
+
+#include "io/errors.h"
+#include "tools/commands.h"
+#include "tools/flags.h"
+
+DEFINE_string(dataset, "", "dataset directory (holding cell.yaml)");
+DEFINE_bool(json, false, "print JSON for scripts instead of text");
+DEFINE_string(scenario, "paper_cell", "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_object, large_cell");
+DEFINE_uint64(seed, 1, "random seed; the same seed gives the same bytes");
+DEFINE_string(out, "", "output directory");
+DEFINE_double(pixel_noise, 0, "override every camera's pixel noise, px (1-sigma per axis; 0 = noise-free pixels)");
+DEFINE_double(robot_noise_mm, 0, "override the robot's translation noise, mm (1-sigma per axis)");
+DEFINE_double(robot_noise_deg, 0, "override the robot's rotation noise, degrees (1-sigma per axis)");
+DEFINE_double(marker_noise_mm, 0, "override the marker placement error around CAD, mm (1-sigma per axis)");
+DEFINE_double(marker_noise_deg, 0, "override the marker placement error around CAD, degrees (1-sigma per axis)");
+DEFINE_double(outliers, 0, "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
+DEFINE_int32(snapshots, 0, "override the number of robot snapshots (or board frames)");
+
+namespace cellcal {
+namespace {
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"validate", "read a dataset, check everything, print what it holds",
+       "cellcal validate --dataset=DIR [--json]", {"dataset", "json"}, RunValidate},
+      {"simulate", "write a simulated dataset with ground truth (truth.yaml)",
+       "cellcal simulate --scenario=NAME --seed=N --out=DIR [--pixel_noise=PX --robot_noise_mm=MM --robot_noise_deg=DEG\n"
+       "                 --marker_noise_mm=MM --marker_noise_deg=DEG --outliers=FRACTION --snapshots=N]",
+       {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm", "marker_noise_deg",
+        "outliers", "snapshots"},
+       RunSimulate},
+  };
+  return commands;
+}
+
+void PrintMainHelp(std::ostream& o) {
+  o << "cellcal: joint bundle adjustment for robot work cells\n\nusage: cellcal <command> [--flags]\n\ncommands:\n";
+  for (const Command& c : Commands()) o << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
+  o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad input.\n";
+}
+
+void PrintCommandHelp(const Command& c) {
+  std::cout << "cellcal " << c.name << ": " << c.summary << "\n\nusage: " << c.usage << "\n\nflags:\n";
+  for (const std::string& f : c.flags) {
+    gflags::CommandLineFlagInfo info;
+    gflags::GetCommandLineFlagInfo(f.c_str(), &info);
+    std::cout << "  --" << f << " (" << info.type << ", default " << (info.default_value.empty() ? "\"\"" : info.default_value)
+              << ")\n      " << info.description << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace cellcal
+
+int main(int argc, char** argv) {
+  using namespace cellcal;
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    PrintMainHelp(std::cout);
+    return argc < 2 ? kExitBadInput : kExitOk;
+  }
+  const Command* command = nullptr;
+  for (const Command& c : Commands())
+    if (c.name == argv[1]) command = &c;
+  if (!command) {
+    std::cerr << "cellcal: unknown command '" << argv[1] << "'\n\n";
+    PrintMainHelp(std::cerr);
+    return kExitBadInput;
+  }
+  // Check the flags before gflags sees them: an unknown or foreign flag is bad input, not a silent no-op.
+  const std::set<std::string> allowed(command->flags.begin(), command->flags.end());
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h" || arg == "-help") {
+      PrintCommandHelp(*command);
+      return kExitOk;
+    }
+    if (arg.rfind("-", 0) != 0) {
+      std::cerr << "cellcal " << command->name << ": unexpected argument '" << arg << "' (flags are --name=value)\n";
+      return kExitBadInput;
+    }
+    std::string name = arg.substr(arg.rfind("--", 0) == 0 ? 2 : 1);
+    name = name.substr(0, name.find('='));
+    if (!allowed.count(name) && !(name.rfind("no", 0) == 0 && allowed.count(name.substr(2)))) {
+      std::cerr << "cellcal " << command->name << ": unknown flag --" << name << " (see cellcal " << command->name << " --help)\n";
+      return kExitBadInput;
+    }
+  }
+  // gflags parses argv[1..]: hide the command name from it.
+  std::vector<char*> args = {argv[0]};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  int n = static_cast<int>(args.size());
+  char** p = args.data();
+  gflags::SetUsageMessage("cellcal " + command->name);
+  gflags::ParseCommandLineNonHelpFlags(&n, &p, false);
+  try {
+    return command->run();
+  } catch (const InputErrors& e) {
+    for (const auto& m : e.messages()) std::cerr << "error: " << m << "\n";
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const YAML::Exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
