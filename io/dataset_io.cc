@@ -113,7 +113,8 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
   c.pixel_noise_px = f.Get("pixel_noise_px").AsPositive();
   if (auto e = f.Find("extrinsics")) c.mount_from_camera = e->AsPose();
   if (auto fx = f.Find("fixed")) c.fixed = fx->AsBool();
-  if (c.fixed && !c.mount_from_camera) f.Get("extrinsics").Fail("missing field (a fixed camera needs its extrinsics)");
+  if (c.fixed && !c.mount_from_camera)
+    throw InputError(f.file(), f.line(), f.path() + ".extrinsics", "missing field (a fixed camera needs its extrinsics)");
   return c;
 }
 
@@ -239,7 +240,9 @@ Target ReadTarget(const YamlField& f, const Cell& cell) {
         p->Fail("both sigmas are 0: write offset_prior: fixed for an exactly known offset");
     }
     if (t.prior != OffsetPrior::kFree && !t.mount_from_target)
-      f.Get("offset").Fail("missing field (offset_prior " + std::string(t.prior == OffsetPrior::kFixed ? "fixed" : "with sigmas") + " needs the nominal offset)");
+      throw InputError(f.file(), p->line(), f.path() + ".offset",
+                       "missing field (offset_prior " + std::string(t.prior == OffsetPrior::kFixed ? "fixed" : "with sigmas") +
+                           " needs the nominal offset)");
   }
   return t;
 }
