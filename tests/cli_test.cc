@@ -1,2 +1,127 @@
+// The cellcal binary as scripts use it: help per command, the validate JSON contract (keys cameras, targets,
+// snapshots, observations), exit code 2 for unknown commands, foreign flags and bad overrides, and nothing
+// written when simulate refuses its input.
+#include <filesystem>
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Todo) { GTEST_SKIP(); }
+#include <nlohmann/json.hpp>
+
+#include "io/dataset_io.h"
+#include "test_util.h"
+
+namespace cellcal {
+namespace {
+
+using test::RunCellcal;
+using test::TempDir;
+
+TEST(Cli, HelpListsCommandsAndTheirFlags) {
+  const auto main_help = RunCellcal("--help");
+  EXPECT_EQ(main_help.exit_code, 0);
+  EXPECT_NE(main_help.out.find("validate"), std::string::npos);
+  EXPECT_NE(main_help.out.find("simulate"), std::string::npos);
+  const auto sim_help = RunCellcal("simulate --help");
+  EXPECT_EQ(sim_help.exit_code, 0);
+  for (const char* flag : {"--scenario", "--seed", "--out", "--pixel_noise", "--robot_noise_mm", "--robot_noise_deg",
+                           "--marker_noise_mm", "--marker_noise_deg", "--outliers", "--snapshots"})
+    EXPECT_NE(sim_help.out.find(flag), std::string::npos) << flag;
+  EXPECT_EQ(sim_help.out.find("--dataset"), std::string::npos) << "validate's flag listed under simulate";
+}
+
+TEST(Cli, BadCommandsAndFlagsExitWith2) {
+  EXPECT_EQ(RunCellcal("").exit_code, 2);
+  EXPECT_EQ(RunCellcal("calibrate-everything").exit_code, 2);
+  const auto foreign = RunCellcal("validate --dataset=x --scenario=paper_cell");
+  EXPECT_EQ(foreign.exit_code, 2);
+  EXPECT_NE(foreign.err.find("--scenario"), std::string::npos);
+  EXPECT_EQ(RunCellcal("validate --no_such_flag=1").exit_code, 2);
+  const auto missing = RunCellcal("validate");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--dataset"), std::string::npos);
+}
+
+TEST(Cli, SimulateRefusesBadInputAndWritesNothing) {
+  TempDir tmp;
+  const std::string out = tmp / "never";
+  for (const std::string args : {"--pixel_noise=-1", "--outliers=0.9", "--snapshots=0", "--scenario=moon_base", "--robot_noise_deg=nan"}) {
+    const auto r = RunCellcal("simulate --seed=1 --out=" + out + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(args.substr(0, args.find('='))), std::string::npos) << "message should name the flag: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+  EXPECT_EQ(RunCellcal("simulate --scenario=paper_cell").exit_code, 2);  // no --out
+}
+
+TEST(Cli, ValidateJsonCountsMatchTheDataset) {
+  TempDir tmp;
+  const std::string ds = tmp / "mo";
+  ASSERT_EQ(RunCellcal("simulate --scenario=multi_object --seed=2 --out=" + ds).exit_code, 0);
+  const auto r = RunCellcal("validate --json --dataset=" + ds);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const Dataset d = ReadDataset(ds);
+  EXPECT_EQ(j["cameras"], d.cell.cameras.size());
+  EXPECT_EQ(j["targets"], d.cell.targets.size());
+  EXPECT_EQ(j["snapshots"], d.snapshots.size());
+  EXPECT_EQ(j["observations"], d.observations.size());
+  EXPECT_EQ(j["objects"], 3);
+  EXPECT_EQ(j["sessions"], 2);
+  long sum = 0;
+  for (const auto& [name, v] : j["observations_per_camera"].items()) sum += v["points"].get<long>();
+  EXPECT_EQ(sum, static_cast<long>(d.observations.size()));
+  sum = 0;
+  for (const auto& [name, v] : j["observations_per_target"].items()) sum += v["points"].get<long>();
+  EXPECT_EQ(sum, static_cast<long>(d.observations.size()));
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+  // Text for people names every camera.
+  const auto text = RunCellcal("validate --dataset=" + ds);
+  for (const auto& c : d.cell.cameras) EXPECT_NE(text.out.find(c.name), std::string::npos);
+}
+
+TEST(Cli, ValidateWarnsAboutARepeatedStaticImage) {
+  TempDir tmp;
+  const std::string ds = tmp / "pc";
+  ASSERT_EQ(RunCellcal("simulate --scenario=paper_cell --seed=1 --out=" + ds).exit_code, 0);
+  // Copy a fixed camera's view of the object into a second snapshot.
+  std::string obs = test::ReadFile(ds + "/observations.csv");
+  obs += "5,global_0,box_m0,0,300,300\n";
+  test::WriteFile(ds + "/observations.csv", obs);
+  const auto r = RunCellcal("validate --json --dataset=" + ds);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("global_0"), std::string::npos);
+}
+
+TEST(Cli, SimulateIsByteIdenticalForTheSameSeed) {
+  TempDir tmp;
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_to_hand --seed=9 --out=" + (tmp / "a")).exit_code, 0);
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_to_hand --seed=9 --out=" + (tmp / "b")).exit_code, 0);
+  for (const char* f : {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"})
+    EXPECT_EQ(test::ReadFile(tmp / (std::string("a/") + f)), test::ReadFile(tmp / (std::string("b/") + f))) << f;
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// The committed example datasets are what the command in datasets/README.md writes, and they validate.
+TEST(BundledDatasets, AreValidAndReproducible) {
+  const std::string readme = test::ReadFile(std::string(CELLCAL_SOURCE_DIR) + "/datasets/README.md");
+  for (const std::string name : {"paper_cell", "eye_in_hand"}) {
+    const std::string dir = std::string(CELLCAL_SOURCE_DIR) + "/datasets/" + name;
+    const std::string args = "simulate --scenario=" + name + " --seed=1 --out=datasets/" + name;
+    EXPECT_NE(readme.find("cellcal " + args), std::string::npos) << "datasets/README.md lacks the command for " << name;
+    TempDir tmp;
+    ASSERT_EQ(RunCellcal("simulate --scenario=" + name + " --seed=1 --out=" + (tmp / "x")).exit_code, 0);
+    for (const char* f : {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"})
+      EXPECT_EQ(test::ReadFile(dir + "/" + f), test::ReadFile(tmp / (std::string("x/") + f)))
+          << "datasets/" << name << "/" << f << " is stale: regenerate it with the command in datasets/README.md";
+    EXPECT_EQ(RunCellcal("validate --dataset=" + dir).exit_code, 0);
+  }
+}
+
+}  // namespace
+}  // namespace cellcal
