@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -294,7 +295,10 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
   cell.format_version = ver.AsInt();
   if (cell.format_version != kFormatVersion)
     ver.Fail("unsupported format version " + std::to_string(cell.format_version) + " (this cellcal reads version " + std::to_string(kFormatVersion) + ")");
-  errors.Try([&] { cell.sessions = ReadNameList(root, "sessions", {"default"}); });
+  errors.Try([&] {
+    cell.sessions = ReadNameList(root, "sessions", {"default"});
+    if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
+  });
   errors.Try([&] { cell.objects = ReadNameList(root, "objects", {}); });
   errors.Try([&] { cell.boards = ReadNameList(root, "boards", {}); });
   errors.Try([&] {
@@ -327,7 +331,7 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
         for (int id : tg.geometry.MarkerIds()) {
           auto [it, inserted] = marker_owner.emplace(std::make_pair(tg.geometry.dictionary, id), tg.name);
           if (!inserted)
-            t.Get(tg.geometry.kind == TargetKind::kMarker ? "id" : "first_id")
+            t.Get(tg.geometry.kind == TargetKind::kMarker ? "id" : t.Has("first_id") ? "first_id" : "dictionary")
                 .Fail("duplicate marker id " + std::to_string(id) + " of " + tg.geometry.dictionary + ": target '" +
                       it->second + "' carries it too, so a detection could not tell them apart");
         }
@@ -461,7 +465,14 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
   std::vector<std::unordered_set<int>> point_ids(d.cell.targets.size());
   for (size_t t = 0; t < d.cell.targets.size(); ++t)
     for (const auto& p : d.cell.targets[t].geometry.Points()) point_ids[t].insert(p.id);
-  std::unordered_set<uint64_t> seen;
+  struct KeyHash {
+    size_t operator()(const std::array<int, 4>& k) const {
+      size_t h = 0;
+      for (int v : k) h = h * 1000003u ^ std::hash<int>()(v);
+      return h;
+    }
+  };
+  std::unordered_set<std::array<int, 4>, KeyHash> seen;
   // Fast path for repeated names: observations come grouped by image.
   std::string last_cam, last_tgt;
   int last_c = -1, last_t = -1;
@@ -509,8 +520,7 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
                   "' (expected -0.5 <= v <= " + std::to_string(in.height_px) + " - 0.5)");
     o.u_px = *u;
     o.v_px = *v;
-    const uint64_t key = ((static_cast<uint64_t>(o.snapshot) * 1024 + o.camera) * 65536 + o.target) * 1048576 + o.point;
-    if (!seen.insert(key).second) fail(3, "duplicate observation of this point in this image");
+    if (!seen.insert({o.snapshot, o.camera, o.target, o.point}).second) fail(3, "duplicate observation of this point in this image");
     obs.push_back(o);
   });
   errors.ThrowIfAny();
@@ -650,8 +660,7 @@ std::string SnapshotsCsvText(const Dataset& d) {
           break;
         }
         default: {
-          // The simulator writes Euler angles as intrinsic ZYX only (KUKA A, B, C).
-          Eigen::Vector3d e = EulerZyxIntrinsicFromQuaternion(q);
+          Eigen::Vector3d e = EulerFromQuaternion(r.pose_rotation.euler_sequence, r.pose_rotation.euler_frame, q);
           if (r.pose_rotation.type == RotationType::kEulerDeg) e *= RadToDeg(1.0);
           v[0] = e[0], v[1] = e[1], v[2] = e[2];
         }
@@ -724,6 +733,8 @@ Truth ReadTruth(const std::string& path) {
     ver.Fail("unsupported format version " + std::to_string(ver.AsInt()) + " (expected " + std::to_string(kFormatVersion) + ")");
   Truth t;
   Errors errors;
+  const YamlField kind = root.Get("kind");
+  if (kind.AsString() != "truth" && kind.AsString() != "result") kind.Fail("expected truth or result, got '" + kind.AsString() + "'");
   if (auto p = root.Find("provenance"))
     for (auto it = p->node().begin(); it != p->node().end(); ++it) t.provenance[it->first.as<std::string>()] = it->second.as<std::string>();
   if (auto p = root.Find("pixel_noise_px"))
@@ -741,7 +752,9 @@ Truth ReadTruth(const std::string& path) {
       const auto kind = FrameKindFromName(k.AsString());
       if (!kind) k.Fail("expected camera, hand_eye, target, object, flange or board, got '" + k.AsString() + "'");
       fr.kind = *kind;
-      fr.parent = f.Get("parent").AsString();
+      const YamlField parent = f.Get("parent");
+      fr.parent = parent.AsString();
+      if (!Mount::Parse(fr.parent)) parent.Fail("expected world, flange, object/NAME or board/NAME, got '" + fr.parent + "'");
       fr.parent_from_frame = f.Get("pose").AsPose();
       t.frames.frames.push_back(fr);
     });
@@ -751,6 +764,8 @@ Truth ReadTruth(const std::string& path) {
         f.CheckKeys({"snapshot", "camera", "target", "point", "kind"});
         t.outliers.push_back({f.Get("snapshot").AsInt(), f.Get("camera").AsString(), f.Get("target").AsString(),
                               f.Get("point").AsInt(), f.Get("kind").AsString()});
+        if (t.outliers.back().kind != "wrong_pixel" && t.outliers.back().kind != "swapped_id")
+          f.Get("kind").Fail("expected wrong_pixel or swapped_id, got '" + t.outliers.back().kind + "'");
       });
   errors.ThrowIfAny();
   return t;
@@ -760,9 +775,13 @@ void WriteDataset(const std::string& dir, const Dataset& d, const Truth* truth) 
   const fs::path target(dir);
   if (fs::exists(target)) {
     if (!fs::is_directory(target)) throw InputError(dir, 0, "", "exists and is not a directory; choose another --out");
-    const bool empty = fs::is_empty(target);
-    if (!empty && !fs::exists(target / "cell.yaml"))
-      throw InputError(dir, 0, "", "exists, is not empty and holds no cell.yaml: refusing to replace it; choose another --out");
+    // Replace only what this writer wrote before: any other file (notes, intrinsics files) keeps the folder.
+    for (const auto& e : fs::directory_iterator(target)) {
+      const std::string name = e.path().filename().string();
+      if (name != "cell.yaml" && name != "snapshots.csv" && name != "observations.csv" && name != "truth.yaml")
+        throw InputError(dir, 0, "", "exists and holds '" + name +
+                                         "', which is not part of a simulated dataset: refusing to replace it; choose another --out");
+    }
   }
   const fs::path tmp = target.string() + ".partial-" + std::to_string(::getpid());
   std::error_code ec;

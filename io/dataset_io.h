@@ -13,11 +13,11 @@ constexpr int kFormatVersion = 1;
 
 // Reads DIR/cell.yaml and the files it names. Throws InputError or InputErrors.
 Dataset ReadDataset(const std::string& dir);
-// Reads a truth or result file (same schema). `dataset`, when given, is used to check frame names.
+// Reads a truth or result file (same schema): frame names, kinds and poses are checked.
 Truth ReadTruth(const std::string& path);
 
 // Writes the dataset (and truth.yaml when `truth` is given) into `dir`, replacing a previous dataset there.
-// Refuses (InputError) a `dir` that exists and is neither empty nor a cellcal dataset.
+// Refuses (InputError) a `dir` holding any file other than those four.
 void WriteDataset(const std::string& dir, const Dataset& dataset, const Truth* truth);
 
 // Text of each file, for writers that want them separately (and for tests).

@@ -35,6 +35,7 @@ CameraIntrinsics ReadOpenCv(const std::string& path, const std::string& name) {
     if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
     k.convertTo(k, CV_64F);
     in.fx_px = k.at<double>(0, 0), in.fy_px = k.at<double>(1, 1), in.cx_px = k.at<double>(0, 2), in.cy_px = k.at<double>(1, 2);
+    if (k.at<double>(0, 1) != 0) throw InputError(name, 0, "camera_matrix", "non-zero skew is not supported (OpenCV's model has none)");
     if (!d.empty()) {
       d.convertTo(d, CV_64F);
       d = d.reshape(1, 1);
@@ -59,13 +60,18 @@ CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
   const YamlField k = root.Get("camera_matrix");
   const std::vector<double> kv = k.Get("data").AsDoubles(9);
   in.fx_px = kv[0], in.fy_px = kv[4], in.cx_px = kv[2], in.cy_px = kv[5];
+  if (kv[1] != 0) k.Get("data").Fail("non-zero skew is not supported (OpenCV's model has none)");
+  if (auto d = root.Find("distortion_coefficients")) in.distortion = d->Get("data").AsDoubles();
+  // ROS writes plumb_bob with 5 and rational_polynomial with 8 coefficients, both in OpenCV's order.
   if (auto model = root.Find("distortion_model")) {
     const std::string m = model->AsString();
     if (m != "plumb_bob" && m != "rational_polynomial")
       model->Fail("expected plumb_bob or rational_polynomial (OpenCV's model), got '" + m + "'");
+    const size_t want = m == "plumb_bob" ? 5 : 8;
+    if (!in.distortion.empty() && in.distortion.size() != want)
+      root.Get("distortion_coefficients").Get("data").Fail(m + " has " + std::to_string(want) + " coefficients, got " +
+                                                           std::to_string(in.distortion.size()));
   }
-  if (auto d = root.Find("distortion_coefficients")) in.distortion = d->Get("data").AsDoubles();
-  // ROS writes plumb_bob with 5 and rational_polynomial with 8 coefficients, both in OpenCV's order.
   CheckIntrinsics(in, name);
   return in;
 }

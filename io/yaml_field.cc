@@ -186,8 +186,9 @@ std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c
       const Eigen::Quaterniond q = c.type == RotationType::kQuaternionWxyz ? Eigen::Quaterniond(v[0], v[1], v[2], v[3])
                                                                            : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
       const double n = q.norm();
-      if (std::abs(n - 1.0) > 1e-6) {
-        *error = "expected a unit quaternion (norm 1 within 1e-6), got norm " + std::to_string(n);
+      // Controllers print 6 decimals or so: accept that, refuse real mistakes.
+      if (std::abs(n - 1.0) > kQuaternionNormTolerance) {
+        *error = "expected a unit quaternion (norm 1 within 1e-4), got norm " + std::to_string(n);
         return std::nullopt;
       }
       return q.normalized();
@@ -229,6 +230,9 @@ RotationConvention YamlField::AsRotationConvention() const {
   if (!t) r.Fail("expected one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg; got '" + r.AsString() + "'");
   c.type = *t;
   if (c.type == RotationType::kEulerDeg || c.type == RotationType::kEulerRad) ReadEulerSpec(*this, &c);
+  else
+    for (const char* k : {"euler_sequence", "euler_frame"})
+      if (Has(k)) Get(k).Fail(std::string("only meaningful with rotation euler_deg or euler_rad, not ") + r.AsString());
   return c;
 }
 
@@ -247,6 +251,9 @@ Pose YamlField::AsPose() const {
   if (rot_keys.size() != 1)
     Fail(rot_keys.empty() ? "missing rotation (one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg, matrix)"
                           : "give exactly one rotation field, got " + rot_keys[0] + " and " + rot_keys[1]);
+  const bool euler = rot_keys[0] == "euler_deg" || rot_keys[0] == "euler_rad";
+  for (const char* k : {"euler_sequence", "euler_frame"})
+    if (!euler && Has(k)) Get(k).Fail(std::string("only meaningful with euler_deg or euler_rad, not with ") + rot_keys[0]);
   const YamlField rf = Get(rot_keys[0]);
   Eigen::Quaterniond q;
   if (rot_keys[0] == "matrix") {

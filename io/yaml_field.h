@@ -16,6 +16,9 @@
 
 namespace cellcal {
 
+// A written quaternion may be off unit norm by this much (rounding in a printout of 6 decimals), no more.
+constexpr double kQuaternionNormTolerance = 1e-4;
+
 class YamlField {
  public:
   YamlField(YAML::Node node, std::string file, std::string path, int fallback_line = 0);
@@ -44,7 +47,7 @@ class YamlField {
   void CheckKeys(const std::vector<std::string>& allowed) const;
 
   std::string AsString() const;
-  std::string AsName() const;  // non-empty, no whitespace, no '/', '@' or ','
+  std::string AsName() const;  // non-empty; no space, tab, '/', '@', ',' or '"' (names go into frame names and CSV)
   double AsDouble() const;     // finite
   double AsPositive() const;
   double AsNonNegative() const;
@@ -53,7 +56,7 @@ class YamlField {
   std::vector<double> AsDoubles(int expected_size = -1) const;  // finite values
 
   // A pose map (see the file comment). `Pose` rotation is normalised; a quaternion whose norm is off by more
-  // than 1e-6 is refused. Translation is returned in metres.
+  // than kQuaternionNormTolerance is refused. Translation is returned in metres.
   Pose AsPose() const;
   // A rotation convention map: {rotation: quaternion_wxyz | ... , euler_sequence: ZYX, euler_frame: intrinsic}.
   RotationConvention AsRotationConvention() const;

@@ -73,6 +73,20 @@ Eigen::Vector3d EulerZyxIntrinsicFromQuaternion(const Eigen::Quaterniond& q) {
   return Eigen::Vector3d(yaw, pitch, roll);
 }
 
+Eigen::Vector3d EulerFromQuaternion(const std::string& s, EulerFrame frame, const Eigen::Quaterniond& q) {
+  if (s == "ZYX" && frame == EulerFrame::kIntrinsic) return EulerZyxIntrinsicFromQuaternion(q);
+  if (s == "XYZ" && frame == EulerFrame::kExtrinsic) {
+    const Eigen::Vector3d a = EulerZyxIntrinsicFromQuaternion(q);
+    return Eigen::Vector3d(a[2], a[1], a[0]);
+  }
+  auto idx = [](char c) { return c == 'X' ? 0 : c == 'Y' ? 1 : 2; };
+  const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+  // Eigen's eulerAngles(i, j, k) gives R = R_i(a0) R_j(a1) R_k(a2); an extrinsic sequence is the reversed intrinsic one.
+  if (frame == EulerFrame::kIntrinsic) return r.eulerAngles(idx(s[0]), idx(s[1]), idx(s[2]));
+  const Eigen::Vector3d e = r.eulerAngles(idx(s[2]), idx(s[1]), idx(s[0]));
+  return Eigen::Vector3d(e[2], e[1], e[0]);
+}
+
 Pose LookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& look_at, const Eigen::Vector3d& up,
             double roll_rad) {
   const Eigen::Vector3d z = (look_at - position).normalized();

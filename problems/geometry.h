@@ -55,6 +55,8 @@ Eigen::Quaterniond QuaternionFromEuler(const std::string& sequence,
                                        const Eigen::Vector3d& angles_rad);
 // Angles (radians) of `q` for intrinsic ZYX (yaw, pitch, roll; KUKA A, B, C), pitch in [-pi/2, pi/2].
 Eigen::Vector3d EulerZyxIntrinsicFromQuaternion(const Eigen::Quaterniond& q);
+// Angles (radians) of `q` for any valid sequence and frame: QuaternionFromEuler(s, f, EulerFromQuaternion(s, f, q)) == q.
+Eigen::Vector3d EulerFromQuaternion(const std::string& sequence, EulerFrame frame, const Eigen::Quaterniond& q);
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }

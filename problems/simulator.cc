@@ -540,25 +540,37 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
       }
       const double sigma = s.pixel_noise_px[c];
       const int w = cam.intrinsics.width_px, h = cam.intrinsics.height_px;
+      // Outliers: a marker seen in this image may be reported under the id of a marker that is not in it (each
+      // such id used once per image); every other point may be a wrong pixel. Both together make about
+      // `outlier_fraction` of the points.
+      std::vector<bool> label_used(cell.targets.size(), false);
+      for (size_t t = 0; t < cell.targets.size(); ++t) label_used[t] = !seen[t].empty();
       for (size_t t = 0; t < cell.targets.size(); ++t) {
         if (seen[t].empty()) continue;
         int label = static_cast<int>(t);
-        if (outlier_fraction > 0 && cell.targets[t].geometry.kind == TargetKind::kMarker &&
-            rng->Uniform() < outlier_fraction / 2) {
-          std::vector<int> candidates;
+        std::vector<int> candidates;
+        if (outlier_fraction > 0 && cell.targets[t].geometry.kind == TargetKind::kMarker)
           for (size_t u = 0; u < cell.targets.size(); ++u)
-            if (u != t && seen[u].empty() && cell.targets[u].geometry.kind == TargetKind::kMarker &&
+            if (!label_used[u] && cell.targets[u].geometry.kind == TargetKind::kMarker &&
                 cell.targets[u].geometry.dictionary == cell.targets[t].geometry.dictionary)
               candidates.push_back(static_cast<int>(u));
-          if (!candidates.empty()) label = candidates[rng->Index(static_cast<int>(candidates.size()))];
+        double pixel_fraction = outlier_fraction;
+        if (!candidates.empty()) {
+          pixel_fraction = (outlier_fraction / 2) / (1 - outlier_fraction / 2);
+          if (rng->Uniform() < outlier_fraction / 2) {
+            label = candidates[rng->Index(static_cast<int>(candidates.size()))];
+            label_used[label] = true;
+          }
         }
         for (const auto& [id, uv_true] : seen[t]) {
           Eigen::Vector2d uv = uv_true + Eigen::Vector2d(rng->Normal(), rng->Normal()) * sigma;
           std::string outlier_kind = label != static_cast<int>(t) ? "swapped_id" : "";
-          if (outlier_kind.empty() && outlier_fraction > 0 && rng->Uniform() < outlier_fraction / 2) {
-            const double r = rng->Uniform(10, 50), a = rng->Uniform(0, 2 * kPi);
-            const Eigen::Vector2d moved = uv + r * Eigen::Vector2d(std::cos(a), std::sin(a));
-            if (moved.x() > 0 && moved.x() < w - 1 && moved.y() > 0 && moved.y() < h - 1) uv = moved, outlier_kind = "wrong_pixel";
+          if (outlier_kind.empty() && pixel_fraction > 0 && rng->Uniform() < pixel_fraction) {
+            for (int attempt = 0; attempt < 20 && outlier_kind.empty(); ++attempt) {
+              const double r = rng->Uniform(10, 50), a = rng->Uniform(0, 2 * kPi);
+              const Eigen::Vector2d moved = uv + r * Eigen::Vector2d(std::cos(a), std::sin(a));
+              if (moved.x() > 0 && moved.x() < w - 1 && moved.y() > 0 && moved.y() < h - 1) uv = moved, outlier_kind = "wrong_pixel";
+            }
           }
           // Pixels are written with 6 decimals; keep exactly what a reader will get back.
           uv.x() = std::round(uv.x() * 1e6) / 1e6;

@@ -35,6 +35,10 @@ TEST(Cli, BadCommandsAndFlagsExitWith2) {
   EXPECT_EQ(foreign.exit_code, 2);
   EXPECT_NE(foreign.err.find("--scenario"), std::string::npos);
   EXPECT_EQ(RunCellcal("validate --no_such_flag=1").exit_code, 2);
+  const auto bad_value = RunCellcal("simulate --seed=abc --out=x");
+  EXPECT_EQ(bad_value.exit_code, 2);
+  EXPECT_NE(bad_value.err.find("--seed=abc"), std::string::npos) << bad_value.err;
+  EXPECT_EQ(RunCellcal("simulate --out").exit_code, 2);  // a value is required
   const auto missing = RunCellcal("validate");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("--dataset"), std::string::npos);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "io/errors.h"
+#include "io/yaml_field.h"
 #include "problems/simulator.h"
 #include "test_util.h"
 
@@ -114,6 +115,27 @@ TEST_P(RoundTrip, EveryScenarioWritesReadsBackAndComparesEqual) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, RoundTrip,
                          ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object", "large_cell"));
 
+TEST(RoundTrip, RobotPosesInEveryDeclaredConvention) {
+  Simulation sim = Simulate("eye_to_hand", 3, {});
+  const std::vector<RotationConvention> conventions = {
+      {RotationType::kQuaternionXyzw, "", EulerFrame::kIntrinsic}, {RotationType::kRotationVectorDeg, "", EulerFrame::kIntrinsic},
+      {RotationType::kEulerDeg, "XYZ", EulerFrame::kExtrinsic},   {RotationType::kEulerRad, "ZYZ", EulerFrame::kIntrinsic},
+      {RotationType::kEulerDeg, "YXZ", EulerFrame::kIntrinsic},   {RotationType::kEulerDeg, "XZX", EulerFrame::kExtrinsic}};
+  for (const RotationConvention& c : conventions) {
+    for (LengthUnit unit : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
+      sim.dataset.cell.robot.pose_rotation = c;
+      sim.dataset.cell.robot.pose_length_unit = unit;
+      TempDir tmp;
+      WriteDataset(tmp / "ds", sim.dataset, nullptr);
+      const Dataset back = ReadDataset(tmp / "ds");
+      EXPECT_EQ(back.cell.robot.pose_rotation.euler_sequence, c.euler_sequence);
+      for (size_t i = 0; i < back.snapshots.size(); ++i)
+        ExpectPoseNear(*back.snapshots[i].measured_world_from_flange, *sim.dataset.snapshots[i].measured_world_from_flange, 1e-12,
+                       std::string(RotationTypeName(c.type)) + " " + c.euler_sequence);
+    }
+  }
+}
+
 // A minimal valid dataset whose one target offset is written as `pose_yaml`.
 std::string CellWithOffset(const std::string& pose_yaml) {
   return "format: 1\n"
@@ -211,6 +233,12 @@ TEST(Writer, RefusesToReplaceADirectoryThatIsNotADataset) {
   EXPECT_THROW(WriteDataset(dir, sim.dataset, &sim.truth), InputError);
   EXPECT_EQ(test::ReadFile(dir + "/notes.txt"), "keep me");
   EXPECT_FALSE(std::filesystem::exists(dir + "/cell.yaml"));
+  // Nor a dataset folder someone added their own files to.
+  const std::string own = tmp / "own";
+  WriteDataset(own, sim.dataset, &sim.truth);
+  test::WriteFile(own + "/camera.yml", "mine");
+  EXPECT_THROW(WriteDataset(own, sim.dataset, &sim.truth), InputError);
+  EXPECT_EQ(test::ReadFile(own + "/camera.yml"), "mine");
   // A previous dataset is replaced whole, and no partial directory is left behind.
   const std::string ds = tmp / "ds";
   WriteDataset(ds, sim.dataset, &sim.truth);

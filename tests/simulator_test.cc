@@ -156,8 +156,8 @@ TEST(Simulator, OutliersAreWhereTruthSaysTheyAre) {
   const Simulation sim = Simulate("multi_object", 7, ov);
   const Dataset& d = sim.dataset;
   const double fraction = static_cast<double>(sim.truth.outliers.size()) / d.observations.size();
-  EXPECT_GT(fraction, 0.05);
-  EXPECT_LT(fraction, 0.15);
+  EXPECT_GT(fraction, 0.08);
+  EXPECT_LT(fraction, 0.12);
   std::set<std::string> kinds;
   std::set<std::tuple<int, std::string, std::string, int>> listed;
   for (const auto& o : sim.truth.outliers) {
@@ -174,6 +174,22 @@ TEST(Simulator, OutliersAreWhereTruthSaysTheyAre) {
     else EXPECT_LT(r[i], 7.0) << "observation " << i << " is far from truth but not listed as an outlier";
   }
   EXPECT_GT(listed_far, 0.95 * sim.truth.outliers.size());
+}
+
+TEST(Simulator, OutlierFractionIsAsAskedAndDatasetsStayValid) {
+  for (const std::string scenario : {"paper_cell", "eye_in_hand", "multi_camera"})
+    for (const double f : {0.05, 0.3, 0.5})
+      for (uint64_t seed : {1, 3}) {
+        SimulationOverrides ov;
+        ov.outliers = f;
+        const Simulation sim = Simulate(scenario, seed, ov);
+        const double got = static_cast<double>(sim.truth.outliers.size()) / sim.dataset.observations.size();
+        EXPECT_NEAR(got, f, 0.35 * f + 0.01) << scenario << " seed " << seed;
+        // No (snapshot, camera, target, point) twice: a swapped id never collides with a real detection.
+        std::set<std::tuple<int, int, int, int>> keys;
+        for (const Observation& o : sim.dataset.observations)
+          EXPECT_TRUE(keys.insert({o.snapshot, o.camera, o.target, o.point}).second) << scenario << " f=" << f;
+      }
 }
 
 TEST(Simulator, LargeCellHasAMillionObservations) {

@@ -15,13 +15,14 @@ DEFINE_bool(json, false, "print JSON for scripts instead of text");
 DEFINE_string(scenario, "paper_cell", "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_object, large_cell");
 DEFINE_uint64(seed, 1, "random seed; the same seed gives the same bytes");
 DEFINE_string(out, "", "output directory");
-DEFINE_double(pixel_noise, 0, "override every camera's pixel noise, px (1-sigma per axis; 0 = noise-free pixels)");
-DEFINE_double(robot_noise_mm, 0, "override the robot's translation noise, mm (1-sigma per axis)");
-DEFINE_double(robot_noise_deg, 0, "override the robot's rotation noise, degrees (1-sigma per axis)");
-DEFINE_double(marker_noise_mm, 0, "override the marker placement error around CAD, mm (1-sigma per axis)");
-DEFINE_double(marker_noise_deg, 0, "override the marker placement error around CAD, degrees (1-sigma per axis)");
+// The overrides' defaults are placeholders: a scenario's own values apply unless a flag is given.
+DEFINE_double(pixel_noise, 0, "every camera's pixel noise, px, 1-sigma per axis; 0 = noise-free pixels (if not given: each camera's own, 1.0 global / 0.3 arm / 0.5 others)");
+DEFINE_double(robot_noise_mm, 0, "robot translation noise, mm, 1-sigma per axis (if not given: 0.1)");
+DEFINE_double(robot_noise_deg, 0, "robot rotation noise, degrees, 1-sigma per axis (if not given: 0.01)");
+DEFINE_double(marker_noise_mm, 0, "marker placement error around CAD, mm, 1-sigma per axis (if not given: 0.5)");
+DEFINE_double(marker_noise_deg, 0, "marker placement error around CAD, degrees, 1-sigma per axis (if not given: 0.3)");
 DEFINE_double(outliers, 0, "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
-DEFINE_int32(snapshots, 0, "override the number of robot snapshots (or board frames)");
+DEFINE_int32(snapshots, 0, "number of robot snapshots or board frames; per session for multi_object (if not given: the scenario's own)");
 
 namespace cellcal {
 namespace {
@@ -31,8 +32,9 @@ const std::vector<Command>& Commands() {
       {"validate", "read a dataset, check everything, print what it holds",
        "cellcal validate --dataset=DIR [--json]", {"dataset", "json"}, RunValidate},
       {"simulate", "write a simulated dataset with ground truth (truth.yaml)",
-       "cellcal simulate --scenario=NAME --seed=N --out=DIR [--pixel_noise=PX --robot_noise_mm=MM --robot_noise_deg=DEG\n"
-       "                 --marker_noise_mm=MM --marker_noise_deg=DEG --outliers=FRACTION --snapshots=N]",
+       "cellcal simulate --out=DIR [--scenario=NAME] [--seed=N] [--pixel_noise=PX] [--robot_noise_mm=MM]\n"
+       "                 [--robot_noise_deg=DEG] [--marker_noise_mm=MM] [--marker_noise_deg=DEG] [--outliers=FRACTION]\n"
+       "                 [--snapshots=N]",
        {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm", "marker_noise_deg",
         "outliers", "snapshots"},
        RunSimulate},
@@ -73,7 +75,8 @@ int main(int argc, char** argv) {
     PrintMainHelp(std::cerr);
     return kExitBadInput;
   }
-  // Check the flags before gflags sees them: an unknown or foreign flag is bad input, not a silent no-op.
+  // Flags are parsed here rather than by gflags' parser, so that an unknown flag, a flag of another command or
+  // a value that does not parse is bad input (exit 2) with a message, not an exit(1) from inside gflags.
   const std::set<std::string> allowed(command->flags.begin(), command->flags.end());
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -86,19 +89,31 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
     std::string name = arg.substr(arg.rfind("--", 0) == 0 ? 2 : 1);
-    name = name.substr(0, name.find('='));
-    if (!allowed.count(name) && !(name.rfind("no", 0) == 0 && allowed.count(name.substr(2)))) {
+    const size_t eq = name.find('=');
+    std::string value = eq == std::string::npos ? "" : name.substr(eq + 1);
+    name = name.substr(0, eq);
+    gflags::CommandLineFlagInfo info;
+    if (!allowed.count(name) && name.rfind("no", 0) == 0 && allowed.count(name.substr(2)) && eq == std::string::npos &&
+        gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) && info.type == "bool") {
+      name = name.substr(2);
+      value = "false";
+    } else if (!allowed.count(name)) {
       std::cerr << "cellcal " << command->name << ": unknown flag --" << name << " (see cellcal " << command->name << " --help)\n";
+      return kExitBadInput;
+    } else if (eq == std::string::npos) {
+      gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+      if (info.type != "bool") {
+        std::cerr << "cellcal " << command->name << ": --" << name << " needs a value (--" << name << "=...)\n";
+        return kExitBadInput;
+      }
+      value = "true";
+    }
+    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+      std::cerr << "cellcal " << command->name << ": --" << name << "=" << value << ": expected a value of type " << info.type << "\n";
       return kExitBadInput;
     }
   }
-  // gflags parses argv[1..]: hide the command name from it.
-  std::vector<char*> args = {argv[0]};
-  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
-  int n = static_cast<int>(args.size());
-  char** p = args.data();
-  gflags::SetUsageMessage("cellcal " + command->name);
-  gflags::ParseCommandLineNonHelpFlags(&n, &p, false);
   try {
     return command->run();
   } catch (const InputErrors& e) {
