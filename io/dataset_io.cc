@@ -727,7 +727,9 @@ Dataset ReadDataset(const std::string& dir) {
 
 Truth ReadTruth(const std::string& path) {
   const YamlField root = YamlField::Load(path, path);
-  root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers"});
+  // A result carries the solver's report after the frames; only the frames are read back.
+  root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers", "solver", "reprojection_rms_px",
+                  "robot_corrections", "dropped"});
   const YamlField ver = root.Get("format");
   if (ver.AsInt() != kFormatVersion)
     ver.Fail("unsupported format version " + std::to_string(ver.AsInt()) + " (expected " + std::to_string(kFormatVersion) + ")");

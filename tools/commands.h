@@ -1,5 +1,6 @@
 // The subcommands of the `cellcal` binary. Each is a thin function: read its flags, call the libraries, map
-// errors to exit codes (docs/cli.md): 0 success, 1 internal error, 2 bad input (files, fields, flags).
+// errors to exit codes (docs/cli.md): 0 success, 1 internal error, 2 bad input (files, fields, flags),
+// 3 a problem that cannot be solved as posed, 4 no usable solution.
 #pragma once
 
 #include <string>
@@ -10,6 +11,8 @@ namespace cellcal {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitUnsolvable = 3;  // unobservable, disconnected, free gauge, too few views
+constexpr int kExitNotUsable = 4;   // the solver found no usable solution
 
 struct Command {
   std::string name;
@@ -21,5 +24,7 @@ struct Command {
 
 int RunValidate();
 int RunSimulate();
+int RunSolve();
+int RunCompare();
 
 }  // namespace cellcal

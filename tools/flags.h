@@ -15,6 +15,14 @@ DECLARE_double(marker_noise_mm);
 DECLARE_double(marker_noise_deg);
 DECLARE_double(outliers);
 DECLARE_int32(snapshots);
+DECLARE_string(loss);
+DECLARE_double(loss_scale_px);
+DECLARE_double(outlier_sigma);
+DECLARE_int32(max_iterations);
+DECLARE_int32(threads);
+DECLARE_bool(quiet);
+DECLARE_string(truth);
+DECLARE_string(result);
 
 namespace cellcal {
 // True when the user gave the flag on the command line.

@@ -24,6 +24,15 @@ DEFINE_double(marker_noise_deg, 0, "marker placement error around CAD, degrees, 
 DEFINE_double(outliers, 0, "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
 DEFINE_int32(snapshots, 0, "number of robot snapshots or board frames; per session for multi_object (if not given: the scenario's own)");
 
+DEFINE_string(loss, "none", "robust loss on each point: none, huber or cauchy");
+DEFINE_double(loss_scale_px, 1.0, "robust loss scale, px");
+DEFINE_double(outlier_sigma, 5.0, "after convergence drop points whose reprojection error exceeds this many sigmas and solve again; 0 keeps all");
+DEFINE_int32(max_iterations, 200, "Ceres iterations per solve");
+DEFINE_int32(threads, 0, "threads (0 = all cores)");
+DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
+DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
+DEFINE_string(result, "", "result file written by cellcal solve");
+
 namespace cellcal {
 namespace {
 
@@ -38,6 +47,12 @@ const std::vector<Command>& Commands() {
        {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm", "marker_noise_deg",
         "outliers", "snapshots"},
        RunSimulate},
+      {"solve", "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
+       "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] [--outlier_sigma=K]\n"
+       "              [--max_iterations=N] [--threads=N] [--quiet]",
+       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "quiet"}, RunSolve},
+      {"compare", "translation and rotation error of every frame of a result against truth",
+       "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
   };
   return commands;
 }
@@ -45,7 +60,8 @@ const std::vector<Command>& Commands() {
 void PrintMainHelp(std::ostream& o) {
   o << "cellcal: joint bundle adjustment for robot work cells\n\nusage: cellcal <command> [--flags]\n\ncommands:\n";
   for (const Command& c : Commands()) o << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
-  o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad input.\n";
+  o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad input,\n"
+       "3 a problem that cannot be solved as posed, 4 no usable solution.\n";
 }
 
 void PrintCommandHelp(const Command& c) {

@@ -1,0 +1,78 @@
+// Implementation of the result writer (see result_io.h).
+#include "io/result_io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "io/dataset_io.h"
+#include "io/errors.h"
+#include "io/text_format.h"
+
+namespace cellcal {
+namespace {
+std::string Stats(const ResidualStats& s) {
+  return "{points: " + std::to_string(s.points) + ", rms_px: " + FormatDouble(s.rms_px) + "}";
+}
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c == '\n' ? ' ' : c);
+  return out + "\"";
+}
+}  // namespace
+
+std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir) {
+  Truth t;
+  t.frames = r.frames;
+  t.provenance["dataset"] = dataset_dir;
+  std::string text = TruthYamlText(t, "result");
+  // TruthYamlText ends with the (empty) outliers list; the solver's report follows.
+  std::ostringstream o;
+  o << "solver:\n"
+    << "  usable: " << (r.usable ? "true" : "false") << "\n"
+    << "  termination: " << Quote(r.termination) << "\n"
+    << "  initial_cost: " << FormatDouble(r.initial_cost) << "\n"
+    << "  final_cost: " << FormatDouble(r.final_cost) << "\n"
+    << "  iterations: " << r.iterations << "\n"
+    << "  rounds: " << r.rounds << "\n"
+    << "  seconds: " << FormatDouble(r.seconds) << "\n"
+    << "  residuals: " << r.num_residuals << "\n"
+    << "  parameters: " << r.num_parameters << "\n"
+    << "  linear_solver: " << r.linear_solver << "\n";
+  o << "reprojection_rms_px:\n  overall: " << Stats(r.overall) << "\n  per_camera:\n";
+  for (const auto& [k, s] : r.per_camera) o << "    " << k << ": " << Stats(s) << "\n";
+  o << "  per_target:\n";
+  for (const auto& [k, s] : r.per_target) o << "    " << k << ": " << Stats(s) << "\n";
+  o << "  per_snapshot:\n";
+  for (const auto& [k, s] : r.per_snapshot) o << "    " << k << ": " << Stats(s) << "\n";
+  o << "robot_corrections:" << (r.robot_corrections.empty() ? " []" : "") << "\n";
+  for (const auto& c : r.robot_corrections)
+    o << "  - {snapshot: " << c.snapshot_id << ", translation_mm: " << FormatDouble(c.translation_mm)
+      << ", rotation_deg: " << FormatDouble(c.rotation_deg) << "}\n";
+  o << "dropped:" << (r.dropped.empty() ? " []" : "") << "\n";
+  for (const auto& d : r.dropped)
+    o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target << ", point: " << d.point
+      << ", error_px: " << FormatDouble(d.error_px) << "}\n";
+  return text + o.str();
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path, 0, "", "cannot write the file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, 0, "", "cannot write the file");
+  }
+}
+
+}  // namespace cellcal

@@ -1,0 +1,17 @@
+// The result file of `cellcal solve`: the schema of truth.yaml (format, kind: result, frames) plus the solver's
+// report: termination and cost, reprojection RMS per camera, target and snapshot, the correction applied to each
+// robot pose, and the observations dropped as outliers (docs/format.md).
+#pragma once
+
+#include <string>
+
+#include "solver/bundle_adjustment.h"
+
+namespace cellcal {
+
+std::string ResultYamlText(const SolveResult& result, const std::string& dataset_dir);
+
+// Writes `text` to `path` through a temporary file and a rename: the file appears whole or not at all.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace cellcal

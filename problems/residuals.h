@@ -1,0 +1,146 @@
+// The residuals of the joint bundle adjustment, as small functors with a templated operator() (MODEL.md):
+//  - ReprojectionResidual: the points of one target seen in one image, whatever the camera and the target are
+//    mounted on. The camera side is world_from_camera (a global camera) or world_from_flange * flange_from_camera
+//    (the arm camera); the target side is world_from_target, or world_from_mount * mount_from_target for a target
+//    on the flange, an object or a free board. Whitened by the pixel noise.
+//  - PosePriorResidual: log(measured^-1 * estimated) of a pose block, whitened per axis; used for the robot's
+//    reported flange poses and for marker offsets from CAD.
+// Every pose parameter block is 7 doubles (pose_block.h): quaternion (w, x, y, z), translation (m).
+#pragma once
+
+#include <vector>
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/rotation.h>
+
+#include "problems/camera_model.h"
+#include "problems/pose_block.h"
+
+namespace cellcal {
+
+// kCameraBlocks: 1 (world_from_camera) or 2 (world_from_flange, flange_from_camera).
+// kTargetBlocks: 1 (world_from_target) or 2 (world_from_mount, mount_from_target).
+// Parameter blocks, in order: the camera side, then the target side.
+template <int kCameraBlocks, int kTargetBlocks>
+class ReprojectionResidual {
+ public:
+  static constexpr int kNumBlocks = kCameraBlocks + kTargetBlocks;
+
+  ReprojectionResidual(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points_in_target,
+                       std::vector<Eigen::Vector2d> observed_px)
+      : focal_center_(intrinsics.FocalAndCenter()),
+        distortion_(intrinsics.distortion),
+        inv_sigma_(1.0 / pixel_sigma),
+        points_(std::move(points_in_target)),
+        observed_(std::move(observed_px)) {}
+
+  int num_residuals() const { return 2 * static_cast<int>(points_.size()); }
+
+  template <typename T>
+  bool Evaluate(const T* const* blocks, T* residuals) const {
+    T world_from_camera[7], world_from_target[7], camera_from_world[7], camera_from_target[7];
+    if (kCameraBlocks == 1) {
+      for (int i = 0; i < 7; ++i) world_from_camera[i] = blocks[0][i];
+    } else {
+      ComposePoses(blocks[0], blocks[1], world_from_camera);
+    }
+    if (kTargetBlocks == 1) {
+      for (int i = 0; i < 7; ++i) world_from_target[i] = blocks[kCameraBlocks][i];
+    } else {
+      ComposePoses(blocks[kCameraBlocks], blocks[kCameraBlocks + 1], world_from_target);
+    }
+    InvertPose(world_from_camera, camera_from_world);
+    ComposePoses(camera_from_world, world_from_target, camera_from_target);
+    T fc[4];
+    for (int i = 0; i < 4; ++i) fc[i] = T(focal_center_[i]);
+    T dist[14];
+    const int nd = static_cast<int>(distortion_.size());
+    for (int i = 0; i < nd; ++i) dist[i] = T(distortion_[i]);
+    for (size_t k = 0; k < points_.size(); ++k) {
+      const T p[3] = {T(points_[k].x()), T(points_[k].y()), T(points_[k].z())};
+      T pc[3], uv[2];
+      TransformPoint(camera_from_target, p, pc);
+      if (!ProjectPoint(fc, dist, nd, pc, uv)) {
+        // Behind the camera: a large, smooth penalty keeps the solver away without failing the evaluation.
+        residuals[2 * k] = T(1e3) * (T(1) - pc[2]);
+        residuals[2 * k + 1] = T(0);
+        continue;
+      }
+      residuals[2 * k] = (uv[0] - T(observed_[k].x())) * T(inv_sigma_);
+      residuals[2 * k + 1] = (uv[1] - T(observed_[k].y())) * T(inv_sigma_);
+    }
+    return true;
+  }
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* r) const {
+    const T* blocks[2] = {a, b};
+    return Evaluate(blocks, r);
+  }
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* c, T* r) const {
+    const T* blocks[3] = {a, b, c};
+    return Evaluate(blocks, r);
+  }
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* c, const T* d, T* r) const {
+    const T* blocks[4] = {a, b, c, d};
+    return Evaluate(blocks, r);
+  }
+
+  static ceres::CostFunction* Create(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points,
+                                     std::vector<Eigen::Vector2d> observed) {
+    auto* f = new ReprojectionResidual(intrinsics, pixel_sigma, std::move(points), std::move(observed));
+    const int n = f->num_residuals();
+    if constexpr (kNumBlocks == 2) {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7>(f, n);
+    } else if constexpr (kNumBlocks == 3) {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7>(f, n);
+    } else {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, 7>(f, n);
+    }
+  }
+
+ private:
+  Eigen::Vector4d focal_center_;
+  std::vector<double> distortion_;
+  double inv_sigma_;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<Eigen::Vector2d> observed_;
+};
+
+// r = [rotation vector of (measured^-1 * pose) / sigma_rotation_rad; its translation / sigma_translation_m].
+// The error is expressed in the frame of the pose's child, as the simulator applies robot and marker noise.
+class PosePriorResidual {
+ public:
+  PosePriorResidual(const Pose& measured, double sigma_translation_m, double sigma_rotation_rad)
+      : measured_inverse_(ToBlock(measured.Inverse())),
+        inv_sigma_t_(1.0 / sigma_translation_m),
+        inv_sigma_r_(1.0 / sigma_rotation_rad) {}
+
+  template <typename T>
+  bool operator()(const T* pose, T* r) const {
+    T m[7];
+    for (int i = 0; i < 7; ++i) m[i] = T(measured_inverse_[i]);
+    T delta[7];
+    ComposePoses(m, pose, delta);
+    T aa[3];
+    ceres::QuaternionToAngleAxis(delta, aa);
+    for (int i = 0; i < 3; ++i) {
+      r[i] = aa[i] * T(inv_sigma_r_);
+      r[3 + i] = delta[4 + i] * T(inv_sigma_t_);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Pose& measured, double sigma_translation_m, double sigma_rotation_rad) {
+    return new ceres::AutoDiffCostFunction<PosePriorResidual, 6, 7>(
+        new PosePriorResidual(measured, sigma_translation_m, sigma_rotation_rad));
+  }
+
+ private:
+  PoseBlock measured_inverse_;
+  double inv_sigma_t_, inv_sigma_r_;
+};
+
+}  // namespace cellcal

@@ -1,0 +1,286 @@
+// Implementation of the joint bundle adjustment (see bundle_adjustment.h).
+#include "solver/bundle_adjustment.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
+
+#include "problems/pose_block.h"
+#include "problems/residuals.h"
+#include "solver/frame_poses.h"
+#include "solver/gauge.h"
+#include "solver/initialize.h"
+
+namespace cellcal {
+namespace {
+
+using PoseManifold = ceres::ProductManifold<ceres::QuaternionManifold, ceres::EuclideanManifold<3>>;
+
+// Sigmas of a prior; a zero component is held almost exact rather than dividing by zero.
+constexpr double kMinSigma = 1e-9;
+
+class ProgressLine : public ceres::IterationCallback {
+ public:
+  explicit ProgressLine(int round) : round_(round) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    std::fprintf(stderr, "round %d  iter %3d  cost %.6e  step %.3e  %.2f s\n", round_, s.iteration, s.cost, s.step_norm,
+                 s.cumulative_time_in_seconds);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  int round_;
+};
+
+std::string MountFrame(const Mount& m, const Dataset& d, int k) {
+  const Snapshot& s = d.snapshots[k];
+  switch (m.kind) {
+    case MountKind::kWorld: return "";
+    case MountKind::kFlange: return FlangeFrameName(s.id);
+    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
+    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
+  }
+  return "";
+}
+
+ceres::CostFunction* MakeReprojection(int cam_blocks, int tgt_blocks, const CameraIntrinsics& in, double sigma,
+                                      std::vector<Eigen::Vector3d> pts, std::vector<Eigen::Vector2d> uv) {
+  if (cam_blocks == 1 && tgt_blocks == 1) return ReprojectionResidual<1, 1>::Create(in, sigma, std::move(pts), std::move(uv));
+  if (cam_blocks == 1 && tgt_blocks == 2) return ReprojectionResidual<1, 2>::Create(in, sigma, std::move(pts), std::move(uv));
+  if (cam_blocks == 2 && tgt_blocks == 1) return ReprojectionResidual<2, 1>::Create(in, sigma, std::move(pts), std::move(uv));
+  return ReprojectionResidual<2, 2>::Create(in, sigma, std::move(pts), std::move(uv));
+}
+
+FrameSet ToFrameSet(const std::vector<FrameInfo>& infos, const std::map<std::string, PoseBlock>& blocks) {
+  FrameSet fs;
+  for (const FrameInfo& f : infos) fs.frames.push_back({f.name, f.kind, f.parent, FromBlock(blocks.at(f.name).data())});
+  return fs;
+}
+
+struct Round {
+  ceres::Solver::Summary summary;
+  long residuals = 0, parameters = 0;
+  std::string linear_solver;
+};
+
+Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<FrameInfo>& infos,
+                std::map<std::string, PoseBlock>* blocks, const std::vector<bool>& dropped, int round) {
+  const Cell& cell = d.cell;
+  ceres::Problem problem;
+  std::set<const double*> per_snapshot_blocks;
+  for (const FrameInfo& f : infos) {
+    double* b = (*blocks)[f.name].data();
+    problem.AddParameterBlock(b, kPoseBlockSize, new PoseManifold());
+    if (f.constant) problem.SetParameterBlockConstant(b);
+    else if (f.per_snapshot) per_snapshot_blocks.insert(b);
+  }
+  std::vector<std::vector<Eigen::Vector3d>> target_points(cell.targets.size());
+  std::vector<std::map<int, int>> point_index(cell.targets.size());
+  for (size_t t = 0; t < cell.targets.size(); ++t)
+    for (const auto& p : cell.targets[t].geometry.Points()) {
+      point_index[t][p.id] = static_cast<int>(target_points[t].size());
+      target_points[t].push_back(p.position_m);
+    }
+  bool shared_elimination = false;  // a residual holding two per-snapshot blocks (arm camera seeing a board)
+  const size_t n = d.observations.size();
+  for (size_t i = 0; i < n;) {
+    const Observation& first = d.observations[i];
+    size_t j = i;
+    std::vector<Eigen::Vector3d> pts;
+    std::vector<Eigen::Vector2d> uv;
+    while (j < n && d.observations[j].snapshot == first.snapshot && d.observations[j].camera == first.camera &&
+           d.observations[j].target == first.target) {
+      if (!dropped[j]) {
+        pts.push_back(target_points[first.target][point_index[first.target].at(d.observations[j].point)]);
+        uv.emplace_back(d.observations[j].u_px, d.observations[j].v_px);
+      }
+      ++j;
+    }
+    i = j;
+    if (pts.empty()) continue;
+    const Camera& cam = cell.cameras[first.camera];
+    const Target& tgt = cell.targets[first.target];
+    std::string cam_mount = MountFrame(cam.mount, d, first.snapshot);
+    std::string tgt_mount = MountFrame(tgt.mount, d, first.snapshot);
+    if (!cam_mount.empty() && cam_mount == tgt_mount) cam_mount.clear(), tgt_mount.clear();  // the flange cancels
+    std::vector<double*> params;
+    if (!cam_mount.empty()) params.push_back(blocks->at(cam_mount).data());
+    params.push_back(blocks->at(CameraFrameName(cam.name)).data());
+    if (!tgt_mount.empty()) params.push_back(blocks->at(tgt_mount).data());
+    params.push_back(blocks->at(TargetFrameName(tgt.name)).data());
+    int e_blocks = 0;
+    for (double* p : params) e_blocks += per_snapshot_blocks.count(p);
+    shared_elimination = shared_elimination || e_blocks > 1;
+    const int cb = cam_mount.empty() ? 1 : 2, tb = tgt_mount.empty() ? 1 : 2;
+    if (opt.loss == SolveOptions::Loss::kNone) {
+      problem.AddResidualBlock(MakeReprojection(cb, tb, cam.intrinsics, cam.pixel_noise_px, pts, uv), nullptr, params);
+    } else {
+      // A robust loss acts on a whole residual block: one block per point, so that one bad corner is down-weighted alone.
+      for (size_t k = 0; k < pts.size(); ++k) {
+        // Scale in whitened units: pixels over sigma, or (negative value, internal) a multiple of sigma.
+        const double s = opt.loss_scale_px > 0 ? opt.loss_scale_px / cam.pixel_noise_px : -opt.loss_scale_px;
+        ceres::LossFunction* loss = opt.loss == SolveOptions::Loss::kHuber ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(s))
+                                                                           : new ceres::CauchyLoss(s);
+        problem.AddResidualBlock(MakeReprojection(cb, tb, cam.intrinsics, cam.pixel_noise_px, {pts[k]}, {uv[k]}), loss, params);
+      }
+    }
+  }
+  // Robot pose priors: the controller's report is a measurement with the declared repeatability.
+  if (cell.robot.present)
+    for (const Snapshot& s : d.snapshots) {
+      double* b = blocks->at(FlangeFrameName(s.id)).data();
+      if (problem.IsParameterBlockConstant(b)) continue;
+      problem.AddResidualBlock(PosePriorResidual::Create(*s.measured_world_from_flange, std::max(cell.robot.noise_translation_m, kMinSigma),
+                                                         std::max(cell.robot.noise_rotation_rad, kMinSigma)),
+                               nullptr, b);
+    }
+  // Marker offsets from CAD, within the placement tolerance.
+  for (const Target& t : cell.targets)
+    if (t.prior == OffsetPrior::kPrior)
+      problem.AddResidualBlock(PosePriorResidual::Create(*t.mount_from_target, std::max(t.prior_sigma_translation_m, kMinSigma),
+                                                         std::max(t.prior_sigma_rotation_rad, kMinSigma)),
+                               nullptr, blocks->at(TargetFrameName(t.name)).data());
+
+  ceres::Solver::Options so;
+  so.max_num_iterations = opt.max_iterations;
+  so.num_threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  so.function_tolerance = opt.function_tolerance;
+  so.parameter_tolerance = opt.parameter_tolerance;
+  so.gradient_tolerance = opt.gradient_tolerance;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are independent.
+  std::vector<double*> e_group;
+  for (const double* b : per_snapshot_blocks)
+    if (problem.NumResidualBlocks() > 0 && !problem.IsParameterBlockConstant(const_cast<double*>(b))) e_group.push_back(const_cast<double*>(b));
+  if (!e_group.empty() && !shared_elimination) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    std::vector<double*> all;
+    problem.GetParameterBlocks(&all);
+    const std::set<double*> e(e_group.begin(), e_group.end());
+    for (double* b : all) ordering->AddElementToGroup(b, e.count(b) ? 0 : 1);
+    so.linear_solver_ordering = ordering;
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+  } else {
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  ProgressLine progress(round);
+  if (opt.progress) so.callbacks.push_back(&progress);
+  Round r;
+  ceres::Solve(so, &problem, &r.summary);
+  r.residuals = problem.NumResiduals();
+  r.parameters = problem.NumParameters();
+  r.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
+  return r;
+}
+
+void Accumulate(ResidualStats* s, const Eigen::Vector2d& r) {
+  s->points += 1;
+  s->rms_px += r.squaredNorm();
+}
+void Finish(ResidualStats* s) { s->rms_px = s->points ? std::sqrt(s->rms_px / (2.0 * s->points)) : 0.0; }
+
+}  // namespace
+
+std::string SolveOptions::Check() const {
+  if (!(loss_scale_px > 0)) return "loss_scale_px must be positive";
+  if (!(outlier_sigma >= 0)) return "outlier_sigma must be >= 0 (0 keeps every observation)";
+  if (outlier_sigma > 0 && outlier_sigma < 2) return "outlier_sigma below 2 would drop good observations";
+  if (max_rejection_rounds < 0) return "max_rejection_rounds must be >= 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (threads < 0) return "threads must be >= 0";
+  return "";
+}
+
+SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  if (const std::string e = opt.Check(); !e.empty()) throw std::invalid_argument(e);
+  if (auto problems = GaugeProblems(d); !problems.empty()) throw UnsolvableError(problems);
+  std::vector<bool> dropped(d.observations.size(), false);
+  const Initialization init = Initialize(d, dropped);
+  if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
+  const std::vector<FrameInfo> infos = UnknownFrames(d);
+  std::map<std::string, PoseBlock> blocks;
+  for (const FrameInfo& f : infos) blocks[f.name] = ToBlock(init.poses.at(f.name));
+
+  SolveResult result;
+  result.initialization_log = init.log;
+  // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
+  // drag far, then rounds that keep exactly the points within k sigma of the current estimate (a point dropped
+  // early comes back if it fits later) until the kept set stops changing.
+  const bool reject = opt.outlier_sigma > 0;
+  SolveOptions first = opt;
+  if (reject && opt.loss == SolveOptions::Loss::kNone) {
+    first.loss = SolveOptions::Loss::kCauchy;
+    first.loss_scale_px = 2.0;  // in units of each camera's sigma, see below
+  }
+  for (int round = 0;; ++round) {
+    SolveOptions this_round = round == 0 ? first : opt;
+    if (round == 0 && reject && opt.loss == SolveOptions::Loss::kNone) this_round.loss_scale_px = -2.0;  // marker: 2 sigma
+    const Round r = SolveOnce(d, this_round, infos, &blocks, dropped, round);
+    if (round == 0) result.initial_cost = r.summary.initial_cost;
+    result.final_cost = r.summary.final_cost;
+    result.iterations += static_cast<int>(r.summary.iterations.size());
+    result.termination = r.summary.message;
+    result.usable = r.summary.IsSolutionUsable();
+    result.num_residuals = r.residuals;
+    result.num_parameters = r.parameters;
+    result.linear_solver = r.linear_solver;
+    result.rounds = round + 1;
+    if (!result.usable || !reject || round > opt.max_rejection_rounds) break;
+    const FrameSet fs = ToFrameSet(infos, blocks);
+    const auto res = ReprojectionResiduals(d, FramePoses(d, fs));
+    std::vector<bool> next(d.observations.size(), false);
+    for (size_t i = 0; i < res.size(); ++i) {
+      const double e = res[i].norm();
+      next[i] = !std::isfinite(e) || e / d.cell.cameras[d.observations[i].camera].pixel_noise_px > opt.outlier_sigma;
+    }
+    // Stop once a plain (non-robust) round has run on the set it keeps.
+    const bool robust_round = round == 0 && this_round.loss != opt.loss;
+    if (next == dropped && !robust_round) break;
+    dropped = next;
+  }
+  {
+    const FrameSet fs = ToFrameSet(infos, blocks);
+    const auto res = ReprojectionResiduals(d, FramePoses(d, fs));
+    for (size_t i = 0; i < res.size(); ++i)
+      if (dropped[i]) {
+        const Observation& o = d.observations[i];
+        const double e = res[i].norm();
+        result.dropped.push_back({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name, d.cell.targets[o.target].name, o.point,
+                                  std::isfinite(e) ? e : -1.0});
+      }
+  }
+  result.frames = ToFrameSet(infos, blocks);
+  // Statistics over the observations kept.
+  const auto res = ReprojectionResiduals(d, FramePoses(d, result.frames));
+  for (size_t i = 0; i < res.size(); ++i) {
+    if (dropped[i]) continue;
+    const Observation& o = d.observations[i];
+    Accumulate(&result.per_camera[d.cell.cameras[o.camera].name], res[i]);
+    Accumulate(&result.per_target[d.cell.targets[o.target].name], res[i]);
+    Accumulate(&result.per_snapshot[d.snapshots[o.snapshot].id], res[i]);
+    Accumulate(&result.overall, res[i]);
+  }
+  for (auto& [k, s] : result.per_camera) Finish(&s);
+  for (auto& [k, s] : result.per_target) Finish(&s);
+  for (auto& [k, s] : result.per_snapshot) Finish(&s);
+  Finish(&result.overall);
+  if (d.cell.robot.present)
+    for (const Snapshot& s : d.snapshots) {
+      const Pose est = FromBlock(blocks.at(FlangeFrameName(s.id)).data());
+      const Vector6d e = LogPose(s.measured_world_from_flange->Inverse() * est);
+      result.robot_corrections.push_back({s.id, e.tail<3>().norm() * 1e3, RadToDeg(e.head<3>().norm())});
+    }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,55 @@
+// `cellcal compare --truth=FILE --result=FILE [--json]`: translation (mm) and rotation (degrees) error of every
+// frame found in both files; a table for people, JSON ({"frames":[{name, kind, translation_error_mm,
+// rotation_error_deg}]}) for scripts.
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "io/dataset_io.h"
+#include "solver/compare.h"
+#include "tools/commands.h"
+#include "tools/flags.h"
+
+namespace cellcal {
+
+int RunCompare() {
+  if (FLAGS_truth.empty() || FLAGS_result.empty()) {
+    std::cerr << "error: " << (FLAGS_truth.empty() ? "--truth" : "--result") << ": missing (usage: cellcal compare --truth=FILE --result=FILE)\n";
+    return kExitBadInput;
+  }
+  const Truth truth = ReadTruth(FLAGS_truth);
+  const Truth result = ReadTruth(FLAGS_result);
+  const auto rows = CompareFrames(truth.frames, result.frames);
+  if (rows.empty()) {
+    std::cerr << "error: " << FLAGS_truth << " and " << FLAGS_result << " have no frame name in common\n";
+    return kExitBadInput;
+  }
+  if (FLAGS_json) {
+    nlohmann::json j;
+    j["frames"] = nlohmann::json::array();
+    for (const auto& r : rows)
+      j["frames"].push_back({{"name", r.name}, {"kind", FrameKindName(r.kind)}, {"translation_error_mm", r.translation_error_mm},
+                             {"rotation_error_deg", r.rotation_error_deg}});
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::printf("%-32s %-9s %14s %14s\n", "frame", "kind", "transl. (mm)", "rot. (deg)");
+  struct Worst {
+    double t = 0, r = 0;
+    int n = 0;
+  };
+  std::map<std::string, Worst> by_kind;
+  for (const auto& r : rows) {
+    if (r.kind != FrameKind::kFlange && r.kind != FrameKind::kBoard)
+      std::printf("%-32s %-9s %14.4f %14.5f\n", r.name.c_str(), FrameKindName(r.kind), r.translation_error_mm, r.rotation_error_deg);
+    Worst& w = by_kind[FrameKindName(r.kind)];
+    w.t = std::max(w.t, r.translation_error_mm), w.r = std::max(w.r, r.rotation_error_deg), ++w.n;
+  }
+  std::printf("\nworst per kind:\n");
+  for (const auto& [k, w] : by_kind) std::printf("  %-9s %5d frames  %10.4f mm  %10.5f deg\n", k.c_str(), w.n, w.t, w.r);
+  return kExitOk;
+}
+
+}  // namespace cellcal
