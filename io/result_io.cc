@@ -39,6 +39,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir)
     << "  rounds: " << r.rounds << "\n"
     << "  seconds: " << FormatDouble(r.seconds) << "\n"
     << "  residuals: " << r.num_residuals << "\n"
+    << "  sigma0: " << FormatDouble(r.sigma0) << "\n"
     << "  parameters: " << r.num_parameters << "\n"
     << "  linear_solver: " << r.linear_solver << "\n";
   o << "reprojection_rms_px:\n  overall: " << Stats(r.overall) << "\n  per_camera:\n";

@@ -176,7 +176,11 @@ Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<Fra
   Round r;
   ceres::Solve(so, &problem, &r.summary);
   r.residuals = problem.NumResiduals();
-  r.parameters = problem.NumParameters();
+  std::vector<double*> all_blocks;
+  problem.GetParameterBlocks(&all_blocks);
+  r.parameters = 0;
+  for (double* b : all_blocks)
+    if (!problem.IsParameterBlockConstant(b)) r.parameters += problem.ParameterBlockTangentSize(b);
   r.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
   return r;
 }
@@ -259,6 +263,8 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
       }
   }
   result.frames = ToFrameSet(infos, blocks);
+  if (result.num_residuals > result.num_parameters)
+    result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
   // Statistics over the observations kept.
   const auto res = ReprojectionResiduals(d, FramePoses(d, result.frames));
   for (size_t i = 0; i < res.size(); ++i) {

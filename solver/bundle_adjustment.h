@@ -54,7 +54,10 @@ struct SolveResult {
   int iterations = 0;
   int rounds = 0;
   double seconds = 0;
-  long num_residuals = 0, num_parameters = 0;
+  long num_residuals = 0, num_parameters = 0;  // parameters: free tangent-space dimensions (6 per free pose)
+  // A-posteriori standard deviation of unit weight, sqrt(2 cost / (residuals - parameters)): 1 when the declared
+  // noise is right (the statistically fair reading of reprojection RMS, which the estimated parameters shrink).
+  double sigma0 = 0;
   std::string linear_solver;
   FrameSet frames;               // every estimated frame (also the constant ones)
   std::map<std::string, ResidualStats> per_camera, per_target;

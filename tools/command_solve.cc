@@ -62,6 +62,7 @@ int RunSolve() {
               cameras, hand_eye, targets, objects, r.robot_corrections.size());
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
+  std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the declared noise)", r.sigma0);
   std::printf("\ndropped as outliers: %zu points; result written to %s\n", r.dropped.size(), FLAGS_out.c_str());
   return kExitOk;
 }

@@ -1,0 +1,214 @@
+// The joint bundle adjustment against simulated ground truth, from no initial guess: exact recovery on
+// noise-free data, accuracy and convergence over 20 noisy paper cells, outliers found and dropped, multi-object
+// and camera-only rigs, and ill-posed problems refused with the reason.
+#include "solver/bundle_adjustment.h"
+
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "problems/simulator.h"
+#include "solver/compare.h"
+#include "solver/gauge.h"
+
+namespace cellcal {
+namespace {
+
+SolveOptions Quiet() {
+  SolveOptions o;
+  o.threads = 1;
+  return o;
+}
+
+struct KindError {
+  double translation_mm = 0, rotation_deg = 0;  // worst frame of the kind
+};
+
+std::map<FrameKind, KindError> WorstByKind(const Truth& truth, const SolveResult& r) {
+  std::map<FrameKind, KindError> out;
+  for (const FrameError& e : CompareFrames(truth.frames, r.frames)) {
+    KindError& k = out[e.kind];
+    k.translation_mm = std::max(k.translation_mm, e.translation_error_mm);
+    k.rotation_deg = std::max(k.rotation_deg, e.rotation_error_deg);
+  }
+  return out;
+}
+
+class NoiseFree : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NoiseFree, RecoversTruthFromNoInitialGuess) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0, ov.robot_noise_mm = 0, ov.robot_noise_deg = 0, ov.marker_noise_mm = 0, ov.marker_noise_deg = 0;
+  const Simulation sim = Simulate(GetParam(), 8, ov);
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  ASSERT_TRUE(r.usable) << r.termination;
+  EXPECT_TRUE(r.dropped.empty());
+  const auto errors = CompareFrames(sim.truth.frames, r.frames);
+  EXPECT_EQ(errors.size(), r.frames.frames.size()) << "every estimated frame has a truth";
+  for (const FrameError& e : errors) {
+    EXPECT_LT(e.translation_error_mm, 1e-3) << e.name;  // 1e-6 m
+    EXPECT_LT(DegToRad(e.rotation_error_deg), 1e-6) << e.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, NoiseFree, ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object"));
+
+// Object pose error of the paper cell over seeds 1..20, with and without 5 % outliers.
+struct SeedRun {
+  double object_mm, object_deg, sigma0;
+  size_t injected, caught, false_drops;
+};
+
+SeedRun RunPaperCell(uint64_t seed, double outliers) {
+  SimulationOverrides ov;
+  if (outliers > 0) ov.outliers = outliers;
+  const Simulation sim = Simulate("paper_cell", seed, ov);
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  EXPECT_TRUE(r.usable) << "seed " << seed << ": " << r.termination;
+  SeedRun run{};
+  for (const FrameError& e : CompareFrames(sim.truth.frames, r.frames))
+    if (e.kind == FrameKind::kObject) run.object_mm = e.translation_error_mm, run.object_deg = e.rotation_error_deg;
+  run.sigma0 = r.sigma0;
+  std::set<std::tuple<int, std::string, std::string, int>> injected, dropped;
+  for (const auto& o : sim.truth.outliers) injected.insert({o.snapshot_id, o.camera, o.target, o.point});
+  for (const auto& o : r.dropped) dropped.insert({o.snapshot_id, o.camera, o.target, o.point});
+  run.injected = injected.size();
+  for (const auto& d : dropped) (injected.count(d) ? run.caught : run.false_drops)++;
+  return run;
+}
+
+double Rms(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / v.size());
+}
+
+TEST(PaperCell, TwentySeedsConvergeToTheStatisticalLimit) {
+  std::vector<double> mm, deg, mm_out, deg_out;
+  size_t injected = 0, caught = 0, false_drops = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const SeedRun clean = RunPaperCell(seed, 0);
+    mm.push_back(clean.object_mm), deg.push_back(clean.object_deg);
+    // Residuals as large as the simulated noise: the a-posteriori sigma0 within 10 % of 1.
+    EXPECT_NEAR(clean.sigma0, 1.0, 0.1) << "seed " << seed;
+    EXPECT_LT(clean.object_mm, 1.0) << "seed " << seed;
+    EXPECT_LT(clean.object_deg, 0.35) << "seed " << seed;
+    EXPECT_EQ(clean.false_drops, 0u) << "seed " << seed;
+    const SeedRun dirty = RunPaperCell(seed, 0.05);
+    mm_out.push_back(dirty.object_mm), deg_out.push_back(dirty.object_deg);
+    injected += dirty.injected, caught += dirty.caught, false_drops += dirty.false_drops;
+  }
+  // The object frame is defined by six markers placed 0.5 mm / 0.3 deg (1 sigma) off their CAD offsets: that, not
+  // the solver, bounds the object error (with exact markers it is about 0.1 mm / 0.03 deg).
+  EXPECT_LT(Rms(mm), 0.5);
+  EXPECT_LT(Rms(deg), 0.15);
+  // With 5 % outliers: at most 1.5 times the error, and (nearly) every injected outlier dropped.
+  EXPECT_LT(Rms(mm_out), 1.5 * Rms(mm));
+  EXPECT_LT(Rms(deg_out), 1.5 * Rms(deg));
+  EXPECT_GE(caught, 0.9 * injected);
+  EXPECT_LT(false_drops, 0.01 * injected + 5);
+  std::printf("object error RMS over 20 seeds: %.3f mm %.3f deg; with 5%% outliers %.3f mm %.3f deg; outliers caught %zu/%zu, false drops %zu\n",
+              Rms(mm), Rms(deg), Rms(mm_out), Rms(deg_out), caught, injected, false_drops);
+}
+
+TEST(MultiObject, EveryObjectInEverySessionIncludingTheMovedOne) {
+  const Simulation sim = Simulate("multi_object", 4, {});
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  ASSERT_TRUE(r.usable);
+  int objects = 0;
+  for (const FrameError& e : CompareFrames(sim.truth.frames, r.frames)) {
+    if (e.kind != FrameKind::kObject) continue;
+    ++objects;
+    EXPECT_LT(e.translation_error_mm, 1.5) << e.name;
+    EXPECT_LT(e.rotation_error_deg, 0.4) << e.name;
+  }
+  EXPECT_EQ(objects, 6);  // three objects, two sessions
+  const auto worst = WorstByKind(sim.truth, r);
+  EXPECT_LT(worst.at(FrameKind::kHandEye).translation_mm, 1.0);
+  EXPECT_LT(worst.at(FrameKind::kCamera).translation_mm, 5.0);
+}
+
+TEST(MultiCamera, CameraOnlyRigWithAHandHeldBoard) {
+  const Simulation sim = Simulate("multi_camera", 4, {});
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  ASSERT_TRUE(r.usable);
+  EXPECT_TRUE(r.robot_corrections.empty());
+  const auto worst = WorstByKind(sim.truth, r);
+  EXPECT_LT(worst.at(FrameKind::kCamera).translation_mm, 5.0);
+  EXPECT_LT(worst.at(FrameKind::kCamera).rotation_deg, 0.2);
+  EXPECT_LT(worst.at(FrameKind::kBoard).translation_mm, 5.0);
+  EXPECT_NEAR(r.sigma0, 1.0, 0.1);
+}
+
+// ----- refusals -----
+
+std::string Reasons(const Dataset& d) {
+  try {
+    SolveBundleAdjustment(d, Quiet());
+  } catch (const UnsolvableError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Refused, DisconnectedCamera) {
+  Simulation sim = Simulate("paper_cell", 1, {});
+  Dataset& d = sim.dataset;
+  // A camera that sees only a board nobody else sees, whose pose is unknown.
+  Camera lonely = d.cell.cameras[0];
+  lonely.name = "lonely";
+  d.cell.cameras.push_back(lonely);
+  Target board;
+  board.name = "wall_board";
+  board.geometry.kind = TargetKind::kChessboard;
+  board.geometry.cols = 4, board.geometry.rows = 3, board.geometry.square_m = 0.05;
+  d.cell.targets.push_back(board);
+  const Pose camera_from_board(QuaternionFromRotationVector({3.0, 0.1, 0.0}), Eigen::Vector3d(-0.05, -0.05, 1.0));
+  for (const auto& p : board.geometry.Points()) {
+    Eigen::Vector2d uv;
+    Project(lonely.intrinsics, camera_from_board * p.position_m, &uv);
+    d.observations.push_back({0, static_cast<int>(d.cell.cameras.size()) - 1, static_cast<int>(d.cell.targets.size()) - 1, p.id, uv.x(), uv.y()});
+  }
+  const std::string why = Reasons(d);
+  EXPECT_NE(why.find("camera/lonely"), std::string::npos) << why;
+  EXPECT_NE(why.find("not connected"), std::string::npos) << why;
+}
+
+TEST(Refused, FreeObjectGauge) {
+  Simulation sim = Simulate("paper_cell", 1, {});
+  for (Target& t : sim.dataset.cell.targets)
+    if (t.mount.kind == MountKind::kObject) t.prior = OffsetPrior::kFree, t.mount_from_target.reset();
+  const std::string why = Reasons(sim.dataset);
+  EXPECT_NE(why.find("object 'box' has a free frame"), std::string::npos) << why;
+}
+
+TEST(Refused, SingleSnapshotHandEye) {
+  SimulationOverrides ov;
+  ov.snapshots = 1;
+  const Simulation sim = Simulate("eye_in_hand", 1, ov);
+  const std::string why = Reasons(sim.dataset);
+  EXPECT_NE(why.find("hand-eye"), std::string::npos) << why;
+  EXPECT_NE(why.find("camera/arm"), std::string::npos) << why;
+}
+
+TEST(Refused, NoWorldWithoutRobot) {
+  Simulation sim = Simulate("multi_camera", 1, {});
+  sim.dataset.cell.cameras[0].fixed = false;
+  const std::string why = Reasons(sim.dataset);
+  EXPECT_NE(why.find("world is not defined"), std::string::npos) << why;
+}
+
+TEST(Options, CheckExplainsWhatIsWrong) {
+  SolveOptions o;
+  EXPECT_EQ(o.Check(), "");
+  o.outlier_sigma = 1.0;
+  EXPECT_NE(o.Check().find("outlier_sigma"), std::string::npos);
+  o = SolveOptions();
+  o.max_iterations = 0;
+  EXPECT_NE(o.Check().find("max_iterations"), std::string::npos);
+  EXPECT_THROW(SolveBundleAdjustment(Simulate("eye_in_hand", 1, {}).dataset, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cellcal
