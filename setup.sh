@@ -33,21 +33,22 @@ build() {
 }
 
 demo() {
-  local out=build/demo/paper_cell
+  local out=build/demo
+  mkdir -p "$out"
   echo
-  echo "== simulating the paper cell (Schmidt & Wang 2013): 2 global cameras, an arm camera, a box with 6 markers"
-  build/tools/cellcal simulate --scenario=paper_cell --seed=1 --out="$out"
+  echo "== 1. simulating the paper cell (Schmidt & Wang 2013): two global cameras, an arm camera on the robot,"
+  echo "      a box with six ArUco markers placed 0.5 mm / 0.3 deg off their CAD offsets, 30 robot snapshots"
+  build/tools/cellcal simulate --scenario=paper_cell --seed=1 --out="$out/paper_cell"
   echo
-  echo "== validating it"
-  build/tools/cellcal validate --dataset="$out"
+  echo "== 2. joint bundle adjustment from no initial guess (every corner and every robot pose in one problem)"
+  build/tools/cellcal solve --dataset="$out/paper_cell" --out="$out/paper_cell_result.yaml" --quiet
   echo
-  echo "== the bundled example datasets"
-  for d in datasets/*/; do
-    [ -f "$d/cell.yaml" ] && build/tools/cellcal validate --dataset="$d" | head -1 | sed "s|^|$d: |"
-  done
+  echo "== 3. the result against the simulated truth"
+  build/tools/cellcal compare --truth="$out/paper_cell/truth.yaml" --result="$out/paper_cell_result.yaml"
   echo
-  echo "The simulated dataset is in $out (cell.yaml, snapshots.csv, observations.csv, truth.yaml);"
-  echo "docs/format.md explains every file. The joint bundle adjustment comes next (cellcal solve)."
+  echo "The dataset is in $out/paper_cell (docs/format.md explains every file), the result in"
+  echo "$out/paper_cell_result.yaml: every estimated frame, reprojection RMS per camera, target and snapshot,"
+  echo "the correction applied to each robot pose, and any observation dropped as an outlier."
 }
 
 case "${1:-}" in

@@ -227,7 +227,12 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
   }
   for (int round = 0;; ++round) {
     SolveOptions this_round = round == 0 ? first : opt;
-    if (round == 0 && reject && opt.loss == SolveOptions::Loss::kNone) this_round.loss_scale_px = -2.0;  // marker: 2 sigma
+    if (round == 0 && reject && opt.loss == SolveOptions::Loss::kNone) {
+      this_round.loss_scale_px = -2.0;  // 2 sigma, see SolveOnce
+      // It only has to find which points fit; the plain rounds after it converge tightly.
+      this_round.function_tolerance = std::max(opt.function_tolerance, 1e-6);
+      this_round.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
+    }
     const Round r = SolveOnce(d, this_round, infos, &blocks, dropped, round);
     if (round == 0) result.initial_cost = r.summary.initial_cost;
     result.final_cost = r.summary.final_cost;

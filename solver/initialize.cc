@@ -195,7 +195,9 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
 // one whose implied constant is most consistent wins). False when none gives a finite answer.
 bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<Pose>& camera_from_target, Pose* x) {
   std::vector<cv::Mat> rg, tg, rc, tc;
-  for (size_t i = 0; i < base_from_gripper.size(); ++i) {
+  // Some of OpenCV's methods use every pair of motions: an even subsample of 40 is plenty for a first value.
+  const size_t stride = std::max<size_t>(1, base_from_gripper.size() / 40);
+  for (size_t i = 0; i < base_from_gripper.size(); i += stride) {
     cv::Mat r(3, 3, CV_64F), t(3, 1, CV_64F), r2(3, 3, CV_64F), t2(3, 1, CV_64F);
     const Eigen::Matrix3d a = base_from_gripper[i].rotation.toRotationMatrix(), b = camera_from_target[i].rotation.toRotationMatrix();
     for (int u = 0; u < 3; ++u) {
@@ -220,7 +222,7 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::ve
       for (int v = 0; v < 3; ++v) rm(u, v) = r.at<double>(u, v);
     const Pose cand(rm, Eigen::Vector3d(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
     std::vector<Pose> implied;
-    for (size_t i = 0; i < base_from_gripper.size(); ++i) implied.push_back(base_from_gripper[i] * cand * camera_from_target[i]);
+    for (size_t i = 0; i < base_from_gripper.size(); i += stride) implied.push_back(base_from_gripper[i] * cand * camera_from_target[i]);
     const Pose mean = RobustAveragePose(implied);
     double spread = 0;
     for (const Pose& p : implied)

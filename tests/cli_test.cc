@@ -2,6 +2,7 @@
 // snapshots, observations), exit code 2 for unknown commands, foreign flags and bad overrides, and nothing
 // written when simulate refuses its input.
 #include <filesystem>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -125,6 +126,58 @@ TEST(BundledDatasets, AreValidAndReproducible) {
           << "datasets/" << name << "/" << f << " is stale: regenerate it with the command in datasets/README.md";
     EXPECT_EQ(RunCellcal("validate --dataset=" + dir).exit_code, 0);
   }
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// solve and compare as scripts use them: the result file appears only for a usable solution, compare's JSON has
+// the documented keys, and an ill-posed problem exits 3 with the reason and writes nothing.
+TEST(SolveAndCompare, ResultFileAndJsonContract) {
+  TempDir tmp;
+  const std::string ds = tmp / "eih", result = tmp / "result.yaml";
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=3 --out=" + ds).exit_code, 0);
+  const auto solve = RunCellcal("solve --quiet --dataset=" + ds + " --out=" + result);
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  EXPECT_NE(solve.out.find("reprojection RMS"), std::string::npos);
+  const Truth back = ReadTruth(result);  // the result reads back in the truth schema
+  EXPECT_NE(back.frames.Find("camera/arm"), nullptr);
+  EXPECT_NE(back.frames.Find("target/chessboard"), nullptr);
+  const std::string text = test::ReadFile(result);
+  for (const char* key : {"kind: result", "solver:", "termination:", "final_cost:", "sigma0:", "reprojection_rms_px:", "per_camera:",
+                          "per_target:", "per_snapshot:", "robot_corrections:", "dropped:"})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  const auto cmp = RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + result);
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+  const auto j = nlohmann::json::parse(cmp.out);
+  ASSERT_FALSE(j["frames"].empty());
+  std::set<std::string> kinds;
+  for (const auto& f : j["frames"]) {
+    for (const char* k : {"name", "kind", "translation_error_mm", "rotation_error_deg"}) EXPECT_TRUE(f.contains(k)) << k;
+    kinds.insert(f["kind"].get<std::string>());
+    EXPECT_LT(f["translation_error_mm"].get<double>(), 2.0) << f["name"];
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"hand_eye", "target", "flange"}));
+  // Text for people.
+  const auto table = RunCellcal("compare --truth=" + ds + "/truth.yaml --result=" + result);
+  EXPECT_NE(table.out.find("camera/arm"), std::string::npos);
+}
+
+TEST(SolveAndCompare, IllPosedProblemExits3AndWritesNothing) {
+  TempDir tmp;
+  const std::string ds = tmp / "one", result = tmp / "result.yaml";
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --snapshots=1 --seed=1 --out=" + ds).exit_code, 0);
+  const auto r = RunCellcal("solve --quiet --dataset=" + ds + " --out=" + result);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("hand-eye"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(result));
+  // Bad options are bad input.
+  EXPECT_EQ(RunCellcal("solve --dataset=" + ds + " --out=" + result + " --loss=square").exit_code, 2);
+  EXPECT_EQ(RunCellcal("solve --dataset=" + ds + " --out=" + result + " --outlier_sigma=1").exit_code, 2);
+  EXPECT_EQ(RunCellcal("compare --truth=" + ds + "/truth.yaml").exit_code, 2);
 }
 
 }  // namespace
