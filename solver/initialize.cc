@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -170,12 +168,6 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
     for (const auto& [t, v] : g.obj) obj.push_back(v), img.push_back(g.img.at(t));
     // Initial poses need not be exact: accept what explains the pixels to a few pixels.
     const auto sols = SolveGroupPnp(cam.intrinsics, std::max(3.0, 6.0 * cam.pixel_noise_px), obj, img);
-    if (std::getenv("CELLCAL_DEBUG_INIT")) {
-      std::fprintf(stderr, "pnp k=%d cam=%s group=%s targets=%zu sols=%zu", key.snapshot, cam.name.c_str(), key.group.c_str(),
-                   obj.size(), sols.size());
-      for (const auto& s : sols) std::fprintf(stderr, " rms=%.3f z=%.3f", s.second, s.first.translation.z());
-      std::fprintf(stderr, "\n");
-    }
     if (sols.empty()) continue;
     Measurement m;
     m.snapshot = key.snapshot;
@@ -411,9 +403,6 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
     }
     if (!votes.empty()) {
       for (const auto& [name, v] : votes) {
-        if (std::getenv("CELLCAL_DEBUG_INIT"))
-          for (const Pose& p : v)
-            log << "  vote " << name << " t " << p.translation.transpose() << " rv " << RotationVectorFromQuaternion(p.rotation).transpose() << "\n";
         known[name] = RobustAveragePose(v);
         log << name << ": averaged " << v.size() << " PnP votes\n";
       }
