@@ -84,7 +84,7 @@ CameraIntrinsics ReadInlineIntrinsics(const YamlField& f) {
 }
 
 Camera ReadCamera(const YamlField& f, const std::string& dir) {
-  f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "pixel_noise_px", "extrinsics", "fixed"});
+  f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "intrinsics_sigma", "pixel_noise_px", "extrinsics", "fixed"});
   Camera c;
   c.name = f.Get("name").AsName();
   const YamlField mount = f.Get("mount");
@@ -112,6 +112,20 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string());
   }
   c.pixel_noise_px = f.Get("pixel_noise_px").AsPositive();
+  if (auto s = f.Find("intrinsics_sigma")) {
+    s->CheckKeys({"focal_px", "center_px", "distortion"});
+    Camera::IntrinsicsSigma sig;
+    sig.focal_px = s->Get("focal_px").AsPositive();
+    sig.center_px = s->Get("center_px").AsPositive();
+    if (auto d = s->Find("distortion")) {
+      sig.distortion = d->AsDoubles(static_cast<int>(c.intrinsics.distortion.size()));
+      for (double v : sig.distortion)
+        if (!(v > 0)) d->Fail("expected positive sigmas, one per distortion coefficient");
+    } else if (!c.intrinsics.distortion.empty()) {
+      s->Fail("missing field distortion (one sigma per distortion coefficient, " + std::to_string(c.intrinsics.distortion.size()) + " here)");
+    }
+    c.intrinsics_sigma = sig;
+  }
   if (auto e = f.Find("extrinsics")) c.mount_from_camera = e->AsPose();
   if (auto fx = f.Find("fixed")) c.fixed = fx->AsBool();
   if (c.fixed && !c.mount_from_camera)
@@ -585,6 +599,10 @@ std::string CellYamlText(const Dataset& d) {
       << ", fy_px: " << FormatDouble(in.fy_px) << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
       << ", distortion: " << Vec(in.distortion.data(), static_cast<int>(in.distortion.size())) << "}\n";
     o << "    pixel_noise_px: " << FormatDouble(cam.pixel_noise_px) << "\n";
+    if (cam.intrinsics_sigma)
+      o << "    intrinsics_sigma: {focal_px: " << FormatDouble(cam.intrinsics_sigma->focal_px) << ", center_px: "
+        << FormatDouble(cam.intrinsics_sigma->center_px) << ", distortion: "
+        << Vec(cam.intrinsics_sigma->distortion.data(), static_cast<int>(cam.intrinsics_sigma->distortion.size())) << "}\n";
     if (cam.mount_from_camera) o << "    extrinsics: " << PoseYaml(*cam.mount_from_camera) << "\n";
     if (cam.fixed) o << "    fixed: true\n";
   }
@@ -728,7 +746,7 @@ Dataset ReadDataset(const std::string& dir) {
 Truth ReadTruth(const std::string& path) {
   const YamlField root = YamlField::Load(path, path);
   // A result carries the solver's report after the frames; only the frames are read back.
-  root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers", "solver", "reprojection_rms_px",
+  root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers", "solver", "intrinsics", "reprojection_rms_px",
                   "robot_corrections", "dropped"});
   const YamlField ver = root.Get("format");
   if (ver.AsInt() != kFormatVersion)

@@ -42,6 +42,14 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir)
     << "  sigma0: " << FormatDouble(r.sigma0) << "\n"
     << "  parameters: " << r.num_parameters << "\n"
     << "  linear_solver: " << r.linear_solver << "\n";
+  o << "intrinsics:\n  refined: " << (r.intrinsics_refined ? "true" : "false") << "\n  cameras:\n";
+  for (const auto& [name, in] : r.intrinsics) {
+    o << "    " << name << ": {width_px: " << in.width_px << ", height_px: " << in.height_px << ", fx_px: " << FormatDouble(in.fx_px)
+      << ", fy_px: " << FormatDouble(in.fy_px) << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
+      << ", distortion: [";
+    for (size_t i = 0; i < in.distortion.size(); ++i) o << (i ? ", " : "") << FormatDouble(in.distortion[i]);
+    o << "]}\n";
+  }
   o << "reprojection_rms_px:\n  overall: " << Stats(r.overall) << "\n  per_camera:\n";
   for (const auto& [k, s] : r.per_camera) o << "    " << k << ": " << Stats(s) << "\n";
   o << "  per_target:\n";

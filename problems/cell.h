@@ -31,6 +31,13 @@ struct Camera {
   Mount mount;  // world (a global camera) or flange (the arm camera)
   CameraIntrinsics intrinsics;
   double pixel_noise_px = 1.0;  // 1-sigma per image axis
+  // Prior on the intrinsics when they are refined jointly (--refine_intrinsics): 1-sigma of fx and fy, of cx and
+  // cy (px), and of each distortion coefficient (empty: no prior, the intrinsics are free when refined).
+  struct IntrinsicsSigma {
+    double focal_px = 0, center_px = 0;
+    std::vector<double> distortion;
+  };
+  std::optional<IntrinsicsSigma> intrinsics_sigma;
   std::optional<Pose> mount_from_camera;  // an initial guess, or the value when `fixed`
   bool fixed = false;                     // e.g. camera 0 defining `world` in a rig without a robot
 };

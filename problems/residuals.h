@@ -18,13 +18,18 @@
 
 namespace cellcal {
 
+// The intrinsics parameter block when intrinsics are refined: [fx, fy, cx, cy] (px) then the 14 distortion
+// coefficients of cv::projectPoints; those beyond the camera's model are held at 0 by the manifold.
+constexpr int kIntrinsicsBlockSize = 18;
+
 // kCameraBlocks: 1 (world_from_camera) or 2 (world_from_flange, flange_from_camera).
 // kTargetBlocks: 1 (world_from_target) or 2 (world_from_mount, mount_from_target).
-// Parameter blocks, in order: the camera side, then the target side.
-template <int kCameraBlocks, int kTargetBlocks>
+// kIntrinsics: the intrinsics are a parameter block (last), else constants.
+// Parameter blocks, in order: the camera side, the target side, [intrinsics].
+template <int kCameraBlocks, int kTargetBlocks, bool kIntrinsics = false>
 class ReprojectionResidual {
  public:
-  static constexpr int kNumBlocks = kCameraBlocks + kTargetBlocks;
+  static constexpr int kNumBlocks = kCameraBlocks + kTargetBlocks + (kIntrinsics ? 1 : 0);
 
   ReprojectionResidual(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points_in_target,
                        std::vector<Eigen::Vector2d> observed_px)
@@ -52,10 +57,16 @@ class ReprojectionResidual {
     InvertPose(world_from_camera, camera_from_world);
     ComposePoses(camera_from_world, world_from_target, camera_from_target);
     T fc[4];
-    for (int i = 0; i < 4; ++i) fc[i] = T(focal_center_[i]);
     T dist[14];
     const int nd = static_cast<int>(distortion_.size());
-    for (int i = 0; i < nd; ++i) dist[i] = T(distortion_[i]);
+    if constexpr (kIntrinsics) {
+      const T* in = blocks[kCameraBlocks + kTargetBlocks];
+      for (int i = 0; i < 4; ++i) fc[i] = in[i];
+      for (int i = 0; i < nd; ++i) dist[i] = in[4 + i];
+    } else {
+      for (int i = 0; i < 4; ++i) fc[i] = T(focal_center_[i]);
+      for (int i = 0; i < nd; ++i) dist[i] = T(distortion_[i]);
+    }
     for (size_t k = 0; k < points_.size(); ++k) {
       const T p[3] = {T(points_[k].x()), T(points_[k].y()), T(points_[k].z())};
       T pc[3], uv[2];
@@ -87,17 +98,29 @@ class ReprojectionResidual {
     const T* blocks[4] = {a, b, c, d};
     return Evaluate(blocks, r);
   }
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* c, const T* d, const T* e, T* r) const {
+    const T* blocks[5] = {a, b, c, d, e};
+    return Evaluate(blocks, r);
+  }
 
   static ceres::CostFunction* Create(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points,
                                      std::vector<Eigen::Vector2d> observed) {
     auto* f = new ReprojectionResidual(intrinsics, pixel_sigma, std::move(points), std::move(observed));
     const int n = f->num_residuals();
-    if constexpr (kNumBlocks == 2) {
+    constexpr int kI = kIntrinsicsBlockSize;
+    if constexpr (!kIntrinsics && kNumBlocks == 2) {
       return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7>(f, n);
-    } else if constexpr (kNumBlocks == 3) {
+    } else if constexpr (!kIntrinsics && kNumBlocks == 3) {
       return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7>(f, n);
-    } else {
+    } else if constexpr (!kIntrinsics) {
       return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, 7>(f, n);
+    } else if constexpr (kNumBlocks == 3) {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, kI>(f, n);
+    } else if constexpr (kNumBlocks == 4) {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, kI>(f, n);
+    } else {
+      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, 7, kI>(f, n);
     }
   }
 
@@ -141,6 +164,37 @@ class PosePriorResidual {
  private:
   PoseBlock measured_inverse_;
   double inv_sigma_t_, inv_sigma_r_;
+};
+
+// Prior on an intrinsics block: (value - nominal) / sigma for fx, fy, cx, cy and each distortion coefficient of
+// the camera's model (the held-at-zero ones carry no residual).
+class IntrinsicsPriorResidual {
+ public:
+  IntrinsicsPriorResidual(const CameraIntrinsics& nominal, double sigma_focal_px, double sigma_center_px, std::vector<double> sigma_distortion)
+      : nominal_(nominal.FocalAndCenter()), distortion_(nominal.distortion), sigma_distortion_(std::move(sigma_distortion)),
+        sigma_focal_(sigma_focal_px), sigma_center_(sigma_center_px) {}
+
+  template <typename T>
+  bool operator()(const T* in, T* r) const {
+    r[0] = (in[0] - T(nominal_[0])) / T(sigma_focal_);
+    r[1] = (in[1] - T(nominal_[1])) / T(sigma_focal_);
+    r[2] = (in[2] - T(nominal_[2])) / T(sigma_center_);
+    r[3] = (in[3] - T(nominal_[3])) / T(sigma_center_);
+    for (size_t i = 0; i < distortion_.size(); ++i) r[4 + i] = (in[4 + i] - T(distortion_[i])) / T(sigma_distortion_[i]);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const CameraIntrinsics& nominal, double sigma_focal_px, double sigma_center_px,
+                                     std::vector<double> sigma_distortion) {
+    auto* f = new IntrinsicsPriorResidual(nominal, sigma_focal_px, sigma_center_px, std::move(sigma_distortion));
+    return new ceres::AutoDiffCostFunction<IntrinsicsPriorResidual, ceres::DYNAMIC, kIntrinsicsBlockSize>(
+        f, 4 + static_cast<int>(nominal.distortion.size()));
+  }
+
+ private:
+  Eigen::Vector4d nominal_;
+  std::vector<double> distortion_, sigma_distortion_;
+  double sigma_focal_, sigma_center_;
 };
 
 }  // namespace cellcal

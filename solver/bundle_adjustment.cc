@@ -50,8 +50,14 @@ std::string MountFrame(const Mount& m, const Dataset& d, int k) {
   return "";
 }
 
-ceres::CostFunction* MakeReprojection(int cam_blocks, int tgt_blocks, const CameraIntrinsics& in, double sigma,
+ceres::CostFunction* MakeReprojection(int cam_blocks, int tgt_blocks, bool intrinsics, const CameraIntrinsics& in, double sigma,
                                       std::vector<Eigen::Vector3d> pts, std::vector<Eigen::Vector2d> uv) {
+  if (intrinsics) {
+    if (cam_blocks == 1 && tgt_blocks == 1) return ReprojectionResidual<1, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
+    if (cam_blocks == 1 && tgt_blocks == 2) return ReprojectionResidual<1, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
+    if (cam_blocks == 2 && tgt_blocks == 1) return ReprojectionResidual<2, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
+    return ReprojectionResidual<2, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
+  }
   if (cam_blocks == 1 && tgt_blocks == 1) return ReprojectionResidual<1, 1>::Create(in, sigma, std::move(pts), std::move(uv));
   if (cam_blocks == 1 && tgt_blocks == 2) return ReprojectionResidual<1, 2>::Create(in, sigma, std::move(pts), std::move(uv));
   if (cam_blocks == 2 && tgt_blocks == 1) return ReprojectionResidual<2, 1>::Create(in, sigma, std::move(pts), std::move(uv));
@@ -70,10 +76,37 @@ struct Round {
   std::string linear_solver;
 };
 
+using IntrinsicsBlock = std::array<double, kIntrinsicsBlockSize>;
+
+IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in) {
+  IntrinsicsBlock b{};
+  b[0] = in.fx_px, b[1] = in.fy_px, b[2] = in.cx_px, b[3] = in.cy_px;
+  for (size_t i = 0; i < in.distortion.size(); ++i) b[4 + i] = in.distortion[i];
+  return b;
+}
+
+CameraIntrinsics FromIntrinsicsBlock(const IntrinsicsBlock& b, CameraIntrinsics in) {
+  in.fx_px = b[0], in.fy_px = b[1], in.cx_px = b[2], in.cy_px = b[3];
+  for (size_t i = 0; i < in.distortion.size(); ++i) in.distortion[i] = b[4 + i];
+  return in;
+}
+
 Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<FrameInfo>& infos,
-                std::map<std::string, PoseBlock>* blocks, const std::vector<bool>& dropped, int round) {
+                std::map<std::string, PoseBlock>* blocks, std::vector<IntrinsicsBlock>* intrinsics,
+                const std::vector<bool>& dropped, int round) {
   const Cell& cell = d.cell;
   ceres::Problem problem;
+  if (opt.refine_intrinsics)
+    for (size_t c = 0; c < cell.cameras.size(); ++c) {
+      // Coefficients beyond the camera's model stay 0.
+      std::vector<int> held;
+      for (int i = 4 + static_cast<int>(cell.cameras[c].intrinsics.distortion.size()); i < kIntrinsicsBlockSize; ++i) held.push_back(i);
+      problem.AddParameterBlock((*intrinsics)[c].data(), kIntrinsicsBlockSize,
+                                held.empty() ? nullptr : new ceres::SubsetManifold(kIntrinsicsBlockSize, held));
+      if (const auto& s = cell.cameras[c].intrinsics_sigma)
+        problem.AddResidualBlock(IntrinsicsPriorResidual::Create(cell.cameras[c].intrinsics, s->focal_px, s->center_px, s->distortion),
+                                 nullptr, (*intrinsics)[c].data());
+    }
   std::set<const double*> per_snapshot_blocks;
   for (const FrameInfo& f : infos) {
     double* b = (*blocks)[f.name].data();
@@ -115,12 +148,13 @@ Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<Fra
     params.push_back(blocks->at(CameraFrameName(cam.name)).data());
     if (!tgt_mount.empty()) params.push_back(blocks->at(tgt_mount).data());
     params.push_back(blocks->at(TargetFrameName(tgt.name)).data());
+    if (opt.refine_intrinsics) params.push_back((*intrinsics)[first.camera].data());
     int e_blocks = 0;
     for (double* p : params) e_blocks += per_snapshot_blocks.count(p);
     shared_elimination = shared_elimination || e_blocks > 1;
     const int cb = cam_mount.empty() ? 1 : 2, tb = tgt_mount.empty() ? 1 : 2;
     if (opt.loss == SolveOptions::Loss::kNone) {
-      problem.AddResidualBlock(MakeReprojection(cb, tb, cam.intrinsics, cam.pixel_noise_px, pts, uv), nullptr, params);
+      problem.AddResidualBlock(MakeReprojection(cb, tb, opt.refine_intrinsics, cam.intrinsics, cam.pixel_noise_px, pts, uv), nullptr, params);
     } else {
       // A robust loss acts on a whole residual block: one block per point, so that one bad corner is down-weighted alone.
       for (size_t k = 0; k < pts.size(); ++k) {
@@ -128,7 +162,7 @@ Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<Fra
         const double s = opt.loss_scale_px > 0 ? opt.loss_scale_px / cam.pixel_noise_px : -opt.loss_scale_px;
         ceres::LossFunction* loss = opt.loss == SolveOptions::Loss::kHuber ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(s))
                                                                            : new ceres::CauchyLoss(s);
-        problem.AddResidualBlock(MakeReprojection(cb, tb, cam.intrinsics, cam.pixel_noise_px, {pts[k]}, {uv[k]}), loss, params);
+        problem.AddResidualBlock(MakeReprojection(cb, tb, opt.refine_intrinsics, cam.intrinsics, cam.pixel_noise_px, {pts[k]}, {uv[k]}), loss, params);
       }
     }
   }
@@ -214,6 +248,15 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
   std::map<std::string, PoseBlock> blocks;
   for (const FrameInfo& f : infos) blocks[f.name] = ToBlock(init.poses.at(f.name));
 
+  std::vector<IntrinsicsBlock> intrinsics;
+  for (const Camera& c : d.cell.cameras) intrinsics.push_back(ToIntrinsicsBlock(c.intrinsics));
+  // Reprojection under the current intrinsics (refined ones when refining).
+  auto current_dataset = [&]() {
+    Dataset copy = d;
+    for (size_t c = 0; c < copy.cell.cameras.size(); ++c)
+      copy.cell.cameras[c].intrinsics = FromIntrinsicsBlock(intrinsics[c], copy.cell.cameras[c].intrinsics);
+    return copy;
+  };
   SolveResult result;
   result.initialization_log = init.log;
   // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
@@ -233,7 +276,7 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
       this_round.function_tolerance = std::max(opt.function_tolerance, 1e-6);
       this_round.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
     }
-    const Round r = SolveOnce(d, this_round, infos, &blocks, dropped, round);
+    const Round r = SolveOnce(d, this_round, infos, &blocks, &intrinsics, dropped, round);
     if (round == 0) result.initial_cost = r.summary.initial_cost;
     result.final_cost = r.summary.final_cost;
     result.iterations += static_cast<int>(r.summary.iterations.size());
@@ -245,7 +288,9 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     result.rounds = round + 1;
     if (!result.usable || !reject || round > opt.max_rejection_rounds) break;
     const FrameSet fs = ToFrameSet(infos, blocks);
-    const auto res = ReprojectionResiduals(d, FramePoses(d, fs));
+    const Dataset now = opt.refine_intrinsics ? current_dataset() : Dataset();
+    const Dataset& dd = opt.refine_intrinsics ? now : d;
+    const auto res = ReprojectionResiduals(dd, FramePoses(dd, fs));
     std::vector<bool> next(d.observations.size(), false);
     for (size_t i = 0; i < res.size(); ++i) {
       const double e = res[i].norm();
@@ -256,9 +301,12 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     if (next == dropped && !robust_round) break;
     dropped = next;
   }
+  const Dataset refined = current_dataset();
+  for (const Camera& c : refined.cell.cameras) result.intrinsics[c.name] = c.intrinsics;
+  result.intrinsics_refined = opt.refine_intrinsics;
   {
     const FrameSet fs = ToFrameSet(infos, blocks);
-    const auto res = ReprojectionResiduals(d, FramePoses(d, fs));
+    const auto res = ReprojectionResiduals(refined, FramePoses(refined, fs));
     for (size_t i = 0; i < res.size(); ++i)
       if (dropped[i]) {
         const Observation& o = d.observations[i];
@@ -271,7 +319,7 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
   if (result.num_residuals > result.num_parameters)
     result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
   // Statistics over the observations kept.
-  const auto res = ReprojectionResiduals(d, FramePoses(d, result.frames));
+  const auto res = ReprojectionResiduals(refined, FramePoses(refined, result.frames));
   for (size_t i = 0; i < res.size(); ++i) {
     if (dropped[i]) continue;
     const Observation& o = d.observations[i];

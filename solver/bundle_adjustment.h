@@ -19,6 +19,8 @@ struct SolveOptions {
   double loss_scale_px = 1.0;   // robust loss scale in pixels (applied per point)
   double outlier_sigma = 5.0;   // drop points whose whitened reprojection error exceeds this; 0 = keep all
   int max_rejection_rounds = 5;
+  // Refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma (free without one).
+  bool refine_intrinsics = false;
   int max_iterations = 200;
   int threads = 0;              // 0 = all cores
   bool progress = false;        // one line per iteration on stderr
@@ -66,6 +68,8 @@ struct SolveResult {
   std::vector<RobotCorrection> robot_corrections;
   std::vector<DroppedObservation> dropped;
   std::vector<std::string> initialization_log;
+  std::map<std::string, CameraIntrinsics> intrinsics;  // per camera: refined (or as declared when not refined)
+  bool intrinsics_refined = false;
 };
 
 // Throws UnsolvableError (gauge/solvability) and std::invalid_argument (options).

@@ -115,6 +115,28 @@ TEST_P(RoundTrip, EveryScenarioWritesReadsBackAndComparesEqual) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, RoundTrip,
                          ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object", "large_cell"));
 
+TEST(RoundTrip, IntrinsicsSigma) {
+  Simulation sim = Simulate("eye_in_hand", 3, {});
+  sim.dataset.cell.cameras[0].intrinsics_sigma = Camera::IntrinsicsSigma{2.5, 4.0, {0.01, 0.02, 0.001, 0.001, 0.005}};
+  TempDir tmp;
+  WriteDataset(tmp / "ds", sim.dataset, nullptr);
+  const Dataset back = ReadDataset(tmp / "ds");
+  ASSERT_TRUE(back.cell.cameras[0].intrinsics_sigma.has_value());
+  EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->focal_px, 2.5);
+  EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->center_px, 4.0);
+  EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->distortion, sim.dataset.cell.cameras[0].intrinsics_sigma->distortion);
+  // One sigma per distortion coefficient, no fewer.
+  std::string text = test::ReadFile(tmp / "ds/cell.yaml");
+  text.replace(text.find("distortion: [0.01, 0.02, 0.001, 0.001, 0.005]"), 45, "distortion: [0.01, 0.02]");
+  test::WriteFile(tmp / "ds/cell.yaml", text);
+  try {
+    ReadDataset(tmp / "ds");
+    FAIL() << "two sigmas for five coefficients accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cameras[0].intrinsics_sigma.distortion"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RoundTrip, RobotPosesInEveryDeclaredConvention) {
   Simulation sim = Simulate("eye_to_hand", 3, {});
   const std::vector<RotationConvention> conventions = {

@@ -212,3 +212,46 @@ TEST(Options, CheckExplainsWhatIsWrong) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// Intrinsics declared a few pixels off: refined jointly under their prior, they come back towards the truth and
+// the object pose error falls back to that of exact intrinsics.
+TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
+  SimulationOverrides ov;
+  ov.snapshots = 60;
+  const Simulation sim = Simulate("paper_cell", 2, ov);
+  Dataset d = sim.dataset;
+  const CameraIntrinsics arm_truth = d.cell.cameras[2].intrinsics;
+  ASSERT_EQ(d.cell.cameras[2].name, "arm");
+  CameraIntrinsics& arm = d.cell.cameras[2].intrinsics;
+  arm.fx_px += 6, arm.fy_px += 6, arm.cx_px -= 5, arm.cy_px += 4;
+  for (Camera& c : d.cell.cameras)
+    c.intrinsics_sigma = Camera::IntrinsicsSigma{10.0, 10.0, std::vector<double>(c.intrinsics.distortion.size(), 0.05)};
+  SolveOptions opt = Quiet();
+  const SolveResult fixed = SolveBundleAdjustment(d, opt);
+  opt.refine_intrinsics = true;
+  const SolveResult refined = SolveBundleAdjustment(d, opt);
+  ASSERT_TRUE(fixed.usable && refined.usable);
+  const CameraIntrinsics& got = refined.intrinsics.at("arm");
+  EXPECT_LT(std::abs(got.fx_px - arm_truth.fx_px), 1.5);
+  EXPECT_LT(std::abs(got.fy_px - arm_truth.fy_px), 1.5);
+  EXPECT_LT(std::abs(got.cx_px - arm_truth.cx_px), 2.0);
+  EXPECT_LT(std::abs(got.cy_px - arm_truth.cy_px), 2.0);
+  EXPECT_TRUE(refined.intrinsics_refined);
+  // Wrong intrinsics show in the residuals; refined ones do not.
+  EXPECT_GT(fixed.sigma0, 1.05);
+  EXPECT_NEAR(refined.sigma0, 1.0, 0.1);
+  auto hand_eye_error = [&](const SolveResult& r) {
+    for (const FrameError& e : CompareFrames(sim.truth.frames, r.frames))
+      if (e.kind == FrameKind::kHandEye) return e.translation_error_mm;
+    return -1.0;
+  };
+  EXPECT_LT(hand_eye_error(refined), hand_eye_error(fixed));
+  std::printf("arm fx error %.2f -> %.2f px; hand-eye %.3f -> %.3f mm; sigma0 %.2f -> %.2f\n", 6.0, got.fx_px - arm_truth.fx_px,
+              hand_eye_error(fixed), hand_eye_error(refined), fixed.sigma0, refined.sigma0);
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -31,6 +31,7 @@ int RunSolve() {
   opt.max_iterations = FLAGS_max_iterations;
   opt.threads = FLAGS_threads;
   opt.progress = !FLAGS_quiet;
+  opt.refine_intrinsics = FLAGS_refine_intrinsics;
   if (const std::string e = opt.Check(); !e.empty()) {
     std::cerr << "error: " << e << "\n";
     return kExitBadInput;

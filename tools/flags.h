@@ -21,6 +21,7 @@ DECLARE_double(outlier_sigma);
 DECLARE_int32(max_iterations);
 DECLARE_int32(threads);
 DECLARE_bool(quiet);
+DECLARE_bool(refine_intrinsics);
 DECLARE_string(truth);
 DECLARE_string(result);
 

@@ -30,6 +30,7 @@ DEFINE_double(outlier_sigma, 5.0, "after convergence drop points whose reproject
 DEFINE_int32(max_iterations, 200, "Ceres iterations per solve");
 DEFINE_int32(threads, 0, "threads (0 = all cores)");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
+DEFINE_bool(refine_intrinsics, false, "refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma in cell.yaml");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
@@ -49,8 +50,8 @@ const std::vector<Command>& Commands() {
        RunSimulate},
       {"solve", "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
        "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] [--outlier_sigma=K]\n"
-       "              [--max_iterations=N] [--threads=N] [--quiet]",
-       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "quiet"}, RunSolve},
+       "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--quiet]",
+       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "refine_intrinsics", "quiet"}, RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
   };
