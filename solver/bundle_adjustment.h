@@ -67,6 +67,7 @@ struct SolveResult {
   ResidualStats overall;
   std::vector<RobotCorrection> robot_corrections;
   std::vector<DroppedObservation> dropped;
+  std::vector<bool> dropped_mask;  // per observation of the dataset
   std::vector<std::string> initialization_log;
   std::map<std::string, CameraIntrinsics> intrinsics;  // per camera: refined (or as declared when not refined)
   bool intrinsics_refined = false;

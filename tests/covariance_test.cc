@@ -1,0 +1,175 @@
+// The covariance against ceres::Covariance (SPARSE_QR over the whole Jacobian, no Schur elimination) on small
+// scenarios, to 1e-6 relative; the tangent conversion (rotation in radians); propagation against a direct
+// linearisation; and the degenerate cases reported as unobservable with the right parameters named.
+#include "solver/covariance.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+#include <gtest/gtest.h>
+
+#include "problems/simulator.h"
+#include "solver/initialize.h"
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+namespace {
+
+SolveOptions Quiet() {
+  SolveOptions o;
+  o.threads = 1;
+  return o;
+}
+
+class AgainstCeres : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
+  SimulationOverrides ov;
+  ov.snapshots = 12;
+  const Simulation sim = Simulate(GetParam(), 2, ov);
+  const Dataset& d = sim.dataset;
+  const SolveOptions sopt = Quiet();
+  const SolveResult r = SolveBundleAdjustment(d, sopt);
+  ASSERT_TRUE(r.usable);
+  CovarianceOptions copt;
+  copt.noise_known = true;
+  const CovarianceReport rep = ComputeCovariance(d, r, sopt, copt);
+  ASSERT_TRUE(rep.observable) << (rep.unobservable.empty() ? "" : rep.unobservable[0]);
+
+  // The same problem, through ceres::Covariance.
+  const auto infos = UnknownFrames(d);
+  std::map<std::string, PoseBlock> blocks;
+  for (const Frame& f : r.frames.frames) blocks[f.name] = ToBlock(f.parent_from_frame);
+  std::vector<IntrinsicsBlock> intr;
+  for (const Camera& c : d.cell.cameras) intr.push_back(ToIntrinsicsBlock(c.intrinsics));
+  BuiltProblem bp = BuildProblem(d, sopt, infos, &blocks, &intr, r.dropped_mask);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  std::vector<std::string> names;
+  for (const FrameInfo& f : infos) {
+    if (bp.problem->IsParameterBlockConstant(blocks.at(f.name).data())) continue;
+    pairs.emplace_back(blocks.at(f.name).data(), blocks.at(f.name).data());
+    names.push_back(f.name);
+  }
+  ASSERT_TRUE(cov.Compute(pairs, bp.problem.get()));
+  Eigen::Matrix<double, 6, 1> t6;
+  t6 << 2, 2, 2, 1, 1, 1;  // Ceres' quaternion tangent is half the rotation vector
+  int compared = 0;
+  for (const std::string& n : names) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
+    ASSERT_TRUE(cov.GetCovarianceBlockInTangentSpace(blocks.at(n).data(), blocks.at(n).data(), c.data()));
+    const Matrix6d expected = t6.asDiagonal() * Matrix6d(c) * t6.asDiagonal();
+    const BlockCovariance* got = rep.Find(n);
+    ASSERT_NE(got, nullptr) << n;
+    EXPECT_LT((got->covariance - expected).norm(), 1e-6 * expected.norm()) << n;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, AgainstCeres, ::testing::Values("eye_in_hand", "eye_to_hand", "paper_cell", "multi_camera"));
+
+TEST(Covariance, VarianceFactorScalesByS0Squared) {
+  const Simulation sim = Simulate("eye_in_hand", 3, {});
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  CovarianceOptions known;
+  known.noise_known = true;
+  const auto a = ComputeCovariance(sim.dataset, r, Quiet(), known);
+  const auto b = ComputeCovariance(sim.dataset, r, Quiet(), CovarianceOptions());
+  EXPECT_NEAR(b.variance_factor, r.sigma0 * r.sigma0, 1e-12);
+  EXPECT_NEAR(b.Find("camera/arm")->covariance(3, 3) / a.Find("camera/arm")->covariance(3, 3), r.sigma0 * r.sigma0, 1e-9);
+}
+
+TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
+  const Simulation sim = Simulate("paper_cell", 3, {});
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  const auto rep = ComputeCovariance(sim.dataset, r, Quiet(), CovarianceOptions());
+  ASSERT_TRUE(rep.observable);
+  const Eigen::Vector3d weld(0.1, -0.05, 0.2);
+  const auto points = PropagateToPoints(sim.dataset, r.frames, rep, {weld});
+  const PointUncertainty* p = nullptr;
+  for (const auto& q : points)
+    if (q.name == "object/box@session_0:point 0") p = &q;
+  ASSERT_NE(p, nullptr);
+  // Direct: sample the object pose from its covariance and push the point through.
+  const BlockCovariance* obj = rep.Find("object/box@session_0");
+  const Pose w = r.frames.Find("object/box@session_0")->parent_from_frame;
+  Eigen::Matrix<double, 3, 6> j;
+  for (int k = 0; k < 6; ++k) {
+    Vector6d e = Vector6d::Zero();
+    const double h = 1e-7;
+    e[k] = h;
+    const Pose plus(QuaternionFromRotationVector(e.head<3>()) * w.rotation, w.translation + e.tail<3>());
+    e[k] = -h;
+    const Pose minus(QuaternionFromRotationVector(e.head<3>()) * w.rotation, w.translation + e.tail<3>());
+    j.col(k) = (plus * weld - minus * weld) / (2 * h);
+  }
+  const Eigen::Matrix3d direct = j * obj->covariance * j.transpose();
+  EXPECT_LT((p->covariance - direct).norm(), 1e-6 * direct.norm());
+  EXPECT_LT((p->position_m - w * weld).norm(), 1e-12);
+  // Sub-millimetre, and the 95 % ellipsoid is 2.8 sigma of its principal axes.
+  EXPECT_LT(p->sigma_mm().maxCoeff(), 1.0);
+  const Eigen::Vector3d axes = p->ellipsoid95_semi_axes_mm();
+  EXPECT_GE(axes[0], axes[1]);
+  EXPECT_NEAR(axes[0], std::sqrt(7.814727903251178) * std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(p->covariance).eigenvalues().maxCoeff()) * 1e3, 1e-6);
+}
+
+// ----- degenerate cases -----
+
+Dataset EyeInHandWithMotions(const std::string& motion) {
+  // Replace the robot poses by a degenerate set, and re-simulate the chessboard pixels exactly.
+  Simulation sim = Simulate("eye_in_hand", 5, {});
+  Dataset& d = sim.dataset;
+  const Pose world_from_board = sim.truth.frames.Find("target/chessboard")->parent_from_frame;
+  const Pose hand_eye = sim.truth.frames.Find("camera/arm")->parent_from_frame;
+  const Pose base = *d.snapshots[0].measured_world_from_flange;
+  d.observations.clear();
+  for (size_t k = 0; k < d.snapshots.size(); ++k) {
+    Pose flange = base;
+    const double a = 0.05 * static_cast<double>(k) - 0.4;
+    if (motion == "translation") flange.translation += Eigen::Vector3d(0.03 * std::sin(1.3 * k), 0.03 * std::cos(0.7 * k), 0.02 * std::sin(0.9 * k));
+    if (motion == "one_axis") flange = base * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.02 * std::sin(1.3 * k), 0.02 * std::cos(0.7 * k), 0));
+    d.snapshots[k].measured_world_from_flange = flange;
+    const Pose camera_from_board = (flange * hand_eye).Inverse() * world_from_board;
+    for (const auto& p : d.cell.targets[0].geometry.Points()) {
+      Eigen::Vector2d uv;
+      if (!Project(d.cell.cameras[0].intrinsics, camera_from_board * p.position_m, &uv)) continue;
+      d.observations.push_back({static_cast<int>(k), 0, 0, p.id, uv.x(), uv.y()});
+    }
+  }
+  return d;
+}
+
+std::string Unobservable(const Dataset& d) {
+  SolveResult r;
+  try {
+    r = SolveBundleAdjustment(d, Quiet());
+  } catch (const std::exception& e) {
+    return std::string("solve refused: ") + e.what();
+  }
+  const auto rep = ComputeCovariance(d, r, Quiet(), CovarianceOptions());
+  std::string all;
+  for (const auto& u : rep.unobservable) all += u + "\n";
+  return all;
+}
+
+TEST(Observability, HandEyeFromPureTranslations) {
+  const std::string why = Unobservable(EyeInHandWithMotions("translation"));
+  EXPECT_NE(why.find("camera/arm: translation"), std::string::npos) << why;
+  EXPECT_NE(why.find("only translated"), std::string::npos) << why;
+}
+
+TEST(Observability, HandEyeFromRotationsAboutOneAxis) {
+  const std::string why = Unobservable(EyeInHandWithMotions("one_axis"));
+  EXPECT_NE(why.find("camera/arm: translation"), std::string::npos) << why;
+  EXPECT_NE(why.find("about one axis"), std::string::npos) << why;
+}
+
+TEST(Observability, WellPosedProblemHasNoUnobservableDirection) {
+  const std::string why = Unobservable(Simulate("eye_in_hand", 5, {}).dataset);
+  EXPECT_TRUE(why.empty()) << why;
+}
+
+}  // namespace
+}  // namespace cellcal
