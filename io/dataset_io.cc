@@ -723,9 +723,18 @@ std::string TruthYamlText(const Truth& t, const std::string& kind) {
     for (const auto& [k, v] : t.pixel_noise_px) o << "  " << k << ": " << FormatDouble(v) << "\n";
   }
   o << "frames:\n";
-  for (const Frame& f : t.frames.frames)
+  for (const Frame& f : t.frames.frames) {
     o << "  - {name: \"" << f.name << "\", kind: " << FrameKindName(f.kind) << ", parent: \"" << f.parent
-      << "\", pose: " << PoseYaml(f.parent_from_frame) << "}\n";
+      << "\", pose: " << PoseYaml(f.parent_from_frame);
+    if (f.covariance) {
+      const Eigen::Matrix<double, 6, 6>& c = *f.covariance;
+      const Eigen::Vector3d sr = c.diagonal().head<3>().cwiseSqrt() * RadToDeg(1.0), st = c.diagonal().tail<3>().cwiseSqrt() * 1e3;
+      o << ",\n      sigma_rotation_deg: " << Vec(sr.data(), 3) << ", sigma_translation_mm: " << Vec(st.data(), 3) << ",\n      covariance: [";
+      for (int i = 0; i < 36; ++i) o << (i ? ", " : "") << FormatDouble(c(i / 6, i % 6));
+      o << "]";
+    }
+    o << "}\n";
+  }
   o << "outliers:" << (t.outliers.empty() ? " []" : "") << "\n";
   for (const auto& r : t.outliers)
     o << "  - {snapshot: " << r.snapshot_id << ", camera: " << r.camera << ", target: " << r.target << ", point: " << r.point
@@ -747,7 +756,7 @@ Truth ReadTruth(const std::string& path) {
   const YamlField root = YamlField::Load(path, path);
   // A result carries the solver's report after the frames; only the frames are read back.
   root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers", "solver", "intrinsics", "reprojection_rms_px",
-                  "robot_corrections", "dropped"});
+                  "robot_corrections", "dropped", "uncertainty", "points"});
   const YamlField ver = root.Get("format");
   if (ver.AsInt() != kFormatVersion)
     ver.Fail("unsupported format version " + std::to_string(ver.AsInt()) + " (expected " + std::to_string(kFormatVersion) + ")");
@@ -763,7 +772,7 @@ Truth ReadTruth(const std::string& path) {
   std::set<std::string> names;
   for (const YamlField& f : root.Get("frames").Elements())
     errors.Try([&] {
-      f.CheckKeys({"name", "kind", "parent", "pose"});
+      f.CheckKeys({"name", "kind", "parent", "pose", "covariance", "sigma_rotation_deg", "sigma_translation_mm"});
       Frame fr;
       fr.name = f.Get("name").AsString();
       if (fr.name.empty()) f.Get("name").Fail("expected a frame name");
@@ -776,6 +785,14 @@ Truth ReadTruth(const std::string& path) {
       fr.parent = parent.AsString();
       if (!Mount::Parse(fr.parent)) parent.Fail("expected world, flange, object/NAME or board/NAME, got '" + fr.parent + "'");
       fr.parent_from_frame = f.Get("pose").AsPose();
+      if (auto c = f.Find("covariance")) {
+        const std::vector<double> v = c->AsDoubles(36);
+        Eigen::Matrix<double, 6, 6> m;
+        for (int i = 0; i < 36; ++i) m(i / 6, i % 6) = v[i];
+        if ((m - m.transpose()).norm() > 1e-9 * m.norm() || m.diagonal().minCoeff() < 0)
+          c->Fail("expected a symmetric 6x6 covariance (row-major, rotation rad then translation m) with a non-negative diagonal");
+        fr.covariance = m;
+      }
       t.frames.frames.push_back(fr);
     });
   if (auto out = root.Find("outliers"))

@@ -23,7 +23,8 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
-std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir) {
+std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const CovarianceReport* cov,
+                           const std::vector<PointUncertainty>* points) {
   Truth t;
   t.frames = r.frames;
   t.provenance["dataset"] = dataset_dir;
@@ -64,6 +65,21 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir)
   for (const auto& d : r.dropped)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target << ", point: " << d.point
       << ", error_px: " << FormatDouble(d.error_px) << "}\n";
+  if (cov) {
+    o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
+      << (cov->variance_factor == 1.0 ? "declared noise" : "a-posteriori variance factor s0^2") << "\n  seconds: " << FormatDouble(cov->seconds)
+      << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
+    for (const auto& s : cov->strong) o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
+  }
+  if (points) {
+    o << "points:" << (points->empty() ? " []" : "") << "\n";
+    for (const auto& p : *points) {
+      const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
+      o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", " << FormatDouble(p.position_m.y()) << ", "
+        << FormatDouble(p.position_m.z()) << "], sigma_mm: [" << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
+        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", " << FormatDouble(e.z()) << "]}\n";
+    }
+  }
   return text + o.str();
 }
 

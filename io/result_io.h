@@ -6,10 +6,13 @@
 #include <string>
 
 #include "solver/bundle_adjustment.h"
+#include "solver/covariance.h"
 
 namespace cellcal {
 
-std::string ResultYamlText(const SolveResult& result, const std::string& dataset_dir);
+// `covariance` and `points` may be null (not computed). The frames of `result` carry their covariance when set.
+std::string ResultYamlText(const SolveResult& result, const std::string& dataset_dir, const CovarianceReport* covariance,
+                           const std::vector<PointUncertainty>* points);
 
 // Writes `text` to `path` through a temporary file and a rename: the file appears whole or not at all.
 void WriteFileAtomically(const std::string& path, const std::string& text);

@@ -126,6 +126,9 @@ struct Frame {
   FrameKind kind = FrameKind::kCamera;
   std::string parent;  // "world", "flange", "object/NAME", ...
   Pose parent_from_frame;
+  // Covariance over [rotation (rad), translation (m)], both in the parent frame: pose' = (Exp(theta) R, t + dt)
+  // (docs/uncertainty.md). Results carry it; truth files do not.
+  std::optional<Eigen::Matrix<double, 6, 6>> covariance;
 };
 
 // Frame names: "camera/NAME", "target/NAME", "object/NAME@SESSION", "flange@SNAPSHOT_ID", "board/NAME@SNAPSHOT_ID".

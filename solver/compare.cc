@@ -3,6 +3,10 @@
 
 #include <unordered_map>
 
+#include <Eigen/Cholesky>
+
+#include "solver/covariance.h"
+
 namespace cellcal {
 
 std::vector<FrameError> CompareFrames(const FrameSet& truth, const FrameSet& result) {
@@ -14,8 +18,14 @@ std::vector<FrameError> CompareFrames(const FrameSet& truth, const FrameSet& res
     if (it == by_name.end()) continue;
     const Pose& a = t.parent_from_frame;
     const Pose& b = it->second->parent_from_frame;
-    out.push_back({t.name, t.kind, (b.translation - a.translation).norm() * 1e3,
-                   RadToDeg(RotationAngle(a.rotation.conjugate() * b.rotation))});
+    FrameError e{t.name, t.kind, (b.translation - a.translation).norm() * 1e3, RadToDeg(RotationAngle(a.rotation.conjugate() * b.rotation)),
+                 std::nullopt};
+    if (it->second->covariance) {
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(*it->second->covariance);
+      const Vector6d err = TangentError(a, b);
+      if (ldlt.info() == Eigen::Success && ldlt.isPositive()) e.nees = err.dot(ldlt.solve(err));
+    }
+    out.push_back(e);
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // and rotation error (degrees) of every frame both hold.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ struct FrameError {
   FrameKind kind = FrameKind::kCamera;
   double translation_error_mm = 0;  // |t_result - t_truth|, in the parent frame
   double rotation_error_deg = 0;    // angle of truth^-1 * result
+  // Normalised estimation error squared, e^T Sigma^-1 e (6 dof), when the result frame carries a covariance.
+  std::optional<double> nees;
 };
 
 // Frames present in both, in the order of `truth`.

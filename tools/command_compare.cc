@@ -1,6 +1,6 @@
 // `cellcal compare --truth=FILE --result=FILE [--json]`: translation (mm) and rotation (degrees) error of every
 // frame found in both files; a table for people, JSON ({"frames":[{name, kind, translation_error_mm,
-// rotation_error_deg}]}) for scripts.
+// rotation_error_deg, nees}]}) for scripts; nees (e^T Sigma^-1 e, 6 dof) when the result carries covariances.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -30,12 +30,16 @@ int RunCompare() {
     nlohmann::json j;
     j["frames"] = nlohmann::json::array();
     for (const auto& r : rows)
-      j["frames"].push_back({{"name", r.name}, {"kind", FrameKindName(r.kind)}, {"translation_error_mm", r.translation_error_mm},
-                             {"rotation_error_deg", r.rotation_error_deg}});
+    {
+      nlohmann::json f = {{"name", r.name}, {"kind", FrameKindName(r.kind)}, {"translation_error_mm", r.translation_error_mm},
+                          {"rotation_error_deg", r.rotation_error_deg}};
+      if (r.nees) f["nees"] = *r.nees;
+      j["frames"].push_back(f);
+    }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::printf("%-32s %-9s %14s %14s\n", "frame", "kind", "transl. (mm)", "rot. (deg)");
+  std::printf("%-32s %-9s %14s %14s %10s\n", "frame", "kind", "transl. (mm)", "rot. (deg)", "NEES (6)");
   struct Worst {
     double t = 0, r = 0;
     int n = 0;
@@ -43,7 +47,8 @@ int RunCompare() {
   std::map<std::string, Worst> by_kind;
   for (const auto& r : rows) {
     if (r.kind != FrameKind::kFlange && r.kind != FrameKind::kBoard)
-      std::printf("%-32s %-9s %14.4f %14.5f\n", r.name.c_str(), FrameKindName(r.kind), r.translation_error_mm, r.rotation_error_deg);
+      std::printf("%-32s %-9s %14.4f %14.5f %10s\n", r.name.c_str(), FrameKindName(r.kind), r.translation_error_mm, r.rotation_error_deg,
+                  r.nees ? std::to_string(*r.nees).substr(0, 8).c_str() : "-");
     Worst& w = by_kind[FrameKindName(r.kind)];
     w.t = std::max(w.t, r.translation_error_mm), w.r = std::max(w.r, r.rotation_error_deg), ++w.n;
   }

@@ -1,12 +1,15 @@
 // `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess. Writes the result
 // only when Ceres reports a usable solution (else exit 4); an ill-posed problem is refused (exit 3) with reasons.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "io/dataset_io.h"
 #include "io/errors.h"
 #include "io/result_io.h"
+#include "io/text_format.h"
 #include "solver/bundle_adjustment.h"
+#include "solver/covariance.h"
 #include "solver/gauge.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -36,6 +39,25 @@ int RunSolve() {
     std::cerr << "error: " << e << "\n";
     return kExitBadInput;
   }
+  std::vector<Eigen::Vector3d> points_in_object;
+  if (!FLAGS_point_in_object.empty()) {
+    std::vector<double> v;
+    const std::string& s = FLAGS_point_in_object;
+    bool ok = true;
+    for (size_t start = 0; ok && start <= s.size();) {
+      const size_t comma = std::min(s.find(',', start), s.size());
+      const auto x = ParseDouble(std::string_view(s).substr(start, comma - start));
+      ok = x && std::isfinite(*x);
+      if (ok) v.push_back(*x);
+      start = comma + 1;
+    }
+    if (!ok) v.clear();
+    if (v.size() != 3) {
+      std::cerr << "error: --point_in_object=" << FLAGS_point_in_object << ": expected three numbers x,y,z in metres\n";
+      return kExitBadInput;
+    }
+    points_in_object.emplace_back(v[0], v[1], v[2]);
+  }
   const Dataset d = ReadDataset(FLAGS_dataset);
   SolveResult r;
   try {
@@ -49,7 +71,22 @@ int RunSolve() {
     std::cerr << "error: no usable solution: " << r.termination << " (nothing written)\n";
     return kExitNotUsable;
   }
-  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset));
+  CovarianceReport cov;
+  std::vector<PointUncertainty> points;
+  if (FLAGS_covariance) {
+    CovarianceOptions copt;
+    copt.noise_known = FLAGS_noise_known;
+    cov = ComputeCovariance(d, r, opt, copt);
+    if (!cov.observable) {
+      std::cerr << "cannot solve " << FLAGS_dataset << ": the problem is rank deficient (nothing written):\n";
+      for (const auto& u : cov.unobservable) std::cerr << "  - " << u << "\n";
+      return kExitUnsolvable;
+    }
+    for (Frame& f : r.frames.frames)
+      if (const BlockCovariance* b = cov.Find(f.name)) f.covariance = b->covariance;
+    points = PropagateToPoints(d, r.frames, cov, points_in_object);
+  }
+  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr, FLAGS_covariance ? &points : nullptr));
   int cameras = 0, hand_eye = 0, targets = 0, objects = 0;
   for (const Frame& f : r.frames.frames) {
     cameras += f.kind == FrameKind::kCamera;
@@ -64,7 +101,22 @@ int RunSolve() {
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
   std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the declared noise)", r.sigma0);
-  std::printf("\ndropped as outliers: %zu points; result written to %s\n", r.dropped.size(), FLAGS_out.c_str());
+  std::printf("\ndropped as outliers: %zu points\n", r.dropped.size());
+  if (FLAGS_covariance) {
+    std::printf("uncertainty (1 sigma, largest axis; %s):\n", FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
+    for (const BlockCovariance& b : cov.blocks) {
+      if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
+      std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(), b.sigma_rotation_deg().maxCoeff());
+    }
+    for (const PointUncertainty& p : points)
+      if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
+        const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
+        std::printf("  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes (%.3f, %.3f, %.3f) mm\n",
+                    p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(), e.y(), e.z());
+      }
+    if (!cov.strong.empty()) std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n", cov.strong.size());
+  }
+  std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;
 }
 

@@ -26,5 +26,6 @@ int RunValidate();
 int RunSimulate();
 int RunSolve();
 int RunCompare();
+int RunMonteCarloCommand();
 
 }  // namespace cellcal

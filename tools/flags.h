@@ -22,6 +22,10 @@ DECLARE_int32(max_iterations);
 DECLARE_int32(threads);
 DECLARE_bool(quiet);
 DECLARE_bool(refine_intrinsics);
+DECLARE_bool(noise_known);
+DECLARE_bool(covariance);
+DECLARE_string(point_in_object);
+DECLARE_int32(trials);
 DECLARE_string(truth);
 DECLARE_string(result);
 

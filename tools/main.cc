@@ -31,6 +31,10 @@ DEFINE_int32(max_iterations, 200, "Ceres iterations per solve");
 DEFINE_int32(threads, 0, "threads (0 = all cores)");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
 DEFINE_bool(refine_intrinsics, false, "refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma in cell.yaml");
+DEFINE_bool(noise_known, false, "scale the covariance by the declared noise instead of the a-posteriori variance factor s0^2");
+DEFINE_bool(covariance, true, "compute the covariance of every estimated frame and propagate it to points");
+DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and uncertainty are reported");
+DEFINE_int32(trials, 200, "number of simulated replicas");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
@@ -50,10 +54,16 @@ const std::vector<Command>& Commands() {
        RunSimulate},
       {"solve", "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
        "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] [--outlier_sigma=K]\n"
-       "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--quiet]",
-       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "refine_intrinsics", "quiet"}, RunSolve},
+       "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--noise_known] [--nocovariance]\n"
+       "              [--point_in_object=X,Y,Z] [--quiet]",
+       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "refine_intrinsics", "noise_known",
+        "covariance", "point_in_object", "quiet"},
+       RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
+      {"montecarlo", "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
+       "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet]",
+       {"scenario", "trials", "seed", "json", "pixel_noise", "snapshots", "threads", "quiet"}, RunMonteCarloCommand},
   };
   return commands;
 }

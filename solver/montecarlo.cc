@@ -1,0 +1,138 @@
+// Implementation of the Monte Carlo study (see montecarlo.h).
+#include "solver/montecarlo.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Cholesky>
+
+#include "solver/bundle_adjustment.h"
+#include "solver/covariance.h"
+
+namespace cellcal {
+namespace {
+
+struct Accumulator {
+  long n = 0;
+  double nees = 0, err_t2 = 0, err_r2 = 0, pred_t2 = 0, pred_r2 = 0, crlb_t2 = 0, crlb_r2 = 0;
+};
+
+struct TrialResult {
+  bool ok = false;
+  std::map<std::string, Accumulator> kinds;
+};
+
+TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
+  TrialResult out;
+  const Simulation sim = Simulate(opt.scenario, opt.seed + static_cast<uint64_t>(i), opt.overrides);
+  SolveOptions sopt;
+  sopt.threads = 1;
+  SolveResult r;
+  try {
+    r = SolveBundleAdjustment(sim.dataset, sopt);
+  } catch (const std::exception&) {
+    return out;
+  }
+  if (!r.usable) return out;
+  CovarianceOptions copt;
+  copt.noise_known = true;  // the simulated noise is the declared one: test the covariance itself, not s0
+  copt.per_snapshot = false;
+  const CovarianceReport cov = ComputeCovariance(sim.dataset, r, sopt, copt);
+  const CovarianceReport crlb = CovarianceAtFrames(sim.dataset, sim.truth.frames, sopt);
+  if (!cov.observable || !crlb.observable) return out;
+  for (const BlockCovariance& b : cov.blocks) {
+    const Frame* truth = sim.truth.frames.Find(b.name);
+    const Frame* est = r.frames.Find(b.name);
+    const BlockCovariance* bound = crlb.Find(b.name);
+    if (!truth || !est || !bound) continue;
+    const Vector6d e = TangentError(truth->parent_from_frame, est->parent_from_frame);
+    const Eigen::LDLT<Matrix6d> ldlt(b.covariance);
+    Accumulator& a = out.kinds[FrameKindName(b.kind)];
+    a.n += 1;
+    a.nees += e.dot(ldlt.solve(e));
+    a.err_r2 += e.head<3>().squaredNorm();
+    a.err_t2 += e.tail<3>().squaredNorm();
+    a.pred_r2 += b.covariance.diagonal().head<3>().sum();
+    a.pred_t2 += b.covariance.diagonal().tail<3>().sum();
+    a.crlb_r2 += bound->covariance.diagonal().head<3>().sum();
+    a.crlb_t2 += bound->covariance.diagonal().tail<3>().sum();
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace
+
+double ChiSquareQuantile(double p, double k) {
+  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
+  double z;
+  if (std::abs(p - 0.025) < 1e-12) z = -1.959963984540054;
+  else if (std::abs(p - 0.975) < 1e-12) z = 1.959963984540054;
+  else if (std::abs(p - 0.5) < 1e-12) z = 0.0;
+  else throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
+  const double a = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
+}
+
+MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
+  if (opt.trials < 1) throw std::invalid_argument("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
+  Simulate(opt.scenario, opt.seed, opt.overrides);  // validates the scenario and overrides up front
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<TrialResult> trials(opt.trials);
+  std::atomic<int> next{0}, done{0};
+  std::mutex print;
+  const int workers = std::max(1, std::min(opt.trials, opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (int i = next++; i < opt.trials; i = next++) {
+        trials[i] = RunTrial(opt, i);
+        const int n = ++done;
+        if (opt.progress && (n % 10 == 0 || n == opt.trials)) {
+          std::lock_guard<std::mutex> lock(print);
+          std::fprintf(stderr, "montecarlo %s: %d/%d trials\n", opt.scenario.c_str(), n, opt.trials);
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  MonteCarloResult res;
+  res.scenario = opt.scenario;
+  res.trials = opt.trials;
+  std::map<std::string, Accumulator> total;
+  for (const TrialResult& t : trials) {  // in trial order: the sums do not depend on the thread schedule
+    if (!t.ok) {
+      ++res.failed;
+      continue;
+    }
+    for (const auto& [k, a] : t.kinds) {
+      Accumulator& s = total[k];
+      s.n += a.n, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2, s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
+      s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
+    }
+  }
+  for (const auto& [k, s] : total) {
+    KindStatistics ks;
+    ks.samples = s.n;
+    const double dof = 6.0 * s.n;
+    ks.anees_per_dof = s.nees / dof;
+    ks.anees_low = ChiSquareQuantile(0.025, dof) / dof;
+    ks.anees_high = ChiSquareQuantile(0.975, dof) / dof;
+    ks.rmse_translation_mm = std::sqrt(s.err_t2 / s.n) * 1e3;
+    ks.predicted_translation_mm = std::sqrt(s.pred_t2 / s.n) * 1e3;
+    ks.crlb_translation_mm = std::sqrt(s.crlb_t2 / s.n) * 1e3;
+    ks.rmse_rotation_deg = RadToDeg(std::sqrt(s.err_r2 / s.n));
+    ks.predicted_rotation_deg = RadToDeg(std::sqrt(s.pred_r2 / s.n));
+    ks.crlb_rotation_deg = RadToDeg(std::sqrt(s.crlb_r2 / s.n));
+    res.kinds[k] = ks;
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,44 @@
+// The Monte Carlo proof of the covariance: N noisy replicas of a scenario, each solved from no initial guess,
+// and per frame kind the mean NEES per degree of freedom (with its chi-square 95 % interval), the empirical RMS
+// error against the predicted 1-sigma, and against the Cramer-Rao bound (the inverse Fisher information at the
+// true parameters with the true noise).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "problems/simulator.h"
+
+namespace cellcal {
+
+struct MonteCarloOptions {
+  std::string scenario = "paper_cell";
+  int trials = 200;
+  uint64_t seed = 1;  // trial i uses seed + i
+  SimulationOverrides overrides;
+  int threads = 0;    // trials run in parallel, one solver thread each (0 = all cores)
+  bool progress = false;
+};
+
+struct KindStatistics {
+  long samples = 0;  // frames x trials
+  double anees_per_dof = 0, anees_low = 0, anees_high = 0;  // mean NEES / 6 and the 95 % interval of that mean
+  double rmse_translation_mm = 0, predicted_translation_mm = 0, crlb_translation_mm = 0;  // RMS of the error norm
+  double rmse_rotation_deg = 0, predicted_rotation_deg = 0, crlb_rotation_deg = 0;
+};
+
+struct MonteCarloResult {
+  std::string scenario;
+  int trials = 0, failed = 0;
+  double seconds = 0;
+  std::map<std::string, KindStatistics> kinds;  // "camera", "hand_eye", "object", "target"
+};
+
+// Throws std::invalid_argument for a bad scenario or option.
+MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options);
+
+// Quantile of the chi-square distribution with k degrees of freedom (Wilson-Hilferty; accurate for k >= 10).
+double ChiSquareQuantile(double p, double k);
+
+}  // namespace cellcal
