@@ -182,3 +182,40 @@ TEST(SolveAndCompare, IllPosedProblemExits3AndWritesNothing) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// The covariance as scripts see it: every estimated frame of a result carries a 6x6 covariance that reads back,
+// compare reports NEES, a user point is propagated, and a rank-deficient problem exits 3 naming the direction.
+TEST(Uncertainty, ResultCarriesCovarianceAndCompareReportsNees) {
+  TempDir tmp;
+  const std::string ds = tmp / "pc", result = tmp / "result.yaml";
+  ASSERT_EQ(RunCellcal("simulate --scenario=paper_cell --seed=4 --out=" + ds).exit_code, 0);
+  const auto solve = RunCellcal("solve --quiet --point_in_object=0.1,-0.05,0.2 --dataset=" + ds + " --out=" + result);
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  EXPECT_NE(solve.out.find("95% ellipsoid"), std::string::npos) << solve.out;
+  const Truth back = ReadTruth(result);
+  for (const Frame& f : back.frames.frames) {
+    ASSERT_TRUE(f.covariance.has_value()) << f.name;
+    EXPECT_GT(f.covariance->diagonal().minCoeff(), 0) << f.name;
+  }
+  const std::string text = test::ReadFile(result);
+  EXPECT_NE(text.find("object/box@session_0:point 0"), std::string::npos);
+  EXPECT_NE(text.find("ellipsoid95_semi_axes_mm"), std::string::npos);
+  EXPECT_NE(text.find("variance_factor"), std::string::npos);
+  const auto cmp = RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + result);
+  const auto j = nlohmann::json::parse(cmp.out);
+  double sum = 0;
+  int n = 0;
+  for (const auto& f : j["frames"]) {
+    ASSERT_TRUE(f.contains("nees")) << f["name"];
+    sum += f["nees"].get<double>(), ++n;
+  }
+  // 30 flange poses and 11 static frames: the mean NEES of 6-dof errors is near 6.
+  EXPECT_GT(sum / n, 3.0);
+  EXPECT_LT(sum / n, 10.0);
+}
+
+}  // namespace
+}  // namespace cellcal

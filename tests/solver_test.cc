@@ -166,8 +166,8 @@ TEST(Refused, DisconnectedCamera) {
   d.cell.targets.push_back(board);
   const Pose camera_from_board(QuaternionFromRotationVector({3.0, 0.1, 0.0}), Eigen::Vector3d(-0.05, -0.05, 1.0));
   for (const auto& p : board.geometry.Points()) {
-    Eigen::Vector2d uv;
-    Project(lonely.intrinsics, camera_from_board * p.position_m, &uv);
+    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    ASSERT_TRUE(Project(lonely.intrinsics, camera_from_board * p.position_m, &uv));
     d.observations.push_back({0, static_cast<int>(d.cell.cameras.size()) - 1, static_cast<int>(d.cell.targets.size()) - 1, p.id, uv.x(), uv.y()});
   }
   const std::string why = Reasons(d);

@@ -96,7 +96,7 @@ int RunSolve() {
   }
   std::printf("solved %s in %.2f s (%d rounds, %d iterations, %s): %ld residuals, %ld parameters\n", FLAGS_dataset.c_str(), r.seconds,
               r.rounds, r.iterations, r.linear_solver.c_str(), r.num_residuals, r.num_parameters);
-  std::printf("estimated: %d global camera poses, %d hand-eye transforms, %d target offsets, %d object poses, %zu robot poses\n",
+  std::printf("estimated: %d global camera pose(s), %d hand-eye transform(s), %d target offset(s), %d object pose(s), %zu robot pose(s)\n",
               cameras, hand_eye, targets, objects, r.robot_corrections.size());
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
