@@ -77,7 +77,10 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
       o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", " << FormatDouble(p.position_m.y()) << ", "
         << FormatDouble(p.position_m.z()) << "], sigma_mm: [" << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
-        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", " << FormatDouble(e.z()) << "]}\n";
+        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", " << FormatDouble(e.z())
+        << "], covariance_mm2: [";
+      for (int i = 0; i < 9; ++i) o << (i ? ", " : "") << FormatDouble(p.covariance(i / 3, i % 3) * 1e6);
+      o << "]}\n";
     }
   }
   return text + o.str();

@@ -203,6 +203,7 @@ TEST(Uncertainty, ResultCarriesCovarianceAndCompareReportsNees) {
   const std::string text = test::ReadFile(result);
   EXPECT_NE(text.find("object/box@session_0:point 0"), std::string::npos);
   EXPECT_NE(text.find("ellipsoid95_semi_axes_mm"), std::string::npos);
+  EXPECT_NE(text.find("covariance_mm2"), std::string::npos);
   EXPECT_NE(text.find("variance_factor"), std::string::npos);
   const auto cmp = RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + result);
   const auto j = nlohmann::json::parse(cmp.out);
