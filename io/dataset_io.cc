@@ -756,7 +756,7 @@ Truth ReadTruth(const std::string& path) {
   const YamlField root = YamlField::Load(path, path);
   // A result carries the solver's report after the frames; only the frames are read back.
   root.CheckKeys({"format", "kind", "provenance", "pixel_noise_px", "frames", "outliers", "solver", "intrinsics", "reprojection_rms_px",
-                  "robot_corrections", "dropped", "uncertainty", "points"});
+                  "robot_corrections", "dropped", "uncertainty", "points", "baseline"});
   const YamlField ver = root.Get("format");
   if (ver.AsInt() != kFormatVersion)
     ver.Fail("unsupported format version " + std::to_string(ver.AsInt()) + " (expected " + std::to_string(kFormatVersion) + ")");

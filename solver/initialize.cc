@@ -1,6 +1,8 @@
 // Implementation of the automatic initialisation (see initialize.h).
 #include "solver/initialize.h"
 
+#include "solver/closed_form.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -54,6 +56,8 @@ Pose FromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
               Eigen::Vector3d(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
 }
 
+}  // namespace
+
 // PnP solutions (camera_from_group), best first; both IPPE solutions of a planar group when the second is plausible.
 std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const std::vector<Eigen::Vector3d>& obj,
                                               const std::vector<Eigen::Vector2d>& img) {
@@ -74,12 +78,21 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const 
   const bool planar = sv[2] < 1e-4 * sv[0];
   const cv::Matx33d k(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
   const cv::Mat dist(in.distortion, true);
+  // One method alone fails on some inputs (SQPnP on a few non-coplanar points under strong distortion, for
+  // one): take the candidates of several and keep the best after refinement.
   std::vector<cv::Mat> rvecs, tvecs;
-  try {
-    cv::solvePnPGeneric(op, ip, k, dist, rvecs, tvecs, false, planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP);
-    for (size_t i = 0; i < rvecs.size(); ++i) cv::solvePnPRefineLM(op, ip, k, dist, rvecs[i], tvecs[i]);
-  } catch (const cv::Exception&) {
-    return out;
+  const std::vector<int> methods = planar ? std::vector<int>{cv::SOLVEPNP_IPPE, cv::SOLVEPNP_ITERATIVE}
+                                          : std::vector<int>{cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_EPNP, cv::SOLVEPNP_ITERATIVE};
+  for (int method : methods) {
+    std::vector<cv::Mat> r, t;
+    try {
+      cv::solvePnPGeneric(op, ip, k, dist, r, t, false, static_cast<cv::SolvePnPMethod>(method));
+      for (size_t i = 0; i < r.size(); ++i) cv::solvePnPRefineLM(op, ip, k, dist, r[i], t[i]);
+    } catch (const cv::Exception&) {
+      continue;
+    }
+    rvecs.insert(rvecs.end(), r.begin(), r.end());
+    tvecs.insert(tvecs.end(), t.begin(), t.end());
   }
   for (size_t i = 0; i < rvecs.size(); ++i) {
     const Pose pose = FromRvecTvec(rvecs[i], tvecs[i]);
@@ -88,10 +101,22 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const 
     if (in_front) out.emplace_back(pose, ReprojectionRms(in, pose, obj, img));
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  // The same minimum found by several methods counts once.
+  std::vector<std::pair<Pose, double>> distinct;
+  for (const auto& c : out) {
+    bool dup = false;
+    for (const auto& e : distinct)
+      dup = dup || (RotationAngle(e.first.rotation.conjugate() * c.first.rotation) < DegToRad(0.5) &&
+                    (e.first.translation - c.first.translation).norm() < 1e-3 * std::max(1.0, e.first.translation.norm()));
+    if (!dup) distinct.push_back(c);
+  }
+  out.swap(distinct);
   // Keep the planar flip only while it explains the pixels nearly as well.
   if (out.size() > 1 && out[1].second > 3.0 * out[0].second + 1.0) out.resize(1);
   return out;
 }
+
+namespace {
 
 // PnP of a group of targets with known offsets (points in the group frame, per target). All points together when
 // they agree; otherwise (a swapped id, a bad corner) the largest consistent set of targets, found by trying each
@@ -183,6 +208,8 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
   return out;
 }
 
+}  // namespace
+
 // One closed-form hand-eye solve: base_from_gripper[i] * X * cam_from_target[i] = const (OpenCV's methods; the
 // one whose implied constant is most consistent wins). False when none gives a finite answer.
 bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<Pose>& camera_from_target, Pose* x) {
@@ -223,6 +250,8 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::ve
   }
   return found;
 }
+
+namespace {
 
 // Hand-eye robust to outliers and planar flips: RANSAC over triples of snapshots (each with any of its PnP
 // solutions), scored by how many snapshots the implied constant explains within 2 degrees and 1 cm, refitted
@@ -475,6 +504,25 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
     init.undetermined.push_back(why);
   }
   return init;
+}
+
+}  // namespace cellcal
+
+namespace cellcal {
+
+Pose MeanPose(const std::vector<Pose>& samples) {
+  if (samples.empty()) return Pose::Identity();
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const Pose& s : samples) {
+    Eigen::Vector4d c = s.rotation.coeffs();
+    if (c.dot(samples[0].rotation.coeffs()) < 0) c = -c;
+    q += c;
+    t += s.translation;
+  }
+  Eigen::Quaterniond mean;
+  mean.coeffs() = q.normalized();
+  return Pose(mean, t / static_cast<double>(samples.size()));
 }
 
 }  // namespace cellcal

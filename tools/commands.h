@@ -27,5 +27,6 @@ int RunSimulate();
 int RunSolve();
 int RunCompare();
 int RunMonteCarloCommand();
+int RunBaselineCommand();
 
 }  // namespace cellcal

@@ -26,6 +26,8 @@ DECLARE_bool(noise_known);
 DECLARE_bool(covariance);
 DECLARE_string(point_in_object);
 DECLARE_int32(trials);
+DECLARE_string(method);
+DECLARE_bool(baseline);
 DECLARE_string(truth);
 DECLARE_string(result);
 

@@ -35,6 +35,8 @@ DEFINE_bool(noise_known, false, "scale the covariance by the declared noise inst
 DEFINE_bool(covariance, true, "compute the covariance of every estimated frame and propagate it to points");
 DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and uncertainty are reported");
 DEFINE_int32(trials, 200, "number of simulated replicas");
+DEFINE_string(method, "per_marker", "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object in an image)");
+DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
@@ -61,9 +63,12 @@ const std::vector<Command>& Commands() {
        RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
+      {"baseline", "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",
+       "cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]", {"dataset", "out", "method"}, RunBaselineCommand},
       {"montecarlo", "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
-       "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet]",
-       {"scenario", "trials", "seed", "json", "pixel_noise", "snapshots", "threads", "quiet"}, RunMonteCarloCommand},
+       "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--baseline] [--method=per_marker|per_image]\n"
+       "                   [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet]",
+       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "snapshots", "threads", "quiet"}, RunMonteCarloCommand},
   };
   return commands;
 }
