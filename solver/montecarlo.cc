@@ -1,6 +1,7 @@
 // Implementation of the Monte Carlo study (see montecarlo.h).
 #include "solver/montecarlo.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -21,12 +22,25 @@ namespace {
 struct Accumulator {
   long n = 0;
   double nees = 0, err_t2 = 0, err_r2 = 0, pred_t2 = 0, pred_r2 = 0, crlb_t2 = 0, crlb_r2 = 0;
+  std::vector<double> err_t, err_r;  // norms, for medians
+};
+
+struct BaselineAccumulator {
+  std::vector<double> err_t, err_r;
 };
 
 struct TrialResult {
   bool ok = false;
+  bool baseline_ok = true;
   std::map<std::string, Accumulator> kinds;
+  std::map<std::string, BaselineAccumulator> baseline;
 };
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
 
 TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   TrialResult out;
@@ -62,8 +76,28 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     a.pred_t2 += b.covariance.diagonal().tail<3>().sum();
     a.crlb_r2 += bound->covariance.diagonal().head<3>().sum();
     a.crlb_t2 += bound->covariance.diagonal().tail<3>().sum();
+    a.err_t.push_back(e.tail<3>().norm());
+    a.err_r.push_back(e.head<3>().norm());
   }
   out.ok = true;
+  if (opt.baseline) {
+    try {
+      BaselineOptions bo;
+      bo.method = opt.baseline_method;
+      const BaselineResult b = RunBaseline(sim.dataset, bo);
+      auto add = [&](const std::string& kind, const Pose& truth, const Pose& est) {
+        const Vector6d e = TangentError(truth, est);
+        out.baseline[kind].err_t.push_back(e.tail<3>().norm());
+        out.baseline[kind].err_r.push_back(e.head<3>().norm());
+      };
+      for (const Frame& f : b.frames.frames)
+        if (const Frame* t = sim.truth.frames.Find(f.name)) add(FrameKindName(f.kind), t->parent_from_frame, f.parent_from_frame);
+      for (const auto& [name, pose] : b.global_objects)
+        if (const Frame* t = sim.truth.frames.Find(name)) add("object_global", t->parent_from_frame, pose);
+    } catch (const std::exception&) {
+      out.baseline_ok = false;
+    }
+  }
   return out;
 }
 
@@ -105,15 +139,23 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   res.scenario = opt.scenario;
   res.trials = opt.trials;
   std::map<std::string, Accumulator> total;
+  std::map<std::string, BaselineAccumulator> base;
   for (const TrialResult& t : trials) {  // in trial order: the sums do not depend on the thread schedule
     if (!t.ok) {
       ++res.failed;
       continue;
     }
+    if (!t.baseline_ok) ++res.baseline_failed;
+    for (const auto& [k, b] : t.baseline) {
+      base[k].err_t.insert(base[k].err_t.end(), b.err_t.begin(), b.err_t.end());
+      base[k].err_r.insert(base[k].err_r.end(), b.err_r.begin(), b.err_r.end());
+    }
     for (const auto& [k, a] : t.kinds) {
       Accumulator& s = total[k];
       s.n += a.n, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2, s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
       s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
+      s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
+      s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
     }
   }
   for (const auto& [k, s] : total) {
@@ -129,7 +171,20 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
     ks.rmse_rotation_deg = RadToDeg(std::sqrt(s.err_r2 / s.n));
     ks.predicted_rotation_deg = RadToDeg(std::sqrt(s.pred_r2 / s.n));
     ks.crlb_rotation_deg = RadToDeg(std::sqrt(s.crlb_r2 / s.n));
+    ks.median_translation_mm = Median(s.err_t) * 1e3;
+    ks.median_rotation_deg = RadToDeg(Median(s.err_r));
     res.kinds[k] = ks;
+  }
+  for (const auto& [k, b] : base) {
+    KindStatistics& ks = res.kinds[k];
+    ks.baseline_samples = static_cast<long>(b.err_t.size());
+    double t2 = 0, r2 = 0;
+    for (double v : b.err_t) t2 += v * v;
+    for (double v : b.err_r) r2 += v * v;
+    ks.baseline_rmse_translation_mm = std::sqrt(t2 / b.err_t.size()) * 1e3;
+    ks.baseline_rmse_rotation_deg = RadToDeg(std::sqrt(r2 / b.err_r.size()));
+    ks.baseline_median_translation_mm = Median(b.err_t) * 1e3;
+    ks.baseline_median_rotation_deg = RadToDeg(Median(b.err_r));
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "problems/simulator.h"
+#include "solver/baseline.h"
 
 namespace cellcal {
 
@@ -19,6 +20,8 @@ struct MonteCarloOptions {
   SimulationOverrides overrides;
   int threads = 0;    // trials run in parallel, one solver thread each (0 = all cores)
   bool progress = false;
+  bool baseline = false;  // also run the averaging baseline on each replica
+  BaselineOptions::Method baseline_method = BaselineOptions::Method::kPerMarker;
 };
 
 struct KindStatistics {
@@ -26,11 +29,17 @@ struct KindStatistics {
   double anees_per_dof = 0, anees_low = 0, anees_high = 0;  // mean NEES / 6 and the 95 % interval of that mean
   double rmse_translation_mm = 0, predicted_translation_mm = 0, crlb_translation_mm = 0;  // RMS of the error norm
   double rmse_rotation_deg = 0, predicted_rotation_deg = 0, crlb_rotation_deg = 0;
+  double median_translation_mm = 0, median_rotation_deg = 0;
+  // With the baseline: its errors on the same replicas (kind "object" is its fine, arm-camera pose; the coarse
+  // global-camera pose is the kind "object_global").
+  long baseline_samples = 0;
+  double baseline_rmse_translation_mm = 0, baseline_rmse_rotation_deg = 0;
+  double baseline_median_translation_mm = 0, baseline_median_rotation_deg = 0;
 };
 
 struct MonteCarloResult {
   std::string scenario;
-  int trials = 0, failed = 0;
+  int trials = 0, failed = 0, baseline_failed = 0;
   double seconds = 0;
   std::map<std::string, KindStatistics> kinds;  // "camera", "hand_eye", "object", "target"
 };
