@@ -220,3 +220,42 @@ TEST(Uncertainty, ResultCarriesCovarianceAndCompareReportsNees) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+TEST(BaselineCommand, WritesAResultThatCompareReads) {
+  TempDir tmp;
+  const std::string ds = tmp / "pc", out = tmp / "baseline.yaml";
+  ASSERT_EQ(RunCellcal("simulate --scenario=paper_cell --seed=2 --out=" + ds).exit_code, 0);
+  for (const std::string method : {"per_marker", "per_image"}) {
+    const auto r = RunCellcal("baseline --method=" + method + " --dataset=" + ds + " --out=" + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string text = test::ReadFile(out);
+    EXPECT_NE(text.find("global_objects:"), std::string::npos);
+    EXPECT_NE(text.find("translation_std_mm"), std::string::npos);
+    const auto cmp = RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + out);
+    ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+    std::set<std::string> kinds;
+    const auto parsed = nlohmann::json::parse(cmp.out);
+    for (const auto& f : parsed["frames"]) kinds.insert(f["kind"].get<std::string>());
+    EXPECT_EQ(kinds, (std::set<std::string>{"camera", "hand_eye", "target", "object"}));
+  }
+  EXPECT_EQ(RunCellcal("baseline --method=median --dataset=" + ds + " --out=" + out).exit_code, 2);
+  const std::string mc = tmp / "mc";
+  ASSERT_EQ(RunCellcal("simulate --scenario=multi_camera --seed=1 --out=" + mc).exit_code, 0);
+  EXPECT_EQ(RunCellcal("baseline --dataset=" + mc + " --out=" + out).exit_code, 3);
+}
+
+TEST(MonteCarloCommand, JsonWithBaseline) {
+  const auto r = RunCellcal("montecarlo --scenario=paper_cell --trials=4 --baseline --json --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"anees_per_dof", "anees_interval", "rmse_translation_mm", "crlb_translation_mm", "rmse_rotation_deg",
+                        "crlb_rotation_deg", "baseline_rmse_translation_mm", "ratio_translation"})
+    EXPECT_TRUE(j["kinds"]["object"].contains(k)) << k;
+  EXPECT_TRUE(j["kinds"].contains("object_global"));
+}
+
+}  // namespace
+}  // namespace cellcal
