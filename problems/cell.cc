@@ -72,6 +72,17 @@ std::string BoardFrameName(const std::string& board, int snapshot_id) {
   return "board/" + board + "@" + std::to_string(snapshot_id);
 }
 
+std::string MountFrameName(const Mount& m, const Dataset& d, int k) {
+  const Snapshot& s = d.snapshots[k];
+  switch (m.kind) {
+    case MountKind::kWorld: return "";
+    case MountKind::kFlange: return FlangeFrameName(s.id);
+    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
+    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
+  }
+  return "";
+}
+
 const Frame* FrameSet::Find(const std::string& name) const {
   for (const Frame& f : frames)
     if (f.name == name) return &f;

@@ -138,6 +138,9 @@ std::string ObjectFrameName(const std::string& object, const std::string& sessio
 std::string FlangeFrameName(int snapshot_id);
 std::string BoardFrameName(const std::string& board, int snapshot_id);
 
+// The frame a mount stands for at snapshot index k of `d`: "" (world), flange@ID, object/O@SESSION or board/B@ID.
+std::string MountFrameName(const Mount& m, const Dataset& d, int k);
+
 struct FrameSet {
   std::vector<Frame> frames;
   const Frame* Find(const std::string& name) const;

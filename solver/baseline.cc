@@ -49,6 +49,16 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
   auto is_object_marker = [&](int t) {
     return cell.targets[t].mount.kind == MountKind::kObject && cell.targets[t].mount_from_target.has_value();
   };
+  // All markers of each object seen in one image, their corners in the object frame through the CAD offsets.
+  auto by_object_of = [&](const ImageTargets& img) {
+    std::map<std::string, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_object;
+    for (const auto& [t, pts] : img.by_target) {
+      if (!is_object_marker(t)) continue;
+      auto& e = by_object[cell.targets[t].mount.name];
+      for (size_t i = 0; i < pts.first.size(); ++i) e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]), e.second.push_back(pts.second[i]);
+    }
+    return by_object;
+  };
   // camera_from_object measurements of one image: per marker, or one PnP over all markers of each object.
   auto object_poses = [&](const CameraIntrinsics& in, const ImageTargets& img) {
     std::vector<std::pair<std::string, Pose>> out_poses;  // object name -> camera_from_object
@@ -60,12 +70,7 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
         out_poses.emplace_back(cell.targets[t].mount.name, sols[0].first * cell.targets[t].mount_from_target->Inverse());
       }
     } else {
-      std::map<std::string, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_object;
-      for (const auto& [t, pts] : img.by_target) {
-        if (!is_object_marker(t)) continue;
-        auto& e = by_object[cell.targets[t].mount.name];
-        for (size_t i = 0; i < pts.first.size(); ++i) e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]), e.second.push_back(pts.second[i]);
-      }
+      const auto by_object = by_object_of(img);
       for (const auto& [o, pts] : by_object) {
         const auto sols = SolvePnp(in, pts.first, pts.second);
         if (!sols.empty()) out_poses.emplace_back(o, sols[0].first);
@@ -121,12 +126,7 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     std::map<std::string, std::pair<std::vector<Pose>, std::vector<Pose>>> chains;  // object@session -> (world_from_flange, camera_from_object)
     for (const auto& [key, img] : images) {
       if (key.second != static_cast<int>(c)) continue;
-      std::map<std::string, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_object;
-      for (const auto& [t, pts] : img.by_target) {
-        if (!is_object_marker(t)) continue;
-        auto& e = by_object[cell.targets[t].mount.name];
-        for (size_t i = 0; i < pts.first.size(); ++i) e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]), e.second.push_back(pts.second[i]);
-      }
+      const auto by_object = by_object_of(img);
       for (const auto& [o, pts] : by_object) {
         const auto sols = SolvePnp(cam.intrinsics, pts.first, pts.second);
         if (sols.empty()) continue;

@@ -35,31 +35,6 @@ class ProgressLine : public ceres::IterationCallback {
   int round_;
 };
 
-std::string MountFrame(const Mount& m, const Dataset& d, int k) {
-  const Snapshot& s = d.snapshots[k];
-  switch (m.kind) {
-    case MountKind::kWorld: return "";
-    case MountKind::kFlange: return FlangeFrameName(s.id);
-    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
-    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
-  }
-  return "";
-}
-
-ceres::CostFunction* MakeReprojection(int cam_blocks, int tgt_blocks, bool intrinsics, const CameraIntrinsics& in, double sigma,
-                                      std::vector<Eigen::Vector3d> pts, std::vector<Eigen::Vector2d> uv) {
-  if (intrinsics) {
-    if (cam_blocks == 1 && tgt_blocks == 1) return ReprojectionResidual<1, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    if (cam_blocks == 1 && tgt_blocks == 2) return ReprojectionResidual<1, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    if (cam_blocks == 2 && tgt_blocks == 1) return ReprojectionResidual<2, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    return ReprojectionResidual<2, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
-  }
-  if (cam_blocks == 1 && tgt_blocks == 1) return ReprojectionResidual<1, 1>::Create(in, sigma, std::move(pts), std::move(uv));
-  if (cam_blocks == 1 && tgt_blocks == 2) return ReprojectionResidual<1, 2>::Create(in, sigma, std::move(pts), std::move(uv));
-  if (cam_blocks == 2 && tgt_blocks == 1) return ReprojectionResidual<2, 1>::Create(in, sigma, std::move(pts), std::move(uv));
-  return ReprojectionResidual<2, 2>::Create(in, sigma, std::move(pts), std::move(uv));
-}
-
 FrameSet ToFrameSet(const std::vector<FrameInfo>& infos, const std::map<std::string, PoseBlock>& blocks) {
   FrameSet fs;
   for (const FrameInfo& f : infos) fs.frames.push_back({f.name, f.kind, f.parent, FromBlock(blocks.at(f.name).data())});

@@ -26,17 +26,6 @@ struct Measurement {
   double rms_px = 0;
 };
 
-std::string MountFrame(const Mount& m, const Dataset& d, int k) {
-  const Snapshot& s = d.snapshots[k];
-  switch (m.kind) {
-    case MountKind::kWorld: return "";
-    case MountKind::kFlange: return FlangeFrameName(s.id);
-    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
-    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
-  }
-  return "";
-}
-
 double ReprojectionRms(const CameraIntrinsics& in, const Pose& camera_from_group, const std::vector<Eigen::Vector3d>& obj,
                        const std::vector<Eigen::Vector2d>& img) {
   double sum = 0;
@@ -177,7 +166,7 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
     const Observation& o = d.observations[i];
     const Target& t = cell.targets[o.target];
     const bool known_offset = t.mount_from_target.has_value();
-    const std::string mount = MountFrame(t.mount, d, o.snapshot);
+    const std::string mount = MountFrameName(t.mount, d, o.snapshot);
     Group& g = groups[{o.snapshot, o.camera, known_offset ? "mount:" + t.mount.ToString() : "target:" + t.name}];
     g.mount = mount;
     g.target = known_offset ? "" : TargetFrameName(t.name);
@@ -197,7 +186,7 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
     Measurement m;
     m.snapshot = key.snapshot;
     m.camera = key.camera;
-    m.camera_mount = MountFrame(cam.mount, d, key.snapshot);
+    m.camera_mount = MountFrameName(cam.mount, d, key.snapshot);
     m.camera_frame = CameraFrameName(cam.name);
     m.group_mount = g.mount;
     m.group_target = g.target;

@@ -29,17 +29,6 @@ ceres::CostFunction* MakeReprojection(int cam_blocks, int tgt_blocks, bool intri
 
 }  // namespace
 
-std::string MountFrameName(const Mount& m, const Dataset& d, int k) {
-  const Snapshot& s = d.snapshots[k];
-  switch (m.kind) {
-    case MountKind::kWorld: return "";
-    case MountKind::kFlange: return FlangeFrameName(s.id);
-    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
-    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
-  }
-  return "";
-}
-
 IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in) {
   IntrinsicsBlock b{};
   b[0] = in.fx_px, b[1] = in.fy_px, b[2] = in.cx_px, b[3] = in.cy_px;

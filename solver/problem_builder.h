@@ -25,8 +25,6 @@ using IntrinsicsBlock = std::array<double, kIntrinsicsBlockSize>;
 IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in);
 CameraIntrinsics FromIntrinsicsBlock(const IntrinsicsBlock& b, CameraIntrinsics in);
 
-// The mount frame of `m` at snapshot index k: "" (world), flange@ID, object/O@S or board/B@ID.
-std::string MountFrameName(const Mount& m, const Dataset& d, int k);
 
 struct BuiltProblem {
   std::unique_ptr<ceres::Problem> problem;
