@@ -197,4 +197,22 @@ class IntrinsicsPriorResidual {
   double sigma_focal_, sigma_center_;
 };
 
+// Holds fx = ratio * fy on an intrinsics block (OpenCV's CALIB_FIX_ASPECT_RATIO): a stiff residual of 1e-3 px, stiff
+// enough to hold the ratio and soft enough to leave the common focal length observable to the eigenvalue test.
+class AspectRatioResidual {
+ public:
+  explicit AspectRatioResidual(double ratio) : ratio_(ratio) {}
+  template <typename T>
+  bool operator()(const T* in, T* r) const {
+    r[0] = (in[0] - T(ratio_) * in[1]) * T(1e3);
+    return true;
+  }
+  static ceres::CostFunction* Create(double ratio) {
+    return new ceres::AutoDiffCostFunction<AspectRatioResidual, 1, kIntrinsicsBlockSize>(new AspectRatioResidual(ratio));
+  }
+
+ private:
+  double ratio_;
+};
+
 }  // namespace cellcal

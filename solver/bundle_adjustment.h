@@ -21,6 +21,10 @@ struct SolveOptions {
   int max_rejection_rounds = 5;
   // Refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma (free without one).
   bool refine_intrinsics = false;
+  // With refine_intrinsics: entries of the 18-value intrinsics block held at their value (0-3: fx, fy, cx, cy;
+  // 4+i: distortion coefficient i), and fx / fy held at its initial ratio.
+  std::vector<int> held_intrinsics;
+  bool fix_aspect_ratio = false;
   int max_iterations = 200;
   int threads = 0;              // 0 = all cores
   bool progress = false;        // one line per iteration on stderr

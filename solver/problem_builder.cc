@@ -5,6 +5,8 @@
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 
+#include <algorithm>
+
 namespace cellcal {
 namespace {
 
@@ -53,10 +55,14 @@ BuiltProblem BuildProblem(const Dataset& d, const SolveOptions& opt, const std::
   if (opt.refine_intrinsics)
     for (size_t c = 0; c < cell.cameras.size(); ++c) {
       // Coefficients beyond the camera's model stay 0.
-      std::vector<int> held;
-      for (int i = 4 + static_cast<int>(cell.cameras[c].intrinsics.distortion.size()); i < kIntrinsicsBlockSize; ++i) held.push_back(i);
+      std::vector<int> held = opt.held_intrinsics;
+      for (int i = 4 + static_cast<int>(cell.cameras[c].intrinsics.distortion.size()); i < kIntrinsicsBlockSize; ++i)
+        if (std::find(held.begin(), held.end(), i) == held.end()) held.push_back(i);
       problem.AddParameterBlock((*intrinsics)[c].data(), kIntrinsicsBlockSize,
                                 held.empty() ? nullptr : new ceres::SubsetManifold(kIntrinsicsBlockSize, held));
+      if (opt.fix_aspect_ratio)
+        problem.AddResidualBlock(AspectRatioResidual::Create(cell.cameras[c].intrinsics.fx_px / cell.cameras[c].intrinsics.fy_px), nullptr,
+                                 (*intrinsics)[c].data());
       if (const auto& s = cell.cameras[c].intrinsics_sigma)
         problem.AddResidualBlock(IntrinsicsPriorResidual::Create(cell.cameras[c].intrinsics, s->focal_px, s->center_px, s->distortion),
                                  nullptr, (*intrinsics)[c].data());

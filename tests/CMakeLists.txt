@@ -34,3 +34,4 @@ target_link_libraries(montecarlo_test PRIVATE cellcal_solver GTest::gtest GTest:
 gtest_discover_tests(montecarlo_test TEST_FILTER "-Slow/*" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(montecarlo_test TEST_FILTER "Slow/*" TEST_PREFIX "slow." PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 cellcal_test(baseline_test)
+cellcal_test(intrinsics_test opencv_calib3d opencv_core)

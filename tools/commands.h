@@ -28,5 +28,6 @@ int RunSolve();
 int RunCompare();
 int RunMonteCarloCommand();
 int RunBaselineCommand();
+int RunIntrinsics();
 
 }  // namespace cellcal

@@ -28,6 +28,13 @@ DECLARE_string(point_in_object);
 DECLARE_int32(trials);
 DECLARE_string(method);
 DECLARE_bool(baseline);
+DECLARE_string(images);
+DECLARE_string(target);
+DECLARE_string(ros_out);
+DECLARE_int32(distortion);
+DECLARE_bool(fix_aspect_ratio);
+DECLARE_bool(fix_principal_point);
+DECLARE_bool(zero_tangent);
 DECLARE_string(truth);
 DECLARE_string(result);
 

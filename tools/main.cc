@@ -36,6 +36,13 @@ DEFINE_bool(covariance, true, "compute the covariance of every estimated frame a
 DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and uncertainty are reported");
 DEFINE_int32(trials, 200, "number of simulated replicas");
 DEFINE_string(method, "per_marker", "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object in an image)");
+DEFINE_string(images, "", "a directory of images, or a glob pattern (quote it)");
+DEFINE_string(target, "", "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
+DEFINE_string(ros_out, "", "ROS camera_info YAML to write as well (default: OUT with _camera_info.yaml)");
+DEFINE_int32(distortion, 5, "number of distortion coefficients: 4, 5, 8, 12 or 14 (cv::projectPoints order)");
+DEFINE_bool(fix_aspect_ratio, false, "hold fx / fy (OpenCV CALIB_FIX_ASPECT_RATIO)");
+DEFINE_bool(fix_principal_point, false, "hold cx, cy at the image centre");
+DEFINE_bool(zero_tangent, false, "hold the tangential distortion p1, p2 at 0");
 DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
@@ -63,6 +70,10 @@ const std::vector<Command>& Commands() {
        RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
+      {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
+       "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] [--fix_aspect_ratio]\n"
+       "                   [--fix_principal_point] [--zero_tangent] [--json]",
+       {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point", "zero_tangent", "json"}, RunIntrinsics},
       {"baseline", "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",
        "cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]", {"dataset", "out", "method"}, RunBaselineCommand},
       {"montecarlo", "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",

@@ -1,0 +1,165 @@
+// Implementation of target detection and target specs (see detection.h).
+#include "io/detection.h"
+
+#include <glob.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/errors.h"
+#include "io/text_format.h"
+
+namespace cellcal {
+namespace {
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t p = s.find(sep, start);
+    out.push_back(s.substr(start, p == std::string::npos ? std::string::npos : p - start));
+    if (p == std::string::npos) break;
+    start = p + 1;
+  }
+  return out;
+}
+
+bool ParseSize(const std::string& s, int* a, int* b) {
+  const auto parts = Split(s, 'x');
+  if (parts.size() != 2) return false;
+  const auto x = ParseInt(parts[0]), y = ParseInt(parts[1]);
+  if (!x || !y || *x < 2 || *y < 2 || *x > 1000 || *y > 1000) return false;
+  *a = static_cast<int>(*x), *b = static_cast<int>(*y);
+  return true;
+}
+
+int DictionaryId(const std::string& name) {
+  const auto& names = DictionaryNames();
+  // OpenCV's enum follows the order of its documentation, which DictionaryNames() keeps.
+  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+}  // namespace
+
+TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag) {
+  const auto p = Split(spec, ':');
+  auto fail = [&](const std::string& why) {
+    throw InputError(flag + "=" + spec + ": " + why +
+                     " (expected chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY)");
+  };
+  TargetGeometry g;
+  if (p.empty()) fail("empty");
+  auto length = [&](const std::string& s) {
+    const auto v = ParseDouble(s);
+    if (!v || !(*v > 0) || !std::isfinite(*v)) fail("'" + s + "' is not a positive length in metres");
+    return *v;
+  };
+  if (p[0] == "chessboard") {
+    if (p.size() != 3) fail("a chessboard has 3 fields");
+    g.kind = TargetKind::kChessboard;
+    if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not COLSxROWS inner corners");
+    g.square_m = length(p[2]);
+  } else if (p[0] == "charuco") {
+    if (p.size() != 5) fail("a ChArUco board has 5 fields");
+    g.kind = TargetKind::kCharuco;
+    if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not SQUARES_XxSQUARES_Y");
+    g.square_m = length(p[2]);
+    g.marker_side_m = length(p[3]);
+    if (g.marker_side_m >= g.square_m) fail("the marker must be smaller than the square");
+    g.dictionary = p[4];
+    if (!DictionarySize(g.dictionary)) fail("unknown dictionary '" + g.dictionary + "'");
+    if (static_cast<int>(g.MarkerIds().size()) > *DictionarySize(g.dictionary)) fail("the board needs more markers than " + g.dictionary + " has");
+  } else {
+    fail("unknown target kind '" + p[0] + "'");
+  }
+  return g;
+}
+
+std::vector<std::string> ListImages(const std::string& arg, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  auto is_image = [](const fs::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), ::tolower);
+    return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff";
+  };
+  if (fs::is_directory(arg)) {
+    for (const auto& e : fs::directory_iterator(arg))
+      if (e.is_regular_file() && is_image(e.path())) out.push_back(e.path().string());
+  } else {
+    glob_t g;
+    if (::glob(arg.c_str(), 0, nullptr, &g) == 0)
+      for (size_t i = 0; i < g.gl_pathc; ++i)
+        if (is_image(g.gl_pathv[i])) out.push_back(g.gl_pathv[i]);
+    ::globfree(&g);
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw InputError(flag + "=" + arg + ": no image files (.png, .jpg, .jpeg, .bmp, .tif) found there");
+  return out;
+}
+
+std::optional<Detection> DetectTarget(const std::string& path, const TargetGeometry& target, int* width, int* height, std::string* error) {
+  cv::Mat image;
+  try {
+    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    *error = "unreadable image: " + std::string(e.msg);
+    return std::nullopt;
+  }
+  if (image.empty()) {
+    *error = "unreadable image (not an image file, or corrupt)";
+    return std::nullopt;
+  }
+  *width = image.cols, *height = image.rows;
+  Detection d;
+  if (target.kind == TargetKind::kChessboard) {
+    std::vector<cv::Point2f> corners;
+    if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners,
+                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+      *error = "chessboard not found";
+      return std::nullopt;
+    }
+    // As OpenCV's calibration sample (whose published calibrations we reproduce): a half window of 11 px; only on
+    // boards whose corners are closer than 12 px does it shrink, so as not to reach past the next corner.
+    double spacing = 1e9;
+    for (int r = 0; r < target.rows; ++r)
+      for (int c = 0; c + 1 < target.cols; ++c) spacing = std::min(spacing, (double)cv::norm(corners[r * target.cols + c] - corners[r * target.cols + c + 1]));
+    const int half = spacing >= 12 ? 11 : std::max(2, static_cast<int>(spacing / 2) - 1);
+    cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
+    for (size_t i = 0; i < corners.size(); ++i) d.ids.push_back(static_cast<int>(i)), d.pixels.emplace_back(corners[i].x, corners[i].y);
+    return d;
+  }
+  if (target.kind == TargetKind::kCharuco) {
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryId(target.dictionary));
+    auto board = cv::aruco::CharucoBoard::create(target.cols, target.rows, static_cast<float>(target.square_m),
+                                                 static_cast<float>(target.marker_side_m), dict);
+    std::vector<std::vector<cv::Point2f>> marker_corners;
+    std::vector<int> marker_ids;
+    cv::aruco::detectMarkers(image, dict, marker_corners, marker_ids, cv::aruco::DetectorParameters::create());
+    if (marker_ids.empty()) {
+      *error = "no ChArUco marker found";
+      return std::nullopt;
+    }
+    std::vector<cv::Point2f> corners;
+    std::vector<int> ids;
+    cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, image, board, corners, ids);
+    if (ids.size() < 6) {
+      *error = "fewer than 6 ChArUco corners found";
+      return std::nullopt;
+    }
+    for (size_t i = 0; i < ids.size(); ++i) d.ids.push_back(ids[i]), d.pixels.emplace_back(corners[i].x, corners[i].y);
+    return d;
+  }
+  *error = std::string("detection of ") + TargetKindName(target.kind) + " targets is not supported here";
+  return std::nullopt;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,134 @@
+// Implementation of the intrinsic calibration (see intrinsic_calibration.h): the views become a dataset (the
+// camera defines world, the board is a free board with one pose per image) solved with the intrinsics refined.
+#include "solver/intrinsic_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <opencv2/calib3d.hpp>
+
+#include "problems/cell.h"
+#include "solver/bundle_adjustment.h"
+#include "solver/covariance.h"
+
+namespace cellcal {
+namespace {
+const char* kNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"};
+}
+
+std::string IntrinsicsOptions::Check() const {
+  if (!IsValidDistortionCount(distortion_coefficients) || distortion_coefficients == 0)
+    return "the distortion model needs 4, 5, 8, 12 or 14 coefficients";
+  if (!(outlier_image_factor > 1)) return "outlier_image_factor must exceed 1";
+  return "";
+}
+
+double IntrinsicsResult::Sigma(const std::string& p) const {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == p) return sigma[i];
+  return 0;
+}
+
+IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, const TargetGeometry& target, int width, int height,
+                                     const IntrinsicsOptions& opt) {
+  if (const std::string e = opt.Check(); !e.empty()) throw std::invalid_argument(e);
+  if (views.size() < 3) throw std::invalid_argument("intrinsic calibration needs at least 3 views of the target, got " + std::to_string(views.size()));
+  std::map<int, Eigen::Vector3d> points;
+  for (const auto& p : target.Points()) points[p.id] = p.position_m;
+  // 1. Zhang's method through OpenCV, with the same model and constraints.
+  std::vector<std::vector<cv::Point3f>> op;
+  std::vector<std::vector<cv::Point2f>> ip;
+  for (const CalibrationView& v : views) {
+    std::vector<cv::Point3f> o;
+    std::vector<cv::Point2f> i;
+    for (size_t k = 0; k < v.ids.size(); ++k) {
+      const Eigen::Vector3d& p = points.at(v.ids[k]);
+      o.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      i.emplace_back(static_cast<float>(v.pixels[k].x()), static_cast<float>(v.pixels[k].y()));
+    }
+    op.push_back(o), ip.push_back(i);
+  }
+  int flags = 0;
+  if (opt.fix_aspect_ratio) flags |= cv::CALIB_FIX_ASPECT_RATIO;
+  if (opt.fix_principal_point) flags |= cv::CALIB_FIX_PRINCIPAL_POINT;
+  if (opt.zero_tangential) flags |= cv::CALIB_ZERO_TANGENT_DIST;
+  if (opt.distortion_coefficients == 4) flags |= cv::CALIB_FIX_K3;
+  if (opt.distortion_coefficients >= 8) flags |= cv::CALIB_RATIONAL_MODEL;
+  if (opt.distortion_coefficients >= 12) flags |= cv::CALIB_THIN_PRISM_MODEL;
+  if (opt.distortion_coefficients == 14) flags |= cv::CALIB_TILTED_MODEL;
+  cv::Mat k = cv::Mat::eye(3, 3, CV_64F), dist;
+  std::vector<cv::Mat> rvecs, tvecs;
+  IntrinsicsResult res;
+  try {
+    res.opencv_rms_px = cv::calibrateCamera(op, ip, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(std::string("OpenCV's calibrateCamera failed on these views: ") + e.msg);
+  }
+  CameraIntrinsics init;
+  init.width_px = width, init.height_px = height;
+  init.fx_px = k.at<double>(0, 0), init.fy_px = k.at<double>(1, 1), init.cx_px = k.at<double>(0, 2), init.cy_px = k.at<double>(1, 2);
+  dist = dist.reshape(1, 1);
+  for (int i = 0; i < opt.distortion_coefficients; ++i) init.distortion.push_back(i < dist.cols ? dist.at<double>(0, i) : 0.0);
+  res.opencv = init;
+
+  // 2. The same views as a dataset: the camera is world, the board a free board with a pose per image.
+  Dataset d;
+  Camera cam;
+  cam.name = "camera";
+  cam.intrinsics = init;
+  cam.pixel_noise_px = std::max(res.opencv_rms_px, 0.05);
+  cam.fixed = true;
+  cam.mount_from_camera = Pose::Identity();
+  d.cell.cameras.push_back(cam);
+  Target t;
+  t.name = "board";
+  t.geometry = target;
+  t.mount = Mount{MountKind::kBoard, "board"};
+  t.prior = OffsetPrior::kFixed;
+  t.mount_from_target = Pose::Identity();
+  d.cell.targets.push_back(t);
+  d.cell.boards = {"board"};
+  d.cell.sessions = {"default"};
+  for (size_t v = 0; v < views.size(); ++v) {
+    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt});
+    for (size_t q = 0; q < views[v].ids.size(); ++q)
+      d.observations.push_back({static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
+  }
+  SolveOptions so;
+  so.refine_intrinsics = true;
+  so.outlier_sigma = 0;  // a calibration keeps every corner; images that stand out are named instead
+  so.fix_aspect_ratio = opt.fix_aspect_ratio;
+  if (opt.fix_principal_point) so.held_intrinsics.insert(so.held_intrinsics.end(), {2, 3});
+  if (opt.zero_tangential) so.held_intrinsics.insert(so.held_intrinsics.end(), {6, 7});
+  const SolveResult r = SolveBundleAdjustment(d, so);
+  if (!r.usable) throw std::invalid_argument("the refinement found no usable solution: " + r.termination);
+  res.intrinsics = r.intrinsics.at("camera");
+  res.rms_px = r.overall.rms_px;
+  res.sigma0 = r.sigma0;
+  for (const auto& [id, s] : r.per_snapshot) res.per_image_rms_px.emplace_back(views[id].name, s.rms_px);
+  std::vector<double> rms;
+  for (const auto& e : res.per_image_rms_px) rms.push_back(e.second);
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  const double median = rms[rms.size() / 2];
+  for (const auto& e : res.per_image_rms_px)
+    if (e.second > opt.outlier_image_factor * median) res.outlier_images.push_back(e.first);
+  // 3. Covariance of the free intrinsics (the tangent of the intrinsics block: its free entries in order).
+  CovarianceOptions copt;
+  copt.per_snapshot = false;
+  const CovarianceReport cov = ComputeCovariance(d, r, so, copt);
+  if (!cov.observable) throw std::invalid_argument("the intrinsics are not determined by these views: " + cov.unobservable[0]);
+  std::vector<int> free;
+  for (int i = 0; i < 4 + opt.distortion_coefficients; ++i)
+    if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end()) free.push_back(i);
+  const int off = cov.static_offset.at("intrinsics/camera");
+  res.covariance = cov.static_covariance.block(off, off, free.size(), free.size());
+  for (size_t i = 0; i < free.size(); ++i) {
+    res.names.push_back(kNames[free[i]]);
+    res.sigma.push_back(std::sqrt(res.covariance(i, i)));
+  }
+  return res;
+}
+
+}  // namespace cellcal
