@@ -10,6 +10,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "io/detection.h"
+#include "io/intrinsics_io.h"
 #include "io/errors.h"
 #include "test_util.h"
 
@@ -172,6 +173,26 @@ TEST(BadInput, IsRefusedWithTheReason) {
   EXPECT_NE(r.err.find("broken.png"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "cam.yml"));
   EXPECT_EQ(test::RunCellcal("intrinsics --images=" + tmp.path() + " --target=chessboard:9x6 --out=" + (tmp / "cam.yml")).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+TEST(Command, WritesOpenCvAndRosFilesThatReadBack) {
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  test::TempDir tmp;
+  const std::string out = tmp / "left.yml";
+  const auto r = test::RunCellcal("intrinsics '--images=" + kReal + "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CameraIntrinsics cv_file = ReadIntrinsicsFile(out, IntrinsicsFormat::kAuto, out);
+  const CameraIntrinsics ros_file = ReadIntrinsicsFile(tmp / "left_camera_info.yaml", IntrinsicsFormat::kAuto, "ros");
+  EXPECT_NEAR(cv_file.fx_px, 535.91573, 0.5);
+  EXPECT_NEAR(ros_file.fx_px, cv_file.fx_px, 1e-9);
+  EXPECT_EQ(ros_file.distortion.size(), 5u);
+  EXPECT_NE(r.out.find("outlier image"), std::string::npos) << "per-image RMS report expected";
 }
 
 }  // namespace
