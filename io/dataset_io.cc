@@ -304,7 +304,7 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
   const YamlField root = YamlField::Load(path, path);
   Errors errors;
   Cell cell;
-  root.CheckKeys({"format", "sessions", "objects", "boards", "robot", "cameras", "targets", "files"});
+  root.CheckKeys({"format", "sessions", "objects", "boards", "robot", "cameras", "targets", "files", "images"});
   const YamlField ver = root.Get("format");
   cell.format_version = ver.AsInt();
   if (cell.format_version != kFormatVersion)
@@ -742,14 +742,63 @@ std::string TruthYamlText(const Truth& t, const std::string& kind) {
   return o.str();
 }
 
-Dataset ReadDataset(const std::string& dir) {
+Dataset ReadDataset(const std::string& dir, bool with_observations) {
   if (!fs::is_directory(dir)) throw InputError(dir, 0, "", "not a directory (expected a dataset directory holding cell.yaml)");
   Dataset d;
   CellFiles files;
   d.cell = ReadCell(dir, &files);
   d.snapshots = ReadSnapshots((fs::path(dir) / files.snapshots).string(), d.cell);
-  d.observations = ReadObservations((fs::path(dir) / files.observations).string(), d);
+  if (with_observations) d.observations = ReadObservations((fs::path(dir) / files.observations).string(), d);
   return d;
+}
+
+std::string ObservationsPath(const std::string& dir) {
+  CellFiles files;
+  const YamlField root = YamlField::Load((fs::path(dir) / "cell.yaml").string(), (fs::path(dir) / "cell.yaml").string());
+  if (auto f = root.Find("files"))
+    if (auto o = f->Find("observations")) files.observations = o->AsString();
+  return (fs::path(dir) / files.observations).string();
+}
+
+std::vector<ImageEntry> ReadImageManifest(const std::string& dir, const Dataset& d) {
+  const std::string cell_path = (fs::path(dir) / "cell.yaml").string();
+  const YamlField root = YamlField::Load(cell_path, cell_path);
+  const auto images = root.Find("images");
+  if (!images) throw InputError(cell_path, root.line(), "images", "missing field (an image manifest: {manifest: FILE} or {pattern: P, camera: NAME})");
+  images->CheckKeys({"manifest", "pattern", "camera"});
+  std::vector<ImageEntry> out;
+  auto resolve = [&](const std::string& f) { return fs::path(f).is_absolute() ? f : (fs::path(dir) / f).string(); };
+  Errors errors;
+  if (images->Has("pattern")) {
+    const YamlField pf = images->Get("pattern");
+    const std::string pattern = pf.AsString();
+    if (pattern.find("{snapshot}") == std::string::npos) pf.Fail("expected a file name pattern containing {snapshot}");
+    const YamlField cf = images->Get("camera");
+    const int camera = d.cell.CameraIndex(cf.AsString());
+    if (camera < 0) cf.Fail("unknown camera '" + cf.AsString() + "'");
+    for (size_t k = 0; k < d.snapshots.size(); ++k) {
+      std::string f = pattern;
+      f.replace(f.find("{snapshot}"), 10, std::to_string(d.snapshots[k].id));
+      out.push_back({static_cast<int>(k), camera, resolve(f)});
+    }
+  } else {
+    const YamlField mf = images->Get("manifest");
+    const CsvFile file = LoadText(resolve(mf.AsString()));
+    std::set<std::pair<int, int>> seen;
+    ForEachRow(file, {"snapshot", "camera", "file"}, &errors, [&](int line, const std::vector<std::string_view>& f) {
+      const auto id = ParseInt(f[0]);
+      const int k = id ? d.SnapshotIndex(static_cast<int>(*id)) : -1;
+      if (k < 0) throw InputError(file.name, line, "column snapshot", "unknown snapshot '" + std::string(f[0]) + "' (not in the snapshots file)");
+      const int c = d.cell.CameraIndex(std::string(f[1]));
+      if (c < 0) throw InputError(file.name, line, "column camera", "unknown camera '" + std::string(f[1]) + "'");
+      if (!seen.insert({k, c}).second) throw InputError(file.name, line, "", "a second image for this snapshot and camera");
+      out.push_back({k, c, resolve(std::string(f[2]))});
+    });
+  }
+  for (const ImageEntry& e : out)
+    if (!fs::exists(e.path)) errors.Add(InputError::Format(e.path, 0, "", "image file does not exist (named by the image manifest of " + cell_path + ")"));
+  errors.ThrowIfAny();
+  return out;
 }
 
 Truth ReadTruth(const std::string& path) {

@@ -11,8 +11,22 @@ namespace cellcal {
 
 constexpr int kFormatVersion = 1;
 
-// Reads DIR/cell.yaml and the files it names. Throws InputError or InputErrors.
-Dataset ReadDataset(const std::string& dir);
+// Reads DIR/cell.yaml and the files it names (without observations.csv when `with_observations` is false, for
+// `cellcal detect`, which writes it). Throws InputError or InputErrors.
+Dataset ReadDataset(const std::string& dir, bool with_observations = true);
+// Where the dataset keeps its observations (cell.yaml files.observations, default observations.csv).
+std::string ObservationsPath(const std::string& dir);
+
+// One image of the dataset: which snapshot and camera it belongs to.
+struct ImageEntry {
+  int snapshot = 0;  // index into Dataset::snapshots
+  int camera = 0;
+  std::string path;
+};
+// The images named by cell.yaml `images`: {manifest: FILE} (CSV snapshot,camera,file) or {pattern: P, camera:
+// NAME} (P contains {snapshot}, replaced by each snapshot id). Paths are relative to the dataset directory unless
+// absolute. Throws InputError(s) for unknown snapshots or cameras, duplicates and missing files.
+std::vector<ImageEntry> ReadImageManifest(const std::string& dir, const Dataset& dataset);
 // Reads a truth or result file (same schema): frame names, kinds and poses are checked.
 Truth ReadTruth(const std::string& path);
 

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <tuple>
 
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
@@ -44,6 +46,21 @@ int DictionaryId(const std::string& name) {
   const auto& names = DictionaryNames();
   // OpenCV's enum follows the order of its documentation, which DictionaryNames() keeps.
   return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+std::vector<cv::Point2f> FindChessboard(const cv::Mat& image, const TargetGeometry& target) {
+  std::vector<cv::Point2f> corners;
+  if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+    return {};
+  double spacing = 1e9;
+  for (int r = 0; r < target.rows; ++r)
+    for (int c = 0; c + 1 < target.cols; ++c) spacing = std::min(spacing, (double)cv::norm(corners[r * target.cols + c] - corners[r * target.cols + c + 1]));
+  const int half = spacing >= 12 ? 11 : std::max(2, static_cast<int>(spacing / 2) - 1);
+  cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
+  // A chessboard is symmetric under a half turn: take the order whose first row runs left to right in the image,
+  // so that the same board gets the same corner ids in every view (views rolled by more than 90 degrees excepted).
+  if (corners[target.cols - 1].x < corners[0].x) std::reverse(corners.begin(), corners.end());
+  return corners;
 }
 
 }  // namespace
@@ -120,20 +137,11 @@ std::optional<Detection> DetectTarget(const std::string& path, const TargetGeome
   *width = image.cols, *height = image.rows;
   Detection d;
   if (target.kind == TargetKind::kChessboard) {
-    std::vector<cv::Point2f> corners;
-    if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners,
-                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    const std::vector<cv::Point2f> corners = FindChessboard(image, target);
+    if (corners.empty()) {
       *error = "chessboard not found";
       return std::nullopt;
     }
-    // As OpenCV's calibration sample (whose published calibrations we reproduce): a half window of 11 px; only on
-    // boards whose corners are closer than 12 px does it shrink, so as not to reach past the next corner.
-    double spacing = 1e9;
-    for (int r = 0; r < target.rows; ++r)
-      for (int c = 0; c + 1 < target.cols; ++c) spacing = std::min(spacing, (double)cv::norm(corners[r * target.cols + c] - corners[r * target.cols + c + 1]));
-    const int half = spacing >= 12 ? 11 : std::max(2, static_cast<int>(spacing / 2) - 1);
-    cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
     for (size_t i = 0; i < corners.size(); ++i) d.ids.push_back(static_cast<int>(i)), d.pixels.emplace_back(corners[i].x, corners[i].y);
     return d;
   }
@@ -160,6 +168,94 @@ std::optional<Detection> DetectTarget(const std::string& path, const TargetGeome
   }
   *error = std::string("detection of ") + TargetKindName(target.kind) + " targets is not supported here";
   return std::nullopt;
+}
+
+bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int camera, ImageDetections* out, std::string* error) {
+  cv::Mat image;
+  try {
+    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    *error = "unreadable image: " + std::string(e.msg);
+    return false;
+  }
+  if (image.empty()) {
+    *error = "unreadable image (not an image file, or corrupt)";
+    return false;
+  }
+  out->width = image.cols, out->height = image.rows;
+  auto add = [&](int target, int point, const cv::Point2f& p) {
+    out->observations.push_back({snapshot, camera, target, point, static_cast<double>(p.x), static_cast<double>(p.y)});
+  };
+  // Markers, once per dictionary.
+  std::set<std::string> dictionaries;
+  for (const Target& t : cell.targets)
+    if (!t.geometry.dictionary.empty()) dictionaries.insert(t.geometry.dictionary);
+  for (const std::string& dict_name : dictionaries) {
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryId(dict_name));
+    auto params = cv::aruco::DetectorParameters::create();
+    params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(image, dict, corners, ids, params);
+    for (auto& c : corners) {
+      // OpenCV 4.6's SUBPIX window is fixed in pixels and spills past a bit cell on small markers: scale it.
+      const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) + cv::norm(c[3] - c[0]));
+      const int half = std::max(1, std::min(5, static_cast<int>(side / 16)));
+      cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+    }
+    std::vector<bool> used(ids.size(), false);
+    for (size_t ti = 0; ti < cell.targets.size(); ++ti) {
+      const TargetGeometry& g = cell.targets[ti].geometry;
+      if (g.dictionary != dict_name) continue;
+      const int t = static_cast<int>(ti);
+      if (g.kind == TargetKind::kMarker || g.kind == TargetKind::kArucoGrid) {
+        const int n = g.kind == TargetKind::kMarker ? 1 : g.cols * g.rows;
+        for (size_t i = 0; i < ids.size(); ++i) {
+          const int m = ids[i] - g.marker_id;
+          if (m < 0 || m >= n) continue;
+          used[i] = true;
+          for (int c = 0; c < 4; ++c) add(t, 4 * m + c, corners[i][c]);
+        }
+      } else if (g.kind == TargetKind::kCharuco) {
+        std::vector<std::vector<cv::Point2f>> mine;
+        std::vector<int> mine_ids;
+        const int n = static_cast<int>(g.MarkerIds().size());
+        for (size_t i = 0; i < ids.size(); ++i) {
+          const int m = ids[i] - g.marker_id;
+          if (m < 0 || m >= n) continue;
+          used[i] = true;
+          mine.push_back(corners[i]), mine_ids.push_back(m);
+        }
+        if (mine.empty()) continue;
+        auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m), static_cast<float>(g.marker_side_m), dict);
+        std::vector<cv::Point2f> cc;
+        std::vector<int> cids;
+        cv::aruco::interpolateCornersCharuco(mine, mine_ids, image, board, cc, cids);
+        if (cids.size() < 6) continue;
+        std::vector<std::pair<int, cv::Point2f>> sorted;
+        for (size_t i = 0; i < cids.size(); ++i) sorted.emplace_back(cids[i], cc[i]);
+        std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& [id, p] : sorted) add(t, id, p);
+      }
+    }
+    for (bool u : used) out->unconfigured_markers += !u;
+  }
+  for (size_t ti = 0; ti < cell.targets.size(); ++ti) {
+    const TargetGeometry& g = cell.targets[ti].geometry;
+    const int t = static_cast<int>(ti);
+    if (g.kind == TargetKind::kChessboard) {
+      const auto c = FindChessboard(image, g);
+      for (size_t i = 0; i < c.size(); ++i) add(t, static_cast<int>(i), c[i]);
+    } else if (g.kind == TargetKind::kCircleGrid || g.kind == TargetKind::kAsymmetricCircleGrid) {
+      std::vector<cv::Point2f> c;
+      if (cv::findCirclesGrid(image, cv::Size(g.cols, g.rows), c,
+                              g.kind == TargetKind::kCircleGrid ? cv::CALIB_CB_SYMMETRIC_GRID : cv::CALIB_CB_ASYMMETRIC_GRID))
+        for (size_t i = 0; i < c.size(); ++i) add(t, static_cast<int>(i), c[i]);
+    }
+  }
+  std::sort(out->observations.begin(), out->observations.end(),
+            [](const Observation& a, const Observation& b) { return std::tie(a.target, a.point) < std::tie(b.target, b.point); });
+  return true;
 }
 
 }  // namespace cellcal

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "problems/cell.h"
 #include "problems/targets.h"
 
 namespace cellcal {
@@ -28,6 +29,18 @@ struct Detection {
 // board with at least 6 corners).
 std::optional<Detection> DetectTarget(const std::string& image_path, const TargetGeometry& target, int* width, int* height,
                                       std::string* error);
+
+// Every configured target of `cell` found in one image, as observations of camera `camera` at snapshot index
+// `snapshot`, ordered by target and point. ArUco / AprilTag markers of every dictionary the targets use are found
+// once per dictionary (corners refined with a window scaled to the marker's size); marker grids take their
+// markers' corners, ChArUco boards interpolate their corners; chessboards and circle grids are found whole.
+// Marker ids no target carries are counted in `unconfigured`. Returns false (with `error`) for an unreadable image.
+struct ImageDetections {
+  std::vector<Observation> observations;
+  int unconfigured_markers = 0;
+  int width = 0, height = 0;
+};
+bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int camera, ImageDetections* out, std::string* error);
 
 // Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern.
 // Throws InputError naming `flag` when nothing matches.

@@ -186,7 +186,9 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   Eigen::VectorXd dinv = Eigen::VectorXd::Zero(ns);
   for (int i = 0; i < ns; ++i) dinv[i] = S(i, i) > 0 ? 1.0 / std::sqrt(S(i, i)) : 0.0;
   const Eigen::MatrixXd Ss = dinv.asDiagonal() * S * dinv.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ss);
+  // No static block (every one held, e.g. a fixed camera looking at free boards): only per-snapshot blocks remain.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  if (ns > 0) es.compute(Ss);
   const double lmax = ns > 0 ? std::max(es.eigenvalues().maxCoeff(), 1e-300) : 1.0;
   for (int i = 0; i < ns; ++i) {
     const bool zero_diag = S(i, i) <= 0;
@@ -225,8 +227,9 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
     return report;
   }
   // Covariance of the static blocks, then of the per-snapshot ones: C^-1 + C^-1 B^T Sigma B C^-1.
-  Eigen::MatrixXd sigma = dinv.asDiagonal() * (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *
-                          dinv.asDiagonal();
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(ns, ns);
+  if (ns > 0)
+    sigma = dinv.asDiagonal() * (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) * dinv.asDiagonal();
   sigma *= variance_factor;
   // Ceres' quaternion tangent is half the rotation vector: rotation rows and columns times 2.
   Eigen::VectorXd to_rad = Eigen::VectorXd::Ones(ns);

@@ -366,8 +366,13 @@ std::vector<FrameInfo> UnknownFrames(const Dataset& d) {
   for (const Camera& c : cell.cameras)
     out.push_back({CameraFrameName(c.name), c.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera,
                    c.mount.ToString(), c.fixed, false});
-  for (const Target& t : cell.targets)
-    out.push_back({TargetFrameName(t.name), FrameKind::kTarget, t.mount.ToString(), t.prior == OffsetPrior::kFixed, false});
+  // A target nothing observes has nothing to estimate: it is left out (cellcal validate warns about it).
+  std::vector<bool> observed(cell.targets.size(), false);
+  for (const Observation& o : d.observations) observed[o.target] = true;
+  for (size_t t = 0; t < cell.targets.size(); ++t)
+    if (observed[t])
+      out.push_back({TargetFrameName(cell.targets[t].name), FrameKind::kTarget, cell.targets[t].mount.ToString(),
+                     cell.targets[t].prior == OffsetPrior::kFixed, false});
   std::set<std::string> objects, boards;
   std::set<int> flanges;
   for (const Observation& o : d.observations) {

@@ -136,7 +136,7 @@ BuiltProblem BuildProblem(const Dataset& d, const SolveOptions& opt, const std::
     }
   // Marker offsets from CAD, within the placement tolerance.
   for (const Target& t : cell.targets)
-    if (t.prior == OffsetPrior::kPrior)
+    if (t.prior == OffsetPrior::kPrior && blocks->count(TargetFrameName(t.name)))  // unobserved targets are not estimated
       problem.AddResidualBlock(PosePriorResidual::Create(*t.mount_from_target, std::max(t.prior_sigma_translation_m, kMinSigma),
                                                          std::max(t.prior_sigma_rotation_rad, kMinSigma)),
                                nullptr, blocks->at(TargetFrameName(t.name)).data());

@@ -255,3 +255,21 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// A configured marker that no image shows is left out, not a reason to refuse the cell.
+TEST(Unobserved, TargetWithCadPriorThatNoImageShows) {
+  Simulation sim = Simulate("paper_cell", 1, {});
+  Target extra = sim.dataset.cell.targets[0];
+  extra.name = "box_m_hidden";
+  extra.geometry.marker_id = 99;
+  sim.dataset.cell.targets.push_back(extra);
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  EXPECT_TRUE(r.usable);
+  EXPECT_EQ(r.frames.Find("target/box_m_hidden"), nullptr);
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -29,5 +29,6 @@ int RunCompare();
 int RunMonteCarloCommand();
 int RunBaselineCommand();
 int RunIntrinsics();
+int RunDetect();
 
 }  // namespace cellcal

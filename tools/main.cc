@@ -70,6 +70,8 @@ const std::vector<Command>& Commands() {
        RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
+      {"detect", "find every configured target in the dataset's images and write its observations file",
+       "cellcal detect --dataset=DIR [--threads=N] [--quiet]", {"dataset", "threads", "quiet"}, RunDetect},
       {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
        "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] [--fix_aspect_ratio]\n"
        "                   [--fix_principal_point] [--zero_tangent] [--json]",

@@ -1,0 +1,81 @@
+// `cellcal detect --dataset=DIR`: finds every configured target in every image of the dataset's image manifest
+// (in parallel over cores, with a progress line on a terminal) and writes the observations file; images that
+// fail are named, marker ids no target carries are counted.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "io/dataset_io.h"
+#include "io/detection.h"
+#include "io/errors.h"
+#include "io/result_io.h"
+#include "tools/commands.h"
+#include "tools/flags.h"
+
+namespace cellcal {
+
+int RunDetect() {
+  if (FLAGS_dataset.empty()) {
+    std::cerr << "error: --dataset: missing (usage: cellcal detect --dataset=DIR)\n";
+    return kExitBadInput;
+  }
+  Dataset d = ReadDataset(FLAGS_dataset, /*with_observations=*/false);
+  const std::vector<ImageEntry> images = ReadImageManifest(FLAGS_dataset, d);
+  std::vector<ImageDetections> found(images.size());
+  std::vector<std::string> errors(images.size());
+  std::vector<bool> ok(images.size(), false);
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex print;
+  const bool tty = ::isatty(2) && !FLAGS_quiet;
+  const int workers = std::max(1, FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (size_t i = next++; i < images.size(); i = next++) {
+        ok[i] = DetectInImage(images[i].path, d.cell, images[i].snapshot, images[i].camera, &found[i], &errors[i]);
+        const size_t n = ++done;
+        if (tty) {
+          std::lock_guard<std::mutex> lock(print);
+          std::fprintf(stderr, "\rdetect: %zu/%zu images", n, images.size());
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (tty) std::fprintf(stderr, "\n");
+  std::vector<std::string> bad;
+  int unconfigured = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const CameraIntrinsics& in = d.cell.cameras[images[i].camera].intrinsics;
+    if (!ok[i]) bad.push_back(images[i].path + ": " + errors[i]);
+    else if (found[i].width != in.width_px || found[i].height != in.height_px)
+      bad.push_back(images[i].path + ": image is " + std::to_string(found[i].width) + "x" + std::to_string(found[i].height) + " px, camera '" +
+                    d.cell.cameras[images[i].camera].name + "' is " + std::to_string(in.width_px) + "x" + std::to_string(in.height_px));
+    unconfigured += found[i].unconfigured_markers;
+  }
+  if (!bad.empty()) {
+    for (const auto& b : bad) std::cerr << "error: " << b << "\n";
+    std::cerr << "nothing written\n";
+    return kExitBadInput;
+  }
+  std::vector<size_t> order(images.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::tie(images[a].snapshot, images[a].camera) < std::tie(images[b].snapshot, images[b].camera);
+  });
+  std::vector<int> per_target(d.cell.targets.size(), 0);
+  for (size_t i : order)
+    for (const Observation& o : found[i].observations) d.observations.push_back(o), ++per_target[o.target];
+  const std::string out = ObservationsPath(FLAGS_dataset);
+  WriteFileAtomically(out, ObservationsCsvText(d));
+  std::printf("detected %zu points in %zu images -> %s\n", d.observations.size(), images.size(), out.c_str());
+  for (size_t t = 0; t < d.cell.targets.size(); ++t) std::printf("  %-24s %6d points\n", d.cell.targets[t].name.c_str(), per_target[t]);
+  if (unconfigured > 0) std::printf("  %d detected markers carry ids no target in cell.yaml has (ignored)\n", unconfigured);
+  return kExitOk;
+}
+
+}  // namespace cellcal
