@@ -752,6 +752,12 @@ Dataset ReadDataset(const std::string& dir, bool with_observations) {
   return d;
 }
 
+Cell ReadCellOnly(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir, 0, "", "not a directory (expected a dataset directory holding cell.yaml)");
+  CellFiles files;
+  return ReadCell(dir, &files);
+}
+
 std::string ObservationsPath(const std::string& dir) {
   CellFiles files;
   const YamlField root = YamlField::Load((fs::path(dir) / "cell.yaml").string(), (fs::path(dir) / "cell.yaml").string());

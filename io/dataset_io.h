@@ -14,6 +14,8 @@ constexpr int kFormatVersion = 1;
 // Reads DIR/cell.yaml and the files it names (without observations.csv when `with_observations` is false, for
 // `cellcal detect`, which writes it). Throws InputError or InputErrors.
 Dataset ReadDataset(const std::string& dir, bool with_observations = true);
+// DIR/cell.yaml alone.
+Cell ReadCellOnly(const std::string& dir);
 // Where the dataset keeps its observations (cell.yaml files.observations, default observations.csv).
 std::string ObservationsPath(const std::string& dir);
 

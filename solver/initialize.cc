@@ -520,3 +520,53 @@ Pose MeanPose(const std::vector<Pose>& samples) {
 }
 
 }  // namespace cellcal
+
+#include "solver/frame_poses.h"
+
+namespace cellcal {
+
+int HarmonizeChessboardOrder(Dataset* d) {
+  const Initialization init = Initialize(*d);
+  if (!init.undetermined.empty()) return 0;
+  FrameSet frames;
+  for (const FrameInfo& f : UnknownFrames(*d)) {
+    auto it = init.poses.find(f.name);
+    if (it == init.poses.end()) return 0;
+    frames.frames.push_back({f.name, f.kind, f.parent, it->second, std::nullopt});
+  }
+  const FramePoses poses(*d, frames);
+  int relabelled = 0;
+  const size_t n = d->observations.size();
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    const Observation& first = d->observations[i];
+    while (j < n && d->observations[j].snapshot == first.snapshot && d->observations[j].camera == first.camera &&
+           d->observations[j].target == first.target)
+      ++j;
+    const TargetGeometry& g = d->cell.targets[first.target].geometry;
+    if (g.kind == TargetKind::kChessboard) {
+      const auto pts = g.Points();
+      const int count = static_cast<int>(pts.size());
+      const Pose camera_from_target = poses.WorldFromCamera(first.camera, first.snapshot).Inverse() * poses.WorldFromTarget(first.target, first.snapshot);
+      const CameraIntrinsics& in = d->cell.cameras[first.camera].intrinsics;
+      double as_is = 0, reversed = 0;
+      for (size_t k = i; k < j; ++k) {
+        const Observation& o = d->observations[k];
+        Eigen::Vector2d a, b;
+        const Eigen::Vector2d uv(o.u_px, o.v_px);
+        as_is += Project(in, camera_from_target * pts[o.point].position_m, &a) ? (a - uv).squaredNorm() : 1e12;
+        reversed += Project(in, camera_from_target * pts[count - 1 - o.point].position_m, &b) ? (b - uv).squaredNorm() : 1e12;
+      }
+      if (reversed * 9 < as_is) {
+        for (size_t k = i; k < j; ++k) d->observations[k].point = count - 1 - d->observations[k].point;
+        std::sort(d->observations.begin() + i, d->observations.begin() + j,
+                  [](const Observation& a, const Observation& b) { return a.point < b.point; });
+        ++relabelled;
+      }
+    }
+    i = j;
+  }
+  return relabelled;
+}
+
+}  // namespace cellcal

@@ -36,3 +36,13 @@ Initialization Initialize(const Dataset& dataset, const std::vector<bool>& dropp
 Pose RobustAveragePose(const std::vector<Pose>& samples);
 
 }  // namespace cellcal
+
+namespace cellcal {
+
+// A chessboard is symmetric under a half turn, so a detector may number its corners from either end. Relabels
+// (id -> n-1-id) the chessboard views whose numbering disagrees with the consistent majority, judged by the
+// reprojection under the initialisation. Returns how many views were relabelled (0 when the dataset cannot be
+// initialised).
+int HarmonizeChessboardOrder(Dataset* dataset);
+
+}  // namespace cellcal

@@ -14,6 +14,7 @@
 #include "io/detection.h"
 #include "io/errors.h"
 #include "io/result_io.h"
+#include "solver/initialize.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -70,6 +71,9 @@ int RunDetect() {
   std::vector<int> per_target(d.cell.targets.size(), 0);
   for (size_t i : order)
     for (const Observation& o : found[i].observations) d.observations.push_back(o), ++per_target[o.target];
+  // Chessboards are numbered from either end by the detector: make every view agree with the others.
+  const int relabelled = HarmonizeChessboardOrder(&d);
+  if (relabelled > 0) std::printf("  %d chessboard view(s) renumbered from the other end to agree with the rest\n", relabelled);
   const std::string out = ObservationsPath(FLAGS_dataset);
   WriteFileAtomically(out, ObservationsCsvText(d));
   std::printf("detected %zu points in %zu images -> %s\n", d.observations.size(), images.size(), out.c_str());

@@ -30,5 +30,6 @@ int RunMonteCarloCommand();
 int RunBaselineCommand();
 int RunIntrinsics();
 int RunDetect();
+int RunImportPoses();
 
 }  // namespace cellcal

@@ -29,6 +29,7 @@ DECLARE_int32(trials);
 DECLARE_string(method);
 DECLARE_bool(baseline);
 DECLARE_string(images);
+DECLARE_string(pattern);
 DECLARE_string(target);
 DECLARE_string(ros_out);
 DECLARE_int32(distortion);

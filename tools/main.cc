@@ -37,6 +37,7 @@ DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's fra
 DEFINE_int32(trials, 200, "number of simulated replicas");
 DEFINE_string(method, "per_marker", "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object in an image)");
 DEFINE_string(images, "", "a directory of images, or a glob pattern (quote it)");
+DEFINE_string(pattern, "", "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. poses/pose_{snapshot}.yaml)");
 DEFINE_string(target, "", "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
 DEFINE_string(ros_out, "", "ROS camera_info YAML to write as well (default: OUT with _camera_info.yaml)");
 DEFINE_int32(distortion, 5, "number of distortion coefficients: 4, 5, 8, 12 or 14 (cv::projectPoints order)");
@@ -70,6 +71,8 @@ const std::vector<Command>& Commands() {
        RunSolve},
       {"compare", "translation and rotation error of every frame of a result against truth",
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
+      {"import-poses", "robot poses from one file per snapshot (OpenCV-style matrix YAML) into the dataset's snapshots.csv",
+       "cellcal import-poses --dataset=DIR --pattern=FILES_WITH_{snapshot}", {"dataset", "pattern"}, RunImportPoses},
       {"detect", "find every configured target in the dataset's images and write its observations file",
        "cellcal detect --dataset=DIR [--threads=N] [--quiet]", {"dataset", "threads", "quiet"}, RunDetect},
       {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",

@@ -1,0 +1,100 @@
+// `cellcal import-poses --dataset=DIR --pattern=FILES`: robot poses from one file per snapshot, as controllers and
+// tools write them (an OpenCV-style matrix YAML {rows, cols, data}: 6 values translation + rotation as cell.yaml
+// robot.poses declares, 7 values translation + quaternion, 12 (3x4) or 16 (4x4) values of a row-major transform),
+// into the dataset's snapshots.csv. PATTERN contains {snapshot}; every matching file becomes a snapshot with
+// that id, in the first session.
+#include <glob.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "io/dataset_io.h"
+#include "io/errors.h"
+#include "io/result_io.h"
+#include "io/text_format.h"
+#include "io/yaml_field.h"
+#include "tools/commands.h"
+#include "tools/flags.h"
+
+namespace cellcal {
+namespace {
+
+std::vector<double> FlatValues(const YamlField& f) {
+  // data: [a, b, ...] or data: [[a], [b], ...] (OpenCV-style rows)
+  std::vector<double> v;
+  for (const YamlField& e : f.Elements()) {
+    if (e.IsSequence())
+      for (const YamlField& x : e.Elements()) v.push_back(x.AsDouble());
+    else
+      v.push_back(e.AsDouble());
+  }
+  return v;
+}
+
+Pose PoseFromFile(const std::string& path, const Robot& robot) {
+  const YamlField root = YamlField::Load(path, path);
+  const YamlField data = root.Get("data");
+  const std::vector<double> v = FlatValues(data);
+  const double unit = MetresPerUnit(robot.pose_length_unit);
+  if (v.size() == 12 || v.size() == 16) {
+    Eigen::Matrix3d r;
+    r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
+      data.Fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
+    return Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit);
+  }
+  RotationConvention c = robot.pose_rotation;
+  if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
+  if (v.size() != static_cast<size_t>(3 + c.NumValues()))
+    data.Fail("expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, quaternion), 12 or 16, got " +
+              std::to_string(v.size()));
+  std::string error;
+  const auto q = RotationFromValues(c, v.data() + 3, &error);
+  if (!q) data.Fail(error);
+  return Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit);
+}
+
+}  // namespace
+
+int RunImportPoses() {
+  if (FLAGS_dataset.empty() || FLAGS_pattern.empty()) {
+    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--pattern") << ": missing (usage: cellcal import-poses --dataset=DIR --pattern=FILES)\n";
+    return kExitBadInput;
+  }
+  const size_t at = FLAGS_pattern.find("{snapshot}");
+  if (at == std::string::npos) {
+    std::cerr << "error: --pattern=" << FLAGS_pattern << ": expected a file pattern containing {snapshot}\n";
+    return kExitBadInput;
+  }
+  // The cell only: the snapshots file is what this command writes.
+  Dataset d;
+  d.cell = ReadCellOnly(FLAGS_dataset);
+  if (!d.cell.robot.present) throw InputError(FLAGS_dataset + "/cell.yaml", 0, "robot", "missing field (the robot section declares how the pose files are written)");
+  const std::string prefix = FLAGS_pattern.substr(0, at), suffix = FLAGS_pattern.substr(at + 10);
+  const std::string glob_pattern = prefix + "*" + suffix;
+  glob_t g;
+  std::map<int, std::string> files;
+  if (::glob(glob_pattern.c_str(), 0, nullptr, &g) == 0)
+    for (size_t i = 0; i < g.gl_pathc; ++i) {
+      const std::string p = g.gl_pathv[i];
+      const auto id = ParseInt(p.substr(prefix.size(), p.size() - prefix.size() - suffix.size()));
+      if (id && *id >= 0) files[static_cast<int>(*id)] = p;
+    }
+  ::globfree(&g);
+  if (files.empty()) {
+    std::cerr << "error: --pattern=" << FLAGS_pattern << ": no file matches\n";
+    return kExitBadInput;
+  }
+  d.snapshots.clear();
+  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, PoseFromFile(path, d.cell.robot)});
+  WriteFileAtomically((std::filesystem::path(FLAGS_dataset) / "snapshots.csv").string(), SnapshotsCsvText(d));
+  std::printf("imported %zu robot poses (snapshots %d..%d) into %s/snapshots.csv\n", files.size(), files.begin()->first, files.rbegin()->first,
+              FLAGS_dataset.c_str());
+  return kExitOk;
+}
+
+}  // namespace cellcal
