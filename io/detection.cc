@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <tuple>
 
@@ -203,6 +204,9 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
       const int half = std::max(1, std::min(5, static_cast<int>(side / 16)));
       cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
     }
+    // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
+    std::map<int, int> id_count;
+    for (int id : ids) ++id_count[id];
     std::vector<bool> used(ids.size(), false);
     for (size_t ti = 0; ti < cell.targets.size(); ++ti) {
       const TargetGeometry& g = cell.targets[ti].geometry;
@@ -212,7 +216,7 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
         const int n = g.kind == TargetKind::kMarker ? 1 : g.cols * g.rows;
         for (size_t i = 0; i < ids.size(); ++i) {
           const int m = ids[i] - g.marker_id;
-          if (m < 0 || m >= n) continue;
+          if (m < 0 || m >= n || id_count[ids[i]] > 1) continue;
           used[i] = true;
           for (int c = 0; c < 4; ++c) add(t, 4 * m + c, corners[i][c]);
         }
@@ -222,7 +226,7 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
         const int n = static_cast<int>(g.MarkerIds().size());
         for (size_t i = 0; i < ids.size(); ++i) {
           const int m = ids[i] - g.marker_id;
-          if (m < 0 || m >= n) continue;
+          if (m < 0 || m >= n || id_count[ids[i]] > 1) continue;
           used[i] = true;
           mine.push_back(corners[i]), mine_ids.push_back(m);
         }

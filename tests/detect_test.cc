@@ -125,3 +125,53 @@ TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
 
 }  // namespace
 }  // namespace cellcal
+
+#include "problems/simulator.h"
+#include "solver/bundle_adjustment.h"
+#include "solver/compare.h"
+#include "solver/frame_poses.h"
+
+namespace cellcal {
+namespace {
+
+double ObjectError(const Truth& truth, const FrameSet& result) {
+  for (const FrameError& e : CompareFrames(truth.frames, result))
+    if (e.kind == FrameKind::kObject) return e.translation_error_mm;
+  return -1;
+}
+
+// Render the paper cell, detect, solve: the object pose stays within twice the error of solving the simulated
+// observations directly; the detected corners' errors against the true projections are reported.
+TEST(EndToEnd, RenderDetectSolveThePaperCell) {
+  test::TempDir tmp;
+  const std::string ds = tmp / "pc";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=paper_cell --seed=2 --out=" + ds).exit_code, 0);
+  SolveOptions so;
+  so.threads = 1;
+  const Truth truth = ReadTruth(ds + "/truth.yaml");
+  const double direct = ObjectError(truth, SolveBundleAdjustment(ReadDataset(ds), so).frames);
+  ASSERT_EQ(test::RunCellcal("render --dataset=" + ds).exit_code, 0);
+  const auto det = test::RunCellcal("detect --quiet --dataset=" + ds);
+  ASSERT_EQ(det.exit_code, 0) << det.err;
+  const Dataset rendered = ReadDataset(ds);
+  const SolveResult r = SolveBundleAdjustment(rendered, so);
+  ASSERT_TRUE(r.usable);
+  const double from_images = ObjectError(truth, r.frames);
+  EXPECT_LE(from_images, 2.0 * direct) << "direct " << direct << " mm, from images " << from_images << " mm";
+  // Detection corner error: detected minus true projection, per image axis.
+  const auto res = ReprojectionResiduals(rendered, FramePoses(rendered, truth.frames));
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (const auto& e : res) {
+    if (!std::isfinite(e.x()) || e.norm() > 5) continue;  // a misread corner is an outlier, not a statistic
+    sum += e.x() + e.y(), sum2 += e.squaredNorm(), n += 2;
+  }
+  ASSERT_GT(n, 1000);
+  const double mean = sum / n, rms = std::sqrt(sum2 / n);
+  EXPECT_LT(rms, 1.0);
+  std::printf("object error: direct %.3f mm, from rendered images %.3f mm; corner error mean %.3f px, RMS %.3f px per axis over %ld\n", direct,
+              from_images, mean, rms, n / 2);
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -31,5 +31,6 @@ int RunBaselineCommand();
 int RunIntrinsics();
 int RunDetect();
 int RunImportPoses();
+int RunRender();
 
 }  // namespace cellcal

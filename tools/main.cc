@@ -73,6 +73,8 @@ const std::vector<Command>& Commands() {
        "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
       {"import-poses", "robot poses from one file per snapshot (OpenCV-style matrix YAML) into the dataset's snapshots.csv",
        "cellcal import-poses --dataset=DIR --pattern=FILES_WITH_{snapshot}", {"dataset", "pattern"}, RunImportPoses},
+      {"render", "draw every image of a simulated dataset (targets at their true poses, lens distortion, blur, noise)",
+       "cellcal render --dataset=DIR [--seed=N] [--threads=N]", {"dataset", "seed", "threads"}, RunRender},
       {"detect", "find every configured target in the dataset's images and write its observations file",
        "cellcal detect --dataset=DIR [--threads=N] [--quiet]", {"dataset", "threads", "quiet"}, RunDetect},
       {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",

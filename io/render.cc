@@ -1,0 +1,148 @@
+// Implementation of the renderer (see render.h): inverse mapping. Every pixel's ray (undistorted once per camera)
+// is intersected with each target's plane and the target's printed pattern is sampled there.
+#include "io/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "solver/frame_poses.h"
+
+namespace cellcal {
+namespace {
+
+int DictionaryIndex(const std::string& name) {
+  const auto& names = DictionaryNames();
+  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+// The printed pattern of a target: an image and the target-frame rectangle it covers (x0, y0 at pixel (0, 0);
+// metres per pixel; whether target y grows with image rows).
+struct Pattern {
+  cv::Mat image;  // 8-bit
+  double x0 = 0, y0 = 0, m_per_px = 0;
+  bool y_down = true;
+};
+
+Pattern MakePattern(const TargetGeometry& g) {
+  Pattern p;
+  const int px_per_cell = 24;
+  if (g.kind == TargetKind::kMarker) {
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(g.dictionary));
+    const int bits = dict->markerSize + 2, side = bits * px_per_cell, margin = px_per_cell * 2;
+    cv::Mat m;
+    cv::aruco::drawMarker(dict, g.marker_id, side, m, 1);
+    p.image = cv::Mat(side + 2 * margin, side + 2 * margin, CV_8U, cv::Scalar(255));
+    m.copyTo(p.image(cv::Rect(margin, margin, side, side)));
+    p.m_per_px = g.marker_side_m / side;
+    p.x0 = -g.marker_side_m / 2 - margin * p.m_per_px;
+    p.y0 = g.marker_side_m / 2 + margin * p.m_per_px;  // y up: row 0 is the top
+    p.y_down = false;
+  } else if (g.kind == TargetKind::kArucoGrid || g.kind == TargetKind::kCharuco) {
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(g.dictionary));
+    const double ppm = 4000;  // pixels per metre of the pattern
+    cv::Mat img;
+    if (g.kind == TargetKind::kArucoGrid) {
+      auto board = cv::aruco::GridBoard::create(g.cols, g.rows, static_cast<float>(g.marker_side_m), static_cast<float>(g.separation_m), dict, g.marker_id);
+      const double w = g.cols * g.marker_side_m + (g.cols - 1) * g.separation_m, h = g.rows * g.marker_side_m + (g.rows - 1) * g.separation_m;
+      board->draw(cv::Size(static_cast<int>(w * ppm), static_cast<int>(h * ppm)), img, 0, 1);
+      p.m_per_px = w / img.cols;
+    } else {
+      auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m), static_cast<float>(g.marker_side_m), dict);
+      board->draw(cv::Size(static_cast<int>(g.cols * g.square_m * ppm), static_cast<int>(g.rows * g.square_m * ppm)), img, 0, 1);
+      p.m_per_px = g.cols * g.square_m / img.cols;
+    }
+    const int margin = static_cast<int>(0.02 * ppm);
+    p.image = cv::Mat(img.rows + 2 * margin, img.cols + 2 * margin, CV_8U, cv::Scalar(255));
+    img.copyTo(p.image(cv::Rect(margin, margin, img.cols, img.rows)));
+    p.x0 = p.y0 = -margin * p.m_per_px;
+  } else if (g.kind == TargetKind::kChessboard) {
+    const int sq = 40, nx = g.cols + 1, ny = g.rows + 1, margin = sq;
+    p.image = cv::Mat(ny * sq + 2 * margin, nx * sq + 2 * margin, CV_8U, cv::Scalar(255));
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        if ((x + y) % 2 == 0) p.image(cv::Rect(margin + x * sq, margin + y * sq, sq, sq)).setTo(0);
+    p.m_per_px = g.square_m / sq;
+    p.x0 = p.y0 = -g.square_m - margin * p.m_per_px;  // inner corner (0, 0) is one square in
+  }
+  return p;
+}
+
+double Sample(const Pattern& p, double x, double y, bool* inside) {
+  const double col = (x - p.x0) / p.m_per_px, row = p.y_down ? (y - p.y0) / p.m_per_px : (p.y0 - y) / p.m_per_px;
+  *inside = col >= 0 && row >= 0 && col < p.image.cols - 1 && row < p.image.rows - 1;
+  if (!*inside) return 0;
+  const int c = static_cast<int>(col), r = static_cast<int>(row);
+  const double fc = col - c, fr = row - r;
+  const auto at = [&](int rr, int cc) { return static_cast<double>(p.image.at<unsigned char>(rr, cc)); };
+  return (1 - fr) * ((1 - fc) * at(r, c) + fc * at(r, c + 1)) + fr * ((1 - fc) * at(r + 1, c) + fc * at(r + 1, c + 1));
+}
+
+}  // namespace
+
+std::vector<unsigned char> RenderImage(const Dataset& d, const FrameSet& truth, int k, int c, const RenderOptions& opt) {
+  const CameraIntrinsics& in = d.cell.cameras[c].intrinsics;
+  const int w = in.width_px, h = in.height_px, ss = std::max(1, opt.supersample);
+  // Rays of every sub-pixel sample: undistort once.
+  std::vector<cv::Point2f> samples;
+  samples.reserve(static_cast<size_t>(w) * h * ss * ss);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      for (int a = 0; a < ss; ++a)
+        for (int b = 0; b < ss; ++b) samples.emplace_back(u - 0.5f + (b + 0.5f) / ss, v - 0.5f + (a + 0.5f) / ss);
+  std::vector<cv::Point2f> rays;
+  const cv::Matx33d kmat(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
+  cv::undistortPoints(samples, rays, kmat, in.distortion, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-10));
+  // Only the targets this dataset observes need frames; render those whose frames the truth holds.
+  const FramePoses poses(d, truth);
+  std::vector<double> acc(rays.size(), 128.0);
+  std::vector<double> depth(rays.size(), 1e300);
+  for (size_t t = 0; t < d.cell.targets.size(); ++t) {
+    const TargetGeometry& g = d.cell.targets[t].geometry;
+    if (g.kind != TargetKind::kMarker && g.kind != TargetKind::kArucoGrid && g.kind != TargetKind::kCharuco && g.kind != TargetKind::kChessboard) continue;
+    Pose target_from_camera;
+    try {
+      target_from_camera = poses.WorldFromTarget(static_cast<int>(t), k).Inverse() * poses.WorldFromCamera(c, k);
+    } catch (const std::exception&) {
+      continue;
+    }
+    const Pattern p = MakePattern(g);
+    const Eigen::Vector3d o = target_from_camera.translation;
+    const Eigen::Matrix3d r = target_from_camera.rotation.toRotationMatrix();
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const Eigen::Vector3d dir = r * Eigen::Vector3d(rays[i].x, rays[i].y, 1.0);
+      if (std::abs(dir.z()) < 1e-12) continue;
+      const double s = -o.z() / dir.z();  // ray parameter at the target plane (z = 0); camera z = s
+      if (s <= 0 || s >= depth[i]) continue;
+      bool inside = false;
+      const Eigen::Vector3d hit = o + s * dir;
+      const double value = Sample(p, hit.x(), hit.y(), &inside);
+      if (inside) acc[i] = value, depth[i] = s;
+    }
+  }
+  cv::Mat img(h, w, CV_64F);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double sum = 0;
+      const size_t base = (static_cast<size_t>(v) * w + u) * ss * ss;
+      for (int q = 0; q < ss * ss; ++q) sum += acc[base + q];
+      img.at<double>(v, u) = sum / (ss * ss);
+    }
+  if (opt.blur_px > 0) cv::GaussianBlur(img, img, cv::Size(0, 0), opt.blur_px);
+  std::mt19937_64 rng(opt.seed * 1000003 + static_cast<uint64_t>(k) * 131 + static_cast<uint64_t>(c));
+  std::normal_distribution<double> noise(0.0, opt.noise_gray);
+  std::vector<unsigned char> out(static_cast<size_t>(w) * h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      out[static_cast<size_t>(v) * w + u] = static_cast<unsigned char>(std::clamp(img.at<double>(v, u) + noise(rng), 0.0, 255.0) + 0.5);
+  return out;
+}
+
+}  // namespace cellcal
