@@ -195,6 +195,7 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
     auto dict = cv::aruco::getPredefinedDictionary(DictionaryId(dict_name));
     auto params = cv::aruco::DetectorParameters::create();
     params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
+    params->detectInvertedMarker = true;                              // white-on-black prints too
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<int> ids;
     cv::aruco::detectMarkers(image, dict, corners, ids, params);
@@ -260,6 +261,19 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
   std::sort(out->observations.begin(), out->observations.end(),
             [](const Observation& a, const Observation& b) { return std::tie(a.target, a.point) < std::tie(b.target, b.point); });
   return true;
+}
+
+bool WriteAnnotatedImage(const std::string& image_path, const Cell& cell, const std::vector<Observation>& obs, const std::string& out_path) {
+  cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
+  if (image.empty()) return false;
+  for (const Observation& o : obs) {
+    const int t = o.target;
+    const cv::Scalar colour((t * 97) % 256, (t * 57 + 128) % 256, (t * 31 + 64) % 256);
+    const cv::Point p(static_cast<int>(std::lround(o.u_px)), static_cast<int>(std::lround(o.v_px)));
+    cv::drawMarker(image, p, colour, cv::MARKER_CROSS, 8, 1);
+    cv::putText(image, cell.targets[t].name + ":" + std::to_string(o.point), p + cv::Point(3, -3), cv::FONT_HERSHEY_PLAIN, 0.7, colour);
+  }
+  return cv::imwrite(out_path, image);
 }
 
 }  // namespace cellcal

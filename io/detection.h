@@ -42,6 +42,10 @@ struct ImageDetections {
 };
 bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int camera, ImageDetections* out, std::string* error);
 
+// Writes a copy of the image with the detections drawn (a cross and the point id per point, one colour per target).
+bool WriteAnnotatedImage(const std::string& image_path, const Cell& cell, const std::vector<Observation>& observations,
+                         const std::string& out_path);
+
 // Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern.
 // Throws InputError naming `flag` when nothing matches.
 std::vector<std::string> ListImages(const std::string& dir_or_glob, const std::string& flag);

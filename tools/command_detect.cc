@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -74,6 +75,15 @@ int RunDetect() {
   // Chessboards are numbered from either end by the detector: make every view agree with the others.
   const int relabelled = HarmonizeChessboardOrder(&d);
   if (relabelled > 0) std::printf("  %d chessboard view(s) renumbered from the other end to agree with the rest\n", relabelled);
+  if (!FLAGS_annotate.empty()) {
+    std::filesystem::create_directories(FLAGS_annotate);
+    for (size_t i = 0; i < images.size(); ++i) {
+      const std::string name = std::filesystem::path(images[i].path).stem().string() + "_" + d.cell.cameras[images[i].camera].name + "_" +
+                               std::to_string(d.snapshots[images[i].snapshot].id) + ".png";
+      if (!WriteAnnotatedImage(images[i].path, d.cell, found[i].observations, (std::filesystem::path(FLAGS_annotate) / name).string()))
+        std::cerr << "warning: cannot write the annotated copy of " << images[i].path << "\n";
+    }
+  }
   const std::string out = ObservationsPath(FLAGS_dataset);
   WriteFileAtomically(out, ObservationsCsvText(d));
   std::printf("detected %zu points in %zu images -> %s\n", d.observations.size(), images.size(), out.c_str());

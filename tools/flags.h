@@ -30,6 +30,7 @@ DECLARE_string(method);
 DECLARE_bool(baseline);
 DECLARE_string(images);
 DECLARE_string(pattern);
+DECLARE_string(annotate);
 DECLARE_string(target);
 DECLARE_string(ros_out);
 DECLARE_int32(distortion);

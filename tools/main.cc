@@ -37,6 +37,7 @@ DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's fra
 DEFINE_int32(trials, 200, "number of simulated replicas");
 DEFINE_string(method, "per_marker", "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object in an image)");
 DEFINE_string(images, "", "a directory of images, or a glob pattern (quote it)");
+DEFINE_string(annotate, "", "also write a copy of every image with its detections drawn into this directory");
 DEFINE_string(pattern, "", "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. poses/pose_{snapshot}.yaml)");
 DEFINE_string(target, "", "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
 DEFINE_string(ros_out, "", "ROS camera_info YAML to write as well (default: OUT with _camera_info.yaml)");
@@ -76,7 +77,7 @@ const std::vector<Command>& Commands() {
       {"render", "draw every image of a simulated dataset (targets at their true poses, lens distortion, blur, noise)",
        "cellcal render --dataset=DIR [--seed=N] [--threads=N]", {"dataset", "seed", "threads"}, RunRender},
       {"detect", "find every configured target in the dataset's images and write its observations file",
-       "cellcal detect --dataset=DIR [--threads=N] [--quiet]", {"dataset", "threads", "quiet"}, RunDetect},
+       "cellcal detect --dataset=DIR [--annotate=DIR] [--threads=N] [--quiet]", {"dataset", "annotate", "threads", "quiet"}, RunDetect},
       {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
        "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] [--fix_aspect_ratio]\n"
        "                   [--fix_principal_point] [--zero_tangent] [--json]",
