@@ -259,3 +259,36 @@ TEST(MonteCarloCommand, JsonWithBaseline) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// Robot poses from one file per snapshot, in each form controllers and tools write.
+TEST(ImportPoses, EveryFileFormReadsToTheSamePose) {
+  TempDir tmp;
+  test::WriteFile(tmp / "cell.yaml",
+                  "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, rotation: rotation_vector_rad}\n"
+                  "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+                  "     intrinsics: {width_px: 640, height_px: 480, fx_px: 600, fy_px: 600, cx_px: 320, cy_px: 240}}\n"
+                  "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
+  // The pose: 90 deg about z, translation (100, 200, 300) mm.
+  test::WriteFile(tmp / "p_1.yaml", "rows: 6\ncols: 1\ndata:\n  - [100]\n  - [200]\n  - [300]\n  - [0]\n  - [0]\n  - [1.5707963267948966]\n");
+  test::WriteFile(tmp / "p_2.csv", "100, 200, 300, 0, 0, 1.5707963267948966\n");
+  test::WriteFile(tmp / "p_3.txt", "# a 4x4 transform, mm\n0 -1 0 100\n1 0 0 200\n0 0 1 300\n0 0 0 1\n");
+  test::WriteFile(tmp / "p_4.csv", "100 200 300 0.7071067811865476 0 0 0.7071067811865476\n");  // 7 values: translation + quaternion w,x,y,z
+  const auto r = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
+  // The pattern's extension is a glob here; each file is read by its own extension.
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n");
+  const Dataset d = ReadDataset(tmp.path());
+  ASSERT_EQ(d.snapshots.size(), 4u);
+  const Pose expected(QuaternionFromRotationVector({0, 0, kPi / 2}), Eigen::Vector3d(0.1, 0.2, 0.3));
+  for (const Snapshot& s : d.snapshots) test::ExpectPoseNear(*s.measured_world_from_flange, expected, 1e-9, "snapshot " + std::to_string(s.id));
+  test::WriteFile(tmp / "p_5.csv", "100, 200, x\n");
+  const auto bad = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("p_5.csv:1"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -197,3 +197,19 @@ TEST(Command, WritesOpenCvAndRosFilesThatReadBack) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+TEST(Command, DropOutliersRecalibratesWithoutThem) {
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  test::TempDir tmp;
+  const auto r = test::RunCellcal("intrinsics --json --drop_outliers '--images=" + kReal +
+                                  "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" + (tmp / "c.yml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"dropped_images\""), std::string::npos);
+  EXPECT_EQ(r.out.find("left02.jpg\": "), std::string::npos) << "the dropped image has no per-image RMS any more";
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -6,11 +6,15 @@
 #include <glob.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
 
 #include "io/dataset_io.h"
 #include "io/errors.h"
@@ -35,26 +39,55 @@ std::vector<double> FlatValues(const YamlField& f) {
   return v;
 }
 
+// The numbers of a .csv / .txt pose file: separated by commas, spaces or new lines ('#' starts a comment).
+std::vector<double> TextValues(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the pose file");
+  std::vector<double> v;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    std::istringstream ss(line);
+    std::string tok;
+    while (ss >> tok) {
+      const auto x = ParseDouble(tok);
+      if (!x || !std::isfinite(*x)) throw InputError(path, line_no, "", "expected a number, got '" + tok + "'");
+      v.push_back(*x);
+    }
+  }
+  return v;
+}
+
 Pose PoseFromFile(const std::string& path, const Robot& robot) {
-  const YamlField root = YamlField::Load(path, path);
-  const YamlField data = root.Get("data");
-  const std::vector<double> v = FlatValues(data);
+  std::string ext = std::filesystem::path(path).extension().string();
+  const bool text = ext == ".csv" || ext == ".txt";
+  const std::optional<YamlField> root = text ? std::nullopt : std::optional<YamlField>(YamlField::Load(path, path));
+  const std::optional<YamlField> data = text ? std::nullopt : std::optional<YamlField>(root->Get("data"));
+  const std::vector<double> v = text ? TextValues(path) : FlatValues(*data);
+  auto fail = [&](const std::string& m) {
+    if (data) data->Fail(m);
+    throw InputError(path, 0, "", m);
+  };
   const double unit = MetresPerUnit(robot.pose_length_unit);
   if (v.size() == 12 || v.size() == 16) {
     Eigen::Matrix3d r;
     r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
     if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
-      data.Fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
+      fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
     return Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit);
   }
   RotationConvention c = robot.pose_rotation;
   if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
   if (v.size() != static_cast<size_t>(3 + c.NumValues()))
-    data.Fail("expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, quaternion), 12 or 16, got " +
-              std::to_string(v.size()));
+    fail("expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, quaternion), 12 or 16, got " +
+         std::to_string(v.size()));
   std::string error;
   const auto q = RotationFromValues(c, v.data() + 3, &error);
-  if (!q) data.Fail(error);
+  if (!q) fail(error);
   return Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit);
 }
 
@@ -80,8 +113,11 @@ int RunImportPoses() {
   std::map<int, std::string> files;
   if (::glob(glob_pattern.c_str(), 0, nullptr, &g) == 0)
     for (size_t i = 0; i < g.gl_pathc; ++i) {
+      // The id is the run of digits where {snapshot} stands (the rest of the pattern may hold glob characters).
       const std::string p = g.gl_pathv[i];
-      const auto id = ParseInt(p.substr(prefix.size(), p.size() - prefix.size() - suffix.size()));
+      size_t end = prefix.size();
+      while (end < p.size() && std::isdigit(static_cast<unsigned char>(p[end]))) ++end;
+      const auto id = ParseInt(p.substr(prefix.size(), end - prefix.size()));
       if (id && *id >= 0) files[static_cast<int>(*id)] = p;
     }
   ::globfree(&g);

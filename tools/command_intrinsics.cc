@@ -1,6 +1,7 @@
 // `cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE`: detects the target in every image,
 // calibrates (Zhang's start, bundle adjustment refinement with covariance), names the images that failed or stand
 // out, and writes an OpenCV FileStorage YAML and a ROS camera_info YAML.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,20 @@ int RunIntrinsics() {
               << " images usable)\n";
     return kExitUnsolvable;
   }
+  std::vector<std::string> dropped;
+  if (FLAGS_drop_outliers && !r.outlier_images.empty()) {
+    std::vector<CalibrationView> kept;
+    for (const CalibrationView& v : views)
+      if (std::find(r.outlier_images.begin(), r.outlier_images.end(), v.name) == r.outlier_images.end()) kept.push_back(v);
+      else dropped.push_back(v.name);
+    try {
+      r = CalibrateIntrinsics(kept, target, width, height, opt);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "cannot calibrate without the outlier images: " << e.what() << "\n";
+      return kExitUnsolvable;
+    }
+    views = kept;
+  }
   // OpenCV FileStorage, written to a temporary name and renamed: the file appears whole or not at all.
   const std::string tmp = FLAGS_out + ".partial.yml";
   {
@@ -116,6 +131,7 @@ int RunIntrinsics() {
     for (const auto& [name, rms] : r.per_image_rms_px) j["per_image_rms_px"][name] = rms;
     j["outlier_images"] = r.outlier_images;
     j["failed_images"] = failed;
+    j["dropped_images"] = dropped;
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -127,6 +143,7 @@ int RunIntrinsics() {
   std::printf("\n");
   for (const auto& [name, rms] : r.per_image_rms_px) std::printf("  %-60s %.4f px\n", name.c_str(), rms);
   for (const auto& o : r.outlier_images) std::printf("  outlier image (RMS beyond 3x the median): %s\n", o.c_str());
+  for (const auto& o : dropped) std::printf("  dropped (--drop_outliers): %s\n", o.c_str());
   std::printf("written: %s (OpenCV FileStorage), %s (ROS camera_info)\n", FLAGS_out.c_str(), ros.c_str());
   return kExitOk;
 }

@@ -37,6 +37,7 @@ DECLARE_int32(distortion);
 DECLARE_bool(fix_aspect_ratio);
 DECLARE_bool(fix_principal_point);
 DECLARE_bool(zero_tangent);
+DECLARE_bool(drop_outliers);
 DECLARE_string(truth);
 DECLARE_string(result);
 

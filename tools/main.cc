@@ -45,6 +45,7 @@ DEFINE_int32(distortion, 5, "number of distortion coefficients: 4, 5, 8, 12 or 1
 DEFINE_bool(fix_aspect_ratio, false, "hold fx / fy (OpenCV CALIB_FIX_ASPECT_RATIO)");
 DEFINE_bool(fix_principal_point, false, "hold cx, cy at the image centre");
 DEFINE_bool(zero_tangent, false, "hold the tangential distortion p1, p2 at 0");
+DEFINE_bool(drop_outliers, false, "drop the images that stand out (RMS beyond 3x the median) and calibrate again");
 DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
@@ -80,8 +81,9 @@ const std::vector<Command>& Commands() {
        "cellcal detect --dataset=DIR [--annotate=DIR] [--threads=N] [--quiet]", {"dataset", "annotate", "threads", "quiet"}, RunDetect},
       {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
        "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] [--fix_aspect_ratio]\n"
-       "                   [--fix_principal_point] [--zero_tangent] [--json]",
-       {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point", "zero_tangent", "json"}, RunIntrinsics},
+       "                   [--fix_principal_point] [--zero_tangent] [--drop_outliers] [--json]",
+       {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point", "zero_tangent", "drop_outliers", "json"},
+       RunIntrinsics},
       {"baseline", "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",
        "cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]", {"dataset", "out", "method"}, RunBaselineCommand},
       {"montecarlo", "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
