@@ -124,9 +124,12 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, 
     if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end()) free.push_back(i);
   const int off = cov.static_offset.at("intrinsics/camera");
   res.covariance = cov.static_covariance.block(off, off, free.size(), free.size());
+  const double n_points = static_cast<double>(d.observations.size()), params = static_cast<double>(r.num_parameters);
+  const double opencv_factor = std::sqrt((2 * n_points - params) / std::max(1.0, n_points - params));
   for (size_t i = 0; i < free.size(); ++i) {
     res.names.push_back(kNames[free[i]]);
     res.sigma.push_back(std::sqrt(res.covariance(i, i)));
+    res.sigma_opencv_convention.push_back(res.sigma.back() * opencv_factor);
   }
   return res;
 }

@@ -36,6 +36,9 @@ struct IntrinsicsResult {
   double sigma0 = 0;
   std::vector<std::string> names;          // free parameters: fx, fy, cx, cy, k1, k2, p1, p2, k3, ...
   std::vector<double> sigma;               // their 1-sigma (px, or unitless for distortion)
+  // The same in OpenCV's convention (calibrateCamera's stdDeviationsIntrinsics), which divides the squared errors
+  // of both image axes by the number of points instead of residuals: sigma * sqrt((2N - n) / (N - n)).
+  std::vector<double> sigma_opencv_convention;
   Eigen::MatrixXd covariance;              // of the free parameters, scaled by s0^2
   std::vector<std::pair<std::string, double>> per_image_rms_px;
   std::vector<std::string> outlier_images; // RMS beyond outlier_image_factor x median

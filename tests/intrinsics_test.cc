@@ -71,6 +71,12 @@ TEST(RealChessboard, ReproducesThePublishedCalibrationAndOpenCv) {
   EXPECT_NEAR(r.Sigma("fy") / (s_fy / std::sqrt(2.0)), 1.0, 0.2);
   EXPECT_NEAR(r.Sigma("cx") / (s_cx / std::sqrt(2.0)), 1.0, 0.2);
   EXPECT_NEAR(r.Sigma("cy") / (s_cy / std::sqrt(2.0)), 1.0, 0.2);
+  // And in OpenCV's own convention, reported alongside: within 20 % of what calibrateCamera prints.
+  for (size_t i = 0; i < r.names.size(); ++i) {
+    const int opencv_index = r.names[i] == "fx" ? 1 : r.names[i] == "fy" ? 1 : r.names[i] == "cx" ? 2 : r.names[i] == "cy" ? 3 : -1;
+    if (opencv_index < 0) continue;
+    EXPECT_NEAR(r.sigma_opencv_convention[i] / std_in.at<double>(opencv_index), 1.0, 0.2) << r.names[i];
+  }
   EXPECT_EQ(r.per_image_rms_px.size(), 13u);
 }
 

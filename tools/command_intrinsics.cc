@@ -116,6 +116,7 @@ int RunIntrinsics() {
     fs << "parameters" << "[";
     for (const auto& n : r.names) fs << n;
     fs << "]" << "parameter_sigmas" << cv::Mat(r.sigma).reshape(1, 1);
+    fs << "parameter_sigmas_opencv_convention" << cv::Mat(r.sigma_opencv_convention).reshape(1, 1);
     fs << "nframes" << static_cast<int>(views.size());
   }
   std::filesystem::rename(tmp, FLAGS_out);
@@ -128,6 +129,7 @@ int RunIntrinsics() {
     j["distortion"] = r.intrinsics.distortion;
     j["rms_px"] = r.rms_px, j["opencv_rms_px"] = r.opencv_rms_px, j["sigma0"] = r.sigma0;
     for (size_t i = 0; i < r.names.size(); ++i) j["sigma"][r.names[i]] = r.sigma[i];
+    for (size_t i = 0; i < r.names.size(); ++i) j["sigma_opencv_convention"][r.names[i]] = r.sigma_opencv_convention[i];
     for (const auto& [name, rms] : r.per_image_rms_px) j["per_image_rms_px"][name] = rms;
     j["outlier_images"] = r.outlier_images;
     j["failed_images"] = failed;
