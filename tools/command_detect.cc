@@ -30,7 +30,7 @@ int RunDetect() {
   const std::vector<ImageEntry> images = ReadImageManifest(FLAGS_dataset, d);
   std::vector<ImageDetections> found(images.size());
   std::vector<std::string> errors(images.size());
-  std::vector<bool> ok(images.size(), false);
+  std::vector<char> ok(images.size(), 0);  // not vector<bool>: threads write neighbouring entries
   std::atomic<size_t> next{0}, done{0};
   std::mutex print;
   const bool tty = ::isatty(2) && !FLAGS_quiet;
