@@ -43,11 +43,6 @@ bool ParseSize(const std::string& s, int* a, int* b) {
   return true;
 }
 
-int DictionaryId(const std::string& name) {
-  const auto& names = DictionaryNames();
-  // OpenCV's enum follows the order of its documentation, which DictionaryNames() keeps.
-  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-}
 
 std::vector<cv::Point2f> FindChessboard(const cv::Mat& image, const TargetGeometry& target) {
   std::vector<cv::Point2f> corners;
@@ -147,7 +142,7 @@ std::optional<Detection> DetectTarget(const std::string& path, const TargetGeome
     return d;
   }
   if (target.kind == TargetKind::kCharuco) {
-    auto dict = cv::aruco::getPredefinedDictionary(DictionaryId(target.dictionary));
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(target.dictionary));
     auto board = cv::aruco::CharucoBoard::create(target.cols, target.rows, static_cast<float>(target.square_m),
                                                  static_cast<float>(target.marker_side_m), dict);
     std::vector<std::vector<cv::Point2f>> marker_corners;
@@ -192,7 +187,7 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
   for (const Target& t : cell.targets)
     if (!t.geometry.dictionary.empty()) dictionaries.insert(t.geometry.dictionary);
   for (const std::string& dict_name : dictionaries) {
-    auto dict = cv::aruco::getPredefinedDictionary(DictionaryId(dict_name));
+    auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
     auto params = cv::aruco::DetectorParameters::create();
     params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
     params->detectInvertedMarker = true;                              // white-on-black prints too

@@ -17,10 +17,6 @@
 namespace cellcal {
 namespace {
 
-int DictionaryIndex(const std::string& name) {
-  const auto& names = DictionaryNames();
-  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-}
 
 // The printed pattern of a target: an image and the target-frame rectangle it covers (x0, y0 at pixel (0, 0);
 // metres per pixel; whether target y grows with image rows).

@@ -49,6 +49,13 @@ const std::vector<std::pair<std::string, int>>& DictionaryTable() {
 }
 }  // namespace
 
+int DictionaryIndex(const std::string& name) {
+  const auto& table = DictionaryTable();
+  for (size_t i = 0; i < table.size(); ++i)
+    if (table[i].first == name) return static_cast<int>(i);
+  return -1;
+}
+
 std::optional<int> DictionarySize(const std::string& name) {
   for (const auto& [n, size] : DictionaryTable())
     if (n == name) return size;

@@ -32,6 +32,9 @@ struct TargetPoint {
 // Size (number of codes) of an OpenCV predefined dictionary, e.g. "DICT_ARUCO_ORIGINAL" -> 1024; nullopt if unknown.
 std::optional<int> DictionarySize(const std::string& name);
 const std::vector<std::string>& DictionaryNames();
+// Position of a known dictionary in OpenCV's PredefinedDictionaryType enum (DICT_4X4_50 = 0 ...), which the order
+// of DictionaryNames() follows; -1 if unknown.
+int DictionaryIndex(const std::string& name);
 
 struct TargetGeometry {
   TargetKind kind = TargetKind::kMarker;

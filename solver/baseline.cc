@@ -25,6 +25,16 @@ PoseSpread Spread(const std::vector<Pose>& samples, const Pose& mean) {
   return s;
 }
 
+// Pairs of (base_from_gripper, camera_from_target) per key; the key with the most snapshots.
+template <typename Key>
+const std::pair<std::vector<Pose>, std::vector<Pose>>* LongestChain(const std::map<Key, std::pair<std::vector<Pose>, std::vector<Pose>>>& chains,
+                                                                   Key* key) {
+  const std::pair<std::vector<Pose>, std::vector<Pose>>* best = nullptr;
+  for (const auto& [k, ch] : chains)
+    if (!best || ch.first.size() > best->first.size()) best = &ch, *key = k;
+  return best;
+}
+
 // Observations of one image, grouped by target: points in the target frame and pixels.
 struct ImageTargets {
   std::map<int, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_target;
@@ -98,10 +108,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
         chains[t].second.push_back(sols[0].first);
       }
     }
-    const std::pair<std::vector<Pose>, std::vector<Pose>>* best = nullptr;
     int best_t = -1;
-    for (const auto& [t, ch] : chains)
-      if (!best || ch.first.size() > best->first.size()) best = &ch, best_t = t;
+    const auto* best = LongestChain(chains, &best_t);
     Pose x;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
       out.notes.push_back("camera/" + cam.name + ": fewer than 3 views of the tool target, no eye-to-hand calibration");
@@ -135,9 +143,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
         ch.second.push_back(sols[0].first);
       }
     }
-    const std::pair<std::vector<Pose>, std::vector<Pose>>* best = nullptr;
-    for (const auto& [o, ch] : chains)
-      if (!best || ch.first.size() > best->first.size()) best = &ch;
+    std::string best_object;
+    const auto* best = LongestChain(chains, &best_object);
     Pose x;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
       out.notes.push_back("camera/" + cam.name + ": fewer than 3 views of an object, no hand-eye calibration");

@@ -160,7 +160,7 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     result.rounds = round + 1;
     if (!result.usable || !reject || round > opt.max_rejection_rounds) break;
     const FrameSet fs = ToFrameSet(infos, blocks);
-    const Dataset now = opt.refine_intrinsics ? current_dataset() : Dataset();
+    const Dataset now = opt.refine_intrinsics ? current_dataset() : Dataset();  // copies only when refining
     const Dataset& dd = opt.refine_intrinsics ? now : d;
     const auto res = ReprojectionResiduals(dd, FramePoses(dd, fs));
     std::vector<bool> next(d.observations.size(), false);
@@ -174,7 +174,8 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     dropped = next;
   }
   result.dropped_mask = dropped;
-  const Dataset refined = current_dataset();
+  const Dataset refined_copy = opt.refine_intrinsics ? current_dataset() : Dataset();
+  const Dataset& refined = opt.refine_intrinsics ? refined_copy : d;
   for (const Camera& c : refined.cell.cameras) result.intrinsics[c.name] = c.intrinsics;
   result.intrinsics_refined = opt.refine_intrinsics;
   {

@@ -15,13 +15,8 @@ FramePoses::FramePoses(const Dataset& dataset, const FrameSet& frames) : dataset
     if (!poses_.count(name)) missing.insert(name);
   };
   auto need_mount = [&](const Mount& m, int k) {
-    const Snapshot& s = dataset.snapshots[k];
-    switch (m.kind) {
-      case MountKind::kWorld: break;
-      case MountKind::kFlange: need(FlangeFrameName(s.id)); break;
-      case MountKind::kObject: need(ObjectFrameName(m.name, dataset.cell.sessions[s.session])); break;
-      case MountKind::kBoard: need(BoardFrameName(m.name, s.id)); break;
-    }
+    const std::string name = MountFrameName(m, dataset, k);
+    if (!name.empty()) need(name);
   };
   for (const Observation& o : dataset.observations) {
     const Camera& c = dataset.cell.cameras[o.camera];
@@ -49,14 +44,8 @@ const Pose& FramePoses::Get(const std::string& name) const {
 }
 
 Pose FramePoses::WorldFromMount(const Mount& m, int k) const {
-  const Snapshot& s = dataset_.snapshots[k];
-  switch (m.kind) {
-    case MountKind::kWorld: return Pose::Identity();
-    case MountKind::kFlange: return Get(FlangeFrameName(s.id));
-    case MountKind::kObject: return Get(ObjectFrameName(m.name, dataset_.cell.sessions[s.session]));
-    case MountKind::kBoard: return Get(BoardFrameName(m.name, s.id));
-  }
-  return Pose::Identity();
+  const std::string name = MountFrameName(m, dataset_, k);
+  return name.empty() ? Pose::Identity() : Get(name);
 }
 
 Pose FramePoses::WorldFromCamera(int camera, int k) const {

@@ -19,12 +19,9 @@ int RunBaselineCommand() {
     return kExitBadInput;
   }
   BaselineOptions opt;
-  if (FLAGS_method == "per_marker") opt.method = BaselineOptions::Method::kPerMarker;
-  else if (FLAGS_method == "per_image") opt.method = BaselineOptions::Method::kPerImage;
-  else {
-    std::cerr << "error: --method=" << FLAGS_method << ": expected per_marker or per_image\n";
-    return kExitBadInput;
-  }
+  int method = 0;
+  if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
+  opt.method = method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
   const Dataset d = ReadDataset(FLAGS_dataset);
   BaselineResult r;
   try {

@@ -22,11 +22,9 @@ int RunMonteCarloCommand() {
   if (FlagGiven("pixel_noise")) opt.overrides.pixel_noise_px = FLAGS_pixel_noise;
   if (FlagGiven("snapshots")) opt.overrides.snapshots = FLAGS_snapshots;
   opt.baseline = FLAGS_baseline;
-  if (FLAGS_method == "per_image") opt.baseline_method = BaselineOptions::Method::kPerImage;
-  else if (FLAGS_method != "per_marker") {
-    std::cerr << "error: --method=" << FLAGS_method << ": expected per_marker or per_image\n";
-    return kExitBadInput;
-  }
+  int method = 0;
+  if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
+  opt.baseline_method = method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
   MonteCarloResult r;
   try {
     r = RunMonteCarlo(opt);

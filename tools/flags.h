@@ -42,6 +42,8 @@ DECLARE_string(truth);
 DECLARE_string(result);
 
 namespace cellcal {
+// --method as a baseline method; false (after an error message naming the flag) when it is neither.
+bool ParseBaselineMethodFlag(int* method_out);
 // True when the user gave the flag on the command line.
 inline bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
 }  // namespace cellcal

@@ -51,6 +51,17 @@ DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
 namespace cellcal {
+
+bool ParseBaselineMethodFlag(int* method) {
+  if (FLAGS_method == "per_marker") *method = 0;
+  else if (FLAGS_method == "per_image") *method = 1;
+  else {
+    std::cerr << "error: --method=" << FLAGS_method << ": expected per_marker or per_image\n";
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 const std::vector<Command>& Commands() {
