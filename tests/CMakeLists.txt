@@ -36,3 +36,4 @@ gtest_discover_tests(montecarlo_test TEST_FILTER "Slow/*" TEST_PREFIX "slow." PR
 cellcal_test(baseline_test)
 cellcal_test(intrinsics_test opencv_calib3d opencv_core)
 cellcal_test(detect_test)
+cellcal_test(regression_test)
