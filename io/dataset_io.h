@@ -26,8 +26,8 @@ struct ImageEntry {
   std::string path;
 };
 // The images named by cell.yaml `images`: {manifest: FILE} (CSV snapshot,camera,file) or {pattern: P, camera:
-// NAME} (P contains {snapshot}, replaced by each snapshot id). Paths are relative to the dataset directory unless
-// absolute. Throws InputError(s) for unknown snapshots or cameras, duplicates and missing files.
+// NAME} (P contains {snapshot}, replaced by each snapshot id). Paths are relative to the dataset directory
+// unless absolute. Throws InputError(s) for unknown snapshots or cameras, duplicates and missing files.
 std::vector<ImageEntry> ReadImageManifest(const std::string& dir, const Dataset& dataset);
 // Reads a truth or result file (same schema): frame names, kinds and poses are checked.
 Truth ReadTruth(const std::string& path);

@@ -7,14 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <set>
-#include <tuple>
-
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <tuple>
 
 #include "io/errors.h"
 #include "io/text_format.h"
@@ -43,18 +42,22 @@ bool ParseSize(const std::string& s, int* a, int* b) {
   return true;
 }
 
-
 std::vector<cv::Point2f> FindChessboard(const cv::Mat& image, const TargetGeometry& target) {
   std::vector<cv::Point2f> corners;
-  if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+  if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
     return {};
   double spacing = 1e9;
   for (int r = 0; r < target.rows; ++r)
-    for (int c = 0; c + 1 < target.cols; ++c) spacing = std::min(spacing, (double)cv::norm(corners[r * target.cols + c] - corners[r * target.cols + c + 1]));
+    for (int c = 0; c + 1 < target.cols; ++c)
+      spacing = std::min(spacing,
+                         (double)cv::norm(corners[r * target.cols + c] - corners[r * target.cols + c + 1]));
   const int half = spacing >= 12 ? 11 : std::max(2, static_cast<int>(spacing / 2) - 1);
-  cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
-  // A chessboard is symmetric under a half turn: take the order whose first row runs left to right in the image,
-  // so that the same board gets the same corner ids in every view (views rolled by more than 90 degrees excepted).
+  cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
+  // A chessboard is symmetric under a half turn: take the order whose first row runs left to right in the
+  // image, so that the same board gets the same corner ids in every view (views rolled by more than 90
+  // degrees excepted).
   if (corners[target.cols - 1].x < corners[0].x) std::reverse(corners.begin(), corners.end());
   return corners;
 }
@@ -65,7 +68,8 @@ TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag)
   const auto p = Split(spec, ':');
   auto fail = [&](const std::string& why) {
     throw InputError(flag + "=" + spec + ": " + why +
-                     " (expected chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY)");
+                     " (expected chessboard:COLSxROWS:SQUARE_M or "
+                     "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY)");
   };
   TargetGeometry g;
   if (p.empty()) fail("empty");
@@ -88,7 +92,8 @@ TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag)
     if (g.marker_side_m >= g.square_m) fail("the marker must be smaller than the square");
     g.dictionary = p[4];
     if (!DictionarySize(g.dictionary)) fail("unknown dictionary '" + g.dictionary + "'");
-    if (static_cast<int>(g.MarkerIds().size()) > *DictionarySize(g.dictionary)) fail("the board needs more markers than " + g.dictionary + " has");
+    if (static_cast<int>(g.MarkerIds().size()) > *DictionarySize(g.dictionary))
+      fail("the board needs more markers than " + g.dictionary + " has");
   } else {
     fail("unknown target kind '" + p[0] + "'");
   }
@@ -114,11 +119,13 @@ std::vector<std::string> ListImages(const std::string& arg, const std::string& f
     ::globfree(&g);
   }
   std::sort(out.begin(), out.end());
-  if (out.empty()) throw InputError(flag + "=" + arg + ": no image files (.png, .jpg, .jpeg, .bmp, .tif) found there");
+  if (out.empty())
+    throw InputError(flag + "=" + arg + ": no image files (.png, .jpg, .jpeg, .bmp, .tif) found there");
   return out;
 }
 
-std::optional<Detection> DetectTarget(const std::string& path, const TargetGeometry& target, int* width, int* height, std::string* error) {
+std::optional<Detection> DetectTarget(
+    const std::string& path, const TargetGeometry& target, int* width, int* height, std::string* error) {
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -138,16 +145,19 @@ std::optional<Detection> DetectTarget(const std::string& path, const TargetGeome
       *error = "chessboard not found";
       return std::nullopt;
     }
-    for (size_t i = 0; i < corners.size(); ++i) d.ids.push_back(static_cast<int>(i)), d.pixels.emplace_back(corners[i].x, corners[i].y);
+    for (size_t i = 0; i < corners.size(); ++i)
+      d.ids.push_back(static_cast<int>(i)), d.pixels.emplace_back(corners[i].x, corners[i].y);
     return d;
   }
   if (target.kind == TargetKind::kCharuco) {
     auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(target.dictionary));
-    auto board = cv::aruco::CharucoBoard::create(target.cols, target.rows, static_cast<float>(target.square_m),
-                                                 static_cast<float>(target.marker_side_m), dict);
+    auto board =
+        cv::aruco::CharucoBoard::create(target.cols, target.rows, static_cast<float>(target.square_m),
+                                        static_cast<float>(target.marker_side_m), dict);
     std::vector<std::vector<cv::Point2f>> marker_corners;
     std::vector<int> marker_ids;
-    cv::aruco::detectMarkers(image, dict, marker_corners, marker_ids, cv::aruco::DetectorParameters::create());
+    cv::aruco::detectMarkers(image, dict, marker_corners, marker_ids,
+                             cv::aruco::DetectorParameters::create());
     if (marker_ids.empty()) {
       *error = "no ChArUco marker found";
       return std::nullopt;
@@ -159,14 +169,20 @@ std::optional<Detection> DetectTarget(const std::string& path, const TargetGeome
       *error = "fewer than 6 ChArUco corners found";
       return std::nullopt;
     }
-    for (size_t i = 0; i < ids.size(); ++i) d.ids.push_back(ids[i]), d.pixels.emplace_back(corners[i].x, corners[i].y);
+    for (size_t i = 0; i < ids.size(); ++i)
+      d.ids.push_back(ids[i]), d.pixels.emplace_back(corners[i].x, corners[i].y);
     return d;
   }
   *error = std::string("detection of ") + TargetKindName(target.kind) + " targets is not supported here";
   return std::nullopt;
 }
 
-bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int camera, ImageDetections* out, std::string* error) {
+bool DetectInImage(const std::string& path,
+                   const Cell& cell,
+                   int snapshot,
+                   int camera,
+                   ImageDetections* out,
+                   std::string* error) {
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -180,7 +196,8 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
   }
   out->width = image.cols, out->height = image.rows;
   auto add = [&](int target, int point, const cv::Point2f& p) {
-    out->observations.push_back({snapshot, camera, target, point, static_cast<double>(p.x), static_cast<double>(p.y)});
+    out->observations.push_back(
+        {snapshot, camera, target, point, static_cast<double>(p.x), static_cast<double>(p.y)});
   };
   // Markers, once per dictionary.
   std::set<std::string> dictionaries;
@@ -189,16 +206,19 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
   for (const std::string& dict_name : dictionaries) {
     auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
     auto params = cv::aruco::DetectorParameters::create();
-    params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
-    params->detectInvertedMarker = true;                              // white-on-black prints too
+    params->cornerRefinementMethod =
+        cv::aruco::CORNER_REFINE_NONE;    // refined below, with a window per marker
+    params->detectInvertedMarker = true;  // white-on-black prints too
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<int> ids;
     cv::aruco::detectMarkers(image, dict, corners, ids, params);
     for (auto& c : corners) {
       // OpenCV 4.6's SUBPIX window is fixed in pixels and spills past a bit cell on small markers: scale it.
-      const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) + cv::norm(c[3] - c[0]));
+      const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) +
+                                  cv::norm(c[3] - c[0]));
       const int half = std::max(1, std::min(5, static_cast<int>(side / 16)));
-      cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+      cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
     }
     // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
     std::map<int, int> id_count;
@@ -227,14 +247,16 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
           mine.push_back(corners[i]), mine_ids.push_back(m);
         }
         if (mine.empty()) continue;
-        auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m), static_cast<float>(g.marker_side_m), dict);
+        auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m),
+                                                     static_cast<float>(g.marker_side_m), dict);
         std::vector<cv::Point2f> cc;
         std::vector<int> cids;
         cv::aruco::interpolateCornersCharuco(mine, mine_ids, image, board, cc, cids);
         if (cids.size() < 6) continue;
         std::vector<std::pair<int, cv::Point2f>> sorted;
         for (size_t i = 0; i < cids.size(); ++i) sorted.emplace_back(cids[i], cc[i]);
-        std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::sort(sorted.begin(), sorted.end(),
+                  [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& [id, p] : sorted) add(t, id, p);
       }
     }
@@ -248,17 +270,23 @@ bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int 
       for (size_t i = 0; i < c.size(); ++i) add(t, static_cast<int>(i), c[i]);
     } else if (g.kind == TargetKind::kCircleGrid || g.kind == TargetKind::kAsymmetricCircleGrid) {
       std::vector<cv::Point2f> c;
-      if (cv::findCirclesGrid(image, cv::Size(g.cols, g.rows), c,
-                              g.kind == TargetKind::kCircleGrid ? cv::CALIB_CB_SYMMETRIC_GRID : cv::CALIB_CB_ASYMMETRIC_GRID))
+      if (cv::findCirclesGrid(
+              image, cv::Size(g.cols, g.rows), c,
+              g.kind == TargetKind::kCircleGrid ? cv::CALIB_CB_SYMMETRIC_GRID : cv::CALIB_CB_ASYMMETRIC_GRID))
         for (size_t i = 0; i < c.size(); ++i) add(t, static_cast<int>(i), c[i]);
     }
   }
   std::sort(out->observations.begin(), out->observations.end(),
-            [](const Observation& a, const Observation& b) { return std::tie(a.target, a.point) < std::tie(b.target, b.point); });
+            [](const Observation& a, const Observation& b) {
+              return std::tie(a.target, a.point) < std::tie(b.target, b.point);
+            });
   return true;
 }
 
-bool WriteAnnotatedImage(const std::string& image_path, const Cell& cell, const std::vector<Observation>& obs, const std::string& out_path) {
+bool WriteAnnotatedImage(const std::string& image_path,
+                         const Cell& cell,
+                         const std::vector<Observation>& obs,
+                         const std::string& out_path) {
   cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
   if (image.empty()) return false;
   for (const Observation& o : obs) {
@@ -266,7 +294,8 @@ bool WriteAnnotatedImage(const std::string& image_path, const Cell& cell, const 
     const cv::Scalar colour((t * 97) % 256, (t * 57 + 128) % 256, (t * 31 + 64) % 256);
     const cv::Point p(static_cast<int>(std::lround(o.u_px)), static_cast<int>(std::lround(o.v_px)));
     cv::drawMarker(image, p, colour, cv::MARKER_CROSS, 8, 1);
-    cv::putText(image, cell.targets[t].name + ":" + std::to_string(o.point), p + cv::Point(3, -3), cv::FONT_HERSHEY_PLAIN, 0.7, colour);
+    cv::putText(image, cell.targets[t].name + ":" + std::to_string(o.point), p + cv::Point(3, -3),
+                cv::FONT_HERSHEY_PLAIN, 0.7, colour);
   }
   return cv::imwrite(out_path, image);
 }

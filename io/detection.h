@@ -1,14 +1,13 @@
-// Finding targets in images: chessboards (cv::findChessboardCorners, then cornerSubPix with a window scaled to
-// the board's corner spacing) and ChArUco boards (cv::aruco marker detection and corner interpolation, OpenCV 4.6
-// contrib API); and the target specification strings of the command line.
+// Finding targets in images: chessboards (cv::findChessboardCorners, then cornerSubPix with a window scaled
+// to the board's corner spacing) and ChArUco boards (cv::aruco marker detection and corner interpolation,
+// OpenCV 4.6 contrib API); and the target specification strings of the command line.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "problems/cell.h"
 #include "problems/targets.h"
@@ -21,29 +20,38 @@ namespace cellcal {
 TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag);
 
 struct Detection {
-  std::vector<int> ids;                  // point ids of the target (TargetGeometry::Points order)
-  std::vector<Eigen::Vector2d> pixels;   // px
+  std::vector<int> ids;                 // point ids of the target (TargetGeometry::Points order)
+  std::vector<Eigen::Vector2d> pixels;  // px
 };
 
-// Detects the target in an 8-bit image; nullopt when it is not found (a chessboard must be found whole, a ChArUco
-// board with at least 6 corners).
-std::optional<Detection> DetectTarget(const std::string& image_path, const TargetGeometry& target, int* width, int* height,
-                                      std::string* error);
+// Detects the target in an 8-bit image; nullopt when it is not found (a chessboard must be found whole, a
+// ChArUco board with at least 6 corners).
+std::optional<Detection> DetectTarget(
+    const std::string& image_path, const TargetGeometry& target, int* width, int* height, std::string* error);
 
 // Every configured target of `cell` found in one image, as observations of camera `camera` at snapshot index
-// `snapshot`, ordered by target and point. ArUco / AprilTag markers of every dictionary the targets use are found
-// once per dictionary (corners refined with a window scaled to the marker's size); marker grids take their
-// markers' corners, ChArUco boards interpolate their corners; chessboards and circle grids are found whole.
-// Marker ids no target carries are counted in `unconfigured`. Returns false (with `error`) for an unreadable image.
+// `snapshot`, ordered by target and point. ArUco / AprilTag markers of every dictionary the targets use are
+// found once per dictionary (corners refined with a window scaled to the marker's size); marker grids take
+// their markers' corners, ChArUco boards interpolate their corners; chessboards and circle grids are found
+// whole. Marker ids no target carries are counted in `unconfigured`. Returns false (with `error`) for an
+// unreadable image.
 struct ImageDetections {
   std::vector<Observation> observations;
   int unconfigured_markers = 0;
   int width = 0, height = 0;
 };
-bool DetectInImage(const std::string& path, const Cell& cell, int snapshot, int camera, ImageDetections* out, std::string* error);
+bool DetectInImage(const std::string& path,
+                   const Cell& cell,
+                   int snapshot,
+                   int camera,
+                   ImageDetections* out,
+                   std::string* error);
 
-// Writes a copy of the image with the detections drawn (a cross and the point id per point, one colour per target).
-bool WriteAnnotatedImage(const std::string& image_path, const Cell& cell, const std::vector<Observation>& observations,
+// Writes a copy of the image with the detections drawn (a cross and the point id per point, one colour per
+// target).
+bool WriteAnnotatedImage(const std::string& image_path,
+                         const Cell& cell,
+                         const std::vector<Observation>& observations,
                          const std::string& out_path);
 
 // Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern.

@@ -1,5 +1,5 @@
-// Errors in user input (files, fields, flags). Every message names the file, the field (and the line where the
-// parser knows it) and what was expected; tools map InputError to exit code 2.
+// Errors in user input (files, fields, flags). Every message names the file, the field (and the line where
+// the parser knows it) and what was expected; tools map InputError to exit code 2.
 #pragma once
 
 #include <stdexcept>
@@ -15,7 +15,10 @@ class InputError : public std::runtime_error {
       : std::runtime_error(Format(file, line, field, message)) {}
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 
-  static std::string Format(const std::string& file, int line, const std::string& field, const std::string& message) {
+  static std::string Format(const std::string& file,
+                            int line,
+                            const std::string& field,
+                            const std::string& message) {
     std::string s = file;
     if (line > 0) s += ":" + std::to_string(line);
     if (!field.empty()) s += ": " + field;

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <fstream>
-
 #include <opencv2/core.hpp>
 
 #include "io/errors.h"
@@ -13,12 +12,14 @@ namespace cellcal {
 namespace {
 
 void CheckIntrinsics(const CameraIntrinsics& in, const std::string& file) {
-  if (in.width_px <= 0 || in.height_px <= 0) throw InputError(file, 0, "image_width/image_height", "expected positive image size in pixels");
+  if (in.width_px <= 0 || in.height_px <= 0)
+    throw InputError(file, 0, "image_width/image_height", "expected positive image size in pixels");
   if (!(in.fx_px > 0 && in.fy_px > 0 && std::isfinite(in.cx_px) && std::isfinite(in.cy_px)))
     throw InputError(file, 0, "camera_matrix", "expected fx > 0, fy > 0 and finite cx, cy");
   if (!IsValidDistortionCount(static_cast<int>(in.distortion.size())))
-    throw InputError(file, 0, "distortion_coefficients",
-                     "expected 0, 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(in.distortion.size()));
+    throw InputError(
+        file, 0, "distortion_coefficients",
+        "expected 0, 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(in.distortion.size()));
   for (double d : in.distortion)
     if (!std::isfinite(d)) throw InputError(file, 0, "distortion_coefficients", "expected finite numbers");
 }
@@ -34,15 +35,18 @@ CameraIntrinsics ReadOpenCv(const std::string& path, const std::string& name) {
     if (k.empty()) throw InputError(name, 0, "camera_matrix", "missing field (expected a 3x3 matrix)");
     if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
     k.convertTo(k, CV_64F);
-    in.fx_px = k.at<double>(0, 0), in.fy_px = k.at<double>(1, 1), in.cx_px = k.at<double>(0, 2), in.cy_px = k.at<double>(1, 2);
-    if (k.at<double>(0, 1) != 0) throw InputError(name, 0, "camera_matrix", "non-zero skew is not supported (OpenCV's model has none)");
+    in.fx_px = k.at<double>(0, 0), in.fy_px = k.at<double>(1, 1), in.cx_px = k.at<double>(0, 2),
+    in.cy_px = k.at<double>(1, 2);
+    if (k.at<double>(0, 1) != 0)
+      throw InputError(name, 0, "camera_matrix", "non-zero skew is not supported (OpenCV's model has none)");
     if (!d.empty()) {
       d.convertTo(d, CV_64F);
       d = d.reshape(1, 1);
       for (int i = 0; i < d.cols; ++i) in.distortion.push_back(d.at<double>(0, i));
     }
     const cv::FileNode w = fs["image_width"], h = fs["image_height"];
-    if (w.empty() || h.empty()) throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
+    if (w.empty() || h.empty())
+      throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
     in.width_px = static_cast<int>(w.real());
     in.height_px = static_cast<int>(h.real());
   } catch (const cv::Exception& e) {
@@ -69,8 +73,10 @@ CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
       model->Fail("expected plumb_bob or rational_polynomial (OpenCV's model), got '" + m + "'");
     const size_t want = m == "plumb_bob" ? 5 : 8;
     if (!in.distortion.empty() && in.distortion.size() != want)
-      root.Get("distortion_coefficients").Get("data").Fail(m + " has " + std::to_string(want) + " coefficients, got " +
-                                                           std::to_string(in.distortion.size()));
+      root.Get("distortion_coefficients")
+          .Get("data")
+          .Fail(m + " has " + std::to_string(want) + " coefficients, got " +
+                std::to_string(in.distortion.size()));
   }
   CheckIntrinsics(in, name);
   return in;
@@ -78,13 +84,16 @@ CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
 
 }  // namespace
 
-CameraIntrinsics ReadIntrinsicsFile(const std::string& path, IntrinsicsFormat format, const std::string& name) {
+CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
+                                    IntrinsicsFormat format,
+                                    const std::string& name) {
   if (format == IntrinsicsFormat::kAuto) {
     std::ifstream f(path);
     if (!f) throw InputError(name, 0, "", "cannot open the intrinsics file");
     std::string first;
     std::getline(f, first);
-    format = (first.rfind("%YAML", 0) == 0 || first.rfind("<?xml", 0) == 0) ? IntrinsicsFormat::kOpenCv : IntrinsicsFormat::kRos;
+    format = (first.rfind("%YAML", 0) == 0 || first.rfind("<?xml", 0) == 0) ? IntrinsicsFormat::kOpenCv
+                                                                            : IntrinsicsFormat::kRos;
   }
   return format == IntrinsicsFormat::kOpenCv ? ReadOpenCv(path, name) : ReadRos(path, name);
 }

@@ -1,5 +1,6 @@
 // Camera intrinsics from the files users have: OpenCV FileStorage (YAML or XML; camera_matrix,
-// distortion_coefficients, image_width, image_height) and ROS camera_info YAML. Errors name the file and field.
+// distortion_coefficients, image_width, image_height) and ROS camera_info YAML. Errors name the file and
+// field.
 #pragma once
 
 #include <string>
@@ -10,8 +11,10 @@ namespace cellcal {
 
 enum class IntrinsicsFormat { kAuto, kOpenCv, kRos };
 
-// `display_name` is how the file is named in error messages. kAuto: a file starting with "%YAML:1.0" or "<?xml"
-// is OpenCV FileStorage, anything else ROS camera_info.
-CameraIntrinsics ReadIntrinsicsFile(const std::string& path, IntrinsicsFormat format, const std::string& display_name);
+// `display_name` is how the file is named in error messages. kAuto: a file starting with "%YAML:1.0" or
+// "<?xml" is OpenCV FileStorage, anything else ROS camera_info.
+CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
+                                    IntrinsicsFormat format,
+                                    const std::string& display_name);
 
 }  // namespace cellcal

@@ -1,22 +1,20 @@
-// Implementation of the renderer (see render.h): inverse mapping. Every pixel's ray (undistorted once per camera)
-// is intersected with each target's plane and the target's printed pattern is sampled there.
+// Implementation of the renderer (see render.h): inverse mapping. Every pixel's ray (undistorted once per
+// camera) is intersected with each target's plane and the target's printed pattern is sampled there.
 #include "io/render.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <random>
-
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "solver/frame_poses.h"
 
 namespace cellcal {
 namespace {
-
 
 // The printed pattern of a target: an image and the target-frame rectangle it covers (x0, y0 at pixel (0, 0);
 // metres per pixel; whether target y grows with image rows).
@@ -45,13 +43,18 @@ Pattern MakePattern(const TargetGeometry& g) {
     const double ppm = 4000;  // pixels per metre of the pattern
     cv::Mat img;
     if (g.kind == TargetKind::kArucoGrid) {
-      auto board = cv::aruco::GridBoard::create(g.cols, g.rows, static_cast<float>(g.marker_side_m), static_cast<float>(g.separation_m), dict, g.marker_id);
-      const double w = g.cols * g.marker_side_m + (g.cols - 1) * g.separation_m, h = g.rows * g.marker_side_m + (g.rows - 1) * g.separation_m;
+      auto board = cv::aruco::GridBoard::create(g.cols, g.rows, static_cast<float>(g.marker_side_m),
+                                                static_cast<float>(g.separation_m), dict, g.marker_id);
+      const double w = g.cols * g.marker_side_m + (g.cols - 1) * g.separation_m,
+                   h = g.rows * g.marker_side_m + (g.rows - 1) * g.separation_m;
       board->draw(cv::Size(static_cast<int>(w * ppm), static_cast<int>(h * ppm)), img, 0, 1);
       p.m_per_px = w / img.cols;
     } else {
-      auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m), static_cast<float>(g.marker_side_m), dict);
-      board->draw(cv::Size(static_cast<int>(g.cols * g.square_m * ppm), static_cast<int>(g.rows * g.square_m * ppm)), img, 0, 1);
+      auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m),
+                                                   static_cast<float>(g.marker_side_m), dict);
+      board->draw(
+          cv::Size(static_cast<int>(g.cols * g.square_m * ppm), static_cast<int>(g.rows * g.square_m * ppm)),
+          img, 0, 1);
       p.m_per_px = g.cols * g.square_m / img.cols;
     }
     const int margin = static_cast<int>(0.02 * ppm);
@@ -71,18 +74,21 @@ Pattern MakePattern(const TargetGeometry& g) {
 }
 
 double Sample(const Pattern& p, double x, double y, bool* inside) {
-  const double col = (x - p.x0) / p.m_per_px, row = p.y_down ? (y - p.y0) / p.m_per_px : (p.y0 - y) / p.m_per_px;
+  const double col = (x - p.x0) / p.m_per_px,
+               row = p.y_down ? (y - p.y0) / p.m_per_px : (p.y0 - y) / p.m_per_px;
   *inside = col >= 0 && row >= 0 && col < p.image.cols - 1 && row < p.image.rows - 1;
   if (!*inside) return 0;
   const int c = static_cast<int>(col), r = static_cast<int>(row);
   const double fc = col - c, fr = row - r;
   const auto at = [&](int rr, int cc) { return static_cast<double>(p.image.at<unsigned char>(rr, cc)); };
-  return (1 - fr) * ((1 - fc) * at(r, c) + fc * at(r, c + 1)) + fr * ((1 - fc) * at(r + 1, c) + fc * at(r + 1, c + 1));
+  return (1 - fr) * ((1 - fc) * at(r, c) + fc * at(r, c + 1)) +
+         fr * ((1 - fc) * at(r + 1, c) + fc * at(r + 1, c + 1));
 }
 
 }  // namespace
 
-std::vector<unsigned char> RenderImage(const Dataset& d, const FrameSet& truth, int k, int c, const RenderOptions& opt) {
+std::vector<unsigned char> RenderImage(
+    const Dataset& d, const FrameSet& truth, int k, int c, const RenderOptions& opt) {
   const CameraIntrinsics& in = d.cell.cameras[c].intrinsics;
   const int w = in.width_px, h = in.height_px, ss = std::max(1, opt.supersample);
   // Rays of every sub-pixel sample: undistort once.
@@ -91,7 +97,8 @@ std::vector<unsigned char> RenderImage(const Dataset& d, const FrameSet& truth, 
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u)
       for (int a = 0; a < ss; ++a)
-        for (int b = 0; b < ss; ++b) samples.emplace_back(u - 0.5f + (b + 0.5f) / ss, v - 0.5f + (a + 0.5f) / ss);
+        for (int b = 0; b < ss; ++b)
+          samples.emplace_back(u - 0.5f + (b + 0.5f) / ss, v - 0.5f + (a + 0.5f) / ss);
   std::vector<cv::Point2f> rays;
   const cv::Matx33d kmat(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
   cv::undistortPoints(samples, rays, kmat, in.distortion, cv::noArray(), cv::noArray(),
@@ -102,10 +109,13 @@ std::vector<unsigned char> RenderImage(const Dataset& d, const FrameSet& truth, 
   std::vector<double> depth(rays.size(), 1e300);
   for (size_t t = 0; t < d.cell.targets.size(); ++t) {
     const TargetGeometry& g = d.cell.targets[t].geometry;
-    if (g.kind != TargetKind::kMarker && g.kind != TargetKind::kArucoGrid && g.kind != TargetKind::kCharuco && g.kind != TargetKind::kChessboard) continue;
+    if (g.kind != TargetKind::kMarker && g.kind != TargetKind::kArucoGrid && g.kind != TargetKind::kCharuco &&
+        g.kind != TargetKind::kChessboard)
+      continue;
     Pose target_from_camera;
     try {
-      target_from_camera = poses.WorldFromTarget(static_cast<int>(t), k).Inverse() * poses.WorldFromCamera(c, k);
+      target_from_camera =
+          poses.WorldFromTarget(static_cast<int>(t), k).Inverse() * poses.WorldFromCamera(c, k);
     } catch (const std::exception&) {
       continue;
     }
@@ -137,7 +147,8 @@ std::vector<unsigned char> RenderImage(const Dataset& d, const FrameSet& truth, 
   std::vector<unsigned char> out(static_cast<size_t>(w) * h);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u)
-      out[static_cast<size_t>(v) * w + u] = static_cast<unsigned char>(std::clamp(img.at<double>(v, u) + noise(rng), 0.0, 255.0) + 0.5);
+      out[static_cast<size_t>(v) * w + u] =
+          static_cast<unsigned char>(std::clamp(img.at<double>(v, u) + noise(rng), 0.0, 255.0) + 0.5);
   return out;
 }
 

@@ -18,12 +18,15 @@ std::string Stats(const ResidualStats& s) {
 }
 std::string Quote(const std::string& s) {
   std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c == '\n' ? ' ' : c);
+  for (char c : s)
+    out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
 }
 }  // namespace
 
-std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const CovarianceReport* cov,
+std::string ResultYamlText(const SolveResult& r,
+                           const std::string& dataset_dir,
+                           const CovarianceReport* cov,
                            const std::vector<PointUncertainty>* points) {
   Truth t;
   t.frames = r.frames;
@@ -45,9 +48,9 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
     << "  linear_solver: " << r.linear_solver << "\n";
   o << "intrinsics:\n  refined: " << (r.intrinsics_refined ? "true" : "false") << "\n  cameras:\n";
   for (const auto& [name, in] : r.intrinsics) {
-    o << "    " << name << ": {width_px: " << in.width_px << ", height_px: " << in.height_px << ", fx_px: " << FormatDouble(in.fx_px)
-      << ", fy_px: " << FormatDouble(in.fy_px) << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
-      << ", distortion: [";
+    o << "    " << name << ": {width_px: " << in.width_px << ", height_px: " << in.height_px
+      << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
+      << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px) << ", distortion: [";
     for (size_t i = 0; i < in.distortion.size(); ++i) o << (i ? ", " : "") << FormatDouble(in.distortion[i]);
     o << "]}\n";
   }
@@ -63,22 +66,25 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << ", rotation_deg: " << FormatDouble(c.rotation_deg) << "}\n";
   o << "dropped:" << (r.dropped.empty() ? " []" : "") << "\n";
   for (const auto& d : r.dropped)
-    o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target << ", point: " << d.point
-      << ", error_px: " << FormatDouble(d.error_px) << "}\n";
+    o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
+      << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
   if (cov) {
     o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
-      << (cov->variance_factor == 1.0 ? "declared noise" : "a-posteriori variance factor s0^2") << "\n  seconds: " << FormatDouble(cov->seconds)
+      << (cov->variance_factor == 1.0 ? "declared noise" : "a-posteriori variance factor s0^2")
+      << "\n  seconds: " << FormatDouble(cov->seconds)
       << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
-    for (const auto& s : cov->strong) o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
+    for (const auto& s : cov->strong)
+      o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
   }
   if (points) {
     o << "points:" << (points->empty() ? " []" : "") << "\n";
     for (const auto& p : *points) {
       const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
-      o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", " << FormatDouble(p.position_m.y()) << ", "
-        << FormatDouble(p.position_m.z()) << "], sigma_mm: [" << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
-        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", " << FormatDouble(e.z())
-        << "], covariance_mm2: [";
+      o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", "
+        << FormatDouble(p.position_m.y()) << ", " << FormatDouble(p.position_m.z()) << "], sigma_mm: ["
+        << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
+        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", "
+        << FormatDouble(e.z()) << "], covariance_mm2: [";
       for (int i = 0; i < 9; ++i) o << (i ? ", " : "") << FormatDouble(p.covariance(i / 3, i % 3) * 1e6);
       o << "]}\n";
     }

@@ -9,7 +9,8 @@ namespace cellcal {
 
 DatasetSummary Summarize(const Dataset& d) {
   const Cell& c = d.cell;
-  std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0), per_session(c.sessions.size(), 0);
+  std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0),
+      per_session(c.sessions.size(), 0);
   std::vector<std::set<int>> images_per_camera(c.cameras.size());
   // (camera, target, session) -> snapshots in which a fixed camera saw a static target.
   std::map<std::tuple<int, int, int>, std::set<int>> static_views;
@@ -30,8 +31,9 @@ DatasetSummary Summarize(const Dataset& d) {
   for (const auto& [key, snaps] : static_views)
     if (snaps.size() > 1)
       warnings.push_back("fixed camera '" + c.cameras[std::get<0>(key)].name + "' sees static target '" +
-                         c.targets[std::get<1>(key)].name + "' in " + std::to_string(snaps.size()) + " snapshots of session '" +
-                         c.sessions[std::get<2>(key)] + "': the same scene, whose corner errors repeat; keep one image per session");
+                         c.targets[std::get<1>(key)].name + "' in " + std::to_string(snaps.size()) +
+                         " snapshots of session '" + c.sessions[std::get<2>(key)] +
+                         "': the same scene, whose corner errors repeat; keep one image per session");
 
   DatasetSummary s;
   nlohmann::json& j = s.json;
@@ -53,25 +55,29 @@ DatasetSummary Summarize(const Dataset& d) {
     j["observations_per_target"][c.targets[i].name] = {{"kind", TargetKindName(c.targets[i].geometry.kind)},
                                                        {"mount", c.targets[i].mount.ToString()},
                                                        {"points", per_target[i]}};
-  for (size_t i = 0; i < c.sessions.size(); ++i) j["observations_per_session"][c.sessions[i]] = per_session[i];
+  for (size_t i = 0; i < c.sessions.size(); ++i)
+    j["observations_per_session"][c.sessions[i]] = per_session[i];
   j["warnings"] = warnings;
 
   std::ostringstream t;
-  t << "dataset: format " << c.format_version << ", " << c.cameras.size() << " cameras, " << c.targets.size() << " targets, "
-    << c.objects.size() << " objects, " << c.boards.size() << " boards, " << c.sessions.size() << " sessions, "
-    << d.snapshots.size() << " snapshots" << (c.robot.present ? " with robot poses" : " (no robot)") << ", "
-    << d.observations.size() << " point observations\n";
+  t << "dataset: format " << c.format_version << ", " << c.cameras.size() << " cameras, " << c.targets.size()
+    << " targets, " << c.objects.size() << " objects, " << c.boards.size() << " boards, " << c.sessions.size()
+    << " sessions, " << d.snapshots.size() << " snapshots"
+    << (c.robot.present ? " with robot poses" : " (no robot)") << ", " << d.observations.size()
+    << " point observations\n";
   t << "cameras:\n";
   for (size_t i = 0; i < c.cameras.size(); ++i)
-    t << "  " << c.cameras[i].name << " (on " << c.cameras[i].mount.ToString() << ", " << c.cameras[i].intrinsics.width_px << "x"
-      << c.cameras[i].intrinsics.height_px << " px, noise " << c.cameras[i].pixel_noise_px << " px): " << per_camera[i]
-      << " points in " << images_per_camera[i].size() << " images\n";
+    t << "  " << c.cameras[i].name << " (on " << c.cameras[i].mount.ToString() << ", "
+      << c.cameras[i].intrinsics.width_px << "x" << c.cameras[i].intrinsics.height_px << " px, noise "
+      << c.cameras[i].pixel_noise_px << " px): " << per_camera[i] << " points in "
+      << images_per_camera[i].size() << " images\n";
   t << "targets:\n";
   for (size_t i = 0; i < c.targets.size(); ++i)
-    t << "  " << c.targets[i].name << " (" << TargetKindName(c.targets[i].geometry.kind) << " on " << c.targets[i].mount.ToString()
-      << "): " << per_target[i] << " points\n";
+    t << "  " << c.targets[i].name << " (" << TargetKindName(c.targets[i].geometry.kind) << " on "
+      << c.targets[i].mount.ToString() << "): " << per_target[i] << " points\n";
   t << "sessions:\n";
-  for (size_t i = 0; i < c.sessions.size(); ++i) t << "  " << c.sessions[i] << ": " << per_session[i] << " points\n";
+  for (size_t i = 0; i < c.sessions.size(); ++i)
+    t << "  " << c.sessions[i] << ": " << per_session[i] << " points\n";
   for (const auto& w : warnings) t << "warning: " << w << "\n";
   s.text = t.str();
   return s;

@@ -2,17 +2,17 @@
 // about things that read fine but will not help a calibration (an unseen camera, a repeated static image).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "problems/cell.h"
 
 namespace cellcal {
 
 struct DatasetSummary {
-  nlohmann::json json;  // keys: cameras, targets, objects, sessions, snapshots, observations (counts) + details
-  std::string text;     // the same for people
+  nlohmann::json
+      json;          // keys: cameras, targets, objects, sessions, snapshots, observations (counts) + details
+  std::string text;  // the same for people
 };
 
 DatasetSummary Summarize(const Dataset& dataset);

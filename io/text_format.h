@@ -1,5 +1,5 @@
-// Number formatting and parsing shared by every writer and reader: locale-independent, shortest round-trip for
-// doubles (what is written reads back bit for bit), strict parsing that rejects trailing garbage.
+// Number formatting and parsing shared by every writer and reader: locale-independent, shortest round-trip
+// for doubles (what is written reads back bit for bit), strict parsing that rejects trailing garbage.
 #pragma once
 
 #include <charconv>

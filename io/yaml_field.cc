@@ -15,7 +15,8 @@ YamlField YamlField::Load(const std::string& path, const std::string& display_na
   if (!in) throw InputError(display_name, 0, "", "cannot open the file (does it exist and is it readable?)");
   try {
     YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsDefined() || root.IsNull()) throw InputError(display_name, 0, "", "the file is empty (expected a YAML map)");
+    if (!root.IsDefined() || root.IsNull())
+      throw InputError(display_name, 0, "", "the file is empty (expected a YAML map)");
     if (!root.IsMap()) throw InputError(display_name, 1, "", "expected a YAML map at the top level");
     return YamlField(root, display_name, "", 1);
   } catch (const YAML::Exception& e) {
@@ -131,7 +132,9 @@ bool YamlField::AsBool() const {
 }
 
 std::vector<double> YamlField::AsDoubles(int expected_size) const {
-  if (!node_.IsSequence()) Fail(expected_size > 0 ? "expected a list of " + std::to_string(expected_size) + " numbers" : "expected a list of numbers");
+  if (!node_.IsSequence())
+    Fail(expected_size > 0 ? "expected a list of " + std::to_string(expected_size) + " numbers"
+                           : "expected a list of numbers");
   if (expected_size >= 0 && static_cast<int>(node_.size()) != expected_size)
     Fail("expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(node_.size()));
   std::vector<double> v;
@@ -141,8 +144,9 @@ std::vector<double> YamlField::AsDoubles(int expected_size) const {
 
 double YamlField::LengthField(const std::string& key, bool positive) const {
   auto v = OptionalLengthField(key, positive);
-  if (!v) throw InputError(file_, line(), (path_.empty() ? "" : path_ + ".") + key + "_m",
-                           "missing field (give " + key + "_m in metres or " + key + "_mm in millimetres)");
+  if (!v)
+    throw InputError(file_, line(), (path_.empty() ? "" : path_ + ".") + key + "_m",
+                     "missing field (give " + key + "_m in metres or " + key + "_mm in millimetres)");
   return *v;
 }
 
@@ -157,24 +161,33 @@ std::optional<double> YamlField::OptionalLengthField(const std::string& key, boo
 
 const char* RotationTypeName(RotationType t) {
   switch (t) {
-    case RotationType::kQuaternionWxyz: return "quaternion_wxyz";
-    case RotationType::kQuaternionXyzw: return "quaternion_xyzw";
-    case RotationType::kRotationVectorRad: return "rotation_vector_rad";
-    case RotationType::kRotationVectorDeg: return "rotation_vector_deg";
-    case RotationType::kEulerRad: return "euler_rad";
-    case RotationType::kEulerDeg: return "euler_deg";
+    case RotationType::kQuaternionWxyz:
+      return "quaternion_wxyz";
+    case RotationType::kQuaternionXyzw:
+      return "quaternion_xyzw";
+    case RotationType::kRotationVectorRad:
+      return "rotation_vector_rad";
+    case RotationType::kRotationVectorDeg:
+      return "rotation_vector_deg";
+    case RotationType::kEulerRad:
+      return "euler_rad";
+    case RotationType::kEulerDeg:
+      return "euler_deg";
   }
   return "?";
 }
 
 std::optional<RotationType> RotationTypeFromName(const std::string& name) {
-  for (RotationType t : {RotationType::kQuaternionWxyz, RotationType::kQuaternionXyzw, RotationType::kRotationVectorRad,
-                         RotationType::kRotationVectorDeg, RotationType::kEulerRad, RotationType::kEulerDeg})
+  for (RotationType t :
+       {RotationType::kQuaternionWxyz, RotationType::kQuaternionXyzw, RotationType::kRotationVectorRad,
+        RotationType::kRotationVectorDeg, RotationType::kEulerRad, RotationType::kEulerDeg})
     if (name == RotationTypeName(t)) return t;
   return std::nullopt;
 }
 
-std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c, const double* v, std::string* error) {
+std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c,
+                                                     const double* v,
+                                                     std::string* error) {
   for (int i = 0; i < c.NumValues(); ++i)
     if (!std::isfinite(v[i])) {
       *error = "expected finite numbers";
@@ -183,8 +196,9 @@ std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c
   switch (c.type) {
     case RotationType::kQuaternionWxyz:
     case RotationType::kQuaternionXyzw: {
-      const Eigen::Quaterniond q = c.type == RotationType::kQuaternionWxyz ? Eigen::Quaterniond(v[0], v[1], v[2], v[3])
-                                                                           : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
+      const Eigen::Quaterniond q = c.type == RotationType::kQuaternionWxyz
+                                       ? Eigen::Quaterniond(v[0], v[1], v[2], v[3])
+                                       : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
       const double n = q.norm();
       // Controllers print 6 decimals or so: accept that, refuse real mistakes.
       if (std::abs(n - 1.0) > kQuaternionNormTolerance) {
@@ -217,9 +231,12 @@ void ReadEulerSpec(const YamlField& f, RotationConvention* c) {
              c->euler_sequence + "'");
   const YamlField frame = f.Get("euler_frame");
   const std::string fr = frame.AsString();
-  if (fr == "intrinsic") c->euler_frame = EulerFrame::kIntrinsic;
-  else if (fr == "extrinsic") c->euler_frame = EulerFrame::kExtrinsic;
-  else frame.Fail("expected intrinsic or extrinsic, got '" + fr + "'");
+  if (fr == "intrinsic")
+    c->euler_frame = EulerFrame::kIntrinsic;
+  else if (fr == "extrinsic")
+    c->euler_frame = EulerFrame::kExtrinsic;
+  else
+    frame.Fail("expected intrinsic or extrinsic, got '" + fr + "'");
 }
 }  // namespace
 
@@ -227,33 +244,45 @@ RotationConvention YamlField::AsRotationConvention() const {
   RotationConvention c;
   const YamlField r = Get("rotation");
   const auto t = RotationTypeFromName(r.AsString());
-  if (!t) r.Fail("expected one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg; got '" + r.AsString() + "'");
+  if (!t)
+    r.Fail(
+        "expected one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, "
+        "euler_rad, euler_deg; got '" +
+        r.AsString() + "'");
   c.type = *t;
-  if (c.type == RotationType::kEulerDeg || c.type == RotationType::kEulerRad) ReadEulerSpec(*this, &c);
+  if (c.type == RotationType::kEulerDeg || c.type == RotationType::kEulerRad)
+    ReadEulerSpec(*this, &c);
   else
     for (const char* k : {"euler_sequence", "euler_frame"})
-      if (Has(k)) Get(k).Fail(std::string("only meaningful with rotation euler_deg or euler_rad, not ") + r.AsString());
+      if (Has(k))
+        Get(k).Fail(std::string("only meaningful with rotation euler_deg or euler_rad, not ") + r.AsString());
   return c;
 }
 
 Pose YamlField::AsPose() const {
-  if (!IsMap()) Fail("expected a pose map {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]} (see docs/format.md)");
+  if (!IsMap())
+    Fail(
+        "expected a pose map {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]} (see docs/format.md)");
   CheckKeys({"translation_m", "translation_mm", "quaternion_wxyz", "quaternion_xyzw", "rotation_vector_rad",
              "rotation_vector_deg", "euler_rad", "euler_deg", "euler_sequence", "euler_frame", "matrix"});
   const bool m = Has("translation_m"), mm = Has("translation_mm");
-  if (m == mm) Fail(m ? "give translation_m or translation_mm, not both" : "missing field translation_m (or translation_mm)");
+  if (m == mm)
+    Fail(m ? "give translation_m or translation_mm, not both"
+           : "missing field translation_m (or translation_mm)");
   const std::vector<double> t = Get(m ? "translation_m" : "translation_mm").AsDoubles(3);
   const double scale = m ? 1.0 : 1e-3;
   std::vector<std::string> rot_keys;
-  for (const char* k : {"quaternion_wxyz", "quaternion_xyzw", "rotation_vector_rad", "rotation_vector_deg", "euler_rad",
-                        "euler_deg", "matrix"})
+  for (const char* k : {"quaternion_wxyz", "quaternion_xyzw", "rotation_vector_rad", "rotation_vector_deg",
+                        "euler_rad", "euler_deg", "matrix"})
     if (Has(k)) rot_keys.push_back(k);
   if (rot_keys.size() != 1)
-    Fail(rot_keys.empty() ? "missing rotation (one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, rotation_vector_deg, euler_rad, euler_deg, matrix)"
+    Fail(rot_keys.empty() ? "missing rotation (one of quaternion_wxyz, quaternion_xyzw, rotation_vector_rad, "
+                            "rotation_vector_deg, euler_rad, euler_deg, matrix)"
                           : "give exactly one rotation field, got " + rot_keys[0] + " and " + rot_keys[1]);
   const bool euler = rot_keys[0] == "euler_deg" || rot_keys[0] == "euler_rad";
   for (const char* k : {"euler_sequence", "euler_frame"})
-    if (!euler && Has(k)) Get(k).Fail(std::string("only meaningful with euler_deg or euler_rad, not with ") + rot_keys[0]);
+    if (!euler && Has(k))
+      Get(k).Fail(std::string("only meaningful with euler_deg or euler_rad, not with ") + rot_keys[0]);
   const YamlField rf = Get(rot_keys[0]);
   Eigen::Quaterniond q;
   if (rot_keys[0] == "matrix") {

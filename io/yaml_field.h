@@ -1,15 +1,15 @@
 // A YAML node that knows its file and its path in the document ("cameras[1].intrinsics.fx_px"), so that every
-// failed check produces an InputError naming the file, line, field and expectation. Also reads poses written in
-// any declared convention (translation_m / translation_mm; quaternion_wxyz, quaternion_xyzw,
+// failed check produces an InputError naming the file, line, field and expectation. Also reads poses written
+// in any declared convention (translation_m / translation_mm; quaternion_wxyz, quaternion_xyzw,
 // rotation_vector_rad / _deg, euler_rad / _deg with euler_sequence and euler_frame, matrix).
 #pragma once
+
+#include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "io/errors.h"
 #include "problems/cell.h"
@@ -47,8 +47,9 @@ class YamlField {
   void CheckKeys(const std::vector<std::string>& allowed) const;
 
   std::string AsString() const;
-  std::string AsName() const;  // non-empty; no space, tab, '/', '@', ',' or '"' (names go into frame names and CSV)
-  double AsDouble() const;     // finite
+  std::string AsName()
+      const;  // non-empty; no space, tab, '/', '@', ',' or '"' (names go into frame names and CSV)
+  double AsDouble() const;  // finite
   double AsPositive() const;
   double AsNonNegative() const;
   int AsInt() const;
@@ -58,7 +59,8 @@ class YamlField {
   // A pose map (see the file comment). `Pose` rotation is normalised; a quaternion whose norm is off by more
   // than kQuaternionNormTolerance is refused. Translation is returned in metres.
   Pose AsPose() const;
-  // A rotation convention map: {rotation: quaternion_wxyz | ... , euler_sequence: ZYX, euler_frame: intrinsic}.
+  // A rotation convention map: {rotation: quaternion_wxyz | ... , euler_sequence: ZYX, euler_frame:
+  // intrinsic}.
   RotationConvention AsRotationConvention() const;
   // A length given as KEY_m or KEY_mm (exactly one); returns metres.
   double LengthField(const std::string& key, bool positive = true) const;
@@ -73,7 +75,9 @@ class YamlField {
 
 // Rotation from the values of a declared convention (also used by the CSV reader).
 // Returns nullopt with `error` set when the values are not a valid rotation.
-std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c, const double* values, std::string* error);
+std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c,
+                                                     const double* values,
+                                                     std::string* error);
 const char* RotationTypeName(RotationType t);
 std::optional<RotationType> RotationTypeFromName(const std::string& name);
 

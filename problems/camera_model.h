@@ -1,18 +1,20 @@
-// The one camera projection of the project: pinhole with OpenCV's distortion model, templated so that residuals
-// (Ceres jets), the simulator and every tool call the same code. Distortion coefficients have the order and
-// meaning of cv::projectPoints: k1, k2, p1, p2[, k3[, k4, k5, k6[, s1, s2, s3, s4[, tau_x, tau_y]]]].
+// The one camera projection of the project: pinhole with OpenCV's distortion model, templated so that
+// residuals (Ceres jets), the simulator and every tool call the same code. Distortion coefficients have the
+// order and meaning of cv::projectPoints: k1, k2, p1, p2[, k3[, k4, k5, k6[, s1, s2, s3, s4[, tau_x,
+// tau_y]]]].
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace cellcal {
 
 // Number of distortion coefficients OpenCV accepts (0 = no distortion).
-inline bool IsValidDistortionCount(int n) { return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14; }
+inline bool IsValidDistortionCount(int n) {
+  return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
+}
 
 struct CameraIntrinsics {
   int width_px = 0;
@@ -32,7 +34,8 @@ struct CameraIntrinsics {
 // focal_center = [fx, fy, cx, cy]; distortion holds num_distortion coefficients. Returns false (uv untouched)
 // when the point is not in front of the camera.
 template <typename T>
-bool ProjectPoint(const T* focal_center, const T* distortion, int num_distortion, const T* point_in_camera, T* uv) {
+bool ProjectPoint(
+    const T* focal_center, const T* distortion, int num_distortion, const T* point_in_camera, T* uv) {
   using std::cos;
   using std::sin;
   if (!(point_in_camera[2] > T(0))) return false;
@@ -66,7 +69,9 @@ bool ProjectPoint(const T* focal_center, const T* distortion, int num_distortion
 }
 
 // Convenience for double-valued callers.
-inline bool Project(const CameraIntrinsics& intr, const Eigen::Vector3d& point_in_camera, Eigen::Vector2d* uv) {
+inline bool Project(const CameraIntrinsics& intr,
+                    const Eigen::Vector3d& point_in_camera,
+                    Eigen::Vector2d* uv) {
   const Eigen::Vector4d fc = intr.FocalAndCenter();
   return ProjectPoint<double>(fc.data(), intr.distortion.data(), static_cast<int>(intr.distortion.size()),
                               point_in_camera.data(), uv->data());

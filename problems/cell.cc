@@ -5,10 +5,14 @@ namespace cellcal {
 
 std::string Mount::ToString() const {
   switch (kind) {
-    case MountKind::kWorld: return "world";
-    case MountKind::kFlange: return "flange";
-    case MountKind::kObject: return "object/" + name;
-    case MountKind::kBoard: return "board/" + name;
+    case MountKind::kWorld:
+      return "world";
+    case MountKind::kFlange:
+      return "flange";
+    case MountKind::kObject:
+      return "object/" + name;
+    case MountKind::kBoard:
+      return "board/" + name;
   }
   return "?";
 }
@@ -45,12 +49,18 @@ int Dataset::SnapshotIndex(int id) const {
 
 const char* FrameKindName(FrameKind kind) {
   switch (kind) {
-    case FrameKind::kCamera: return "camera";
-    case FrameKind::kHandEye: return "hand_eye";
-    case FrameKind::kTarget: return "target";
-    case FrameKind::kObject: return "object";
-    case FrameKind::kFlange: return "flange";
-    case FrameKind::kBoard: return "board";
+    case FrameKind::kCamera:
+      return "camera";
+    case FrameKind::kHandEye:
+      return "hand_eye";
+    case FrameKind::kTarget:
+      return "target";
+    case FrameKind::kObject:
+      return "object";
+    case FrameKind::kFlange:
+      return "flange";
+    case FrameKind::kBoard:
+      return "board";
   }
   return "?";
 }
@@ -75,10 +85,14 @@ std::string BoardFrameName(const std::string& board, int snapshot_id) {
 std::string MountFrameName(const Mount& m, const Dataset& d, int k) {
   const Snapshot& s = d.snapshots[k];
   switch (m.kind) {
-    case MountKind::kWorld: return "";
-    case MountKind::kFlange: return FlangeFrameName(s.id);
-    case MountKind::kObject: return ObjectFrameName(m.name, d.cell.sessions[s.session]);
-    case MountKind::kBoard: return BoardFrameName(m.name, s.id);
+    case MountKind::kWorld:
+      return "";
+    case MountKind::kFlange:
+      return FlangeFrameName(s.id);
+    case MountKind::kObject:
+      return ObjectFrameName(m.name, d.cell.sessions[s.session]);
+    case MountKind::kBoard:
+      return BoardFrameName(m.name, s.id);
   }
   return "";
 }

@@ -1,6 +1,6 @@
 // The cell model as plain data: cameras and targets mounted on frames (world, flange, objects, free boards),
-// robot snapshots grouped in sessions, and the observations that tie them together (MODEL.md). Also the frame set
-// that truth files and results share: every frame by name, its parent and its pose in the parent.
+// robot snapshots grouped in sessions, and the observations that tie them together (MODEL.md). Also the frame
+// set that truth files and results share: every frame by name, its parent and its pose in the parent.
 #pragma once
 
 #include <map>
@@ -18,7 +18,7 @@ namespace cellcal {
 enum class MountKind { kWorld, kFlange, kObject, kBoard };
 struct Mount {
   MountKind kind = MountKind::kWorld;
-  std::string name;  // object or board name; empty for world and flange
+  std::string name;              // object or board name; empty for world and flange
   std::string ToString() const;  // "world", "flange", "object/NAME", "board/NAME"
   static std::optional<Mount> Parse(const std::string& text);
   bool operator==(const Mount& o) const { return kind == o.kind && name == o.name; }
@@ -31,8 +31,8 @@ struct Camera {
   Mount mount;  // world (a global camera) or flange (the arm camera)
   CameraIntrinsics intrinsics;
   double pixel_noise_px = 1.0;  // 1-sigma per image axis
-  // Prior on the intrinsics when they are refined jointly (--refine_intrinsics): 1-sigma of fx and fy, of cx and
-  // cy (px), and of each distortion coefficient (empty: no prior, the intrinsics are free when refined).
+  // Prior on the intrinsics when they are refined jointly (--refine_intrinsics): 1-sigma of fx and fy, of cx
+  // and cy (px), and of each distortion coefficient (empty: no prior, the intrinsics are free when refined).
   struct IntrinsicsSigma {
     double focal_px = 0, center_px = 0;
     std::vector<double> distortion;
@@ -63,7 +63,14 @@ enum class LengthUnit { kMetre, kMillimetre };
 inline double MetresPerUnit(LengthUnit u) { return u == LengthUnit::kMetre ? 1.0 : 1e-3; }
 
 // How rotations are written in a file.
-enum class RotationType { kQuaternionWxyz, kQuaternionXyzw, kRotationVectorRad, kRotationVectorDeg, kEulerRad, kEulerDeg };
+enum class RotationType {
+  kQuaternionWxyz,
+  kQuaternionXyzw,
+  kRotationVectorRad,
+  kRotationVectorDeg,
+  kEulerRad,
+  kEulerDeg
+};
 struct RotationConvention {
   RotationType type = RotationType::kQuaternionWxyz;
   std::string euler_sequence;  // for Euler types
@@ -97,7 +104,7 @@ struct Cell {
 
 struct Snapshot {
   int id = 0;
-  int session = 0;                           // index into Cell::sessions
+  int session = 0;                                 // index into Cell::sessions
   std::optional<Pose> measured_world_from_flange;  // as reported by the robot controller
 };
 
@@ -122,23 +129,25 @@ const char* FrameKindName(FrameKind kind);
 std::optional<FrameKind> FrameKindFromName(const std::string& name);
 
 struct Frame {
-  std::string name;    // unique; see the *FrameName helpers
+  std::string name;  // unique; see the *FrameName helpers
   FrameKind kind = FrameKind::kCamera;
   std::string parent;  // "world", "flange", "object/NAME", ...
   Pose parent_from_frame;
-  // Covariance over [rotation (rad), translation (m)], both in the parent frame: pose' = (Exp(theta) R, t + dt)
-  // (docs/uncertainty.md). Results carry it; truth files do not.
+  // Covariance over [rotation (rad), translation (m)], both in the parent frame: pose' = (Exp(theta) R, t +
+  // dt) (docs/uncertainty.md). Results carry it; truth files do not.
   std::optional<Eigen::Matrix<double, 6, 6>> covariance;
 };
 
-// Frame names: "camera/NAME", "target/NAME", "object/NAME@SESSION", "flange@SNAPSHOT_ID", "board/NAME@SNAPSHOT_ID".
+// Frame names: "camera/NAME", "target/NAME", "object/NAME@SESSION", "flange@SNAPSHOT_ID",
+// "board/NAME@SNAPSHOT_ID".
 std::string CameraFrameName(const std::string& camera);
 std::string TargetFrameName(const std::string& target);
 std::string ObjectFrameName(const std::string& object, const std::string& session);
 std::string FlangeFrameName(int snapshot_id);
 std::string BoardFrameName(const std::string& board, int snapshot_id);
 
-// The frame a mount stands for at snapshot index k of `d`: "" (world), flange@ID, object/O@SESSION or board/B@ID.
+// The frame a mount stands for at snapshot index k of `d`: "" (world), flange@ID, object/O@SESSION or
+// board/B@ID.
 std::string MountFrameName(const Mount& m, const Dataset& d, int k);
 
 struct FrameSet {
@@ -151,14 +160,15 @@ struct OutlierRecord {
   int snapshot_id = 0;
   std::string camera, target;  // `target` is the label in the observation file
   int point = 0;
-  std::string kind;            // "wrong_pixel" or "swapped_id"
+  std::string kind;  // "wrong_pixel" or "swapped_id"
 };
 
 struct Truth {
   FrameSet frames;
   std::vector<OutlierRecord> outliers;
   std::map<std::string, std::string> provenance;  // scenario, seed, overrides ...
-  std::map<std::string, double> pixel_noise_px;   // simulated noise per camera (may differ from the declared one)
+  std::map<std::string, double>
+      pixel_noise_px;  // simulated noise per camera (may differ from the declared one)
 };
 
 }  // namespace cellcal

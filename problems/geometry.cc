@@ -43,9 +43,12 @@ Vector6d LogPose(const Pose& pose) {
 namespace {
 Eigen::Vector3d Axis(char c) {
   switch (c) {
-    case 'X': return Eigen::Vector3d::UnitX();
-    case 'Y': return Eigen::Vector3d::UnitY();
-    default: return Eigen::Vector3d::UnitZ();
+    case 'X':
+      return Eigen::Vector3d::UnitX();
+    case 'Y':
+      return Eigen::Vector3d::UnitY();
+    default:
+      return Eigen::Vector3d::UnitZ();
   }
 }
 }  // namespace
@@ -81,13 +84,16 @@ Eigen::Vector3d EulerFromQuaternion(const std::string& s, EulerFrame frame, cons
   }
   auto idx = [](char c) { return c == 'X' ? 0 : c == 'Y' ? 1 : 2; };
   const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
-  // Eigen's eulerAngles(i, j, k) gives R = R_i(a0) R_j(a1) R_k(a2); an extrinsic sequence is the reversed intrinsic one.
+  // Eigen's eulerAngles(i, j, k) gives R = R_i(a0) R_j(a1) R_k(a2); an extrinsic sequence is the reversed
+  // intrinsic one.
   if (frame == EulerFrame::kIntrinsic) return r.eulerAngles(idx(s[0]), idx(s[1]), idx(s[2]));
   const Eigen::Vector3d e = r.eulerAngles(idx(s[2]), idx(s[1]), idx(s[0]));
   return Eigen::Vector3d(e[2], e[1], e[0]);
 }
 
-Pose LookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& look_at, const Eigen::Vector3d& up,
+Pose LookAt(const Eigen::Vector3d& position,
+            const Eigen::Vector3d& look_at,
+            const Eigen::Vector3d& up,
             double roll_rad) {
   const Eigen::Vector3d z = (look_at - position).normalized();
   Eigen::Vector3d x = z.cross(up);  // image x: right when up is up

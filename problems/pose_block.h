@@ -1,11 +1,11 @@
 // The parameter block of a pose in the Ceres problems: 7 doubles, pose[0..3] the quaternion (w, x, y, z) of
-// Ceres' QuaternionManifold, pose[4..6] the translation in metres. Templated helpers compose, invert and apply
-// such blocks, for doubles and Ceres jets alike.
+// Ceres' QuaternionManifold, pose[4..6] the translation in metres. Templated helpers compose, invert and
+// apply such blocks, for doubles and Ceres jets alike.
 #pragma once
 
-#include <array>
-
 #include <ceres/rotation.h>
+
+#include <array>
 
 #include "problems/geometry.h"
 

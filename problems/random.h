@@ -1,11 +1,11 @@
-// A small deterministic random generator (splitmix64 with Box-Muller normals), passed explicitly so that the same
-// seed gives the same bytes on every machine and library version (std:: distributions are implementation-defined).
+// A small deterministic random generator (splitmix64 with Box-Muller normals), passed explicitly so that the
+// same seed gives the same bytes on every machine and library version (std:: distributions are
+// implementation-defined).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 namespace cellcal {
 

@@ -1,17 +1,17 @@
 // The residuals of the joint bundle adjustment, as small functors with a templated operator() (MODEL.md):
 //  - ReprojectionResidual: the points of one target seen in one image, whatever the camera and the target are
-//    mounted on. The camera side is world_from_camera (a global camera) or world_from_flange * flange_from_camera
-//    (the arm camera); the target side is world_from_target, or world_from_mount * mount_from_target for a target
-//    on the flange, an object or a free board. Whitened by the pixel noise.
+//    mounted on. The camera side is world_from_camera (a global camera) or world_from_flange *
+//    flange_from_camera (the arm camera); the target side is world_from_target, or world_from_mount *
+//    mount_from_target for a target on the flange, an object or a free board. Whitened by the pixel noise.
 //  - PosePriorResidual: log(measured^-1 * estimated) of a pose block, whitened per axis; used for the robot's
 //    reported flange poses and for marker offsets from CAD.
 // Every pose parameter block is 7 doubles (pose_block.h): quaternion (w, x, y, z), translation (m).
 #pragma once
 
-#include <vector>
-
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/rotation.h>
+
+#include <vector>
 
 #include "problems/camera_model.h"
 #include "problems/pose_block.h"
@@ -31,7 +31,9 @@ class ReprojectionResidual {
  public:
   static constexpr int kNumBlocks = kCameraBlocks + kTargetBlocks + (kIntrinsics ? 1 : 0);
 
-  ReprojectionResidual(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points_in_target,
+  ReprojectionResidual(const CameraIntrinsics& intrinsics,
+                       double pixel_sigma,
+                       std::vector<Eigen::Vector3d> points_in_target,
                        std::vector<Eigen::Vector2d> observed_px)
       : focal_center_(intrinsics.FocalAndCenter()),
         distortion_(intrinsics.distortion),
@@ -104,7 +106,9 @@ class ReprojectionResidual {
     return Evaluate(blocks, r);
   }
 
-  static ceres::CostFunction* Create(const CameraIntrinsics& intrinsics, double pixel_sigma, std::vector<Eigen::Vector3d> points,
+  static ceres::CostFunction* Create(const CameraIntrinsics& intrinsics,
+                                     double pixel_sigma,
+                                     std::vector<Eigen::Vector3d> points,
                                      std::vector<Eigen::Vector2d> observed) {
     auto* f = new ReprojectionResidual(intrinsics, pixel_sigma, std::move(points), std::move(observed));
     const int n = f->num_residuals();
@@ -156,7 +160,9 @@ class PosePriorResidual {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Pose& measured, double sigma_translation_m, double sigma_rotation_rad) {
+  static ceres::CostFunction* Create(const Pose& measured,
+                                     double sigma_translation_m,
+                                     double sigma_rotation_rad) {
     return new ceres::AutoDiffCostFunction<PosePriorResidual, 6, 7>(
         new PosePriorResidual(measured, sigma_translation_m, sigma_rotation_rad));
   }
@@ -166,13 +172,19 @@ class PosePriorResidual {
   double inv_sigma_t_, inv_sigma_r_;
 };
 
-// Prior on an intrinsics block: (value - nominal) / sigma for fx, fy, cx, cy and each distortion coefficient of
-// the camera's model (the held-at-zero ones carry no residual).
+// Prior on an intrinsics block: (value - nominal) / sigma for fx, fy, cx, cy and each distortion coefficient
+// of the camera's model (the held-at-zero ones carry no residual).
 class IntrinsicsPriorResidual {
  public:
-  IntrinsicsPriorResidual(const CameraIntrinsics& nominal, double sigma_focal_px, double sigma_center_px, std::vector<double> sigma_distortion)
-      : nominal_(nominal.FocalAndCenter()), distortion_(nominal.distortion), sigma_distortion_(std::move(sigma_distortion)),
-        sigma_focal_(sigma_focal_px), sigma_center_(sigma_center_px) {}
+  IntrinsicsPriorResidual(const CameraIntrinsics& nominal,
+                          double sigma_focal_px,
+                          double sigma_center_px,
+                          std::vector<double> sigma_distortion)
+      : nominal_(nominal.FocalAndCenter()),
+        distortion_(nominal.distortion),
+        sigma_distortion_(std::move(sigma_distortion)),
+        sigma_focal_(sigma_focal_px),
+        sigma_center_(sigma_center_px) {}
 
   template <typename T>
   bool operator()(const T* in, T* r) const {
@@ -180,13 +192,17 @@ class IntrinsicsPriorResidual {
     r[1] = (in[1] - T(nominal_[1])) / T(sigma_focal_);
     r[2] = (in[2] - T(nominal_[2])) / T(sigma_center_);
     r[3] = (in[3] - T(nominal_[3])) / T(sigma_center_);
-    for (size_t i = 0; i < distortion_.size(); ++i) r[4 + i] = (in[4 + i] - T(distortion_[i])) / T(sigma_distortion_[i]);
+    for (size_t i = 0; i < distortion_.size(); ++i)
+      r[4 + i] = (in[4 + i] - T(distortion_[i])) / T(sigma_distortion_[i]);
     return true;
   }
 
-  static ceres::CostFunction* Create(const CameraIntrinsics& nominal, double sigma_focal_px, double sigma_center_px,
+  static ceres::CostFunction* Create(const CameraIntrinsics& nominal,
+                                     double sigma_focal_px,
+                                     double sigma_center_px,
                                      std::vector<double> sigma_distortion) {
-    auto* f = new IntrinsicsPriorResidual(nominal, sigma_focal_px, sigma_center_px, std::move(sigma_distortion));
+    auto* f =
+        new IntrinsicsPriorResidual(nominal, sigma_focal_px, sigma_center_px, std::move(sigma_distortion));
     return new ceres::AutoDiffCostFunction<IntrinsicsPriorResidual, ceres::DYNAMIC, kIntrinsicsBlockSize>(
         f, 4 + static_cast<int>(nominal.distortion.size()));
   }
@@ -197,8 +213,9 @@ class IntrinsicsPriorResidual {
   double sigma_focal_, sigma_center_;
 };
 
-// Holds fx = ratio * fy on an intrinsics block (OpenCV's CALIB_FIX_ASPECT_RATIO): a stiff residual of 1e-3 px, stiff
-// enough to hold the ratio and soft enough to leave the common focal length observable to the eigenvalue test.
+// Holds fx = ratio * fy on an intrinsics block (OpenCV's CALIB_FIX_ASPECT_RATIO): a stiff residual of 1e-3
+// px, stiff enough to hold the ratio and soft enough to leave the common focal length observable to the
+// eigenvalue test.
 class AspectRatioResidual {
  public:
   explicit AspectRatioResidual(double ratio) : ratio_(ratio) {}
@@ -208,7 +225,8 @@ class AspectRatioResidual {
     return true;
   }
   static ceres::CostFunction* Create(double ratio) {
-    return new ceres::AutoDiffCostFunction<AspectRatioResidual, 1, kIntrinsicsBlockSize>(new AspectRatioResidual(ratio));
+    return new ceres::AutoDiffCostFunction<AspectRatioResidual, 1, kIntrinsicsBlockSize>(
+        new AspectRatioResidual(ratio));
   }
 
  private:

@@ -1,7 +1,7 @@
 // Scenario builders and the observation model of the simulator (see simulator.h). A builder lays out the cell
-// and the true poses; Observe() then projects every point of every target into every camera at every snapshot,
-// keeps what a real camera would detect, and adds noise and outliers. A fixed camera sees a static target once
-// per session (its corner errors would repeat in every further image of the same scene).
+// and the true poses; Observe() then projects every point of every target into every camera at every
+// snapshot, keeps what a real camera would detect, and adds noise and outliers. A fixed camera sees a static
+// target once per session (its corner errors would repeat in every further image of the same scene).
 #include "problems/simulator.h"
 
 #include <algorithm>
@@ -18,19 +18,19 @@ namespace {
 
 // Everything a builder decides; Observe() turns it into a dataset.
 struct Scene {
-  Cell cell;                                     // as declared in cell.yaml (CAD offsets, noise settings)
-  std::vector<Pose> mount_from_camera;           // true, per camera
-  std::vector<Pose> mount_from_target;           // true, per target
+  Cell cell;                                         // as declared in cell.yaml (CAD offsets, noise settings)
+  std::vector<Pose> mount_from_camera;               // true, per camera
+  std::vector<Pose> mount_from_target;               // true, per target
   std::vector<std::vector<Pose>> world_from_object;  // true, [object][session]
   std::vector<std::pair<double, double>> range_m;    // per camera: plausible detection range
   struct Shot {
     int id = 0;
     int session = 0;
-    Pose world_from_flange;                  // true (robot scenarios)
-    std::vector<Pose> world_from_board;      // true, per board
+    Pose world_from_flange;              // true (robot scenarios)
+    std::vector<Pose> world_from_board;  // true, per board
   };
   std::vector<Shot> shots;
-  std::vector<double> pixel_noise_px;        // simulated, per camera
+  std::vector<double> pixel_noise_px;  // simulated, per camera
 };
 
 struct Settings {
@@ -39,7 +39,8 @@ struct Settings {
   int snapshots;
 };
 
-CameraIntrinsics MakeIntrinsics(int w, int h, double fx, double fy, double cx, double cy, std::vector<double> d) {
+CameraIntrinsics MakeIntrinsics(
+    int w, int h, double fx, double fy, double cx, double cy, std::vector<double> d) {
   CameraIntrinsics in;
   in.width_px = w, in.height_px = h, in.fx_px = fx, in.fy_px = fy, in.cx_px = cx, in.cy_px = cy;
   in.distortion = std::move(d);
@@ -47,21 +48,38 @@ CameraIntrinsics MakeIntrinsics(int w, int h, double fx, double fy, double cx, d
 }
 
 // Kinect-class global camera (Schmidt & Wang 2013).
-CameraIntrinsics KinectIntrinsics() { return MakeIntrinsics(640, 480, 525.0, 525.0, 319.5, 239.5, {0.02, -0.06, 0, 0, 0}); }
+CameraIntrinsics KinectIntrinsics() {
+  return MakeIntrinsics(640, 480, 525.0, 525.0, 319.5, 239.5, {0.02, -0.06, 0, 0, 0});
+}
 // The arm camera of the second source report.
 CameraIntrinsics ArmIntrinsics() {
   return MakeIntrinsics(640, 480, 595.4996, 596.40136, 310.64632, 236.42889,
                         {-0.419815, 0.170359, 0.002695, 0.000189, 0});
 }
 
-Pose RotZ(double deg) { return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(deg), Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero()); }
-Pose RotX(double deg) { return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(deg), Eigen::Vector3d::UnitX())), Eigen::Vector3d::Zero()); }
-Pose Translate(double x, double y, double z) { return Pose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(x, y, z)); }
+Pose RotZ(double deg) {
+  return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(deg), Eigen::Vector3d::UnitZ())),
+              Eigen::Vector3d::Zero());
+}
+Pose RotX(double deg) {
+  return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(deg), Eigen::Vector3d::UnitX())),
+              Eigen::Vector3d::Zero());
+}
+Pose Translate(double x, double y, double z) {
+  return Pose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(x, y, z));
+}
 
-// `nominal_noise_px` is the scenario's noise for this camera; --pixel_noise overrides it. The declared noise (the
-// whitening scale) stays nominal for noise-free data: any positive value gives the same solution there.
-int AddCamera(Scene* s, const Settings& st, const std::string& name, MountKind mount, const CameraIntrinsics& in,
-              double nominal_noise_px, const Pose& mount_from_camera, double min_range_m, double max_range_m) {
+// `nominal_noise_px` is the scenario's noise for this camera; --pixel_noise overrides it. The declared noise
+// (the whitening scale) stays nominal for noise-free data: any positive value gives the same solution there.
+int AddCamera(Scene* s,
+              const Settings& st,
+              const std::string& name,
+              MountKind mount,
+              const CameraIntrinsics& in,
+              double nominal_noise_px,
+              const Pose& mount_from_camera,
+              double min_range_m,
+              double max_range_m) {
   const double simulated = st.pixel_noise_px.value_or(nominal_noise_px);
   Camera c;
   c.name = name;
@@ -76,8 +94,15 @@ int AddCamera(Scene* s, const Settings& st, const std::string& name, MountKind m
 }
 
 // Adds a target; `cad` is the nominal offset, `truth` the true one.
-void AddTarget(Scene* s, const std::string& name, const TargetGeometry& g, const Mount& mount, OffsetPrior prior,
-               const std::optional<Pose>& cad, const Pose& truth, double sigma_t_m = 0, double sigma_r_rad = 0) {
+void AddTarget(Scene* s,
+               const std::string& name,
+               const TargetGeometry& g,
+               const Mount& mount,
+               OffsetPrior prior,
+               const std::optional<Pose>& cad,
+               const Pose& truth,
+               double sigma_t_m = 0,
+               double sigma_r_rad = 0) {
   Target t;
   t.name = name;
   t.geometry = g;
@@ -130,8 +155,14 @@ struct MarkerPlacement {
 };
 
 // Adds the markers of an object with CAD offsets and true offsets perturbed by the placement noise.
-void AddObjectMarkers(Scene* s, Rng* rng, const Settings& st, const std::string& object, const Eigen::Vector3d& size,
-                      const std::vector<MarkerPlacement>& layout, int first_id, double side_m) {
+void AddObjectMarkers(Scene* s,
+                      Rng* rng,
+                      const Settings& st,
+                      const std::string& object,
+                      const Eigen::Vector3d& size,
+                      const std::vector<MarkerPlacement>& layout,
+                      int first_id,
+                      double side_m) {
   const double sig_t = st.marker_noise_mm * 1e-3, sig_r = DegToRad(st.marker_noise_deg);
   const OffsetPrior prior = (sig_t > 0 || sig_r > 0) ? OffsetPrior::kPrior : OffsetPrior::kFixed;
   for (size_t i = 0; i < layout.size(); ++i) {
@@ -159,9 +190,11 @@ Eigen::Vector3d RandomInCone(Rng* rng, const Eigen::Vector3d& axis, double max_a
 
 // Points of target t seen by a camera with pose world_from_camera, the target at world_from_target. Returns
 // (point id, noise-free pixel) of the points a detector would report.
-std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam, const std::pair<double, double>& range,
-                                                          const Pose& world_from_camera, const Target& target,
-                                                          const Pose& world_from_target) {
+std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam,
+                                                           const std::pair<double, double>& range,
+                                                           const Pose& world_from_camera,
+                                                           const Target& target,
+                                                           const Pose& world_from_target) {
   std::vector<std::pair<int, Eigen::Vector2d>> out;
   const Pose camera_from_target = world_from_camera.Inverse() * world_from_target;
   const auto normal = target.geometry.FrontNormal();
@@ -178,14 +211,15 @@ std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam, co
     }
     Eigen::Vector2d uv;
     if (seen) seen = Project(in, pc, &uv);
-    // A strongly distorted lens folds points from far outside the view back in: check the undistorted ray too.
+    // A strongly distorted lens folds points from far outside the view back in: check the undistorted ray
+    // too.
     if (seen) {
       const double xn = pc.x() / pc.z() * in.fx_px + in.cx_px, yn = pc.y() / pc.z() * in.fy_px + in.cy_px;
       seen = xn > -in.width_px && xn < 2.0 * in.width_px && yn > -in.height_px && yn < 2.0 * in.height_px;
     }
     if (seen)
-      seen = uv.x() >= kImageMarginPx && uv.x() <= in.width_px - 1 - kImageMarginPx && uv.y() >= kImageMarginPx &&
-             uv.y() <= in.height_px - 1 - kImageMarginPx;
+      seen = uv.x() >= kImageMarginPx && uv.x() <= in.width_px - 1 - kImageMarginPx &&
+             uv.y() >= kImageMarginPx && uv.y() <= in.height_px - 1 - kImageMarginPx;
     ok.push_back(seen);
     if (seen) out.emplace_back(p.id, uv);
   }
@@ -208,8 +242,10 @@ std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam, co
 
 Pose WorldFromMount(const Scene& s, const Mount& m, const Scene::Shot& shot) {
   switch (m.kind) {
-    case MountKind::kWorld: return Pose::Identity();
-    case MountKind::kFlange: return shot.world_from_flange;
+    case MountKind::kWorld:
+      return Pose::Identity();
+    case MountKind::kFlange:
+      return shot.world_from_flange;
     case MountKind::kObject: {
       const auto& objs = s.cell.objects;
       const int i = static_cast<int>(std::find(objs.begin(), objs.end(), m.name) - objs.begin());
@@ -223,23 +259,39 @@ Pose WorldFromMount(const Scene& s, const Mount& m, const Scene::Shot& shot) {
   return Pose::Identity();
 }
 
-int CountVisible(const Scene& s, int camera, const Scene::Shot& shot, const std::function<bool(const Target&)>& which) {
+int CountVisible(const Scene& s,
+                 int camera,
+                 const Scene::Shot& shot,
+                 const std::function<bool(const Target&)>& which) {
   const Camera& c = s.cell.cameras[camera];
   const Pose wc = WorldFromMount(s, c.mount, shot) * s.mount_from_camera[camera];
   int n = 0;
   for (size_t t = 0; t < s.cell.targets.size(); ++t) {
     const Target& tg = s.cell.targets[t];
     if (!which(tg)) continue;
-    if (!VisiblePoints(c, s.range_m[camera], wc, tg, WorldFromMount(s, tg.mount, shot) * s.mount_from_target[t]).empty()) ++n;
+    if (!VisiblePoints(c, s.range_m[camera], wc, tg,
+                       WorldFromMount(s, tg.mount, shot) * s.mount_from_target[t])
+             .empty())
+      ++n;
   }
   return n;
 }
 
 // Arm camera snapshots looking at the faces of objects: for each, a face, a point near it, a direction within
-// `cone_deg` of the face normal and a distance in [d_min, d_max]; kept when the arm camera sees >= min_markers.
-void AddArmShots(Scene* s, Rng* rng, int arm_camera, int count, int session, int first_id,
-                 const std::vector<std::pair<int, std::vector<std::string>>>& object_faces, const Eigen::Vector3d& size,
-                 double d_min, double d_max, double cone_deg, int min_markers) {
+// `cone_deg` of the face normal and a distance in [d_min, d_max]; kept when the arm camera sees >=
+// min_markers.
+void AddArmShots(Scene* s,
+                 Rng* rng,
+                 int arm_camera,
+                 int count,
+                 int session,
+                 int first_id,
+                 const std::vector<std::pair<int, std::vector<std::string>>>& object_faces,
+                 const Eigen::Vector3d& size,
+                 double d_min,
+                 double d_max,
+                 double cone_deg,
+                 int min_markers) {
   const Pose camera_from_flange = s->mount_from_camera[arm_camera].Inverse();
   for (int k = 0; k < count; ++k) {
     bool found = false;
@@ -247,19 +299,21 @@ void AddArmShots(Scene* s, Rng* rng, int arm_camera, int count, int session, int
       const auto& [obj, faces] = object_faces[(k + attempt) % object_faces.size()];
       const Face f = BoxFace(size, faces[rng->Index(static_cast<int>(faces.size()))]);
       const Pose& wo = s->world_from_object[obj][session];
-      const Eigen::Vector3d at_obj =
-          f.centre + rng->Uniform(-0.05, 0.05) * f.rotation.col(0) + rng->Uniform(-0.04, 0.04) * f.rotation.col(1);
+      const Eigen::Vector3d at_obj = f.centre + rng->Uniform(-0.05, 0.05) * f.rotation.col(0) +
+                                     rng->Uniform(-0.04, 0.04) * f.rotation.col(1);
       const Eigen::Vector3d at = wo * at_obj;
       const Eigen::Vector3d dir = RandomInCone(rng, wo.rotation * f.rotation.col(2), DegToRad(cone_deg));
       const Eigen::Vector3d pos = at + rng->Uniform(d_min, d_max) * dir;
       if (pos.z() < wo.translation.z() + 0.05) continue;  // not under the table
-      const Pose world_from_camera = LookAt(pos, at, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-60, 60)));
+      const Pose world_from_camera =
+          LookAt(pos, at, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-60, 60)));
       Scene::Shot shot;
       shot.id = first_id + k;
       shot.session = session;
       shot.world_from_flange = world_from_camera * camera_from_flange;
       shot.world_from_board.assign(s->cell.boards.size(), Pose::Identity());
-      const int seen = CountVisible(*s, arm_camera, shot, [](const Target& t) { return t.mount.kind == MountKind::kObject; });
+      const int seen = CountVisible(*s, arm_camera, shot,
+                                    [](const Target& t) { return t.mount.kind == MountKind::kObject; });
       if (seen >= min_markers) {
         s->shots.push_back(shot);
         found = true;
@@ -281,27 +335,32 @@ void AddToolGrid(Scene* s, int first_id) {
   g.separation_m = 0.02;
   // Grid centre (0.11, 0.11) maps to flange (0, 0, -0.04).
   const Pose flange_from_target = Translate(-0.11, -0.11, -0.04);
-  AddTarget(s, "tool_grid", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt,
-            flange_from_target * ExpPose((Vector6d() << 0.01, -0.02, 0.015, 0.002, -0.003, 0.001).finished()));
+  AddTarget(
+      s, "tool_grid", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt,
+      flange_from_target * ExpPose((Vector6d() << 0.01, -0.02, 0.015, 0.002, -0.003, 0.001).finished()));
 }
 
 // Hand-eye of the arm camera: about 10 cm from the flange, looking along the flange z.
 Pose ArmHandEye() {
   return Translate(0.06, -0.05, 0.06) * RotZ(90) * RotX(4) *
-         Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(-3), Eigen::Vector3d::UnitY())), Eigen::Vector3d::Zero());
+         Pose(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(-3), Eigen::Vector3d::UnitY())),
+              Eigen::Vector3d::Zero());
 }
 
 const Eigen::Vector3d kPaperBox(0.4, 0.3, 0.2);
-const std::vector<MarkerPlacement> kPaperLayout = {
-    {"top", -0.1, -0.07}, {"top", 0.1, 0.07}, {"-x", -0.08, 0.0}, {"-x", 0.08, 0.0}, {"-y", -0.1, 0.0}, {"-y", 0.1, 0.0}};
+const std::vector<MarkerPlacement> kPaperLayout = {{"top", -0.1, -0.07}, {"top", 0.1, 0.07},
+                                                   {"-x", -0.08, 0.0},   {"-x", 0.08, 0.0},
+                                                   {"-y", -0.1, 0.0},    {"-y", 0.1, 0.0}};
 
 // Two global cameras on stands about 1.5 m from the object, placed in the object's frame.
 void AddPaperGlobals(Scene* s, const Settings& st, const Pose& world_from_scene_centre, double noise) {
   const Eigen::Vector3d look = world_from_scene_centre * Eigen::Vector3d(0, 0, 0.35);
   const Eigen::Vector3d p0 = world_from_scene_centre * Eigen::Vector3d(-1.0, -0.8, 0.9);
   const Eigen::Vector3d p1 = world_from_scene_centre * Eigen::Vector3d(0.6, -1.2, 0.8);
-  AddCamera(s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), noise, LookAt(p0, look, Eigen::Vector3d::UnitZ()), 0.5, 3.5);
-  AddCamera(s, st, "global_1", MountKind::kWorld, KinectIntrinsics(), noise, LookAt(p1, look, Eigen::Vector3d::UnitZ()), 0.5, 3.5);
+  AddCamera(s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), noise,
+            LookAt(p0, look, Eigen::Vector3d::UnitZ()), 0.5, 3.5);
+  AddCamera(s, st, "global_1", MountKind::kWorld, KinectIntrinsics(), noise,
+            LookAt(p1, look, Eigen::Vector3d::UnitZ()), 0.5, 3.5);
 }
 
 void SetRobot(Scene* s, const Settings& st, LengthUnit unit, RotationConvention rot) {
@@ -316,14 +375,16 @@ Scene BuildPaperCell(Rng* rng, const Settings& st) {
   Scene s;
   s.cell.sessions = {"session_0"};
   s.cell.objects = {"box"};
-  SetRobot(&s, st, LengthUnit::kMillimetre, RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
+  SetRobot(&s, st, LengthUnit::kMillimetre,
+           RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
   const Pose world_from_box = Translate(0.85, 0.05, 0.0) * RotZ(12);
   s.world_from_object = {{world_from_box}};
   AddPaperGlobals(&s, st, world_from_box, 1.0);
   const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
   AddObjectMarkers(&s, rng, st, "box", kPaperBox, kPaperLayout, 0, 0.05);
   AddToolGrid(&s, 10);
-  AddArmShots(&s, rng, arm, st.snapshots, 0, 0, {{0, {"top", "top", "-x", "-y"}}}, kPaperBox, 0.3, 0.6, 45, 2);
+  AddArmShots(&s, rng, arm, st.snapshots, 0, 0, {{0, {"top", "top", "-x", "-y"}}}, kPaperBox, 0.3, 0.6, 45,
+              2);
   return s;
 }
 
@@ -331,7 +392,8 @@ Scene BuildMultiObject(Rng* rng, const Settings& st) {
   Scene s;
   s.cell.sessions = {"session_0", "session_1"};
   s.cell.objects = {"box_a", "box_b", "box_c"};
-  SetRobot(&s, st, LengthUnit::kMillimetre, RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
+  SetRobot(&s, st, LengthUnit::kMillimetre,
+           RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
   const Pose a = Translate(0.80, -0.45, 0.0) * RotZ(-15);
   const Pose b0 = Translate(0.85, 0.10, 0.0) * RotZ(5);
   const Pose b1 = Translate(0.95, 0.16, 0.0) * RotZ(25);  // box_b is moved between the sessions
@@ -341,37 +403,44 @@ Scene BuildMultiObject(Rng* rng, const Settings& st) {
   AddPaperGlobals(&s, st, Translate(0.0, -0.3, 0.0) * centre, 1.0);
   s.range_m[0].second = s.range_m[1].second = 4.0;
   const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
-  for (int o = 0; o < 3; ++o) AddObjectMarkers(&s, rng, st, s.cell.objects[o], kPaperBox, kPaperLayout, 6 * o, 0.05);
+  for (int o = 0; o < 3; ++o)
+    AddObjectMarkers(&s, rng, st, s.cell.objects[o], kPaperBox, kPaperLayout, 6 * o, 0.05);
   AddToolGrid(&s, 20);
   const std::vector<std::string> faces = {"top", "top", "-x", "-y"};
   for (int session = 0; session < 2; ++session)
-    AddArmShots(&s, rng, arm, st.snapshots, session, session * st.snapshots, {{0, faces}, {1, faces}, {2, faces}},
-                kPaperBox, 0.3, 0.6, 45, 2);
+    AddArmShots(&s, rng, arm, st.snapshots, session, session * st.snapshots,
+                {{0, faces}, {1, faces}, {2, faces}}, kPaperBox, 0.3, 0.6, 45, 2);
   return s;
 }
 
 Scene BuildEyeInHand(Rng* rng, const Settings& st) {
   Scene s;
   s.cell.sessions = {"session_0"};
-  SetRobot(&s, st, LengthUnit::kMetre, RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
+  SetRobot(&s, st, LengthUnit::kMetre,
+           RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
   const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
   TargetGeometry g;
   g.kind = TargetKind::kChessboard;
   g.cols = 9, g.rows = 6, g.square_m = 0.03;
   // Lying on the table, its seen side (-z) up.
   const Pose world_from_board = Translate(0.75, -0.1, 0.0) * RotZ(15) * RotX(180);
-  AddTarget(&s, "chessboard", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt, world_from_board);
+  AddTarget(&s, "chessboard", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt,
+            world_from_board);
   const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
   const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
   for (int k = 0; k < st.snapshots; ++k) {
     bool found = false;
     for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d at = centre + Eigen::Vector3d(rng->Uniform(-0.03, 0.03), rng->Uniform(-0.03, 0.03), 0);
-      const Eigen::Vector3d pos = at + rng->Uniform(0.35, 0.6) * RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
+      const Eigen::Vector3d at =
+          centre + Eigen::Vector3d(rng->Uniform(-0.03, 0.03), rng->Uniform(-0.03, 0.03), 0);
+      const Eigen::Vector3d pos =
+          at + rng->Uniform(0.35, 0.6) * RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
       Scene::Shot shot;
       shot.id = k;
-      shot.world_from_flange = LookAt(pos, at, Eigen::Vector3d::UnitX(), DegToRad(rng->Uniform(-90, 90))) * camera_from_flange;
-      if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1) s.shots.push_back(shot), found = true;
+      shot.world_from_flange =
+          LookAt(pos, at, Eigen::Vector3d::UnitX(), DegToRad(rng->Uniform(-90, 90))) * camera_from_flange;
+      if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1)
+        s.shots.push_back(shot), found = true;
     }
     if (!found) throw std::logic_error("simulator: no valid eye-in-hand view found");
   }
@@ -381,7 +450,8 @@ Scene BuildEyeInHand(Rng* rng, const Settings& st) {
 Scene BuildEyeToHand(Rng* rng, const Settings& st) {
   Scene s;
   s.cell.sessions = {"session_0"};
-  SetRobot(&s, st, LengthUnit::kMillimetre, RotationConvention{RotationType::kEulerDeg, "ZYX", EulerFrame::kIntrinsic});
+  SetRobot(&s, st, LengthUnit::kMillimetre,
+           RotationConvention{RotationType::kEulerDeg, "ZYX", EulerFrame::kIntrinsic});
   const CameraIntrinsics in = MakeIntrinsics(1280, 1024, 1400, 1400, 640, 512, {-0.1, 0.05, 0, 0, 0});
   const Eigen::Vector3d look(0.7, 0.0, 0.35);
   const int cam = AddCamera(&s, st, "fixed_cam", MountKind::kWorld, in, 0.5,
@@ -392,19 +462,23 @@ Scene BuildEyeToHand(Rng* rng, const Settings& st) {
   const Eigen::Vector3d board_centre(0.105, 0.075, 0);
   // Seen from its -z side: board z = -flange z, board centre at flange (0, 0, 0.01).
   const Pose flange_from_board = Translate(-0.105, 0.075, 0.01) * RotX(180);
-  AddTarget(&s, "charuco", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt, flange_from_board);
+  AddTarget(&s, "charuco", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt,
+            flange_from_board);
   const Eigen::Vector3d cam_pos = s.mount_from_camera[cam].translation;
   for (int k = 0; k < st.snapshots; ++k) {
     bool found = false;
     for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d p = look + Eigen::Vector3d(rng->Uniform(-0.15, 0.15), rng->Uniform(-0.1, 0.1), rng->Uniform(-0.1, 0.1));
+      const Eigen::Vector3d p =
+          look + Eigen::Vector3d(rng->Uniform(-0.15, 0.15), rng->Uniform(-0.1, 0.1), rng->Uniform(-0.1, 0.1));
       const Eigen::Vector3d n = RandomInCone(rng, cam_pos - p, DegToRad(35));
-      const Pose world_from_board = LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-90, 90))) *
-                                    Pose(Eigen::Quaterniond::Identity(), -board_centre);
+      const Pose world_from_board =
+          LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-90, 90))) *
+          Pose(Eigen::Quaterniond::Identity(), -board_centre);
       Scene::Shot shot;
       shot.id = k;
       shot.world_from_flange = world_from_board * flange_from_board.Inverse();
-      if (CountVisible(s, cam, shot, [](const Target&) { return true; }) == 1) s.shots.push_back(shot), found = true;
+      if (CountVisible(s, cam, shot, [](const Target&) { return true; }) == 1)
+        s.shots.push_back(shot), found = true;
     }
     if (!found) throw std::logic_error("simulator: no valid eye-to-hand view found");
   }
@@ -433,18 +507,21 @@ Scene BuildMultiCamera(Rng* rng, const Settings& st) {
   TargetGeometry g;
   g.kind = TargetKind::kCharuco;
   g.cols = 6, g.rows = 8, g.square_m = 0.04, g.marker_side_m = 0.03, g.dictionary = "DICT_4X4_50";
-  AddTarget(&s, "wand_board", g, Mount{MountKind::kBoard, "wand"}, OffsetPrior::kFixed, Pose::Identity(), Pose::Identity());
+  AddTarget(&s, "wand_board", g, Mount{MountKind::kBoard, "wand"}, OffsetPrior::kFixed, Pose::Identity(),
+            Pose::Identity());
   const Eigen::Vector3d board_centre(0.12, 0.16, 0);
   for (int k = 0; k < st.snapshots; ++k) {
     bool found = false;
     for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d p = centre + Eigen::Vector3d(rng->Uniform(-0.4, 0.4), rng->Uniform(-0.4, 0.4), rng->Uniform(-0.3, 0.3));
+      const Eigen::Vector3d p =
+          centre + Eigen::Vector3d(rng->Uniform(-0.4, 0.4), rng->Uniform(-0.4, 0.4), rng->Uniform(-0.3, 0.3));
       const int i = rng->Index(4);
       const Eigen::Vector3d mid = (room_from_camera[i].translation - p).normalized() +
                                   (room_from_camera[(i + 1) % 4].translation - p).normalized();
       const Eigen::Vector3d n = RandomInCone(rng, mid, DegToRad(25));
-      const Pose room_from_board = LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-180, 180))) *
-                                   Pose(Eigen::Quaterniond::Identity(), -board_centre);
+      const Pose room_from_board =
+          LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-180, 180))) *
+          Pose(Eigen::Quaterniond::Identity(), -board_centre);
       Scene::Shot shot;
       shot.id = k;
       shot.world_from_board = {world_from_room * room_from_board};
@@ -460,7 +537,8 @@ Scene BuildMultiCamera(Rng* rng, const Settings& st) {
 Scene BuildLargeCell(Rng* rng, const Settings& st) {
   Scene s;
   s.cell.sessions = {"session_0"};
-  SetRobot(&s, st, LengthUnit::kMillimetre, RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
+  SetRobot(&s, st, LengthUnit::kMillimetre,
+           RotationConvention{RotationType::kQuaternionWxyz, "", EulerFrame::kIntrinsic});
   const CameraIntrinsics in = MakeIntrinsics(1280, 1024, 1100, 1100, 640, 512, {-0.08, 0.03, 0, 0, 0});
   for (int i = 0; i < 8; ++i) {
     const double a = DegToRad(22.5 + 45 * i);
@@ -474,7 +552,8 @@ Scene BuildLargeCell(Rng* rng, const Settings& st) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 2; ++j) layout.push_back({"top", -0.21 + 0.14 * i, -0.09 + 0.18 * j});
   for (const char* f : {"-x", "-y", "+y"})
-    for (int i = 0; i < 4; ++i) layout.push_back({f, std::string(f) == "-x" ? -0.135 + 0.09 * i : -0.21 + 0.14 * i, 0.0});
+    for (int i = 0; i < 4; ++i)
+      layout.push_back({f, std::string(f) == "-x" ? -0.135 + 0.09 * i : -0.21 + 0.14 * i, 0.0});
   std::vector<std::pair<int, std::vector<std::string>>> faces;
   for (int o = 0; o < 10; ++o) {
     const std::string name = "object_" + std::to_string(o);
@@ -491,7 +570,8 @@ Scene BuildLargeCell(Rng* rng, const Settings& st) {
     const double z = 1 - 2 * (i + 0.5) / 100.0, r = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
     g.points.push_back({i, 0.12 * Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z)});
   }
-  AddTarget(&s, "tool_sphere", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt, Translate(0.0, 0.0, -0.25));
+  AddTarget(&s, "tool_sphere", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt,
+            Translate(0.0, 0.0, -0.25));
   AddArmShots(&s, rng, arm, st.snapshots, 0, 0, faces, size, 0.3, 0.6, 40, 2);
   return s;
 }
@@ -504,8 +584,9 @@ struct ScenarioDef {
 
 const std::vector<ScenarioDef>& Scenarios() {
   static const std::vector<ScenarioDef> defs = {
-      {"paper_cell", 30, BuildPaperCell},   {"eye_in_hand", 20, BuildEyeInHand}, {"eye_to_hand", 20, BuildEyeToHand},
-      {"multi_camera", 50, BuildMultiCamera}, {"multi_object", 30, BuildMultiObject}, {"large_cell", 2000, BuildLargeCell},
+      {"paper_cell", 30, BuildPaperCell},     {"eye_in_hand", 20, BuildEyeInHand},
+      {"eye_to_hand", 20, BuildEyeToHand},    {"multi_camera", 50, BuildMultiCamera},
+      {"multi_object", 30, BuildMultiObject}, {"large_cell", 2000, BuildLargeCell},
   };
   return defs;
 }
@@ -523,7 +604,8 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
   const Cell& cell = s.cell;
   std::vector<int> first_shot_of_session(cell.sessions.size(), -1);
   for (size_t k = 0; k < s.shots.size(); ++k)
-    if (first_shot_of_session[s.shots[k].session] < 0) first_shot_of_session[s.shots[k].session] = static_cast<int>(k);
+    if (first_shot_of_session[s.shots[k].session] < 0)
+      first_shot_of_session[s.shots[k].session] = static_cast<int>(k);
   for (size_t k = 0; k < s.shots.size(); ++k) {
     const Scene::Shot& shot = s.shots[k];
     for (size_t c = 0; c < cell.cameras.size(); ++c) {
@@ -540,8 +622,8 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
       }
       const double sigma = s.pixel_noise_px[c];
       const int w = cam.intrinsics.width_px, h = cam.intrinsics.height_px;
-      // Outliers: a marker seen in this image may be reported under the id of a marker that is not in it (each
-      // such id used once per image); every other point may be a wrong pixel. Both together make about
+      // Outliers: a marker seen in this image may be reported under the id of a marker that is not in it
+      // (each such id used once per image); every other point may be a wrong pixel. Both together make about
       // `outlier_fraction` of the points.
       std::vector<bool> label_used(cell.targets.size(), false);
       for (size_t t = 0; t < cell.targets.size(); ++t) label_used[t] = !seen[t].empty();
@@ -569,7 +651,8 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
             for (int attempt = 0; attempt < 20 && outlier_kind.empty(); ++attempt) {
               const double r = rng->Uniform(10, 50), a = rng->Uniform(0, 2 * kPi);
               const Eigen::Vector2d moved = uv + r * Eigen::Vector2d(std::cos(a), std::sin(a));
-              if (moved.x() > 0 && moved.x() < w - 1 && moved.y() > 0 && moved.y() < h - 1) uv = moved, outlier_kind = "wrong_pixel";
+              if (moved.x() > 0 && moved.x() < w - 1 && moved.y() > 0 && moved.y() < h - 1)
+                uv = moved, outlier_kind = "wrong_pixel";
             }
           }
           // Pixels are written with 6 decimals; keep exactly what a reader will get back.
@@ -616,7 +699,8 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   if (!def) {
     std::string names;
     for (const auto& n : ScenarioNames()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("--scenario=" + scenario + ": unknown scenario (expected one of " + names + ")");
+    throw std::invalid_argument("--scenario=" + scenario + ": unknown scenario (expected one of " + names +
+                                ")");
   }
   CheckOverride(ov.pixel_noise_px, "pixel_noise", 0, 100);
   CheckOverride(ov.robot_noise_mm, "robot_noise_mm", 0, 100);
@@ -625,7 +709,8 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   CheckOverride(ov.marker_noise_deg, "marker_noise_deg", 0, 10);
   CheckOverride(ov.outliers, "outliers", 0, 0.5);
   if (ov.snapshots && (*ov.snapshots < 1 || *ov.snapshots > 100000))
-    throw std::invalid_argument("--snapshots=" + std::to_string(*ov.snapshots) + ": expected an integer in [1, 100000]");
+    throw std::invalid_argument("--snapshots=" + std::to_string(*ov.snapshots) +
+                                ": expected an integer in [1, 100000]");
 
   Settings st;
   st.pixel_noise_px = ov.pixel_noise_px;
@@ -661,9 +746,10 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   // Truth frames.
   for (size_t c = 0; c < s.cell.cameras.size(); ++c) {
     const Camera& cam = s.cell.cameras[c];
-    truth.frames.frames.push_back({CameraFrameName(cam.name),
-                                   cam.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera,
-                                   cam.mount.ToString(), s.mount_from_camera[c]});
+    truth.frames.frames.push_back(
+        {CameraFrameName(cam.name),
+         cam.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera,
+         cam.mount.ToString(), s.mount_from_camera[c]});
     truth.pixel_noise_px[cam.name] = s.pixel_noise_px[c];
   }
   for (size_t t = 0; t < s.cell.targets.size(); ++t)
@@ -671,14 +757,15 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
                                    s.cell.targets[t].mount.ToString(), s.mount_from_target[t]});
   for (size_t o = 0; o < s.cell.objects.size(); ++o)
     for (size_t k = 0; k < s.cell.sessions.size(); ++k)
-      truth.frames.frames.push_back({ObjectFrameName(s.cell.objects[o], s.cell.sessions[k]), FrameKind::kObject, "world",
-                                     s.world_from_object[o][k]});
+      truth.frames.frames.push_back({ObjectFrameName(s.cell.objects[o], s.cell.sessions[k]),
+                                     FrameKind::kObject, "world", s.world_from_object[o][k]});
   for (const Scene::Shot& shot : s.shots) {
     if (s.cell.robot.present)
-      truth.frames.frames.push_back({FlangeFrameName(shot.id), FrameKind::kFlange, "world", shot.world_from_flange});
+      truth.frames.frames.push_back(
+          {FlangeFrameName(shot.id), FrameKind::kFlange, "world", shot.world_from_flange});
     for (size_t b = 0; b < s.cell.boards.size(); ++b)
-      truth.frames.frames.push_back({BoardFrameName(s.cell.boards[b], shot.id), FrameKind::kBoard, "world",
-                                     shot.world_from_board[b]});
+      truth.frames.frames.push_back(
+          {BoardFrameName(s.cell.boards[b], shot.id), FrameKind::kBoard, "world", shot.world_from_board[b]});
   }
   truth.provenance["scenario"] = scenario;
   truth.provenance["seed"] = std::to_string(seed);

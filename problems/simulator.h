@@ -13,13 +13,13 @@
 namespace cellcal {
 
 struct SimulationOverrides {
-  std::optional<double> pixel_noise_px;    // every camera's pixel noise (0: noise-free pixels)
-  std::optional<double> robot_noise_mm;    // robot repeatability, 1-sigma per axis
+  std::optional<double> pixel_noise_px;  // every camera's pixel noise (0: noise-free pixels)
+  std::optional<double> robot_noise_mm;  // robot repeatability, 1-sigma per axis
   std::optional<double> robot_noise_deg;
-  std::optional<double> marker_noise_mm;   // marker placement error around CAD, 1-sigma per axis
+  std::optional<double> marker_noise_mm;  // marker placement error around CAD, 1-sigma per axis
   std::optional<double> marker_noise_deg;
-  std::optional<double> outliers;          // fraction of point observations made outliers, in [0, 0.5]
-  std::optional<int> snapshots;            // number of snapshots (multi_object: per session)
+  std::optional<double> outliers;  // fraction of point observations made outliers, in [0, 0.5]
+  std::optional<int> snapshots;    // number of snapshots (multi_object: per session)
 };
 
 struct Simulation {
@@ -33,7 +33,7 @@ const std::vector<std::string>& ScenarioNames();
 Simulation Simulate(const std::string& scenario, uint64_t seed, const SimulationOverrides& overrides);
 
 // Visibility rules shared by the simulator and its tests.
-constexpr double kMaxViewAngleDeg = 75.0;   // between a target's front normal and the line of sight
-constexpr double kImageMarginPx = 5.0;      // a point must project this far inside the image border
+constexpr double kMaxViewAngleDeg = 75.0;  // between a target's front normal and the line of sight
+constexpr double kImageMarginPx = 5.0;     // a point must project this far inside the image border
 
 }  // namespace cellcal

@@ -1,13 +1,12 @@
 // Target geometry: a target is a rigid set of 3-D points with ids in its own frame. This file says, for every
-// target kind, where its points are and which side of it can be seen, using OpenCV's conventions for each kind
-// (so that a pose estimated here and one estimated by OpenCV on the same target agree).
+// target kind, where its points are and which side of it can be seen, using OpenCV's conventions for each
+// kind (so that a pose estimated here and one estimated by OpenCV on the same target agree).
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace cellcal {
 
@@ -29,11 +28,12 @@ struct TargetPoint {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // in the target frame
 };
 
-// Size (number of codes) of an OpenCV predefined dictionary, e.g. "DICT_ARUCO_ORIGINAL" -> 1024; nullopt if unknown.
+// Size (number of codes) of an OpenCV predefined dictionary, e.g. "DICT_ARUCO_ORIGINAL" -> 1024; nullopt if
+// unknown.
 std::optional<int> DictionarySize(const std::string& name);
 const std::vector<std::string>& DictionaryNames();
-// Position of a known dictionary in OpenCV's PredefinedDictionaryType enum (DICT_4X4_50 = 0 ...), which the order
-// of DictionaryNames() follows; -1 if unknown.
+// Position of a known dictionary in OpenCV's PredefinedDictionaryType enum (DICT_4X4_50 = 0 ...), which the
+// order of DictionaryNames() follows; -1 if unknown.
 int DictionaryIndex(const std::string& name);
 
 struct TargetGeometry {
@@ -52,7 +52,8 @@ struct TargetGeometry {
   std::vector<int> MarkerIds() const;
   // Normal of the visible face in the target frame; nullopt when visible from everywhere (kPoints).
   std::optional<Eigen::Vector3d> FrontNormal() const;
-  // A marker, chessboard or circle grid is detected whole or not at all; ChArUco corners and points one by one.
+  // A marker, chessboard or circle grid is detected whole or not at all; ChArUco corners and points one by
+  // one.
   bool DetectedWhole() const;
   int NumPoints() const;
 };

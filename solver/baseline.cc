@@ -27,8 +27,8 @@ PoseSpread Spread(const std::vector<Pose>& samples, const Pose& mean) {
 
 // Pairs of (base_from_gripper, camera_from_target) per key; the key with the most snapshots.
 template <typename Key>
-const std::pair<std::vector<Pose>, std::vector<Pose>>* LongestChain(const std::map<Key, std::pair<std::vector<Pose>, std::vector<Pose>>>& chains,
-                                                                   Key* key) {
+const std::pair<std::vector<Pose>, std::vector<Pose>>* LongestChain(
+    const std::map<Key, std::pair<std::vector<Pose>, std::vector<Pose>>>& chains, Key* key) {
   const std::pair<std::vector<Pose>, std::vector<Pose>>* best = nullptr;
   for (const auto& [k, ch] : chains)
     if (!best || ch.first.size() > best->first.size()) best = &ch, *key = k;
@@ -44,7 +44,8 @@ struct ImageTargets {
 
 BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
   const Cell& cell = d.cell;
-  if (!cell.robot.present) throw std::invalid_argument("the averaging baseline needs robot poses (the paper's cell has a robot)");
+  if (!cell.robot.present)
+    throw std::invalid_argument("the averaging baseline needs robot poses (the paper's cell has a robot)");
   BaselineResult out;
   std::vector<std::map<int, Eigen::Vector3d>> points(cell.targets.size());
   for (size_t t = 0; t < cell.targets.size(); ++t)
@@ -65,7 +66,9 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     for (const auto& [t, pts] : img.by_target) {
       if (!is_object_marker(t)) continue;
       auto& e = by_object[cell.targets[t].mount.name];
-      for (size_t i = 0; i < pts.first.size(); ++i) e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]), e.second.push_back(pts.second[i]);
+      for (size_t i = 0; i < pts.first.size(); ++i)
+        e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]),
+            e.second.push_back(pts.second[i]);
     }
     return by_object;
   };
@@ -77,7 +80,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
         if (!is_object_marker(t)) continue;
         const auto sols = SolvePnp(in, pts.first, pts.second);
         if (sols.empty()) continue;
-        out_poses.emplace_back(cell.targets[t].mount.name, sols[0].first * cell.targets[t].mount_from_target->Inverse());
+        out_poses.emplace_back(cell.targets[t].mount.name,
+                               sols[0].first * cell.targets[t].mount_from_target->Inverse());
       }
     } else {
       const auto by_object = by_object_of(img);
@@ -97,7 +101,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
       camera_pose[CameraFrameName(cam.name)] = *cam.mount_from_camera;
       continue;
     }
-    std::map<int, std::pair<std::vector<Pose>, std::vector<Pose>>> chains;  // tool target -> (flange_from_world, camera_from_tool)
+    std::map<int, std::pair<std::vector<Pose>, std::vector<Pose>>>
+        chains;  // tool target -> (flange_from_world, camera_from_tool)
     for (const auto& [key, img] : images) {
       if (key.second != static_cast<int>(c)) continue;
       for (const auto& [t, pts] : img.by_target) {
@@ -112,7 +117,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     const auto* best = LongestChain(chains, &best_t);
     Pose x;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
-      out.notes.push_back("camera/" + cam.name + ": fewer than 3 views of the tool target, no eye-to-hand calibration");
+      out.notes.push_back("camera/" + cam.name +
+                          ": fewer than 3 views of the tool target, no eye-to-hand calibration");
       continue;
     }
     camera_pose[CameraFrameName(cam.name)] = x;
@@ -131,7 +137,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
   for (size_t c = 0; c < cell.cameras.size(); ++c) {
     const Camera& cam = cell.cameras[c];
     if (cam.mount.kind != MountKind::kFlange) continue;
-    std::map<std::string, std::pair<std::vector<Pose>, std::vector<Pose>>> chains;  // object@session -> (world_from_flange, camera_from_object)
+    std::map<std::string, std::pair<std::vector<Pose>, std::vector<Pose>>>
+        chains;  // object@session -> (world_from_flange, camera_from_object)
     for (const auto& [key, img] : images) {
       if (key.second != static_cast<int>(c)) continue;
       const auto by_object = by_object_of(img);
@@ -147,7 +154,8 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     const auto* best = LongestChain(chains, &best_object);
     Pose x;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
-      out.notes.push_back("camera/" + cam.name + ": fewer than 3 views of an object, no hand-eye calibration");
+      out.notes.push_back("camera/" + cam.name +
+                          ": fewer than 3 views of an object, no hand-eye calibration");
       continue;
     }
     camera_pose[CameraFrameName(cam.name)] = x;
@@ -160,10 +168,12 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     auto it = camera_pose.find(CameraFrameName(cam.name));
     if (it == camera_pose.end()) continue;
     const Snapshot& snap = d.snapshots[key.first];
-    const Pose world_from_camera = cam.mount.kind == MountKind::kWorld ? it->second : *snap.measured_world_from_flange * it->second;
+    const Pose world_from_camera =
+        cam.mount.kind == MountKind::kWorld ? it->second : *snap.measured_world_from_flange * it->second;
     for (const auto& [o, camera_from_object] : object_poses(cam.intrinsics, img)) {
       const std::string name = ObjectFrameName(o, cell.sessions[snap.session]);
-      (cam.mount.kind == MountKind::kWorld ? coarse : fine)[name].push_back(world_from_camera * camera_from_object);
+      (cam.mount.kind == MountKind::kWorld ? coarse : fine)[name].push_back(world_from_camera *
+                                                                            camera_from_object);
     }
   }
   for (const auto& [name, samples] : coarse) {
@@ -179,9 +189,11 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
   for (const auto& [name, pose] : out.global_objects)
     if (!fine.count(name)) {
       out.frames.frames.push_back({name, FrameKind::kObject, "world", pose, std::nullopt});
-      out.notes.push_back(name + ": not seen by the arm camera, the coarse pose from the global cameras is given");
+      out.notes.push_back(name +
+                          ": not seen by the arm camera, the coarse pose from the global cameras is given");
     }
-  if (coarse.empty() && fine.empty()) throw std::invalid_argument("no object pose: the baseline needs markers with CAD offsets on an object");
+  if (coarse.empty() && fine.empty())
+    throw std::invalid_argument("no object pose: the baseline needs markers with CAD offsets on an object");
   return out;
 }
 

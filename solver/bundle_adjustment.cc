@@ -1,16 +1,16 @@
 // Implementation of the joint bundle adjustment (see bundle_adjustment.h).
 #include "solver/bundle_adjustment.h"
 
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <set>
 #include <thread>
-
-#include <ceres/ceres.h>
-#include <ceres/manifold.h>
-#include <ceres/product_manifold.h>
 
 #include "problems/pose_block.h"
 #include "problems/residuals.h"
@@ -26,8 +26,8 @@ class ProgressLine : public ceres::IterationCallback {
  public:
   explicit ProgressLine(int round) : round_(round) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    std::fprintf(stderr, "round %d  iter %3d  cost %.6e  step %.3e  %.2f s\n", round_, s.iteration, s.cost, s.step_norm,
-                 s.cumulative_time_in_seconds);
+    std::fprintf(stderr, "round %d  iter %3d  cost %.6e  step %.3e  %.2f s\n", round_, s.iteration, s.cost,
+                 s.step_norm, s.cumulative_time_in_seconds);
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -37,7 +37,8 @@ class ProgressLine : public ceres::IterationCallback {
 
 FrameSet ToFrameSet(const std::vector<FrameInfo>& infos, const std::map<std::string, PoseBlock>& blocks) {
   FrameSet fs;
-  for (const FrameInfo& f : infos) fs.frames.push_back({f.name, f.kind, f.parent, FromBlock(blocks.at(f.name).data())});
+  for (const FrameInfo& f : infos)
+    fs.frames.push_back({f.name, f.kind, f.parent, FromBlock(blocks.at(f.name).data())});
   return fs;
 }
 
@@ -47,9 +48,13 @@ struct Round {
   std::string linear_solver;
 };
 
-Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<FrameInfo>& infos,
-                std::map<std::string, PoseBlock>* blocks, std::vector<IntrinsicsBlock>* intrinsics,
-                const std::vector<bool>& dropped, int round) {
+Round SolveOnce(const Dataset& d,
+                const SolveOptions& opt,
+                const std::vector<FrameInfo>& infos,
+                std::map<std::string, PoseBlock>* blocks,
+                std::vector<IntrinsicsBlock>* intrinsics,
+                const std::vector<bool>& dropped,
+                int round) {
   BuiltProblem built = BuildProblem(d, opt, infos, blocks, intrinsics, dropped);
   ceres::Problem& problem = *built.problem;
   const std::set<double*>& per_snapshot_blocks = built.per_snapshot_blocks;
@@ -62,10 +67,12 @@ Round SolveOnce(const Dataset& d, const SolveOptions& opt, const std::vector<Fra
   so.gradient_tolerance = opt.gradient_tolerance;
   so.minimizer_progress_to_stdout = false;
   so.logging_type = ceres::SILENT;
-  // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are independent.
+  // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are
+  // independent.
   std::vector<double*> e_group;
   for (const double* b : per_snapshot_blocks)
-    if (problem.NumResidualBlocks() > 0 && !problem.IsParameterBlockConstant(const_cast<double*>(b))) e_group.push_back(const_cast<double*>(b));
+    if (problem.NumResidualBlocks() > 0 && !problem.IsParameterBlockConstant(const_cast<double*>(b)))
+      e_group.push_back(const_cast<double*>(b));
   if (!e_group.empty() && !shared_elimination) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> all;
@@ -132,8 +139,8 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
   SolveResult result;
   result.initialization_log = init.log;
   // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
-  // drag far, then rounds that keep exactly the points within k sigma of the current estimate (a point dropped
-  // early comes back if it fits later) until the kept set stops changing.
+  // drag far, then rounds that keep exactly the points within k sigma of the current estimate (a point
+  // dropped early comes back if it fits later) until the kept set stops changing.
   const bool reject = opt.outlier_sigma > 0;
   SolveOptions first = opt;
   if (reject && opt.loss == SolveOptions::Loss::kNone) {
@@ -166,7 +173,8 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     std::vector<bool> next(d.observations.size(), false);
     for (size_t i = 0; i < res.size(); ++i) {
       const double e = res[i].norm();
-      next[i] = !std::isfinite(e) || e / d.cell.cameras[d.observations[i].camera].pixel_noise_px > opt.outlier_sigma;
+      next[i] = !std::isfinite(e) ||
+                e / d.cell.cameras[d.observations[i].camera].pixel_noise_px > opt.outlier_sigma;
     }
     // Stop once a plain (non-robust) round has run on the set it keeps.
     const bool robust_round = round == 0 && this_round.loss != opt.loss;
@@ -185,8 +193,8 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
       if (dropped[i]) {
         const Observation& o = d.observations[i];
         const double e = res[i].norm();
-        result.dropped.push_back({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name, d.cell.targets[o.target].name, o.point,
-                                  std::isfinite(e) ? e : -1.0});
+        result.dropped.push_back({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name,
+                                  d.cell.targets[o.target].name, o.point, std::isfinite(e) ? e : -1.0});
       }
   }
   result.frames = ToFrameSet(infos, blocks);

@@ -1,9 +1,8 @@
 // Implementation of CompareFrames (see compare.h).
 #include "solver/compare.h"
 
-#include <unordered_map>
-
 #include <Eigen/Cholesky>
+#include <unordered_map>
 
 #include "solver/covariance.h"
 
@@ -18,8 +17,8 @@ std::vector<FrameError> CompareFrames(const FrameSet& truth, const FrameSet& res
     if (it == by_name.end()) continue;
     const Pose& a = t.parent_from_frame;
     const Pose& b = it->second->parent_from_frame;
-    FrameError e{t.name, t.kind, (b.translation - a.translation).norm() * 1e3, RadToDeg(RotationAngle(a.rotation.conjugate() * b.rotation)),
-                 std::nullopt};
+    FrameError e{t.name, t.kind, (b.translation - a.translation).norm() * 1e3,
+                 RadToDeg(RotationAngle(a.rotation.conjugate() * b.rotation)), std::nullopt};
     if (it->second->covariance) {
       const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(*it->second->covariance);
       const Vector6d err = TangentError(a, b);

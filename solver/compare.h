@@ -1,5 +1,5 @@
-// Frame-by-frame comparison of two frame sets (a result against truth, or two results): translation error (mm)
-// and rotation error (degrees) of every frame both hold.
+// Frame-by-frame comparison of two frame sets (a result against truth, or two results): translation error
+// (mm) and rotation error (degrees) of every frame both hold.
 #pragma once
 
 #include <optional>

@@ -1,16 +1,16 @@
 // Implementation of the covariance, observability and propagation (see covariance.h).
 #include "solver/covariance.h"
 
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
 #include <thread>
 #include <unordered_map>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <ceres/ceres.h>
 
 #include "problems/pose_block.h"
 #include "solver/initialize.h"
@@ -32,7 +32,7 @@ struct BlockInfo {
   std::string name;
   FrameKind kind = FrameKind::kCamera;
   std::string parent;
-  bool pose = true;  // a 7-double pose (else an intrinsics block)
+  bool pose = true;         // a 7-double pose (else an intrinsics block)
   int snapshot_group = -1;  // per-snapshot blocks: the snapshot index
   int tangent = 6;
   int offset = 0;  // static: column in the static part; per-snapshot: column inside its group
@@ -45,24 +45,30 @@ std::string RobotMotionDiagnosis(const Dataset& d, const std::string& camera_fra
     if (CameraFrameName(d.cell.cameras[o.camera].name) == camera_frame) snaps.insert(o.snapshot);
   std::vector<Pose> poses;
   for (int k : snaps)
-    if (d.snapshots[k].measured_world_from_flange) poses.push_back(*d.snapshots[k].measured_world_from_flange);
-  if (poses.size() < 2) return "it is seen in a single snapshot: take snapshots with the robot rotated about two different axes";
+    if (d.snapshots[k].measured_world_from_flange)
+      poses.push_back(*d.snapshots[k].measured_world_from_flange);
+  if (poses.size() < 2)
+    return "it is seen in a single snapshot: take snapshots with the robot rotated about two different axes";
   double max_angle = 0;
   std::vector<Eigen::Vector3d> axes;
   for (size_t i = 1; i < poses.size(); ++i) {
-    const Eigen::Vector3d rv = RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[i].rotation);
+    const Eigen::Vector3d rv =
+        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[i].rotation);
     max_angle = std::max(max_angle, rv.norm());
     if (rv.norm() > DegToRad(1.0)) axes.push_back(rv.normalized());
   }
   if (max_angle < DegToRad(1.0))
-    return "the robot only translated between snapshots (no rotation): rotate the flange about two different axes";
+    return "the robot only translated between snapshots (no rotation): rotate the flange about two different "
+           "axes";
   bool parallel = true;
   for (const auto& a : axes) parallel = parallel && a.cross(axes[0]).norm() < std::sin(DegToRad(5.0));
   if (parallel) {
     const Eigen::Vector3d w = poses[0].rotation * axes[0];
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "all robot rotations were about one axis (%.2f, %.2f, %.2f in world): rotate about a second axis", w.x(),
-                  w.y(), w.z());
+    std::snprintf(
+        buf, sizeof(buf),
+        "all robot rotations were about one axis (%.2f, %.2f, %.2f in world): rotate about a second axis",
+        w.x(), w.y(), w.z());
     return buf;
   }
   return "the robot motions do not determine it";
@@ -71,14 +77,20 @@ std::string RobotMotionDiagnosis(const Dataset& d, const std::string& camera_fra
 int ImagesOf(const Dataset& d, const std::string& frame) {
   std::set<std::pair<int, int>> images;
   for (const Observation& o : d.observations)
-    if (CameraFrameName(d.cell.cameras[o.camera].name) == frame || TargetFrameName(d.cell.targets[o.target].name) == frame)
+    if (CameraFrameName(d.cell.cameras[o.camera].name) == frame ||
+        TargetFrameName(d.cell.targets[o.target].name) == frame)
       images.insert({o.snapshot, o.camera});
   return static_cast<int>(images.size());
 }
 
-CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, std::map<std::string, PoseBlock>* blocks,
-                         std::vector<IntrinsicsBlock>* intrinsics, const std::vector<bool>& dropped, const SolveOptions& sopt,
-                         const CovarianceOptions& copt, double variance_factor) {
+CovarianceReport Compute(const Dataset& d,
+                         const std::vector<FrameInfo>& infos,
+                         std::map<std::string, PoseBlock>* blocks,
+                         std::vector<IntrinsicsBlock>* intrinsics,
+                         const std::vector<bool>& dropped,
+                         const SolveOptions& sopt,
+                         const CovarianceOptions& copt,
+                         double variance_factor) {
   const auto start = std::chrono::steady_clock::now();
   CovarianceReport report;
   report.variance_factor = variance_factor;
@@ -88,7 +100,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   // Column layout: the static blocks, then the per-snapshot blocks grouped by snapshot.
   std::unordered_map<const double*, BlockInfo> info;
   std::map<std::string, int> snapshot_index;
-  for (size_t k = 0; k < d.snapshots.size(); ++k) snapshot_index[std::to_string(d.snapshots[k].id)] = static_cast<int>(k);
+  for (size_t k = 0; k < d.snapshots.size(); ++k)
+    snapshot_index[std::to_string(d.snapshots[k].id)] = static_cast<int>(k);
   std::vector<double*> statics;
   std::vector<std::vector<double*>> groups(d.snapshots.size());
   for (const FrameInfo& f : infos) {
@@ -109,7 +122,13 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   if (sopt.refine_intrinsics)
     for (size_t c = 0; c < intrinsics->size(); ++c) {
       double* b = (*intrinsics)[c].data();
-      BlockInfo bi{"intrinsics/" + d.cell.cameras[c].name, FrameKind::kCamera, "", false, -1, problem.ParameterBlockTangentSize(b), 0};
+      BlockInfo bi{"intrinsics/" + d.cell.cameras[c].name,
+                   FrameKind::kCamera,
+                   "",
+                   false,
+                   -1,
+                   problem.ParameterBlockTangentSize(b),
+                   0};
       statics.push_back(b);
       info[b] = bi;
     }
@@ -126,7 +145,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   // Which group owns a column, and where.
   std::vector<int> col_group(col, -1), col_local(col, 0);
   for (size_t g = 0; g < groups.size(); ++g)
-    for (int i = 0; i < group_dim[g]; ++i) col_group[group_col[g] + i] = static_cast<int>(g), col_local[group_col[g] + i] = i;
+    for (int i = 0; i < group_dim[g]; ++i)
+      col_group[group_col[g] + i] = static_cast<int>(g), col_local[group_col[g] + i] = i;
 
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = order;
@@ -136,7 +156,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   double cost = 0;
   problem.Evaluate(eo, &cost, nullptr, nullptr, &jac);
 
-  // J^T J by blocks: A (static x static), C_g (group x group), B_g (static x group) on the static columns it touches.
+  // J^T J by blocks: A (static x static), C_g (group x group), B_g (static x group) on the static columns it
+  // touches.
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(ns, ns);
   std::vector<Eigen::MatrixXd> C(groups.size());
   std::vector<std::map<int, Eigen::VectorXd>> B(groups.size());  // static column -> row of B_g
@@ -147,8 +168,10 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
     int g = -1;
     for (int i = jac.rows[r]; i < jac.rows[r + 1]; ++i) {
       const int c = jac.cols[i];
-      if (c < ns) s_entries.emplace_back(c, jac.values[i]);
-      else g = col_group[c], e_entries.emplace_back(col_local[c], jac.values[i]);
+      if (c < ns)
+        s_entries.emplace_back(c, jac.values[i]);
+      else
+        g = col_group[c], e_entries.emplace_back(col_local[c], jac.values[i]);
     }
     for (const auto& [a, va] : s_entries)
       for (const auto& [b, vb] : s_entries) A(a, b) += va * vb;
@@ -171,10 +194,13 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C[g]);
     const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
     if (es.eigenvalues().minCoeff() < copt.eigen_threshold * lmax) {
-      for (double* b : groups[g]) report.unobservable.push_back(info[b].name + " is not determined by its observations (too few points in that snapshot)");
+      for (double* b : groups[g])
+        report.unobservable.push_back(
+            info[b].name + " is not determined by its observations (too few points in that snapshot)");
       continue;
     }
-    C_inv[g] = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    C_inv[g] =
+        es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
     for (const auto& [c, v] : B[g]) touched[g].push_back(c);
     Bg[g].resize(touched[g].size(), group_dim[g]);
     for (size_t i = 0; i < touched[g].size(); ++i) Bg[g].row(i) = B[g].at(touched[g][i]).transpose();
@@ -186,7 +212,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   Eigen::VectorXd dinv = Eigen::VectorXd::Zero(ns);
   for (int i = 0; i < ns; ++i) dinv[i] = S(i, i) > 0 ? 1.0 / std::sqrt(S(i, i)) : 0.0;
   const Eigen::MatrixXd Ss = dinv.asDiagonal() * S * dinv.asDiagonal();
-  // No static block (every one held, e.g. a fixed camera looking at free boards): only per-snapshot blocks remain.
+  // No static block (every one held, e.g. a fixed camera looking at free boards): only per-snapshot blocks
+  // remain.
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
   if (ns > 0) es.compute(Ss);
   const double lmax = ns > 0 ? std::max(es.eigenvalues().maxCoeff(), 1e-300) : 1.0;
@@ -194,7 +221,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
     const bool zero_diag = S(i, i) <= 0;
     if (!zero_diag && es.eigenvalues()[i] >= copt.eigen_threshold * lmax) continue;
     // The undetermined direction, in parameter units; name the blocks it moves.
-    Eigen::VectorXd v = zero_diag ? Eigen::VectorXd::Unit(ns, i) : Eigen::VectorXd(dinv.asDiagonal() * es.eigenvectors().col(i));
+    Eigen::VectorXd v = zero_diag ? Eigen::VectorXd::Unit(ns, i)
+                                  : Eigen::VectorXd(dinv.asDiagonal() * es.eigenvectors().col(i));
     v.normalize();
     std::vector<std::pair<double, double*>> shares;
     for (double* b : statics) shares.emplace_back(v.segment(info[b].offset, info[b].tangent).norm(), b);
@@ -209,12 +237,15 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
         const bool rot = r.norm() > t.norm();
         const Eigen::Vector3d dir = (rot ? r : t).normalized();
         char buf[200];
-        std::snprintf(buf, sizeof(buf), ": %s %s (%.2f, %.2f, %.2f) in %s", rot ? "rotation about" : "translation along", "", dir.x(), dir.y(),
-                      dir.z(), bi.parent.c_str());
+        std::snprintf(buf, sizeof(buf), ": %s %s (%.2f, %.2f, %.2f) in %s",
+                      rot ? "rotation about" : "translation along", "", dir.x(), dir.y(), dir.z(),
+                      bi.parent.c_str());
         part += buf;
         std::string why;
-        if (bi.kind == FrameKind::kHandEye) why = RobotMotionDiagnosis(d, bi.name);
-        else if (ImagesOf(d, bi.name) <= 1) why = "it is seen in a single image";
+        if (bi.kind == FrameKind::kHandEye)
+          why = RobotMotionDiagnosis(d, bi.name);
+        else if (ImagesOf(d, bi.name) <= 1)
+          why = "it is seen in a single image";
         if (!why.empty()) part += " — " + why;
       }
       text += (text.empty() ? "" : "; together with ") + part;
@@ -229,7 +260,10 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   // Covariance of the static blocks, then of the per-snapshot ones: C^-1 + C^-1 B^T Sigma B C^-1.
   Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(ns, ns);
   if (ns > 0)
-    sigma = dinv.asDiagonal() * (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) * dinv.asDiagonal();
+    sigma =
+        dinv.asDiagonal() *
+        (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *
+        dinv.asDiagonal();
   sigma *= variance_factor;
   // Ceres' quaternion tangent is half the rotation vector: rotation rows and columns times 2.
   Eigen::VectorXd to_rad = Eigen::VectorXd::Ones(ns);
@@ -242,7 +276,8 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
     const BlockInfo& bi = info[b];
     report.static_offset[bi.name] = bi.offset;
     if (!bi.pose) continue;
-    report.blocks.push_back({bi.name, bi.kind, bi.parent, false, report.static_covariance.block<6, 6>(bi.offset, bi.offset)});
+    report.blocks.push_back(
+        {bi.name, bi.kind, bi.parent, false, report.static_covariance.block<6, 6>(bi.offset, bi.offset)});
   }
   if (copt.per_snapshot)
     for (size_t g = 0; g < groups.size(); ++g) {
@@ -254,7 +289,9 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
       const Eigen::MatrixXd cov = variance_factor * C_inv[g] + K * sub * K.transpose();
       for (double* b : groups[g]) {
         const BlockInfo& bi = info[b];
-        report.blocks.push_back({bi.name, bi.kind, bi.parent, true, t6.asDiagonal() * Matrix6d(cov.block<6, 6>(bi.offset, bi.offset)) * t6.asDiagonal()});
+        report.blocks.push_back(
+            {bi.name, bi.kind, bi.parent, true,
+             t6.asDiagonal() * Matrix6d(cov.block<6, 6>(bi.offset, bi.offset)) * t6.asDiagonal()});
       }
     }
   // Strong correlations between parameters of different static blocks.
@@ -269,14 +306,16 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
   for (int i = 0; i < ns; ++i)
     for (int j = i + 1; j < ns; ++j) {
       if (owner[i] == owner[j]) continue;
-      const double rho = report.static_covariance(i, j) / std::sqrt(report.static_covariance(i, i) * report.static_covariance(j, j));
+      const double rho = report.static_covariance(i, j) /
+                         std::sqrt(report.static_covariance(i, i) * report.static_covariance(j, j));
       if (std::abs(rho) > kStrongCorrelation) strong.push_back({std::abs(rho), {i, j}});
     }
   std::sort(strong.rbegin(), strong.rend());
   for (size_t k = 0; k < strong.size() && k < 50; ++k) {
     const int i = strong[k].second.first, j = strong[k].second.second;
     report.strong.push_back({pname[i], pname[j],
-                             report.static_covariance(i, j) / std::sqrt(report.static_covariance(i, i) * report.static_covariance(j, j))});
+                             report.static_covariance(i, j) /
+                                 std::sqrt(report.static_covariance(i, i) * report.static_covariance(j, j))});
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
@@ -287,7 +326,9 @@ CovarianceReport Compute(const Dataset& d, const std::vector<FrameInfo>& infos, 
 Eigen::Vector3d BlockCovariance::sigma_rotation_deg() const {
   return covariance.diagonal().head<3>().cwiseSqrt() * RadToDeg(1.0);
 }
-Eigen::Vector3d BlockCovariance::sigma_translation_mm() const { return covariance.diagonal().tail<3>().cwiseSqrt() * 1e3; }
+Eigen::Vector3d BlockCovariance::sigma_translation_mm() const {
+  return covariance.diagonal().tail<3>().cwiseSqrt() * 1e3;
+}
 
 Eigen::Vector3d PointUncertainty::sigma_mm() const { return covariance.diagonal().cwiseSqrt() * 1e3; }
 Eigen::Vector3d PointUncertainty::ellipsoid95_semi_axes_mm() const {
@@ -310,13 +351,17 @@ Vector6d TangentError(const Pose& truth, const Pose& estimate) {
   return e;
 }
 
-CovarianceReport ComputeCovariance(const Dataset& d, const SolveResult& result, const SolveOptions& sopt, const CovarianceOptions& copt) {
+CovarianceReport ComputeCovariance(const Dataset& d,
+                                   const SolveResult& result,
+                                   const SolveOptions& sopt,
+                                   const CovarianceOptions& copt) {
   const std::vector<FrameInfo> infos = UnknownFrames(d);
   std::map<std::string, PoseBlock> blocks;
   for (const Frame& f : result.frames.frames) blocks[f.name] = ToBlock(f.parent_from_frame);
   std::vector<IntrinsicsBlock> intrinsics;
   for (const Camera& c : d.cell.cameras)
-    intrinsics.push_back(ToIntrinsicsBlock(result.intrinsics.count(c.name) ? result.intrinsics.at(c.name) : c.intrinsics));
+    intrinsics.push_back(
+        ToIntrinsicsBlock(result.intrinsics.count(c.name) ? result.intrinsics.at(c.name) : c.intrinsics));
   std::vector<bool> dropped = result.dropped_mask;
   dropped.resize(d.observations.size(), false);
   const double factor = copt.noise_known ? 1.0 : result.sigma0 * result.sigma0;
@@ -338,10 +383,13 @@ CovarianceReport CovarianceAtFrames(const Dataset& d, const FrameSet& frames, co
   CovarianceOptions copt;
   copt.noise_known = true;
   copt.per_snapshot = false;
-  return Compute(d, infos, &blocks, &intrinsics, std::vector<bool>(d.observations.size(), false), plain, copt, 1.0);
+  return Compute(d, infos, &blocks, &intrinsics, std::vector<bool>(d.observations.size(), false), plain, copt,
+                 1.0);
 }
 
-std::vector<PointUncertainty> PropagateToPoints(const Dataset& d, const FrameSet& frames, const CovarianceReport& cov,
+std::vector<PointUncertainty> PropagateToPoints(const Dataset& d,
+                                                const FrameSet& frames,
+                                                const CovarianceReport& cov,
                                                 const std::vector<Eigen::Vector3d>& points_in_object) {
   std::vector<PointUncertainty> out;
   auto offset = [&](const std::string& name) {
@@ -370,7 +418,8 @@ std::vector<PointUncertainty> PropagateToPoints(const Dataset& d, const FrameSet
       out.push_back({label, w * q, propagate({{ow, j}})});
     };
     world_point(Eigen::Vector3d::Zero(), obj.name + ":origin");
-    for (size_t i = 0; i < points_in_object.size(); ++i) world_point(points_in_object[i], obj.name + ":point " + std::to_string(i));
+    for (size_t i = 0; i < points_in_object.size(); ++i)
+      world_point(points_in_object[i], obj.name + ":point " + std::to_string(i));
     for (const Target& t : d.cell.targets) {
       if (t.mount.kind != MountKind::kObject || t.mount.name != object_name) continue;
       const Frame* tf = frames.Find(TargetFrameName(t.name));
@@ -385,8 +434,8 @@ std::vector<PointUncertainty> PropagateToPoints(const Dataset& d, const FrameSet
         const Eigen::Matrix3d r = w.rotation.toRotationMatrix();
         jx.leftCols<3>() = -r * Skew(x.rotation * p.position_m);
         jx.rightCols<3>() = r;
-        out.push_back({tf->name + obj.name.substr(obj.name.find('@')) + ":point " + std::to_string(p.id), w * in_obj,
-                       propagate({{ow, jw}, {ox, jx}})});
+        out.push_back({tf->name + obj.name.substr(obj.name.find('@')) + ":point " + std::to_string(p.id),
+                       w * in_obj, propagate({{ow, jw}, {ox, jx}})});
       }
     }
   }
@@ -399,7 +448,8 @@ std::vector<PointUncertainty> PropagateToPoints(const Dataset& d, const FrameSet
       Eigen::Matrix<double, 3, 6> jx;
       jx.leftCols<3>() = -Skew(x.rotation * p.position_m);
       jx.rightCols<3>() = Eigen::Matrix3d::Identity();
-      out.push_back({tf->name + ":point " + std::to_string(p.id), x * p.position_m, propagate({{offset(tf->name), jx}})});
+      out.push_back({tf->name + ":point " + std::to_string(p.id), x * p.position_m,
+                     propagate({{offset(tf->name), jx}})});
     }
   }
   return out;

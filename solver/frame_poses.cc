@@ -27,10 +27,14 @@ FramePoses::FramePoses(const Dataset& dataset, const FrameSet& frames) : dataset
     need_mount(t.mount, o.snapshot);
   }
   if (!missing.empty()) {
-    std::string msg = "frame set lacks " + std::to_string(missing.size()) + " frame(s) the observations need:";
+    std::string msg =
+        "frame set lacks " + std::to_string(missing.size()) + " frame(s) the observations need:";
     int shown = 0;
     for (const auto& m : missing) {
-      if (shown++ == 10) { msg += " ..."; break; }
+      if (shown++ == 10) {
+        msg += " ...";
+        break;
+      }
       msg += " " + m;
     }
     throw std::invalid_argument(msg);
@@ -71,8 +75,8 @@ std::vector<Eigen::Vector2d> ReprojectionResiduals(const Dataset& dataset, const
   Pose camera_from_target;
   for (const Observation& o : dataset.observations) {
     if (o.snapshot != last_k || o.camera != last_c || o.target != last_t) {
-      camera_from_target = poses.WorldFromCamera(o.camera, o.snapshot).Inverse() *
-                           poses.WorldFromTarget(o.target, o.snapshot);
+      camera_from_target =
+          poses.WorldFromCamera(o.camera, o.snapshot).Inverse() * poses.WorldFromTarget(o.target, o.snapshot);
       last_k = o.snapshot, last_c = o.camera, last_t = o.target;
     }
     const auto it = points[o.target].find(o.point);

@@ -1,13 +1,13 @@
 // Resolves the pose of every camera and target at every snapshot from a frame set (truth or result), and
 // evaluates reprojection residuals of a dataset's observations under it. This is the chain of MODEL.md:
-// camera_from_target = (world_from_mount(c,k) * mount_from_camera)^-1 * world_from_mount(t,k) * mount_from_target.
+// camera_from_target = (world_from_mount(c,k) * mount_from_camera)^-1 * world_from_mount(t,k) *
+// mount_from_target.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "problems/cell.h"
 

@@ -1,5 +1,6 @@
 // Gauge and solvability checks made before solving: a problem whose frames are not all fixed by measurements,
-// priors or a named reference is refused with the reason and the fix, never solved silently (MODEL.md, Gauge).
+// priors or a named reference is refused with the reason and the fix, never solved silently (MODEL.md,
+// Gauge).
 #pragma once
 
 #include <stdexcept>
@@ -13,7 +14,8 @@ namespace cellcal {
 // The problem cannot be solved as posed; tools map it to exit code 3.
 class UnsolvableError : public std::runtime_error {
  public:
-  explicit UnsolvableError(std::vector<std::string> reasons) : std::runtime_error(Join(reasons)), reasons_(std::move(reasons)) {}
+  explicit UnsolvableError(std::vector<std::string> reasons)
+      : std::runtime_error(Join(reasons)), reasons_(std::move(reasons)) {}
   const std::vector<std::string>& reasons() const { return reasons_; }
 
  private:

@@ -1,14 +1,13 @@
 // Implementation of the automatic initialisation (see initialize.h).
 #include "solver/initialize.h"
 
-#include "solver/closed_form.h"
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <set>
 #include <sstream>
 
-#include <opencv2/calib3d.hpp>
+#include "solver/closed_form.h"
 
 namespace cellcal {
 namespace {
@@ -26,7 +25,9 @@ struct Measurement {
   double rms_px = 0;
 };
 
-double ReprojectionRms(const CameraIntrinsics& in, const Pose& camera_from_group, const std::vector<Eigen::Vector3d>& obj,
+double ReprojectionRms(const CameraIntrinsics& in,
+                       const Pose& camera_from_group,
+                       const std::vector<Eigen::Vector3d>& obj,
                        const std::vector<Eigen::Vector2d>& img) {
   double sum = 0;
   for (size_t i = 0; i < obj.size(); ++i) {
@@ -47,8 +48,10 @@ Pose FromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
 
 }  // namespace
 
-// PnP solutions (camera_from_group), best first; both IPPE solutions of a planar group when the second is plausible.
-std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const std::vector<Eigen::Vector3d>& obj,
+// PnP solutions (camera_from_group), best first; both IPPE solutions of a planar group when the second is
+// plausible.
+std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in,
+                                              const std::vector<Eigen::Vector3d>& obj,
                                               const std::vector<Eigen::Vector2d>& img) {
   std::vector<std::pair<Pose, double>> out;
   if (obj.size() < 4) return out;
@@ -70,8 +73,9 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const 
   // One method alone fails on some inputs (SQPnP on a few non-coplanar points under strong distortion, for
   // one): take the candidates of several and keep the best after refinement.
   std::vector<cv::Mat> rvecs, tvecs;
-  const std::vector<int> methods = planar ? std::vector<int>{cv::SOLVEPNP_IPPE, cv::SOLVEPNP_ITERATIVE}
-                                          : std::vector<int>{cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_EPNP, cv::SOLVEPNP_ITERATIVE};
+  const std::vector<int> methods =
+      planar ? std::vector<int>{cv::SOLVEPNP_IPPE, cv::SOLVEPNP_ITERATIVE}
+             : std::vector<int>{cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_EPNP, cv::SOLVEPNP_ITERATIVE};
   for (int method : methods) {
     std::vector<cv::Mat> r, t;
     try {
@@ -96,7 +100,8 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const 
     bool dup = false;
     for (const auto& e : distinct)
       dup = dup || (RotationAngle(e.first.rotation.conjugate() * c.first.rotation) < DegToRad(0.5) &&
-                    (e.first.translation - c.first.translation).norm() < 1e-3 * std::max(1.0, e.first.translation.norm()));
+                    (e.first.translation - c.first.translation).norm() <
+                        1e-3 * std::max(1.0, e.first.translation.norm()));
     if (!dup) distinct.push_back(c);
   }
   out.swap(distinct);
@@ -107,10 +112,11 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in, const 
 
 namespace {
 
-// PnP of a group of targets with known offsets (points in the group frame, per target). All points together when
-// they agree; otherwise (a swapped id, a bad corner) the largest consistent set of targets, found by trying each
-// target's own solutions. Solutions whose RMS exceeds `max_rms_px` are refused.
-std::vector<std::pair<Pose, double>> SolveGroupPnp(const CameraIntrinsics& in, double max_rms_px,
+// PnP of a group of targets with known offsets (points in the group frame, per target). All points together
+// when they agree; otherwise (a swapped id, a bad corner) the largest consistent set of targets, found by
+// trying each target's own solutions. Solutions whose RMS exceeds `max_rms_px` are refused.
+std::vector<std::pair<Pose, double>> SolveGroupPnp(const CameraIntrinsics& in,
+                                                   double max_rms_px,
                                                    const std::vector<std::vector<Eigen::Vector3d>>& obj,
                                                    const std::vector<std::vector<Eigen::Vector2d>>& img) {
   std::vector<Eigen::Vector3d> all_obj;
@@ -132,7 +138,8 @@ std::vector<std::pair<Pose, double>> SolveGroupPnp(const CameraIntrinsics& in, d
       std::vector<size_t> set;
       size_t count = 0;
       for (size_t u = 0; u < obj.size(); ++u)
-        if (ReprojectionRms(in, cand.first, obj[u], img[u]) < max_rms_px) set.push_back(u), count += obj[u].size();
+        if (ReprojectionRms(in, cand.first, obj[u], img[u]) < max_rms_px)
+          set.push_back(u), count += obj[u].size();
       if (count > best_count) best_count = count, best_set = set;
     }
   if (best_count < 4) return {};
@@ -153,7 +160,9 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
   struct Key {
     int snapshot, camera;
     std::string group;
-    bool operator<(const Key& o) const { return std::tie(snapshot, camera, group) < std::tie(o.snapshot, o.camera, o.group); }
+    bool operator<(const Key& o) const {
+      return std::tie(snapshot, camera, group) < std::tie(o.snapshot, o.camera, o.group);
+    }
   };
   struct Group {
     std::map<int, std::vector<Eigen::Vector3d>> obj;  // per target
@@ -167,7 +176,8 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
     const Target& t = cell.targets[o.target];
     const bool known_offset = t.mount_from_target.has_value();
     const std::string mount = MountFrameName(t.mount, d, o.snapshot);
-    Group& g = groups[{o.snapshot, o.camera, known_offset ? "mount:" + t.mount.ToString() : "target:" + t.name}];
+    Group& g =
+        groups[{o.snapshot, o.camera, known_offset ? "mount:" + t.mount.ToString() : "target:" + t.name}];
     g.mount = mount;
     g.target = known_offset ? "" : TargetFrameName(t.name);
     const Eigen::Vector3d p = points[o.target].at(o.point);
@@ -199,15 +209,18 @@ std::vector<Measurement> Measure(const Dataset& d, const std::vector<bool>& drop
 
 }  // namespace
 
-// One closed-form hand-eye solve: base_from_gripper[i] * X * cam_from_target[i] = const (OpenCV's methods; the
-// one whose implied constant is most consistent wins). False when none gives a finite answer.
-bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<Pose>& camera_from_target, Pose* x) {
+// One closed-form hand-eye solve: base_from_gripper[i] * X * cam_from_target[i] = const (OpenCV's methods;
+// the one whose implied constant is most consistent wins). False when none gives a finite answer.
+bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper,
+                       const std::vector<Pose>& camera_from_target,
+                       Pose* x) {
   std::vector<cv::Mat> rg, tg, rc, tc;
   // Some of OpenCV's methods use every pair of motions: an even subsample of 40 is plenty for a first value.
   const size_t stride = std::max<size_t>(1, base_from_gripper.size() / 40);
   for (size_t i = 0; i < base_from_gripper.size(); i += stride) {
     cv::Mat r(3, 3, CV_64F), t(3, 1, CV_64F), r2(3, 3, CV_64F), t2(3, 1, CV_64F);
-    const Eigen::Matrix3d a = base_from_gripper[i].rotation.toRotationMatrix(), b = camera_from_target[i].rotation.toRotationMatrix();
+    const Eigen::Matrix3d a = base_from_gripper[i].rotation.toRotationMatrix(),
+                          b = camera_from_target[i].rotation.toRotationMatrix();
     for (int u = 0; u < 3; ++u) {
       for (int v = 0; v < 3; ++v) r.at<double>(u, v) = a(u, v), r2.at<double>(u, v) = b(u, v);
       t.at<double>(u) = base_from_gripper[i].translation[u];
@@ -217,7 +230,8 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::ve
   }
   double best_spread = 1e300;
   bool found = false;
-  for (auto method : {cv::CALIB_HAND_EYE_PARK, cv::CALIB_HAND_EYE_DANIILIDIS, cv::CALIB_HAND_EYE_HORAUD, cv::CALIB_HAND_EYE_TSAI}) {
+  for (auto method : {cv::CALIB_HAND_EYE_PARK, cv::CALIB_HAND_EYE_DANIILIDIS, cv::CALIB_HAND_EYE_HORAUD,
+                      cv::CALIB_HAND_EYE_TSAI}) {
     cv::Mat r, t;
     try {
       cv::calibrateHandEye(rg, tg, rc, tc, r, t, method);
@@ -230,11 +244,13 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper, const std::ve
       for (int v = 0; v < 3; ++v) rm(u, v) = r.at<double>(u, v);
     const Pose cand(rm, Eigen::Vector3d(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
     std::vector<Pose> implied;
-    for (size_t i = 0; i < base_from_gripper.size(); i += stride) implied.push_back(base_from_gripper[i] * cand * camera_from_target[i]);
+    for (size_t i = 0; i < base_from_gripper.size(); i += stride)
+      implied.push_back(base_from_gripper[i] * cand * camera_from_target[i]);
     const Pose mean = RobustAveragePose(implied);
     double spread = 0;
     for (const Pose& p : implied)
-      spread += (p.translation - mean.translation).squaredNorm() + 0.01 * std::pow(RotationAngle(p.rotation.conjugate() * mean.rotation), 2);
+      spread += (p.translation - mean.translation).squaredNorm() +
+                0.01 * std::pow(RotationAngle(p.rotation.conjugate() * mean.rotation), 2);
     if (spread < best_spread) best_spread = spread, *x = cand, found = true;
   }
   return found;
@@ -245,7 +261,9 @@ namespace {
 // Hand-eye robust to outliers and planar flips: RANSAC over triples of snapshots (each with any of its PnP
 // solutions), scored by how many snapshots the implied constant explains within 2 degrees and 1 cm, refitted
 // on the inliers with each snapshot's most consistent solution. Deterministic (fixed seed).
-bool SolveHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<std::vector<Pose>>& camera_from_target, Pose* x) {
+bool SolveHandEye(const std::vector<Pose>& base_from_gripper,
+                  const std::vector<std::vector<Pose>>& camera_from_target,
+                  Pose* x) {
   const size_t n = base_from_gripper.size();
   if (n < 3) return false;
   auto inliers_of = [&](const Pose& cand, std::vector<Pose>* chosen) {
@@ -260,7 +278,8 @@ bool SolveHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<
       Pose pick;
       for (const Pose& m : camera_from_target[i]) {
         const Pose c = base_from_gripper[i] * cand * m;
-        const double rot = RotationAngle(c.rotation.conjugate() * centre.rotation), tr = (c.translation - centre.translation).norm();
+        const double rot = RotationAngle(c.rotation.conjugate() * centre.rotation),
+                     tr = (c.translation - centre.translation).norm();
         const double score = rot / DegToRad(2.0) + tr / 0.01;
         if (score < best) best = score, pick = m;
       }
@@ -284,7 +303,9 @@ bool SolveHandEye(const std::vector<Pose>& base_from_gripper, const std::vector<
     } else {
       std::set<size_t> pick;
       while (pick.size() < 3) pick.insert(next() % n);
-      for (size_t i : pick) a.push_back(base_from_gripper[i]), b.push_back(camera_from_target[i][next() % camera_from_target[i].size()]);
+      for (size_t i : pick)
+        a.push_back(base_from_gripper[i]),
+            b.push_back(camera_from_target[i][next() % camera_from_target[i].size()]);
     }
     Pose cand;
     if (!ClosedFormHandEye(a, b, &cand)) continue;
@@ -317,7 +338,8 @@ Pose RobustAveragePose(const std::vector<Pose>& samples) {
   double best_cost = 1e300;
   for (size_t i = 0; i < n; i += stride) {
     double cost = 0;
-    for (size_t j = 0; j < n; j += stride) cost += RotationAngle(samples[i].rotation.conjugate() * samples[j].rotation);
+    for (size_t j = 0; j < n; j += stride)
+      cost += RotationAngle(samples[i].rotation.conjugate() * samples[j].rotation);
     if (cost < best_cost) best_cost = cost, best = i;
   }
   const Eigen::Quaterniond centre = samples[best].rotation;
@@ -364,15 +386,16 @@ std::vector<FrameInfo> UnknownFrames(const Dataset& d) {
   const Cell& cell = d.cell;
   std::vector<FrameInfo> out;
   for (const Camera& c : cell.cameras)
-    out.push_back({CameraFrameName(c.name), c.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera,
+    out.push_back({CameraFrameName(c.name),
+                   c.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera,
                    c.mount.ToString(), c.fixed, false});
   // A target nothing observes has nothing to estimate: it is left out (cellcal validate warns about it).
   std::vector<bool> observed(cell.targets.size(), false);
   for (const Observation& o : d.observations) observed[o.target] = true;
   for (size_t t = 0; t < cell.targets.size(); ++t)
     if (observed[t])
-      out.push_back({TargetFrameName(cell.targets[t].name), FrameKind::kTarget, cell.targets[t].mount.ToString(),
-                     cell.targets[t].prior == OffsetPrior::kFixed, false});
+      out.push_back({TargetFrameName(cell.targets[t].name), FrameKind::kTarget,
+                     cell.targets[t].mount.ToString(), cell.targets[t].prior == OffsetPrior::kFixed, false});
   std::set<std::string> objects, boards;
   std::set<int> flanges;
   for (const Observation& o : d.observations) {
@@ -385,7 +408,8 @@ std::vector<FrameInfo> UnknownFrames(const Dataset& d) {
   for (const std::string& o : objects) out.push_back({o, FrameKind::kObject, "world", false, false});
   if (cell.robot.present) {
     const bool exact = cell.robot.noise_translation_m == 0 && cell.robot.noise_rotation_rad == 0;
-    for (const Snapshot& s : d.snapshots) out.push_back({FlangeFrameName(s.id), FrameKind::kFlange, "world", exact, true});
+    for (const Snapshot& s : d.snapshots)
+      out.push_back({FlangeFrameName(s.id), FrameKind::kFlange, "world", exact, true});
   }
   for (const std::string& b : boards) out.push_back({b, FrameKind::kBoard, "world", false, true});
   return out;
@@ -416,7 +440,8 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
       for (const Pose& mcg : m.camera_from_group) {
         const Pose lc = Get(known, m.camera_mount);
         if (u == m.camera_frame) {
-          votes[u].push_back(lc.Inverse() * Get(known, m.group_mount) * Get(known, m.group_target) * mcg.Inverse());
+          votes[u].push_back(lc.Inverse() * Get(known, m.group_mount) * Get(known, m.group_target) *
+                             mcg.Inverse());
         } else if (u == m.group_mount) {
           votes[u].push_back(lc * Get(known, m.camera_frame) * mcg * Get(known, m.group_target).Inverse());
         } else {
@@ -431,8 +456,8 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
       }
       continue;
     }
-    // Stalled: closed-form hand-eye for a camera whose frame and whose scene are both unknown; the camera with
-    // the most snapshots of one scene goes first (the others then follow from it by PnP votes).
+    // Stalled: closed-form hand-eye for a camera whose frame and whose scene are both unknown; the camera
+    // with the most snapshots of one scene goes first (the others then follow from it by PnP votes).
     bool progress = false;
     using Chain = std::pair<std::vector<Pose>, std::vector<std::vector<Pose>>>;
     std::string best_camera;
@@ -451,19 +476,22 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
           ch.first.push_back(known.at(m.camera_mount));
           ch.second.push_back(m.camera_from_group);
         } else if (m.group_mount.rfind("flange@", 0) == 0 && !m.group_target.empty()) {
-          // Fixed camera, target on the flange: flange_from_world * world_from_camera * M = flange_from_target.
+          // Fixed camera, target on the flange: flange_from_world * world_from_camera * M =
+          // flange_from_target.
           auto& ch = chains[m.group_target];
           ch.first.push_back(known.at(m.group_mount).Inverse());
           ch.second.push_back(m.camera_from_group);
         }
       }
       for (auto& [key, ch] : chains)
-        if (ch.first.size() >= 3 && ch.first.size() > best_chain.first.size()) best_chain = ch, best_camera = cf;
+        if (ch.first.size() >= 3 && ch.first.size() > best_chain.first.size())
+          best_chain = ch, best_camera = cf;
     }
     Pose x;
     if (!best_camera.empty() && SolveHandEye(best_chain.first, best_chain.second, &x)) {
       known[best_camera] = x;
-      log << best_camera << ": closed-form hand-eye (RANSAC) from " << best_chain.first.size() << " snapshots\n";
+      log << best_camera << ": closed-form hand-eye (RANSAC) from " << best_chain.first.size()
+          << " snapshots\n";
       progress = true;
     }
     if (!progress) break;
@@ -478,12 +506,16 @@ Initialization Initialize(const Dataset& d, const std::vector<bool>& dropped) {
     std::string why;
     switch (f.kind) {
       case FrameKind::kHandEye:
-        why = "the hand-eye transform of " + f.name + " is not determined: it needs a static target seen in at least 3 snapshots " +
-              "with robot rotations about two non-parallel axes, or a target whose pose other cameras determine (it has " +
+        why = "the hand-eye transform of " + f.name +
+              " is not determined: it needs a static target seen in at least 3 snapshots " +
+              "with robot rotations about two non-parallel axes, or a target whose pose other cameras "
+              "determine (it has " +
               std::to_string(snapshots_seen[f.name]) + " usable snapshot(s))";
         break;
       case FrameKind::kCamera:
-        why = f.name + " is not connected to world: it sees no target whose pose is known or can be found (add views of a target " +
+        why = f.name +
+              " is not connected to world: it sees no target whose pose is known or can be found (add views "
+              "of a target " +
               "on the flange or one that another calibrated camera sees)";
         break;
       case FrameKind::kTarget:
@@ -540,22 +572,26 @@ int HarmonizeChessboardOrder(Dataset* d) {
   for (size_t i = 0; i < n;) {
     size_t j = i;
     const Observation& first = d->observations[i];
-    while (j < n && d->observations[j].snapshot == first.snapshot && d->observations[j].camera == first.camera &&
-           d->observations[j].target == first.target)
+    while (j < n && d->observations[j].snapshot == first.snapshot &&
+           d->observations[j].camera == first.camera && d->observations[j].target == first.target)
       ++j;
     const TargetGeometry& g = d->cell.targets[first.target].geometry;
     if (g.kind == TargetKind::kChessboard) {
       const auto pts = g.Points();
       const int count = static_cast<int>(pts.size());
-      const Pose camera_from_target = poses.WorldFromCamera(first.camera, first.snapshot).Inverse() * poses.WorldFromTarget(first.target, first.snapshot);
+      const Pose camera_from_target = poses.WorldFromCamera(first.camera, first.snapshot).Inverse() *
+                                      poses.WorldFromTarget(first.target, first.snapshot);
       const CameraIntrinsics& in = d->cell.cameras[first.camera].intrinsics;
       double as_is = 0, reversed = 0;
       for (size_t k = i; k < j; ++k) {
         const Observation& o = d->observations[k];
         Eigen::Vector2d a, b;
         const Eigen::Vector2d uv(o.u_px, o.v_px);
-        as_is += Project(in, camera_from_target * pts[o.point].position_m, &a) ? (a - uv).squaredNorm() : 1e12;
-        reversed += Project(in, camera_from_target * pts[count - 1 - o.point].position_m, &b) ? (b - uv).squaredNorm() : 1e12;
+        as_is +=
+            Project(in, camera_from_target * pts[o.point].position_m, &a) ? (a - uv).squaredNorm() : 1e12;
+        reversed += Project(in, camera_from_target * pts[count - 1 - o.point].position_m, &b)
+                        ? (b - uv).squaredNorm()
+                        : 1e12;
       }
       if (reversed * 9 < as_is) {
         for (size_t k = i; k < j; ++k) d->observations[k].point = count - 1 - d->observations[k].point;

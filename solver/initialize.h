@@ -19,15 +19,15 @@ struct FrameInfo {
   std::string name;
   FrameKind kind;
   std::string parent;
-  bool constant = false;  // fixed camera, fixed offset, exact robot
+  bool constant = false;      // fixed camera, fixed offset, exact robot
   bool per_snapshot = false;  // flange or board pose
 };
 std::vector<FrameInfo> UnknownFrames(const Dataset& dataset);
 
 struct Initialization {
-  std::map<std::string, Pose> poses;           // every frame that could be initialised
-  std::vector<std::string> undetermined;       // frames nothing determines, each with the reason
-  std::vector<std::string> log;                // how each frame was found, for --verbose
+  std::map<std::string, Pose> poses;      // every frame that could be initialised
+  std::vector<std::string> undetermined;  // frames nothing determines, each with the reason
+  std::vector<std::string> log;           // how each frame was found, for --verbose
 };
 
 Initialization Initialize(const Dataset& dataset, const std::vector<bool>& dropped_observations = {});

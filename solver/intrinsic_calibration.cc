@@ -1,13 +1,13 @@
 // Implementation of the intrinsic calibration (see intrinsic_calibration.h): the views become a dataset (the
-// camera defines world, the board is a free board with one pose per image) solved with the intrinsics refined.
+// camera defines world, the board is a free board with one pose per image) solved with the intrinsics
+// refined.
 #include "solver/intrinsic_calibration.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <stdexcept>
-
 #include <opencv2/calib3d.hpp>
+#include <stdexcept>
 
 #include "problems/cell.h"
 #include "solver/bundle_adjustment.h"
@@ -15,7 +15,8 @@
 
 namespace cellcal {
 namespace {
-const char* kNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"};
+const char* kNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2",    "k3",
+                          "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"};
 }
 
 std::string IntrinsicsOptions::Check() const {
@@ -31,10 +32,15 @@ double IntrinsicsResult::Sigma(const std::string& p) const {
   return 0;
 }
 
-IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, const TargetGeometry& target, int width, int height,
+IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
+                                     const TargetGeometry& target,
+                                     int width,
+                                     int height,
                                      const IntrinsicsOptions& opt) {
   if (const std::string e = opt.Check(); !e.empty()) throw std::invalid_argument(e);
-  if (views.size() < 3) throw std::invalid_argument("intrinsic calibration needs at least 3 views of the target, got " + std::to_string(views.size()));
+  if (views.size() < 3)
+    throw std::invalid_argument("intrinsic calibration needs at least 3 views of the target, got " +
+                                std::to_string(views.size()));
   std::map<int, Eigen::Vector3d> points;
   for (const auto& p : target.Points()) points[p.id] = p.position_m;
   // 1. Zhang's method through OpenCV, with the same model and constraints.
@@ -68,9 +74,11 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, 
   }
   CameraIntrinsics init;
   init.width_px = width, init.height_px = height;
-  init.fx_px = k.at<double>(0, 0), init.fy_px = k.at<double>(1, 1), init.cx_px = k.at<double>(0, 2), init.cy_px = k.at<double>(1, 2);
+  init.fx_px = k.at<double>(0, 0), init.fy_px = k.at<double>(1, 1), init.cx_px = k.at<double>(0, 2),
+  init.cy_px = k.at<double>(1, 2);
   dist = dist.reshape(1, 1);
-  for (int i = 0; i < opt.distortion_coefficients; ++i) init.distortion.push_back(i < dist.cols ? dist.at<double>(0, i) : 0.0);
+  for (int i = 0; i < opt.distortion_coefficients; ++i)
+    init.distortion.push_back(i < dist.cols ? dist.at<double>(0, i) : 0.0);
   res.opencv = init;
 
   // 2. The same views as a dataset: the camera is world, the board a free board with a pose per image.
@@ -94,7 +102,8 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, 
   for (size_t v = 0; v < views.size(); ++v) {
     d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt});
     for (size_t q = 0; q < views[v].ids.size(); ++q)
-      d.observations.push_back({static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
+      d.observations.push_back(
+          {static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
   }
   SolveOptions so;
   so.refine_intrinsics = true;
@@ -118,13 +127,16 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views, 
   CovarianceOptions copt;
   copt.per_snapshot = false;
   const CovarianceReport cov = ComputeCovariance(d, r, so, copt);
-  if (!cov.observable) throw std::invalid_argument("the intrinsics are not determined by these views: " + cov.unobservable[0]);
+  if (!cov.observable)
+    throw std::invalid_argument("the intrinsics are not determined by these views: " + cov.unobservable[0]);
   std::vector<int> free;
   for (int i = 0; i < 4 + opt.distortion_coefficients; ++i)
-    if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end()) free.push_back(i);
+    if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end())
+      free.push_back(i);
   const int off = cov.static_offset.at("intrinsics/camera");
   res.covariance = cov.static_covariance.block(off, off, free.size(), free.size());
-  const double n_points = static_cast<double>(d.observations.size()), params = static_cast<double>(r.num_parameters);
+  const double n_points = static_cast<double>(d.observations.size()),
+               params = static_cast<double>(r.num_parameters);
   const double opencv_factor = std::sqrt((2 * n_points - params) / std::max(1.0, n_points - params));
   for (size_t i = 0; i < free.size(); ++i) {
     res.names.push_back(kNames[free[i]]);

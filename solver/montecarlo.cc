@@ -1,6 +1,7 @@
 // Implementation of the Monte Carlo study (see montecarlo.h).
 #include "solver/montecarlo.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -10,8 +11,6 @@
 #include <stdexcept>
 #include <thread>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
@@ -91,7 +90,8 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
         out.baseline[kind].err_r.push_back(e.head<3>().norm());
       };
       for (const Frame& f : b.frames.frames)
-        if (const Frame* t = sim.truth.frames.Find(f.name)) add(FrameKindName(f.kind), t->parent_from_frame, f.parent_from_frame);
+        if (const Frame* t = sim.truth.frames.Find(f.name))
+          add(FrameKindName(f.kind), t->parent_from_frame, f.parent_from_frame);
       for (const auto& [name, pose] : b.global_objects)
         if (const Frame* t = sim.truth.frames.Find(name)) add("object_global", t->parent_from_frame, pose);
     } catch (const std::exception&) {
@@ -106,22 +106,29 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
 double ChiSquareQuantile(double p, double k) {
   // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
   double z;
-  if (std::abs(p - 0.025) < 1e-12) z = -1.959963984540054;
-  else if (std::abs(p - 0.975) < 1e-12) z = 1.959963984540054;
-  else if (std::abs(p - 0.5) < 1e-12) z = 0.0;
-  else throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
+  if (std::abs(p - 0.025) < 1e-12)
+    z = -1.959963984540054;
+  else if (std::abs(p - 0.975) < 1e-12)
+    z = 1.959963984540054;
+  else if (std::abs(p - 0.5) < 1e-12)
+    z = 0.0;
+  else
+    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
   const double a = 2.0 / (9.0 * k);
   return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
 }
 
 MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
-  if (opt.trials < 1) throw std::invalid_argument("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
+  if (opt.trials < 1)
+    throw std::invalid_argument("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
   Simulate(opt.scenario, opt.seed, opt.overrides);  // validates the scenario and overrides up front
   const auto start = std::chrono::steady_clock::now();
   std::vector<TrialResult> trials(opt.trials);
   std::atomic<int> next{0}, done{0};
   std::mutex print;
-  const int workers = std::max(1, std::min(opt.trials, opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
+  const int workers = std::max(
+      1, std::min(opt.trials,
+                  opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
   std::vector<std::thread> pool;
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
@@ -152,7 +159,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
     }
     for (const auto& [k, a] : t.kinds) {
       Accumulator& s = total[k];
-      s.n += a.n, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2, s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
+      s.n += a.n, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2, s.pred_t2 += a.pred_t2,
+          s.pred_r2 += a.pred_r2;
       s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
       s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
       s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());

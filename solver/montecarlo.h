@@ -1,7 +1,7 @@
 // The Monte Carlo proof of the covariance: N noisy replicas of a scenario, each solved from no initial guess,
-// and per frame kind the mean NEES per degree of freedom (with its chi-square 95 % interval), the empirical RMS
-// error against the predicted 1-sigma, and against the Cramer-Rao bound (the inverse Fisher information at the
-// true parameters with the true noise).
+// and per frame kind the mean NEES per degree of freedom (with its chi-square 95 % interval), the empirical
+// RMS error against the predicted 1-sigma, and against the Cramer-Rao bound (the inverse Fisher information
+// at the true parameters with the true noise).
 #pragma once
 
 #include <cstdint>
@@ -18,7 +18,7 @@ struct MonteCarloOptions {
   int trials = 200;
   uint64_t seed = 1;  // trial i uses seed + i
   SimulationOverrides overrides;
-  int threads = 0;    // trials run in parallel, one solver thread each (0 = all cores)
+  int threads = 0;  // trials run in parallel, one solver thread each (0 = all cores)
   bool progress = false;
   bool baseline = false;  // also run the averaging baseline on each replica
   BaselineOptions::Method baseline_method = BaselineOptions::Method::kPerMarker;
@@ -26,12 +26,14 @@ struct MonteCarloOptions {
 
 struct KindStatistics {
   long samples = 0;  // frames x trials
-  double anees_per_dof = 0, anees_low = 0, anees_high = 0;  // mean NEES / 6 and the 95 % interval of that mean
-  double rmse_translation_mm = 0, predicted_translation_mm = 0, crlb_translation_mm = 0;  // RMS of the error norm
+  double anees_per_dof = 0, anees_low = 0,
+         anees_high = 0;  // mean NEES / 6 and the 95 % interval of that mean
+  double rmse_translation_mm = 0, predicted_translation_mm = 0,
+         crlb_translation_mm = 0;  // RMS of the error norm
   double rmse_rotation_deg = 0, predicted_rotation_deg = 0, crlb_rotation_deg = 0;
   double median_translation_mm = 0, median_rotation_deg = 0;
-  // With the baseline: its errors on the same replicas (kind "object" is its fine, arm-camera pose; the coarse
-  // global-camera pose is the kind "object_global").
+  // With the baseline: its errors on the same replicas (kind "object" is its fine, arm-camera pose; the
+  // coarse global-camera pose is the kind "object_global").
   long baseline_samples = 0;
   double baseline_rmse_translation_mm = 0, baseline_rmse_rotation_deg = 0;
   double baseline_median_translation_mm = 0, baseline_median_rotation_deg = 0;

@@ -1,8 +1,10 @@
 // Builds the Ceres problem of the joint bundle adjustment from a dataset and the current values of its
 // unknowns: parameter blocks with their manifolds, reprojection residuals (one block per target seen in one
-// image, or one per point under a robust loss), robot pose priors, CAD priors and intrinsics priors. Shared by
-// the solver and by the covariance, which must see exactly the same problem.
+// image, or one per point under a robust loss), robot pose priors, CAD priors and intrinsics priors. Shared
+// by the solver and by the covariance, which must see exactly the same problem.
 #pragma once
+
+#include <ceres/problem.h>
 
 #include <array>
 #include <map>
@@ -10,8 +12,6 @@
 #include <set>
 #include <string>
 #include <vector>
-
-#include <ceres/problem.h>
 
 #include "problems/cell.h"
 #include "problems/pose_block.h"
@@ -25,7 +25,6 @@ using IntrinsicsBlock = std::array<double, kIntrinsicsBlockSize>;
 IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in);
 CameraIntrinsics FromIntrinsicsBlock(const IntrinsicsBlock& b, CameraIntrinsics in);
 
-
 struct BuiltProblem {
   std::unique_ptr<ceres::Problem> problem;
   std::set<double*> per_snapshot_blocks;  // free flange and board poses
@@ -33,8 +32,11 @@ struct BuiltProblem {
 };
 
 // `blocks` and `intrinsics` must outlive the problem (it points into them).
-BuiltProblem BuildProblem(const Dataset& d, const SolveOptions& opt, const std::vector<FrameInfo>& infos,
-                          std::map<std::string, PoseBlock>* blocks, std::vector<IntrinsicsBlock>* intrinsics,
+BuiltProblem BuildProblem(const Dataset& d,
+                          const SolveOptions& opt,
+                          const std::vector<FrameInfo>& infos,
+                          std::map<std::string, PoseBlock>* blocks,
+                          std::vector<IntrinsicsBlock>* intrinsics,
                           const std::vector<bool>& dropped);
 
 }  // namespace cellcal

@@ -16,7 +16,8 @@ class NoiseFreeBaseline : public ::testing::TestWithParam<BaselineOptions::Metho
 
 TEST_P(NoiseFreeBaseline, RecoversTheTruth) {
   SimulationOverrides ov;
-  ov.pixel_noise_px = 0, ov.robot_noise_mm = 0, ov.robot_noise_deg = 0, ov.marker_noise_mm = 0, ov.marker_noise_deg = 0;
+  ov.pixel_noise_px = 0, ov.robot_noise_mm = 0, ov.robot_noise_deg = 0, ov.marker_noise_mm = 0,
+  ov.marker_noise_deg = 0;
   const Simulation sim = Simulate("paper_cell", 3, ov);
   BaselineOptions opt;
   opt.method = GetParam();
@@ -28,14 +29,17 @@ TEST_P(NoiseFreeBaseline, RecoversTheTruth) {
     EXPECT_LT(e.translation_error_mm, 1e-3) << e.name;
     EXPECT_LT(e.rotation_error_deg, 1e-4) << e.name;
   }
-  EXPECT_EQ(kinds, (std::set<FrameKind>{FrameKind::kCamera, FrameKind::kHandEye, FrameKind::kTarget, FrameKind::kObject}));
+  EXPECT_EQ(kinds, (std::set<FrameKind>{FrameKind::kCamera, FrameKind::kHandEye, FrameKind::kTarget,
+                                        FrameKind::kObject}));
   ASSERT_EQ(b.global_objects.size(), 1u);
   const Pose truth = sim.truth.frames.Find("object/box@session_0")->parent_from_frame;
   EXPECT_LT((b.global_objects.begin()->second.translation - truth.translation).norm(), 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, NoiseFreeBaseline,
-                         ::testing::Values(BaselineOptions::Method::kPerMarker, BaselineOptions::Method::kPerImage));
+INSTANTIATE_TEST_SUITE_P(Methods,
+                         NoiseFreeBaseline,
+                         ::testing::Values(BaselineOptions::Method::kPerMarker,
+                                           BaselineOptions::Method::kPerImage));
 
 TEST(Baseline, JointBundleAdjustmentBeatsItOnThePaperCell) {
   double ba = 0, base = 0;
@@ -51,10 +55,13 @@ TEST(Baseline, JointBundleAdjustmentBeatsItOnThePaperCell) {
       if (e.kind == FrameKind::kObject) base += e.translation_error_mm * e.translation_error_mm;
   }
   EXPECT_LT(ba, base);
-  std::printf("object RMS over 10 seeds: joint BA %.3f mm, baseline %.3f mm\n", std::sqrt(ba / 10), std::sqrt(base / 10));
+  std::printf("object RMS over 10 seeds: joint BA %.3f mm, baseline %.3f mm\n", std::sqrt(ba / 10),
+              std::sqrt(base / 10));
 }
 
-TEST(Baseline, NeedsARobot) { EXPECT_THROW(RunBaseline(Simulate("multi_camera", 1, {}).dataset, {}), std::invalid_argument); }
+TEST(Baseline, NeedsARobot) {
+  EXPECT_THROW(RunBaseline(Simulate("multi_camera", 1, {}).dataset, {}), std::invalid_argument);
+}
 
 }  // namespace
 }  // namespace cellcal

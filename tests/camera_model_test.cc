@@ -1,19 +1,19 @@
-// The one projection function against OpenCV's cv::projectPoints for every distortion model (0, 4, 5, 8, 12 and
-// 14 coefficients), and its derivatives through Ceres jets against central differences.
+// The one projection function against OpenCV's cv::projectPoints for every distortion model (0, 4, 5, 8, 12
+// and 14 coefficients), and its derivatives through Ceres jets against central differences.
 #include "problems/camera_model.h"
-
-#include <random>
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
 #include <opencv2/calib3d.hpp>
+#include <random>
 
 namespace cellcal {
 namespace {
 
 std::vector<double> Coefficients(int n) {
-  const std::vector<double> all = {-0.28, 0.09, 0.0012, -0.0007, -0.015, 0.02, -0.01, 0.004,
-                                   0.0015, -0.0008, 0.0011, 0.0006, 0.012, -0.009};
+  const std::vector<double> all = {-0.28, 0.09,   0.0012,  -0.0007, -0.015, 0.02,  -0.01,
+                                   0.004, 0.0015, -0.0008, 0.0011,  0.0006, 0.012, -0.009};
   return std::vector<double>(all.begin(), all.begin() + n);
 }
 
@@ -22,7 +22,8 @@ class ProjectVsOpenCv : public ::testing::TestWithParam<int> {};
 TEST_P(ProjectVsOpenCv, AgreesWithProjectPoints) {
   const int n = GetParam();
   CameraIntrinsics in;
-  in.width_px = 1280, in.height_px = 960, in.fx_px = 1010.5, in.fy_px = 1003.25, in.cx_px = 641.3, in.cy_px = 479.1;
+  in.width_px = 1280, in.height_px = 960, in.fx_px = 1010.5, in.fy_px = 1003.25, in.cx_px = 641.3,
+  in.cy_px = 479.1;
   in.distortion = Coefficients(n);
   std::mt19937 rng(n);
   std::uniform_real_distribution<double> xy(-0.45, 0.45), z(0.3, 3.0);
@@ -70,7 +71,8 @@ TEST(Project, JetDerivativesMatchCentralDifferences) {
     double up[2], um[2];
     ProjectPoint(fc, d.data(), 14, pp, up);
     ProjectPoint(fc, d.data(), 14, pm, um);
-    for (int r = 0; r < 2; ++r) EXPECT_NEAR(uvj[r].v[i], (up[r] - um[r]) / (2 * h), 1e-4 * std::max(1.0, std::abs(uvj[r].v[i])));
+    for (int r = 0; r < 2; ++r)
+      EXPECT_NEAR(uvj[r].v[i], (up[r] - um[r]) / (2 * h), 1e-4 * std::max(1.0, std::abs(uvj[r].v[i])));
   }
 }
 

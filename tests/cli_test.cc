@@ -1,11 +1,11 @@
 // The cellcal binary as scripts use it: help per command, the validate JSON contract (keys cameras, targets,
 // snapshots, observations), exit code 2 for unknown commands, foreign flags and bad overrides, and nothing
 // written when simulate refuses its input.
-#include <filesystem>
-#include <set>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "io/dataset_io.h"
 #include "test_util.h"
@@ -23,8 +23,9 @@ TEST(Cli, HelpListsCommandsAndTheirFlags) {
   EXPECT_NE(main_help.out.find("simulate"), std::string::npos);
   const auto sim_help = RunCellcal("simulate --help");
   EXPECT_EQ(sim_help.exit_code, 0);
-  for (const char* flag : {"--scenario", "--seed", "--out", "--pixel_noise", "--robot_noise_mm", "--robot_noise_deg",
-                           "--marker_noise_mm", "--marker_noise_deg", "--outliers", "--snapshots"})
+  for (const char* flag :
+       {"--scenario", "--seed", "--out", "--pixel_noise", "--robot_noise_mm", "--robot_noise_deg",
+        "--marker_noise_mm", "--marker_noise_deg", "--outliers", "--snapshots"})
     EXPECT_NE(sim_help.out.find(flag), std::string::npos) << flag;
   EXPECT_EQ(sim_help.out.find("--dataset"), std::string::npos) << "validate's flag listed under simulate";
 }
@@ -48,10 +49,12 @@ TEST(Cli, BadCommandsAndFlagsExitWith2) {
 TEST(Cli, SimulateRefusesBadInputAndWritesNothing) {
   TempDir tmp;
   const std::string out = tmp / "never";
-  for (const std::string args : {"--pixel_noise=-1", "--outliers=0.9", "--snapshots=0", "--scenario=moon_base", "--robot_noise_deg=nan"}) {
+  for (const std::string args : {"--pixel_noise=-1", "--outliers=0.9", "--snapshots=0",
+                                 "--scenario=moon_base", "--robot_noise_deg=nan"}) {
     const auto r = RunCellcal("simulate --seed=1 --out=" + out + " " + args);
     EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_NE(r.err.find(args.substr(0, args.find('='))), std::string::npos) << "message should name the flag: " << r.err;
+    EXPECT_NE(r.err.find(args.substr(0, args.find('='))), std::string::npos)
+        << "message should name the flag: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
   EXPECT_EQ(RunCellcal("simulate --scenario=paper_cell").exit_code, 2);  // no --out
@@ -103,7 +106,8 @@ TEST(Cli, SimulateIsByteIdenticalForTheSameSeed) {
   ASSERT_EQ(RunCellcal("simulate --scenario=eye_to_hand --seed=9 --out=" + (tmp / "a")).exit_code, 0);
   ASSERT_EQ(RunCellcal("simulate --scenario=eye_to_hand --seed=9 --out=" + (tmp / "b")).exit_code, 0);
   for (const char* f : {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"})
-    EXPECT_EQ(test::ReadFile(tmp / (std::string("a/") + f)), test::ReadFile(tmp / (std::string("b/") + f))) << f;
+    EXPECT_EQ(test::ReadFile(tmp / (std::string("a/") + f)), test::ReadFile(tmp / (std::string("b/") + f)))
+        << f;
 }
 
 }  // namespace
@@ -118,12 +122,14 @@ TEST(BundledDatasets, AreValidAndReproducible) {
   for (const std::string name : {"paper_cell", "eye_in_hand"}) {
     const std::string dir = std::string(CELLCAL_SOURCE_DIR) + "/datasets/" + name;
     const std::string args = "simulate --scenario=" + name + " --seed=1 --out=datasets/" + name;
-    EXPECT_NE(readme.find("cellcal " + args), std::string::npos) << "datasets/README.md lacks the command for " << name;
+    EXPECT_NE(readme.find("cellcal " + args), std::string::npos)
+        << "datasets/README.md lacks the command for " << name;
     TempDir tmp;
     ASSERT_EQ(RunCellcal("simulate --scenario=" + name + " --seed=1 --out=" + (tmp / "x")).exit_code, 0);
     for (const char* f : {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"})
       EXPECT_EQ(test::ReadFile(dir + "/" + f), test::ReadFile(tmp / (std::string("x/") + f)))
-          << "datasets/" << name << "/" << f << " is stale: regenerate it with the command in datasets/README.md";
+          << "datasets/" << name << "/" << f
+          << " is stale: regenerate it with the command in datasets/README.md";
     EXPECT_EQ(RunCellcal("validate --dataset=" + dir).exit_code, 0);
   }
 }
@@ -134,8 +140,8 @@ TEST(BundledDatasets, AreValidAndReproducible) {
 namespace cellcal {
 namespace {
 
-// solve and compare as scripts use them: the result file appears only for a usable solution, compare's JSON has
-// the documented keys, and an ill-posed problem exits 3 with the reason and writes nothing.
+// solve and compare as scripts use them: the result file appears only for a usable solution, compare's JSON
+// has the documented keys, and an ill-posed problem exits 3 with the reason and writes nothing.
 TEST(SolveAndCompare, ResultFileAndJsonContract) {
   TempDir tmp;
   const std::string ds = tmp / "eih", result = tmp / "result.yaml";
@@ -147,8 +153,9 @@ TEST(SolveAndCompare, ResultFileAndJsonContract) {
   EXPECT_NE(back.frames.Find("camera/arm"), nullptr);
   EXPECT_NE(back.frames.Find("target/chessboard"), nullptr);
   const std::string text = test::ReadFile(result);
-  for (const char* key : {"kind: result", "solver:", "termination:", "final_cost:", "sigma0:", "reprojection_rms_px:", "per_camera:",
-                          "per_target:", "per_snapshot:", "robot_corrections:", "dropped:"})
+  for (const char* key :
+       {"kind: result", "solver:", "termination:", "final_cost:", "sigma0:", "reprojection_rms_px:",
+        "per_camera:", "per_target:", "per_snapshot:", "robot_corrections:", "dropped:"})
     EXPECT_NE(text.find(key), std::string::npos) << key;
   const auto cmp = RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + result);
   ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
@@ -156,7 +163,8 @@ TEST(SolveAndCompare, ResultFileAndJsonContract) {
   ASSERT_FALSE(j["frames"].empty());
   std::set<std::string> kinds;
   for (const auto& f : j["frames"]) {
-    for (const char* k : {"name", "kind", "translation_error_mm", "rotation_error_deg"}) EXPECT_TRUE(f.contains(k)) << k;
+    for (const char* k : {"name", "kind", "translation_error_mm", "rotation_error_deg"})
+      EXPECT_TRUE(f.contains(k)) << k;
     kinds.insert(f["kind"].get<std::string>());
     EXPECT_LT(f["translation_error_mm"].get<double>(), 2.0) << f["name"];
   }
@@ -186,13 +194,15 @@ TEST(SolveAndCompare, IllPosedProblemExits3AndWritesNothing) {
 namespace cellcal {
 namespace {
 
-// The covariance as scripts see it: every estimated frame of a result carries a 6x6 covariance that reads back,
-// compare reports NEES, a user point is propagated, and a rank-deficient problem exits 3 naming the direction.
+// The covariance as scripts see it: every estimated frame of a result carries a 6x6 covariance that reads
+// back, compare reports NEES, a user point is propagated, and a rank-deficient problem exits 3 naming the
+// direction.
 TEST(Uncertainty, ResultCarriesCovarianceAndCompareReportsNees) {
   TempDir tmp;
   const std::string ds = tmp / "pc", result = tmp / "result.yaml";
   ASSERT_EQ(RunCellcal("simulate --scenario=paper_cell --seed=4 --out=" + ds).exit_code, 0);
-  const auto solve = RunCellcal("solve --quiet --point_in_object=0.1,-0.05,0.2 --dataset=" + ds + " --out=" + result);
+  const auto solve =
+      RunCellcal("solve --quiet --point_in_object=0.1,-0.05,0.2 --dataset=" + ds + " --out=" + result);
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   EXPECT_NE(solve.out.find("95% ellipsoid"), std::string::npos) << solve.out;
   const Truth back = ReadTruth(result);
@@ -251,8 +261,9 @@ TEST(MonteCarloCommand, JsonWithBaseline) {
   const auto r = RunCellcal("montecarlo --scenario=paper_cell --trials=4 --baseline --json --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"anees_per_dof", "anees_interval", "rmse_translation_mm", "crlb_translation_mm", "rmse_rotation_deg",
-                        "crlb_rotation_deg", "baseline_rmse_translation_mm", "ratio_translation"})
+  for (const char* k :
+       {"anees_per_dof", "anees_interval", "rmse_translation_mm", "crlb_translation_mm", "rmse_rotation_deg",
+        "crlb_rotation_deg", "baseline_rmse_translation_mm", "ratio_translation"})
     EXPECT_TRUE(j["kinds"]["object"].contains(k)) << k;
   EXPECT_TRUE(j["kinds"].contains("object_global"));
 }
@@ -266,26 +277,35 @@ namespace {
 // Robot poses from one file per snapshot, in each form controllers and tools write.
 TEST(ImportPoses, EveryFileFormReadsToTheSamePose) {
   TempDir tmp;
-  test::WriteFile(tmp / "cell.yaml",
-                  "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, rotation: rotation_vector_rad}\n"
-                  "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
-                  "     intrinsics: {width_px: 640, height_px: 480, fx_px: 600, fy_px: 600, cx_px: 320, cy_px: 240}}\n"
-                  "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
+  test::WriteFile(
+      tmp / "cell.yaml",
+      "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, "
+      "rotation: rotation_vector_rad}\n"
+      "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+      "     intrinsics: {width_px: 640, height_px: 480, fx_px: 600, fy_px: 600, cx_px: 320, cy_px: 240}}\n"
+      "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
   // The pose: 90 deg about z, translation (100, 200, 300) mm.
-  test::WriteFile(tmp / "p_1.yaml", "rows: 6\ncols: 1\ndata:\n  - [100]\n  - [200]\n  - [300]\n  - [0]\n  - [0]\n  - [1.5707963267948966]\n");
+  test::WriteFile(tmp / "p_1.yaml",
+                  "rows: 6\ncols: 1\ndata:\n  - [100]\n  - [200]\n  - [300]\n  - [0]\n  - [0]\n  - "
+                  "[1.5707963267948966]\n");
   test::WriteFile(tmp / "p_2.csv", "100, 200, 300, 0, 0, 1.5707963267948966\n");
   test::WriteFile(tmp / "p_3.txt", "# a 4x4 transform, mm\n0 -1 0 100\n1 0 0 200\n0 0 1 300\n0 0 0 1\n");
-  test::WriteFile(tmp / "p_4.csv", "100 200 300 0.7071067811865476 0 0 0.7071067811865476\n");  // 7 values: translation + quaternion w,x,y,z
-  const auto r = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
+  test::WriteFile(tmp / "p_4.csv",
+                  "100 200 300 0.7071067811865476 0 0 0.7071067811865476\n");  // 7 values: translation +
+                                                                               // quaternion w,x,y,z
+  const auto r =
+      RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
   // The pattern's extension is a glob here; each file is read by its own extension.
   ASSERT_EQ(r.exit_code, 0) << r.err;
   test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n");
   const Dataset d = ReadDataset(tmp.path());
   ASSERT_EQ(d.snapshots.size(), 4u);
   const Pose expected(QuaternionFromRotationVector({0, 0, kPi / 2}), Eigen::Vector3d(0.1, 0.2, 0.3));
-  for (const Snapshot& s : d.snapshots) test::ExpectPoseNear(*s.measured_world_from_flange, expected, 1e-9, "snapshot " + std::to_string(s.id));
+  for (const Snapshot& s : d.snapshots)
+    test::ExpectPoseNear(*s.measured_world_from_flange, expected, 1e-9, "snapshot " + std::to_string(s.id));
   test::WriteFile(tmp / "p_5.csv", "100, 200, x\n");
-  const auto bad = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
+  const auto bad =
+      RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("p_5.csv:1"), std::string::npos) << bad.err;
 }

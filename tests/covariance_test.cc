@@ -68,7 +68,9 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
   EXPECT_GT(compared, 10);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, AgainstCeres, ::testing::Values("eye_in_hand", "eye_to_hand", "paper_cell", "multi_camera"));
+INSTANTIATE_TEST_SUITE_P(Scenarios,
+                         AgainstCeres,
+                         ::testing::Values("eye_in_hand", "eye_to_hand", "paper_cell", "multi_camera"));
 
 TEST(Covariance, VarianceFactorScalesByS0Squared) {
   const Simulation sim = Simulate("eye_in_hand", 3, {});
@@ -78,7 +80,8 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
   const auto a = ComputeCovariance(sim.dataset, r, Quiet(), known);
   const auto b = ComputeCovariance(sim.dataset, r, Quiet(), CovarianceOptions());
   EXPECT_NEAR(b.variance_factor, r.sigma0 * r.sigma0, 1e-12);
-  EXPECT_NEAR(b.Find("camera/arm")->covariance(3, 3) / a.Find("camera/arm")->covariance(3, 3), r.sigma0 * r.sigma0, 1e-9);
+  EXPECT_NEAR(b.Find("camera/arm")->covariance(3, 3) / a.Find("camera/arm")->covariance(3, 3),
+              r.sigma0 * r.sigma0, 1e-9);
 }
 
 TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
@@ -112,7 +115,12 @@ TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
   EXPECT_LT(p->sigma_mm().maxCoeff(), 1.0);
   const Eigen::Vector3d axes = p->ellipsoid95_semi_axes_mm();
   EXPECT_GE(axes[0], axes[1]);
-  EXPECT_NEAR(axes[0], std::sqrt(7.814727903251178) * std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(p->covariance).eigenvalues().maxCoeff()) * 1e3, 1e-6);
+  EXPECT_NEAR(
+      axes[0],
+      std::sqrt(7.814727903251178) *
+          std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(p->covariance).eigenvalues().maxCoeff()) *
+          1e3,
+      1e-6);
 }
 
 // ----- degenerate cases -----
@@ -128,8 +136,12 @@ Dataset EyeInHandWithMotions(const std::string& motion) {
   for (size_t k = 0; k < d.snapshots.size(); ++k) {
     Pose flange = base;
     const double a = 0.05 * static_cast<double>(k) - 0.4;
-    if (motion == "translation") flange.translation += Eigen::Vector3d(0.03 * std::sin(1.3 * k), 0.03 * std::cos(0.7 * k), 0.02 * std::sin(0.9 * k));
-    if (motion == "one_axis") flange = base * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.02 * std::sin(1.3 * k), 0.02 * std::cos(0.7 * k), 0));
+    if (motion == "translation")
+      flange.translation +=
+          Eigen::Vector3d(0.03 * std::sin(1.3 * k), 0.03 * std::cos(0.7 * k), 0.02 * std::sin(0.9 * k));
+    if (motion == "one_axis")
+      flange = base * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())),
+                           Eigen::Vector3d(0.02 * std::sin(1.3 * k), 0.02 * std::cos(0.7 * k), 0));
     d.snapshots[k].measured_world_from_flange = flange;
     const Pose camera_from_board = (flange * hand_eye).Inverse() * world_from_board;
     for (const auto& p : d.cell.targets[0].geometry.Points()) {

@@ -1,6 +1,6 @@
 // The dataset format: every scenario writes, reads back and compares equal (structure exactly, numbers to
-// 1e-12); truth.yaml round-trips; every rotation convention and unit a file may declare reads to the same pose;
-// the writer never half-writes nor replaces a directory that is not a dataset.
+// 1e-12); truth.yaml round-trips; every rotation convention and unit a file may declare reads to the same
+// pose; the writer never half-writes nor replaces a directory that is not a dataset.
 #include "io/dataset_io.h"
 
 #include <gtest/gtest.h>
@@ -66,15 +66,17 @@ void ExpectSameDataset(const Dataset& a, const Dataset& b) {
   for (size_t i = 0; i < a.snapshots.size(); ++i) {
     EXPECT_EQ(a.snapshots[i].id, b.snapshots[i].id);
     EXPECT_EQ(a.snapshots[i].session, b.snapshots[i].session);
-    ASSERT_EQ(a.snapshots[i].measured_world_from_flange.has_value(), b.snapshots[i].measured_world_from_flange.has_value());
+    ASSERT_EQ(a.snapshots[i].measured_world_from_flange.has_value(),
+              b.snapshots[i].measured_world_from_flange.has_value());
     if (a.snapshots[i].measured_world_from_flange)
-      ExpectPoseNear(*a.snapshots[i].measured_world_from_flange, *b.snapshots[i].measured_world_from_flange, 1e-12, "snapshot");
+      ExpectPoseNear(*a.snapshots[i].measured_world_from_flange, *b.snapshots[i].measured_world_from_flange,
+                     1e-12, "snapshot");
   }
   ASSERT_EQ(a.observations.size(), b.observations.size());
   for (size_t i = 0; i < a.observations.size(); ++i) {
     const Observation &x = a.observations[i], &y = b.observations[i];
-    ASSERT_TRUE(x.snapshot == y.snapshot && x.camera == y.camera && x.target == y.target && x.point == y.point &&
-                x.u_px == y.u_px && x.v_px == y.v_px)
+    ASSERT_TRUE(x.snapshot == y.snapshot && x.camera == y.camera && x.target == y.target &&
+                x.point == y.point && x.u_px == y.u_px && x.v_px == y.v_px)
         << "observation " << i;
   }
 }
@@ -112,19 +114,27 @@ TEST_P(RoundTrip, EveryScenarioWritesReadsBackAndComparesEqual) {
   EXPECT_EQ(CellYamlText(back), CellYamlText(sim.dataset));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, RoundTrip,
-                         ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object", "large_cell"));
+INSTANTIATE_TEST_SUITE_P(Scenarios,
+                         RoundTrip,
+                         ::testing::Values("paper_cell",
+                                           "eye_in_hand",
+                                           "eye_to_hand",
+                                           "multi_camera",
+                                           "multi_object",
+                                           "large_cell"));
 
 TEST(RoundTrip, IntrinsicsSigma) {
   Simulation sim = Simulate("eye_in_hand", 3, {});
-  sim.dataset.cell.cameras[0].intrinsics_sigma = Camera::IntrinsicsSigma{2.5, 4.0, {0.01, 0.02, 0.001, 0.001, 0.005}};
+  sim.dataset.cell.cameras[0].intrinsics_sigma =
+      Camera::IntrinsicsSigma{2.5, 4.0, {0.01, 0.02, 0.001, 0.001, 0.005}};
   TempDir tmp;
   WriteDataset(tmp / "ds", sim.dataset, nullptr);
   const Dataset back = ReadDataset(tmp / "ds");
   ASSERT_TRUE(back.cell.cameras[0].intrinsics_sigma.has_value());
   EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->focal_px, 2.5);
   EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->center_px, 4.0);
-  EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->distortion, sim.dataset.cell.cameras[0].intrinsics_sigma->distortion);
+  EXPECT_EQ(back.cell.cameras[0].intrinsics_sigma->distortion,
+            sim.dataset.cell.cameras[0].intrinsics_sigma->distortion);
   // One sigma per distortion coefficient, no fewer.
   std::string text = test::ReadFile(tmp / "ds/cell.yaml");
   text.replace(text.find("distortion: [0.01, 0.02, 0.001, 0.001, 0.005]"), 45, "distortion: [0.01, 0.02]");
@@ -133,16 +143,20 @@ TEST(RoundTrip, IntrinsicsSigma) {
     ReadDataset(tmp / "ds");
     FAIL() << "two sigmas for five coefficients accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cameras[0].intrinsics_sigma.distortion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cameras[0].intrinsics_sigma.distortion"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(RoundTrip, RobotPosesInEveryDeclaredConvention) {
   Simulation sim = Simulate("eye_to_hand", 3, {});
   const std::vector<RotationConvention> conventions = {
-      {RotationType::kQuaternionXyzw, "", EulerFrame::kIntrinsic}, {RotationType::kRotationVectorDeg, "", EulerFrame::kIntrinsic},
-      {RotationType::kEulerDeg, "XYZ", EulerFrame::kExtrinsic},   {RotationType::kEulerRad, "ZYZ", EulerFrame::kIntrinsic},
-      {RotationType::kEulerDeg, "YXZ", EulerFrame::kIntrinsic},   {RotationType::kEulerDeg, "XZX", EulerFrame::kExtrinsic}};
+      {RotationType::kQuaternionXyzw, "", EulerFrame::kIntrinsic},
+      {RotationType::kRotationVectorDeg, "", EulerFrame::kIntrinsic},
+      {RotationType::kEulerDeg, "XYZ", EulerFrame::kExtrinsic},
+      {RotationType::kEulerRad, "ZYZ", EulerFrame::kIntrinsic},
+      {RotationType::kEulerDeg, "YXZ", EulerFrame::kIntrinsic},
+      {RotationType::kEulerDeg, "XZX", EulerFrame::kExtrinsic}};
   for (const RotationConvention& c : conventions) {
     for (LengthUnit unit : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
       sim.dataset.cell.robot.pose_rotation = c;
@@ -152,7 +166,8 @@ TEST(RoundTrip, RobotPosesInEveryDeclaredConvention) {
       const Dataset back = ReadDataset(tmp / "ds");
       EXPECT_EQ(back.cell.robot.pose_rotation.euler_sequence, c.euler_sequence);
       for (size_t i = 0; i < back.snapshots.size(); ++i)
-        ExpectPoseNear(*back.snapshots[i].measured_world_from_flange, *sim.dataset.snapshots[i].measured_world_from_flange, 1e-12,
+        ExpectPoseNear(*back.snapshots[i].measured_world_from_flange,
+                       *sim.dataset.snapshots[i].measured_world_from_flange, 1e-12,
                        std::string(RotationTypeName(c.type)) + " " + c.euler_sequence);
     }
   }
@@ -167,12 +182,14 @@ std::string CellWithOffset(const std::string& pose_yaml) {
          "     intrinsics: {width_px: 640, height_px: 480, fx_px: 500, fy_px: 500, cx_px: 320, cy_px: 240}}\n"
          "targets:\n"
          "  - {name: m, kind: marker, dictionary: DICT_4X4_50, id: 3, side_mm: 40, mount: object/part,\n"
-         "     offset: " + pose_yaml + ", offset_prior: fixed}\n";
+         "     offset: " +
+         pose_yaml + ", offset_prior: fixed}\n";
 }
 
 TEST(PoseConventions, EveryDeclaredConventionReadsToTheSamePose) {
   // The pose: translation (0.1, -0.2, 0.3) m; rotation R = Rz(30 deg) Ry(-20 deg) Rx(10 deg).
-  const Eigen::Quaterniond q = QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {DegToRad(30), DegToRad(-20), DegToRad(10)});
+  const Eigen::Quaterniond q =
+      QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {DegToRad(30), DegToRad(-20), DegToRad(10)});
   const Pose expected(q, Eigen::Vector3d(0.1, -0.2, 0.3));
   const Eigen::Vector3d rv = RotationVectorFromQuaternion(q);
   const Eigen::Matrix3d r = q.toRotationMatrix();
@@ -186,18 +203,21 @@ TEST(PoseConventions, EveryDeclaredConventionReadsToTheSamePose) {
   quat_wxyz.precision(17), quat_xyzw.precision(17), mat.precision(17);
   quat_wxyz << "[" << q.w() << ", " << q.x() << ", " << q.y() << ", " << q.z() << "]";
   quat_xyzw << "[" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]";
-  mat << "[" << r(0, 0) << ", " << r(0, 1) << ", " << r(0, 2) << ", " << r(1, 0) << ", " << r(1, 1) << ", " << r(1, 2) << ", "
-      << r(2, 0) << ", " << r(2, 1) << ", " << r(2, 2) << "]";
+  mat << "[" << r(0, 0) << ", " << r(0, 1) << ", " << r(0, 2) << ", " << r(1, 0) << ", " << r(1, 1) << ", "
+      << r(1, 2) << ", " << r(2, 0) << ", " << r(2, 1) << ", " << r(2, 2) << "]";
   const std::vector<std::string> forms = {
       "{translation_m: [0.1, -0.2, 0.3], quaternion_wxyz: " + quat_wxyz.str() + "}",
       "{translation_mm: [100, -200, 300], quaternion_xyzw: " + quat_xyzw.str() + "}",
       "{translation_m: [0.1, -0.2, 0.3], rotation_vector_rad: " + v3(rv) + "}",
       "{translation_m: [0.1, -0.2, 0.3], rotation_vector_deg: " + v3(rv * 180 / kPi) + "}",
       // KUKA A, B, C
-      "{translation_mm: [100, -200, 300], euler_deg: [30, -20, 10], euler_sequence: ZYX, euler_frame: intrinsic}",
+      "{translation_mm: [100, -200, 300], euler_deg: [30, -20, 10], euler_sequence: ZYX, euler_frame: "
+      "intrinsic}",
       // the same rotation about fixed axes X, then Y, then Z
-      "{translation_mm: [100, -200, 300], euler_deg: [10, -20, 30], euler_sequence: XYZ, euler_frame: extrinsic}",
-      "{translation_m: [0.1, -0.2, 0.3], euler_rad: " + v3(Eigen::Vector3d(DegToRad(30), DegToRad(-20), DegToRad(10))) +
+      "{translation_mm: [100, -200, 300], euler_deg: [10, -20, 30], euler_sequence: XYZ, euler_frame: "
+      "extrinsic}",
+      "{translation_m: [0.1, -0.2, 0.3], euler_rad: " +
+          v3(Eigen::Vector3d(DegToRad(30), DegToRad(-20), DegToRad(10))) +
           ", euler_sequence: ZYX, euler_frame: intrinsic}",
       "{translation_m: [0.1, -0.2, 0.3], matrix: " + mat.str() + "}",
   };
@@ -205,7 +225,8 @@ TEST(PoseConventions, EveryDeclaredConventionReadsToTheSamePose) {
     TempDir tmp;
     test::WriteFile(tmp / "cell.yaml", CellWithOffset(form));
     test::WriteFile(tmp / "snapshots.csv", "snapshot,session\n0,default\n");
-    test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n0,cam,m,2,100.5,200.25\n");
+    test::WriteFile(tmp / "observations.csv",
+                    "snapshot,camera,target,point,u_px,v_px\n0,cam,m,2,100.5,200.25\n");
     const Dataset d = ReadDataset(tmp.path());
     ASSERT_EQ(d.cell.targets.size(), 1u);
     ExpectPoseNear(*d.cell.targets[0].mount_from_target, expected, 1e-12, form);
@@ -216,7 +237,8 @@ TEST(PoseConventions, EveryDeclaredConventionReadsToTheSamePose) {
 
 TEST(RobotPoses, ControllerConventionsReadAsDeclared) {
   // One flange pose, written the way three controllers report it.
-  const Eigen::Quaterniond q = QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {DegToRad(-45), DegToRad(60), DegToRad(170)});
+  const Eigen::Quaterniond q =
+      QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {DegToRad(-45), DegToRad(60), DegToRad(170)});
   const Pose expected(q, Eigen::Vector3d(0.5, 0.25, 0.75));
   const Eigen::Vector3d rv = RotationVectorFromQuaternion(q);
   struct Form {
@@ -227,20 +249,25 @@ TEST(RobotPoses, ControllerConventionsReadAsDeclared) {
   abb << "0,default,500,250,750," << q.w() << "," << q.x() << "," << q.y() << "," << q.z();
   ur << "0,default,0.5,0.25,0.75," << rv[0] << "," << rv[1] << "," << rv[2];
   const std::vector<Form> forms = {
-      {"{length_unit: mm, rotation: quaternion_wxyz}", "snapshot,session,tx,ty,tz,r1,r2,r3,r4", abb.str()},          // ABB
-      {"{length_unit: mm, rotation: euler_deg, euler_sequence: ZYX, euler_frame: intrinsic}", "snapshot,session,tx,ty,tz,r1,r2,r3",
-       "0,default,500,250,750,-45,60,170"},                                                                         // KUKA
-      {"{length_unit: m, rotation: rotation_vector_rad}", "snapshot,session,tx,ty,tz,r1,r2,r3", ur.str()},          // UR
+      {"{length_unit: mm, rotation: quaternion_wxyz}", "snapshot,session,tx,ty,tz,r1,r2,r3,r4",
+       abb.str()},  // ABB
+      {"{length_unit: mm, rotation: euler_deg, euler_sequence: ZYX, euler_frame: intrinsic}",
+       "snapshot,session,tx,ty,tz,r1,r2,r3", "0,default,500,250,750,-45,60,170"},  // KUKA
+      {"{length_unit: m, rotation: rotation_vector_rad}", "snapshot,session,tx,ty,tz,r1,r2,r3",
+       ur.str()},  // UR
   };
   for (const Form& f : forms) {
     TempDir tmp;
-    test::WriteFile(tmp / "cell.yaml",
-                    "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: " + f.poses_yaml +
-                        "\ncameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
-                        "     intrinsics: {width_px: 640, height_px: 480, fx_px: 500, fy_px: 500, cx_px: 320, cy_px: 240}}\n"
-                        "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
+    test::WriteFile(
+        tmp / "cell.yaml",
+        "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: " + f.poses_yaml +
+            "\ncameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+            "     intrinsics: {width_px: 640, height_px: 480, fx_px: 500, fy_px: 500, cx_px: 320, cy_px: "
+            "240}}\n"
+            "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
     test::WriteFile(tmp / "snapshots.csv", f.header + "\n" + f.row + "\n");
-    test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n0,arm,board,53,10,20\n");
+    test::WriteFile(tmp / "observations.csv",
+                    "snapshot,camera,target,point,u_px,v_px\n0,arm,board,53,10,20\n");
     const Dataset d = ReadDataset(tmp.path());
     ExpectPoseNear(*d.snapshots[0].measured_world_from_flange, expected, 1e-12, f.poses_yaml);
   }

@@ -1,9 +1,9 @@
 // cellcal detect on real images (the OpenCV ChArUco samples, read in place from ../shared when present): the
-// board is found in every image, the observations validate and solve to sub-pixel residuals; a manifest naming a
-// missing file or an image of the wrong size is refused and nothing is written.
-#include <filesystem>
-
+// board is found in every image, the observations validate and solve to sub-pixel residuals; a manifest
+// naming a missing file or an image of the wrong size is refused and nothing is written.
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "io/dataset_io.h"
 #include "test_util.h"
@@ -15,12 +15,17 @@ const std::string kCharuco = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/o
 
 std::string CharucoCell(const std::string& images_yaml, int width) {
   return "format: 1\nboards: [hand]\ncameras:\n"
-         "  - {name: cam, mount: world, pixel_noise_px: 0.2, fixed: true, extrinsics: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]},\n"
-         "     intrinsics: {width_px: " + std::to_string(width) + ", height_px: 480, fx_px: 452.51, fy_px: 456.77, cx_px: 317.70, cy_px: 277.75,\n"
+         "  - {name: cam, mount: world, pixel_noise_px: 0.2, fixed: true, extrinsics: {translation_m: [0, 0, "
+         "0], quaternion_wxyz: [1, 0, 0, 0]},\n"
+         "     intrinsics: {width_px: " +
+         std::to_string(width) +
+         ", height_px: 480, fx_px: 452.51, fy_px: 456.77, cx_px: 317.70, cy_px: 277.75,\n"
          "                  distortion: [0.12137, -1.08547, 0.000118, -0.000462, 2.95426]}}\n"
          "targets:\n"
-         "  - {name: board, kind: charuco, squares_x: 5, squares_y: 7, square_m: 0.04, marker_side_m: 0.02, dictionary: DICT_6X6_250,\n"
-         "     mount: board/hand, offset: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, offset_prior: fixed}\n"
+         "  - {name: board, kind: charuco, squares_x: 5, squares_y: 7, square_m: 0.04, marker_side_m: 0.02, "
+         "dictionary: DICT_6X6_250,\n"
+         "     mount: board/hand, offset: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, "
+         "offset_prior: fixed}\n"
          "  - {name: stray, kind: marker, dictionary: DICT_6X6_250, id: 200, side_mm: 30, mount: world}\n" +
          images_yaml;
 }
@@ -28,7 +33,9 @@ std::string CharucoCell(const std::string& images_yaml, int width) {
 TEST(Detect, RealCharucoImagesDetectValidateAndSolve) {
   if (!std::filesystem::exists(kCharuco)) GTEST_SKIP() << "shared real data not found at " << kCharuco;
   test::TempDir tmp;
-  test::WriteFile(tmp / "cell.yaml", CharucoCell("images: {pattern: \"" + kCharuco + "/img_0{snapshot}.jpg\", camera: cam}\n", 640));
+  test::WriteFile(
+      tmp / "cell.yaml",
+      CharucoCell("images: {pattern: \"" + kCharuco + "/img_0{snapshot}.jpg\", camera: cam}\n", 640));
   test::WriteFile(tmp / "snapshots.csv", "snapshot,session\n0,default\n1,default\n2,default\n3,default\n");
   const auto det = test::RunCellcal("detect --quiet --dataset=" + tmp.path());
   ASSERT_EQ(det.exit_code, 0) << det.err;
@@ -54,7 +61,8 @@ TEST(Detect, BadManifestsAreRefusedAndNothingIsWritten) {
   test::TempDir tmp;
   test::WriteFile(tmp / "snapshots.csv", "snapshot,session\n0,default\n1,default\n");
   // A manifest naming a missing file.
-  test::WriteFile(tmp / "images.csv", "snapshot,camera,file\n0,cam," + kCharuco + "/img_00.jpg\n1,cam,no_such_image.jpg\n");
+  test::WriteFile(tmp / "images.csv",
+                  "snapshot,camera,file\n0,cam," + kCharuco + "/img_00.jpg\n1,cam,no_such_image.jpg\n");
   test::WriteFile(tmp / "cell.yaml", CharucoCell("images: {manifest: images.csv}\n", 640));
   auto r = test::RunCellcal("detect --quiet --dataset=" + tmp.path());
   EXPECT_EQ(r.exit_code, 2);
@@ -89,25 +97,34 @@ TEST(Detect, BadManifestsAreRefusedAndNothingIsWritten) {
 namespace cellcal {
 namespace {
 
-// A real robot (Franka Panda, ViSP's eye-in-hand data): images and robot poses go in, detect and solve run with
-// no initial guess, and the hand-eye comes out close to ViSP's published eMc, within 3 of its own sigmas.
+// A real robot (Franka Panda, ViSP's eye-in-hand data): images and robot poses go in, detect and solve run
+// with no initial guess, and the hand-eye comes out close to ViSP's published eMc, within 3 of its own
+// sigmas.
 TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
   const std::string visp = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/visp_eye_in_hand";
   if (!std::filesystem::exists(visp)) GTEST_SKIP() << "shared real data not found at " << visp;
   test::TempDir tmp;
-  // Intrinsics from franka_camera.xml (px, py, u0, v0; no distortion). The robot's noise is our assumption for a
-  // Panda (0.5 mm, 0.05 deg); the pixel noise is rescaled by s0 anyway.
-  test::WriteFile(tmp / "cell.yaml",
-                  "format: 1\nrobot:\n  noise: {translation_mm: 0.5, rotation_deg: 0.05}\n  poses: {length_unit: m, rotation: rotation_vector_rad}\n"
-                  "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
-                  "     intrinsics: {width_px: 640, height_px: 480, fx_px: 607.5931396484375, fy_px: 607.574951171875, cx_px: 323.46282958984375, "
-                  "cy_px: 243.25529479980469}}\n"
-                  "targets:\n  - {name: chessboard, kind: chessboard, cols: 9, rows: 6, square_m: 0.0236, mount: world}\n"
-                  "images: {pattern: \"" + visp + "/franka_image-{snapshot}.png\", camera: arm}\n");
-  ASSERT_EQ(test::RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=" + visp + "/franka_pose_rPe_{snapshot}.yaml").exit_code, 0);
+  // Intrinsics from franka_camera.xml (px, py, u0, v0; no distortion). The robot's noise is our assumption
+  // for a Panda (0.5 mm, 0.05 deg); the pixel noise is rescaled by s0 anyway.
+  test::WriteFile(
+      tmp / "cell.yaml",
+      "format: 1\nrobot:\n  noise: {translation_mm: 0.5, rotation_deg: 0.05}\n  poses: {length_unit: m, "
+      "rotation: rotation_vector_rad}\n"
+      "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+      "     intrinsics: {width_px: 640, height_px: 480, fx_px: 607.5931396484375, fy_px: 607.574951171875, "
+      "cx_px: 323.46282958984375, "
+      "cy_px: 243.25529479980469}}\n"
+      "targets:\n  - {name: chessboard, kind: chessboard, cols: 9, rows: 6, square_m: 0.0236, mount: world}\n"
+      "images: {pattern: \"" +
+          visp + "/franka_image-{snapshot}.png\", camera: arm}\n");
+  ASSERT_EQ(test::RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=" + visp +
+                             "/franka_pose_rPe_{snapshot}.yaml")
+                .exit_code,
+            0);
   const auto det = test::RunCellcal("detect --quiet --dataset=" + tmp.path());
   ASSERT_EQ(det.exit_code, 0) << det.err;
-  const auto solve = test::RunCellcal("solve --quiet --dataset=" + tmp.path() + " --out=" + (tmp / "result.yaml"));
+  const auto solve =
+      test::RunCellcal("solve --quiet --dataset=" + tmp.path() + " --out=" + (tmp / "result.yaml"));
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   const Truth result = ReadTruth(tmp / "result.yaml");
   const Frame* he = result.frames.Find("camera/arm");
@@ -119,8 +136,10 @@ TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
   const Vector6d e = TangentError(published, he->parent_from_frame);
   EXPECT_LT(e.tail<3>().norm() * 1e3, 2.0);
   EXPECT_LT(RadToDeg(e.head<3>().norm()), 0.2);
-  for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(e[i]), 3 * std::sqrt((*he->covariance)(i, i))) << "axis " << i;
-  std::printf("hand-eye vs ViSP: %.3f mm, %.3f deg\n", e.tail<3>().norm() * 1e3, RadToDeg(e.head<3>().norm()));
+  for (int i = 0; i < 6; ++i)
+    EXPECT_LT(std::abs(e[i]), 3 * std::sqrt((*he->covariance)(i, i))) << "axis " << i;
+  std::printf("hand-eye vs ViSP: %.3f mm, %.3f deg\n", e.tail<3>().norm() * 1e3,
+              RadToDeg(e.head<3>().norm()));
 }
 
 }  // namespace
@@ -169,8 +188,10 @@ TEST(EndToEnd, RenderDetectSolveThePaperCell) {
   ASSERT_GT(n, 1000);
   const double mean = sum / n, rms = std::sqrt(sum2 / n);
   EXPECT_LT(rms, 1.0);
-  std::printf("object error: direct %.3f mm, from rendered images %.3f mm; corner error mean %.3f px, RMS %.3f px per axis over %ld\n", direct,
-              from_images, mean, rms, n / 2);
+  std::printf(
+      "object error: direct %.3f mm, from rendered images %.3f mm; corner error mean %.3f px, RMS %.3f px "
+      "per axis over %ld\n",
+      direct, from_images, mean, rms, n / 2);
 }
 
 }  // namespace

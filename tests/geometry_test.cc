@@ -1,4 +1,5 @@
-// Tests of the rotation conventions (quaternions, rotation vectors, Euler angles of every sequence) and poses.
+// Tests of the rotation conventions (quaternions, rotation vectors, Euler angles of every sequence) and
+// poses.
 #include "problems/geometry.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +15,8 @@ TEST(Euler, KukaAbcIsIntrinsicZyx) {
   // KUKA A, B, C: rotate about Z by A, then about the new Y by B, then about the new X by C.
   const double a = 0.3, b = -0.7, c = 1.1;
   const Eigen::Matrix3d expected = Rz(a) * Ry(b) * Rx(c);
-  const Eigen::Matrix3d got = QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {a, b, c}).toRotationMatrix();
+  const Eigen::Matrix3d got =
+      QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, {a, b, c}).toRotationMatrix();
   EXPECT_LT((got - expected).norm(), 1e-12);
 }
 
@@ -40,7 +42,8 @@ TEST(Euler, ProperEulerSequencesAndValidation) {
 }
 
 TEST(Euler, ZyxRoundTrip) {
-  for (const Eigen::Vector3d a : {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(-3.0, 1.2, 2.9), Eigen::Vector3d(2.0, -1.5, -0.5)}) {
+  for (const Eigen::Vector3d a :
+       {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(-3.0, 1.2, 2.9), Eigen::Vector3d(2.0, -1.5, -0.5)}) {
     const auto q = QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, a);
     EXPECT_LT((EulerZyxIntrinsicFromQuaternion(q) - a).norm(), 1e-9) << a.transpose();
   }
@@ -50,7 +53,8 @@ TEST(RotationVector, RoundTripAndKnownValue) {
   const Eigen::Vector3d rv(0.0, 0.0, kPi / 2);
   const Eigen::Quaterniond q = QuaternionFromRotationVector(rv);
   EXPECT_LT((q * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-12);
-  for (const Eigen::Vector3d v : {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(2.0, 1.0, -1.5), Eigen::Vector3d(1e-9, 0, 0)})
+  for (const Eigen::Vector3d v :
+       {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(2.0, 1.0, -1.5), Eigen::Vector3d(1e-9, 0, 0)})
     EXPECT_LT((RotationVectorFromQuaternion(QuaternionFromRotationVector(v)) - v).norm(), 1e-12);
   // The sign of the quaternion does not change the rotation vector.
   Eigen::Quaterniond neg = q;

@@ -1,11 +1,11 @@
-// Intrinsics files: OpenCV FileStorage in YAML and XML (written here by cv::FileStorage), ROS camera_info, the
-// published OpenCV sample calibration (read in place from ../shared when present), and a dataset camera that
-// names such a file. Malformed files give an InputError naming the file and field.
+// Intrinsics files: OpenCV FileStorage in YAML and XML (written here by cv::FileStorage), ROS camera_info,
+// the published OpenCV sample calibration (read in place from ../shared when present), and a dataset camera
+// that names such a file. Malformed files give an InputError naming the file and field.
 #include "io/intrinsics_io.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <opencv2/core.hpp>
 
 #include "io/dataset_io.h"
@@ -46,13 +46,15 @@ TEST(IntrinsicsFile, OpenCvYamlAndXml) {
 TEST(IntrinsicsFile, RosCameraInfo) {
   TempDir tmp;
   const std::string path = tmp / "camera_info.yaml";
-  test::WriteFile(path,
-                  "image_width: 640\nimage_height: 480\ncamera_name: arm\n"
-                  "camera_matrix: {rows: 3, cols: 3, data: [595.4996, 0, 310.64632, 0, 596.40136, 236.42889, 0, 0, 1]}\n"
-                  "distortion_model: plumb_bob\n"
-                  "distortion_coefficients: {rows: 1, cols: 5, data: [-0.419815, 0.170359, 0.002695, 0.000189, 0]}\n"
-                  "rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-                  "projection_matrix: {rows: 3, cols: 4, data: [595.4996, 0, 310.64632, 0, 0, 596.40136, 236.42889, 0, 0, 0, 1, 0]}\n");
+  test::WriteFile(
+      path,
+      "image_width: 640\nimage_height: 480\ncamera_name: arm\n"
+      "camera_matrix: {rows: 3, cols: 3, data: [595.4996, 0, 310.64632, 0, 596.40136, 236.42889, 0, 0, 1]}\n"
+      "distortion_model: plumb_bob\n"
+      "distortion_coefficients: {rows: 1, cols: 5, data: [-0.419815, 0.170359, 0.002695, 0.000189, 0]}\n"
+      "rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+      "projection_matrix: {rows: 3, cols: 4, data: [595.4996, 0, 310.64632, 0, 0, 596.40136, 236.42889, 0, "
+      "0, 0, 1, 0]}\n");
   const CameraIntrinsics in = ReadIntrinsicsFile(path, IntrinsicsFormat::kAuto, path);
   EXPECT_DOUBLE_EQ(in.fx_px, 595.4996);
   EXPECT_DOUBLE_EQ(in.cy_px, 236.42889);
@@ -61,8 +63,10 @@ TEST(IntrinsicsFile, RosCameraInfo) {
 }
 
 TEST(IntrinsicsFile, PublishedOpenCvSampleCalibration) {
-  const std::string path = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/opencv_chessboard/left_intrinsics.yml";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared real data not found at " << path << " (a user's clone has none)";
+  const std::string path =
+      std::string(CELLCAL_SHARED_DIR) + "/datasets/real/opencv_chessboard/left_intrinsics.yml";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << "shared real data not found at " << path << " (a user's clone has none)";
   const CameraIntrinsics in = ReadIntrinsicsFile(path, IntrinsicsFormat::kAuto, path);
   // The values published in the dataset's README.
   EXPECT_NEAR(in.fx_px, 535.91573, 1e-4);
@@ -89,7 +93,8 @@ TEST(IntrinsicsFile, MalformedFilesNameFileAndField) {
   test::WriteFile(garbage, "%YAML:1.0\n---\ncamera_matrix: [[[\n");
   EXPECT_THROW(ReadIntrinsicsFile(garbage, IntrinsicsFormat::kAuto, garbage), InputError);
   const std::string ros = tmp / "ros.yaml";
-  test::WriteFile(ros, "image_width: 640\nimage_height: 480\ncamera_matrix: {rows: 3, cols: 3, data: [1, 2]}\n");
+  test::WriteFile(ros,
+                  "image_width: 640\nimage_height: 480\ncamera_matrix: {rows: 3, cols: 3, data: [1, 2]}\n");
   try {
     ReadIntrinsicsFile(ros, IntrinsicsFormat::kRos, ros);
     FAIL() << "short camera matrix accepted";
@@ -102,9 +107,11 @@ TEST(IntrinsicsFile, MalformedFilesNameFileAndField) {
 TEST(IntrinsicsFile, DatasetCameraReadsItsIntrinsicsFile) {
   TempDir tmp;
   WriteOpenCv(tmp / "global.xml", 5);
-  test::WriteFile(tmp / "cell.yaml",
-                  "format: 1\ncameras:\n  - {name: cam, mount: world, pixel_noise_px: 0.5, intrinsics_file: {path: global.xml, format: opencv}}\n"
-                  "targets:\n  - {name: b, kind: circle_grid, cols: 4, rows: 5, spacing_mm: 20, mount: world}\n");
+  test::WriteFile(
+      tmp / "cell.yaml",
+      "format: 1\ncameras:\n  - {name: cam, mount: world, pixel_noise_px: 0.5, intrinsics_file: {path: "
+      "global.xml, format: opencv}}\n"
+      "targets:\n  - {name: b, kind: circle_grid, cols: 4, rows: 5, spacing_mm: 20, mount: world}\n");
   test::WriteFile(tmp / "snapshots.csv", "snapshot,session\n0,default\n");
   test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n0,cam,b,19,1000,700\n");
   const Dataset d = ReadDataset(tmp.path());

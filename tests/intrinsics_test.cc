@@ -1,17 +1,17 @@
-// Intrinsic calibration: the published OpenCV sample calibration reproduced from its own images (read in place
-// from ../shared when present), equality with OpenCV's calibrateCamera on the same detections, the ChArUco
-// reference, the reported 1-sigma checked by Monte Carlo on synthetic views, and clear refusals of bad input.
-#include "solver/intrinsic_calibration.h"
+// Intrinsic calibration: the published OpenCV sample calibration reproduced from its own images (read in
+// place from ../shared when present), equality with OpenCV's calibrateCamera on the same detections, the
+// ChArUco reference, the reported 1-sigma checked by Monte Carlo on synthetic views, and clear refusals of
+// bad input.
+#include <gtest/gtest.h>
 
 #include <filesystem>
+#include <opencv2/calib3d.hpp>
 #include <random>
 
-#include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
-
 #include "io/detection.h"
-#include "io/intrinsics_io.h"
 #include "io/errors.h"
+#include "io/intrinsics_io.h"
+#include "solver/intrinsic_calibration.h"
 #include "test_util.h"
 
 namespace cellcal {
@@ -30,7 +30,8 @@ std::vector<CalibrationView> Detect(const std::string& glob, const TargetGeometr
 }
 
 TEST(RealChessboard, ReproducesThePublishedCalibrationAndOpenCv) {
-  if (!std::filesystem::exists(kReal + "/opencv_chessboard")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
   const TargetGeometry board = ParseTargetSpec("chessboard:9x6:0.025", "--target");
   int w = 0, h = 0;
   const auto views = Detect(kReal + "/opencv_chessboard/left*.jpg", board, &w, &h);
@@ -58,14 +59,15 @@ TEST(RealChessboard, ReproducesThePublishedCalibrationAndOpenCv) {
   }
   cv::Mat k = cv::Mat::eye(3, 3, CV_64F), d, std_in, std_ex, per_view;
   std::vector<cv::Mat> rv, tv;
-  cv::calibrateCamera(op, ip, cv::Size(w, h), k, d, rv, tv, std_in, std_ex, per_view, cv::CALIB_FIX_ASPECT_RATIO);
+  cv::calibrateCamera(op, ip, cv::Size(w, h), k, d, rv, tv, std_in, std_ex, per_view,
+                      cv::CALIB_FIX_ASPECT_RATIO);
   EXPECT_NEAR(r.intrinsics.fx_px, k.at<double>(0, 0), 0.05);
   EXPECT_NEAR(r.intrinsics.fy_px, k.at<double>(1, 1), 0.05);
   EXPECT_NEAR(r.intrinsics.cx_px, k.at<double>(0, 2), 0.05);
   EXPECT_NEAR(r.intrinsics.cy_px, k.at<double>(1, 2), 0.05);
-  // OpenCV 4.6 divides the squared errors of both image axes by the number of points, not of residuals, so its
-  // standard deviations are sqrt(2) too large (the Monte Carlo test below shows ours are right). With the aspect
-  // ratio fixed it reports fx's deviation as 0 and fy's for both.
+  // OpenCV 4.6 divides the squared errors of both image axes by the number of points, not of residuals, so
+  // its standard deviations are sqrt(2) too large (the Monte Carlo test below shows ours are right). With the
+  // aspect ratio fixed it reports fx's deviation as 0 and fy's for both.
   const double s_fy = std_in.at<double>(1), s_cx = std_in.at<double>(2), s_cy = std_in.at<double>(3);
   EXPECT_NEAR(r.Sigma("fx") / (s_fy / std::sqrt(2.0)), 1.0, 0.2);
   EXPECT_NEAR(r.Sigma("fy") / (s_fy / std::sqrt(2.0)), 1.0, 0.2);
@@ -73,7 +75,11 @@ TEST(RealChessboard, ReproducesThePublishedCalibrationAndOpenCv) {
   EXPECT_NEAR(r.Sigma("cy") / (s_cy / std::sqrt(2.0)), 1.0, 0.2);
   // And in OpenCV's own convention, reported alongside: within 20 % of what calibrateCamera prints.
   for (size_t i = 0; i < r.names.size(); ++i) {
-    const int opencv_index = r.names[i] == "fx" ? 1 : r.names[i] == "fy" ? 1 : r.names[i] == "cx" ? 2 : r.names[i] == "cy" ? 3 : -1;
+    const int opencv_index = r.names[i] == "fx"   ? 1
+                             : r.names[i] == "fy" ? 1
+                             : r.names[i] == "cx" ? 2
+                             : r.names[i] == "cy" ? 3
+                                                  : -1;
     if (opencv_index < 0) continue;
     EXPECT_NEAR(r.sigma_opencv_convention[i] / std_in.at<double>(opencv_index), 1.0, 0.2) << r.names[i];
   }
@@ -82,7 +88,8 @@ TEST(RealChessboard, ReproducesThePublishedCalibrationAndOpenCv) {
 
 TEST(SyntheticViews, AViewThatStandsOutIsNamed) {
   CameraIntrinsics truth;
-  truth.width_px = 1280, truth.height_px = 960, truth.fx_px = 1000, truth.fy_px = 1000, truth.cx_px = 640, truth.cy_px = 480;
+  truth.width_px = 1280, truth.height_px = 960, truth.fx_px = 1000, truth.fy_px = 1000, truth.cx_px = 640,
+  truth.cy_px = 480;
   truth.distortion = {-0.1, 0.02, 0, 0, 0};
   const TargetGeometry board = ParseTargetSpec("chessboard:9x6:0.03", "--target");
   std::mt19937 rng(3);
@@ -90,23 +97,27 @@ TEST(SyntheticViews, AViewThatStandsOutIsNamed) {
   std::uniform_real_distribution<double> pu(-1, 1);
   std::vector<CalibrationView> views;
   for (int v = 0; v < 10; ++v) {
-    const Pose camera_from_board(QuaternionFromEuler("XYZ", EulerFrame::kIntrinsic, {0.5 * pu(rng), 0.5 * pu(rng), 0.3 * pu(rng)}),
-                                 Eigen::Vector3d(-0.12 + 0.1 * pu(rng), -0.075 + 0.08 * pu(rng), 0.7 + 0.2 * pu(rng)));
+    const Pose camera_from_board(
+        QuaternionFromEuler("XYZ", EulerFrame::kIntrinsic, {0.5 * pu(rng), 0.5 * pu(rng), 0.3 * pu(rng)}),
+        Eigen::Vector3d(-0.12 + 0.1 * pu(rng), -0.075 + 0.08 * pu(rng), 0.7 + 0.2 * pu(rng)));
     CalibrationView view{"view" + std::to_string(v), {}, {}};
     for (const auto& p : board.Points()) {
       Eigen::Vector2d uv;
       ASSERT_TRUE(Project(truth, camera_from_board * p.position_m, &uv));
       view.ids.push_back(p.id);
-      view.pixels.push_back(uv + Eigen::Vector2d(noise(rng), noise(rng)) * (v == 7 ? 8.0 : 1.0));  // view 7: blurred
+      view.pixels.push_back(uv + Eigen::Vector2d(noise(rng), noise(rng)) *
+                                     (v == 7 ? 8.0 : 1.0));  // view 7: blurred
     }
     views.push_back(view);
   }
-  const IntrinsicsResult r = CalibrateIntrinsics(views, board, truth.width_px, truth.height_px, IntrinsicsOptions());
+  const IntrinsicsResult r =
+      CalibrateIntrinsics(views, board, truth.width_px, truth.height_px, IntrinsicsOptions());
   EXPECT_EQ(r.outlier_images, std::vector<std::string>{"view7"});
 }
 
 TEST(RealCharuco, MatchesItsReference) {
-  if (!std::filesystem::exists(kReal + "/opencv_charuco")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  if (!std::filesystem::exists(kReal + "/opencv_charuco"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
   const TargetGeometry board = ParseTargetSpec("charuco:5x7:0.04:0.02:DICT_6X6_250", "--target");
   int w = 0, h = 0;
   const auto views = Detect(kReal + "/opencv_charuco/img_0*.jpg", board, &w, &h);
@@ -121,7 +132,8 @@ TEST(RealCharuco, MatchesItsReference) {
 // Synthetic views with known noise: the reported 1-sigma matches the spread of the estimates.
 TEST(SyntheticViews, ReportedSigmaMatchesMonteCarlo) {
   CameraIntrinsics truth;
-  truth.width_px = 1280, truth.height_px = 960, truth.fx_px = 1100, truth.fy_px = 1098, truth.cx_px = 645, truth.cy_px = 478;
+  truth.width_px = 1280, truth.height_px = 960, truth.fx_px = 1100, truth.fy_px = 1098, truth.cx_px = 645,
+  truth.cy_px = 478;
   truth.distortion = {-0.12, 0.05, 0.0005, -0.0003, 0.0};
   const TargetGeometry board = ParseTargetSpec("chessboard:9x6:0.03", "--target");
   std::mt19937 rng(11);
@@ -135,8 +147,11 @@ TEST(SyntheticViews, ReportedSigmaMatchesMonteCarlo) {
     std::uniform_real_distribution<double> pu(-1, 1);
     std::vector<CalibrationView> views;
     for (int v = 0; v < 12; ++v) {
-      const Pose camera_from_board(QuaternionFromEuler("XYZ", EulerFrame::kIntrinsic, {0.5 * pu(pose_rng), 0.5 * pu(pose_rng), 0.3 * pu(pose_rng)}),
-                                   Eigen::Vector3d(-0.12 + 0.1 * pu(pose_rng), -0.075 + 0.08 * pu(pose_rng), 0.7 + 0.2 * pu(pose_rng)));
+      const Pose camera_from_board(
+          QuaternionFromEuler("XYZ", EulerFrame::kIntrinsic,
+                              {0.5 * pu(pose_rng), 0.5 * pu(pose_rng), 0.3 * pu(pose_rng)}),
+          Eigen::Vector3d(-0.12 + 0.1 * pu(pose_rng), -0.075 + 0.08 * pu(pose_rng),
+                          0.7 + 0.2 * pu(pose_rng)));
       CalibrationView view{"view" + std::to_string(v), {}, {}};
       for (const auto& p : board.Points()) {
         Eigen::Vector2d uv;
@@ -146,7 +161,8 @@ TEST(SyntheticViews, ReportedSigmaMatchesMonteCarlo) {
       }
       views.push_back(view);
     }
-    const IntrinsicsResult r = CalibrateIntrinsics(views, board, truth.width_px, truth.height_px, IntrinsicsOptions());
+    const IntrinsicsResult r =
+        CalibrateIntrinsics(views, board, truth.width_px, truth.height_px, IntrinsicsOptions());
     fx.push_back(r.intrinsics.fx_px), cx.push_back(r.intrinsics.cx_px);
     sigma_fx += r.Sigma("fx") / trials, sigma_cx += r.Sigma("cx") / trials;
   }
@@ -164,21 +180,29 @@ TEST(BadInput, IsRefusedWithTheReason) {
   test::TempDir tmp;
   EXPECT_THROW(ListImages(tmp.path(), "--images"), InputError);  // an empty folder
   EXPECT_THROW(ParseTargetSpec("chessboard:9by6:0.025", "--target"), InputError);
-  EXPECT_THROW(ParseTargetSpec("charuco:5x7:0.04:0.05:DICT_6X6_250", "--target"), InputError);  // marker larger than square
+  EXPECT_THROW(ParseTargetSpec("charuco:5x7:0.04:0.05:DICT_6X6_250", "--target"),
+               InputError);  // marker larger than square
   EXPECT_THROW(ParseTargetSpec("hexboard:3x3:1", "--target"), InputError);
   test::WriteFile(tmp / "broken.png", "this is not a PNG");
   int w = 0, h = 0;
   std::string why;
-  EXPECT_FALSE(DetectTarget(tmp / "broken.png", ParseTargetSpec("chessboard:9x6:0.025", "--target"), &w, &h, &why));
+  EXPECT_FALSE(
+      DetectTarget(tmp / "broken.png", ParseTargetSpec("chessboard:9x6:0.025", "--target"), &w, &h, &why));
   EXPECT_NE(why.find("unreadable"), std::string::npos);
   // Too few views.
-  EXPECT_THROW(CalibrateIntrinsics({}, ParseTargetSpec("chessboard:9x6:0.025", "--target"), 640, 480, IntrinsicsOptions()), std::invalid_argument);
+  EXPECT_THROW(CalibrateIntrinsics({}, ParseTargetSpec("chessboard:9x6:0.025", "--target"), 640, 480,
+                                   IntrinsicsOptions()),
+               std::invalid_argument);
   // The command: nothing written when no image is usable.
-  const auto r = test::RunCellcal("intrinsics --images=" + tmp.path() + " --target=chessboard:9x6:0.025 --out=" + (tmp / "cam.yml"));
+  const auto r = test::RunCellcal("intrinsics --images=" + tmp.path() +
+                                  " --target=chessboard:9x6:0.025 --out=" + (tmp / "cam.yml"));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("broken.png"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "cam.yml"));
-  EXPECT_EQ(test::RunCellcal("intrinsics --images=" + tmp.path() + " --target=chessboard:9x6 --out=" + (tmp / "cam.yml")).exit_code, 2);
+  EXPECT_EQ(test::RunCellcal("intrinsics --images=" + tmp.path() +
+                             " --target=chessboard:9x6 --out=" + (tmp / "cam.yml"))
+                .exit_code,
+            2);
 }
 
 }  // namespace
@@ -188,13 +212,17 @@ namespace cellcal {
 namespace {
 
 TEST(Command, WritesOpenCvAndRosFilesThatReadBack) {
-  if (!std::filesystem::exists(kReal + "/opencv_chessboard")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
   test::TempDir tmp;
   const std::string out = tmp / "left.yml";
-  const auto r = test::RunCellcal("intrinsics '--images=" + kReal + "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" + out);
+  const auto r = test::RunCellcal(
+      "intrinsics '--images=" + kReal +
+      "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CameraIntrinsics cv_file = ReadIntrinsicsFile(out, IntrinsicsFormat::kAuto, out);
-  const CameraIntrinsics ros_file = ReadIntrinsicsFile(tmp / "left_camera_info.yaml", IntrinsicsFormat::kAuto, "ros");
+  const CameraIntrinsics ros_file =
+      ReadIntrinsicsFile(tmp / "left_camera_info.yaml", IntrinsicsFormat::kAuto, "ros");
   EXPECT_NEAR(cv_file.fx_px, 535.91573, 0.5);
   EXPECT_NEAR(ros_file.fx_px, cv_file.fx_px, 1e-9);
   EXPECT_EQ(ros_file.distortion.size(), 5u);
@@ -208,13 +236,17 @@ namespace cellcal {
 namespace {
 
 TEST(Command, DropOutliersRecalibratesWithoutThem) {
-  if (!std::filesystem::exists(kReal + "/opencv_chessboard")) GTEST_SKIP() << "shared real data not found at " << kReal;
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
   test::TempDir tmp;
-  const auto r = test::RunCellcal("intrinsics --json --drop_outliers '--images=" + kReal +
-                                  "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" + (tmp / "c.yml"));
+  const auto r = test::RunCellcal(
+      "intrinsics --json --drop_outliers '--images=" + kReal +
+      "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --fix_aspect_ratio --out=" +
+      (tmp / "c.yml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"dropped_images\""), std::string::npos);
-  EXPECT_EQ(r.out.find("left02.jpg\": "), std::string::npos) << "the dropped image has no per-image RMS any more";
+  EXPECT_EQ(r.out.find("left02.jpg\": "), std::string::npos)
+      << "the dropped image has no per-image RMS any more";
 }
 
 }  // namespace

@@ -51,7 +51,9 @@ TEST_P(Acceptance, TwoHundredTrialsMatchTheCovarianceAndTheBound) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Slow, Acceptance, ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera"));
+INSTANTIATE_TEST_SUITE_P(Slow,
+                         Acceptance,
+                         ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera"));
 
 }  // namespace
 }  // namespace cellcal

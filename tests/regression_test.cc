@@ -1,19 +1,20 @@
-// The refactor guard: every case of tests/data/regression/cases.txt is run again through the cellcal binary and
-// its estimates and covariances are compared with the results stored before the CellProblem refactor (issue 9).
-// A refactor changes structure, not answers: every estimate must agree within 1e-6 of its sigma, and every sigma
-// within 1e-6 of itself. Frames without a covariance (the averaging baseline) must agree within 1e-9 m / rad.
+// The refactor guard: every case of tests/data/regression/cases.txt is run again through the cellcal binary
+// and its estimates and covariances are compared with the results stored before the CellProblem refactor
+// (issue 9). A refactor changes structure, not answers: every estimate must agree within 1e-6 of its sigma,
+// and every sigma within 1e-6 of itself. Frames without a covariance (the averaging baseline) must agree
+// within 1e-9 m / rad.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "io/dataset_io.h"
 #include "solver/covariance.h"
@@ -54,7 +55,8 @@ std::vector<Case> ReadCases() {
 }
 
 void ReplaceAll(std::string* s, const std::string& from, const std::string& to) {
-  for (size_t p = s->find(from); p != std::string::npos; p = s->find(from, p + to.size())) s->replace(p, from.size(), to);
+  for (size_t p = s->find(from); p != std::string::npos; p = s->find(from, p + to.size()))
+    s->replace(p, from.size(), to);
 }
 
 // The same edit as make_before_refactor.sh: an intrinsics_sigma line after every camera's pixel_noise_px.
@@ -64,13 +66,15 @@ void AddIntrinsicsSigma(const std::string& cell_yaml) {
   for (std::string line; std::getline(in, line);) {
     out += line + "\n";
     if (line.rfind("    pixel_noise_px: ", 0) == 0)
-      out += "    intrinsics_sigma: {focal_px: 5, center_px: 5, distortion: [0.05, 0.05, 0.001, 0.001, 0.01]}\n";
+      out +=
+          "    intrinsics_sigma: {focal_px: 5, center_px: 5, distortion: [0.05, 0.05, 0.001, 0.001, 0.01]}\n";
   }
   test::WriteFile(cell_yaml, out);
 }
 
 void ComparePoints(const std::string& stored_path, const std::string& fresh_path) {
-  const YAML::Node stored = YAML::LoadFile(stored_path)["points"], fresh = YAML::LoadFile(fresh_path)["points"];
+  const YAML::Node stored = YAML::LoadFile(stored_path)["points"],
+                   fresh = YAML::LoadFile(fresh_path)["points"];
   if (!stored) return;
   std::map<std::string, YAML::Node> by_name;
   for (const auto& p : fresh) by_name[p["name"].as<std::string>()] = YAML::Node(p);
@@ -83,7 +87,8 @@ void ComparePoints(const std::string& stored_path, const std::string& fresh_path
       const double sigma_m = p["sigma_mm"][i].as<double>() * 1e-3;
       const double d = std::abs(p["position_m"][i].as<double>() - q["position_m"][i].as<double>());
       EXPECT_LE(d, kRelativeTolerance * sigma_m) << name << " axis " << i;
-      EXPECT_NEAR(q["sigma_mm"][i].as<double>(), p["sigma_mm"][i].as<double>(), kRelativeTolerance * p["sigma_mm"][i].as<double>())
+      EXPECT_NEAR(q["sigma_mm"][i].as<double>(), p["sigma_mm"][i].as<double>(),
+                  kRelativeTolerance * p["sigma_mm"][i].as<double>())
           << name << " axis " << i;
     }
   }
@@ -117,15 +122,20 @@ void CompareResults(const std::string& stored_path, const std::string& fresh_pat
     EXPECT_EQ(b["solver"]["residuals"].as<long>(), a["solver"]["residuals"].as<long>());
     EXPECT_EQ(b["solver"]["parameters"].as<long>(), a["solver"]["parameters"].as<long>());
     std::set<std::string> dropped_a, dropped_b;
-    for (const auto& d : a["dropped"]) dropped_a.insert(YAML::Dump(d["snapshot"]) + d["camera"].as<std::string>() + d["target"].as<std::string>() + YAML::Dump(d["point"]));
-    for (const auto& d : b["dropped"]) dropped_b.insert(YAML::Dump(d["snapshot"]) + d["camera"].as<std::string>() + d["target"].as<std::string>() + YAML::Dump(d["point"]));
+    for (const auto& d : a["dropped"])
+      dropped_a.insert(YAML::Dump(d["snapshot"]) + d["camera"].as<std::string>() +
+                       d["target"].as<std::string>() + YAML::Dump(d["point"]));
+    for (const auto& d : b["dropped"])
+      dropped_b.insert(YAML::Dump(d["snapshot"]) + d["camera"].as<std::string>() +
+                       d["target"].as<std::string>() + YAML::Dump(d["point"]));
     EXPECT_EQ(dropped_a, dropped_b);
   }
   ComparePoints(stored_path, fresh_path);
 }
 
 void CompareIntrinsics(const std::string& stored_path, const std::string& fresh_json) {
-  const nlohmann::json a = nlohmann::json::parse(test::ReadFile(stored_path)), b = nlohmann::json::parse(fresh_json);
+  const nlohmann::json a = nlohmann::json::parse(test::ReadFile(stored_path)),
+                       b = nlohmann::json::parse(fresh_json);
   const std::vector<std::string> names = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string& n = names[i];
@@ -136,7 +146,8 @@ void CompareIntrinsics(const std::string& stored_path, const std::string& fresh_
     EXPECT_LE(std::abs(va - vb), kRelativeTolerance * sigma) << n;
     EXPECT_NEAR(b["sigma"][n].get<double>(), sigma, kRelativeTolerance * sigma) << n;
   }
-  EXPECT_NEAR(b["sigma0"].get<double>(), a["sigma0"].get<double>(), kRelativeTolerance * a["sigma0"].get<double>());
+  EXPECT_NEAR(b["sigma0"].get<double>(), a["sigma0"].get<double>(),
+              kRelativeTolerance * a["sigma0"].get<double>());
 }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -168,11 +179,15 @@ TEST_P(Regression, SameAnswersAsBeforeTheRefactor) {
   }
   const auto r = test::RunCellcal(command);
   ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
-  if (intrinsics) CompareIntrinsics(kDataDir + "/" + c.name + ".json", r.out);
-  else CompareResults(kDataDir + "/" + c.name + ".yaml", tmp / "result.yaml");
+  if (intrinsics)
+    CompareIntrinsics(kDataDir + "/" + c.name + ".json", r.out);
+  else
+    CompareResults(kDataDir + "/" + c.name + ".yaml", tmp / "result.yaml");
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, Regression, ::testing::ValuesIn(ReadCases()),
+INSTANTIATE_TEST_SUITE_P(Cases,
+                         Regression,
+                         ::testing::ValuesIn(ReadCases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 }  // namespace

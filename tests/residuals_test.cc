@@ -1,13 +1,13 @@
-// Jacobians of every residual type checked against numeric differentiation with Ceres' GradientChecker (through
-// the pose manifold), and the reprojection residual checked against the one projection function.
+// Jacobians of every residual type checked against numeric differentiation with Ceres' GradientChecker
+// (through the pose manifold), and the reprojection residual checked against the one projection function.
 #include "problems/residuals.h"
-
-#include <random>
 
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace cellcal {
 namespace {
@@ -22,7 +22,8 @@ Pose RandomPose(std::mt19937* rng, double t_scale) {
 
 CameraIntrinsics TestCamera() {
   CameraIntrinsics in;
-  in.width_px = 640, in.height_px = 480, in.fx_px = 595.5, in.fy_px = 596.4, in.cx_px = 310.6, in.cy_px = 236.4;
+  in.width_px = 640, in.height_px = 480, in.fx_px = 595.5, in.fy_px = 596.4, in.cx_px = 310.6,
+  in.cy_px = 236.4;
   in.distortion = {-0.42, 0.17, 0.0027, 0.0002, 0.01};
   return in;
 }
@@ -33,8 +34,8 @@ void Check(ceres::CostFunction* cost, std::vector<PoseBlock> blocks) {
   PoseManifold manifold;
   std::vector<const ceres::Manifold*> manifolds(blocks.size(), &manifold);
   ceres::NumericDiffOptions numeric;
-  // The checker differentiates in the ambient space by Ridders' method; its default first step (1 %) takes the
-  // quaternion far off the unit sphere, where a unit-quaternion rotation is no rotation. Start closer.
+  // The checker differentiates in the ambient space by Ridders' method; its default first step (1 %) takes
+  // the quaternion far off the unit sphere, where a unit-quaternion rotation is no rotation. Start closer.
   numeric.ridders_relative_initial_step_size = 1e-4;
   ceres::GradientChecker checker(cost, &manifolds, numeric);
   std::vector<const double*> params;
@@ -48,17 +49,24 @@ template <int kC, int kT>
 void CheckReprojection(uint32_t seed) {
   std::mt19937 rng(seed);
   // Build chains whose composition puts the target 0.5 m in front of the camera.
-  const Pose camera_from_target(QuaternionFromRotationVector({2.8, 0.2, -0.3}), Eigen::Vector3d(0.02, -0.03, 0.5));
+  const Pose camera_from_target(QuaternionFromRotationVector({2.8, 0.2, -0.3}),
+                                Eigen::Vector3d(0.02, -0.03, 0.5));
   const Pose world_from_mount_c = RandomPose(&rng, 0.5), mount_from_camera = RandomPose(&rng, 0.1);
   const Pose world_from_camera = kC == 1 ? RandomPose(&rng, 1.0) : world_from_mount_c * mount_from_camera;
   const Pose world_from_target = world_from_camera * camera_from_target;
   const Pose world_from_mount_t = RandomPose(&rng, 0.8);
   std::vector<PoseBlock> blocks;
-  if (kC == 1) blocks.push_back(ToBlock(world_from_camera));
-  else blocks.push_back(ToBlock(world_from_mount_c)), blocks.push_back(ToBlock(mount_from_camera));
-  if (kT == 1) blocks.push_back(ToBlock(world_from_target));
-  else blocks.push_back(ToBlock(world_from_mount_t)), blocks.push_back(ToBlock(world_from_mount_t.Inverse() * world_from_target));
-  std::vector<Eigen::Vector3d> pts = {{-0.025, 0.025, 0}, {0.025, 0.025, 0}, {0.025, -0.025, 0}, {-0.025, -0.025, 0}, {0.01, 0.0, 0.02}};
+  if (kC == 1)
+    blocks.push_back(ToBlock(world_from_camera));
+  else
+    blocks.push_back(ToBlock(world_from_mount_c)), blocks.push_back(ToBlock(mount_from_camera));
+  if (kT == 1)
+    blocks.push_back(ToBlock(world_from_target));
+  else
+    blocks.push_back(ToBlock(world_from_mount_t)),
+        blocks.push_back(ToBlock(world_from_mount_t.Inverse() * world_from_target));
+  std::vector<Eigen::Vector3d> pts = {
+      {-0.025, 0.025, 0}, {0.025, 0.025, 0}, {0.025, -0.025, 0}, {-0.025, -0.025, 0}, {0.01, 0.0, 0.02}};
   std::vector<Eigen::Vector2d> uv;
   for (const auto& p : pts) {
     Eigen::Vector2d q;

@@ -1,14 +1,14 @@
-// The simulator against ground truth: every observation reprojects under truth within its camera's noise (and to
-// 1e-5 px when noise-free), obeys the visibility rules (checked here independently), a fixed camera sees a static
-// target once per session, the injected outliers are where truth.yaml says, noise has the declared size, and the
-// same seed gives the same bytes.
+// The simulator against ground truth: every observation reprojects under truth within its camera's noise (and
+// to 1e-5 px when noise-free), obeys the visibility rules (checked here independently), a fixed camera sees a
+// static target once per session, the injected outliers are where truth.yaml says, noise has the declared
+// size, and the same seed gives the same bytes.
 #include "problems/simulator.h"
+
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "io/dataset_io.h"
 #include "solver/frame_poses.h"
@@ -16,7 +16,8 @@
 namespace cellcal {
 namespace {
 
-const std::vector<std::string> kSmallScenarios = {"paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object"};
+const std::vector<std::string> kSmallScenarios = {"paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera",
+                                                  "multi_object"};
 
 // Residual of each observation under truth, divided by the simulated noise.
 std::vector<double> NormalisedResiduals(const Simulation& sim, std::vector<Eigen::Vector2d>* raw = nullptr) {
@@ -25,7 +26,8 @@ std::vector<double> NormalisedResiduals(const Simulation& sim, std::vector<Eigen
   if (raw) *raw = r;
   std::vector<double> out;
   for (size_t i = 0; i < r.size(); ++i) {
-    const double sigma = sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
+    const double sigma =
+        sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
     out.push_back(r[i].norm() / std::max(sigma, 1e-12));
   }
   return out;
@@ -42,7 +44,8 @@ TEST_P(EveryScenario, ObservationsReprojectWithinTheirNoiseUnderTruth) {
   double sum_sq = 0, worst = 0;
   for (size_t i = 0; i < r.size(); ++i) {
     ASSERT_TRUE(std::isfinite(r[i].x())) << "observation " << i << " projects behind its camera under truth";
-    const double sigma = sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
+    const double sigma =
+        sim.truth.pixel_noise_px.at(sim.dataset.cell.cameras[sim.dataset.observations[i].camera].name);
     sum_sq += r[i].squaredNorm() / (sigma * sigma);
     worst = std::max(worst, r[i].cwiseAbs().maxCoeff() / sigma);
   }
@@ -78,7 +81,8 @@ TEST_P(EveryScenario, ObservationsObeyTheVisibilityRules) {
   for (const Observation& o : d.observations) {
     const Camera& cam = d.cell.cameras[o.camera];
     const Target& t = d.cell.targets[o.target];
-    const Pose camera_from_target = poses.WorldFromCamera(o.camera, o.snapshot).Inverse() * poses.WorldFromTarget(o.target, o.snapshot);
+    const Pose camera_from_target =
+        poses.WorldFromCamera(o.camera, o.snapshot).Inverse() * poses.WorldFromTarget(o.target, o.snapshot);
     Eigen::Vector3d p;
     for (const auto& tp : t.geometry.Points())
       if (tp.id == o.point) p = camera_from_target * tp.position_m;
@@ -87,7 +91,8 @@ TEST_P(EveryScenario, ObservationsObeyTheVisibilityRules) {
     EXPECT_LT(p.norm(), 6.0);
     if (auto n = t.geometry.FrontNormal()) {
       const Eigen::Vector3d n_cam = camera_from_target.rotation * *n;
-      EXPECT_GT(n_cam.dot(-p.normalized()), cos_max) << t.name << " seen from behind or edge-on by " << cam.name;
+      EXPECT_GT(n_cam.dot(-p.normalized()), cos_max)
+          << t.name << " seen from behind or edge-on by " << cam.name;
     }
     EXPECT_GE(o.u_px, kImageMarginPx - 1e-6);
     EXPECT_LE(o.u_px, cam.intrinsics.width_px - 1 - kImageMarginPx + 1e-6);
@@ -101,12 +106,14 @@ TEST_P(EveryScenario, ObservationsObeyTheVisibilityRules) {
   // Markers are detected whole: 4 corners or none per image.
   std::map<std::tuple<int, int, int>, int> corners;
   for (const Observation& o : d.observations)
-    if (d.cell.targets[o.target].geometry.kind == TargetKind::kMarker) ++corners[{o.snapshot, o.camera, o.target}];
+    if (d.cell.targets[o.target].geometry.kind == TargetKind::kMarker)
+      ++corners[{o.snapshot, o.camera, o.target}];
   for (const auto& [key, n] : corners) EXPECT_EQ(n, 4);
 }
 
 TEST_P(EveryScenario, SameSeedSameBytesOtherSeedOtherBytes) {
-  const Simulation a = Simulate(GetParam(), 11, {}), b = Simulate(GetParam(), 11, {}), c = Simulate(GetParam(), 12, {});
+  const Simulation a = Simulate(GetParam(), 11, {}), b = Simulate(GetParam(), 11, {}),
+                   c = Simulate(GetParam(), 12, {});
   EXPECT_EQ(CellYamlText(a.dataset), CellYamlText(b.dataset));
   EXPECT_EQ(SnapshotsCsvText(a.dataset), SnapshotsCsvText(b.dataset));
   EXPECT_EQ(ObservationsCsvText(a.dataset), ObservationsCsvText(b.dataset));
@@ -169,9 +176,12 @@ TEST(Simulator, OutliersAreWhereTruthSaysTheyAre) {
   int listed_far = 0;
   for (size_t i = 0; i < r.size(); ++i) {
     const Observation& o = d.observations[i];
-    const bool is_outlier = listed.count({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name, d.cell.targets[o.target].name, o.point});
-    if (is_outlier) listed_far += r[i] > 6.0;
-    else EXPECT_LT(r[i], 7.0) << "observation " << i << " is far from truth but not listed as an outlier";
+    const bool is_outlier = listed.count(
+        {d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name, d.cell.targets[o.target].name, o.point});
+    if (is_outlier)
+      listed_far += r[i] > 6.0;
+    else
+      EXPECT_LT(r[i], 7.0) << "observation " << i << " is far from truth but not listed as an outlier";
   }
   EXPECT_GT(listed_far, 0.95 * sim.truth.outliers.size());
 }
@@ -188,7 +198,8 @@ TEST(Simulator, OutlierFractionIsAsAskedAndDatasetsStayValid) {
         // No (snapshot, camera, target, point) twice: a swapped id never collides with a real detection.
         std::set<std::tuple<int, int, int, int>> keys;
         for (const Observation& o : sim.dataset.observations)
-          EXPECT_TRUE(keys.insert({o.snapshot, o.camera, o.target, o.point}).second) << scenario << " f=" << f;
+          EXPECT_TRUE(keys.insert({o.snapshot, o.camera, o.target, o.point}).second)
+              << scenario << " f=" << f;
       }
 }
 

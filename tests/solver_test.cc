@@ -1,14 +1,13 @@
 // The joint bundle adjustment against simulated ground truth, from no initial guess: exact recovery on
-// noise-free data, accuracy and convergence over 20 noisy paper cells, outliers found and dropped, multi-object
-// and camera-only rigs, and ill-posed problems refused with the reason.
-#include "solver/bundle_adjustment.h"
+// noise-free data, accuracy and convergence over 20 noisy paper cells, outliers found and dropped,
+// multi-object and camera-only rigs, and ill-posed problems refused with the reason.
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-#include <gtest/gtest.h>
-
 #include "problems/simulator.h"
+#include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
 #include "solver/gauge.h"
 
@@ -39,7 +38,8 @@ class NoiseFree : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NoiseFree, RecoversTruthFromNoInitialGuess) {
   SimulationOverrides ov;
-  ov.pixel_noise_px = 0, ov.robot_noise_mm = 0, ov.robot_noise_deg = 0, ov.marker_noise_mm = 0, ov.marker_noise_deg = 0;
+  ov.pixel_noise_px = 0, ov.robot_noise_mm = 0, ov.robot_noise_deg = 0, ov.marker_noise_mm = 0,
+  ov.marker_noise_deg = 0;
   const Simulation sim = Simulate(GetParam(), 8, ov);
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
   ASSERT_TRUE(r.usable) << r.termination;
@@ -52,7 +52,10 @@ TEST_P(NoiseFree, RecoversTruthFromNoInitialGuess) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, NoiseFree, ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object"));
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios,
+    NoiseFree,
+    ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera", "multi_object"));
 
 // Object pose error of the paper cell over seeds 1..20, with and without 5 % outliers.
 struct SeedRun {
@@ -68,7 +71,8 @@ SeedRun RunPaperCell(uint64_t seed, double outliers) {
   EXPECT_TRUE(r.usable) << "seed " << seed << ": " << r.termination;
   SeedRun run{};
   for (const FrameError& e : CompareFrames(sim.truth.frames, r.frames))
-    if (e.kind == FrameKind::kObject) run.object_mm = e.translation_error_mm, run.object_deg = e.rotation_error_deg;
+    if (e.kind == FrameKind::kObject)
+      run.object_mm = e.translation_error_mm, run.object_deg = e.rotation_error_deg;
   run.sigma0 = r.sigma0;
   std::set<std::tuple<int, std::string, std::string, int>> injected, dropped;
   for (const auto& o : sim.truth.outliers) injected.insert({o.snapshot_id, o.camera, o.target, o.point});
@@ -99,8 +103,8 @@ TEST(PaperCell, TwentySeedsConvergeToTheStatisticalLimit) {
     mm_out.push_back(dirty.object_mm), deg_out.push_back(dirty.object_deg);
     injected += dirty.injected, caught += dirty.caught, false_drops += dirty.false_drops;
   }
-  // The object frame is defined by six markers placed 0.5 mm / 0.3 deg (1 sigma) off their CAD offsets: that, not
-  // the solver, bounds the object error (with exact markers it is about 0.1 mm / 0.03 deg).
+  // The object frame is defined by six markers placed 0.5 mm / 0.3 deg (1 sigma) off their CAD offsets: that,
+  // not the solver, bounds the object error (with exact markers it is about 0.1 mm / 0.03 deg).
   EXPECT_LT(Rms(mm), 0.5);
   EXPECT_LT(Rms(deg), 0.15);
   // With 5 % outliers: at most 1.5 times the error, and (nearly) every injected outlier dropped.
@@ -108,8 +112,10 @@ TEST(PaperCell, TwentySeedsConvergeToTheStatisticalLimit) {
   EXPECT_LT(Rms(deg_out), 1.5 * Rms(deg));
   EXPECT_GE(caught, 0.9 * injected);
   EXPECT_LT(false_drops, 0.01 * injected + 5);
-  std::printf("object error RMS over 20 seeds: %.3f mm %.3f deg; with 5%% outliers %.3f mm %.3f deg; outliers caught %zu/%zu, false drops %zu\n",
-              Rms(mm), Rms(deg), Rms(mm_out), Rms(deg_out), caught, injected, false_drops);
+  std::printf(
+      "object error RMS over 20 seeds: %.3f mm %.3f deg; with 5%% outliers %.3f mm %.3f deg; outliers caught "
+      "%zu/%zu, false drops %zu\n",
+      Rms(mm), Rms(deg), Rms(mm_out), Rms(deg_out), caught, injected, false_drops);
 }
 
 TEST(MultiObject, EveryObjectInEverySessionIncludingTheMovedOne) {
@@ -164,11 +170,13 @@ TEST(Refused, DisconnectedCamera) {
   board.geometry.kind = TargetKind::kChessboard;
   board.geometry.cols = 4, board.geometry.rows = 3, board.geometry.square_m = 0.05;
   d.cell.targets.push_back(board);
-  const Pose camera_from_board(QuaternionFromRotationVector({3.0, 0.1, 0.0}), Eigen::Vector3d(-0.05, -0.05, 1.0));
+  const Pose camera_from_board(QuaternionFromRotationVector({3.0, 0.1, 0.0}),
+                               Eigen::Vector3d(-0.05, -0.05, 1.0));
   for (const auto& p : board.geometry.Points()) {
     Eigen::Vector2d uv = Eigen::Vector2d::Zero();
     ASSERT_TRUE(Project(lonely.intrinsics, camera_from_board * p.position_m, &uv));
-    d.observations.push_back({0, static_cast<int>(d.cell.cameras.size()) - 1, static_cast<int>(d.cell.targets.size()) - 1, p.id, uv.x(), uv.y()});
+    d.observations.push_back({0, static_cast<int>(d.cell.cameras.size()) - 1,
+                              static_cast<int>(d.cell.targets.size()) - 1, p.id, uv.x(), uv.y()});
   }
   const std::string why = Reasons(d);
   EXPECT_NE(why.find("camera/lonely"), std::string::npos) << why;
@@ -216,8 +224,8 @@ TEST(Options, CheckExplainsWhatIsWrong) {
 namespace cellcal {
 namespace {
 
-// Intrinsics declared a few pixels off: refined jointly under their prior, they come back towards the truth and
-// the object pose error falls back to that of exact intrinsics.
+// Intrinsics declared a few pixels off: refined jointly under their prior, they come back towards the truth
+// and the object pose error falls back to that of exact intrinsics.
 TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
   SimulationOverrides ov;
   ov.snapshots = 60;
@@ -228,7 +236,8 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
   CameraIntrinsics& arm = d.cell.cameras[2].intrinsics;
   arm.fx_px += 6, arm.fy_px += 6, arm.cx_px -= 5, arm.cy_px += 4;
   for (Camera& c : d.cell.cameras)
-    c.intrinsics_sigma = Camera::IntrinsicsSigma{10.0, 10.0, std::vector<double>(c.intrinsics.distortion.size(), 0.05)};
+    c.intrinsics_sigma =
+        Camera::IntrinsicsSigma{10.0, 10.0, std::vector<double>(c.intrinsics.distortion.size(), 0.05)};
   SolveOptions opt = Quiet();
   const SolveResult fixed = SolveBundleAdjustment(d, opt);
   opt.refine_intrinsics = true;
@@ -249,8 +258,9 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
     return -1.0;
   };
   EXPECT_LT(hand_eye_error(refined), hand_eye_error(fixed));
-  std::printf("arm fx error %.2f -> %.2f px; hand-eye %.3f -> %.3f mm; sigma0 %.2f -> %.2f\n", 6.0, got.fx_px - arm_truth.fx_px,
-              hand_eye_error(fixed), hand_eye_error(refined), fixed.sigma0, refined.sigma0);
+  std::printf("arm fx error %.2f -> %.2f px; hand-eye %.3f -> %.3f mm; sigma0 %.2f -> %.2f\n", 6.0,
+              got.fx_px - arm_truth.fx_px, hand_eye_error(fixed), hand_eye_error(refined), fixed.sigma0,
+              refined.sigma0);
 }
 
 }  // namespace

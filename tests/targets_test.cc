@@ -1,8 +1,10 @@
-// Target point layouts against OpenCV 4.6's own objects: ChArUco chessboard corners, GridBoard marker corners,
-// and the single-marker corner order (checked by cv::aruco::estimatePoseSingleMarkers recovering a known pose).
+// Target point layouts against OpenCV 4.6's own objects: ChArUco chessboard corners, GridBoard marker
+// corners, and the single-marker corner order (checked by cv::aruco::estimatePoseSingleMarkers recovering a
+// known pose).
 #include "problems/targets.h"
 
 #include <gtest/gtest.h>
+
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
@@ -17,7 +19,8 @@ TEST(Targets, CharucoCornersMatchOpenCv) {
   TargetGeometry g;
   g.kind = TargetKind::kCharuco;
   g.cols = 7, g.rows = 5, g.square_m = 0.03, g.marker_side_m = 0.022, g.dictionary = "DICT_5X5_100";
-  auto board = cv::aruco::CharucoBoard::create(7, 5, 0.03f, 0.022f, cv::aruco::getPredefinedDictionary(cv::aruco::DICT_5X5_100));
+  auto board = cv::aruco::CharucoBoard::create(7, 5, 0.03f, 0.022f,
+                                               cv::aruco::getPredefinedDictionary(cv::aruco::DICT_5X5_100));
   const auto pts = g.Points();
   ASSERT_EQ(pts.size(), board->chessboardCorners.size());
   for (size_t i = 0; i < pts.size(); ++i) {
@@ -34,8 +37,10 @@ TEST(Targets, CharucoCornersMatchOpenCv) {
 TEST(Targets, ArucoGridCornersMatchOpenCv) {
   TargetGeometry g;
   g.kind = TargetKind::kArucoGrid;
-  g.cols = 3, g.rows = 2, g.marker_side_m = 0.1, g.separation_m = 0.02, g.marker_id = 10, g.dictionary = "DICT_ARUCO_ORIGINAL";
-  auto board = cv::aruco::GridBoard::create(3, 2, 0.1f, 0.02f, cv::aruco::getPredefinedDictionary(cv::aruco::DICT_ARUCO_ORIGINAL), 10);
+  g.cols = 3, g.rows = 2, g.marker_side_m = 0.1, g.separation_m = 0.02, g.marker_id = 10,
+  g.dictionary = "DICT_ARUCO_ORIGINAL";
+  auto board = cv::aruco::GridBoard::create(
+      3, 2, 0.1f, 0.02f, cv::aruco::getPredefinedDictionary(cv::aruco::DICT_ARUCO_ORIGINAL), 10);
   const auto pts = g.Points();
   ASSERT_EQ(pts.size(), 4 * board->objPoints.size());
   for (size_t m = 0; m < board->objPoints.size(); ++m) {
@@ -54,7 +59,8 @@ TEST(Targets, MarkerCornerOrderMatchesEstimatePoseSingleMarkers) {
   g.marker_side_m = 0.05;
   CameraIntrinsics in;
   in.width_px = 640, in.height_px = 480, in.fx_px = in.fy_px = 600, in.cx_px = 320, in.cy_px = 240;
-  const Pose camera_from_marker(QuaternionFromRotationVector({2.9, 0.3, -0.2}), Eigen::Vector3d(0.02, -0.01, 0.4));
+  const Pose camera_from_marker(QuaternionFromRotationVector({2.9, 0.3, -0.2}),
+                                Eigen::Vector3d(0.02, -0.01, 0.4));
   std::vector<cv::Point2f> corners;
   for (const auto& p : g.Points()) {
     Eigen::Vector2d uv;
@@ -63,11 +69,13 @@ TEST(Targets, MarkerCornerOrderMatchesEstimatePoseSingleMarkers) {
   }
   std::vector<cv::Vec3d> rvecs, tvecs;
   const cv::Matx33d k(600, 0, 320, 0, 600, 240, 0, 0, 1);
-  cv::aruco::estimatePoseSingleMarkers(std::vector<std::vector<cv::Point2f>>{corners}, 0.05f, k, cv::noArray(), rvecs, tvecs);
+  cv::aruco::estimatePoseSingleMarkers(std::vector<std::vector<cv::Point2f>>{corners}, 0.05f, k,
+                                       cv::noArray(), rvecs, tvecs);
   ASSERT_EQ(rvecs.size(), 1u);
   const Eigen::Quaterniond q = QuaternionFromRotationVector({rvecs[0][0], rvecs[0][1], rvecs[0][2]});
   EXPECT_LT(RadToDeg(RotationAngle(q.conjugate() * camera_from_marker.rotation)), 0.05);
-  EXPECT_LT((Eigen::Vector3d(tvecs[0][0], tvecs[0][1], tvecs[0][2]) - camera_from_marker.translation).norm(), 1e-4);
+  EXPECT_LT((Eigen::Vector3d(tvecs[0][0], tvecs[0][1], tvecs[0][2]) - camera_from_marker.translation).norm(),
+            1e-4);
   // The marker faces the camera: its +z normal points towards it.
   EXPECT_LT((camera_from_marker.rotation * *g.FrontNormal()).z(), 0);
 }
@@ -95,10 +103,14 @@ TEST(Targets, GridLayoutsAndCounts) {
 
 TEST(Targets, DictionarySizesMatchOpenCv) {
   const std::vector<std::pair<std::string, int>> ids = {
-      {"DICT_4X4_50", cv::aruco::DICT_4X4_50}, {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
-      {"DICT_6X6_250", cv::aruco::DICT_6X6_250}, {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
-      {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}, {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
-      {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9}, {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
+      {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
+      {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
+      {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
+      {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
+      {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
+      {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
+      {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
+      {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
       {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11}};
   for (const auto& [name, id] : ids)
     EXPECT_EQ(*DictionarySize(name), cv::aruco::getPredefinedDictionary(id)->bytesList.rows) << name;

@@ -1,6 +1,7 @@
 // Helpers shared by the tests: temporary directories, running the cellcal binary, comparing datasets.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,8 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "problems/cell.h"
 
@@ -27,7 +26,9 @@ class TempDir {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
   }
-  std::string operator/(const std::string& rel) const { return (std::filesystem::path(path_) / rel).string(); }
+  std::string operator/(const std::string& rel) const {
+    return (std::filesystem::path(path_) / rel).string();
+  }
   const std::string& path() const { return path_; }
 
  private:
@@ -42,7 +43,8 @@ struct RunResult {
 // Runs `cellcal ARGS` (ARGS already shell-quoted where needed), capturing stdout and stderr.
 inline RunResult RunCellcal(const std::string& args) {
   TempDir tmp;
-  const std::string cmd = std::string(CELLCAL_BINARY) + " " + args + " >" + (tmp / "out") + " 2>" + (tmp / "err") + " </dev/null";
+  const std::string cmd =
+      std::string(CELLCAL_BINARY) + " " + args + " >" + (tmp / "out") + " 2>" + (tmp / "err") + " </dev/null";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -1,5 +1,6 @@
-// `cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]`: the averaging baseline, written in
-// the result schema (frames) with the empirical spread of every average and the coarse (global) object poses.
+// `cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]`: the averaging baseline,
+// written in the result schema (frames) with the empirical spread of every average and the coarse (global)
+// object poses.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -15,7 +16,8 @@ namespace cellcal {
 
 int RunBaselineCommand() {
   if (FLAGS_dataset.empty() || FLAGS_out.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out") << ": missing (usage: cellcal baseline --dataset=DIR --out=FILE)\n";
+    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out")
+              << ": missing (usage: cellcal baseline --dataset=DIR --out=FILE)\n";
     return kExitBadInput;
   }
   BaselineOptions opt;
@@ -36,21 +38,26 @@ int RunBaselineCommand() {
   t.provenance["method"] = "baseline " + FLAGS_method;
   std::ostringstream o;
   o << TruthYamlText(t, "result");
-  auto vec = [](const Eigen::Vector3d& v) { return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]"; };
+  auto vec = [](const Eigen::Vector3d& v) {
+    return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
+  };
   o << "baseline:\n  global_objects:\n";
   for (const auto& [name, p] : r.global_objects) {
     const Eigen::Quaterniond q = p.rotation;
-    o << "    - {name: \"" << name << "\", pose: {translation_m: " << vec(p.translation) << ", quaternion_wxyz: [" << FormatDouble(q.w()) << ", "
-      << FormatDouble(q.x()) << ", " << FormatDouble(q.y()) << ", " << FormatDouble(q.z()) << "]}}\n";
+    o << "    - {name: \"" << name << "\", pose: {translation_m: " << vec(p.translation)
+      << ", quaternion_wxyz: [" << FormatDouble(q.w()) << ", " << FormatDouble(q.x()) << ", "
+      << FormatDouble(q.y()) << ", " << FormatDouble(q.z()) << "]}}\n";
   }
   o << "  spread:\n";
   for (const auto& [name, s] : r.spread)
-    o << "    - {frame: \"" << name << "\", samples: " << s.samples << ", translation_std_mm: " << vec(s.translation_std_mm)
+    o << "    - {frame: \"" << name << "\", samples: " << s.samples
+      << ", translation_std_mm: " << vec(s.translation_std_mm)
       << ", rotation_rms_deg: " << FormatDouble(s.rotation_rms_deg) << "}\n";
   o << "  notes:" << (r.notes.empty() ? " []" : "") << "\n";
   for (const auto& n : r.notes) o << "    - \"" << n << "\"\n";
   WriteFileAtomically(FLAGS_out, o.str());
-  std::printf("baseline (%s) of %s: %zu frames estimated", FLAGS_method.c_str(), FLAGS_dataset.c_str(), r.frames.frames.size());
+  std::printf("baseline (%s) of %s: %zu frames estimated", FLAGS_method.c_str(), FLAGS_dataset.c_str(),
+              r.frames.frames.size());
   for (const auto& n : r.notes) std::printf("\n  note: %s", n.c_str());
   std::printf("\nresult written to %s\n", FLAGS_out.c_str());
   return kExitOk;

@@ -1,10 +1,9 @@
-// `cellcal compare --truth=FILE --result=FILE [--json]`: translation (mm) and rotation (degrees) error of every
-// frame found in both files; a table for people, JSON ({"frames":[{name, kind, translation_error_mm,
+// `cellcal compare --truth=FILE --result=FILE [--json]`: translation (mm) and rotation (degrees) error of
+// every frame found in both files; a table for people, JSON ({"frames":[{name, kind, translation_error_mm,
 // rotation_error_deg, nees}]}) for scripts; nees (e^T Sigma^-1 e, 6 dof) when the result carries covariances.
 #include <cstdio>
 #include <iostream>
 #include <map>
-
 #include <nlohmann/json.hpp>
 
 #include "io/dataset_io.h"
@@ -16,7 +15,8 @@ namespace cellcal {
 
 int RunCompare() {
   if (FLAGS_truth.empty() || FLAGS_result.empty()) {
-    std::cerr << "error: " << (FLAGS_truth.empty() ? "--truth" : "--result") << ": missing (usage: cellcal compare --truth=FILE --result=FILE)\n";
+    std::cerr << "error: " << (FLAGS_truth.empty() ? "--truth" : "--result")
+              << ": missing (usage: cellcal compare --truth=FILE --result=FILE)\n";
     return kExitBadInput;
   }
   const Truth truth = ReadTruth(FLAGS_truth);
@@ -29,9 +29,10 @@ int RunCompare() {
   if (FLAGS_json) {
     nlohmann::json j;
     j["frames"] = nlohmann::json::array();
-    for (const auto& r : rows)
-    {
-      nlohmann::json f = {{"name", r.name}, {"kind", FrameKindName(r.kind)}, {"translation_error_mm", r.translation_error_mm},
+    for (const auto& r : rows) {
+      nlohmann::json f = {{"name", r.name},
+                          {"kind", FrameKindName(r.kind)},
+                          {"translation_error_mm", r.translation_error_mm},
                           {"rotation_error_deg", r.rotation_error_deg}};
       if (r.nees) f["nees"] = *r.nees;
       j["frames"].push_back(f);
@@ -47,13 +48,15 @@ int RunCompare() {
   std::map<std::string, Worst> by_kind;
   for (const auto& r : rows) {
     if (r.kind != FrameKind::kFlange && r.kind != FrameKind::kBoard)
-      std::printf("%-32s %-9s %14.4f %14.5f %10s\n", r.name.c_str(), FrameKindName(r.kind), r.translation_error_mm, r.rotation_error_deg,
+      std::printf("%-32s %-9s %14.4f %14.5f %10s\n", r.name.c_str(), FrameKindName(r.kind),
+                  r.translation_error_mm, r.rotation_error_deg,
                   r.nees ? std::to_string(*r.nees).substr(0, 8).c_str() : "-");
     Worst& w = by_kind[FrameKindName(r.kind)];
     w.t = std::max(w.t, r.translation_error_mm), w.r = std::max(w.r, r.rotation_error_deg), ++w.n;
   }
   std::printf("\nworst per kind:\n");
-  for (const auto& [k, w] : by_kind) std::printf("  %-9s %5d frames  %10.4f mm  %10.5f deg\n", k.c_str(), w.n, w.t, w.r);
+  for (const auto& [k, w] : by_kind)
+    std::printf("  %-9s %5d frames  %10.4f mm  %10.5f deg\n", k.c_str(), w.n, w.t, w.r);
   return kExitOk;
 }
 

@@ -1,12 +1,12 @@
-// `cellcal detect --dataset=DIR`: finds every configured target in every image of the dataset's image manifest
-// (in parallel over cores, with a progress line on a terminal) and writes the observations file; images that
-// fail are named, marker ids no target carries are counted.
+// `cellcal detect --dataset=DIR`: finds every configured target in every image of the dataset's image
+// manifest (in parallel over cores, with a progress line on a terminal) and writes the observations file;
+// images that fail are named, marker ids no target carries are counted.
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -34,12 +34,14 @@ int RunDetect() {
   std::atomic<size_t> next{0}, done{0};
   std::mutex print;
   const bool tty = ::isatty(2) && !FLAGS_quiet;
-  const int workers = std::max(1, FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers =
+      std::max(1, FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
       for (size_t i = next++; i < images.size(); i = next++) {
-        ok[i] = DetectInImage(images[i].path, d.cell, images[i].snapshot, images[i].camera, &found[i], &errors[i]);
+        ok[i] = DetectInImage(images[i].path, d.cell, images[i].snapshot, images[i].camera, &found[i],
+                              &errors[i]);
         const size_t n = ++done;
         if (tty) {
           std::lock_guard<std::mutex> lock(print);
@@ -53,10 +55,13 @@ int RunDetect() {
   int unconfigured = 0;
   for (size_t i = 0; i < images.size(); ++i) {
     const CameraIntrinsics& in = d.cell.cameras[images[i].camera].intrinsics;
-    if (!ok[i]) bad.push_back(images[i].path + ": " + errors[i]);
+    if (!ok[i])
+      bad.push_back(images[i].path + ": " + errors[i]);
     else if (found[i].width != in.width_px || found[i].height != in.height_px)
-      bad.push_back(images[i].path + ": image is " + std::to_string(found[i].width) + "x" + std::to_string(found[i].height) + " px, camera '" +
-                    d.cell.cameras[images[i].camera].name + "' is " + std::to_string(in.width_px) + "x" + std::to_string(in.height_px));
+      bad.push_back(images[i].path + ": image is " + std::to_string(found[i].width) + "x" +
+                    std::to_string(found[i].height) + " px, camera '" +
+                    d.cell.cameras[images[i].camera].name + "' is " + std::to_string(in.width_px) + "x" +
+                    std::to_string(in.height_px));
     unconfigured += found[i].unconfigured_markers;
   }
   if (!bad.empty()) {
@@ -74,21 +79,26 @@ int RunDetect() {
     for (const Observation& o : found[i].observations) d.observations.push_back(o), ++per_target[o.target];
   // Chessboards are numbered from either end by the detector: make every view agree with the others.
   const int relabelled = HarmonizeChessboardOrder(&d);
-  if (relabelled > 0) std::printf("  %d chessboard view(s) renumbered from the other end to agree with the rest\n", relabelled);
+  if (relabelled > 0)
+    std::printf("  %d chessboard view(s) renumbered from the other end to agree with the rest\n", relabelled);
   if (!FLAGS_annotate.empty()) {
     std::filesystem::create_directories(FLAGS_annotate);
     for (size_t i = 0; i < images.size(); ++i) {
-      const std::string name = std::filesystem::path(images[i].path).stem().string() + "_" + d.cell.cameras[images[i].camera].name + "_" +
+      const std::string name = std::filesystem::path(images[i].path).stem().string() + "_" +
+                               d.cell.cameras[images[i].camera].name + "_" +
                                std::to_string(d.snapshots[images[i].snapshot].id) + ".png";
-      if (!WriteAnnotatedImage(images[i].path, d.cell, found[i].observations, (std::filesystem::path(FLAGS_annotate) / name).string()))
+      if (!WriteAnnotatedImage(images[i].path, d.cell, found[i].observations,
+                               (std::filesystem::path(FLAGS_annotate) / name).string()))
         std::cerr << "warning: cannot write the annotated copy of " << images[i].path << "\n";
     }
   }
   const std::string out = ObservationsPath(FLAGS_dataset);
   WriteFileAtomically(out, ObservationsCsvText(d));
   std::printf("detected %zu points in %zu images -> %s\n", d.observations.size(), images.size(), out.c_str());
-  for (size_t t = 0; t < d.cell.targets.size(); ++t) std::printf("  %-24s %6d points\n", d.cell.targets[t].name.c_str(), per_target[t]);
-  if (unconfigured > 0) std::printf("  %d detected markers carry ids no target in cell.yaml has (ignored)\n", unconfigured);
+  for (size_t t = 0; t < d.cell.targets.size(); ++t)
+    std::printf("  %-24s %6d points\n", d.cell.targets[t].name.c_str(), per_target[t]);
+  if (unconfigured > 0)
+    std::printf("  %d detected markers carry ids no target in cell.yaml has (ignored)\n", unconfigured);
   return kExitOk;
 }
 

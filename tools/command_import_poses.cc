@@ -1,8 +1,8 @@
-// `cellcal import-poses --dataset=DIR --pattern=FILES`: robot poses from one file per snapshot, as controllers and
-// tools write them (an OpenCV-style matrix YAML {rows, cols, data}: 6 values translation + rotation as cell.yaml
-// robot.poses declares, 7 values translation + quaternion, 12 (3x4) or 16 (4x4) values of a row-major transform),
-// into the dataset's snapshots.csv. PATTERN contains {snapshot}; every matching file becomes a snapshot with
-// that id, in the first session.
+// `cellcal import-poses --dataset=DIR --pattern=FILES`: robot poses from one file per snapshot, as
+// controllers and tools write them (an OpenCV-style matrix YAML {rows, cols, data}: 6 values translation +
+// rotation as cell.yaml robot.poses declares, 7 values translation + quaternion, 12 (3x4) or 16 (4x4) values
+// of a row-major transform), into the dataset's snapshots.csv. PATTERN contains {snapshot}; every matching
+// file becomes a snapshot with that id, in the first session.
 #include <glob.h>
 
 #include <algorithm>
@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -55,7 +55,8 @@ std::vector<double> TextValues(const std::string& path) {
     std::string tok;
     while (ss >> tok) {
       const auto x = ParseDouble(tok);
-      if (!x || !std::isfinite(*x)) throw InputError(path, line_no, "", "expected a number, got '" + tok + "'");
+      if (!x || !std::isfinite(*x))
+        throw InputError(path, line_no, "", "expected a number, got '" + tok + "'");
       v.push_back(*x);
     }
   }
@@ -65,7 +66,8 @@ std::vector<double> TextValues(const std::string& path) {
 Pose PoseFromFile(const std::string& path, const Robot& robot) {
   std::string ext = std::filesystem::path(path).extension().string();
   const bool text = ext == ".csv" || ext == ".txt";
-  const std::optional<YamlField> root = text ? std::nullopt : std::optional<YamlField>(YamlField::Load(path, path));
+  const std::optional<YamlField> root =
+      text ? std::nullopt : std::optional<YamlField>(YamlField::Load(path, path));
   const std::optional<YamlField> data = text ? std::nullopt : std::optional<YamlField>(root->Get("data"));
   const std::vector<double> v = text ? TextValues(path) : FlatValues(*data);
   auto fail = [&](const std::string& m) {
@@ -83,8 +85,10 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
   RotationConvention c = robot.pose_rotation;
   if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
   if (v.size() != static_cast<size_t>(3 + c.NumValues()))
-    fail("expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, quaternion), 12 or 16, got " +
-         std::to_string(v.size()));
+    fail(
+        "expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, "
+        "quaternion), 12 or 16, got " +
+        std::to_string(v.size()));
   std::string error;
   const auto q = RotationFromValues(c, v.data() + 3, &error);
   if (!q) fail(error);
@@ -95,7 +99,8 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
 
 int RunImportPoses() {
   if (FLAGS_dataset.empty() || FLAGS_pattern.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--pattern") << ": missing (usage: cellcal import-poses --dataset=DIR --pattern=FILES)\n";
+    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--pattern")
+              << ": missing (usage: cellcal import-poses --dataset=DIR --pattern=FILES)\n";
     return kExitBadInput;
   }
   const size_t at = FLAGS_pattern.find("{snapshot}");
@@ -106,14 +111,17 @@ int RunImportPoses() {
   // The cell only: the snapshots file is what this command writes.
   Dataset d;
   d.cell = ReadCellOnly(FLAGS_dataset);
-  if (!d.cell.robot.present) throw InputError(FLAGS_dataset + "/cell.yaml", 0, "robot", "missing field (the robot section declares how the pose files are written)");
+  if (!d.cell.robot.present)
+    throw InputError(FLAGS_dataset + "/cell.yaml", 0, "robot",
+                     "missing field (the robot section declares how the pose files are written)");
   const std::string prefix = FLAGS_pattern.substr(0, at), suffix = FLAGS_pattern.substr(at + 10);
   const std::string glob_pattern = prefix + "*" + suffix;
   glob_t g;
   std::map<int, std::string> files;
   if (::glob(glob_pattern.c_str(), 0, nullptr, &g) == 0)
     for (size_t i = 0; i < g.gl_pathc; ++i) {
-      // The id is the run of digits where {snapshot} stands (the rest of the pattern may hold glob characters).
+      // The id is the run of digits where {snapshot} stands (the rest of the pattern may hold glob
+      // characters).
       const std::string p = g.gl_pathv[i];
       size_t end = prefix.size();
       while (end < p.size() && std::isdigit(static_cast<unsigned char>(p[end]))) ++end;
@@ -128,8 +136,8 @@ int RunImportPoses() {
   d.snapshots.clear();
   for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, PoseFromFile(path, d.cell.robot)});
   WriteFileAtomically((std::filesystem::path(FLAGS_dataset) / "snapshots.csv").string(), SnapshotsCsvText(d));
-  std::printf("imported %zu robot poses (snapshots %d..%d) into %s/snapshots.csv\n", files.size(), files.begin()->first, files.rbegin()->first,
-              FLAGS_dataset.c_str());
+  std::printf("imported %zu robot poses (snapshots %d..%d) into %s/snapshots.csv\n", files.size(),
+              files.begin()->first, files.rbegin()->first, FLAGS_dataset.c_str());
   return kExitOk;
 }
 

@@ -1,15 +1,14 @@
 // `cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE`: detects the target in every image,
-// calibrates (Zhang's start, bundle adjustment refinement with covariance), names the images that failed or stand
-// out, and writes an OpenCV FileStorage YAML and a ROS camera_info YAML.
+// calibrates (Zhang's start, bundle adjustment refinement with covariance), names the images that failed or
+// stand out, and writes an OpenCV FileStorage YAML and a ROS camera_info YAML.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <sstream>
 
 #include "io/detection.h"
 #include "io/errors.h"
@@ -36,7 +35,8 @@ std::string RosCameraInfo(const CameraIntrinsics& in) {
   const bool rational = d.size() > 5;
   d.resize(rational ? 8 : 5, 0.0);  // ROS knows plumb_bob (5) and rational_polynomial (8)
   o << "distortion_model: " << (rational ? "rational_polynomial" : "plumb_bob") << "\n";
-  o << "distortion_coefficients: {rows: 1, cols: " << d.size() << ", data: " << list(d.data(), static_cast<int>(d.size())) << "}\n";
+  o << "distortion_coefficients: {rows: 1, cols: " << d.size()
+    << ", data: " << list(d.data(), static_cast<int>(d.size())) << "}\n";
   const double rect[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   const double proj[12] = {in.fx_px, 0, in.cx_px, 0, 0, in.fy_px, in.cy_px, 0, 0, 0, 1, 0};
   o << "rectification_matrix: {rows: 3, cols: 3, data: " << list(rect, 9) << "}\n";
@@ -47,7 +47,9 @@ std::string RosCameraInfo(const CameraIntrinsics& in) {
 }  // namespace
 
 int RunIntrinsics() {
-  for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--images", &FLAGS_images}, {"--target", &FLAGS_target}, {"--out", &FLAGS_out}})
+  for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--images", &FLAGS_images},
+                                    {"--target", &FLAGS_target},
+                                    {"--out", &FLAGS_out}})
     if (value->empty()) {
       std::cerr << "error: " << flag << ": missing (see cellcal intrinsics --help)\n";
       return kExitBadInput;
@@ -76,7 +78,8 @@ int RunIntrinsics() {
     }
     if (width == 0) width = w, height = h;
     if (w != width || h != height) {
-      std::cerr << "error: " << path << ": image size " << w << "x" << h << " differs from the first image's " << width << "x" << height << "\n";
+      std::cerr << "error: " << path << ": image size " << w << "x" << h << " differs from the first image's "
+                << width << "x" << height << "\n";
       return kExitBadInput;
     }
     views.push_back({path, det->ids, det->pixels});
@@ -86,16 +89,18 @@ int RunIntrinsics() {
   try {
     r = CalibrateIntrinsics(views, target, width, height, opt);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "cannot calibrate from " << FLAGS_images << ": " << e.what() << " (" << views.size() << " of " << images.size()
-              << " images usable)\n";
+    std::cerr << "cannot calibrate from " << FLAGS_images << ": " << e.what() << " (" << views.size()
+              << " of " << images.size() << " images usable)\n";
     return kExitUnsolvable;
   }
   std::vector<std::string> dropped;
   if (FLAGS_drop_outliers && !r.outlier_images.empty()) {
     std::vector<CalibrationView> kept;
     for (const CalibrationView& v : views)
-      if (std::find(r.outlier_images.begin(), r.outlier_images.end(), v.name) == r.outlier_images.end()) kept.push_back(v);
-      else dropped.push_back(v.name);
+      if (std::find(r.outlier_images.begin(), r.outlier_images.end(), v.name) == r.outlier_images.end())
+        kept.push_back(v);
+      else
+        dropped.push_back(v.name);
     try {
       r = CalibrateIntrinsics(kept, target, width, height, opt);
     } catch (const std::invalid_argument& e) {
@@ -110,26 +115,34 @@ int RunIntrinsics() {
     cv::FileStorage fs(tmp, cv::FileStorage::WRITE);
     if (!fs.isOpened()) throw InputError(FLAGS_out, 0, "", "cannot write the file");
     fs << "image_width" << width << "image_height" << height;
-    fs << "camera_matrix" << cv::Mat(cv::Matx33d(r.intrinsics.fx_px, 0, r.intrinsics.cx_px, 0, r.intrinsics.fy_px, r.intrinsics.cy_px, 0, 0, 1));
+    fs << "camera_matrix"
+       << cv::Mat(cv::Matx33d(r.intrinsics.fx_px, 0, r.intrinsics.cx_px, 0, r.intrinsics.fy_px,
+                              r.intrinsics.cy_px, 0, 0, 1));
     fs << "distortion_coefficients" << cv::Mat(r.intrinsics.distortion).reshape(1, 1);
     fs << "avg_reprojection_error" << r.rms_px << "sigma0" << r.sigma0;
-    fs << "parameters" << "[";
+    fs << "parameters"
+       << "[";
     for (const auto& n : r.names) fs << n;
-    fs << "]" << "parameter_sigmas" << cv::Mat(r.sigma).reshape(1, 1);
+    fs << "]"
+       << "parameter_sigmas" << cv::Mat(r.sigma).reshape(1, 1);
     fs << "parameter_sigmas_opencv_convention" << cv::Mat(r.sigma_opencv_convention).reshape(1, 1);
     fs << "nframes" << static_cast<int>(views.size());
   }
   std::filesystem::rename(tmp, FLAGS_out);
-  const std::string ros = !FLAGS_ros_out.empty() ? FLAGS_ros_out
-                                                 : (std::filesystem::path(FLAGS_out).replace_extension("").string() + "_camera_info.yaml");
+  const std::string ros =
+      !FLAGS_ros_out.empty()
+          ? FLAGS_ros_out
+          : (std::filesystem::path(FLAGS_out).replace_extension("").string() + "_camera_info.yaml");
   WriteFileAtomically(ros, RosCameraInfo(r.intrinsics));
   if (FLAGS_json) {
     nlohmann::json j;
-    j["fx_px"] = r.intrinsics.fx_px, j["fy_px"] = r.intrinsics.fy_px, j["cx_px"] = r.intrinsics.cx_px, j["cy_px"] = r.intrinsics.cy_px;
+    j["fx_px"] = r.intrinsics.fx_px, j["fy_px"] = r.intrinsics.fy_px, j["cx_px"] = r.intrinsics.cx_px,
+    j["cy_px"] = r.intrinsics.cy_px;
     j["distortion"] = r.intrinsics.distortion;
     j["rms_px"] = r.rms_px, j["opencv_rms_px"] = r.opencv_rms_px, j["sigma0"] = r.sigma0;
     for (size_t i = 0; i < r.names.size(); ++i) j["sigma"][r.names[i]] = r.sigma[i];
-    for (size_t i = 0; i < r.names.size(); ++i) j["sigma_opencv_convention"][r.names[i]] = r.sigma_opencv_convention[i];
+    for (size_t i = 0; i < r.names.size(); ++i)
+      j["sigma_opencv_convention"][r.names[i]] = r.sigma_opencv_convention[i];
     for (const auto& [name, rms] : r.per_image_rms_px) j["per_image_rms_px"][name] = rms;
     j["outlier_images"] = r.outlier_images;
     j["failed_images"] = failed;
@@ -137,14 +150,19 @@ int RunIntrinsics() {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::printf("calibrated from %zu of %zu images (%zu skipped): RMS %.4f px per axis (OpenCV calibrateCamera %.4f px), sigma0 %.3f\n",
-              views.size(), images.size(), failed.size(), r.rms_px, r.opencv_rms_px, r.sigma0);
-  std::printf("  fx %.4f +- %.4f px   fy %.4f +- %.4f px\n  cx %.4f +- %.4f px   cy %.4f +- %.4f px\n  distortion", r.intrinsics.fx_px,
-              r.Sigma("fx"), r.intrinsics.fy_px, r.Sigma("fy"), r.intrinsics.cx_px, r.Sigma("cx"), r.intrinsics.cy_px, r.Sigma("cy"));
+  std::printf(
+      "calibrated from %zu of %zu images (%zu skipped): RMS %.4f px per axis (OpenCV calibrateCamera %.4f "
+      "px), sigma0 %.3f\n",
+      views.size(), images.size(), failed.size(), r.rms_px, r.opencv_rms_px, r.sigma0);
+  std::printf(
+      "  fx %.4f +- %.4f px   fy %.4f +- %.4f px\n  cx %.4f +- %.4f px   cy %.4f +- %.4f px\n  distortion",
+      r.intrinsics.fx_px, r.Sigma("fx"), r.intrinsics.fy_px, r.Sigma("fy"), r.intrinsics.cx_px, r.Sigma("cx"),
+      r.intrinsics.cy_px, r.Sigma("cy"));
   for (double d : r.intrinsics.distortion) std::printf(" %.6f", d);
   std::printf("\n");
   for (const auto& [name, rms] : r.per_image_rms_px) std::printf("  %-60s %.4f px\n", name.c_str(), rms);
-  for (const auto& o : r.outlier_images) std::printf("  outlier image (RMS beyond 3x the median): %s\n", o.c_str());
+  for (const auto& o : r.outlier_images)
+    std::printf("  outlier image (RMS beyond 3x the median): %s\n", o.c_str());
   for (const auto& o : dropped) std::printf("  dropped (--drop_outliers): %s\n", o.c_str());
   std::printf("written: %s (OpenCV FileStorage), %s (ROS camera_info)\n", FLAGS_out.c_str(), ros.c_str());
   return kExitOk;

@@ -1,10 +1,9 @@
-// `cellcal montecarlo --scenario=NAME --trials=N --seed=S [--json]`: the covariance's consistency and efficiency
-// over N simulated replicas, per frame kind (docs/uncertainty.md).
+// `cellcal montecarlo --scenario=NAME --trials=N --seed=S [--json]`: the covariance's consistency and
+// efficiency over N simulated replicas, per frame kind (docs/uncertainty.md).
 #include <cstdio>
 #include <iostream>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "solver/montecarlo.h"
 #include "tools/commands.h"
@@ -24,7 +23,8 @@ int RunMonteCarloCommand() {
   opt.baseline = FLAGS_baseline;
   int method = 0;
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
-  opt.baseline_method = method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
+  opt.baseline_method =
+      method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
   MonteCarloResult r;
   try {
     r = RunMonteCarlo(opt);
@@ -40,21 +40,22 @@ int RunMonteCarloCommand() {
     j["seconds"] = r.seconds;
     j["kinds"] = nlohmann::json::object();
     for (const auto& [k, s] : r.kinds)
-      j["kinds"][k] = {{"samples", s.samples},
-                       {"anees_per_dof", s.anees_per_dof},
-                       {"anees_interval", {s.anees_low, s.anees_high}},
-                       {"rmse_translation_mm", s.rmse_translation_mm},
-                       {"predicted_translation_mm", s.predicted_translation_mm},
-                       {"crlb_translation_mm", s.crlb_translation_mm},
-                       {"rmse_rotation_deg", s.rmse_rotation_deg},
-                       {"predicted_rotation_deg", s.predicted_rotation_deg},
-                       {"crlb_rotation_deg", s.crlb_rotation_deg},
-                       {"rmse_over_predicted_translation", s.rmse_translation_mm / s.predicted_translation_mm},
-                       {"rmse_over_predicted_rotation", s.rmse_rotation_deg / s.predicted_rotation_deg},
-                       {"rmse_over_crlb_translation", s.rmse_translation_mm / s.crlb_translation_mm},
-                       {"rmse_over_crlb_rotation", s.rmse_rotation_deg / s.crlb_rotation_deg},
-                       {"median_translation_mm", s.median_translation_mm},
-                       {"median_rotation_deg", s.median_rotation_deg}};
+      j["kinds"][k] = {
+          {"samples", s.samples},
+          {"anees_per_dof", s.anees_per_dof},
+          {"anees_interval", {s.anees_low, s.anees_high}},
+          {"rmse_translation_mm", s.rmse_translation_mm},
+          {"predicted_translation_mm", s.predicted_translation_mm},
+          {"crlb_translation_mm", s.crlb_translation_mm},
+          {"rmse_rotation_deg", s.rmse_rotation_deg},
+          {"predicted_rotation_deg", s.predicted_rotation_deg},
+          {"crlb_rotation_deg", s.crlb_rotation_deg},
+          {"rmse_over_predicted_translation", s.rmse_translation_mm / s.predicted_translation_mm},
+          {"rmse_over_predicted_rotation", s.rmse_rotation_deg / s.predicted_rotation_deg},
+          {"rmse_over_crlb_translation", s.rmse_translation_mm / s.crlb_translation_mm},
+          {"rmse_over_crlb_rotation", s.rmse_rotation_deg / s.crlb_rotation_deg},
+          {"median_translation_mm", s.median_translation_mm},
+          {"median_rotation_deg", s.median_rotation_deg}};
     if (opt.baseline) {
       j["baseline_failed"] = r.baseline_failed;
       for (const auto& [k, s] : r.kinds) {
@@ -66,7 +67,8 @@ int RunMonteCarloCommand() {
         e["baseline_median_translation_mm"] = s.baseline_median_translation_mm;
         e["baseline_median_rotation_deg"] = s.baseline_median_rotation_deg;
         if (s.samples > 0) {
-          e["ratio_translation"] = s.rmse_translation_mm / s.baseline_rmse_translation_mm;  // joint BA / baseline
+          e["ratio_translation"] =
+              s.rmse_translation_mm / s.baseline_rmse_translation_mm;  // joint BA / baseline
           e["ratio_rotation"] = s.rmse_rotation_deg / s.baseline_rmse_rotation_deg;
         }
       }
@@ -74,25 +76,30 @@ int RunMonteCarloCommand() {
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("%s: %d trials (%d failed), %.1f s\n", r.scenario.c_str(), r.trials, r.failed, r.seconds);
-    std::printf("%-9s %8s %8s %17s %9s %9s %9s %10s %10s %10s\n", "kind", "samples", "ANEES/dof", "95% interval", "RMSE mm", "pred mm",
-                "CRLB mm", "RMSE deg", "pred deg", "CRLB deg");
+    std::printf("%-9s %8s %8s %17s %9s %9s %9s %10s %10s %10s\n", "kind", "samples", "ANEES/dof",
+                "95% interval", "RMSE mm", "pred mm", "CRLB mm", "RMSE deg", "pred deg", "CRLB deg");
     for (const auto& [k, s] : r.kinds)
       if (s.samples > 0)
-        std::printf("%-9s %8ld %8.3f   [%6.3f, %6.3f] %9.4f %9.4f %9.4f %10.5f %10.5f %10.5f\n", k.c_str(), s.samples, s.anees_per_dof, s.anees_low,
-                    s.anees_high, s.rmse_translation_mm, s.predicted_translation_mm, s.crlb_translation_mm, s.rmse_rotation_deg,
+        std::printf("%-9s %8ld %8.3f   [%6.3f, %6.3f] %9.4f %9.4f %9.4f %10.5f %10.5f %10.5f\n", k.c_str(),
+                    s.samples, s.anees_per_dof, s.anees_low, s.anees_high, s.rmse_translation_mm,
+                    s.predicted_translation_mm, s.crlb_translation_mm, s.rmse_rotation_deg,
                     s.predicted_rotation_deg, s.crlb_rotation_deg);
     if (opt.baseline) {
-      std::printf("\nbaseline (%s), %d replicas where it failed outright; RMS (median) error:\n", FLAGS_method.c_str(), r.baseline_failed);
-      std::printf("%-14s %24s %24s %24s %24s\n", "kind", "joint BA mm", "baseline mm", "joint BA deg", "baseline deg");
+      std::printf("\nbaseline (%s), %d replicas where it failed outright; RMS (median) error:\n",
+                  FLAGS_method.c_str(), r.baseline_failed);
+      std::printf("%-14s %24s %24s %24s %24s\n", "kind", "joint BA mm", "baseline mm", "joint BA deg",
+                  "baseline deg");
       for (const auto& [k, s] : r.kinds) {
         if (s.baseline_samples == 0) continue;
         char ba_t[64] = "                       -", ba_r[64] = "                       -";
         if (s.samples > 0) {
-          std::snprintf(ba_t, sizeof(ba_t), "%11.4f (%10.4f)", s.rmse_translation_mm, s.median_translation_mm);
+          std::snprintf(ba_t, sizeof(ba_t), "%11.4f (%10.4f)", s.rmse_translation_mm,
+                        s.median_translation_mm);
           std::snprintf(ba_r, sizeof(ba_r), "%11.5f (%10.5f)", s.rmse_rotation_deg, s.median_rotation_deg);
         }
-        std::printf("%-14s %24s %11.4f (%10.4f) %24s %11.5f (%10.5f)\n", k.c_str(), ba_t, s.baseline_rmse_translation_mm,
-                    s.baseline_median_translation_mm, ba_r, s.baseline_rmse_rotation_deg, s.baseline_median_rotation_deg);
+        std::printf("%-14s %24s %11.4f (%10.4f) %24s %11.5f (%10.5f)\n", k.c_str(), ba_t,
+                    s.baseline_rmse_translation_mm, s.baseline_median_translation_mm, ba_r,
+                    s.baseline_rmse_rotation_deg, s.baseline_median_rotation_deg);
       }
     }
   }

@@ -1,14 +1,13 @@
-// `cellcal render --dataset=DIR`: draws every image of a simulated dataset (each camera at each snapshot, every
-// marker and board at its true pose from truth.yaml, through the lens distortion, with blur and noise) into
-// DIR/images/, writes DIR/images.csv and points cell.yaml's `images` at it, for `cellcal detect`.
+// `cellcal render --dataset=DIR`: draws every image of a simulated dataset (each camera at each snapshot,
+// every marker and board at its true pose from truth.yaml, through the lens distortion, with blur and noise)
+// into DIR/images/, writes DIR/images.csv and points cell.yaml's `images` at it, for `cellcal detect`.
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <thread>
-
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "io/dataset_io.h"
 #include "io/errors.h"
@@ -27,7 +26,8 @@ int RunRender() {
   }
   const Dataset d = ReadDataset(FLAGS_dataset);
   const std::string truth_path = (fs::path(FLAGS_dataset) / "truth.yaml").string();
-  if (!fs::exists(truth_path)) throw InputError(truth_path, 0, "", "missing: rendering needs the true poses of a simulated dataset");
+  if (!fs::exists(truth_path))
+    throw InputError(truth_path, 0, "", "missing: rendering needs the true poses of a simulated dataset");
   const Truth truth = ReadTruth(truth_path);
   RenderOptions opt;
   opt.seed = FLAGS_seed;
@@ -44,7 +44,8 @@ int RunRender() {
                       "images/" + d.cell.cameras[c].name + "_" + std::to_string(d.snapshots[k].id) + ".png"});
   std::atomic<size_t> next{0};
   std::vector<std::thread> pool;
-  const int workers = std::max(1, FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers =
+      std::max(1, FLAGS_threads > 0 ? FLAGS_threads : static_cast<int>(std::thread::hardware_concurrency()));
   std::atomic<bool> failed{false};
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
@@ -58,13 +59,17 @@ int RunRender() {
   for (auto& t : pool) t.join();
   if (failed) throw InputError(dir.string(), 0, "", "cannot write the images");
   std::string manifest = "snapshot,camera,file\n";
-  for (const Job& j : jobs) manifest += std::to_string(d.snapshots[j.snapshot].id) + "," + d.cell.cameras[j.camera].name + "," + j.file + "\n";
+  for (const Job& j : jobs)
+    manifest += std::to_string(d.snapshots[j.snapshot].id) + "," + d.cell.cameras[j.camera].name + "," +
+                j.file + "\n";
   WriteFileAtomically((fs::path(FLAGS_dataset) / "images.csv").string(), manifest);
   const std::string cell_path = (fs::path(FLAGS_dataset) / "cell.yaml").string();
   std::ifstream cell_in(cell_path);
   std::string cell((std::istreambuf_iterator<char>(cell_in)), std::istreambuf_iterator<char>());
-  if (cell.find("\nimages:") == std::string::npos) WriteFileAtomically(cell_path, cell + "images: {manifest: images.csv}\n");
-  std::printf("rendered %zu images into %s (manifest images.csv; cell.yaml images points at it)\n", jobs.size(), dir.string().c_str());
+  if (cell.find("\nimages:") == std::string::npos)
+    WriteFileAtomically(cell_path, cell + "images: {manifest: images.csv}\n");
+  std::printf("rendered %zu images into %s (manifest images.csv; cell.yaml images points at it)\n",
+              jobs.size(), dir.string().c_str());
   return kExitOk;
 }
 

@@ -1,4 +1,5 @@
-// `cellcal simulate --scenario=NAME --seed=N --out=DIR [overrides]`: writes a simulated dataset and truth.yaml.
+// `cellcal simulate --scenario=NAME --seed=N --out=DIR [overrides]`: writes a simulated dataset and
+// truth.yaml.
 #include <iostream>
 #include <stdexcept>
 
@@ -30,10 +31,11 @@ int RunSimulate() {
     return kExitBadInput;
   }
   WriteDataset(FLAGS_out, sim.dataset, &sim.truth);
-  std::cout << "simulated " << FLAGS_scenario << " (seed " << FLAGS_seed << "): " << sim.dataset.cell.cameras.size()
-            << " cameras, " << sim.dataset.cell.targets.size() << " targets, " << sim.dataset.snapshots.size() << " snapshots, "
-            << sim.dataset.observations.size() << " point observations, " << sim.truth.outliers.size() << " outliers -> "
-            << FLAGS_out << "\n";
+  std::cout << "simulated " << FLAGS_scenario << " (seed " << FLAGS_seed
+            << "): " << sim.dataset.cell.cameras.size() << " cameras, " << sim.dataset.cell.targets.size()
+            << " targets, " << sim.dataset.snapshots.size() << " snapshots, "
+            << sim.dataset.observations.size() << " point observations, " << sim.truth.outliers.size()
+            << " outliers -> " << FLAGS_out << "\n";
   return kExitOk;
 }
 

@@ -1,5 +1,6 @@
-// `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess. Writes the result
-// only when Ceres reports a usable solution (else exit 4); an ill-posed problem is refused (exit 3) with reasons.
+// `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess. Writes the
+// result only when Ceres reports a usable solution (else exit 4); an ill-posed problem is refused (exit 3)
+// with reasons.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -18,13 +19,17 @@ namespace cellcal {
 
 int RunSolve() {
   if (FLAGS_dataset.empty() || FLAGS_out.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out") << ": missing (usage: cellcal solve --dataset=DIR --out=FILE)\n";
+    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out")
+              << ": missing (usage: cellcal solve --dataset=DIR --out=FILE)\n";
     return kExitBadInput;
   }
   SolveOptions opt;
-  if (FLAGS_loss == "none") opt.loss = SolveOptions::Loss::kNone;
-  else if (FLAGS_loss == "huber") opt.loss = SolveOptions::Loss::kHuber;
-  else if (FLAGS_loss == "cauchy") opt.loss = SolveOptions::Loss::kCauchy;
+  if (FLAGS_loss == "none")
+    opt.loss = SolveOptions::Loss::kNone;
+  else if (FLAGS_loss == "huber")
+    opt.loss = SolveOptions::Loss::kHuber;
+  else if (FLAGS_loss == "cauchy")
+    opt.loss = SolveOptions::Loss::kCauchy;
   else {
     std::cerr << "error: --loss=" << FLAGS_loss << ": expected none, huber or cauchy\n";
     return kExitBadInput;
@@ -53,7 +58,8 @@ int RunSolve() {
     }
     if (!ok) v.clear();
     if (v.size() != 3) {
-      std::cerr << "error: --point_in_object=" << FLAGS_point_in_object << ": expected three numbers x,y,z in metres\n";
+      std::cerr << "error: --point_in_object=" << FLAGS_point_in_object
+                << ": expected three numbers x,y,z in metres\n";
       return kExitBadInput;
     }
     points_in_object.emplace_back(v[0], v[1], v[2]);
@@ -86,7 +92,8 @@ int RunSolve() {
       if (const BlockCovariance* b = cov.Find(f.name)) f.covariance = b->covariance;
     points = PropagateToPoints(d, r.frames, cov, points_in_object);
   }
-  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr, FLAGS_covariance ? &points : nullptr));
+  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr,
+                                                FLAGS_covariance ? &points : nullptr));
   int cameras = 0, hand_eye = 0, targets = 0, objects = 0;
   for (const Frame& f : r.frames.frames) {
     cameras += f.kind == FrameKind::kCamera;
@@ -94,27 +101,37 @@ int RunSolve() {
     targets += f.kind == FrameKind::kTarget;
     objects += f.kind == FrameKind::kObject;
   }
-  std::printf("solved %s in %.2f s (%d rounds, %d iterations, %s): %ld residuals, %ld parameters\n", FLAGS_dataset.c_str(), r.seconds,
-              r.rounds, r.iterations, r.linear_solver.c_str(), r.num_residuals, r.num_parameters);
-  std::printf("estimated: %d global camera pose(s), %d hand-eye transform(s), %d target offset(s), %d object pose(s), %zu robot pose(s)\n",
-              cameras, hand_eye, targets, objects, r.robot_corrections.size());
+  std::printf("solved %s in %.2f s (%d rounds, %d iterations, %s): %ld residuals, %ld parameters\n",
+              FLAGS_dataset.c_str(), r.seconds, r.rounds, r.iterations, r.linear_solver.c_str(),
+              r.num_residuals, r.num_parameters);
+  std::printf(
+      "estimated: %d global camera pose(s), %d hand-eye transform(s), %d target offset(s), %d object "
+      "pose(s), %zu robot pose(s)\n",
+      cameras, hand_eye, targets, objects, r.robot_corrections.size());
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
   std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the declared noise)", r.sigma0);
   std::printf("\ndropped as outliers: %zu points\n", r.dropped.size());
   if (FLAGS_covariance) {
-    std::printf("uncertainty (1 sigma, largest axis; %s):\n", FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
+    std::printf("uncertainty (1 sigma, largest axis; %s):\n",
+                FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
     for (const BlockCovariance& b : cov.blocks) {
       if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
-      std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(), b.sigma_rotation_deg().maxCoeff());
+      std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
+                  b.sigma_rotation_deg().maxCoeff());
     }
     for (const PointUncertainty& p : points)
       if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
         const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
-        std::printf("  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes (%.3f, %.3f, %.3f) mm\n",
-                    p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(), e.y(), e.z());
+        std::printf(
+            "  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes "
+            "(%.3f, %.3f, %.3f) mm\n",
+            p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(),
+            e.y(), e.z());
       }
-    if (!cov.strong.empty()) std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n", cov.strong.size());
+    if (!cov.strong.empty())
+      std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n",
+                  cov.strong.size());
   }
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;

@@ -1,6 +1,5 @@
 // `cellcal validate --dataset=DIR [--json]`: reads a dataset, prints what it holds, or the errors (exit 2).
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "io/dataset_io.h"
@@ -13,15 +12,18 @@ namespace cellcal {
 
 int RunValidate() {
   if (FLAGS_dataset.empty()) {
-    std::cerr << "error: --dataset: missing (expected the dataset directory, e.g. --dataset=datasets/paper_cell)\n";
+    std::cerr
+        << "error: --dataset: missing (expected the dataset directory, e.g. --dataset=datasets/paper_cell)\n";
     return kExitBadInput;
   }
   std::vector<std::string> errors;
   try {
     const Dataset d = ReadDataset(FLAGS_dataset);
     const DatasetSummary s = Summarize(d);
-    if (FLAGS_json) std::cout << s.json.dump(2) << "\n";
-    else std::cout << s.text;
+    if (FLAGS_json)
+      std::cout << s.json.dump(2) << "\n";
+    else
+      std::cout << s.text;
     return kExitOk;
   } catch (const InputErrors& e) {
     errors = e.messages();

@@ -1,10 +1,10 @@
-// The `cellcal` binary: one executable with subcommands (`cellcal <command> --flags`). It checks that every flag
-// given belongs to the command, answers --help per command, and maps exceptions to exit codes.
+// The `cellcal` binary: one executable with subcommands (`cellcal <command> --flags`). It checks that every
+// flag given belongs to the command, answers --help per command, and maps exceptions to exit codes.
+#include <yaml-cpp/exceptions.h>
+
 #include <cstring>
 #include <iostream>
 #include <set>
-
-#include <yaml-cpp/exceptions.h>
 
 #include "io/errors.h"
 #include "tools/commands.h"
@@ -12,40 +12,75 @@
 
 DEFINE_string(dataset, "", "dataset directory (holding cell.yaml)");
 DEFINE_bool(json, false, "print JSON for scripts instead of text");
-DEFINE_string(scenario, "paper_cell", "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_object, large_cell");
+DEFINE_string(scenario,
+              "paper_cell",
+              "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_object, large_cell");
 DEFINE_uint64(seed, 1, "random seed; the same seed gives the same bytes");
 DEFINE_string(out, "", "output directory");
 // The overrides' defaults are placeholders: a scenario's own values apply unless a flag is given.
-DEFINE_double(pixel_noise, 0, "every camera's pixel noise, px, 1-sigma per axis; 0 = noise-free pixels (if not given: each camera's own, 1.0 global / 0.3 arm / 0.5 others)");
+DEFINE_double(pixel_noise,
+              0,
+              "every camera's pixel noise, px, 1-sigma per axis; 0 = noise-free pixels (if not given: each "
+              "camera's own, 1.0 global / 0.3 arm / 0.5 others)");
 DEFINE_double(robot_noise_mm, 0, "robot translation noise, mm, 1-sigma per axis (if not given: 0.1)");
 DEFINE_double(robot_noise_deg, 0, "robot rotation noise, degrees, 1-sigma per axis (if not given: 0.01)");
-DEFINE_double(marker_noise_mm, 0, "marker placement error around CAD, mm, 1-sigma per axis (if not given: 0.5)");
-DEFINE_double(marker_noise_deg, 0, "marker placement error around CAD, degrees, 1-sigma per axis (if not given: 0.3)");
-DEFINE_double(outliers, 0, "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
-DEFINE_int32(snapshots, 0, "number of robot snapshots or board frames; per session for multi_object (if not given: the scenario's own)");
+DEFINE_double(marker_noise_mm,
+              0,
+              "marker placement error around CAD, mm, 1-sigma per axis (if not given: 0.5)");
+DEFINE_double(marker_noise_deg,
+              0,
+              "marker placement error around CAD, degrees, 1-sigma per axis (if not given: 0.3)");
+DEFINE_double(outliers,
+              0,
+              "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
+DEFINE_int32(snapshots,
+             0,
+             "number of robot snapshots or board frames; per session for multi_object (if not given: the "
+             "scenario's own)");
 
 DEFINE_string(loss, "none", "robust loss on each point: none, huber or cauchy");
 DEFINE_double(loss_scale_px, 1.0, "robust loss scale, px");
-DEFINE_double(outlier_sigma, 5.0, "after convergence drop points whose reprojection error exceeds this many sigmas and solve again; 0 keeps all");
+DEFINE_double(outlier_sigma,
+              5.0,
+              "after convergence drop points whose reprojection error exceeds this many sigmas and solve "
+              "again; 0 keeps all");
 DEFINE_int32(max_iterations, 200, "Ceres iterations per solve");
 DEFINE_int32(threads, 0, "threads (0 = all cores)");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
-DEFINE_bool(refine_intrinsics, false, "refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma in cell.yaml");
-DEFINE_bool(noise_known, false, "scale the covariance by the declared noise instead of the a-posteriori variance factor s0^2");
+DEFINE_bool(refine_intrinsics,
+            false,
+            "refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma in cell.yaml");
+DEFINE_bool(noise_known,
+            false,
+            "scale the covariance by the declared noise instead of the a-posteriori variance factor s0^2");
 DEFINE_bool(covariance, true, "compute the covariance of every estimated frame and propagate it to points");
-DEFINE_string(point_in_object, "", "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and uncertainty are reported");
+DEFINE_string(point_in_object,
+              "",
+              "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and "
+              "uncertainty are reported");
 DEFINE_int32(trials, 200, "number of simulated replicas");
-DEFINE_string(method, "per_marker", "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object in an image)");
+DEFINE_string(method,
+              "per_marker",
+              "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object "
+              "in an image)");
 DEFINE_string(images, "", "a directory of images, or a glob pattern (quote it)");
 DEFINE_string(annotate, "", "also write a copy of every image with its detections drawn into this directory");
-DEFINE_string(pattern, "", "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. poses/pose_{snapshot}.yaml)");
-DEFINE_string(target, "", "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
+DEFINE_string(pattern,
+              "",
+              "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. "
+              "poses/pose_{snapshot}.yaml)");
+DEFINE_string(
+    target,
+    "",
+    "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
 DEFINE_string(ros_out, "", "ROS camera_info YAML to write as well (default: OUT with _camera_info.yaml)");
 DEFINE_int32(distortion, 5, "number of distortion coefficients: 4, 5, 8, 12 or 14 (cv::projectPoints order)");
 DEFINE_bool(fix_aspect_ratio, false, "hold fx / fy (OpenCV CALIB_FIX_ASPECT_RATIO)");
 DEFINE_bool(fix_principal_point, false, "hold cx, cy at the image centre");
 DEFINE_bool(zero_tangent, false, "hold the tangential distortion p1, p2 at 0");
-DEFINE_bool(drop_outliers, false, "drop the images that stand out (RMS beyond 3x the median) and calibrate again");
+DEFINE_bool(drop_outliers,
+            false,
+            "drop the images that stand out (RMS beyond 3x the median) and calibrate again");
 DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
@@ -53,8 +88,10 @@ DEFINE_string(result, "", "result file written by cellcal solve");
 namespace cellcal {
 
 bool ParseBaselineMethodFlag(int* method) {
-  if (FLAGS_method == "per_marker") *method = 0;
-  else if (FLAGS_method == "per_image") *method = 1;
+  if (FLAGS_method == "per_marker")
+    *method = 0;
+  else if (FLAGS_method == "per_image")
+    *method = 1;
   else {
     std::cerr << "error: --method=" << FLAGS_method << ": expected per_marker or per_image\n";
     return false;
@@ -66,49 +103,82 @@ namespace {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
-      {"validate", "read a dataset, check everything, print what it holds",
-       "cellcal validate --dataset=DIR [--json]", {"dataset", "json"}, RunValidate},
-      {"simulate", "write a simulated dataset with ground truth (truth.yaml)",
+      {"validate",
+       "read a dataset, check everything, print what it holds",
+       "cellcal validate --dataset=DIR [--json]",
+       {"dataset", "json"},
+       RunValidate},
+      {"simulate",
+       "write a simulated dataset with ground truth (truth.yaml)",
        "cellcal simulate --out=DIR [--scenario=NAME] [--seed=N] [--pixel_noise=PX] [--robot_noise_mm=MM]\n"
-       "                 [--robot_noise_deg=DEG] [--marker_noise_mm=MM] [--marker_noise_deg=DEG] [--outliers=FRACTION]\n"
+       "                 [--robot_noise_deg=DEG] [--marker_noise_mm=MM] [--marker_noise_deg=DEG] "
+       "[--outliers=FRACTION]\n"
        "                 [--snapshots=N]",
-       {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm", "marker_noise_deg",
-        "outliers", "snapshots"},
+       {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm",
+        "marker_noise_deg", "outliers", "snapshots"},
        RunSimulate},
-      {"solve", "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
-       "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] [--outlier_sigma=K]\n"
-       "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--noise_known] [--nocovariance]\n"
+      {"solve",
+       "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
+       "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] "
+       "[--outlier_sigma=K]\n"
+       "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--noise_known] "
+       "[--nocovariance]\n"
        "              [--point_in_object=X,Y,Z] [--quiet]",
-       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads", "refine_intrinsics", "noise_known",
-        "covariance", "point_in_object", "quiet"},
+       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads",
+        "refine_intrinsics", "noise_known", "covariance", "point_in_object", "quiet"},
        RunSolve},
-      {"compare", "translation and rotation error of every frame of a result against truth",
-       "cellcal compare --truth=FILE --result=FILE [--json]", {"truth", "result", "json"}, RunCompare},
-      {"import-poses", "robot poses from one file per snapshot (OpenCV-style matrix YAML) into the dataset's snapshots.csv",
-       "cellcal import-poses --dataset=DIR --pattern=FILES_WITH_{snapshot}", {"dataset", "pattern"}, RunImportPoses},
-      {"render", "draw every image of a simulated dataset (targets at their true poses, lens distortion, blur, noise)",
-       "cellcal render --dataset=DIR [--seed=N] [--threads=N]", {"dataset", "seed", "threads"}, RunRender},
-      {"detect", "find every configured target in the dataset's images and write its observations file",
-       "cellcal detect --dataset=DIR [--annotate=DIR] [--threads=N] [--quiet]", {"dataset", "annotate", "threads", "quiet"}, RunDetect},
-      {"intrinsics", "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
-       "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] [--fix_aspect_ratio]\n"
+      {"compare",
+       "translation and rotation error of every frame of a result against truth",
+       "cellcal compare --truth=FILE --result=FILE [--json]",
+       {"truth", "result", "json"},
+       RunCompare},
+      {"import-poses",
+       "robot poses from one file per snapshot (OpenCV-style matrix YAML) into the dataset's snapshots.csv",
+       "cellcal import-poses --dataset=DIR --pattern=FILES_WITH_{snapshot}",
+       {"dataset", "pattern"},
+       RunImportPoses},
+      {"render",
+       "draw every image of a simulated dataset (targets at their true poses, lens distortion, blur, noise)",
+       "cellcal render --dataset=DIR [--seed=N] [--threads=N]",
+       {"dataset", "seed", "threads"},
+       RunRender},
+      {"detect",
+       "find every configured target in the dataset's images and write its observations file",
+       "cellcal detect --dataset=DIR [--annotate=DIR] [--threads=N] [--quiet]",
+       {"dataset", "annotate", "threads", "quiet"},
+       RunDetect},
+      {"intrinsics",
+       "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
+       "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] "
+       "[--fix_aspect_ratio]\n"
        "                   [--fix_principal_point] [--zero_tangent] [--drop_outliers] [--json]",
-       {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point", "zero_tangent", "drop_outliers", "json"},
+       {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point",
+        "zero_tangent", "drop_outliers", "json"},
        RunIntrinsics},
-      {"baseline", "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",
-       "cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]", {"dataset", "out", "method"}, RunBaselineCommand},
-      {"montecarlo", "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
-       "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--baseline] [--method=per_marker|per_image]\n"
+      {"baseline",
+       "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",
+       "cellcal baseline --dataset=DIR --out=FILE [--method=per_marker|per_image]",
+       {"dataset", "out", "method"},
+       RunBaselineCommand},
+      {"montecarlo",
+       "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
+       "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--baseline] "
+       "[--method=per_marker|per_image]\n"
        "                   [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet]",
-       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "snapshots", "threads", "quiet"}, RunMonteCarloCommand},
+       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "snapshots", "threads",
+        "quiet"},
+       RunMonteCarloCommand},
   };
   return commands;
 }
 
 void PrintMainHelp(std::ostream& o) {
-  o << "cellcal: joint bundle adjustment for robot work cells\n\nusage: cellcal <command> [--flags]\n\ncommands:\n";
-  for (const Command& c : Commands()) o << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
-  o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad input,\n"
+  o << "cellcal: joint bundle adjustment for robot work cells\n\nusage: cellcal <command> "
+       "[--flags]\n\ncommands:\n";
+  for (const Command& c : Commands())
+    o << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
+  o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad "
+       "input,\n"
        "3 a problem that cannot be solved as posed, 4 no usable solution.\n";
 }
 
@@ -117,8 +187,9 @@ void PrintCommandHelp(const Command& c) {
   for (const std::string& f : c.flags) {
     gflags::CommandLineFlagInfo info;
     gflags::GetCommandLineFlagInfo(f.c_str(), &info);
-    std::cout << "  --" << f << " (" << info.type << ", default " << (info.default_value.empty() ? "\"\"" : info.default_value)
-              << ")\n      " << info.description << "\n";
+    std::cout << "  --" << f << " (" << info.type << ", default "
+              << (info.default_value.empty() ? "\"\"" : info.default_value) << ")\n      " << info.description
+              << "\n";
   }
 }
 
@@ -127,7 +198,8 @@ void PrintCommandHelp(const Command& c) {
 
 int main(int argc, char** argv) {
   using namespace cellcal;
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
     PrintMainHelp(std::cout);
     return argc < 2 ? kExitBadInput : kExitOk;
   }
@@ -139,8 +211,8 @@ int main(int argc, char** argv) {
     PrintMainHelp(std::cerr);
     return kExitBadInput;
   }
-  // Flags are parsed here rather than by gflags' parser, so that an unknown flag, a flag of another command or
-  // a value that does not parse is bad input (exit 2) with a message, not an exit(1) from inside gflags.
+  // Flags are parsed here rather than by gflags' parser, so that an unknown flag, a flag of another command
+  // or a value that does not parse is bad input (exit 2) with a message, not an exit(1) from inside gflags.
   const std::set<std::string> allowed(command->flags.begin(), command->flags.end());
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -149,7 +221,8 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (arg.rfind("-", 0) != 0) {
-      std::cerr << "cellcal " << command->name << ": unexpected argument '" << arg << "' (flags are --name=value)\n";
+      std::cerr << "cellcal " << command->name << ": unexpected argument '" << arg
+                << "' (flags are --name=value)\n";
       return kExitBadInput;
     }
     std::string name = arg.substr(arg.rfind("--", 0) == 0 ? 2 : 1);
@@ -157,24 +230,28 @@ int main(int argc, char** argv) {
     std::string value = eq == std::string::npos ? "" : name.substr(eq + 1);
     name = name.substr(0, eq);
     gflags::CommandLineFlagInfo info;
-    if (!allowed.count(name) && name.rfind("no", 0) == 0 && allowed.count(name.substr(2)) && eq == std::string::npos &&
-        gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) && info.type == "bool") {
+    if (!allowed.count(name) && name.rfind("no", 0) == 0 && allowed.count(name.substr(2)) &&
+        eq == std::string::npos && gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
+        info.type == "bool") {
       name = name.substr(2);
       value = "false";
     } else if (!allowed.count(name)) {
-      std::cerr << "cellcal " << command->name << ": unknown flag --" << name << " (see cellcal " << command->name << " --help)\n";
+      std::cerr << "cellcal " << command->name << ": unknown flag --" << name << " (see cellcal "
+                << command->name << " --help)\n";
       return kExitBadInput;
     } else if (eq == std::string::npos) {
       gflags::GetCommandLineFlagInfo(name.c_str(), &info);
       if (info.type != "bool") {
-        std::cerr << "cellcal " << command->name << ": --" << name << " needs a value (--" << name << "=...)\n";
+        std::cerr << "cellcal " << command->name << ": --" << name << " needs a value (--" << name
+                  << "=...)\n";
         return kExitBadInput;
       }
       value = "true";
     }
     if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
       gflags::GetCommandLineFlagInfo(name.c_str(), &info);
-      std::cerr << "cellcal " << command->name << ": --" << name << "=" << value << ": expected a value of type " << info.type << "\n";
+      std::cerr << "cellcal " << command->name << ": --" << name << "=" << value
+                << ": expected a value of type " << info.type << "\n";
       return kExitBadInput;
     }
   }
