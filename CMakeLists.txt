@@ -1,5 +1,6 @@
 # cellcal: joint bundle adjustment for robot work cells. One library per source folder, dependencies in one
-# direction: problems <- solver <- io <- tools. Everything comes from Debian packages; nothing is downloaded.
+# direction: problems <- solver <- io <- tools, and problems <- detect <- tools (docs/architecture.md).
+# Everything comes from Debian packages; nothing is downloaded.
 cmake_minimum_required(VERSION 3.18)
 project(cellcal VERSION 0.1.0 LANGUAGES CXX)
 
@@ -19,10 +20,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Werror)
 
 add_subdirectory(problems)
 add_subdirectory(solver)
+add_subdirectory(detect)
 add_subdirectory(io)
 add_subdirectory(tools)
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 
-#include "io/errors.h"
 #include "io/yaml_field.h"
+#include "problems/errors.h"
 
 namespace cellcal {
 namespace {

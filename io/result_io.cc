@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/dataset_io.h"
-#include "io/errors.h"
+#include "io/frame_file.h"
 #include "io/text_format.h"
+#include "problems/errors.h"
 
 namespace cellcal {
 namespace {
@@ -47,7 +47,9 @@ std::string ResultYamlText(const SolveResult& r,
     << "  parameters: " << r.num_parameters << "\n"
     << "  linear_solver: " << r.linear_solver << "\n";
   o << "intrinsics:\n  refined: " << (r.intrinsics_refined ? "true" : "false") << "\n  cameras:\n";
-  for (const auto& [name, in] : r.intrinsics) {
+  for (size_t c = 0; c < r.intrinsics.size(); ++c) {
+    const std::string& name = r.problem->cell().cameras[c].name;
+    const CameraIntrinsics& in = r.intrinsics[c];
     o << "    " << name << ": {width_px: " << in.width_px << ", height_px: " << in.height_px
       << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
       << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px) << ", distortion: [";
@@ -64,8 +66,8 @@ std::string ResultYamlText(const SolveResult& r,
   for (const auto& c : r.robot_corrections)
     o << "  - {snapshot: " << c.snapshot_id << ", translation_mm: " << FormatDouble(c.translation_mm)
       << ", rotation_deg: " << FormatDouble(c.rotation_deg) << "}\n";
-  o << "dropped:" << (r.dropped.empty() ? " []" : "") << "\n";
-  for (const auto& d : r.dropped)
+  o << "dropped:" << (r.dropped_observations.empty() ? " []" : "") << "\n";
+  for (const auto& d : r.dropped_observations)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
   if (cov) {
@@ -90,23 +92,6 @@ std::string ResultYamlText(const SolveResult& r,
     }
   }
   return text + o.str();
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".partial-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path, 0, "", "cannot write the file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, "", "cannot write the file");
-  }
 }
 
 }  // namespace cellcal

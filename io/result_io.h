@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "io/atomic_file.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 
@@ -16,8 +17,5 @@ std::string ResultYamlText(const SolveResult& result,
                            const std::string& dataset_dir,
                            const CovarianceReport* covariance,
                            const std::vector<PointUncertainty>* points);
-
-// Writes `text` to `path` through a temporary file and a rename: the file appears whole or not at all.
-void WriteFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace cellcal

@@ -7,34 +7,29 @@
 
 namespace cellcal {
 
-DatasetSummary Summarize(const Dataset& d) {
+DatasetSummary Summarize(const CellProblem& problem) {
+  const Dataset& d = problem.dataset();
   const Cell& c = d.cell;
   std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0),
       per_session(c.sessions.size(), 0);
-  std::vector<std::set<int>> images_per_camera(c.cameras.size());
-  // (camera, target, session) -> snapshots in which a fixed camera saw a static target.
-  std::map<std::tuple<int, int, int>, std::set<int>> static_views;
+  std::vector<long> images_per_camera(c.cameras.size(), 0);
+  for (const Image& image : problem.images()) ++images_per_camera[image.camera];
   for (const Observation& o : d.observations) {
     ++per_camera[o.camera];
     ++per_target[o.target];
-    const int session = d.snapshots[o.snapshot].session;
-    ++per_session[session];
-    images_per_camera[o.camera].insert(o.snapshot);
-    if (c.cameras[o.camera].mount.kind == MountKind::kWorld && c.targets[o.target].mount.IsStatic())
-      static_views[{o.camera, o.target, session}].insert(o.snapshot);
+    ++per_session[d.snapshots[o.snapshot].session];
   }
   std::vector<std::string> warnings;
   for (size_t i = 0; i < c.cameras.size(); ++i)
     if (per_camera[i] == 0) warnings.push_back("camera '" + c.cameras[i].name + "' has no observations");
   for (size_t i = 0; i < c.targets.size(); ++i)
     if (per_target[i] == 0) warnings.push_back("target '" + c.targets[i].name + "' is never observed");
-  for (const auto& [key, snaps] : static_views)
-    if (snaps.size() > 1)
-      warnings.push_back("fixed camera '" + c.cameras[std::get<0>(key)].name + "' sees static target '" +
-                         c.targets[std::get<1>(key)].name + "' in " + std::to_string(snaps.size()) +
-                         " snapshots of session '" + c.sessions[std::get<2>(key)] +
+  for (const StaticScene& scene : problem.static_scenes())
+    if (scene.views.size() > 1)
+      warnings.push_back("fixed camera '" + c.cameras[scene.camera].name + "' sees static target '" +
+                         c.targets[scene.target].name + "' in " + std::to_string(scene.views.size()) +
+                         " snapshots of session '" + c.sessions[scene.session] +
                          "': the same scene, whose corner errors repeat; keep one image per session");
-
   DatasetSummary s;
   nlohmann::json& j = s.json;
   j["valid"] = true;
@@ -50,7 +45,7 @@ DatasetSummary Summarize(const Dataset& d) {
   for (size_t i = 0; i < c.cameras.size(); ++i)
     j["observations_per_camera"][c.cameras[i].name] = {{"mount", c.cameras[i].mount.ToString()},
                                                        {"points", per_camera[i]},
-                                                       {"images", images_per_camera[i].size()}};
+                                                       {"images", images_per_camera[i]}};
   for (size_t i = 0; i < c.targets.size(); ++i)
     j["observations_per_target"][c.targets[i].name] = {{"kind", TargetKindName(c.targets[i].geometry.kind)},
                                                        {"mount", c.targets[i].mount.ToString()},
@@ -69,8 +64,8 @@ DatasetSummary Summarize(const Dataset& d) {
   for (size_t i = 0; i < c.cameras.size(); ++i)
     t << "  " << c.cameras[i].name << " (on " << c.cameras[i].mount.ToString() << ", "
       << c.cameras[i].intrinsics.width_px << "x" << c.cameras[i].intrinsics.height_px << " px, noise "
-      << c.cameras[i].pixel_noise_px << " px): " << per_camera[i] << " points in "
-      << images_per_camera[i].size() << " images\n";
+      << c.cameras[i].pixel_noise_px << " px): " << per_camera[i] << " points in " << images_per_camera[i]
+      << " images\n";
   t << "targets:\n";
   for (size_t i = 0; i < c.targets.size(); ++i)
     t << "  " << c.targets[i].name << " (" << TargetKindName(c.targets[i].geometry.kind) << " on "

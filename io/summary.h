@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "problems/cell.h"
+#include "problems/cell_problem.h"
 
 namespace cellcal {
 
@@ -15,6 +15,6 @@ struct DatasetSummary {
   std::string text;  // the same for people
 };
 
-DatasetSummary Summarize(const Dataset& dataset);
+DatasetSummary Summarize(const CellProblem& problem);
 
 }  // namespace cellcal

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/errors.h"
 #include "problems/cell.h"
+#include "problems/errors.h"
 
 namespace cellcal {
 

@@ -17,12 +17,16 @@ std::string Mount::ToString() const {
   return "?";
 }
 
-std::optional<Mount> Mount::Parse(const std::string& text) {
-  if (text == "world") return Mount{MountKind::kWorld, ""};
-  if (text == "flange") return Mount{MountKind::kFlange, ""};
-  if (text.rfind("object/", 0) == 0 && text.size() > 7) return Mount{MountKind::kObject, text.substr(7)};
-  if (text.rfind("board/", 0) == 0 && text.size() > 6) return Mount{MountKind::kBoard, text.substr(6)};
-  return std::nullopt;
+Matrix6d DiagonalPoseCovariance(double sigma_rotation_rad, double sigma_translation_m) {
+  Eigen::Matrix<double, 6, 1> v;
+  v << Eigen::Vector3d::Constant(sigma_rotation_rad * sigma_rotation_rad),
+      Eigen::Vector3d::Constant(sigma_translation_m * sigma_translation_m);
+  return v.asDiagonal();
+}
+
+Matrix6d Robot::NoiseCovariance() const {
+  return noise_covariance ? *noise_covariance
+                          : DiagonalPoseCovariance(noise_rotation_rad, noise_translation_m);
 }
 
 namespace {
@@ -65,13 +69,6 @@ const char* FrameKindName(FrameKind kind) {
   return "?";
 }
 
-std::optional<FrameKind> FrameKindFromName(const std::string& name) {
-  for (FrameKind k : {FrameKind::kCamera, FrameKind::kHandEye, FrameKind::kTarget, FrameKind::kObject,
-                      FrameKind::kFlange, FrameKind::kBoard})
-    if (name == FrameKindName(k)) return k;
-  return std::nullopt;
-}
-
 std::string CameraFrameName(const std::string& camera) { return "camera/" + camera; }
 std::string TargetFrameName(const std::string& target) { return "target/" + target; }
 std::string ObjectFrameName(const std::string& object, const std::string& session) {
@@ -80,21 +77,6 @@ std::string ObjectFrameName(const std::string& object, const std::string& sessio
 std::string FlangeFrameName(int snapshot_id) { return "flange@" + std::to_string(snapshot_id); }
 std::string BoardFrameName(const std::string& board, int snapshot_id) {
   return "board/" + board + "@" + std::to_string(snapshot_id);
-}
-
-std::string MountFrameName(const Mount& m, const Dataset& d, int k) {
-  const Snapshot& s = d.snapshots[k];
-  switch (m.kind) {
-    case MountKind::kWorld:
-      return "";
-    case MountKind::kFlange:
-      return FlangeFrameName(s.id);
-    case MountKind::kObject:
-      return ObjectFrameName(m.name, d.cell.sessions[s.session]);
-    case MountKind::kBoard:
-      return BoardFrameName(m.name, s.id);
-  }
-  return "";
 }
 
 const Frame* FrameSet::Find(const std::string& name) const {

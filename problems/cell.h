@@ -14,13 +14,17 @@
 
 namespace cellcal {
 
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+// Covariance over [rotation (rad), translation (m)] of independent axes with these 1-sigmas.
+Matrix6d DiagonalPoseCovariance(double sigma_rotation_rad, double sigma_translation_m);
+
 // What a camera or a target is rigidly attached to.
 enum class MountKind { kWorld, kFlange, kObject, kBoard };
 struct Mount {
   MountKind kind = MountKind::kWorld;
   std::string name;              // object or board name; empty for world and flange
   std::string ToString() const;  // "world", "flange", "object/NAME", "board/NAME"
-  static std::optional<Mount> Parse(const std::string& text);
   bool operator==(const Mount& o) const { return kind == o.kind && name == o.name; }
   // Static within a session (world or object): a fixed camera sees it once per session.
   bool IsStatic() const { return kind == MountKind::kWorld || kind == MountKind::kObject; }
@@ -57,6 +61,10 @@ struct Target {
   OffsetPrior prior = OffsetPrior::kFree;
   double prior_sigma_translation_m = 0;  // kPrior: 1-sigma per axis
   double prior_sigma_rotation_rad = 0;   // kPrior: 1-sigma per axis
+  // kPrior: over [rotation (rad), translation (m)] in the target frame.
+  Matrix6d PriorCovariance() const {
+    return DiagonalPoseCovariance(prior_sigma_rotation_rad, prior_sigma_translation_m);
+  }
 };
 
 enum class LengthUnit { kMetre, kMillimetre };
@@ -84,7 +92,12 @@ struct Robot {
   bool present = false;
   double noise_translation_m = 0;  // 1-sigma per axis of the reported flange pose (repeatability)
   double noise_rotation_rad = 0;
-  LengthUnit pose_length_unit = LengthUnit::kMetre;  // how snapshots.csv writes the flange poses
+  // The full covariance of a reported flange pose, over [rotation (rad), translation (m)] in the flange
+  // frame, when declared; it then replaces the per-axis sigmas.
+  std::optional<Matrix6d> noise_covariance;
+  Matrix6d NoiseCovariance() const;
+  bool IsExact() const { return NoiseCovariance().isZero(0); }  // the reported poses are taken as exact
+  LengthUnit pose_length_unit = LengthUnit::kMetre;             // how snapshots.csv writes the flange poses
   RotationConvention pose_rotation;
 };
 
@@ -126,7 +139,6 @@ struct Dataset {
 // ----- Frames shared by truth files and results -----
 enum class FrameKind { kCamera, kHandEye, kTarget, kObject, kFlange, kBoard };
 const char* FrameKindName(FrameKind kind);
-std::optional<FrameKind> FrameKindFromName(const std::string& name);
 
 struct Frame {
   std::string name;  // unique; see the *FrameName helpers
@@ -135,7 +147,7 @@ struct Frame {
   Pose parent_from_frame;
   // Covariance over [rotation (rad), translation (m)], both in the parent frame: pose' = (Exp(theta) R, t +
   // dt) (docs/uncertainty.md). Results carry it; truth files do not.
-  std::optional<Eigen::Matrix<double, 6, 6>> covariance;
+  std::optional<Matrix6d> covariance;
 };
 
 // Frame names: "camera/NAME", "target/NAME", "object/NAME@SESSION", "flange@SNAPSHOT_ID",
@@ -145,10 +157,6 @@ std::string TargetFrameName(const std::string& target);
 std::string ObjectFrameName(const std::string& object, const std::string& session);
 std::string FlangeFrameName(int snapshot_id);
 std::string BoardFrameName(const std::string& board, int snapshot_id);
-
-// The frame a mount stands for at snapshot index k of `d`: "" (world), flange@ID, object/O@SESSION or
-// board/B@ID.
-std::string MountFrameName(const Mount& m, const Dataset& d, int k);
 
 struct FrameSet {
   std::vector<Frame> frames;

@@ -1,19 +1,26 @@
-// The residuals of the joint bundle adjustment, as small functors with a templated operator() (MODEL.md):
+// The residuals of the joint bundle adjustment, as small functors with a templated operator() (MODEL.md),
+// each made into a Ceres cost function by one variadic Create (the AutoDiffCostFunctor base):
 //  - ReprojectionResidual: the points of one target seen in one image, whatever the camera and the target are
 //    mounted on. The camera side is world_from_camera (a global camera) or world_from_flange *
 //    flange_from_camera (the arm camera); the target side is world_from_target, or world_from_mount *
 //    mount_from_target for a target on the flange, an object or a free board. Whitened by the pixel noise.
-//  - PosePriorResidual: log(measured^-1 * estimated) of a pose block, whitened per axis; used for the robot's
-//    reported flange poses and for marker offsets from CAD.
+//  - PosePriorResidual: the error of a pose block against a measurement, whitened by its covariance; used for
+//  the
+//    robot's reported flange poses and for marker offsets from CAD.
+//  - IntrinsicsPriorResidual: an intrinsics block against its nominal value, per parameter.
 // Every pose parameter block is 7 doubles (pose_block.h): quaternion (w, x, y, z), translation (m).
 #pragma once
 
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/rotation.h>
 
+#include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "problems/camera_model.h"
+#include "problems/cell.h"
 #include "problems/pose_block.h"
 
 namespace cellcal {
@@ -22,14 +29,62 @@ namespace cellcal {
 // coefficients of cv::projectPoints; those beyond the camera's model are held at 0 by the manifold.
 constexpr int kIntrinsicsBlockSize = 18;
 
-// kCameraBlocks: 1 (world_from_camera) or 2 (world_from_flange, flange_from_camera).
-// kTargetBlocks: 1 (world_from_target) or 2 (world_from_mount, mount_from_target).
-// kIntrinsics: the intrinsics are a parameter block (last), else constants.
-// Parameter blocks, in order: the camera side, the target side, [intrinsics].
-template <int kCameraBlocks, int kTargetBlocks, bool kIntrinsics = false>
-class ReprojectionResidual {
+// The sizes of a cost function's parameter blocks, as a type.
+template <int... kSizes>
+struct BlockSizes {};
+
+namespace internal {
+template <typename A, typename B>
+struct ConcatSizes;
+template <int... kA, int... kB>
+struct ConcatSizes<BlockSizes<kA...>, BlockSizes<kB...>> {
+  using type = BlockSizes<kA..., kB...>;
+};
+template <int kCount, int kSize>
+struct RepeatSize {
+  using type = typename ConcatSizes<BlockSizes<kSize>, typename RepeatSize<kCount - 1, kSize>::type>::type;
+};
+template <int kSize>
+struct RepeatSize<0, kSize> {
+  using type = BlockSizes<>;
+};
+}  // namespace internal
+
+// The one Create of every residual functor: new Functor(args...) wrapped in Ceres' autodiff cost function.
+// With kNumResiduals = ceres::DYNAMIC the functor says how many residuals it has (num_residuals()).
+template <typename Functor, int kNumResiduals, typename Sizes>
+class AutoDiffCostFunctor;
+template <typename Functor, int kNumResiduals, int... kSizes>
+class AutoDiffCostFunctor<Functor, kNumResiduals, BlockSizes<kSizes...>> {
  public:
-  static constexpr int kNumBlocks = kCameraBlocks + kTargetBlocks + (kIntrinsics ? 1 : 0);
+  static constexpr int kNumBlocks = sizeof...(kSizes);
+  template <typename... Args>
+  static ceres::CostFunction* Create(Args&&... args) {
+    auto* functor = new Functor(std::forward<Args>(args)...);
+    if constexpr (kNumResiduals == ceres::DYNAMIC) {
+      return new ceres::AutoDiffCostFunction<Functor, kNumResiduals, kSizes...>(functor,
+                                                                                functor->num_residuals());
+    } else {
+      return new ceres::AutoDiffCostFunction<Functor, kNumResiduals, kSizes...>(functor);
+    }
+  }
+};
+
+// Parameter blocks, in order: the camera side (1: world_from_camera, or 2: world_from_flange,
+// flange_from_camera), the target side (1: world_from_target, or 2: world_from_mount, mount_from_target),
+// then the intrinsics when they are refined (else constants).
+template <int kCameraBlocks, int kTargetBlocks, bool kIntrinsics>
+using ReprojectionBlockSizes = typename internal::ConcatSizes<
+    typename internal::RepeatSize<kCameraBlocks + kTargetBlocks, kPoseBlockSize>::type,
+    typename internal::RepeatSize<kIntrinsics ? 1 : 0, kIntrinsicsBlockSize>::type>::type;
+
+template <int kCameraBlocks, int kTargetBlocks, bool kIntrinsics>
+class ReprojectionResidual
+    : public AutoDiffCostFunctor<ReprojectionResidual<kCameraBlocks, kTargetBlocks, kIntrinsics>,
+                                 ceres::DYNAMIC,
+                                 ReprojectionBlockSizes<kCameraBlocks, kTargetBlocks, kIntrinsics>> {
+ public:
+  static constexpr int kBlocks = kCameraBlocks + kTargetBlocks + (kIntrinsics ? 1 : 0);
 
   ReprojectionResidual(const CameraIntrinsics& intrinsics,
                        double pixel_sigma,
@@ -43,19 +98,22 @@ class ReprojectionResidual {
 
   int num_residuals() const { return 2 * static_cast<int>(points_.size()); }
 
+  // (block_0, ..., block_{kBlocks-1}, residuals), as Ceres calls it.
+  template <typename... Pointers>
+  bool operator()(Pointers... pointers) const {
+    static_assert(sizeof...(Pointers) == kBlocks + 1, "one pointer per parameter block, then the residuals");
+    using T =
+        std::remove_const_t<std::remove_pointer_t<std::tuple_element_t<kBlocks, std::tuple<Pointers...>>>>;
+    const T* const blocks[] = {pointers...};
+    return Evaluate(blocks, std::get<kBlocks>(std::forward_as_tuple(pointers...)));
+  }
+
+ private:
   template <typename T>
   bool Evaluate(const T* const* blocks, T* residuals) const {
     T world_from_camera[7], world_from_target[7], camera_from_world[7], camera_from_target[7];
-    if (kCameraBlocks == 1) {
-      for (int i = 0; i < 7; ++i) world_from_camera[i] = blocks[0][i];
-    } else {
-      ComposePoses(blocks[0], blocks[1], world_from_camera);
-    }
-    if (kTargetBlocks == 1) {
-      for (int i = 0; i < 7; ++i) world_from_target[i] = blocks[kCameraBlocks][i];
-    } else {
-      ComposePoses(blocks[kCameraBlocks], blocks[kCameraBlocks + 1], world_from_target);
-    }
+    ComposeChain<T, kCameraBlocks>(blocks, world_from_camera);
+    ComposeChain<T, kTargetBlocks>(blocks + kCameraBlocks, world_from_target);
     InvertPose(world_from_camera, camera_from_world);
     ComposePoses(camera_from_world, world_from_target, camera_from_target);
     T fc[4];
@@ -74,8 +132,8 @@ class ReprojectionResidual {
       T pc[3], uv[2];
       TransformPoint(camera_from_target, p, pc);
       if (!ProjectPoint(fc, dist, nd, pc, uv)) {
-        // Behind the camera: a large, smooth penalty keeps the solver away without failing the evaluation.
-        residuals[2 * k] = T(1e3) * (T(1) - pc[2]);
+        // Behind the camera: no information about this point here (as COLMAP does), never a jump in the cost.
+        residuals[2 * k] = T(0);
         residuals[2 * k + 1] = T(0);
         continue;
       }
@@ -85,50 +143,16 @@ class ReprojectionResidual {
     return true;
   }
 
-  template <typename T>
-  bool operator()(const T* a, const T* b, T* r) const {
-    const T* blocks[2] = {a, b};
-    return Evaluate(blocks, r);
-  }
-  template <typename T>
-  bool operator()(const T* a, const T* b, const T* c, T* r) const {
-    const T* blocks[3] = {a, b, c};
-    return Evaluate(blocks, r);
-  }
-  template <typename T>
-  bool operator()(const T* a, const T* b, const T* c, const T* d, T* r) const {
-    const T* blocks[4] = {a, b, c, d};
-    return Evaluate(blocks, r);
-  }
-  template <typename T>
-  bool operator()(const T* a, const T* b, const T* c, const T* d, const T* e, T* r) const {
-    const T* blocks[5] = {a, b, c, d, e};
-    return Evaluate(blocks, r);
-  }
-
-  static ceres::CostFunction* Create(const CameraIntrinsics& intrinsics,
-                                     double pixel_sigma,
-                                     std::vector<Eigen::Vector3d> points,
-                                     std::vector<Eigen::Vector2d> observed) {
-    auto* f = new ReprojectionResidual(intrinsics, pixel_sigma, std::move(points), std::move(observed));
-    const int n = f->num_residuals();
-    constexpr int kI = kIntrinsicsBlockSize;
-    if constexpr (!kIntrinsics && kNumBlocks == 2) {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7>(f, n);
-    } else if constexpr (!kIntrinsics && kNumBlocks == 3) {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7>(f, n);
-    } else if constexpr (!kIntrinsics) {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, 7>(f, n);
-    } else if constexpr (kNumBlocks == 3) {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, kI>(f, n);
-    } else if constexpr (kNumBlocks == 4) {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, kI>(f, n);
+  // out = world_from_x: the single block, or mount * frame.
+  template <typename T, int kChainBlocks>
+  static void ComposeChain(const T* const* chain, T* out) {
+    if constexpr (kChainBlocks == 1) {
+      for (int i = 0; i < kPoseBlockSize; ++i) out[i] = chain[0][i];
     } else {
-      return new ceres::AutoDiffCostFunction<ReprojectionResidual, ceres::DYNAMIC, 7, 7, 7, 7, kI>(f, n);
+      ComposePoses(chain[0], chain[1], out);
     }
   }
 
- private:
   Eigen::Vector4d focal_center_;
   std::vector<double> distortion_;
   double inv_sigma_;
@@ -136,14 +160,30 @@ class ReprojectionResidual {
   std::vector<Eigen::Vector2d> observed_;
 };
 
-// r = [rotation vector of (measured^-1 * pose) / sigma_rotation_rad; its translation / sigma_translation_m].
-// The error is expressed in the frame of the pose's child, as the simulator applies robot and marker noise.
-class PosePriorResidual {
+// The reprojection cost of one target view, for the block counts the view's chains need (1 or 2 each).
+ceres::CostFunction* CreateReprojectionCost(int camera_blocks,
+                                            int target_blocks,
+                                            bool refine_intrinsics,
+                                            const CameraIntrinsics& intrinsics,
+                                            double pixel_sigma,
+                                            std::vector<Eigen::Vector3d> points_in_target,
+                                            std::vector<Eigen::Vector2d> observed_px);
+
+// Rows of the whitening of a pose covariance over [rotation (rad), translation (m)]: one row per component
+// with a positive variance, W^T W = the inverse covariance of those components. Components of variance 0 are
+// exact: the manifold holds them (PoseManifold), no row whitens them.
+using PoseWhitening = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+PoseWhitening WhiteningOf(const Matrix6d& covariance);
+
+// r = W [rotation vector of (measured^-1 * pose); its translation]: the error in the frame of the pose's
+// child, as the simulator applies robot and marker noise.
+class PosePriorResidual
+    : public AutoDiffCostFunctor<PosePriorResidual, ceres::DYNAMIC, BlockSizes<kPoseBlockSize>> {
  public:
-  PosePriorResidual(const Pose& measured, double sigma_translation_m, double sigma_rotation_rad)
-      : measured_inverse_(ToBlock(measured.Inverse())),
-        inv_sigma_t_(1.0 / sigma_translation_m),
-        inv_sigma_r_(1.0 / sigma_rotation_rad) {}
+  PosePriorResidual(const Pose& measured, PoseWhitening whitening)
+      : measured_inverse_(ToBlock(measured.Inverse())), whitening_(std::move(whitening)) {}
+
+  int num_residuals() const { return static_cast<int>(whitening_.rows()); }
 
   template <typename T>
   bool operator()(const T* pose, T* r) const {
@@ -151,30 +191,26 @@ class PosePriorResidual {
     for (int i = 0; i < 7; ++i) m[i] = T(measured_inverse_[i]);
     T delta[7];
     ComposePoses(m, pose, delta);
-    T aa[3];
-    ceres::QuaternionToAngleAxis(delta, aa);
-    for (int i = 0; i < 3; ++i) {
-      r[i] = aa[i] * T(inv_sigma_r_);
-      r[3 + i] = delta[4 + i] * T(inv_sigma_t_);
+    T e[6];
+    ceres::QuaternionToAngleAxis(delta, e);
+    for (int i = 0; i < 3; ++i) e[3 + i] = delta[4 + i];
+    for (int row = 0; row < whitening_.rows(); ++row) {
+      r[row] = T(0);
+      for (int col = 0; col < 6; ++col)
+        if (whitening_(row, col) != 0.0) r[row] += T(whitening_(row, col)) * e[col];
     }
     return true;
   }
 
-  static ceres::CostFunction* Create(const Pose& measured,
-                                     double sigma_translation_m,
-                                     double sigma_rotation_rad) {
-    return new ceres::AutoDiffCostFunction<PosePriorResidual, 6, 7>(
-        new PosePriorResidual(measured, sigma_translation_m, sigma_rotation_rad));
-  }
-
  private:
   PoseBlock measured_inverse_;
-  double inv_sigma_t_, inv_sigma_r_;
+  PoseWhitening whitening_;
 };
 
 // Prior on an intrinsics block: (value - nominal) / sigma for fx, fy, cx, cy and each distortion coefficient
 // of the camera's model (the held-at-zero ones carry no residual).
-class IntrinsicsPriorResidual {
+class IntrinsicsPriorResidual
+    : public AutoDiffCostFunctor<IntrinsicsPriorResidual, ceres::DYNAMIC, BlockSizes<kIntrinsicsBlockSize>> {
  public:
   IntrinsicsPriorResidual(const CameraIntrinsics& nominal,
                           double sigma_focal_px,
@@ -185,6 +221,8 @@ class IntrinsicsPriorResidual {
         sigma_distortion_(std::move(sigma_distortion)),
         sigma_focal_(sigma_focal_px),
         sigma_center_(sigma_center_px) {}
+
+  int num_residuals() const { return 4 + static_cast<int>(distortion_.size()); }
 
   template <typename T>
   bool operator()(const T* in, T* r) const {
@@ -197,40 +235,10 @@ class IntrinsicsPriorResidual {
     return true;
   }
 
-  static ceres::CostFunction* Create(const CameraIntrinsics& nominal,
-                                     double sigma_focal_px,
-                                     double sigma_center_px,
-                                     std::vector<double> sigma_distortion) {
-    auto* f =
-        new IntrinsicsPriorResidual(nominal, sigma_focal_px, sigma_center_px, std::move(sigma_distortion));
-    return new ceres::AutoDiffCostFunction<IntrinsicsPriorResidual, ceres::DYNAMIC, kIntrinsicsBlockSize>(
-        f, 4 + static_cast<int>(nominal.distortion.size()));
-  }
-
  private:
   Eigen::Vector4d nominal_;
   std::vector<double> distortion_, sigma_distortion_;
   double sigma_focal_, sigma_center_;
-};
-
-// Holds fx = ratio * fy on an intrinsics block (OpenCV's CALIB_FIX_ASPECT_RATIO): a stiff residual of 1e-3
-// px, stiff enough to hold the ratio and soft enough to leave the common focal length observable to the
-// eigenvalue test.
-class AspectRatioResidual {
- public:
-  explicit AspectRatioResidual(double ratio) : ratio_(ratio) {}
-  template <typename T>
-  bool operator()(const T* in, T* r) const {
-    r[0] = (in[0] - T(ratio_) * in[1]) * T(1e3);
-    return true;
-  }
-  static ceres::CostFunction* Create(double ratio) {
-    return new ceres::AutoDiffCostFunction<AspectRatioResidual, 1, kIntrinsicsBlockSize>(
-        new AspectRatioResidual(ratio));
-  }
-
- private:
-  double ratio_;
 };
 
 }  // namespace cellcal

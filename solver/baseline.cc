@@ -2,9 +2,8 @@
 #include "solver/baseline.h"
 
 #include <cmath>
-#include <set>
-#include <stdexcept>
 
+#include "problems/errors.h"
 #include "solver/closed_form.h"
 
 namespace cellcal {
@@ -25,104 +24,109 @@ PoseSpread Spread(const std::vector<Pose>& samples, const Pose& mean) {
   return s;
 }
 
-// Pairs of (base_from_gripper, camera_from_target) per key; the key with the most snapshots.
+// Pairs of (base_from_gripper, camera_from_target) for one calibration chain.
+using Chain = std::pair<std::vector<Pose>, std::vector<Pose>>;
+
+// The chain with the most snapshots (the first of equals), and its key.
 template <typename Key>
-const std::pair<std::vector<Pose>, std::vector<Pose>>* LongestChain(
-    const std::map<Key, std::pair<std::vector<Pose>, std::vector<Pose>>>& chains, Key* key) {
-  const std::pair<std::vector<Pose>, std::vector<Pose>>* best = nullptr;
+const Chain* LongestChain(const std::map<Key, Chain>& chains, Key* key) {
+  const Chain* best = nullptr;
   for (const auto& [k, ch] : chains)
     if (!best || ch.first.size() > best->first.size()) best = &ch, *key = k;
   return best;
 }
 
-// Observations of one image, grouped by target: points in the target frame and pixels.
-struct ImageTargets {
-  std::map<int, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_target;
+struct PointsAndPixels {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> pixels;
 };
+
+PointsAndPixels ViewPoints(const CellProblem& cp, const TargetView& v) {
+  PointsAndPixels out;
+  for (int i = v.first; i < v.end; ++i) {
+    out.points.push_back(cp.PointInTarget(i));
+    out.pixels.emplace_back(cp.observations()[i].u_px, cp.observations()[i].v_px);
+  }
+  return out;
+}
 
 }  // namespace
 
-BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
-  const Cell& cell = d.cell;
+BaselineResult RunBaseline(const CellProblem& cp, const BaselineOptions& opt) {
+  const Cell& cell = cp.cell();
   if (!cell.robot.present)
-    throw std::invalid_argument("the averaging baseline needs robot poses (the paper's cell has a robot)");
+    throw UnsolvableError({"the averaging baseline needs robot poses (the paper's cell has a robot)"});
   BaselineResult out;
-  std::vector<std::map<int, Eigen::Vector3d>> points(cell.targets.size());
-  for (size_t t = 0; t < cell.targets.size(); ++t)
-    for (const auto& p : cell.targets[t].geometry.Points()) points[t][p.id] = p.position_m;
-  // Images: (snapshot, camera) -> targets.
-  std::map<std::pair<int, int>, ImageTargets> images;
-  for (const Observation& o : d.observations) {
-    auto& e = images[{o.snapshot, o.camera}].by_target[o.target];
-    e.first.push_back(points[o.target].at(o.point));
-    e.second.emplace_back(o.u_px, o.v_px);
-  }
   auto is_object_marker = [&](int t) {
     return cell.targets[t].mount.kind == MountKind::kObject && cell.targets[t].mount_from_target.has_value();
   };
+  auto world_from_flange = [&](int snapshot) {
+    return *cp.dataset().snapshots[snapshot].measured_world_from_flange;
+  };
   // All markers of each object seen in one image, their corners in the object frame through the CAD offsets.
-  auto by_object_of = [&](const ImageTargets& img) {
-    std::map<std::string, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector2d>>> by_object;
-    for (const auto& [t, pts] : img.by_target) {
-      if (!is_object_marker(t)) continue;
-      auto& e = by_object[cell.targets[t].mount.name];
-      for (size_t i = 0; i < pts.first.size(); ++i)
-        e.first.push_back(*cell.targets[t].mount_from_target * pts.first[i]),
-            e.second.push_back(pts.second[i]);
+  auto by_object_of = [&](const Image& image) {
+    std::map<int, PointsAndPixels> by_object;
+    for (int v = image.first_view; v < image.end_view; ++v) {
+      const TargetView& view = cp.views()[v];
+      if (!is_object_marker(view.target)) continue;
+      const Target& t = cell.targets[view.target];
+      PointsAndPixels& e = by_object[cp.MountIndex(t.mount)];
+      const PointsAndPixels own = ViewPoints(cp, view);
+      for (size_t i = 0; i < own.points.size(); ++i)
+        e.points.push_back(*t.mount_from_target * own.points[i]), e.pixels.push_back(own.pixels[i]);
     }
     return by_object;
   };
   // camera_from_object measurements of one image: per marker, or one PnP over all markers of each object.
-  auto object_poses = [&](const CameraIntrinsics& in, const ImageTargets& img) {
-    std::vector<std::pair<std::string, Pose>> out_poses;  // object name -> camera_from_object
+  auto object_poses = [&](const CameraIntrinsics& in, const Image& image) {
+    std::vector<std::pair<int, Pose>> poses;  // object index -> camera_from_object
     if (opt.method == BaselineOptions::Method::kPerMarker) {
-      for (const auto& [t, pts] : img.by_target) {
-        if (!is_object_marker(t)) continue;
-        const auto sols = SolvePnp(in, pts.first, pts.second);
+      for (int v = image.first_view; v < image.end_view; ++v) {
+        const TargetView& view = cp.views()[v];
+        if (!is_object_marker(view.target)) continue;
+        const PointsAndPixels pts = ViewPoints(cp, view);
+        const auto sols = SolvePnp(in, pts.points, pts.pixels);
         if (sols.empty()) continue;
-        out_poses.emplace_back(cell.targets[t].mount.name,
-                               sols[0].first * cell.targets[t].mount_from_target->Inverse());
+        const Target& t = cell.targets[view.target];
+        poses.emplace_back(cp.MountIndex(t.mount), sols[0].first * t.mount_from_target->Inverse());
       }
     } else {
-      const auto by_object = by_object_of(img);
-      for (const auto& [o, pts] : by_object) {
-        const auto sols = SolvePnp(in, pts.first, pts.second);
-        if (!sols.empty()) out_poses.emplace_back(o, sols[0].first);
+      for (const auto& [o, pts] : by_object_of(image)) {
+        const auto sols = SolvePnp(in, pts.points, pts.pixels);
+        if (!sols.empty()) poses.emplace_back(o, sols[0].first);
       }
     }
-    return out_poses;
+    return poses;
   };
-  std::map<std::string, Pose> camera_pose;  // camera frame -> mount_from_camera
+  std::vector<std::optional<Pose>> camera_pose(cell.cameras.size());  // mount_from_camera
   // 1. Global cameras: eye-to-hand on the tool target (a free target on the flange).
-  for (size_t c = 0; c < cell.cameras.size(); ++c) {
+  for (int c = 0; c < cp.num_cameras(); ++c) {
     const Camera& cam = cell.cameras[c];
+    const FrameInfo& frame = cp.frame(cp.CameraFrame(c));
     if (cam.mount.kind != MountKind::kWorld) continue;
     if (cam.fixed) {
-      camera_pose[CameraFrameName(cam.name)] = *cam.mount_from_camera;
+      camera_pose[c] = *cam.mount_from_camera;
       continue;
     }
-    std::map<int, std::pair<std::vector<Pose>, std::vector<Pose>>>
-        chains;  // tool target -> (flange_from_world, camera_from_tool)
-    for (const auto& [key, img] : images) {
-      if (key.second != static_cast<int>(c)) continue;
-      for (const auto& [t, pts] : img.by_target) {
-        if (cell.targets[t].mount.kind != MountKind::kFlange) continue;
-        const auto sols = SolvePnp(cam.intrinsics, pts.first, pts.second);
-        if (sols.empty()) continue;
-        chains[t].first.push_back(d.snapshots[key.first].measured_world_from_flange->Inverse());
-        chains[t].second.push_back(sols[0].first);
-      }
+    std::map<int, Chain> chains;  // tool target -> (flange_from_world, camera_from_tool)
+    for (const TargetView& view : cp.views()) {
+      const Image& image = cp.images()[view.image];
+      if (image.camera != c || cell.targets[view.target].mount.kind != MountKind::kFlange) continue;
+      const PointsAndPixels pts = ViewPoints(cp, view);
+      const auto sols = SolvePnp(cam.intrinsics, pts.points, pts.pixels);
+      if (sols.empty()) continue;
+      chains[view.target].first.push_back(world_from_flange(image.snapshot).Inverse());
+      chains[view.target].second.push_back(sols[0].first);
     }
     int best_t = -1;
-    const auto* best = LongestChain(chains, &best_t);
+    const Chain* best = LongestChain(chains, &best_t);
     Pose x;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
-      out.notes.push_back("camera/" + cam.name +
-                          ": fewer than 3 views of the tool target, no eye-to-hand calibration");
+      out.notes.push_back(frame.name + ": fewer than 3 views of the tool target, no eye-to-hand calibration");
       continue;
     }
-    camera_pose[CameraFrameName(cam.name)] = x;
-    out.frames.frames.push_back({CameraFrameName(cam.name), FrameKind::kCamera, "world", x, std::nullopt});
+    camera_pose[c] = x;
+    out.frames.frames.push_back({frame.name, FrameKind::kCamera, "world", x, std::nullopt});
     // The tool target's offset, averaged: flange_from_world * world_from_camera * camera_from_tool.
     const std::string tf = TargetFrameName(cell.targets[best_t].name);
     if (!out.frames.Find(tf)) {
@@ -134,44 +138,43 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
     }
   }
   // 2. Arm cameras: hand-eye by calibrateHandEye on the object (per image PnP of its markers), per session.
-  for (size_t c = 0; c < cell.cameras.size(); ++c) {
+  for (int c = 0; c < cp.num_cameras(); ++c) {
     const Camera& cam = cell.cameras[c];
     if (cam.mount.kind != MountKind::kFlange) continue;
-    std::map<std::string, std::pair<std::vector<Pose>, std::vector<Pose>>>
-        chains;  // object@session -> (world_from_flange, camera_from_object)
-    for (const auto& [key, img] : images) {
-      if (key.second != static_cast<int>(c)) continue;
-      const auto by_object = by_object_of(img);
-      for (const auto& [o, pts] : by_object) {
-        const auto sols = SolvePnp(cam.intrinsics, pts.first, pts.second);
+    std::map<std::pair<int, int>, Chain>
+        chains;  // (object, session) -> (world_from_flange, camera_from_object)
+    for (const Image& image : cp.images()) {
+      if (image.camera != c) continue;
+      for (const auto& [o, pts] : by_object_of(image)) {
+        const auto sols = SolvePnp(cam.intrinsics, pts.points, pts.pixels);
         if (sols.empty()) continue;
-        auto& ch = chains[ObjectFrameName(o, cell.sessions[d.snapshots[key.first].session])];
-        ch.first.push_back(*d.snapshots[key.first].measured_world_from_flange);
+        Chain& ch = chains[{o, cp.dataset().snapshots[image.snapshot].session}];
+        ch.first.push_back(world_from_flange(image.snapshot));
         ch.second.push_back(sols[0].first);
       }
     }
-    std::string best_object;
-    const auto* best = LongestChain(chains, &best_object);
+    std::pair<int, int> best_object;
+    const Chain* best = LongestChain(chains, &best_object);
     Pose x;
+    const std::string name = cp.frame(cp.CameraFrame(c)).name;
     if (!best || best->first.size() < 3 || !ClosedFormHandEye(best->first, best->second, &x)) {
-      out.notes.push_back("camera/" + cam.name +
-                          ": fewer than 3 views of an object, no hand-eye calibration");
+      out.notes.push_back(name + ": fewer than 3 views of an object, no hand-eye calibration");
       continue;
     }
-    camera_pose[CameraFrameName(cam.name)] = x;
-    out.frames.frames.push_back({CameraFrameName(cam.name), FrameKind::kHandEye, "flange", x, std::nullopt});
+    camera_pose[c] = x;
+    out.frames.frames.push_back({name, FrameKind::kHandEye, "flange", x, std::nullopt});
   }
   // 3. and 4. The object poses: coarse from the global cameras, fine from the arm camera.
   std::map<std::string, std::vector<Pose>> coarse, fine;
-  for (const auto& [key, img] : images) {
-    const Camera& cam = cell.cameras[key.second];
-    auto it = camera_pose.find(CameraFrameName(cam.name));
-    if (it == camera_pose.end()) continue;
-    const Snapshot& snap = d.snapshots[key.first];
-    const Pose world_from_camera =
-        cam.mount.kind == MountKind::kWorld ? it->second : *snap.measured_world_from_flange * it->second;
-    for (const auto& [o, camera_from_object] : object_poses(cam.intrinsics, img)) {
-      const std::string name = ObjectFrameName(o, cell.sessions[snap.session]);
+  for (const Image& image : cp.images()) {
+    const Camera& cam = cell.cameras[image.camera];
+    if (!camera_pose[image.camera]) continue;
+    const Pose world_from_camera = cam.mount.kind == MountKind::kWorld
+                                       ? *camera_pose[image.camera]
+                                       : world_from_flange(image.snapshot) * *camera_pose[image.camera];
+    const int session = cp.dataset().snapshots[image.snapshot].session;
+    for (const auto& [o, camera_from_object] : object_poses(cam.intrinsics, image)) {
+      const std::string name = ObjectFrameName(cell.objects[o], cell.sessions[session]);
       (cam.mount.kind == MountKind::kWorld ? coarse : fine)[name].push_back(world_from_camera *
                                                                             camera_from_object);
     }
@@ -193,7 +196,7 @@ BaselineResult RunBaseline(const Dataset& d, const BaselineOptions& opt) {
                           ": not seen by the arm camera, the coarse pose from the global cameras is given");
     }
   if (coarse.empty() && fine.empty())
-    throw std::invalid_argument("no object pose: the baseline needs markers with CAD offsets on an object");
+    throw UnsolvableError({"no object pose: the baseline needs markers with CAD offsets on an object"});
   return out;
 }
 

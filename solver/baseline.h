@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/cell.h"
+#include "problems/cell_problem.h"
 
 namespace cellcal {
 
@@ -40,8 +40,8 @@ struct BaselineResult {
   std::vector<std::string> notes;              // what could not be estimated, and why
 };
 
-// Throws std::invalid_argument when the dataset lacks what the paper's pipeline needs (a robot, markers with
-// CAD offsets on an object).
-BaselineResult RunBaseline(const Dataset& dataset, const BaselineOptions& options);
+// Throws UnsolvableError when the dataset lacks what the paper's pipeline needs (a robot, markers with CAD
+// offsets on an object).
+BaselineResult RunBaseline(const CellProblem& problem, const BaselineOptions& options);
 
 }  // namespace cellcal

@@ -1,20 +1,16 @@
-// Implementation of the joint bundle adjustment (see bundle_adjustment.h).
+// Implementation of the joint bundle adjustment (see bundle_adjustment.h): the rounds of solving and outlier
+// rejection, and the statistics of the result.
 #include "solver/bundle_adjustment.h"
 
 #include <ceres/ceres.h>
-#include <ceres/manifold.h>
-#include <ceres/product_manifold.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <set>
 #include <thread>
 
-#include "problems/pose_block.h"
-#include "problems/residuals.h"
-#include "solver/frame_poses.h"
+#include "problems/errors.h"
 #include "solver/gauge.h"
 #include "solver/initialize.h"
 #include "solver/problem_builder.h"
@@ -35,50 +31,40 @@ class ProgressLine : public ceres::IterationCallback {
   int round_;
 };
 
-FrameSet ToFrameSet(const std::vector<FrameInfo>& infos, const std::map<std::string, PoseBlock>& blocks) {
-  FrameSet fs;
-  for (const FrameInfo& f : infos)
-    fs.frames.push_back({f.name, f.kind, f.parent, FromBlock(blocks.at(f.name).data())});
-  return fs;
-}
-
 struct Round {
   ceres::Solver::Summary summary;
   long residuals = 0, parameters = 0;
   std::string linear_solver;
 };
 
-Round SolveOnce(const Dataset& d,
+Round SolveOnce(const CellProblem& cp,
                 const SolveOptions& opt,
-                const std::vector<FrameInfo>& infos,
-                std::map<std::string, PoseBlock>* blocks,
-                std::vector<IntrinsicsBlock>* intrinsics,
-                const std::vector<bool>& dropped,
+                ParameterValues* values,
+                const std::vector<char>& dropped,
                 int round) {
-  BuiltProblem built = BuildProblem(d, opt, infos, blocks, intrinsics, dropped);
+  BuiltProblem built = BuildProblem(cp, opt, values, dropped);
   ceres::Problem& problem = *built.problem;
-  const std::set<double*>& per_snapshot_blocks = built.per_snapshot_blocks;
-  const bool shared_elimination = built.shared_elimination;
   ceres::Solver::Options so;
   so.max_num_iterations = opt.max_iterations;
-  so.num_threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  so.num_threads =
+      opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   so.function_tolerance = opt.function_tolerance;
   so.parameter_tolerance = opt.parameter_tolerance;
   so.gradient_tolerance = opt.gradient_tolerance;
   so.minimizer_progress_to_stdout = false;
   so.logging_type = ceres::SILENT;
   // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are
-  // independent.
+  // independent of each other.
   std::vector<double*> e_group;
-  for (const double* b : per_snapshot_blocks)
-    if (problem.NumResidualBlocks() > 0 && !problem.IsParameterBlockConstant(const_cast<double*>(b)))
-      e_group.push_back(const_cast<double*>(b));
-  if (!e_group.empty() && !shared_elimination) {
+  for (int i = 0; i < cp.num_frames(); ++i)
+    if (built.frame_in_problem[i] && cp.frame(FrameId(i)).per_snapshot())
+      e_group.push_back(values->poses[i].data());
+  if (!e_group.empty() && !built.shared_elimination) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> all;
     problem.GetParameterBlocks(&all);
-    const std::set<double*> e(e_group.begin(), e_group.end());
-    for (double* b : all) ordering->AddElementToGroup(b, e.count(b) ? 0 : 1);
+    for (double* b : all) ordering->AddElementToGroup(b, 1);
+    for (double* b : e_group) ordering->AddElementToGroup(b, 0);
     so.linear_solver_ordering = ordering;
     so.linear_solver_type = ceres::SPARSE_SCHUR;
   } else {
@@ -91,7 +77,6 @@ Round SolveOnce(const Dataset& d,
   r.residuals = problem.NumResiduals();
   std::vector<double*> all_blocks;
   problem.GetParameterBlocks(&all_blocks);
-  r.parameters = 0;
   for (double* b : all_blocks)
     if (!problem.IsParameterBlockConstant(b)) r.parameters += problem.ParameterBlockTangentSize(b);
   r.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
@@ -104,58 +89,99 @@ void Accumulate(ResidualStats* s, const Eigen::Vector2d& r) {
 }
 void Finish(ResidualStats* s) { s->rms_px = s->points ? std::sqrt(s->rms_px / (2.0 * s->points)) : 0.0; }
 
+// Statistics, dropped observations and robot corrections of the final values, labelled for output.
+void Describe(const CellProblem& cp, SolveResult* r) {
+  const Cell& cell = cp.cell();
+  r->frames = cp.ToFrameSet(r->poses);
+  const auto errors = ReprojectionErrors(cp, r->poses, r->intrinsics);
+  for (int i = 0; i < cp.num_observations(); ++i) {
+    const Observation& o = cp.observations()[i];
+    const int id = cp.dataset().snapshots[o.snapshot].id;
+    if (r->dropped[i]) {
+      const double e = errors[i].norm();
+      r->dropped_observations.push_back({id, cell.cameras[o.camera].name, cell.targets[o.target].name,
+                                         o.point, std::isfinite(e) ? e : -1.0});
+      continue;
+    }
+    Accumulate(&r->per_camera[cell.cameras[o.camera].name], errors[i]);
+    Accumulate(&r->per_target[cell.targets[o.target].name], errors[i]);
+    Accumulate(&r->per_snapshot[id], errors[i]);
+    Accumulate(&r->overall, errors[i]);
+  }
+  for (auto& [k, s] : r->per_camera) Finish(&s);
+  for (auto& [k, s] : r->per_target) Finish(&s);
+  for (auto& [k, s] : r->per_snapshot) Finish(&s);
+  Finish(&r->overall);
+  for (int k = 0; k < cp.num_snapshots(); ++k) {
+    const auto flange = cp.FlangeFrame(k);
+    if (!flange) continue;
+    const Vector6d e = LogPose(cp.frame(*flange).given->Inverse() * r->poses[flange->index()]);
+    r->robot_corrections.push_back(
+        {cp.dataset().snapshots[k].id, e.tail<3>().norm() * 1e3, RadToDeg(e.head<3>().norm())});
+  }
+}
+
 }  // namespace
 
 std::string SolveOptions::Check() const {
-  if (!(loss_scale_px > 0)) return "loss_scale_px must be positive";
-  if (!(outlier_sigma >= 0)) return "outlier_sigma must be >= 0 (0 keeps every observation)";
+  if (!(loss_scale > 0) || !std::isfinite(loss_scale))
+    return "the robust loss scale must be a positive number";
+  if (!(outlier_sigma >= 0) || !std::isfinite(outlier_sigma))
+    return "outlier_sigma must be a number >= 0 (0 keeps every observation)";
   if (outlier_sigma > 0 && outlier_sigma < 2) return "outlier_sigma below 2 would drop good observations";
   if (max_rejection_rounds < 0) return "max_rejection_rounds must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (threads < 0) return "threads must be >= 0";
+  if (threads < 0) return "threads must be >= 0 (0 = all cores)";
+  for (int h : held_intrinsics)
+    if (h < 0 || h >= 18) return "held_intrinsics entries must be in 0..17";
   return "";
 }
 
-SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
-  const auto start = std::chrono::steady_clock::now();
-  if (const std::string e = opt.Check(); !e.empty()) throw std::invalid_argument(e);
-  if (auto problems = GaugeProblems(d); !problems.empty()) throw UnsolvableError(problems);
-  std::vector<bool> dropped(d.observations.size(), false);
-  const Initialization init = Initialize(d, dropped);
-  if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
-  const std::vector<FrameInfo> infos = UnknownFrames(d);
-  std::map<std::string, PoseBlock> blocks;
-  for (const FrameInfo& f : infos) blocks[f.name] = ToBlock(init.poses.at(f.name));
+SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& options) {
+  return SolveBundleAdjustment(CellProblem::Make(dataset), options);
+}
 
-  std::vector<IntrinsicsBlock> intrinsics;
-  for (const Camera& c : d.cell.cameras) intrinsics.push_back(ToIntrinsicsBlock(c.intrinsics));
-  // Reprojection under the current intrinsics (refined ones when refining).
-  auto current_dataset = [&]() {
-    Dataset copy = d;
-    for (size_t c = 0; c < copy.cell.cameras.size(); ++c)
-      copy.cell.cameras[c].intrinsics = FromIntrinsicsBlock(intrinsics[c], copy.cell.cameras[c].intrinsics);
-    return copy;
-  };
+SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
+                                  const SolveOptions& opt,
+                                  const std::vector<Pose>* start) {
+  const auto start_time = std::chrono::steady_clock::now();
+  if (const std::string e = opt.Check(); !e.empty()) throw InputError("solve options: " + e);
+  const CellProblem& cp = *problem;
+  if (auto problems = GaugeProblems(cp); !problems.empty()) throw UnsolvableError(problems);
+  std::vector<char> dropped(cp.num_observations(), 0);
   SolveResult result;
-  result.initialization_log = init.log;
+  result.problem = problem;
+  result.options = opt;
+  std::vector<Pose> poses;
+  if (start) {
+    if (static_cast<int>(start->size()) != cp.num_frames())
+      throw InputError("solve: the start has " + std::to_string(start->size()) + " poses, the problem " +
+                       std::to_string(cp.num_frames()) + " frames");
+    poses = *start;
+    result.initialization_log.push_back("started from the given values");
+  } else {
+    const Initialization init = Initialize(cp, dropped);
+    if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
+    poses = init.Poses();
+    result.initialization_log.push_back(init.log);
+  }
+  ParameterValues values(poses, DeclaredIntrinsics(cp.cell()));
   // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
   // drag far, then rounds that keep exactly the points within k sigma of the current estimate (a point
   // dropped early comes back if it fits later) until the kept set stops changing.
   const bool reject = opt.outlier_sigma > 0;
-  SolveOptions first = opt;
-  if (reject && opt.loss == SolveOptions::Loss::kNone) {
-    first.loss = SolveOptions::Loss::kCauchy;
-    first.loss_scale_px = 2.0;  // in units of each camera's sigma, see below
-  }
+  const bool robust_first = reject && opt.loss == SolveOptions::Loss::kNone;
   for (int round = 0;; ++round) {
-    SolveOptions this_round = round == 0 ? first : opt;
-    if (round == 0 && reject && opt.loss == SolveOptions::Loss::kNone) {
-      this_round.loss_scale_px = -2.0;  // 2 sigma, see SolveOnce
+    SolveOptions this_round = opt;
+    if (round == 0 && robust_first) {
+      this_round.loss = SolveOptions::Loss::kCauchy;
+      this_round.loss_scale = 2.0;
+      this_round.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
       // It only has to find which points fit; the plain rounds after it converge tightly.
       this_round.function_tolerance = std::max(opt.function_tolerance, 1e-6);
       this_round.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
     }
-    const Round r = SolveOnce(d, this_round, infos, &blocks, &intrinsics, dropped, round);
+    const Round r = SolveOnce(cp, this_round, &values, dropped, round);
     if (round == 0) result.initial_cost = r.summary.initial_cost;
     result.final_cost = r.summary.final_cost;
     result.iterations += static_cast<int>(r.summary.iterations.size());
@@ -166,61 +192,25 @@ SolveResult SolveBundleAdjustment(const Dataset& d, const SolveOptions& opt) {
     result.linear_solver = r.linear_solver;
     result.rounds = round + 1;
     if (!result.usable || !reject || round > opt.max_rejection_rounds) break;
-    const FrameSet fs = ToFrameSet(infos, blocks);
-    const Dataset now = opt.refine_intrinsics ? current_dataset() : Dataset();  // copies only when refining
-    const Dataset& dd = opt.refine_intrinsics ? now : d;
-    const auto res = ReprojectionResiduals(dd, FramePoses(dd, fs));
-    std::vector<bool> next(d.observations.size(), false);
-    for (size_t i = 0; i < res.size(); ++i) {
-      const double e = res[i].norm();
+    const auto errors = ReprojectionErrors(cp, values.Poses(), values.Intrinsics(cp.cell()));
+    std::vector<char> next(cp.num_observations(), 0);
+    for (int i = 0; i < cp.num_observations(); ++i) {
+      const double e = errors[i].norm();
       next[i] = !std::isfinite(e) ||
-                e / d.cell.cameras[d.observations[i].camera].pixel_noise_px > opt.outlier_sigma;
+                e / cp.cell().cameras[cp.observations()[i].camera].pixel_noise_px > opt.outlier_sigma;
     }
     // Stop once a plain (non-robust) round has run on the set it keeps.
-    const bool robust_round = round == 0 && this_round.loss != opt.loss;
-    if (next == dropped && !robust_round) break;
+    if (next == dropped && !(round == 0 && robust_first)) break;
     dropped = next;
   }
-  result.dropped_mask = dropped;
-  const Dataset refined_copy = opt.refine_intrinsics ? current_dataset() : Dataset();
-  const Dataset& refined = opt.refine_intrinsics ? refined_copy : d;
-  for (const Camera& c : refined.cell.cameras) result.intrinsics[c.name] = c.intrinsics;
+  result.dropped = dropped;
+  result.poses = values.Poses();
+  result.intrinsics = values.Intrinsics(cp.cell());
   result.intrinsics_refined = opt.refine_intrinsics;
-  {
-    const FrameSet fs = ToFrameSet(infos, blocks);
-    const auto res = ReprojectionResiduals(refined, FramePoses(refined, fs));
-    for (size_t i = 0; i < res.size(); ++i)
-      if (dropped[i]) {
-        const Observation& o = d.observations[i];
-        const double e = res[i].norm();
-        result.dropped.push_back({d.snapshots[o.snapshot].id, d.cell.cameras[o.camera].name,
-                                  d.cell.targets[o.target].name, o.point, std::isfinite(e) ? e : -1.0});
-      }
-  }
-  result.frames = ToFrameSet(infos, blocks);
   if (result.num_residuals > result.num_parameters)
     result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
-  // Statistics over the observations kept.
-  const auto res = ReprojectionResiduals(refined, FramePoses(refined, result.frames));
-  for (size_t i = 0; i < res.size(); ++i) {
-    if (dropped[i]) continue;
-    const Observation& o = d.observations[i];
-    Accumulate(&result.per_camera[d.cell.cameras[o.camera].name], res[i]);
-    Accumulate(&result.per_target[d.cell.targets[o.target].name], res[i]);
-    Accumulate(&result.per_snapshot[d.snapshots[o.snapshot].id], res[i]);
-    Accumulate(&result.overall, res[i]);
-  }
-  for (auto& [k, s] : result.per_camera) Finish(&s);
-  for (auto& [k, s] : result.per_target) Finish(&s);
-  for (auto& [k, s] : result.per_snapshot) Finish(&s);
-  Finish(&result.overall);
-  if (d.cell.robot.present)
-    for (const Snapshot& s : d.snapshots) {
-      const Pose est = FromBlock(blocks.at(FlangeFrameName(s.id)).data());
-      const Vector6d e = LogPose(s.measured_world_from_flange->Inverse() * est);
-      result.robot_corrections.push_back({s.id, e.tail<3>().norm() * 1e3, RadToDeg(e.head<3>().norm())});
-    }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Describe(cp, &result);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }
 

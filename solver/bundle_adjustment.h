@@ -1,22 +1,25 @@
-// The joint bundle adjustment: one sparse Ceres problem over every observation of a dataset (MODEL.md).
-// Parameter blocks for every unknown frame (camera extrinsics, hand-eye, target offsets, object poses per
-// session, board poses and flange poses per snapshot); reprojection residuals, one block per target seen in
-// one image; robot pose priors and CAD priors. Solved from the automatic initialisation, then observations
-// beyond k sigma are dropped and the problem is solved again until nothing more is dropped.
+// The joint bundle adjustment: one sparse Ceres problem over every observation of a cell (MODEL.md).
+// Parameter blocks for every unknown frame of the CellProblem (camera extrinsics, hand-eye, target offsets,
+// object poses per session, board and flange poses per snapshot); reprojection residuals, one block per
+// target view; robot pose priors and CAD priors. Solved from the automatic initialisation (or a given start),
+// then observations beyond k sigma are dropped and the problem is solved again until nothing more is dropped.
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "problems/cell.h"
+#include "problems/cell_problem.h"
 
 namespace cellcal {
 
 struct SolveOptions {
   enum class Loss { kNone, kHuber, kCauchy };
+  enum class LossScaleUnit { kPixels, kSigmas };  // the scale in pixels, or in each camera's pixel sigmas
   Loss loss = Loss::kNone;
-  double loss_scale_px = 1.0;  // robust loss scale in pixels (applied per point)
+  double loss_scale = 1.0;  // robust loss scale (applied per point), in loss_scale_unit
+  LossScaleUnit loss_scale_unit = LossScaleUnit::kPixels;
   double outlier_sigma = 5.0;  // drop points whose whitened reprojection error exceeds this; 0 = keep all
   int max_rejection_rounds = 5;
   // Refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma (free without one).
@@ -40,7 +43,7 @@ struct DroppedObservation {
   int snapshot_id = 0;
   std::string camera, target;
   int point = 0;
-  double error_px = 0;  // reprojection error (norm) when dropped
+  double error_px = 0;  // reprojection error (norm) when dropped; -1 behind the camera
 };
 
 struct ResidualStats {
@@ -54,6 +57,10 @@ struct RobotCorrection {
 };
 
 struct SolveResult {
+  // What was solved and how: the covariance is computed against exactly this problem and these options.
+  std::shared_ptr<const CellProblem> problem;
+  SolveOptions options;
+
   bool usable = false;
   std::string termination;                  // Ceres' termination message of the last solve
   double initial_cost = 0, final_cost = 0;  // Ceres cost 0.5 * sum of squared whitened residuals
@@ -66,20 +73,28 @@ struct SolveResult {
   // parameters shrink).
   double sigma0 = 0;
   std::string linear_solver;
-  FrameSet frames;  // every estimated frame (also the constant ones)
+
+  std::vector<Pose> poses;                   // per frame of the problem (the constant ones too)
+  std::vector<CameraIntrinsics> intrinsics;  // per camera: refined, or as declared when not refined
+  bool intrinsics_refined = false;
+  std::vector<char> dropped;  // per observation of problem->observations()
+
+  // The same, labelled for output.
+  FrameSet frames;
   std::map<std::string, ResidualStats> per_camera, per_target;
   std::map<int, ResidualStats> per_snapshot;
   ResidualStats overall;
   std::vector<RobotCorrection> robot_corrections;
-  std::vector<DroppedObservation> dropped;
-  std::vector<bool> dropped_mask;  // per observation of the dataset
+  std::vector<DroppedObservation> dropped_observations;
   std::vector<std::string> initialization_log;
-  std::map<std::string, CameraIntrinsics>
-      intrinsics;  // per camera: refined (or as declared when not refined)
-  bool intrinsics_refined = false;
 };
 
-// Throws UnsolvableError (gauge/solvability) and std::invalid_argument (options).
+// Solves from the automatic initialisation, or from `start` (a pose per frame of the problem) when given.
+// Throws UnsolvableError (gauge, solvability) and InputError (options).
+SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
+                                  const SolveOptions& options,
+                                  const std::vector<Pose>* start = nullptr);
+// The same for a dataset, indexed first.
 SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& options);
 
 }  // namespace cellcal

@@ -1,7 +1,6 @@
 // Implementation of CompareFrames (see compare.h).
 #include "solver/compare.h"
 
-#include <Eigen/Cholesky>
 #include <unordered_map>
 
 #include "solver/covariance.h"
@@ -19,11 +18,7 @@ std::vector<FrameError> CompareFrames(const FrameSet& truth, const FrameSet& res
     const Pose& b = it->second->parent_from_frame;
     FrameError e{t.name, t.kind, (b.translation - a.translation).norm() * 1e3,
                  RadToDeg(RotationAngle(a.rotation.conjugate() * b.rotation)), std::nullopt};
-    if (it->second->covariance) {
-      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(*it->second->covariance);
-      const Vector6d err = TangentError(a, b);
-      if (ldlt.info() == Eigen::Success && ldlt.isPositive()) e.nees = err.dot(ldlt.solve(err));
-    }
+    if (it->second->covariance) e.nees = Nees(TangentError(a, b), *it->second->covariance);
     out.push_back(e);
   }
   return out;

@@ -3,27 +3,25 @@
 // it scales to a million observations; observability from the eigenvalues of that complement; propagation to
 // points users act on; and the consistency figures (NEES) that Monte Carlo checks.
 //
-// Tangent convention (docs/uncertainty.md): a pose's covariance is 6x6 over [rotation (rad), translation
-// (m)], both in the PARENT frame: pose' = (Exp(theta) * R, t + dt). Ceres' quaternion tangent is half the
-// rotation vector; it is converted here, so the rotation block is in radians.
+// Convention (docs/uncertainty.md): a pose's covariance is 6x6 over [rotation (rad), translation (m)], both
+// in the PARENT frame: pose' = (Exp(theta) * R, t + dt). Ceres' quaternion tangent is half the rotation
+// vector; it is converted here, so the rotation block is in radians. An intrinsics block's covariance is over
+// its 18 entries [fx, fy, cx, cy, 14 distortion coefficients], zero where an entry is held.
 #pragma once
 
 #include <Eigen/Core>
-#include <map>
 #include <string>
 #include <vector>
 
-#include "problems/cell.h"
+#include "problems/cell_problem.h"
 #include "solver/bundle_adjustment.h"
 
 namespace cellcal {
 
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
-
 struct BlockCovariance {
-  std::string name;
+  FrameId frame;
+  std::string name;  // the frame's label
   FrameKind kind = FrameKind::kCamera;
-  std::string parent;
   bool per_snapshot = false;
   Matrix6d covariance = Matrix6d::Zero();  // [rotation rad, translation m], parent frame
   Eigen::Vector3d sigma_rotation_deg() const;
@@ -31,13 +29,13 @@ struct BlockCovariance {
 };
 
 struct StrongCorrelation {
-  std::string a, b;  // "camera/arm.tz"
+  std::string a, b;  // "camera/arm.tz", "intrinsics/cam_0.fx"
   double rho = 0;
 };
 
 // A 3-D point and its covariance, for what users act on.
 struct PointUncertainty {
-  std::string name;            // "object/box@session_0:origin", "target/box_m0@session_0:corner 2", ...
+  std::string name;            // "object/box@session_0:origin", "target/box_m0@session_0:point 2", ...
   Eigen::Vector3d position_m;  // in world (the robot base)
   Eigen::Matrix3d covariance;  // m^2
   Eigen::Vector3d sigma_mm() const;
@@ -46,10 +44,12 @@ struct PointUncertainty {
 
 struct CovarianceOptions {
   bool noise_known = false;  // scale by the declared noise (variance factor 1), not by s0^2
-  double eigen_threshold =
-      1e-9;  // relative eigenvalue (after scaling to unit diagonal) below which a direction is unobservable
+  // Relative eigenvalue (after scaling to unit diagonal) below which a direction is unobservable.
+  double eigen_threshold = 1e-9;
   bool per_snapshot = true;  // also report flange and board covariances
 };
+
+using Matrix18d = Eigen::Matrix<double, 18, 18>;
 
 struct CovarianceReport {
   bool observable = false;
@@ -58,34 +58,40 @@ struct CovarianceReport {
   std::vector<BlockCovariance> blocks;    // static blocks first, then per-snapshot ones
   std::vector<StrongCorrelation> strong;  // |rho| > 0.95 between parameters of different blocks
   double seconds = 0;
-  // Joint covariance of the static blocks (for propagation): names and their offsets (6 per pose).
+  // Joint covariance of the static blocks (for propagation), 6 rows per pose ([rotation rad, translation m])
+  // and 18 per refined intrinsics block; where each frame's and each camera's rows start (-1: not a static
+  // block).
   Eigen::MatrixXd static_covariance;
-  std::map<std::string, int> static_offset;
+  std::vector<int> frame_offset;       // per frame of the problem
+  std::vector<int> intrinsics_offset;  // per camera
+  const BlockCovariance* Find(FrameId frame) const;
   const BlockCovariance* Find(const std::string& name) const;
+  // The refined intrinsics' covariance of a camera (zero where held); all zero when they were not refined.
+  Matrix18d Intrinsics(int camera) const;
 };
 
-// Covariance at the solution `result` of `dataset` (as SolveBundleAdjustment returned it, with the same
-// options).
-CovarianceReport ComputeCovariance(const Dataset& dataset,
-                                   const SolveResult& result,
-                                   const SolveOptions& solve_options,
-                                   const CovarianceOptions& options);
+// Covariance at a solution, against the problem and with the options it was solved with.
+CovarianceReport ComputeCovariance(const SolveResult& result, const CovarianceOptions& options);
 
-// The same information evaluated at given frame values (e.g. the truth, for the Cramer-Rao bound), with the
-// noise as declared in the dataset.
-CovarianceReport CovarianceAtFrames(const Dataset& dataset,
-                                    const FrameSet& frames,
-                                    const SolveOptions& solve_options);
+// The same information evaluated at given frame poses (e.g. the truth, for the Cramer-Rao bound), with the
+// noise as declared and the dataset's intrinsics; no observation dropped, no robust loss.
+CovarianceReport CovarianceAtPoses(const CellProblem& problem,
+                                   const std::vector<Pose>& poses,
+                                   const SolveOptions& solve_options);
 
 // Object origins, every corner of every target on an object or on world, and `points_in_object` (metres,
 // object frame, for every object and session), in world coordinates with their covariance.
-std::vector<PointUncertainty> PropagateToPoints(const Dataset& dataset,
-                                                const FrameSet& frames,
-                                                const CovarianceReport& cov,
+std::vector<PointUncertainty> PropagateToPoints(const CellProblem& problem,
+                                                const std::vector<Pose>& poses,
+                                                const CovarianceReport& covariance,
                                                 const std::vector<Eigen::Vector3d>& points_in_object);
 
-// Error of `estimate` against `truth` in the covariance's tangent: [rotation vector of est * truth^-1 ; t_est
+// Error of `estimate` against `truth` in the covariance's tangent: [rotation vector of est * truth^-1; t_est
 // - t_truth].
 Vector6d TangentError(const Pose& truth, const Pose& estimate);
+
+// e^T C^-1 e over the components C gives a positive variance (held components carry none); nullopt when C is
+// not positive definite on them.
+std::optional<double> Nees(const Vector6d& error, const Matrix6d& covariance);
 
 }  // namespace cellcal

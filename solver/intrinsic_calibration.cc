@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "problems/cell.h"
+#include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 
@@ -37,10 +38,10 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
                                      int width,
                                      int height,
                                      const IntrinsicsOptions& opt) {
-  if (const std::string e = opt.Check(); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = opt.Check(); !e.empty()) throw InputError("intrinsics options: " + e);
   if (views.size() < 3)
-    throw std::invalid_argument("intrinsic calibration needs at least 3 views of the target, got " +
-                                std::to_string(views.size()));
+    throw UnsolvableError(
+        {"intrinsic calibration needs at least 3 views of the target, got " + std::to_string(views.size())});
   std::map<int, Eigen::Vector3d> points;
   for (const auto& p : target.Points()) points[p.id] = p.position_m;
   // 1. Zhang's method through OpenCV, with the same model and constraints.
@@ -70,7 +71,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   try {
     res.opencv_rms_px = cv::calibrateCamera(op, ip, cv::Size(width, height), k, dist, rvecs, tvecs, flags);
   } catch (const cv::Exception& e) {
-    throw std::invalid_argument(std::string("OpenCV's calibrateCamera failed on these views: ") + e.msg);
+    throw UnsolvableError({std::string("OpenCV's calibrateCamera failed on these views: ") + e.msg});
   }
   CameraIntrinsics init;
   init.width_px = width, init.height_px = height;
@@ -112,8 +113,8 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   if (opt.fix_principal_point) so.held_intrinsics.insert(so.held_intrinsics.end(), {2, 3});
   if (opt.zero_tangential) so.held_intrinsics.insert(so.held_intrinsics.end(), {6, 7});
   const SolveResult r = SolveBundleAdjustment(d, so);
-  if (!r.usable) throw std::invalid_argument("the refinement found no usable solution: " + r.termination);
-  res.intrinsics = r.intrinsics.at("camera");
+  if (!r.usable) throw NotUsableError("the refinement found no usable solution: " + r.termination);
+  res.intrinsics = r.intrinsics[0];
   res.rms_px = r.overall.rms_px;
   res.sigma0 = r.sigma0;
   for (const auto& [id, s] : r.per_snapshot) res.per_image_rms_px.emplace_back(views[id].name, s.rms_px);
@@ -126,15 +127,17 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   // 3. Covariance of the free intrinsics (the tangent of the intrinsics block: its free entries in order).
   CovarianceOptions copt;
   copt.per_snapshot = false;
-  const CovarianceReport cov = ComputeCovariance(d, r, so, copt);
+  const CovarianceReport cov = ComputeCovariance(r, copt);
   if (!cov.observable)
-    throw std::invalid_argument("the intrinsics are not determined by these views: " + cov.unobservable[0]);
+    throw UnsolvableError({"the intrinsics are not determined by these views: " + cov.unobservable[0]});
   std::vector<int> free;
   for (int i = 0; i < 4 + opt.distortion_coefficients; ++i)
     if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end())
       free.push_back(i);
-  const int off = cov.static_offset.at("intrinsics/camera");
-  res.covariance = cov.static_covariance.block(off, off, free.size(), free.size());
+  const Matrix18d all = cov.Intrinsics(0);
+  res.covariance.resize(free.size(), free.size());
+  for (size_t i = 0; i < free.size(); ++i)
+    for (size_t j = 0; j < free.size(); ++j) res.covariance(i, j) = all(free[i], free[j]);
   const double n_points = static_cast<double>(d.observations.size()),
                params = static_cast<double>(r.num_parameters);
   const double opencv_factor = std::sqrt((2 * n_points - params) / std::max(1.0, n_points - params));

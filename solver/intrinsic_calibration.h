@@ -44,7 +44,8 @@ struct IntrinsicsResult {
   double Sigma(const std::string& parameter) const;  // 0 when held
 };
 
-// Throws std::invalid_argument with the reason when the views cannot calibrate (fewer than 3 views, ...).
+// Throws UnsolvableError with the reason when the views cannot calibrate (fewer than 3 views, an unobservable
+// parameter), NotUsableError when the refinement fails, InputError for inconsistent options.
 IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
                                      const TargetGeometry& target,
                                      int width_px,

@@ -1,7 +1,8 @@
 // Implementation of the Monte Carlo study (see montecarlo.h).
 #include "solver/montecarlo.h"
 
-#include <Eigen/Cholesky>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 
@@ -44,11 +46,12 @@ double Median(std::vector<double> v) {
 TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   TrialResult out;
   const Simulation sim = Simulate(opt.scenario, opt.seed + static_cast<uint64_t>(i), opt.overrides);
+  const auto problem = CellProblem::Make(sim.dataset);
   SolveOptions sopt;
   sopt.threads = 1;
   SolveResult r;
   try {
-    r = SolveBundleAdjustment(sim.dataset, sopt);
+    r = SolveBundleAdjustment(problem, sopt);
   } catch (const std::exception&) {
     return out;
   }
@@ -56,19 +59,18 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   CovarianceOptions copt;
   copt.noise_known = true;  // the simulated noise is the declared one: test the covariance itself, not s0
   copt.per_snapshot = false;
-  const CovarianceReport cov = ComputeCovariance(sim.dataset, r, sopt, copt);
-  const CovarianceReport crlb = CovarianceAtFrames(sim.dataset, sim.truth.frames, sopt);
+  const CovarianceReport cov = ComputeCovariance(r, copt);
+  const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
+  const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt);
   if (!cov.observable || !crlb.observable) return out;
   for (const BlockCovariance& b : cov.blocks) {
-    const Frame* truth = sim.truth.frames.Find(b.name);
-    const Frame* est = r.frames.Find(b.name);
-    const BlockCovariance* bound = crlb.Find(b.name);
-    if (!truth || !est || !bound) continue;
-    const Vector6d e = TangentError(truth->parent_from_frame, est->parent_from_frame);
-    const Eigen::LDLT<Matrix6d> ldlt(b.covariance);
+    const BlockCovariance* bound = crlb.Find(b.frame);
+    const auto nees = Nees(TangentError(truth[b.frame.index()], r.poses[b.frame.index()]), b.covariance);
+    if (!bound || !nees) continue;
+    const Vector6d e = TangentError(truth[b.frame.index()], r.poses[b.frame.index()]);
     Accumulator& a = out.kinds[FrameKindName(b.kind)];
     a.n += 1;
-    a.nees += e.dot(ldlt.solve(e));
+    a.nees += *nees;
     a.err_r2 += e.head<3>().squaredNorm();
     a.err_t2 += e.tail<3>().squaredNorm();
     a.pred_r2 += b.covariance.diagonal().head<3>().sum();
@@ -83,9 +85,9 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     try {
       BaselineOptions bo;
       bo.method = opt.baseline_method;
-      const BaselineResult b = RunBaseline(sim.dataset, bo);
-      auto add = [&](const std::string& kind, const Pose& truth, const Pose& est) {
-        const Vector6d e = TangentError(truth, est);
+      const BaselineResult b = RunBaseline(*problem, bo);
+      auto add = [&](const std::string& kind, const Pose& truth_pose, const Pose& est) {
+        const Vector6d e = TangentError(truth_pose, est);
         out.baseline[kind].err_t.push_back(e.tail<3>().norm());
         out.baseline[kind].err_r.push_back(e.head<3>().norm());
       };
@@ -119,8 +121,7 @@ double ChiSquareQuantile(double p, double k) {
 }
 
 MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
-  if (opt.trials < 1)
-    throw std::invalid_argument("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
+  if (opt.trials < 1) throw InputError("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
   Simulate(opt.scenario, opt.seed, opt.overrides);  // validates the scenario and overrides up front
   const auto start = std::chrono::steady_clock::now();
   std::vector<TrialResult> trials(opt.trials);

@@ -46,7 +46,7 @@ struct MonteCarloResult {
   std::map<std::string, KindStatistics> kinds;  // "camera", "hand_eye", "object", "target"
 };
 
-// Throws std::invalid_argument for a bad scenario or option.
+// Throws InputError for a bad scenario or option.
 MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options);
 
 // Quantile of the chi-square distribution with k degrees of freedom (Wilson-Hilferty; accurate for k >= 10).

@@ -2,45 +2,11 @@
 #include "solver/problem_builder.h"
 
 #include <ceres/ceres.h>
-#include <ceres/manifold.h>
-#include <ceres/product_manifold.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 
 namespace cellcal {
-namespace {
-
-using PoseManifold = ceres::ProductManifold<ceres::QuaternionManifold, ceres::EuclideanManifold<3>>;
-
-// Sigmas of a prior; a zero component is held almost exact rather than dividing by zero.
-constexpr double kMinSigma = 1e-9;
-
-ceres::CostFunction* MakeReprojection(int cam_blocks,
-                                      int tgt_blocks,
-                                      bool intrinsics,
-                                      const CameraIntrinsics& in,
-                                      double sigma,
-                                      std::vector<Eigen::Vector3d> pts,
-                                      std::vector<Eigen::Vector2d> uv) {
-  if (intrinsics) {
-    if (cam_blocks == 1 && tgt_blocks == 1)
-      return ReprojectionResidual<1, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    if (cam_blocks == 1 && tgt_blocks == 2)
-      return ReprojectionResidual<1, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    if (cam_blocks == 2 && tgt_blocks == 1)
-      return ReprojectionResidual<2, 1, true>::Create(in, sigma, std::move(pts), std::move(uv));
-    return ReprojectionResidual<2, 2, true>::Create(in, sigma, std::move(pts), std::move(uv));
-  }
-  if (cam_blocks == 1 && tgt_blocks == 1)
-    return ReprojectionResidual<1, 1>::Create(in, sigma, std::move(pts), std::move(uv));
-  if (cam_blocks == 1 && tgt_blocks == 2)
-    return ReprojectionResidual<1, 2>::Create(in, sigma, std::move(pts), std::move(uv));
-  if (cam_blocks == 2 && tgt_blocks == 1)
-    return ReprojectionResidual<2, 1>::Create(in, sigma, std::move(pts), std::move(uv));
-  return ReprojectionResidual<2, 2>::Create(in, sigma, std::move(pts), std::move(uv));
-}
-
-}  // namespace
 
 IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in) {
   IntrinsicsBlock b{};
@@ -55,122 +21,149 @@ CameraIntrinsics FromIntrinsicsBlock(const IntrinsicsBlock& b, CameraIntrinsics 
   return in;
 }
 
-BuiltProblem BuildProblem(const Dataset& d,
+ParameterValues::ParameterValues(const std::vector<Pose>& p, const std::vector<CameraIntrinsics>& in) {
+  for (const Pose& pose : p) poses.push_back(ToBlock(pose));
+  for (const CameraIntrinsics& c : in) intrinsics.push_back(ToIntrinsicsBlock(c));
+}
+
+std::vector<Pose> ParameterValues::Poses() const {
+  std::vector<Pose> out;
+  for (const PoseBlock& b : poses) out.push_back(FromBlock(b.data()));
+  return out;
+}
+
+std::vector<CameraIntrinsics> ParameterValues::Intrinsics(const Cell& cell) const {
+  std::vector<CameraIntrinsics> out;
+  for (size_t c = 0; c < cell.cameras.size(); ++c)
+    out.push_back(FromIntrinsicsBlock(intrinsics[c], cell.cameras[c].intrinsics));
+  return out;
+}
+
+PoseFreedom FrameFreedom(const CellProblem& problem, FrameId id) {
+  const FrameInfo& f = problem.frame(id);
+  PoseFreedom none;
+  none.rotation = false;
+  none.translation = {false, false, false};
+  if (f.constant) return none;
+  if (f.kind == FrameKind::kFlange) return FreedomFromCovariance(problem.cell().robot.NoiseCovariance());
+  if (f.kind == FrameKind::kTarget && problem.cell().targets[f.target].prior == OffsetPrior::kPrior)
+    return FreedomFromCovariance(problem.cell().targets[f.target].PriorCovariance());
+  return PoseFreedom();
+}
+
+namespace {
+
+ceres::LossFunction* NewLoss(const SolveOptions& opt, double pixel_sigma) {
+  // The loss acts on whitened residuals: its scale in units of the camera's sigma.
+  const double s = opt.loss_scale_unit == SolveOptions::LossScaleUnit::kPixels ? opt.loss_scale / pixel_sigma
+                                                                               : opt.loss_scale;
+  if (opt.loss == SolveOptions::Loss::kHuber) return new ceres::HuberLoss(s);
+  return new ceres::CauchyLoss(s);
+}
+
+}  // namespace
+
+BuiltProblem BuildProblem(const CellProblem& cp,
                           const SolveOptions& opt,
-                          const std::vector<FrameInfo>& infos,
-                          std::map<std::string, PoseBlock>* blocks,
-                          std::vector<IntrinsicsBlock>* intrinsics,
-                          const std::vector<bool>& dropped) {
-  const Cell& cell = d.cell;
+                          ParameterValues* values,
+                          const std::vector<char>& dropped) {
+  const Cell& cell = cp.cell();
+  CHECK_EQ(static_cast<int>(values->poses.size()), cp.num_frames());
+  CHECK_EQ(static_cast<int>(dropped.size()), cp.num_observations());
   BuiltProblem built;
   built.problem = std::make_unique<ceres::Problem>();
   ceres::Problem& problem = *built.problem;
-  std::set<double*>& per_snapshot_blocks = built.per_snapshot_blocks;
   if (opt.refine_intrinsics)
-    for (size_t c = 0; c < cell.cameras.size(); ++c) {
+    for (int c = 0; c < cp.num_cameras(); ++c) {
+      const CameraIntrinsics& in = cell.cameras[c].intrinsics;
       // Coefficients beyond the camera's model stay 0.
       std::vector<int> held = opt.held_intrinsics;
-      for (int i = 4 + static_cast<int>(cell.cameras[c].intrinsics.distortion.size());
-           i < kIntrinsicsBlockSize; ++i)
-        if (std::find(held.begin(), held.end(), i) == held.end()) held.push_back(i);
-      problem.AddParameterBlock(
-          (*intrinsics)[c].data(), kIntrinsicsBlockSize,
-          held.empty() ? nullptr : new ceres::SubsetManifold(kIntrinsicsBlockSize, held));
-      if (opt.fix_aspect_ratio)
-        problem.AddResidualBlock(
-            AspectRatioResidual::Create(cell.cameras[c].intrinsics.fx_px / cell.cameras[c].intrinsics.fy_px),
-            nullptr, (*intrinsics)[c].data());
+      for (int i = 4 + static_cast<int>(in.distortion.size()); i < kIntrinsicsBlockSize; ++i)
+        held.push_back(i);
+      auto* manifold = new IntrinsicsManifold(held, opt.fix_aspect_ratio, in.fx_px / in.fy_px);
+      problem.AddParameterBlock(values->intrinsics[c].data(), kIntrinsicsBlockSize, manifold);
+      built.intrinsics_manifold.push_back(manifold);
       if (const auto& s = cell.cameras[c].intrinsics_sigma)
-        problem.AddResidualBlock(IntrinsicsPriorResidual::Create(cell.cameras[c].intrinsics, s->focal_px,
-                                                                 s->center_px, s->distortion),
-                                 nullptr, (*intrinsics)[c].data());
+        problem.AddResidualBlock(
+            IntrinsicsPriorResidual::Create(in, s->focal_px, s->center_px, s->distortion), nullptr,
+            values->intrinsics[c].data());
     }
-  for (const FrameInfo& f : infos) {
-    double* b = (*blocks)[f.name].data();
-    problem.AddParameterBlock(b, kPoseBlockSize, new PoseManifold());
-    if (f.constant)
+  built.freedom.resize(cp.num_frames());
+  std::vector<bool> per_snapshot(cp.num_frames(), false);
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    const FrameId id(i);
+    double* b = values->poses[i].data();
+    built.freedom[i] = FrameFreedom(cp, id);
+    if (built.freedom[i].None()) {
+      problem.AddParameterBlock(b, kPoseBlockSize);
       problem.SetParameterBlockConstant(b);
-    else if (f.per_snapshot)
-      per_snapshot_blocks.insert(b);
-  }
-  std::vector<std::vector<Eigen::Vector3d>> target_points(cell.targets.size());
-  std::vector<std::map<int, int>> point_index(cell.targets.size());
-  for (size_t t = 0; t < cell.targets.size(); ++t)
-    for (const auto& p : cell.targets[t].geometry.Points()) {
-      point_index[t][p.id] = static_cast<int>(target_points[t].size());
-      target_points[t].push_back(p.position_m);
+    } else {
+      problem.AddParameterBlock(b, kPoseBlockSize, NewPoseManifold(built.freedom[i]));
+      per_snapshot[i] = cp.frame(id).per_snapshot();
     }
-  bool& shared_elimination = built.shared_elimination;
-  const size_t n = d.observations.size();
-  for (size_t i = 0; i < n;) {
-    const Observation& first = d.observations[i];
-    size_t j = i;
+  }
+  for (const TargetView& v : cp.views()) {
     std::vector<Eigen::Vector3d> pts;
     std::vector<Eigen::Vector2d> uv;
-    while (j < n && d.observations[j].snapshot == first.snapshot &&
-           d.observations[j].camera == first.camera && d.observations[j].target == first.target) {
-      if (!dropped[j]) {
-        pts.push_back(target_points[first.target][point_index[first.target].at(d.observations[j].point)]);
-        uv.emplace_back(d.observations[j].u_px, d.observations[j].v_px);
-      }
-      ++j;
+    for (int i = v.first; i < v.end; ++i) {
+      if (dropped[i]) continue;
+      pts.push_back(cp.PointInTarget(i));
+      uv.emplace_back(cp.observations()[i].u_px, cp.observations()[i].v_px);
     }
-    i = j;
     if (pts.empty()) continue;
-    const Camera& cam = cell.cameras[first.camera];
-    const Target& tgt = cell.targets[first.target];
-    std::string cam_mount = MountFrameName(cam.mount, d, first.snapshot);
-    std::string tgt_mount = MountFrameName(tgt.mount, d, first.snapshot);
-    if (!cam_mount.empty() && cam_mount == tgt_mount)
-      cam_mount.clear(), tgt_mount.clear();  // the flange cancels
+    const int camera = cp.images()[v.image].camera;
+    const Camera& cam = cell.cameras[camera];
+    // A mount both sides share (the flange of one snapshot) cancels out.
+    const bool cancels = v.SharesMount();
     std::vector<double*> params;
-    if (!cam_mount.empty()) params.push_back(blocks->at(cam_mount).data());
-    params.push_back(blocks->at(CameraFrameName(cam.name)).data());
-    if (!tgt_mount.empty()) params.push_back(blocks->at(tgt_mount).data());
-    params.push_back(blocks->at(TargetFrameName(tgt.name)).data());
-    if (opt.refine_intrinsics) params.push_back((*intrinsics)[first.camera].data());
-    int e_blocks = 0;
-    for (double* p : params) e_blocks += per_snapshot_blocks.count(p);
-    shared_elimination = shared_elimination || e_blocks > 1;
-    const int cb = cam_mount.empty() ? 1 : 2, tb = tgt_mount.empty() ? 1 : 2;
+    int per_snapshot_blocks = 0;
+    auto add = [&](FrameId f) {
+      params.push_back(values->poses[f.index()].data());
+      per_snapshot_blocks += per_snapshot[f.index()];
+    };
+    if (!cancels && !v.camera_chain.mount.IsWorld()) add(v.camera_chain.mount);
+    add(v.camera_chain.frame);
+    if (!cancels && !v.target_chain.mount.IsWorld()) add(v.target_chain.mount);
+    add(v.target_chain.frame);
+    if (opt.refine_intrinsics) params.push_back(values->intrinsics[camera].data());
+    built.shared_elimination = built.shared_elimination || per_snapshot_blocks > 1;
+    const int camera_blocks = (cancels || v.camera_chain.mount.IsWorld()) ? 1 : 2;
+    const int target_blocks = (cancels || v.target_chain.mount.IsWorld()) ? 1 : 2;
     if (opt.loss == SolveOptions::Loss::kNone) {
-      problem.AddResidualBlock(
-          MakeReprojection(cb, tb, opt.refine_intrinsics, cam.intrinsics, cam.pixel_noise_px, pts, uv),
-          nullptr, params);
-    } else {
-      // A robust loss acts on a whole residual block: one block per point, so that one bad corner is
-      // down-weighted alone.
-      for (size_t k = 0; k < pts.size(); ++k) {
-        // Scale in whitened units: pixels over sigma, or (negative value, internal) a multiple of sigma.
-        const double s = opt.loss_scale_px > 0 ? opt.loss_scale_px / cam.pixel_noise_px : -opt.loss_scale_px;
-        ceres::LossFunction* loss = opt.loss == SolveOptions::Loss::kHuber
-                                        ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(s))
-                                        : new ceres::CauchyLoss(s);
-        problem.AddResidualBlock(MakeReprojection(cb, tb, opt.refine_intrinsics, cam.intrinsics,
-                                                  cam.pixel_noise_px, {pts[k]}, {uv[k]}),
-                                 loss, params);
-      }
+      problem.AddResidualBlock(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics,
+                                                      cam.intrinsics, cam.pixel_noise_px, pts, uv),
+                               nullptr, params);
+      continue;
     }
+    // A robust loss acts on a whole residual block: one block per point, so that one bad corner is
+    // down-weighted alone.
+    for (size_t k = 0; k < pts.size(); ++k)
+      problem.AddResidualBlock(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics,
+                                                      cam.intrinsics, cam.pixel_noise_px, {pts[k]}, {uv[k]}),
+                               NewLoss(opt, cam.pixel_noise_px), params);
   }
   // Robot pose priors: the controller's report is a measurement with the declared repeatability.
-  if (cell.robot.present)
-    for (const Snapshot& s : d.snapshots) {
-      double* b = blocks->at(FlangeFrameName(s.id)).data();
-      if (problem.IsParameterBlockConstant(b)) continue;
-      problem.AddResidualBlock(PosePriorResidual::Create(*s.measured_world_from_flange,
-                                                         std::max(cell.robot.noise_translation_m, kMinSigma),
-                                                         std::max(cell.robot.noise_rotation_rad, kMinSigma)),
-                               nullptr, b);
-    }
+  const PoseWhitening robot_whitening = WhiteningOf(cell.robot.NoiseCovariance());
   // Marker offsets from CAD, within the placement tolerance.
-  for (const Target& t : cell.targets)
-    if (t.prior == OffsetPrior::kPrior &&
-        blocks->count(TargetFrameName(t.name)))  // unobserved targets are not estimated
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    const FrameInfo& f = cp.frame(FrameId(i));
+    if (built.freedom[i].None()) continue;
+    double* b = values->poses[i].data();
+    if (f.kind == FrameKind::kFlange)
+      problem.AddResidualBlock(PosePriorResidual::Create(*f.given, robot_whitening), nullptr, b);
+    if (f.kind == FrameKind::kTarget && cell.targets[f.target].prior == OffsetPrior::kPrior)
       problem.AddResidualBlock(
-          PosePriorResidual::Create(*t.mount_from_target, std::max(t.prior_sigma_translation_m, kMinSigma),
-                                    std::max(t.prior_sigma_rotation_rad, kMinSigma)),
-          nullptr, blocks->at(TargetFrameName(t.name)).data());
-
+          PosePriorResidual::Create(*f.given, WhiteningOf(cell.targets[f.target].PriorCovariance())), nullptr,
+          b);
+  }
+  built.frame_in_problem.assign(cp.num_frames(), false);
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    double* b = values->poses[i].data();
+    if (problem.IsParameterBlockConstant(b)) continue;
+    std::vector<ceres::ResidualBlockId> blocks;
+    problem.GetResidualBlocksForParameterBlock(b, &blocks);
+    built.frame_in_problem[i] = !blocks.empty();
+  }
   return built;
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "problems/errors.h"
 #include "problems/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
@@ -21,7 +22,7 @@ TEST_P(NoiseFreeBaseline, RecoversTheTruth) {
   const Simulation sim = Simulate("paper_cell", 3, ov);
   BaselineOptions opt;
   opt.method = GetParam();
-  const BaselineResult b = RunBaseline(sim.dataset, opt);
+  const BaselineResult b = RunBaseline(CellProblem(sim.dataset), opt);
   EXPECT_TRUE(b.notes.empty()) << b.notes[0];
   std::set<FrameKind> kinds;
   for (const FrameError& e : CompareFrames(sim.truth.frames, b.frames)) {
@@ -48,7 +49,7 @@ TEST(Baseline, JointBundleAdjustmentBeatsItOnThePaperCell) {
     SolveOptions so;
     so.threads = 1;
     const SolveResult r = SolveBundleAdjustment(sim.dataset, so);
-    const BaselineResult b = RunBaseline(sim.dataset, {});
+    const BaselineResult b = RunBaseline(CellProblem(sim.dataset), {});
     for (const FrameError& e : CompareFrames(sim.truth.frames, r.frames))
       if (e.kind == FrameKind::kObject) ba += e.translation_error_mm * e.translation_error_mm;
     for (const FrameError& e : CompareFrames(sim.truth.frames, b.frames))
@@ -60,7 +61,7 @@ TEST(Baseline, JointBundleAdjustmentBeatsItOnThePaperCell) {
 }
 
 TEST(Baseline, NeedsARobot) {
-  EXPECT_THROW(RunBaseline(Simulate("multi_camera", 1, {}).dataset, {}), std::invalid_argument);
+  EXPECT_THROW(RunBaseline(CellProblem(Simulate("multi_camera", 1, {}).dataset), {}), UnsolvableError);
 }
 
 }  // namespace

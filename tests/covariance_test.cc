@@ -32,37 +32,35 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
   ASSERT_TRUE(r.usable);
   CovarianceOptions copt;
   copt.noise_known = true;
-  const CovarianceReport rep = ComputeCovariance(d, r, sopt, copt);
+  const CovarianceReport rep = ComputeCovariance(r, copt);
   ASSERT_TRUE(rep.observable) << (rep.unobservable.empty() ? "" : rep.unobservable[0]);
 
   // The same problem, through ceres::Covariance.
-  const auto infos = UnknownFrames(d);
-  std::map<std::string, PoseBlock> blocks;
-  for (const Frame& f : r.frames.frames) blocks[f.name] = ToBlock(f.parent_from_frame);
-  std::vector<IntrinsicsBlock> intr;
-  for (const Camera& c : d.cell.cameras) intr.push_back(ToIntrinsicsBlock(c.intrinsics));
-  BuiltProblem bp = BuildProblem(d, sopt, infos, &blocks, &intr, r.dropped_mask);
+  const CellProblem& cp = *r.problem;
+  ParameterValues values(r.poses, r.intrinsics);
+  BuiltProblem bp = BuildProblem(cp, sopt, &values, r.dropped);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> pairs;
-  std::vector<std::string> names;
-  for (const FrameInfo& f : infos) {
-    if (bp.problem->IsParameterBlockConstant(blocks.at(f.name).data())) continue;
-    pairs.emplace_back(blocks.at(f.name).data(), blocks.at(f.name).data());
-    names.push_back(f.name);
+  std::vector<FrameId> frames;
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    if (!bp.frame_in_problem[i]) continue;
+    pairs.emplace_back(values.poses[i].data(), values.poses[i].data());
+    frames.push_back(FrameId(i));
   }
   ASSERT_TRUE(cov.Compute(pairs, bp.problem.get()));
   Eigen::Matrix<double, 6, 1> t6;
   t6 << 2, 2, 2, 1, 1, 1;  // Ceres' quaternion tangent is half the rotation vector
   int compared = 0;
-  for (const std::string& n : names) {
+  for (FrameId f : frames) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
-    ASSERT_TRUE(cov.GetCovarianceBlockInTangentSpace(blocks.at(n).data(), blocks.at(n).data(), c.data()));
+    const double* b = values.poses[f.index()].data();
+    ASSERT_TRUE(cov.GetCovarianceBlockInTangentSpace(b, b, c.data()));
     const Matrix6d expected = t6.asDiagonal() * Matrix6d(c) * t6.asDiagonal();
-    const BlockCovariance* got = rep.Find(n);
-    ASSERT_NE(got, nullptr) << n;
-    EXPECT_LT((got->covariance - expected).norm(), 1e-6 * expected.norm()) << n;
+    const BlockCovariance* got = rep.Find(f);
+    ASSERT_NE(got, nullptr) << cp.frame(f).name;
+    EXPECT_LT((got->covariance - expected).norm(), 1e-6 * expected.norm()) << cp.frame(f).name;
     ++compared;
   }
   EXPECT_GT(compared, 10);
@@ -77,8 +75,8 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
   CovarianceOptions known;
   known.noise_known = true;
-  const auto a = ComputeCovariance(sim.dataset, r, Quiet(), known);
-  const auto b = ComputeCovariance(sim.dataset, r, Quiet(), CovarianceOptions());
+  const auto a = ComputeCovariance(r, known);
+  const auto b = ComputeCovariance(r, CovarianceOptions());
   EXPECT_NEAR(b.variance_factor, r.sigma0 * r.sigma0, 1e-12);
   EXPECT_NEAR(b.Find("camera/arm")->covariance(3, 3) / a.Find("camera/arm")->covariance(3, 3),
               r.sigma0 * r.sigma0, 1e-9);
@@ -87,10 +85,10 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
 TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
   const Simulation sim = Simulate("paper_cell", 3, {});
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
-  const auto rep = ComputeCovariance(sim.dataset, r, Quiet(), CovarianceOptions());
+  const auto rep = ComputeCovariance(r, CovarianceOptions());
   ASSERT_TRUE(rep.observable);
   const Eigen::Vector3d weld(0.1, -0.05, 0.2);
-  const auto points = PropagateToPoints(sim.dataset, r.frames, rep, {weld});
+  const auto points = PropagateToPoints(*r.problem, r.poses, rep, {weld});
   const PointUncertainty* p = nullptr;
   for (const auto& q : points)
     if (q.name == "object/box@session_0:point 0") p = &q;
@@ -160,7 +158,7 @@ std::string Unobservable(const Dataset& d) {
   } catch (const std::exception& e) {
     return std::string("solve refused: ") + e.what();
   }
-  const auto rep = ComputeCovariance(d, r, Quiet(), CovarianceOptions());
+  const auto rep = ComputeCovariance(r, CovarianceOptions());
   std::string all;
   for (const auto& u : rep.unobservable) all += u + "\n";
   return all;

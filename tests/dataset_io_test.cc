@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "io/errors.h"
 #include "io/yaml_field.h"
+#include "problems/errors.h"
 #include "problems/simulator.h"
 #include "test_util.h"
 

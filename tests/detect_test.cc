@@ -148,7 +148,6 @@ TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
 #include "problems/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
-#include "solver/frame_poses.h"
 
 namespace cellcal {
 namespace {
@@ -178,7 +177,8 @@ TEST(EndToEnd, RenderDetectSolveThePaperCell) {
   const double from_images = ObjectError(truth, r.frames);
   EXPECT_LE(from_images, 2.0 * direct) << "direct " << direct << " mm, from images " << from_images << " mm";
   // Detection corner error: detected minus true projection, per image axis.
-  const auto res = ReprojectionResiduals(rendered, FramePoses(rendered, truth.frames));
+  const CellProblem problem(rendered);
+  const auto res = ReprojectionErrors(problem, problem.PosesFrom(truth.frames));
   double sum = 0, sum2 = 0;
   long n = 0;
   for (const auto& e : res) {

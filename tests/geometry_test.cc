@@ -42,7 +42,7 @@ TEST(Euler, ProperEulerSequencesAndValidation) {
 }
 
 TEST(Euler, ZyxRoundTrip) {
-  for (const Eigen::Vector3d a :
+  for (const Eigen::Vector3d& a :
        {Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(-3.0, 1.2, 2.9), Eigen::Vector3d(2.0, -1.5, -0.5)}) {
     const auto q = QuaternionFromEuler("ZYX", EulerFrame::kIntrinsic, a);
     EXPECT_LT((EulerZyxIntrinsicFromQuaternion(q) - a).norm(), 1e-9) << a.transpose();
@@ -53,7 +53,7 @@ TEST(RotationVector, RoundTripAndKnownValue) {
   const Eigen::Vector3d rv(0.0, 0.0, kPi / 2);
   const Eigen::Quaterniond q = QuaternionFromRotationVector(rv);
   EXPECT_LT((q * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-12);
-  for (const Eigen::Vector3d v :
+  for (const Eigen::Vector3d& v :
        {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(2.0, 1.0, -1.5), Eigen::Vector3d(1e-9, 0, 0)})
     EXPECT_LT((RotationVectorFromQuaternion(QuaternionFromRotationVector(v)) - v).norm(), 1e-12);
   // The sign of the quaternion does not change the rotation vector.

@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "io/dataset_io.h"
-#include "io/errors.h"
+#include "problems/errors.h"
 #include "test_util.h"
 
 namespace cellcal {

@@ -8,9 +8,10 @@
 #include <opencv2/calib3d.hpp>
 #include <random>
 
-#include "io/detection.h"
-#include "io/errors.h"
+#include "detect/detection.h"
 #include "io/intrinsics_io.h"
+#include "io/target_spec.h"
+#include "problems/errors.h"
 #include "solver/intrinsic_calibration.h"
 #include "test_util.h"
 
@@ -23,8 +24,10 @@ std::vector<CalibrationView> Detect(const std::string& glob, const TargetGeometr
   std::vector<CalibrationView> views;
   for (const std::string& path : ListImages(glob, "--images")) {
     std::string why;
-    const auto d = DetectTarget(path, target, w, h, &why);
-    if (d) views.push_back({path, d->ids, d->pixels});
+    ImageDetections d;
+    if (!DetectInImageFile(path, {target}, &d, &why) || d.targets.empty()) continue;
+    *w = d.width_px, *h = d.height_px;
+    views.push_back({path, d.targets[0].ids, d.targets[0].pixels_px});
   }
   return views;
 }
@@ -123,10 +126,15 @@ TEST(RealCharuco, MatchesItsReference) {
   const auto views = Detect(kReal + "/opencv_charuco/img_0*.jpg", board, &w, &h);
   ASSERT_EQ(views.size(), 4u);
   const IntrinsicsResult r = CalibrateIntrinsics(views, board, w, h, IntrinsicsOptions());
-  EXPECT_NEAR(r.intrinsics.fx_px / 452.5107, 1.0, 0.01);
-  EXPECT_NEAR(r.intrinsics.fy_px / 456.7671, 1.0, 0.01);
-  EXPECT_NEAR(r.intrinsics.cx_px, 317.7030, 5.0);
-  EXPECT_NEAR(r.intrinsics.cy_px, 277.7516, 5.0);
+  // Four views determine the focal length to about 3 %: agreement within 2 of our own sigmas, and within 2 %.
+  const double reference[4] = {452.5107, 456.7671, 317.7030, 277.7516};
+  const double value[4] = {r.intrinsics.fx_px, r.intrinsics.fy_px, r.intrinsics.cx_px, r.intrinsics.cy_px};
+  const char* names[4] = {"fx", "fy", "cx", "cy"};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(std::abs(value[i] - reference[i]), 2 * r.Sigma(names[i])) << names[i];
+    EXPECT_LT(std::abs(value[i] - reference[i]), 0.02 * reference[i]) << names[i];
+  }
+  EXPECT_GT(r.Sigma("fx"), 5.0);  // and the sigma says how weak four views are
 }
 
 // Synthetic views with known noise: the reported 1-sigma matches the spread of the estimates.
@@ -184,15 +192,15 @@ TEST(BadInput, IsRefusedWithTheReason) {
                InputError);  // marker larger than square
   EXPECT_THROW(ParseTargetSpec("hexboard:3x3:1", "--target"), InputError);
   test::WriteFile(tmp / "broken.png", "this is not a PNG");
-  int w = 0, h = 0;
   std::string why;
+  ImageDetections d;
   EXPECT_FALSE(
-      DetectTarget(tmp / "broken.png", ParseTargetSpec("chessboard:9x6:0.025", "--target"), &w, &h, &why));
+      DetectInImageFile(tmp / "broken.png", {ParseTargetSpec("chessboard:9x6:0.025", "--target")}, &d, &why));
   EXPECT_NE(why.find("unreadable"), std::string::npos);
   // Too few views.
   EXPECT_THROW(CalibrateIntrinsics({}, ParseTargetSpec("chessboard:9x6:0.025", "--target"), 640, 480,
                                    IntrinsicsOptions()),
-               std::invalid_argument);
+               UnsolvableError);
   // The command: nothing written when no image is usable.
   const auto r = test::RunCellcal("intrinsics --images=" + tmp.path() +
                                   " --target=chessboard:9x6:0.025 --out=" + (tmp / "cam.yml"));

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "io/dataset_io.h"
+#include "io/frame_file.h"
 #include "solver/covariance.h"
 #include "test_util.h"
 

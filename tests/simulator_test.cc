@@ -11,7 +11,8 @@
 #include <set>
 
 #include "io/dataset_io.h"
-#include "solver/frame_poses.h"
+#include "problems/cell_problem.h"
+#include "problems/errors.h"
 
 namespace cellcal {
 namespace {
@@ -19,10 +20,30 @@ namespace {
 const std::vector<std::string> kSmallScenarios = {"paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera",
                                                   "multi_object"};
 
+// observed - predicted of each observation of the dataset (in its own order) under truth; NaN behind the
+// camera.
+std::vector<Eigen::Vector2d> TruthErrors(const Simulation& sim) {
+  const CellProblem problem(sim.dataset, CellProblem::Frames::kAll);
+  const std::vector<Pose> truth = problem.PosesFrom(sim.truth.frames);
+  std::vector<Eigen::Vector2d> out;
+  for (const Observation& o : sim.dataset.observations) {
+    const Pose camera_from_target = WorldFrom(problem.CameraChain(o.camera, o.snapshot), truth).Inverse() *
+                                    WorldFrom(problem.TargetChain(o.target, o.snapshot), truth);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (const TargetPoint& tp : problem.TargetPoints(o.target))
+      if (tp.id == o.point) p = tp.position_m;
+    Eigen::Vector2d uv;
+    if (Project(sim.dataset.cell.cameras[o.camera].intrinsics, camera_from_target * p, &uv))
+      out.emplace_back(o.u_px - uv.x(), o.v_px - uv.y());
+    else
+      out.emplace_back(NAN, NAN);
+  }
+  return out;
+}
+
 // Residual of each observation under truth, divided by the simulated noise.
 std::vector<double> NormalisedResiduals(const Simulation& sim, std::vector<Eigen::Vector2d>* raw = nullptr) {
-  const FramePoses poses(sim.dataset, sim.truth.frames);
-  const auto r = ReprojectionResiduals(sim.dataset, poses);
+  const auto r = TruthErrors(sim);
   if (raw) *raw = r;
   std::vector<double> out;
   for (size_t i = 0; i < r.size(); ++i) {
@@ -59,7 +80,7 @@ TEST_P(EveryScenario, NoiseFreePixelsAreExactUnderTruth) {
   SimulationOverrides ov;
   ov.pixel_noise_px = 0.0;
   const Simulation sim = Simulate(GetParam(), 4, ov);
-  const auto r = ReprojectionResiduals(sim.dataset, FramePoses(sim.dataset, sim.truth.frames));
+  const auto r = TruthErrors(sim);
   double worst = 0;
   for (const auto& e : r) worst = std::max(worst, e.cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 1e-5);  // pixels are written to 1e-6 px
@@ -75,14 +96,15 @@ TEST_P(EveryScenario, ObservationsObeyTheVisibilityRules) {
   ov.pixel_noise_px = 0.0;
   const Simulation sim = Simulate(GetParam(), 5, ov);
   const Dataset& d = sim.dataset;
-  const FramePoses poses(d, sim.truth.frames);
+  const CellProblem problem(d, CellProblem::Frames::kAll);
+  const std::vector<Pose> truth = problem.PosesFrom(sim.truth.frames);
   const double cos_max = std::cos(DegToRad(kMaxViewAngleDeg));
   std::map<std::tuple<int, int, int>, std::set<int>> static_views;
   for (const Observation& o : d.observations) {
     const Camera& cam = d.cell.cameras[o.camera];
     const Target& t = d.cell.targets[o.target];
-    const Pose camera_from_target =
-        poses.WorldFromCamera(o.camera, o.snapshot).Inverse() * poses.WorldFromTarget(o.target, o.snapshot);
+    const Pose camera_from_target = WorldFrom(problem.CameraChain(o.camera, o.snapshot), truth).Inverse() *
+                                    WorldFrom(problem.TargetChain(o.target, o.snapshot), truth);
     Eigen::Vector3d p;
     for (const auto& tp : t.geometry.Points())
       if (tp.id == o.point) p = camera_from_target * tp.position_m;
@@ -222,14 +244,14 @@ TEST(Simulator, LargeCellHasAMillionObservations) {
 TEST(Simulator, BadOverridesAndScenariosAreRefused) {
   SimulationOverrides ov;
   ov.pixel_noise_px = -1;
-  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), InputError);
   ov = {};
   ov.outliers = 0.9;
-  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), InputError);
   ov = {};
   ov.snapshots = 0;
-  EXPECT_THROW(Simulate("paper_cell", 1, ov), std::invalid_argument);
-  EXPECT_THROW(Simulate("no_such_cell", 1, {}), std::invalid_argument);
+  EXPECT_THROW(Simulate("paper_cell", 1, ov), InputError);
+  EXPECT_THROW(Simulate("no_such_cell", 1, {}), InputError);
 }
 
 TEST(Simulator, MultiObjectMovesOneObjectBetweenSessions) {

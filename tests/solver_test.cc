@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 #include <set>
 
+#include "problems/errors.h"
 #include "problems/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
@@ -43,7 +46,7 @@ TEST_P(NoiseFree, RecoversTruthFromNoInitialGuess) {
   const Simulation sim = Simulate(GetParam(), 8, ov);
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
   ASSERT_TRUE(r.usable) << r.termination;
-  EXPECT_TRUE(r.dropped.empty());
+  EXPECT_TRUE(r.dropped_observations.empty());
   const auto errors = CompareFrames(sim.truth.frames, r.frames);
   EXPECT_EQ(errors.size(), r.frames.frames.size()) << "every estimated frame has a truth";
   for (const FrameError& e : errors) {
@@ -76,7 +79,7 @@ SeedRun RunPaperCell(uint64_t seed, double outliers) {
   run.sigma0 = r.sigma0;
   std::set<std::tuple<int, std::string, std::string, int>> injected, dropped;
   for (const auto& o : sim.truth.outliers) injected.insert({o.snapshot_id, o.camera, o.target, o.point});
-  for (const auto& o : r.dropped) dropped.insert({o.snapshot_id, o.camera, o.target, o.point});
+  for (const auto& o : r.dropped_observations) dropped.insert({o.snapshot_id, o.camera, o.target, o.point});
   run.injected = injected.size();
   for (const auto& d : dropped) (injected.count(d) ? run.caught : run.false_drops)++;
   return run;
@@ -215,7 +218,13 @@ TEST(Options, CheckExplainsWhatIsWrong) {
   o = SolveOptions();
   o.max_iterations = 0;
   EXPECT_NE(o.Check().find("max_iterations"), std::string::npos);
-  EXPECT_THROW(SolveBundleAdjustment(Simulate("eye_in_hand", 1, {}).dataset, o), std::invalid_argument);
+  EXPECT_THROW(SolveBundleAdjustment(Simulate("eye_in_hand", 1, {}).dataset, o), InputError);
+  o = SolveOptions();
+  o.outlier_sigma = std::numeric_limits<double>::infinity();
+  EXPECT_NE(o.Check().find("outlier_sigma"), std::string::npos);
+  o = SolveOptions();
+  o.threads = -1;
+  EXPECT_NE(o.Check().find("threads"), std::string::npos);
 }
 
 }  // namespace
@@ -243,7 +252,7 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
   opt.refine_intrinsics = true;
   const SolveResult refined = SolveBundleAdjustment(d, opt);
   ASSERT_TRUE(fixed.usable && refined.usable);
-  const CameraIntrinsics& got = refined.intrinsics.at("arm");
+  const CameraIntrinsics& got = refined.intrinsics[2];
   EXPECT_LT(std::abs(got.fx_px - arm_truth.fx_px), 1.5);
   EXPECT_LT(std::abs(got.fy_px - arm_truth.fy_px), 1.5);
   EXPECT_LT(std::abs(got.cx_px - arm_truth.cx_px), 2.0);
@@ -279,6 +288,52 @@ TEST(Unobserved, TargetWithCadPriorThatNoImageShows) {
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
   EXPECT_TRUE(r.usable);
   EXPECT_EQ(r.frames.Find("target/box_m_hidden"), nullptr);
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// The same noisy paper cell solved from the truth, from a start perturbed by centimetres and degrees, and
+// from no start at all: one minimum, whatever the start.
+TEST(Starts, TruthPerturbedAndNoStartReachTheSameMinimum) {
+  const Simulation sim = Simulate("paper_cell", 11, {});
+  const auto problem = CellProblem::Make(sim.dataset);
+  const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
+  std::vector<Pose> perturbed = truth;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < problem->num_frames(); ++i) {
+    if (problem->frame(FrameId(i)).constant) continue;
+    Vector6d e;
+    for (int k = 0; k < 3; ++k) e[k] = DegToRad(2.0) * n(rng), e[3 + k] = 0.02 * n(rng);
+    perturbed[i] = truth[i] * ExpPose(e);
+  }
+  const SolveResult from_truth = SolveBundleAdjustment(problem, Quiet(), &truth);
+  const SolveResult from_perturbed = SolveBundleAdjustment(problem, Quiet(), &perturbed);
+  const SolveResult from_nothing = SolveBundleAdjustment(problem, Quiet());
+  ASSERT_TRUE(from_truth.usable && from_perturbed.usable && from_nothing.usable);
+  for (int i = 0; i < problem->num_frames(); ++i) {
+    for (const SolveResult* r : {&from_perturbed, &from_nothing}) {
+      EXPECT_LT((r->poses[i].translation - from_truth.poses[i].translation).norm(), 1e-8)
+          << problem->frame(FrameId(i)).name;
+      EXPECT_LT(RotationAngle(r->poses[i].rotation.conjugate() * from_truth.poses[i].rotation), 1e-8);
+    }
+  }
+  // And the minimum is near the truth: the object within 1 mm.
+  const auto object = problem->ObjectFrame(0, 0);
+  ASSERT_TRUE(object.has_value());
+  EXPECT_LT((from_nothing.poses[object->index()].translation - truth[object->index()].translation).norm(),
+            1e-3);
+}
+
+TEST(Starts, AStartOfTheWrongSizeIsRefused) {
+  const Simulation sim = Simulate("eye_in_hand", 1, {});
+  const auto problem = CellProblem::Make(sim.dataset);
+  const std::vector<Pose> too_short(problem->num_frames() - 1);
+  EXPECT_THROW(SolveBundleAdjustment(problem, Quiet(), &too_short), InputError);
 }
 
 }  // namespace

@@ -24,14 +24,7 @@ int RunBaselineCommand() {
   int method = 0;
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
   opt.method = method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
-  const Dataset d = ReadDataset(FLAGS_dataset);
-  BaselineResult r;
-  try {
-    r = RunBaseline(d, opt);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "cannot run the baseline on " << FLAGS_dataset << ": " << e.what() << "\n";
-    return kExitUnsolvable;
-  }
+  const BaselineResult r = RunBaseline(CellProblem(ReadDataset(FLAGS_dataset)), opt);
   Truth t;
   t.frames = r.frames;
   t.provenance["dataset"] = FLAGS_dataset;

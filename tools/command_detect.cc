@@ -11,11 +11,12 @@
 #include <mutex>
 #include <thread>
 
+#include "detect/detection.h"
 #include "io/dataset_io.h"
-#include "io/detection.h"
-#include "io/errors.h"
+#include "io/image_manifest.h"
 #include "io/result_io.h"
-#include "solver/initialize.h"
+#include "problems/errors.h"
+#include "solver/chessboard_order.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -28,6 +29,9 @@ int RunDetect() {
   }
   Dataset d = ReadDataset(FLAGS_dataset, /*with_observations=*/false);
   const std::vector<ImageEntry> images = ReadImageManifest(FLAGS_dataset, d);
+  std::vector<TargetGeometry> targets;
+  std::vector<std::string> target_names;
+  for (const Target& t : d.cell.targets) targets.push_back(t.geometry), target_names.push_back(t.name);
   std::vector<ImageDetections> found(images.size());
   std::vector<std::string> errors(images.size());
   std::vector<char> ok(images.size(), 0);  // not vector<bool>: threads write neighbouring entries
@@ -40,8 +44,7 @@ int RunDetect() {
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
       for (size_t i = next++; i < images.size(); i = next++) {
-        ok[i] = DetectInImage(images[i].path, d.cell, images[i].snapshot, images[i].camera, &found[i],
-                              &errors[i]);
+        ok[i] = DetectInImageFile(images[i].path, targets, &found[i], &errors[i]);
         const size_t n = ++done;
         if (tty) {
           std::lock_guard<std::mutex> lock(print);
@@ -57,9 +60,9 @@ int RunDetect() {
     const CameraIntrinsics& in = d.cell.cameras[images[i].camera].intrinsics;
     if (!ok[i])
       bad.push_back(images[i].path + ": " + errors[i]);
-    else if (found[i].width != in.width_px || found[i].height != in.height_px)
-      bad.push_back(images[i].path + ": image is " + std::to_string(found[i].width) + "x" +
-                    std::to_string(found[i].height) + " px, camera '" +
+    else if (found[i].width_px != in.width_px || found[i].height_px != in.height_px)
+      bad.push_back(images[i].path + ": image is " + std::to_string(found[i].width_px) + "x" +
+                    std::to_string(found[i].height_px) + " px, camera '" +
                     d.cell.cameras[images[i].camera].name + "' is " + std::to_string(in.width_px) + "x" +
                     std::to_string(in.height_px));
     unconfigured += found[i].unconfigured_markers;
@@ -76,7 +79,12 @@ int RunDetect() {
   });
   std::vector<int> per_target(d.cell.targets.size(), 0);
   for (size_t i : order)
-    for (const Observation& o : found[i].observations) d.observations.push_back(o), ++per_target[o.target];
+    for (const TargetDetection& t : found[i].targets)
+      for (size_t p = 0; p < t.ids.size(); ++p) {
+        d.observations.push_back({images[i].snapshot, images[i].camera, t.target, t.ids[p],
+                                  t.pixels_px[p].x(), t.pixels_px[p].y()});
+        ++per_target[t.target];
+      }
   // Chessboards are numbered from either end by the detector: make every view agree with the others.
   const int relabelled = HarmonizeChessboardOrder(&d);
   if (relabelled > 0)
@@ -87,7 +95,7 @@ int RunDetect() {
       const std::string name = std::filesystem::path(images[i].path).stem().string() + "_" +
                                d.cell.cameras[images[i].camera].name + "_" +
                                std::to_string(d.snapshots[images[i].snapshot].id) + ".png";
-      if (!WriteAnnotatedImage(images[i].path, d.cell, found[i].observations,
+      if (!WriteAnnotatedImage(images[i].path, target_names, found[i],
                                (std::filesystem::path(FLAGS_annotate) / name).string()))
         std::cerr << "warning: cannot write the annotated copy of " << images[i].path << "\n";
     }

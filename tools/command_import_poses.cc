@@ -17,10 +17,10 @@
 #include <sstream>
 
 #include "io/dataset_io.h"
-#include "io/errors.h"
 #include "io/result_io.h"
 #include "io/text_format.h"
 #include "io/yaml_field.h"
+#include "problems/errors.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

@@ -10,10 +10,11 @@
 #include <opencv2/core.hpp>
 #include <sstream>
 
-#include "io/detection.h"
-#include "io/errors.h"
+#include "detect/detection.h"
 #include "io/result_io.h"
+#include "io/target_spec.h"
 #include "io/text_format.h"
+#include "problems/errors.h"
 #include "solver/intrinsic_calibration.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -69,29 +70,35 @@ int RunIntrinsics() {
   std::vector<std::string> failed;
   int width = 0, height = 0;
   for (const std::string& path : images) {
-    int w = 0, h = 0;
     std::string why;
-    const auto det = DetectTarget(path, target, &w, &h, &why);
-    if (!det) {
+    ImageDetections det;
+    if (!DetectInImageFile(path, {target}, &det, &why)) {
       failed.push_back(path + ": " + why);
       continue;
     }
+    if (det.targets.empty()) {
+      failed.push_back(path + ": " +
+                       (target.kind == TargetKind::kChessboard ? "chessboard not found"
+                                                               : "board not found (fewer than 6 corners)"));
+      continue;
+    }
+    const int w = det.width_px, h = det.height_px;
     if (width == 0) width = w, height = h;
     if (w != width || h != height) {
       std::cerr << "error: " << path << ": image size " << w << "x" << h << " differs from the first image's "
                 << width << "x" << height << "\n";
       return kExitBadInput;
     }
-    views.push_back({path, det->ids, det->pixels});
+    views.push_back({path, det.targets[0].ids, det.targets[0].pixels_px});
   }
   for (const auto& f : failed) std::cerr << "skipped " << f << "\n";
   IntrinsicsResult r;
   try {
     r = CalibrateIntrinsics(views, target, width, height, opt);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "cannot calibrate from " << FLAGS_images << ": " << e.what() << " (" << views.size()
-              << " of " << images.size() << " images usable)\n";
-    return kExitUnsolvable;
+  } catch (const UnsolvableError& e) {
+    throw UnsolvableError({"cannot calibrate from " + FLAGS_images + ": " + e.what() + " (" +
+                           std::to_string(views.size()) + " of " + std::to_string(images.size()) +
+                           " images usable)"});
   }
   std::vector<std::string> dropped;
   if (FLAGS_drop_outliers && !r.outlier_images.empty()) {
@@ -103,9 +110,8 @@ int RunIntrinsics() {
         dropped.push_back(v.name);
     try {
       r = CalibrateIntrinsics(kept, target, width, height, opt);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "cannot calibrate without the outlier images: " << e.what() << "\n";
-      return kExitUnsolvable;
+    } catch (const UnsolvableError& e) {
+      throw UnsolvableError({std::string("cannot calibrate without the outlier images: ") + e.what()});
     }
     views = kept;
   }

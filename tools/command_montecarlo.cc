@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 
 #include "solver/montecarlo.h"
 #include "tools/commands.h"
@@ -25,13 +24,7 @@ int RunMonteCarloCommand() {
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
   opt.baseline_method =
       method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
-  MonteCarloResult r;
-  try {
-    r = RunMonteCarlo(opt);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const MonteCarloResult r = RunMonteCarlo(opt);
   if (FLAGS_json) {
     nlohmann::json j;
     j["scenario"] = r.scenario;

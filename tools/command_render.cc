@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "io/dataset_io.h"
-#include "io/errors.h"
-#include "io/render.h"
 #include "io/result_io.h"
+#include "problems/errors.h"
+#include "problems/render.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -25,10 +25,11 @@ int RunRender() {
     return kExitBadInput;
   }
   const Dataset d = ReadDataset(FLAGS_dataset);
+  const CellProblem problem(d, CellProblem::Frames::kAll);
   const std::string truth_path = (fs::path(FLAGS_dataset) / "truth.yaml").string();
   if (!fs::exists(truth_path))
     throw InputError(truth_path, 0, "", "missing: rendering needs the true poses of a simulated dataset");
-  const Truth truth = ReadTruth(truth_path);
+  const std::vector<Pose> truth = problem.PosesFrom(ReadTruth(truth_path).frames);
   RenderOptions opt;
   opt.seed = FLAGS_seed;
   const fs::path dir = fs::path(FLAGS_dataset) / "images";
@@ -51,7 +52,7 @@ int RunRender() {
     pool.emplace_back([&] {
       for (size_t i = next++; i < jobs.size(); i = next++) {
         const CameraIntrinsics& in = d.cell.cameras[jobs[i].camera].intrinsics;
-        std::vector<unsigned char> px = RenderImage(d, truth.frames, jobs[i].snapshot, jobs[i].camera, opt);
+        std::vector<unsigned char> px = RenderImage(problem, truth, jobs[i].snapshot, jobs[i].camera, opt);
         const cv::Mat img(in.height_px, in.width_px, CV_8U, px.data());
         if (!cv::imwrite((fs::path(FLAGS_dataset) / jobs[i].file).string(), img)) failed = true;
       }

@@ -1,7 +1,6 @@
 // `cellcal simulate --scenario=NAME --seed=N --out=DIR [overrides]`: writes a simulated dataset and
 // truth.yaml.
 #include <iostream>
-#include <stdexcept>
 
 #include "io/dataset_io.h"
 #include "problems/simulator.h"
@@ -23,13 +22,7 @@ int RunSimulate() {
   if (FlagGiven("marker_noise_deg")) ov.marker_noise_deg = FLAGS_marker_noise_deg;
   if (FlagGiven("outliers")) ov.outliers = FLAGS_outliers;
   if (FlagGiven("snapshots")) ov.snapshots = FLAGS_snapshots;
-  Simulation sim;
-  try {
-    sim = Simulate(FLAGS_scenario, FLAGS_seed, ov);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const Simulation sim = Simulate(FLAGS_scenario, FLAGS_seed, ov);
   WriteDataset(FLAGS_out, sim.dataset, &sim.truth);
   std::cout << "simulated " << FLAGS_scenario << " (seed " << FLAGS_seed
             << "): " << sim.dataset.cell.cameras.size() << " cameras, " << sim.dataset.cell.targets.size()

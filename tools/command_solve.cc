@@ -6,23 +6,36 @@
 #include <iostream>
 
 #include "io/dataset_io.h"
-#include "io/errors.h"
 #include "io/result_io.h"
 #include "io/text_format.h"
+#include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
-#include "solver/gauge.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
 namespace cellcal {
+namespace {
 
-int RunSolve() {
-  if (FLAGS_dataset.empty() || FLAGS_out.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out")
-              << ": missing (usage: cellcal solve --dataset=DIR --out=FILE)\n";
-    return kExitBadInput;
+// --point_in_object=x,y,z (metres); throws InputError naming the flag.
+std::vector<Eigen::Vector3d> PointsInObject() {
+  if (FLAGS_point_in_object.empty()) return {};
+  std::vector<double> v;
+  const std::string& s = FLAGS_point_in_object;
+  for (size_t start = 0; start <= s.size();) {
+    const size_t comma = std::min(s.find(',', start), s.size());
+    const auto x = ParseDouble(std::string_view(s).substr(start, comma - start));
+    if (!x || !std::isfinite(*x)) break;
+    v.push_back(*x);
+    start = comma + 1;
   }
+  if (v.size() != 3)
+    throw InputError("--point_in_object=" + FLAGS_point_in_object +
+                     ": expected three numbers x,y,z in metres");
+  return {Eigen::Vector3d(v[0], v[1], v[2])};
+}
+
+SolveOptions OptionsFromFlags() {
   SolveOptions opt;
   if (FLAGS_loss == "none")
     opt.loss = SolveOptions::Loss::kNone;
@@ -30,70 +43,22 @@ int RunSolve() {
     opt.loss = SolveOptions::Loss::kHuber;
   else if (FLAGS_loss == "cauchy")
     opt.loss = SolveOptions::Loss::kCauchy;
-  else {
-    std::cerr << "error: --loss=" << FLAGS_loss << ": expected none, huber or cauchy\n";
-    return kExitBadInput;
-  }
-  opt.loss_scale_px = FLAGS_loss_scale_px;
+  else
+    throw InputError("--loss=" + FLAGS_loss + ": expected none, huber or cauchy");
+  opt.loss_scale = FLAGS_loss_scale_px;
+  opt.loss_scale_unit = SolveOptions::LossScaleUnit::kPixels;
   opt.outlier_sigma = FLAGS_outlier_sigma;
   opt.max_iterations = FLAGS_max_iterations;
   opt.threads = FLAGS_threads;
   opt.progress = !FLAGS_quiet;
   opt.refine_intrinsics = FLAGS_refine_intrinsics;
-  if (const std::string e = opt.Check(); !e.empty()) {
-    std::cerr << "error: " << e << "\n";
-    return kExitBadInput;
-  }
-  std::vector<Eigen::Vector3d> points_in_object;
-  if (!FLAGS_point_in_object.empty()) {
-    std::vector<double> v;
-    const std::string& s = FLAGS_point_in_object;
-    bool ok = true;
-    for (size_t start = 0; ok && start <= s.size();) {
-      const size_t comma = std::min(s.find(',', start), s.size());
-      const auto x = ParseDouble(std::string_view(s).substr(start, comma - start));
-      ok = x && std::isfinite(*x);
-      if (ok) v.push_back(*x);
-      start = comma + 1;
-    }
-    if (!ok) v.clear();
-    if (v.size() != 3) {
-      std::cerr << "error: --point_in_object=" << FLAGS_point_in_object
-                << ": expected three numbers x,y,z in metres\n";
-      return kExitBadInput;
-    }
-    points_in_object.emplace_back(v[0], v[1], v[2]);
-  }
-  const Dataset d = ReadDataset(FLAGS_dataset);
-  SolveResult r;
-  try {
-    r = SolveBundleAdjustment(d, opt);
-  } catch (const UnsolvableError& e) {
-    std::cerr << "cannot solve " << FLAGS_dataset << ":\n";
-    for (const auto& reason : e.reasons()) std::cerr << "  - " << reason << "\n";
-    return kExitUnsolvable;
-  }
-  if (!r.usable) {
-    std::cerr << "error: no usable solution: " << r.termination << " (nothing written)\n";
-    return kExitNotUsable;
-  }
-  CovarianceReport cov;
-  std::vector<PointUncertainty> points;
-  if (FLAGS_covariance) {
-    CovarianceOptions copt;
-    copt.noise_known = FLAGS_noise_known;
-    cov = ComputeCovariance(d, r, opt, copt);
-    if (!cov.observable) {
-      std::cerr << "cannot solve " << FLAGS_dataset << ": the problem is rank deficient (nothing written):\n";
-      for (const auto& u : cov.unobservable) std::cerr << "  - " << u << "\n";
-      return kExitUnsolvable;
-    }
-    for (Frame& f : r.frames.frames)
-      if (const BlockCovariance* b = cov.Find(f.name)) f.covariance = b->covariance;
-    points = PropagateToPoints(d, r.frames, cov, points_in_object);
-  }
-  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr,
-                                                FLAGS_covariance ? &points : nullptr));
+  if (const std::string e = opt.Check(); !e.empty()) throw InputError("solve: " + e);
+  return opt;
+}
+
+void PrintSummary(const SolveResult& r,
+                  const CovarianceReport* cov,
+                  const std::vector<PointUncertainty>& points) {
   int cameras = 0, hand_eye = 0, targets = 0, objects = 0;
   for (const Frame& f : r.frames.frames) {
     cameras += f.kind == FrameKind::kCamera;
@@ -106,33 +71,65 @@ int RunSolve() {
               r.num_residuals, r.num_parameters);
   std::printf(
       "estimated: %d global camera pose(s), %d hand-eye transform(s), %d target offset(s), %d object "
-      "pose(s), %zu robot pose(s)\n",
+      "pose(s), %zu "
+      "robot pose(s)\n",
       cameras, hand_eye, targets, objects, r.robot_corrections.size());
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
   std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the declared noise)", r.sigma0);
-  std::printf("\ndropped as outliers: %zu points\n", r.dropped.size());
-  if (FLAGS_covariance) {
-    std::printf("uncertainty (1 sigma, largest axis; %s):\n",
-                FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
-    for (const BlockCovariance& b : cov.blocks) {
-      if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
-      std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
-                  b.sigma_rotation_deg().maxCoeff());
-    }
-    for (const PointUncertainty& p : points)
-      if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
-        const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
-        std::printf(
-            "  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes "
-            "(%.3f, %.3f, %.3f) mm\n",
-            p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(),
-            e.y(), e.z());
-      }
-    if (!cov.strong.empty())
-      std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n",
-                  cov.strong.size());
+  std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
+  if (!cov) return;
+  std::printf("uncertainty (1 sigma, largest axis; %s):\n",
+              FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
+  for (const BlockCovariance& b : cov->blocks) {
+    if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
+    std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
+                b.sigma_rotation_deg().maxCoeff());
   }
+  for (const PointUncertainty& p : points)
+    if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
+      const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
+      std::printf(
+          "  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes "
+          "(%.3f, "
+          "%.3f, %.3f) mm\n",
+          p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(),
+          e.y(), e.z());
+    }
+  if (!cov->strong.empty())
+    std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n",
+                cov->strong.size());
+}
+
+}  // namespace
+
+int RunSolve() {
+  if (FLAGS_dataset.empty() || FLAGS_out.empty())
+    throw InputError(std::string(FLAGS_dataset.empty() ? "--dataset" : "--out") +
+                     ": missing (usage: cellcal solve --dataset=DIR --out=FILE)");
+  const SolveOptions opt = OptionsFromFlags();
+  const std::vector<Eigen::Vector3d> points_in_object = PointsInObject();
+  const auto problem = CellProblem::Make(ReadDataset(FLAGS_dataset));
+  SolveResult r = SolveBundleAdjustment(problem, opt);
+  if (!r.usable) throw NotUsableError("the solver found no usable solution: " + r.termination);
+  CovarianceReport cov;
+  std::vector<PointUncertainty> points;
+  if (FLAGS_covariance) {
+    CovarianceOptions copt;
+    copt.noise_known = FLAGS_noise_known;
+    cov = ComputeCovariance(r, copt);
+    if (!cov.observable) {
+      std::vector<std::string> reasons = {"the problem is rank deficient (nothing written):"};
+      reasons.insert(reasons.end(), cov.unobservable.begin(), cov.unobservable.end());
+      throw UnsolvableError(reasons);
+    }
+    for (int i = 0; i < problem->num_frames(); ++i)
+      if (const BlockCovariance* b = cov.Find(FrameId(i))) r.frames.frames[i].covariance = b->covariance;
+    points = PropagateToPoints(*problem, r.poses, cov, points_in_object);
+  }
+  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr,
+                                                FLAGS_covariance ? &points : nullptr));
+  PrintSummary(r, FLAGS_covariance ? &cov : nullptr, points);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;
 }

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include "io/dataset_io.h"
-#include "io/errors.h"
 #include "io/summary.h"
+#include "problems/errors.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -19,7 +19,7 @@ int RunValidate() {
   std::vector<std::string> errors;
   try {
     const Dataset d = ReadDataset(FLAGS_dataset);
-    const DatasetSummary s = Summarize(d);
+    const DatasetSummary s = Summarize(CellProblem(d));
     if (FLAGS_json)
       std::cout << s.json.dump(2) << "\n";
     else

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <set>
 
-#include "io/errors.h"
+#include "problems/errors.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -266,6 +266,13 @@ int main(int argc, char** argv) {
   } catch (const YAML::Exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const UnsolvableError& e) {
+    std::cerr << "cannot solve as posed:\n";
+    for (const auto& reason : e.reasons()) std::cerr << "  - " << reason << "\n";
+    return kExitUnsolvable;
+  } catch (const NotUsableError& e) {
+    std::cerr << "error: no usable result: " << e.what() << " (nothing written)\n";
+    return kExitNotUsable;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -1,6 +1,6 @@
 // Implementation of the renderer (see render.h): inverse mapping. Every pixel's ray (undistorted once per
 // camera) is intersected with each target's plane and the target's printed pattern is sampled there.
-#include "io/render.h"
+#include "problems/render.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,6 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
-
-#include "solver/frame_poses.h"
 
 namespace cellcal {
 namespace {
@@ -88,8 +86,8 @@ double Sample(const Pattern& p, double x, double y, bool* inside) {
 }  // namespace
 
 std::vector<unsigned char> RenderImage(
-    const Dataset& d, const FrameSet& truth, int k, int c, const RenderOptions& opt) {
-  const CameraIntrinsics& in = d.cell.cameras[c].intrinsics;
+    const CellProblem& cp, const std::vector<Pose>& truth, int k, int c, const RenderOptions& opt) {
+  const CameraIntrinsics& in = cp.cell().cameras[c].intrinsics;
   const int w = in.width_px, h = in.height_px, ss = std::max(1, opt.supersample);
   // Rays of every sub-pixel sample: undistort once.
   std::vector<cv::Point2f> samples;
@@ -103,22 +101,16 @@ std::vector<unsigned char> RenderImage(
   const cv::Matx33d kmat(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
   cv::undistortPoints(samples, rays, kmat, in.distortion, cv::noArray(), cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-10));
-  // Only the targets this dataset observes need frames; render those whose frames the truth holds.
-  const FramePoses poses(d, truth);
   std::vector<double> acc(rays.size(), 128.0);
   std::vector<double> depth(rays.size(), 1e300);
-  for (size_t t = 0; t < d.cell.targets.size(); ++t) {
-    const TargetGeometry& g = d.cell.targets[t].geometry;
+  const Pose world_from_camera = WorldFrom(cp.CameraChain(c, k), truth);
+  for (int t = 0; t < cp.num_targets(); ++t) {
+    const TargetGeometry& g = cp.cell().targets[t].geometry;
     if (g.kind != TargetKind::kMarker && g.kind != TargetKind::kArucoGrid && g.kind != TargetKind::kCharuco &&
         g.kind != TargetKind::kChessboard)
       continue;
-    Pose target_from_camera;
-    try {
-      target_from_camera =
-          poses.WorldFromTarget(static_cast<int>(t), k).Inverse() * poses.WorldFromCamera(c, k);
-    } catch (const std::exception&) {
-      continue;
-    }
+    if (!cp.TargetFrame(t)) continue;
+    const Pose target_from_camera = WorldFrom(cp.TargetChain(t, k), truth).Inverse() * world_from_camera;
     const Pattern p = MakePattern(g);
     const Eigen::Vector3d o = target_from_camera.translation;
     const Eigen::Matrix3d r = target_from_camera.rotation.toRotationMatrix();

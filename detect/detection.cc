@@ -1,0 +1,250 @@
+// Implementation of target detection (see detection.h).
+#include "detect/detection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+namespace cellcal {
+namespace {
+
+// Mean grey level in a square window around p; nullopt when the window leaves the image.
+std::optional<double> MeanAround(const cv::Mat& image, const cv::Point2f& p, int half) {
+  const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
+  if (x - half < 0 || y - half < 0 || x + half >= image.cols || y + half >= image.rows) return std::nullopt;
+  return cv::mean(image(cv::Rect(x - half, y - half, 2 * half + 1, 2 * half + 1)))[0];
+}
+
+// A board with cols + rows odd is not symmetric under a half turn: the outer squares at its four corners are
+// two black and two white, and the half turn swaps them. The target frame puts a black square outside corner
+// 0 (docs/conventions.md; render draws it so). True when the detector's order must be reversed to get there;
+// the order is kept when the colours cannot be told apart.
+bool ReversedByColour(
+    const cv::Mat& image, const std::vector<cv::Point2f>& c, int cols, int rows, double spacing) {
+  auto at = [&](int r, int col) { return c[r * cols + col]; };
+  // Each image corner of the board: its corner point, its inner diagonal neighbour, whether its outer square
+  // is black in the target frame (the square outside corner (r, col) has the colour of square (r', col') with
+  // r' = r ? r + 1 : 0 and col' = col ? col + 1 : 0, black where r' + col' is even).
+  struct Corner {
+    int r, col, inner_r, inner_col;
+  };
+  const Corner corners[4] = {{0, 0, 1, 1},
+                             {0, cols - 1, 1, cols - 2},
+                             {rows - 1, 0, rows - 2, 1},
+                             {rows - 1, cols - 1, rows - 2, cols - 2}};
+  const int half = std::max(1, static_cast<int>(spacing / 4));
+  double dark = 0, light = 0;
+  int n_dark = 0, n_light = 0;
+  for (const Corner& k : corners) {
+    const cv::Point2f p = at(k.r, k.col), q = at(k.inner_r, k.inner_col);
+    const auto value = MeanAround(image, p + 0.5f * (p - q), half);
+    if (!value) continue;
+    const int outer_r = k.r ? k.r + 1 : 0, outer_col = k.col ? k.col + 1 : 0;
+    if ((outer_r + outer_col) % 2 == 0)
+      dark += *value, ++n_dark;
+    else
+      light += *value, ++n_light;
+  }
+  if (n_dark == 0 || n_light == 0) return false;
+  const double contrast = light / n_light - dark / n_dark;  // positive when the order is right
+  return contrast < -20.0;
+}
+
+std::vector<cv::Point2f> FindChessboard(const cv::Mat& image, const TargetGeometry& target) {
+  std::vector<cv::Point2f> corners;
+  if (!cv::findChessboardCorners(image, cv::Size(target.cols, target.rows), corners,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+    return {};
+  double spacing = 1e9;
+  for (int r = 0; r < target.rows; ++r)
+    for (int c = 0; c + 1 < target.cols; ++c)
+      spacing = std::min(spacing, static_cast<double>(cv::norm(corners[r * target.cols + c] -
+                                                               corners[r * target.cols + c + 1])));
+  const int half = spacing >= 12 ? 11 : std::max(2, static_cast<int>(spacing / 2) - 1);
+  cv::cornerSubPix(image, corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
+  if ((target.cols + target.rows) % 2 == 1) {
+    if (ReversedByColour(image, corners, target.cols, target.rows, spacing))
+      std::reverse(corners.begin(), corners.end());
+    return corners;
+  }
+  // A symmetric board: take the order whose first row runs left to right in the image, so that views rolled
+  // by less than 90 degrees agree (cellcal detect renumbers the others from the geometry).
+  if (corners[target.cols - 1].x < corners[0].x) std::reverse(corners.begin(), corners.end());
+  return corners;
+}
+
+void Add(TargetDetection* d, int id, const cv::Point2f& p) {
+  d->ids.push_back(id);
+  d->pixels_px.emplace_back(p.x, p.y);
+}
+
+// Markers, marker grids and ChArUco boards of one dictionary.
+void DetectDictionary(const cv::Mat& image,
+                      const std::string& dict_name,
+                      const std::vector<TargetGeometry>& targets,
+                      std::map<int, TargetDetection>* found,
+                      int* unconfigured) {
+  auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
+  auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(image, dict, corners, ids, params);
+  // White-on-black prints: the markers of the inverted image that the image itself did not show. (OpenCV's
+  // own detectInvertedMarker reads the white squares around ChArUco markers as inverted copies of them, and
+  // the duplicates cost 40 % of a board's corners.)
+  {
+    std::vector<std::vector<cv::Point2f>> inverted_corners;
+    std::vector<int> inverted_ids;
+    cv::aruco::detectMarkers(255 - image, dict, inverted_corners, inverted_ids, params);
+    const std::set<int> seen(ids.begin(), ids.end());
+    for (size_t i = 0; i < inverted_ids.size(); ++i)
+      if (!seen.count(inverted_ids[i]))
+        ids.push_back(inverted_ids[i]), corners.push_back(inverted_corners[i]);
+  }
+  for (auto& c : corners) {
+    // OpenCV 4.6's SUBPIX window is fixed in pixels and spills past a bit cell on small markers: scale it.
+    const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) +
+                                cv::norm(c[3] - c[0]));
+    const int half = std::max(1, std::min(5, static_cast<int>(side / 16)));
+    cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+  }
+  // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
+  std::map<int, int> id_count;
+  for (int id : ids) ++id_count[id];
+  std::vector<bool> used(ids.size(), false);
+  for (size_t t = 0; t < targets.size(); ++t) {
+    const TargetGeometry& g = targets[t];
+    if (g.dictionary != dict_name) continue;
+    TargetDetection d;
+    d.target = static_cast<int>(t);
+    if (g.kind == TargetKind::kMarker || g.kind == TargetKind::kArucoGrid) {
+      const int n = g.kind == TargetKind::kMarker ? 1 : g.cols * g.rows;
+      std::vector<std::pair<int, size_t>> mine;  // marker index in the target -> detection
+      for (size_t i = 0; i < ids.size(); ++i) {
+        const int m = ids[i] - g.marker_id;
+        if (m < 0 || m >= n || id_count[ids[i]] > 1) continue;
+        used[i] = true;
+        mine.emplace_back(m, i);
+      }
+      std::sort(mine.begin(), mine.end());
+      for (const auto& [m, i] : mine)
+        for (int c = 0; c < 4; ++c) Add(&d, 4 * m + c, corners[i][c]);
+    } else if (g.kind == TargetKind::kCharuco) {
+      std::vector<std::vector<cv::Point2f>> mine;
+      std::vector<int> mine_ids;
+      const int n = static_cast<int>(g.MarkerIds().size());
+      for (size_t i = 0; i < ids.size(); ++i) {
+        const int m = ids[i] - g.marker_id;
+        if (m < 0 || m >= n || id_count[ids[i]] > 1) continue;
+        used[i] = true;
+        mine.push_back(corners[i]), mine_ids.push_back(m);
+      }
+      if (mine.empty()) continue;
+      auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m),
+                                                   static_cast<float>(g.marker_side_m), dict);
+      std::vector<cv::Point2f> cc;
+      std::vector<int> cids;
+      cv::aruco::interpolateCornersCharuco(mine, mine_ids, image, board, cc, cids);
+      if (cids.size() < 6) continue;  // too few corners to interpolate a board pose
+      std::vector<std::pair<int, cv::Point2f>> sorted;
+      for (size_t i = 0; i < cids.size(); ++i) sorted.emplace_back(cids[i], cc[i]);
+      std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& [id, p] : sorted) Add(&d, id, p);
+    }
+    if (!d.ids.empty()) (*found)[d.target] = d;
+  }
+  for (bool u : used) *unconfigured += !u;
+}
+
+}  // namespace
+
+ImageDetections DetectTargets(const cv::Mat& image, const std::vector<TargetGeometry>& targets) {
+  ImageDetections out;
+  out.width_px = image.cols, out.height_px = image.rows;
+  std::map<int, TargetDetection> found;
+  std::set<std::string> dictionaries;
+  for (const TargetGeometry& g : targets)
+    if (!g.dictionary.empty()) dictionaries.insert(g.dictionary);
+  for (const std::string& dict : dictionaries)
+    DetectDictionary(image, dict, targets, &found, &out.unconfigured_markers);
+  for (size_t t = 0; t < targets.size(); ++t) {
+    const TargetGeometry& g = targets[t];
+    std::vector<cv::Point2f> c;
+    if (g.kind == TargetKind::kChessboard) {
+      c = FindChessboard(image, g);
+    } else if (g.kind == TargetKind::kCircleGrid || g.kind == TargetKind::kAsymmetricCircleGrid) {
+      if (!cv::findCirclesGrid(
+              image, cv::Size(g.cols, g.rows), c,
+              g.kind == TargetKind::kCircleGrid ? cv::CALIB_CB_SYMMETRIC_GRID : cv::CALIB_CB_ASYMMETRIC_GRID))
+        c.clear();
+    }
+    if (c.empty()) continue;
+    TargetDetection d;
+    d.target = static_cast<int>(t);
+    for (size_t i = 0; i < c.size(); ++i) Add(&d, static_cast<int>(i), c[i]);
+    found[d.target] = d;
+  }
+  for (auto& [t, d] : found) out.targets.push_back(std::move(d));
+  return out;
+}
+
+bool DetectInImageFile(const std::string& path,
+                       const std::vector<TargetGeometry>& targets,
+                       ImageDetections* out,
+                       std::string* error) {
+  cv::Mat image;
+  try {
+    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    *error = "unreadable image: " + std::string(e.msg);
+    return false;
+  }
+  if (image.empty()) {
+    *error = "unreadable image (not an image file, or corrupt)";
+    return false;
+  }
+  try {
+    *out = DetectTargets(image, targets);
+  } catch (const cv::Exception& e) {
+    // OpenCV's detectors refuse some images (too small for their windows, for one).
+    *error = "the detectors cannot read this " + std::to_string(image.cols) + "x" +
+             std::to_string(image.rows) + " px image: " + e.msg;
+    return false;
+  }
+  return true;
+}
+
+bool WriteAnnotatedImage(const std::string& image_path,
+                         const std::vector<std::string>& target_names,
+                         const ImageDetections& detections,
+                         const std::string& out_path) {
+  cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
+  if (image.empty()) return false;
+  for (const TargetDetection& d : detections.targets) {
+    const int t = d.target;
+    const cv::Scalar colour((t * 97) % 256, (t * 57 + 128) % 256, (t * 31 + 64) % 256);
+    for (size_t i = 0; i < d.ids.size(); ++i) {
+      const cv::Point p(static_cast<int>(std::lround(d.pixels_px[i].x())),
+                        static_cast<int>(std::lround(d.pixels_px[i].y())));
+      cv::drawMarker(image, p, colour, cv::MARKER_CROSS, 8, 1);
+      cv::putText(image, target_names[t] + ":" + std::to_string(d.ids[i]), p + cv::Point(3, -3),
+                  cv::FONT_HERSHEY_PLAIN, 0.7, colour);
+    }
+  }
+  try {
+    return cv::imwrite(out_path, image);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace cellcal

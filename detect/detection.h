@@ -1,0 +1,50 @@
+// Finding targets in images, one path for every command (detect, intrinsics): ArUco / AprilTag markers of
+// every dictionary the targets use, found once per dictionary with white-on-black prints too, corners refined
+// with a window scaled to each marker; marker grids take their markers' corners, ChArUco boards interpolate
+// theirs from their own markers; chessboards (corners refined with a window scaled to the square, numbered
+// from the end whose outer square is black when the board's colours allow) and circle grids are found whole.
+// OpenCV 4.6 contrib API.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "problems/targets.h"
+
+namespace cv {
+class Mat;
+}
+
+namespace cellcal {
+
+// The points of one target found in an image, ids ascending.
+struct TargetDetection {
+  int target = 0;  // index into the targets searched for
+  std::vector<int> ids;
+  std::vector<Eigen::Vector2d> pixels_px;
+};
+
+struct ImageDetections {
+  std::vector<TargetDetection> targets;  // targets ascending; those not found are absent
+  int unconfigured_markers = 0;          // markers whose id no target carries (or seen twice)
+  int width_px = 0, height_px = 0;
+};
+
+// Every target of `targets` found in an 8-bit grey image.
+ImageDetections DetectTargets(const cv::Mat& grey, const std::vector<TargetGeometry>& targets);
+
+// The same for an image file; false (with `error`) for an unreadable image or one the detectors cannot read.
+bool DetectInImageFile(const std::string& path,
+                       const std::vector<TargetGeometry>& targets,
+                       ImageDetections* out,
+                       std::string* error);
+
+// Writes a copy of the image with the detections drawn (a cross and "name:id" per point, one colour per
+// target).
+bool WriteAnnotatedImage(const std::string& image_path,
+                         const std::vector<std::string>& target_names,
+                         const ImageDetections& detections,
+                         const std::string& out_path);
+
+}  // namespace cellcal

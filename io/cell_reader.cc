@@ -1,0 +1,396 @@
+// Implementation of the cell.yaml reader (see cell_reader.h).
+#include "io/cell_reader.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "io/frame_file.h"
+#include "io/input_errors.h"
+#include "io/intrinsics_io.h"
+#include "io/names.h"
+#include "io/yaml_field.h"
+
+namespace cellcal {
+namespace fs = std::filesystem;
+namespace {
+
+CameraIntrinsics ReadInlineIntrinsics(const YamlField& f) {
+  f.CheckKeys({"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "distortion"});
+  CameraIntrinsics in;
+  const YamlField w = f.Get("width_px"), h = f.Get("height_px");
+  in.width_px = w.AsInt();
+  in.height_px = h.AsInt();
+  if (in.width_px <= 0) w.Fail("expected a positive image width in pixels");
+  if (in.height_px <= 0) h.Fail("expected a positive image height in pixels");
+  in.fx_px = f.Get("fx_px").AsPositive();
+  in.fy_px = f.Get("fy_px").AsPositive();
+  in.cx_px = f.Get("cx_px").AsDouble();
+  in.cy_px = f.Get("cy_px").AsDouble();
+  if (auto d = f.Find("distortion")) {
+    in.distortion = d->AsDoubles();
+    if (!IsValidDistortionCount(static_cast<int>(in.distortion.size())))
+      d->Fail(
+          "expected 0, 4, 5, 8, 12 or 14 coefficients (cv::projectPoints order k1, k2, p1, p2, k3, k4, k5, "
+          "k6, s1, s2, s3, s4, tau_x, tau_y), got " +
+          std::to_string(in.distortion.size()));
+  }
+  return in;
+}
+
+Camera ReadCamera(const YamlField& f, const std::string& dir) {
+  f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "intrinsics_sigma", "pixel_noise_px",
+               "extrinsics", "fixed"});
+  Camera c;
+  c.name = f.Get("name").AsName();
+  const YamlField mount = f.Get("mount");
+  const std::string m = mount.AsString();
+  if (m == "world")
+    c.mount = Mount{MountKind::kWorld, ""};
+  else if (m == "flange")
+    c.mount = Mount{MountKind::kFlange, ""};
+  else
+    mount.Fail("expected world (a global camera) or flange (the arm camera), got '" + m + "'");
+  const bool inline_in = f.Has("intrinsics"), file_in = f.Has("intrinsics_file");
+  if (inline_in == file_in)
+    f.Fail(inline_in ? "give intrinsics or intrinsics_file, not both"
+                     : "missing field intrinsics (or intrinsics_file)");
+  if (inline_in) {
+    c.intrinsics = ReadInlineIntrinsics(f.Get("intrinsics"));
+  } else {
+    const YamlField fi = f.Get("intrinsics_file");
+    fi.CheckKeys({"path", "format"});
+    const std::string rel = fi.Get("path").AsString();
+    IntrinsicsFormat format = IntrinsicsFormat::kAuto;
+    if (auto fmt = fi.Find("format")) {
+      const std::string s = fmt->AsString();
+      if (s == "opencv")
+        format = IntrinsicsFormat::kOpenCv;
+      else if (s == "ros")
+        format = IntrinsicsFormat::kRos;
+      else
+        fmt->Fail("expected opencv or ros, got '" + s + "'");
+    }
+    const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(dir) / rel;
+    if (!fs::exists(p)) fi.Get("path").Fail("file '" + p.string() + "' does not exist");
+    c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string());
+  }
+  c.pixel_noise_px = f.Get("pixel_noise_px").AsPositive();
+  if (auto s = f.Find("intrinsics_sigma")) {
+    s->CheckKeys({"focal_px", "center_px", "distortion"});
+    Camera::IntrinsicsSigma sig;
+    sig.focal_px = s->Get("focal_px").AsPositive();
+    sig.center_px = s->Get("center_px").AsPositive();
+    if (auto d = s->Find("distortion")) {
+      sig.distortion = d->AsDoubles(static_cast<int>(c.intrinsics.distortion.size()));
+      for (double v : sig.distortion)
+        if (!(v > 0)) d->Fail("expected positive sigmas, one per distortion coefficient");
+    } else if (!c.intrinsics.distortion.empty()) {
+      s->Fail("missing field distortion (one sigma per distortion coefficient, " +
+              std::to_string(c.intrinsics.distortion.size()) + " here)");
+    }
+    c.intrinsics_sigma = sig;
+  }
+  if (auto e = f.Find("extrinsics")) c.mount_from_camera = e->AsPose();
+  if (auto fx = f.Find("fixed")) c.fixed = fx->AsBool();
+  if (c.fixed && !c.mount_from_camera)
+    throw InputError(f.file(), f.line(), f.path() + ".extrinsics",
+                     "missing field (a fixed camera needs its extrinsics)");
+  return c;
+}
+
+int ReadCount(const YamlField& f, const char* key, int min_value) {
+  const YamlField v = f.Get(key);
+  const int n = v.AsInt();
+  if (n < min_value)
+    v.Fail("expected an integer >= " + std::to_string(min_value) + ", got " + std::to_string(n));
+  return n;
+}
+
+std::string ReadDictionary(const YamlField& f) {
+  const YamlField d = f.Get("dictionary");
+  const std::string name = d.AsString();
+  if (!DictionarySize(name))
+    d.Fail("unknown dictionary '" + name +
+           "' (expected an OpenCV predefined dictionary: " + Join(DictionaryNames()) + ")");
+  return name;
+}
+
+TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
+  TargetGeometry g;
+  g.kind = kind;
+  std::vector<std::string> keys = {"name", "kind", "mount", "offset", "offset_prior"};
+  auto allow = [&](std::initializer_list<const char*> k) { keys.insert(keys.end(), k.begin(), k.end()); };
+  switch (kind) {
+    case TargetKind::kMarker:
+      allow({"dictionary", "id", "side_m", "side_mm"});
+      g.dictionary = ReadDictionary(f);
+      g.marker_id = ReadCount(f, "id", 0);
+      g.marker_side_m = f.LengthField("side");
+      break;
+    case TargetKind::kArucoGrid:
+      allow({"dictionary", "first_id", "markers_x", "markers_y", "side_m", "side_mm", "separation_m",
+             "separation_mm"});
+      g.dictionary = ReadDictionary(f);
+      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0) : 0;
+      g.cols = ReadCount(f, "markers_x", 1);
+      g.rows = ReadCount(f, "markers_y", 1);
+      g.marker_side_m = f.LengthField("side");
+      g.separation_m = f.LengthField("separation");
+      break;
+    case TargetKind::kChessboard:
+      allow({"cols", "rows", "square_m", "square_mm"});
+      g.cols = ReadCount(f, "cols", 2);
+      g.rows = ReadCount(f, "rows", 2);
+      g.square_m = f.LengthField("square");
+      break;
+    case TargetKind::kCharuco:
+      allow({"dictionary", "first_id", "squares_x", "squares_y", "square_m", "square_mm", "marker_side_m",
+             "marker_side_mm"});
+      g.dictionary = ReadDictionary(f);
+      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0) : 0;
+      g.cols = ReadCount(f, "squares_x", 2);
+      g.rows = ReadCount(f, "squares_y", 2);
+      g.square_m = f.LengthField("square");
+      g.marker_side_m = f.LengthField("marker_side");
+      if (g.marker_side_m >= g.square_m)
+        f.Get(f.Has("marker_side_m") ? "marker_side_m" : "marker_side_mm")
+            .Fail("expected a marker smaller than the square");
+      break;
+    case TargetKind::kCircleGrid:
+    case TargetKind::kAsymmetricCircleGrid:
+      allow({"cols", "rows", "spacing_m", "spacing_mm"});
+      g.cols = ReadCount(f, "cols", 2);
+      g.rows = ReadCount(f, "rows", 2);
+      g.square_m = f.LengthField("spacing");
+      break;
+    case TargetKind::kPoints: {
+      allow({"points"});
+      std::set<int> ids;
+      const YamlField pts = f.Get("points");
+      for (const YamlField& p : pts.Elements()) {
+        p.CheckKeys({"id", "position_m", "position_mm"});
+        TargetPoint tp;
+        const YamlField id = p.Get("id");
+        tp.id = id.AsInt();
+        if (tp.id < 0) id.Fail("expected an id >= 0");
+        if (!ids.insert(tp.id).second) id.Fail("duplicate point id " + std::to_string(tp.id));
+        const bool m = p.Has("position_m"), mm = p.Has("position_mm");
+        if (m == mm)
+          p.Fail(m ? "give position_m or position_mm, not both"
+                   : "missing field position_m (or position_mm)");
+        const auto v = p.Get(m ? "position_m" : "position_mm").AsDoubles(3);
+        tp.position_m = Eigen::Vector3d(v[0], v[1], v[2]) * (m ? 1.0 : 1e-3);
+        g.points.push_back(tp);
+      }
+      if (g.points.empty()) pts.Fail("expected at least one point");
+      break;
+    }
+  }
+  f.CheckKeys(keys);
+  if (!g.dictionary.empty()) {
+    const int size = *DictionarySize(g.dictionary);
+    const auto ids = g.MarkerIds();
+    if (!ids.empty() && ids.back() >= size)
+      f.Get(kind == TargetKind::kMarker ? "id" : "first_id")
+          .Fail("marker id " + std::to_string(ids.back()) + " is beyond " + g.dictionary +
+                ", which has ids 0.." + std::to_string(size - 1));
+  }
+  return g;
+}
+
+Target ReadTarget(const YamlField& f, const Cell& cell) {
+  Target t;
+  t.name = f.Get("name").AsName();
+  const YamlField kf = f.Get("kind");
+  const auto kind = TargetKindFromName(kf.AsString());
+  if (!kind)
+    kf.Fail("unknown target kind '" + kf.AsString() +
+            "' (expected marker, aruco_grid, chessboard, charuco, circle_grid, asymmetric_circle_grid or "
+            "points)");
+  t.geometry = ReadGeometry(f, *kind);
+  const YamlField mf = f.Get("mount");
+  const auto mount = ParseMount(mf.AsString());
+  if (!mount) mf.Fail("expected world, flange, object/NAME or board/NAME, got '" + mf.AsString() + "'");
+  if (mount->kind == MountKind::kObject &&
+      std::find(cell.objects.begin(), cell.objects.end(), mount->name) == cell.objects.end())
+    mf.Fail("unknown object '" + mount->name +
+            "' (objects: " + (cell.objects.empty() ? "none declared" : Join(cell.objects)) + ")");
+  if (mount->kind == MountKind::kBoard &&
+      std::find(cell.boards.begin(), cell.boards.end(), mount->name) == cell.boards.end())
+    mf.Fail("unknown board '" + mount->name +
+            "' (boards: " + (cell.boards.empty() ? "none declared" : Join(cell.boards)) + ")");
+  t.mount = *mount;
+  if (auto o = f.Find("offset")) t.mount_from_target = o->AsPose();
+  if (auto p = f.Find("offset_prior")) {
+    if (p->IsScalar()) {
+      const std::string s = p->AsString();
+      if (s == "free")
+        t.prior = OffsetPrior::kFree;
+      else if (s == "fixed")
+        t.prior = OffsetPrior::kFixed;
+      else
+        p->Fail("expected free, fixed or {translation_mm: SIGMA, rotation_deg: SIGMA}, got '" + s + "'");
+    } else {
+      p->CheckKeys({"translation_mm", "rotation_deg"});
+      t.prior = OffsetPrior::kPrior;
+      t.prior_sigma_translation_m = p->Get("translation_mm").AsNonNegative() * 1e-3;
+      t.prior_sigma_rotation_rad = DegToRad(p->Get("rotation_deg").AsNonNegative());
+      if (t.prior_sigma_translation_m == 0 && t.prior_sigma_rotation_rad == 0)
+        p->Fail("both sigmas are 0: write offset_prior: fixed for an exactly known offset");
+    }
+    if (t.prior != OffsetPrior::kFree && !t.mount_from_target)
+      throw InputError(f.file(), p->line(), f.path() + ".offset",
+                       "missing field (offset_prior " +
+                           std::string(t.prior == OffsetPrior::kFixed ? "fixed" : "with sigmas") +
+                           " needs the nominal offset)");
+  }
+  return t;
+}
+
+std::vector<std::string> ReadNameList(const YamlField& root,
+                                      const char* key,
+                                      std::vector<std::string> fallback) {
+  auto f = root.Find(key);
+  if (!f) return fallback;
+  std::vector<std::string> names;
+  std::set<std::string> seen;
+  for (const YamlField& e : f->Elements()) {
+    const std::string n = e.AsName();
+    if (!seen.insert(n).second) e.Fail("duplicate name '" + n + "'");
+    names.push_back(n);
+  }
+  return names;
+}
+
+// A 6x6 pose covariance, row-major over [rx, ry, rz (rad), tx, ty, tz (m)] in the child frame: symmetric,
+// positive semi-definite; a component known exactly (variance 0) is uncorrelated, and the rotation is exact
+// as a whole or not at all.
+Matrix6d ReadPoseCovariance(const YamlField& f) {
+  const std::vector<double> v = f.AsDoubles(36);
+  Matrix6d m;
+  for (int i = 0; i < 36; ++i) m(i / 6, i % 6) = v[i];
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1e-300, m.cwiseAbs().maxCoeff()))
+    f.Fail("expected a symmetric 6x6 matrix (row-major, rotation rad then translation m)");
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(m);
+  if (es.eigenvalues().minCoeff() < -1e-12 * std::max(1e-300, es.eigenvalues().maxCoeff()))
+    f.Fail("expected a positive semi-definite covariance (an eigenvalue is negative)");
+  const Eigen::Vector3d rotation_variance = m.diagonal().head<3>();
+  if (rotation_variance.minCoeff() == 0 && rotation_variance.maxCoeff() > 0)
+    f.Fail(
+        "the rotation variances are 0 on some axes only: give all three or none as 0 (an exactly known "
+        "rotation)");
+  for (int i = 0; i < 6; ++i)
+    if (m(i, i) == 0 && (m.row(i).cwiseAbs().maxCoeff() > 0 || m.col(i).cwiseAbs().maxCoeff() > 0))
+      f.Fail("component " + std::to_string(i) +
+             " has variance 0 (known exactly) but a nonzero covariance with another");
+  return m;
+}
+
+Robot ReadRobot(const YamlField& f) {
+  f.CheckKeys({"noise", "poses"});
+  Robot r;
+  r.present = true;
+  const YamlField noise = f.Get("noise");
+  noise.CheckKeys({"translation_mm", "rotation_deg", "covariance_rad_m"});
+  if (auto c = noise.Find("covariance_rad_m")) {
+    if (noise.Has("translation_mm") || noise.Has("rotation_deg"))
+      c->Fail("give either translation_mm and rotation_deg (per axis) or covariance_rad_m, not both");
+    r.noise_covariance = ReadPoseCovariance(*c);
+    r.noise_translation_m = std::sqrt(r.noise_covariance->diagonal().tail<3>().maxCoeff());
+    r.noise_rotation_rad = std::sqrt(r.noise_covariance->diagonal().head<3>().maxCoeff());
+  } else {
+    r.noise_translation_m = noise.Get("translation_mm").AsNonNegative() * 1e-3;
+    r.noise_rotation_rad = DegToRad(noise.Get("rotation_deg").AsNonNegative());
+  }
+  const YamlField poses = f.Get("poses");
+  poses.CheckKeys({"length_unit", "rotation", "euler_sequence", "euler_frame"});
+  const YamlField lu = poses.Get("length_unit");
+  const std::string u = lu.AsString();
+  if (u == "m")
+    r.pose_length_unit = LengthUnit::kMetre;
+  else if (u == "mm")
+    r.pose_length_unit = LengthUnit::kMillimetre;
+  else
+    lu.Fail("expected m or mm, got '" + u + "'");
+  r.pose_rotation = poses.AsRotationConvention();
+  return r;
+}
+
+}  // namespace
+
+Cell ReadCell(const std::string& dir, CellFiles* files) {
+  const std::string path = (fs::path(dir) / "cell.yaml").string();
+  const YamlField root = YamlField::Load(path, path);
+  ErrorCollector errors;
+  Cell cell;
+  root.CheckKeys(
+      {"format", "sessions", "objects", "boards", "robot", "cameras", "targets", "files", "images"});
+  const YamlField ver = root.Get("format");
+  cell.format_version = ver.AsInt();
+  if (cell.format_version != kFormatVersion)
+    ver.Fail("unsupported format version " + std::to_string(cell.format_version) +
+             " (this cellcal reads version " + std::to_string(kFormatVersion) + ")");
+  errors.Try([&] {
+    cell.sessions = ReadNameList(root, "sessions", {"default"});
+    if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
+  });
+  errors.Try([&] { cell.objects = ReadNameList(root, "objects", {}); });
+  errors.Try([&] { cell.boards = ReadNameList(root, "boards", {}); });
+  errors.Try([&] {
+    if (auto r = root.Find("robot")) cell.robot = ReadRobot(*r);
+  });
+  errors.Try([&] {
+    const YamlField cams = root.Get("cameras");
+    const auto elems = cams.Elements();
+    if (elems.empty()) cams.Fail("expected at least one camera");
+    for (const YamlField& c : elems)
+      errors.Try([&] {
+        Camera cam = ReadCamera(c, dir);
+        if (cell.CameraIndex(cam.name) >= 0) c.Get("name").Fail("duplicate camera name '" + cam.name + "'");
+        if (cam.mount.kind == MountKind::kFlange && !cell.robot.present)
+          c.Get("mount").Fail(
+              "a camera on the flange needs a robot: add a robot section with the flange poses");
+        cell.cameras.push_back(cam);
+      });
+  });
+  errors.Try([&] {
+    const YamlField tgts = root.Get("targets");
+    const auto elems = tgts.Elements();
+    if (elems.empty()) tgts.Fail("expected at least one target");
+    std::map<std::pair<std::string, int>, std::string> marker_owner;
+    for (const YamlField& t : elems)
+      errors.Try([&] {
+        Target tg = ReadTarget(t, cell);
+        if (cell.TargetIndex(tg.name) >= 0) t.Get("name").Fail("duplicate target name '" + tg.name + "'");
+        if (tg.mount.kind == MountKind::kFlange && !cell.robot.present)
+          t.Get("mount").Fail(
+              "a target on the flange needs a robot: add a robot section with the flange poses");
+        for (int id : tg.geometry.MarkerIds()) {
+          auto [it, inserted] = marker_owner.emplace(std::make_pair(tg.geometry.dictionary, id), tg.name);
+          if (!inserted)
+            t.Get(tg.geometry.kind == TargetKind::kMarker ? "id"
+                  : t.Has("first_id")                     ? "first_id"
+                                                          : "dictionary")
+                .Fail("duplicate marker id " + std::to_string(id) + " of " + tg.geometry.dictionary +
+                      ": target '" + it->second +
+                      "' carries it too, so a detection could not tell them apart");
+        }
+        cell.targets.push_back(tg);
+      });
+  });
+  errors.Try([&] {
+    if (auto f = root.Find("files")) {
+      f->CheckKeys({"snapshots", "observations"});
+      if (auto s = f->Find("snapshots")) files->snapshots = s->AsString();
+      if (auto o = f->Find("observations")) files->observations = o->AsString();
+    }
+  });
+  errors.ThrowIfAny();
+  return cell;
+}
+
+}  // namespace cellcal

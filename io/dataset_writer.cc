@@ -1,0 +1,183 @@
+// The dataset writers (docs/format.md): cell.yaml, snapshots.csv in the robot's declared units and rotation
+// convention, observations.csv, and a whole dataset directory written atomically with its truth.
+#include <sstream>
+
+#include "io/atomic_file.h"
+#include "io/dataset_io.h"
+#include "io/frame_file.h"
+#include "io/table_reader.h"
+#include "io/text_format.h"
+#include "io/yaml_field.h"
+#include "io/yaml_writer.h"
+
+namespace cellcal {
+
+std::string CellYamlText(const Dataset& d) {
+  const Cell& c = d.cell;
+  std::ostringstream o;
+  o << "# cellcal cell description (docs/format.md). Poses are parent_from_child: translation in metres (or\n"
+       "# translation_mm), rotation as declared by its key. Noise values are 1-sigma per axis.\n";
+  o << "format: " << kFormatVersion << "\n";
+  auto list = [&](const char* key, const std::vector<std::string>& v) {
+    o << key << ": [";
+    for (size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+    o << "]\n";
+  };
+  list("sessions", c.sessions);
+  if (!c.objects.empty()) list("objects", c.objects);
+  if (!c.boards.empty()) list("boards", c.boards);
+  if (c.robot.present) {
+    const auto& r = c.robot;
+    o << "robot:\n  noise: {translation_mm: " << FormatDouble(r.noise_translation_m * 1e3)
+      << ", rotation_deg: " << FormatDouble(RadToDeg(r.noise_rotation_rad)) << "}\n";
+    o << "  poses: {length_unit: " << (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm")
+      << ", rotation: " << RotationTypeName(r.pose_rotation.type);
+    if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
+      o << ", euler_sequence: " << r.pose_rotation.euler_sequence << ", euler_frame: "
+        << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
+    o << "}\n";
+  }
+  o << "cameras:\n";
+  for (const Camera& cam : c.cameras) {
+    const auto& in = cam.intrinsics;
+    o << "  - name: " << cam.name << "\n    mount: " << cam.mount.ToString() << "\n";
+    o << "    intrinsics: {width_px: " << in.width_px << ", height_px: " << in.height_px
+      << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
+      << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
+      << ", distortion: " << Vec(in.distortion.data(), static_cast<int>(in.distortion.size())) << "}\n";
+    o << "    pixel_noise_px: " << FormatDouble(cam.pixel_noise_px) << "\n";
+    if (cam.intrinsics_sigma)
+      o << "    intrinsics_sigma: {focal_px: " << FormatDouble(cam.intrinsics_sigma->focal_px)
+        << ", center_px: " << FormatDouble(cam.intrinsics_sigma->center_px) << ", distortion: "
+        << Vec(cam.intrinsics_sigma->distortion.data(),
+               static_cast<int>(cam.intrinsics_sigma->distortion.size()))
+        << "}\n";
+    if (cam.mount_from_camera) o << "    extrinsics: " << PoseYaml(*cam.mount_from_camera) << "\n";
+    if (cam.fixed) o << "    fixed: true\n";
+  }
+  o << "targets:\n";
+  for (const Target& t : c.targets) {
+    const TargetGeometry& g = t.geometry;
+    o << "  - name: " << t.name << "\n    kind: " << TargetKindName(g.kind)
+      << "\n    mount: " << t.mount.ToString() << "\n";
+    switch (g.kind) {
+      case TargetKind::kMarker:
+        o << "    dictionary: " << g.dictionary << "\n    id: " << g.marker_id << "\n    "
+          << LengthKey("side", g.marker_side_m) << "\n";
+        break;
+      case TargetKind::kArucoGrid:
+        o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
+          << "\n    markers_x: " << g.cols << "\n    markers_y: " << g.rows << "\n    "
+          << LengthKey("side", g.marker_side_m) << "\n    " << LengthKey("separation", g.separation_m)
+          << "\n";
+        break;
+      case TargetKind::kChessboard:
+        o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    " << LengthKey("square", g.square_m)
+          << "\n";
+        break;
+      case TargetKind::kCharuco:
+        o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
+          << "\n    squares_x: " << g.cols << "\n    squares_y: " << g.rows << "\n    "
+          << LengthKey("square", g.square_m) << "\n    " << LengthKey("marker_side", g.marker_side_m) << "\n";
+        break;
+      case TargetKind::kCircleGrid:
+      case TargetKind::kAsymmetricCircleGrid:
+        o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    "
+          << LengthKey("spacing", g.square_m) << "\n";
+        break;
+      case TargetKind::kPoints:
+        o << "    points:\n";
+        for (const auto& p : g.points)
+          o << "      - {id: " << p.id << ", position_m: " << Vec(p.position_m.data(), 3) << "}\n";
+        break;
+    }
+    if (t.mount_from_target) o << "    offset: " << PoseYaml(*t.mount_from_target) << "\n";
+    if (t.prior == OffsetPrior::kFixed) o << "    offset_prior: fixed\n";
+    if (t.prior == OffsetPrior::kPrior)
+      o << "    offset_prior: {translation_mm: " << FormatDouble(t.prior_sigma_translation_m * 1e3)
+        << ", rotation_deg: " << FormatDouble(RadToDeg(t.prior_sigma_rotation_rad)) << "}\n";
+  }
+  o << "files: {snapshots: snapshots.csv, observations: observations.csv}\n";
+  return o.str();
+}
+
+std::string SnapshotsCsvText(const Dataset& d) {
+  const Robot& r = d.cell.robot;
+  std::string s;
+  if (r.present) {
+    s += std::string("# measured world_from_flange: tx,ty,tz in ") +
+         (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm") + ", r1.. as " +
+         RotationTypeName(r.pose_rotation.type);
+    if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
+      s += " " + r.pose_rotation.euler_sequence +
+           (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? " intrinsic" : " extrinsic");
+    s += " (cell.yaml robot.poses)\n";
+  }
+  const auto header = SnapshotHeader(r);
+  for (size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
+  s += "\n";
+  for (const Snapshot& snap : d.snapshots) {
+    s += std::to_string(snap.id) + "," + d.cell.sessions[snap.session];
+    if (r.present) {
+      const Pose& p = *snap.measured_world_from_flange;
+      const double unit = 1.0 / MetresPerUnit(r.pose_length_unit);
+      for (int i = 0; i < 3; ++i) s += "," + FormatDouble(p.translation[i] * unit);
+      Eigen::Quaterniond q = p.rotation.normalized();
+      double v[4];
+      switch (r.pose_rotation.type) {
+        case RotationType::kQuaternionWxyz:
+          v[0] = q.w(), v[1] = q.x(), v[2] = q.y(), v[3] = q.z();
+          break;
+        case RotationType::kQuaternionXyzw:
+          v[0] = q.x(), v[1] = q.y(), v[2] = q.z(), v[3] = q.w();
+          break;
+        case RotationType::kRotationVectorRad:
+        case RotationType::kRotationVectorDeg: {
+          Eigen::Vector3d rv = RotationVectorFromQuaternion(q);
+          if (r.pose_rotation.type == RotationType::kRotationVectorDeg) rv *= RadToDeg(1.0);
+          v[0] = rv[0], v[1] = rv[1], v[2] = rv[2];
+          break;
+        }
+        default: {
+          Eigen::Vector3d e =
+              EulerFromQuaternion(r.pose_rotation.euler_sequence, r.pose_rotation.euler_frame, q);
+          if (r.pose_rotation.type == RotationType::kEulerDeg) e *= RadToDeg(1.0);
+          v[0] = e[0], v[1] = e[1], v[2] = e[2];
+        }
+      }
+      for (int i = 0; i < r.pose_rotation.NumValues(); ++i) s += "," + FormatDouble(v[i]);
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+std::string ObservationsCsvText(const Dataset& d) {
+  std::string s = "snapshot,camera,target,point,u_px,v_px\n";
+  s.reserve(d.observations.size() * 48);
+  for (const Observation& o : d.observations) {
+    s += std::to_string(d.snapshots[o.snapshot].id);
+    s += ',';
+    s += d.cell.cameras[o.camera].name;
+    s += ',';
+    s += d.cell.targets[o.target].name;
+    s += ',';
+    s += std::to_string(o.point);
+    s += ',';
+    s += FormatFixed(o.u_px, 6);
+    s += ',';
+    s += FormatFixed(o.v_px, 6);
+    s += '\n';
+  }
+  return s;
+}
+void WriteDataset(const std::string& dir, const Dataset& d, const Truth* truth) {
+  std::map<std::string, std::string> files = {{"cell.yaml", CellYamlText(d)},
+                                              {"snapshots.csv", SnapshotsCsvText(d)},
+                                              {"observations.csv", ObservationsCsvText(d)}};
+  if (truth) files["truth.yaml"] = TruthYamlText(*truth);
+  WriteDirectoryAtomically(dir, files, {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"},
+                           "a simulated dataset");
+}
+
+}  // namespace cellcal

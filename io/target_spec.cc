@@ -1,0 +1,99 @@
+// Implementation of the target specs and image listings (see target_spec.h).
+#include "io/target_spec.h"
+
+#include <glob.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "io/text_format.h"
+#include "problems/errors.h"
+
+namespace cellcal {
+namespace {
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t p = s.find(sep, start);
+    out.push_back(s.substr(start, p == std::string::npos ? std::string::npos : p - start));
+    if (p == std::string::npos) break;
+    start = p + 1;
+  }
+  return out;
+}
+
+bool ParseSize(const std::string& s, int* a, int* b) {
+  const auto parts = Split(s, 'x');
+  if (parts.size() != 2) return false;
+  const auto x = ParseInt(parts[0]), y = ParseInt(parts[1]);
+  if (!x || !y || *x < 2 || *y < 2 || *x > 1000 || *y > 1000) return false;
+  *a = static_cast<int>(*x), *b = static_cast<int>(*y);
+  return true;
+}
+
+}  // namespace
+
+TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag) {
+  const auto p = Split(spec, ':');
+  auto fail = [&](const std::string& why) {
+    throw InputError(flag + "=" + spec + ": " + why +
+                     " (expected chessboard:COLSxROWS:SQUARE_M or "
+                     "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY)");
+  };
+  TargetGeometry g;
+  if (p.empty()) fail("empty");
+  auto length = [&](const std::string& s) {
+    const auto v = ParseDouble(s);
+    if (!v || !(*v > 0) || !std::isfinite(*v)) fail("'" + s + "' is not a positive length in metres");
+    return *v;
+  };
+  if (p[0] == "chessboard") {
+    if (p.size() != 3) fail("a chessboard has 3 fields");
+    g.kind = TargetKind::kChessboard;
+    if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not COLSxROWS inner corners");
+    g.square_m = length(p[2]);
+  } else if (p[0] == "charuco") {
+    if (p.size() != 5) fail("a ChArUco board has 5 fields");
+    g.kind = TargetKind::kCharuco;
+    if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not SQUARES_XxSQUARES_Y");
+    g.square_m = length(p[2]);
+    g.marker_side_m = length(p[3]);
+    if (g.marker_side_m >= g.square_m) fail("the marker must be smaller than the square");
+    g.dictionary = p[4];
+    if (!DictionarySize(g.dictionary)) fail("unknown dictionary '" + g.dictionary + "'");
+    if (static_cast<int>(g.MarkerIds().size()) > *DictionarySize(g.dictionary))
+      fail("the board needs more markers than " + g.dictionary + " has");
+  } else {
+    fail("unknown target kind '" + p[0] + "'");
+  }
+  return g;
+}
+
+std::vector<std::string> ListImages(const std::string& arg, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  auto is_image = [](const fs::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), ::tolower);
+    return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff";
+  };
+  if (fs::is_directory(arg)) {
+    for (const auto& e : fs::directory_iterator(arg))
+      if (e.is_regular_file() && is_image(e.path())) out.push_back(e.path().string());
+  } else {
+    glob_t g;
+    if (::glob(arg.c_str(), 0, nullptr, &g) == 0)
+      for (size_t i = 0; i < g.gl_pathc; ++i)
+        if (is_image(g.gl_pathv[i])) out.push_back(g.gl_pathv[i]);
+    ::globfree(&g);
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty())
+    throw InputError(flag + "=" + arg + ": no image files (.png, .jpg, .jpeg, .bmp, .tif) found there");
+  return out;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,21 @@
+// Target specification strings of the command line (`cellcal intrinsics --target=...`) and the image files a
+// directory or a glob pattern names.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "problems/targets.h"
+
+namespace cellcal {
+
+// "chessboard:COLSxROWS:SQUARE_M" (inner corners, square side in metres), e.g. chessboard:9x6:0.025;
+// "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY", e.g. charuco:5x7:0.04:0.02:DICT_6X6_250.
+// Throws InputError naming `flag` on a malformed spec.
+TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag);
+
+// Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern.
+// Throws InputError naming `flag` when nothing matches.
+std::vector<std::string> ListImages(const std::string& dir_or_glob, const std::string& flag);
+
+}  // namespace cellcal

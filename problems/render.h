@@ -1,0 +1,29 @@
+// Rendering of simulated images: every target of a dataset drawn at its true pose (truth.yaml) into every
+// camera, through the camera's lens distortion, with blur and noise, so that render, detect and solve can be
+// checked against ground truth end to end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "problems/cell_problem.h"
+
+namespace cellcal {
+
+struct RenderOptions {
+  double blur_px = 0.7;     // Gaussian blur sigma, px
+  double noise_gray = 2.0;  // image noise sigma, grey levels (0..255)
+  int supersample = 2;      // samples per pixel axis
+  uint64_t seed = 1;
+};
+
+// Renders what camera `camera` sees at snapshot index `snapshot` of a problem with every frame (CellProblem::
+// Frames::kAll) under its true poses: 8-bit grey, background 128. Markers, marker grids, ChArUco boards and
+// chessboards are drawn (with a white margin); other kinds are not.
+std::vector<unsigned char> RenderImage(const CellProblem& problem,
+                                       const std::vector<Pose>& true_poses,
+                                       int snapshot,
+                                       int camera,
+                                       const RenderOptions& options);
+
+}  // namespace cellcal

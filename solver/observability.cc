@@ -1,0 +1,102 @@
+// Implementation of the words for unobservable directions (see observability.h).
+#include "solver/observability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace cellcal {
+namespace {
+
+const char* kPoseAxes[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+const char* kIntrinsicsNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2",    "k3",
+                                    "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"};
+
+// Why a hand-eye direction may be undetermined, from the robot motions of the snapshots the camera saw.
+std::string RobotMotionDiagnosis(const CellProblem& cp, int camera) {
+  std::set<int> snapshots;
+  for (const Image& image : cp.images())
+    if (image.camera == camera) snapshots.insert(image.snapshot);
+  std::vector<Pose> poses;
+  for (int k : snapshots)
+    if (cp.dataset().snapshots[k].measured_world_from_flange)
+      poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
+  if (poses.size() < 2)
+    return "it is seen in a single snapshot: take snapshots with the robot rotated about two different axes";
+  double max_angle = 0;
+  std::vector<Eigen::Vector3d> axes;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Vector3d rv =
+        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[i].rotation);
+    max_angle = std::max(max_angle, rv.norm());
+    if (rv.norm() > DegToRad(1.0)) axes.push_back(rv.normalized());
+  }
+  if (max_angle < DegToRad(1.0))
+    return "the robot only translated between snapshots (no rotation): rotate the flange about two different "
+           "axes";
+  bool parallel = true;
+  for (const auto& a : axes) parallel = parallel && a.cross(axes[0]).norm() < std::sin(DegToRad(5.0));
+  if (parallel) {
+    const Eigen::Vector3d w = poses[0].rotation * axes[0];
+    char buf[160];
+    std::snprintf(
+        buf, sizeof(buf),
+        "all robot rotations were about one axis (%.2f, %.2f, %.2f in world): rotate about a second axis",
+        w.x(), w.y(), w.z());
+    return buf;
+  }
+  return "the robot motions do not determine it";
+}
+
+// Images in which the frame's camera or target appears.
+int ImagesOf(const CellProblem& cp, const FrameInfo& f) {
+  std::set<int> images;
+  for (const TargetView& v : cp.views()) {
+    const int camera = cp.images()[v.image].camera;
+    if ((f.camera >= 0 && camera == f.camera) || (f.target >= 0 && v.target == f.target))
+      images.insert(v.image);
+  }
+  return static_cast<int>(images.size());
+}
+
+}  // namespace
+
+std::string CovarianceBlock::RowName(int r) const { return pose ? kPoseAxes[r] : kIntrinsicsNames[r]; }
+
+std::string DescribeUnobservable(const CellProblem& cp,
+                                 const std::vector<CovarianceBlock>& statics,
+                                 const Eigen::VectorXd& v) {
+  std::vector<std::pair<double, size_t>> shares;
+  for (size_t b = 0; b < statics.size(); ++b)
+    shares.emplace_back(v.segment(statics[b].column, statics[b].tangent).norm(), b);
+  std::sort(shares.rbegin(), shares.rend());
+  std::string text;
+  for (const auto& [share, index] : shares) {
+    if (share < 0.3 * shares[0].first) break;
+    const CovarianceBlock& b = statics[index];
+    std::string part = b.label;
+    if (b.pose) {
+      const Eigen::VectorXd d = b.to_report * v.segment(b.column, b.tangent);
+      const Eigen::Vector3d r = d.head<3>(), t = d.tail<3>();
+      const bool rot = r.norm() > t.norm();
+      const Eigen::Vector3d dir = (rot ? r : t).normalized();
+      const FrameInfo& f = cp.frame(b.frame);
+      char buf[200];
+      std::snprintf(buf, sizeof(buf), ": %s (%.2f, %.2f, %.2f) in %s",
+                    rot ? "rotation about" : "translation along", dir.x(), dir.y(), dir.z(),
+                    f.parent.ToString().c_str());
+      part += buf;
+      std::string why;
+      if (f.kind == FrameKind::kHandEye)
+        why = RobotMotionDiagnosis(cp, f.camera);
+      else if (ImagesOf(cp, f) <= 1)
+        why = "it is seen in a single image";
+      if (!why.empty()) part += " — " + why;
+    }
+    text += (text.empty() ? "" : "; together with ") + part;
+  }
+  return "not determined: " + text;
+}
+
+}  // namespace cellcal
