@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config
+PACKAGES=(build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
@@ -25,6 +25,19 @@ install_missing() {
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
   fi
+}
+
+# Every source file as clang-format (.clang-format) writes it; compiler warnings are errors (CMakeLists.txt).
+check_format() {
+  local files
+  files=$(find problems solver detect io tools tests -name '*.cc' -o -name '*.h' | sort)
+  if ! clang-format --dry-run --Werror $files 2>/tmp/cellcal-format.$$; then
+    head -20 /tmp/cellcal-format.$$ >&2
+    rm -f /tmp/cellcal-format.$$
+    echo "setup: source files differ from clang-format's layout (run: clang-format -i \$(find problems solver detect io tools tests -name '*.cc' -o -name '*.h'))" >&2
+    exit 1
+  fi
+  rm -f /tmp/cellcal-format.$$
 }
 
 build() {
@@ -53,7 +66,7 @@ demo() {
 
 case "${1:-}" in
   demo) install_missing; build; demo ;;
-  test) install_missing; build; ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow ;;
+  test) install_missing; check_format; build; ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow ;;
   build) install_missing; build ;;
   *) echo "usage: ./setup.sh demo|test|build" >&2; exit 2 ;;
 esac

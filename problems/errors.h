@@ -11,11 +11,21 @@
 namespace cellcal {
 
 namespace internal {
-inline std::string JoinLines(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& e : lines) s += (s.empty() ? "" : "\n") + e;
-  return s;
-}
+// An error made of several lines, each one complete (a message, a reason).
+class ErrorLines : public std::runtime_error {
+ public:
+  explicit ErrorLines(std::vector<std::string> lines)
+      : std::runtime_error(Join(lines)), lines_(std::move(lines)) {}
+  const std::vector<std::string>& lines() const { return lines_; }
+
+ private:
+  static std::string Join(const std::vector<std::string>& lines) {
+    std::string s;
+    for (const auto& e : lines) s += (s.empty() ? "" : "\n") + e;
+    return s;
+  }
+  std::vector<std::string> lines_;
+};
 }  // namespace internal
 
 // Bad user input: files, fields, flags (exit code 2).
@@ -38,26 +48,18 @@ class InputError : public std::runtime_error {
 };
 
 // Several independent input errors found in one pass (exit code 2).
-class InputErrors : public std::runtime_error {
+class InputErrors : public internal::ErrorLines {
  public:
-  explicit InputErrors(std::vector<std::string> messages)
-      : std::runtime_error(internal::JoinLines(messages)), messages_(std::move(messages)) {}
-  const std::vector<std::string>& messages() const { return messages_; }
-
- private:
-  std::vector<std::string> messages_;
+  using ErrorLines::ErrorLines;
+  const std::vector<std::string>& messages() const { return lines(); }
 };
 
 // The problem cannot be solved as posed: a free gauge, a disconnected frame, an unobservable direction, too
 // few views (exit code 3). Each reason names the frames and the fix.
-class UnsolvableError : public std::runtime_error {
+class UnsolvableError : public internal::ErrorLines {
  public:
-  explicit UnsolvableError(std::vector<std::string> reasons)
-      : std::runtime_error(internal::JoinLines(reasons)), reasons_(std::move(reasons)) {}
-  const std::vector<std::string>& reasons() const { return reasons_; }
-
- private:
-  std::vector<std::string> reasons_;
+  using ErrorLines::ErrorLines;
+  const std::vector<std::string>& reasons() const { return lines(); }
 };
 
 // The solve ran but its result fails its own checks (no convergence, infinite cost, a covariance that could

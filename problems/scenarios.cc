@@ -3,12 +3,28 @@
 #include <glog/logging.h>
 
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include "problems/scene.h"
 
 namespace cellcal::simulation {
 namespace {
+
+// Adds `count` shots: for shot k, the first of up to 2000 candidates (candidate(k, attempt)) that is
+// acceptable.
+void AddShots(Scene* s,
+              int count,
+              const char* what,
+              const std::function<std::optional<Scene::Shot>(int k, int attempt)>& candidate) {
+  for (int k = 0; k < count; ++k) {
+    bool found = false;
+    for (int attempt = 0; attempt < 2000 && !found; ++attempt)
+      if (auto shot = candidate(k, attempt)) s->shots.push_back(*shot), found = true;
+    if (!found) LOG(FATAL) << "simulator: no valid " << what << " view found";
+  }
+}
 
 // Arm camera snapshots looking at the faces of objects: for each, a face, a point near it, a direction within
 // `cone_deg` of the face normal and a distance in [d_min, d_max]; kept when the arm camera sees >=
@@ -26,34 +42,27 @@ void AddArmShots(Scene* s,
                  double cone_deg,
                  int min_markers) {
   const Pose camera_from_flange = s->mount_from_camera[arm_camera].Inverse();
-  for (int k = 0; k < count; ++k) {
-    bool found = false;
-    for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const auto& [obj, faces] = object_faces[(k + attempt) % object_faces.size()];
-      const Face f = BoxFace(size, faces[rng->Index(static_cast<int>(faces.size()))]);
-      const Pose& wo = s->world_from_object[obj][session];
-      const Eigen::Vector3d at_obj = f.centre + rng->Uniform(-0.05, 0.05) * f.rotation.col(0) +
-                                     rng->Uniform(-0.04, 0.04) * f.rotation.col(1);
-      const Eigen::Vector3d at = wo * at_obj;
-      const Eigen::Vector3d dir = RandomInCone(rng, wo.rotation * f.rotation.col(2), DegToRad(cone_deg));
-      const Eigen::Vector3d pos = at + rng->Uniform(d_min, d_max) * dir;
-      if (pos.z() < wo.translation.z() + 0.05) continue;  // not under the table
-      const Pose world_from_camera =
-          LookAt(pos, at, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-60, 60)));
-      Scene::Shot shot;
-      shot.id = first_id + k;
-      shot.session = session;
-      shot.world_from_flange = world_from_camera * camera_from_flange;
-      shot.world_from_board.assign(s->cell.boards.size(), Pose::Identity());
-      const int seen = CountVisible(*s, arm_camera, shot,
-                                    [](const Target& t) { return t.mount.kind == MountKind::kObject; });
-      if (seen >= min_markers) {
-        s->shots.push_back(shot);
-        found = true;
-      }
-    }
-    if (!found) LOG(FATAL) << "simulator: no valid arm camera view found";
-  }
+  AddShots(s, count, "arm camera", [&](int k, int attempt) -> std::optional<Scene::Shot> {
+    const auto& [obj, faces] = object_faces[(k + attempt) % object_faces.size()];
+    const Face f = BoxFace(size, faces[rng->Index(static_cast<int>(faces.size()))]);
+    const Pose& wo = s->world_from_object[obj][session];
+    const Eigen::Vector3d at_obj = f.centre + rng->Uniform(-0.05, 0.05) * f.rotation.col(0) +
+                                   rng->Uniform(-0.04, 0.04) * f.rotation.col(1);
+    const Eigen::Vector3d at = wo * at_obj;
+    const Eigen::Vector3d dir = RandomInCone(rng, wo.rotation * f.rotation.col(2), DegToRad(cone_deg));
+    const Eigen::Vector3d pos = at + rng->Uniform(d_min, d_max) * dir;
+    if (pos.z() < wo.translation.z() + 0.05) return std::nullopt;  // not under the table
+    const Pose world_from_camera = LookAt(pos, at, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-60, 60)));
+    Scene::Shot shot;
+    shot.id = first_id + k;
+    shot.session = session;
+    shot.world_from_flange = world_from_camera * camera_from_flange;
+    shot.world_from_board.assign(s->cell.boards.size(), Pose::Identity());
+    const int seen = CountVisible(*s, arm_camera, shot,
+                                  [](const Target& t) { return t.mount.kind == MountKind::kObject; });
+    if (seen >= min_markers) return shot;
+    return std::nullopt;
+  });
 }
 
 // The tool target of the paper cell: a 2x2 grid of 100 mm markers on a plate facing back along the flange -z
@@ -161,22 +170,18 @@ Scene BuildEyeInHand(Rng* rng, const Settings& st) {
             world_from_board);
   const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
   const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
-  for (int k = 0; k < st.snapshots; ++k) {
-    bool found = false;
-    for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d at =
-          centre + Eigen::Vector3d(rng->Uniform(-0.03, 0.03), rng->Uniform(-0.03, 0.03), 0);
-      const Eigen::Vector3d pos =
-          at + rng->Uniform(0.35, 0.6) * RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
-      Scene::Shot shot;
-      shot.id = k;
-      shot.world_from_flange =
-          LookAt(pos, at, Eigen::Vector3d::UnitX(), DegToRad(rng->Uniform(-90, 90))) * camera_from_flange;
-      if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1)
-        s.shots.push_back(shot), found = true;
-    }
-    if (!found) LOG(FATAL) << "simulator: no valid eye-in-hand view found";
-  }
+  AddShots(&s, st.snapshots, "eye-in-hand", [&](int k, int) -> std::optional<Scene::Shot> {
+    const Eigen::Vector3d at =
+        centre + Eigen::Vector3d(rng->Uniform(-0.03, 0.03), rng->Uniform(-0.03, 0.03), 0);
+    const Eigen::Vector3d pos =
+        at + rng->Uniform(0.35, 0.6) * RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
+    Scene::Shot shot;
+    shot.id = k;
+    shot.world_from_flange =
+        LookAt(pos, at, Eigen::Vector3d::UnitX(), DegToRad(rng->Uniform(-90, 90))) * camera_from_flange;
+    if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1) return shot;
+    return std::nullopt;
+  });
   return s;
 }
 
@@ -198,23 +203,19 @@ Scene BuildEyeToHand(Rng* rng, const Settings& st) {
   AddTarget(&s, "charuco", g, Mount{MountKind::kFlange, ""}, OffsetPrior::kFree, std::nullopt,
             flange_from_board);
   const Eigen::Vector3d cam_pos = s.mount_from_camera[cam].translation;
-  for (int k = 0; k < st.snapshots; ++k) {
-    bool found = false;
-    for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d p =
-          look + Eigen::Vector3d(rng->Uniform(-0.15, 0.15), rng->Uniform(-0.1, 0.1), rng->Uniform(-0.1, 0.1));
-      const Eigen::Vector3d n = RandomInCone(rng, cam_pos - p, DegToRad(35));
-      const Pose world_from_board =
-          LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-90, 90))) *
-          Pose(Eigen::Quaterniond::Identity(), -board_centre);
-      Scene::Shot shot;
-      shot.id = k;
-      shot.world_from_flange = world_from_board * flange_from_board.Inverse();
-      if (CountVisible(s, cam, shot, [](const Target&) { return true; }) == 1)
-        s.shots.push_back(shot), found = true;
-    }
-    if (!found) LOG(FATAL) << "simulator: no valid eye-to-hand view found";
-  }
+  AddShots(&s, st.snapshots, "eye-to-hand", [&](int k, int) -> std::optional<Scene::Shot> {
+    const Eigen::Vector3d p =
+        look + Eigen::Vector3d(rng->Uniform(-0.15, 0.15), rng->Uniform(-0.1, 0.1), rng->Uniform(-0.1, 0.1));
+    const Eigen::Vector3d n = RandomInCone(rng, cam_pos - p, DegToRad(35));
+    const Pose world_from_board =
+        LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-90, 90))) *
+        Pose(Eigen::Quaterniond::Identity(), -board_centre);
+    Scene::Shot shot;
+    shot.id = k;
+    shot.world_from_flange = world_from_board * flange_from_board.Inverse();
+    if (CountVisible(s, cam, shot, [](const Target&) { return true; }) == 1) return shot;
+    return std::nullopt;
+  });
   return s;
 }
 
@@ -243,27 +244,24 @@ Scene BuildMultiCamera(Rng* rng, const Settings& st) {
   AddTarget(&s, "wand_board", g, Mount{MountKind::kBoard, "wand"}, OffsetPrior::kFixed, Pose::Identity(),
             Pose::Identity());
   const Eigen::Vector3d board_centre(0.12, 0.16, 0);
-  for (int k = 0; k < st.snapshots; ++k) {
-    bool found = false;
-    for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      const Eigen::Vector3d p =
-          centre + Eigen::Vector3d(rng->Uniform(-0.4, 0.4), rng->Uniform(-0.4, 0.4), rng->Uniform(-0.3, 0.3));
-      const int i = rng->Index(4);
-      const Eigen::Vector3d mid = (room_from_camera[i].translation - p).normalized() +
-                                  (room_from_camera[(i + 1) % 4].translation - p).normalized();
-      const Eigen::Vector3d n = RandomInCone(rng, mid, DegToRad(25));
-      const Pose room_from_board =
-          LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-180, 180))) *
-          Pose(Eigen::Quaterniond::Identity(), -board_centre);
-      Scene::Shot shot;
-      shot.id = k;
-      shot.world_from_board = {world_from_room * room_from_board};
-      int cams = 0;
-      for (int c = 0; c < 4; ++c) cams += CountVisible(s, c, shot, [](const Target&) { return true; });
-      if (cams >= 2) s.shots.push_back(shot), found = true;
-    }
-    if (!found) LOG(FATAL) << "simulator: no valid multi-camera view found";
-  }
+  AddShots(&s, st.snapshots, "multi-camera", [&](int k, int) -> std::optional<Scene::Shot> {
+    const Eigen::Vector3d p =
+        centre + Eigen::Vector3d(rng->Uniform(-0.4, 0.4), rng->Uniform(-0.4, 0.4), rng->Uniform(-0.3, 0.3));
+    const int i = rng->Index(4);
+    const Eigen::Vector3d mid = (room_from_camera[i].translation - p).normalized() +
+                                (room_from_camera[(i + 1) % 4].translation - p).normalized();
+    const Eigen::Vector3d n = RandomInCone(rng, mid, DegToRad(25));
+    const Pose room_from_board =
+        LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-180, 180))) *
+        Pose(Eigen::Quaterniond::Identity(), -board_centre);
+    Scene::Shot shot;
+    shot.id = k;
+    shot.world_from_board = {world_from_room * room_from_board};
+    int cams = 0;
+    for (int c = 0; c < 4; ++c) cams += CountVisible(s, c, shot, [](const Target&) { return true; });
+    if (cams >= 2) return shot;
+    return std::nullopt;
+  });
   return s;
 }
 

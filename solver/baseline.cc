@@ -166,12 +166,14 @@ BaselineResult RunBaseline(const CellProblem& cp, const BaselineOptions& opt) {
   }
   // 3. and 4. The object poses: coarse from the global cameras, fine from the arm camera.
   std::map<std::string, std::vector<Pose>> coarse, fine;
+  // The robot's reported flange poses and the cameras found above, composed along each camera's mount chain.
+  std::vector<Pose> poses = cp.GivenPoses();
+  for (int c = 0; c < cp.num_cameras(); ++c)
+    if (camera_pose[c]) poses[cp.CameraFrame(c).index()] = *camera_pose[c];
   for (const Image& image : cp.images()) {
     const Camera& cam = cell.cameras[image.camera];
     if (!camera_pose[image.camera]) continue;
-    const Pose world_from_camera = cam.mount.kind == MountKind::kWorld
-                                       ? *camera_pose[image.camera]
-                                       : world_from_flange(image.snapshot) * *camera_pose[image.camera];
+    const Pose world_from_camera = WorldFrom(cp.CameraChain(image.camera, image.snapshot), poses);
     const int session = cp.dataset().snapshots[image.snapshot].session;
     for (const auto& [o, camera_from_object] : object_poses(cam.intrinsics, image)) {
       const std::string name = ObjectFrameName(cell.objects[o], cell.sessions[session]);

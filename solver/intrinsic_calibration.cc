@@ -9,7 +9,7 @@
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 
-#include "problems/cell.h"
+#include "problems/cell_problem.h"
 #include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
@@ -42,18 +42,41 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   if (views.size() < 3)
     throw UnsolvableError(
         {"intrinsic calibration needs at least 3 views of the target, got " + std::to_string(views.size())});
-  std::map<int, Eigen::Vector3d> points;
-  for (const auto& p : target.Points()) points[p.id] = p.position_m;
+  // The views as a dataset: the camera is world, the board a free board with a pose per image.
+  Dataset d;
+  Camera cam;
+  cam.name = "camera";
+  cam.intrinsics.width_px = width, cam.intrinsics.height_px = height;
+  cam.fixed = true;
+  cam.mount_from_camera = Pose::Identity();
+  d.cell.cameras.push_back(cam);
+  Target t;
+  t.name = "board";
+  t.geometry = target;
+  t.mount = Mount{MountKind::kBoard, "board"};
+  t.prior = OffsetPrior::kFixed;
+  t.mount_from_target = Pose::Identity();
+  d.cell.targets.push_back(t);
+  d.cell.boards = {"board"};
+  d.cell.sessions = {"default"};
+  for (size_t v = 0; v < views.size(); ++v) {
+    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt});
+    for (size_t q = 0; q < views[v].ids.size(); ++q)
+      d.observations.push_back(
+          {static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
+  }
+  const CellProblem views_problem(d);
   // 1. Zhang's method through OpenCV, with the same model and constraints.
   std::vector<std::vector<cv::Point3f>> op;
   std::vector<std::vector<cv::Point2f>> ip;
-  for (const CalibrationView& v : views) {
+  for (const Image& image : views_problem.images()) {
     std::vector<cv::Point3f> o;
     std::vector<cv::Point2f> i;
-    for (size_t k = 0; k < v.ids.size(); ++k) {
-      const Eigen::Vector3d& p = points.at(v.ids[k]);
+    for (int k = image.first; k < image.end; ++k) {
+      const Eigen::Vector3d& p = views_problem.PointInTarget(k);
+      const Observation& obs = views_problem.observations()[k];
       o.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-      i.emplace_back(static_cast<float>(v.pixels[k].x()), static_cast<float>(v.pixels[k].y()));
+      i.emplace_back(static_cast<float>(obs.u_px), static_cast<float>(obs.v_px));
     }
     op.push_back(o), ip.push_back(i);
   }
@@ -82,30 +105,9 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
     init.distortion.push_back(i < dist.cols ? dist.at<double>(0, i) : 0.0);
   res.opencv = init;
 
-  // 2. The same views as a dataset: the camera is world, the board a free board with a pose per image.
-  Dataset d;
-  Camera cam;
-  cam.name = "camera";
-  cam.intrinsics = init;
-  cam.pixel_noise_px = std::max(res.opencv_rms_px, 0.05);
-  cam.fixed = true;
-  cam.mount_from_camera = Pose::Identity();
-  d.cell.cameras.push_back(cam);
-  Target t;
-  t.name = "board";
-  t.geometry = target;
-  t.mount = Mount{MountKind::kBoard, "board"};
-  t.prior = OffsetPrior::kFixed;
-  t.mount_from_target = Pose::Identity();
-  d.cell.targets.push_back(t);
-  d.cell.boards = {"board"};
-  d.cell.sessions = {"default"};
-  for (size_t v = 0; v < views.size(); ++v) {
-    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt});
-    for (size_t q = 0; q < views[v].ids.size(); ++q)
-      d.observations.push_back(
-          {static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
-  }
+  // 2. The bundle adjustment of the same views from Zhang's start.
+  d.cell.cameras[0].intrinsics = init;
+  d.cell.cameras[0].pixel_noise_px = std::max(res.opencv_rms_px, 0.05);
   SolveOptions so;
   so.refine_intrinsics = true;
   so.outlier_sigma = 0;  // a calibration keeps every corner; images that stand out are named instead

@@ -155,6 +155,30 @@ const std::vector<Case>& Cases() {
        "    offset: {translation_m: [-0.1, -0.07, 0.2], quaternion_wxyz: [1, 0, 0, 0]}\n",
        "",
        {"cell.yaml", "targets[0].offset", "needs the nominal offset"}},
+      {"robot_covariance_not_symmetric",
+       "cell.yaml",
+       "noise: {translation_mm: 0.1, rotation_deg: 0.01}",
+       "noise: {covariance_rad_m: [1e-8, 1e-9, 0, 0, 0, 0,  0, 1e-8, 0, 0, 0, 0,  0, 0, 1e-8, 0, 0, 0,  0, "
+       "0, 0, "
+       "1e-8, 0, 0,  0, 0, 0, 0, 1e-8, 0,  0, 0, 0, 0, 0, 1e-8]}",
+       {"cell.yaml", "robot.noise.covariance_rad_m", "symmetric"},
+       true},
+      {"robot_covariance_partly_exact_rotation",
+       "cell.yaml",
+       "noise: {translation_mm: 0.1, rotation_deg: 0.01}",
+       "noise: {covariance_rad_m: [0, 0, 0, 0, 0, 0,  0, 1e-8, 0, 0, 0, 0,  0, 0, 1e-8, 0, 0, 0,  0, 0, 0, "
+       "1e-8, 0, "
+       "0,  0, 0, 0, 0, 1e-8, 0,  0, 0, 0, 0, 0, 1e-8]}",
+       {"cell.yaml", "robot.noise.covariance_rad_m", "some axes only"},
+       true},
+      {"robot_covariance_and_sigmas",
+       "cell.yaml",
+       "noise: {translation_mm: 0.1, rotation_deg: 0.01}",
+       "noise: {translation_mm: 0.1, rotation_deg: 0.01, covariance_rad_m: [1e-8, 0, 0, 0, 0, 0,  0, 1e-8, "
+       "0, 0, 0, "
+       "0,  0, 0, 1e-8, 0, 0, 0,  0, 0, 0, 1e-8, 0, 0,  0, 0, 0, 0, 1e-8, 0,  0, 0, 0, 0, 0, 1e-8]}",
+       {"cell.yaml", "robot.noise.covariance_rad_m", "not both"},
+       true},
       {"robot_without_noise",
        "cell.yaml",
        "  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n",

@@ -338,3 +338,33 @@ TEST(Starts, AStartOfTheWrongSizeIsRefused) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// A robot whose reported rotations are exact (a full covariance with zero rotation variance): the solver
+// moves the flange translations only, and a per-axis declaration equal to the full covariance gives the same
+// answer.
+TEST(RobotCovariance, ExactRotationIsHeldAndFullEqualsPerAxis) {
+  Simulation sim = Simulate("eye_in_hand", 6, {});
+  Dataset per_axis = sim.dataset;
+  per_axis.cell.robot.noise_rotation_rad = 0;
+  Dataset full = sim.dataset;
+  full.cell.robot.noise_covariance = DiagonalPoseCovariance(0.0, full.cell.robot.noise_translation_m);
+  const SolveResult a = SolveBundleAdjustment(per_axis, Quiet());
+  const SolveResult b = SolveBundleAdjustment(full, Quiet());
+  ASSERT_TRUE(a.usable && b.usable);
+  for (int k = 0; k < a.problem->num_snapshots(); ++k) {
+    const FrameId f = *a.problem->FlangeFrame(k);
+    const Pose& measured = *a.problem->frame(f).given;
+    EXPECT_LT(RotationAngle(measured.rotation.conjugate() * a.poses[f.index()].rotation), 1e-12)
+        << "snapshot " << k;
+    EXPECT_LT((a.poses[f.index()].translation - b.poses[f.index()].translation).norm(), 1e-9);
+  }
+  double moved = 0;
+  for (const RobotCorrection& c : a.robot_corrections) moved = std::max(moved, c.translation_mm);
+  EXPECT_GT(moved, 0.01);  // the translations were corrected
+}
+
+}  // namespace
+}  // namespace cellcal

@@ -15,11 +15,7 @@
 namespace cellcal {
 
 int RunBaselineCommand() {
-  if (FLAGS_dataset.empty() || FLAGS_out.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--out")
-              << ": missing (usage: cellcal baseline --dataset=DIR --out=FILE)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"dataset", "out"}, "cellcal baseline --dataset=DIR --out=FILE");
   BaselineOptions opt;
   int method = 0;
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;

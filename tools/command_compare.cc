@@ -14,11 +14,7 @@
 namespace cellcal {
 
 int RunCompare() {
-  if (FLAGS_truth.empty() || FLAGS_result.empty()) {
-    std::cerr << "error: " << (FLAGS_truth.empty() ? "--truth" : "--result")
-              << ": missing (usage: cellcal compare --truth=FILE --result=FILE)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"truth", "result"}, "cellcal compare --truth=FILE --result=FILE");
   const Truth truth = ReadTruth(FLAGS_truth);
   const Truth result = ReadTruth(FLAGS_result);
   const auto rows = CompareFrames(truth.frames, result.frames);

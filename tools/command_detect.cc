@@ -23,10 +23,7 @@
 namespace cellcal {
 
 int RunDetect() {
-  if (FLAGS_dataset.empty()) {
-    std::cerr << "error: --dataset: missing (usage: cellcal detect --dataset=DIR)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"dataset"}, "cellcal detect --dataset=DIR");
   Dataset d = ReadDataset(FLAGS_dataset, /*with_observations=*/false);
   const std::vector<ImageEntry> images = ReadImageManifest(FLAGS_dataset, d);
   std::vector<TargetGeometry> targets;

@@ -98,11 +98,7 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
 }  // namespace
 
 int RunImportPoses() {
-  if (FLAGS_dataset.empty() || FLAGS_pattern.empty()) {
-    std::cerr << "error: " << (FLAGS_dataset.empty() ? "--dataset" : "--pattern")
-              << ": missing (usage: cellcal import-poses --dataset=DIR --pattern=FILES)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"dataset", "pattern"}, "cellcal import-poses --dataset=DIR --pattern=FILES");
   const size_t at = FLAGS_pattern.find("{snapshot}");
   if (at == std::string::npos) {
     std::cerr << "error: --pattern=" << FLAGS_pattern << ": expected a file pattern containing {snapshot}\n";

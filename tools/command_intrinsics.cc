@@ -48,13 +48,8 @@ std::string RosCameraInfo(const CameraIntrinsics& in) {
 }  // namespace
 
 int RunIntrinsics() {
-  for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--images", &FLAGS_images},
-                                    {"--target", &FLAGS_target},
-                                    {"--out", &FLAGS_out}})
-    if (value->empty()) {
-      std::cerr << "error: " << flag << ": missing (see cellcal intrinsics --help)\n";
-      return kExitBadInput;
-    }
+  RequireFlags({"images", "target", "out"},
+               "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE");
   const TargetGeometry target = ParseTargetSpec(FLAGS_target, "--target");
   const std::vector<std::string> images = ListImages(FLAGS_images, "--images");
   IntrinsicsOptions opt;

@@ -20,10 +20,7 @@ namespace cellcal {
 
 int RunRender() {
   namespace fs = std::filesystem;
-  if (FLAGS_dataset.empty()) {
-    std::cerr << "error: --dataset: missing (usage: cellcal render --dataset=DIR)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"dataset"}, "cellcal render --dataset=DIR");
   const Dataset d = ReadDataset(FLAGS_dataset);
   const CellProblem problem(d, CellProblem::Frames::kAll);
   const std::string truth_path = (fs::path(FLAGS_dataset) / "truth.yaml").string();

@@ -10,10 +10,7 @@
 namespace cellcal {
 
 int RunSimulate() {
-  if (FLAGS_out.empty()) {
-    std::cerr << "error: --out: missing (expected the directory to write the dataset into)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"out"}, "cellcal simulate --out=DIR, the directory to write the dataset into");
   SimulationOverrides ov;
   if (FlagGiven("pixel_noise")) ov.pixel_noise_px = FLAGS_pixel_noise;
   if (FlagGiven("robot_noise_mm")) ov.robot_noise_mm = FLAGS_robot_noise_mm;

@@ -104,9 +104,7 @@ void PrintSummary(const SolveResult& r,
 }  // namespace
 
 int RunSolve() {
-  if (FLAGS_dataset.empty() || FLAGS_out.empty())
-    throw InputError(std::string(FLAGS_dataset.empty() ? "--dataset" : "--out") +
-                     ": missing (usage: cellcal solve --dataset=DIR --out=FILE)");
+  RequireFlags({"dataset", "out"}, "cellcal solve --dataset=DIR --out=FILE");
   const SolveOptions opt = OptionsFromFlags();
   const std::vector<Eigen::Vector3d> points_in_object = PointsInObject();
   const auto problem = CellProblem::Make(ReadDataset(FLAGS_dataset));

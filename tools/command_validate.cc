@@ -11,11 +11,7 @@
 namespace cellcal {
 
 int RunValidate() {
-  if (FLAGS_dataset.empty()) {
-    std::cerr
-        << "error: --dataset: missing (expected the dataset directory, e.g. --dataset=datasets/paper_cell)\n";
-    return kExitBadInput;
-  }
+  RequireFlags({"dataset"}, "cellcal validate --dataset=DIR, e.g. --dataset=datasets/paper_cell");
   std::vector<std::string> errors;
   try {
     const Dataset d = ReadDataset(FLAGS_dataset);

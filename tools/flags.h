@@ -3,6 +3,9 @@
 
 #include <gflags/gflags.h>
 
+#include <initializer_list>
+#include <string>
+
 DECLARE_string(dataset);
 DECLARE_bool(json);
 DECLARE_string(scenario);
@@ -46,4 +49,6 @@ namespace cellcal {
 bool ParseBaselineMethodFlag(int* method_out);
 // True when the user gave the flag on the command line.
 inline bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
+// Throws InputError for the first of these (string) flags that is empty: "--NAME: missing (usage: USAGE)".
+void RequireFlags(std::initializer_list<const char*> names, const std::string& usage);
 }  // namespace cellcal

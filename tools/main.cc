@@ -87,6 +87,14 @@ DEFINE_string(result, "", "result file written by cellcal solve");
 
 namespace cellcal {
 
+void RequireFlags(std::initializer_list<const char*> names, const std::string& usage) {
+  for (const char* name : names) {
+    std::string value;
+    gflags::GetCommandLineOption(name, &value);
+    if (value.empty()) throw InputError(std::string("--") + name + ": missing (usage: " + usage + ")");
+  }
+}
+
 bool ParseBaselineMethodFlag(int* method) {
   if (FLAGS_method == "per_marker")
     *method = 0;
