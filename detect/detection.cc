@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "detect/marker_corners.h"
+
 namespace cellcal {
 namespace {
 
@@ -87,6 +89,7 @@ void Add(TargetDetection* d, int id, const cv::Point2f& p) {
 
 // Markers, marker grids and ChArUco boards of one dictionary.
 void DetectDictionary(const cv::Mat& image,
+                      const CameraIntrinsics* intrinsics,
                       const std::string& dict_name,
                       const std::vector<TargetGeometry>& targets,
                       std::map<int, TargetDetection>* found,
@@ -109,13 +112,15 @@ void DetectDictionary(const cv::Mat& image,
       if (!seen.count(inverted_ids[i]))
         ids.push_back(inverted_ids[i]), corners.push_back(inverted_corners[i]);
   }
-  for (auto& c : corners) {
+  for (std::vector<cv::Point2f>& c : corners) {
     // OpenCV 4.6's SUBPIX window is fixed in pixels and spills past a bit cell on small markers: scale it.
     const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) +
                                 cv::norm(c[3] - c[0]));
     const int half = std::max(1, std::min(5, static_cast<int>(side / 16)));
     cv::cornerSubPix(image, c, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+    // The gradient refiner pulls convex corners toward the dark side; the edges are not biased.
+    RefineMarkerCornersByEdges(image, dict->markerSize + 2, intrinsics, &c);
   }
   // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
   std::map<int, int> id_count;
@@ -167,7 +172,9 @@ void DetectDictionary(const cv::Mat& image,
 
 }  // namespace
 
-ImageDetections DetectTargets(const cv::Mat& image, const std::vector<TargetGeometry>& targets) {
+ImageDetections DetectTargets(const cv::Mat& image,
+                              const std::vector<TargetGeometry>& targets,
+                              const CameraIntrinsics* intrinsics) {
   ImageDetections out;
   out.width_px = image.cols, out.height_px = image.rows;
   std::map<int, TargetDetection> found;
@@ -175,7 +182,7 @@ ImageDetections DetectTargets(const cv::Mat& image, const std::vector<TargetGeom
   for (const TargetGeometry& g : targets)
     if (!g.dictionary.empty()) dictionaries.insert(g.dictionary);
   for (const std::string& dict : dictionaries)
-    DetectDictionary(image, dict, targets, &found, &out.unconfigured_markers);
+    DetectDictionary(image, intrinsics, dict, targets, &found, &out.unconfigured_markers);
   for (size_t t = 0; t < targets.size(); ++t) {
     const TargetGeometry& g = targets[t];
     std::vector<cv::Point2f> c;
@@ -200,7 +207,8 @@ ImageDetections DetectTargets(const cv::Mat& image, const std::vector<TargetGeom
 bool DetectInImageFile(const std::string& path,
                        const std::vector<TargetGeometry>& targets,
                        ImageDetections* out,
-                       std::string* error) {
+                       std::string* error,
+                       const CameraIntrinsics* intrinsics) {
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -213,7 +221,7 @@ bool DetectInImageFile(const std::string& path,
     return false;
   }
   try {
-    *out = DetectTargets(image, targets);
+    *out = DetectTargets(image, targets, intrinsics);
   } catch (const cv::Exception& e) {
     // OpenCV's detectors refuse some images (too small for their windows, for one).
     *error = "the detectors cannot read this " + std::to_string(image.cols) + "x" +

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/camera_model.h"
 #include "problems/targets.h"
 
 namespace cv {
@@ -31,14 +32,18 @@ struct ImageDetections {
   int width_px = 0, height_px = 0;
 };
 
-// Every target of `targets` found in an 8-bit grey image.
-ImageDetections DetectTargets(const cv::Mat& grey, const std::vector<TargetGeometry>& targets);
+// Every target of `targets` found in an 8-bit grey image; the camera's intrinsics, when known, let marker
+// corners be refined where the marker's sides are straight.
+ImageDetections DetectTargets(const cv::Mat& grey,
+                              const std::vector<TargetGeometry>& targets,
+                              const CameraIntrinsics* intrinsics = nullptr);
 
 // The same for an image file; false (with `error`) for an unreadable image or one the detectors cannot read.
 bool DetectInImageFile(const std::string& path,
                        const std::vector<TargetGeometry>& targets,
                        ImageDetections* out,
-                       std::string* error);
+                       std::string* error,
+                       const CameraIntrinsics* intrinsics = nullptr);
 
 // Writes a copy of the image with the detections drawn (a cross and "name:id" per point, one colour per
 // target).

@@ -307,7 +307,19 @@ Robot ReadRobot(const YamlField& f) {
     r.noise_rotation_rad = DegToRad(noise.Get("rotation_deg").AsNonNegative());
   }
   const YamlField poses = f.Get("poses");
-  poses.CheckKeys({"length_unit", "rotation", "euler_sequence", "euler_frame"});
+  poses.CheckKeys({"length_unit", "rotation", "euler_sequence", "euler_frame", "direction"});
+  if (auto d = poses.Find("direction")) {
+    const std::string v = d->AsString();
+    if (v == "world_from_flange")
+      r.pose_direction = PoseDirection::kWorldFromFlange;
+    else if (v == "flange_from_world")
+      r.pose_direction = PoseDirection::kFlangeFromWorld;
+    else
+      d->Fail(
+          "expected world_from_flange (the flange in the robot base, as most controllers report it) or "
+          "flange_from_world, got '" +
+          v + "'");
+  }
   const YamlField lu = poses.Get("length_unit");
   const std::string u = lu.AsString();
   if (u == "m")

@@ -9,6 +9,7 @@
 #include "io/text_format.h"
 #include "io/yaml_field.h"
 #include "io/yaml_writer.h"
+#include "problems/pose_values.h"
 
 namespace cellcal {
 
@@ -35,6 +36,7 @@ std::string CellYamlText(const Dataset& d) {
     if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
       o << ", euler_sequence: " << r.pose_rotation.euler_sequence << ", euler_frame: "
         << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
+    if (r.pose_direction == PoseDirection::kFlangeFromWorld) o << ", direction: flange_from_world";
     o << "}\n";
   }
   o << "cameras:\n";
@@ -118,35 +120,8 @@ std::string SnapshotsCsvText(const Dataset& d) {
   s += "\n";
   for (const Snapshot& snap : d.snapshots) {
     s += std::to_string(snap.id) + "," + d.cell.sessions[snap.session];
-    if (r.present) {
-      const Pose& p = *snap.measured_world_from_flange;
-      const double unit = 1.0 / MetresPerUnit(r.pose_length_unit);
-      for (int i = 0; i < 3; ++i) s += "," + FormatDouble(p.translation[i] * unit);
-      Eigen::Quaterniond q = p.rotation.normalized();
-      double v[4];
-      switch (r.pose_rotation.type) {
-        case RotationType::kQuaternionWxyz:
-          v[0] = q.w(), v[1] = q.x(), v[2] = q.y(), v[3] = q.z();
-          break;
-        case RotationType::kQuaternionXyzw:
-          v[0] = q.x(), v[1] = q.y(), v[2] = q.z(), v[3] = q.w();
-          break;
-        case RotationType::kRotationVectorRad:
-        case RotationType::kRotationVectorDeg: {
-          Eigen::Vector3d rv = RotationVectorFromQuaternion(q);
-          if (r.pose_rotation.type == RotationType::kRotationVectorDeg) rv *= RadToDeg(1.0);
-          v[0] = rv[0], v[1] = rv[1], v[2] = rv[2];
-          break;
-        }
-        default: {
-          Eigen::Vector3d e =
-              EulerFromQuaternion(r.pose_rotation.euler_sequence, r.pose_rotation.euler_frame, q);
-          if (r.pose_rotation.type == RotationType::kEulerDeg) e *= RadToDeg(1.0);
-          v[0] = e[0], v[1] = e[1], v[2] = e[2];
-        }
-      }
-      for (int i = 0; i < r.pose_rotation.NumValues(); ++i) s += "," + FormatDouble(v[i]);
-    }
+    if (r.present)
+      for (double v : ReportedValuesFromPose(r, *snap.measured_world_from_flange)) s += "," + FormatDouble(v);
     s += "\n";
   }
   return s;

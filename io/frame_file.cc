@@ -35,9 +35,20 @@ const std::vector<std::string>& FrameFileSchema::TopKeys() {
   return keys;
 }
 const std::vector<std::string>& FrameFileSchema::ResultKeys() {
-  static const std::vector<std::string> keys = {
-      "solver", "intrinsics", "reprojection_rms_px", "robot_corrections", "dropped", "uncertainty",
-      "points", "baseline"};
+  static const std::vector<std::string> keys = {"solver",
+                                                "intrinsics",
+                                                "reprojection_rms_px",
+                                                "noise",
+                                                "robot_corrections",
+                                                "dropped_fraction",
+                                                "dropped_snapshots",
+                                                "dropped_images",
+                                                "dropped",
+                                                "uncertainty",
+                                                "points",
+                                                "baseline",
+                                                "verdict",
+                                                "cross_validation"};
   return keys;
 }
 const std::vector<std::string>& FrameFileSchema::FrameKeys() {

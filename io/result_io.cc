@@ -62,10 +62,29 @@ std::string ResultYamlText(const SolveResult& r,
   for (const auto& [k, s] : r.per_target) o << "    " << k << ": " << Stats(s) << "\n";
   o << "  per_snapshot:\n";
   for (const auto& [k, s] : r.per_snapshot) o << "    " << k << ": " << Stats(s) << "\n";
+  o << "noise:\n  mode: " << (r.options.noise == SolveOptions::Noise::kEstimate ? "estimated" : "declared")
+    << "\n  variance_iterations: " << r.variance_iterations
+    << "\n  groups:" << (r.noise_estimates.empty() ? " []" : "") << "\n";
+  for (const NoiseGroupEstimate& g : r.noise_estimates) {
+    o << "    - {name: " << Quote(g.name) << ", unit: " << Quote(g.unit)
+      << ", declared: " << FormatDouble(g.declared) << ", estimated: " << FormatDouble(g.estimated)
+      << ", sigma_of_estimate: " << FormatDouble(g.estimated_sigma)
+      << ", redundancy: " << FormatDouble(g.redundancy) << ", residuals: " << g.residuals
+      << ", estimable: " << (g.estimable ? "true" : "false");
+    if (g.kind == NoiseGroupKind::kCameraPixels || g.kind == NoiseGroupKind::kCameraStaticScenes)
+      o << ", oblique_px: " << FormatDouble(g.oblique_px) << ", frame_px: " << FormatDouble(g.frame_px);
+    o << "}\n";
+  }
   o << "robot_corrections:" << (r.robot_corrections.empty() ? " []" : "") << "\n";
   for (const auto& c : r.robot_corrections)
     o << "  - {snapshot: " << c.snapshot_id << ", translation_mm: " << FormatDouble(c.translation_mm)
       << ", rotation_deg: " << FormatDouble(c.rotation_deg) << "}\n";
+  o << "dropped_fraction: " << FormatDouble(r.dropped_fraction) << "\n";
+  o << "dropped_snapshots: [";
+  for (size_t i = 0; i < r.dropped_snapshots.size(); ++i) o << (i ? ", " : "") << r.dropped_snapshots[i];
+  o << "]\ndropped_images:" << (r.dropped_images.empty() ? " []" : "") << "\n";
+  for (const auto& [id, camera] : r.dropped_images)
+    o << "  - {snapshot: " << id << ", camera: " << camera << "}\n";
   o << "dropped:" << (r.dropped_observations.empty() ? " []" : "") << "\n";
   for (const auto& d : r.dropped_observations)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target

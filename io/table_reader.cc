@@ -11,6 +11,7 @@
 #include "io/csv_reader.h"
 #include "io/text_format.h"
 #include "io/yaml_field.h"
+#include "problems/pose_values.h"
 
 namespace cellcal {
 
@@ -52,19 +53,17 @@ std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
       fail(1,
            "unknown session '" + std::string(f[1]) + "' (cell.yaml sessions: " + Join(cell.sessions) + ")");
     if (cell.robot.present) {
-      double v[7];
       for (size_t i = 2; i < f.size(); ++i) {
         const auto d = ParseDouble(f[i]);
         if (!d || !std::isfinite(*d)) fail(i, "expected a finite number, got '" + std::string(f[i]) + "'");
-        v[i - 2] = *d;
+        s.reported_values.push_back(*d);
       }
       std::string error;
-      const auto q = RotationFromValues(cell.robot.pose_rotation, v + 3, &error);
-      if (!q)
+      const auto pose = PoseFromReportedValues(cell.robot, s.reported_values, &error);
+      if (!pose)
         fail(5, error + " (rotation " + RotationTypeName(cell.robot.pose_rotation.type) +
                     " as cell.yaml robot.poses declares)");
-      s.measured_world_from_flange =
-          Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * MetresPerUnit(cell.robot.pose_length_unit));
+      s.measured_world_from_flange = *pose;
     }
     snaps.push_back(s);
   });

@@ -159,65 +159,11 @@ std::optional<double> YamlField::OptionalLengthField(const std::string& key, boo
   return m ? v : v * 1e-3;
 }
 
-const char* RotationTypeName(RotationType t) {
-  switch (t) {
-    case RotationType::kQuaternionWxyz:
-      return "quaternion_wxyz";
-    case RotationType::kQuaternionXyzw:
-      return "quaternion_xyzw";
-    case RotationType::kRotationVectorRad:
-      return "rotation_vector_rad";
-    case RotationType::kRotationVectorDeg:
-      return "rotation_vector_deg";
-    case RotationType::kEulerRad:
-      return "euler_rad";
-    case RotationType::kEulerDeg:
-      return "euler_deg";
-  }
-  return "?";
-}
-
 std::optional<RotationType> RotationTypeFromName(const std::string& name) {
   for (RotationType t :
        {RotationType::kQuaternionWxyz, RotationType::kQuaternionXyzw, RotationType::kRotationVectorRad,
         RotationType::kRotationVectorDeg, RotationType::kEulerRad, RotationType::kEulerDeg})
     if (name == RotationTypeName(t)) return t;
-  return std::nullopt;
-}
-
-std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c,
-                                                     const double* v,
-                                                     std::string* error) {
-  for (int i = 0; i < c.NumValues(); ++i)
-    if (!std::isfinite(v[i])) {
-      *error = "expected finite numbers";
-      return std::nullopt;
-    }
-  switch (c.type) {
-    case RotationType::kQuaternionWxyz:
-    case RotationType::kQuaternionXyzw: {
-      const Eigen::Quaterniond q = c.type == RotationType::kQuaternionWxyz
-                                       ? Eigen::Quaterniond(v[0], v[1], v[2], v[3])
-                                       : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
-      const double n = q.norm();
-      // Controllers print 6 decimals or so: accept that, refuse real mistakes.
-      if (std::abs(n - 1.0) > kQuaternionNormTolerance) {
-        *error = "expected a unit quaternion (norm 1 within 1e-4), got norm " + std::to_string(n);
-        return std::nullopt;
-      }
-      return q.normalized();
-    }
-    case RotationType::kRotationVectorRad:
-    case RotationType::kRotationVectorDeg: {
-      const double s = c.type == RotationType::kRotationVectorDeg ? DegToRad(1.0) : 1.0;
-      return QuaternionFromRotationVector(Eigen::Vector3d(v[0], v[1], v[2]) * s);
-    }
-    case RotationType::kEulerRad:
-    case RotationType::kEulerDeg: {
-      const double s = c.type == RotationType::kEulerDeg ? DegToRad(1.0) : 1.0;
-      return QuaternionFromEuler(c.euler_sequence, c.euler_frame, Eigen::Vector3d(v[0], v[1], v[2]) * s);
-    }
-  }
   return std::nullopt;
 }
 

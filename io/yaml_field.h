@@ -13,11 +13,9 @@
 
 #include "problems/cell.h"
 #include "problems/errors.h"
+#include "problems/pose_values.h"
 
 namespace cellcal {
-
-// A written quaternion may be off unit norm by this much (rounding in a printout of 6 decimals), no more.
-constexpr double kQuaternionNormTolerance = 1e-4;
 
 class YamlField {
  public:
@@ -73,12 +71,7 @@ class YamlField {
   int fallback_line_;
 };
 
-// Rotation from the values of a declared convention (also used by the CSV reader).
-// Returns nullopt with `error` set when the values are not a valid rotation.
-std::optional<Eigen::Quaterniond> RotationFromValues(const RotationConvention& c,
-                                                     const double* values,
-                                                     std::string* error);
-const char* RotationTypeName(RotationType t);
+// The convention a name stands for ("quaternion_wxyz", ...; problems/pose_values.h names them).
 std::optional<RotationType> RotationTypeFromName(const std::string& name);
 
 }  // namespace cellcal

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,13 @@ bool ProjectPoint(
   uv[1] = focal_center[1] * yd + focal_center[3];
   return true;
 }
+
+// The inverse of the projection: normalised coordinates (x/z, y/z) of the ray through pixel `uv` (px), by
+// Newton on ProjectPoint to 1e-10 px from `start` (or from the undistorted guess). nullopt where it does not
+// converge (a pixel the distortion model does not reach).
+std::optional<Eigen::Vector2d> UnprojectPixel(const CameraIntrinsics& intrinsics,
+                                              const Eigen::Vector2d& uv,
+                                              const std::optional<Eigen::Vector2d>& start = std::nullopt);
 
 // Convenience for double-valued callers.
 inline bool Project(const CameraIntrinsics& intr,

@@ -88,6 +88,10 @@ struct RotationConvention {
   }
 };
 
+// What the reported poses are: world_from_flange (base to flange, as most controllers report it), or its
+// inverse.
+enum class PoseDirection { kWorldFromFlange, kFlangeFromWorld };
+
 struct Robot {
   bool present = false;
   double noise_translation_m = 0;  // 1-sigma per axis of the reported flange pose (repeatability)
@@ -99,6 +103,7 @@ struct Robot {
   bool IsExact() const { return NoiseCovariance().isZero(0); }  // the reported poses are taken as exact
   LengthUnit pose_length_unit = LengthUnit::kMetre;             // how snapshots.csv writes the flange poses
   RotationConvention pose_rotation;
+  PoseDirection pose_direction = PoseDirection::kWorldFromFlange;
 };
 
 struct Cell {
@@ -119,6 +124,9 @@ struct Snapshot {
   int id = 0;
   int session = 0;                                 // index into Cell::sessions
   std::optional<Pose> measured_world_from_flange;  // as reported by the robot controller
+  // The numbers snapshots.csv holds for it (tx, ty, tz, r1..), so that they can be read again under another
+  // convention; empty for a dataset made in memory.
+  std::vector<double> reported_values;
 };
 
 struct Observation {

@@ -9,6 +9,7 @@
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
 
 namespace cellcal {
@@ -72,8 +73,10 @@ Pattern MakePattern(const TargetGeometry& g) {
 }
 
 double Sample(const Pattern& p, double x, double y, bool* inside) {
-  const double col = (x - p.x0) / p.m_per_px,
-               row = p.y_down ? (y - p.y0) / p.m_per_px : (p.y0 - y) / p.m_per_px;
+  // Pattern pixel c covers [x0 + c m, x0 + (c + 1) m]: its centre, where bilinear sampling puts it, is c +
+  // 0.5.
+  const double col = (x - p.x0) / p.m_per_px - 0.5,
+               row = (p.y_down ? (y - p.y0) / p.m_per_px : (p.y0 - y) / p.m_per_px) - 0.5;
   *inside = col >= 0 && row >= 0 && col < p.image.cols - 1 && row < p.image.rows - 1;
   if (!*inside) return 0;
   const int c = static_cast<int>(col), r = static_cast<int>(row);
@@ -85,45 +88,100 @@ double Sample(const Pattern& p, double x, double y, bool* inside) {
 
 }  // namespace
 
-std::vector<unsigned char> RenderImage(
-    const CellProblem& cp, const std::vector<Pose>& truth, int k, int c, const RenderOptions& opt) {
+struct Renderer::Data {
+  std::vector<std::vector<Eigen::Vector2d>> rays;  // per camera, per sub-pixel sample
+  std::vector<std::optional<Pattern>> patterns;    // per target
+};
+
+Renderer::Renderer(const CellProblem& problem, std::vector<Pose> true_poses, const RenderOptions& options)
+    : problem_(problem), truth_(std::move(true_poses)), options_(options), data_(std::make_unique<Data>()) {
+  const int ss = std::max(1, options_.supersample);
+  for (const Camera& cam : problem_.cell().cameras) {
+    const CameraIntrinsics& in = cam.intrinsics;
+    std::vector<cv::Point2f> samples;
+    samples.reserve(static_cast<size_t>(in.width_px) * in.height_px * ss * ss);
+    for (int v = 0; v < in.height_px; ++v)
+      for (int u = 0; u < in.width_px; ++u)
+        for (int a = 0; a < ss; ++a)
+          for (int b = 0; b < ss; ++b)
+            samples.emplace_back(u - 0.5f + (b + 0.5f) / ss, v - 0.5f + (a + 0.5f) / ss);
+    std::vector<cv::Point2f> start;
+    const cv::Matx33d kmat(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
+    cv::undistortPoints(samples, start, kmat, in.distortion, cv::noArray(), cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-10));
+    std::vector<Eigen::Vector2d> rays(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i)
+      rays[i] = UnprojectPixel(in, Eigen::Vector2d(samples[i].x, samples[i].y),
+                               Eigen::Vector2d(start[i].x, start[i].y))
+                    .value_or(Eigen::Vector2d(start[i].x, start[i].y));
+    data_->rays.push_back(std::move(rays));
+  }
+  for (const Target& t : problem_.cell().targets) {
+    const TargetKind k = t.geometry.kind;
+    const bool drawn = k == TargetKind::kMarker || k == TargetKind::kArucoGrid || k == TargetKind::kCharuco ||
+                       k == TargetKind::kChessboard;
+    data_->patterns.push_back(drawn ? std::optional<Pattern>(MakePattern(t.geometry)) : std::nullopt);
+  }
+}
+
+Renderer::~Renderer() = default;
+
+std::vector<unsigned char> Renderer::Render(int k, int c) const {
+  const CellProblem& cp = problem_;
+  const RenderOptions& opt = options_;
   const CameraIntrinsics& in = cp.cell().cameras[c].intrinsics;
   const int w = in.width_px, h = in.height_px, ss = std::max(1, opt.supersample);
-  // Rays of every sub-pixel sample: undistort once.
-  std::vector<cv::Point2f> samples;
-  samples.reserve(static_cast<size_t>(w) * h * ss * ss);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u)
-      for (int a = 0; a < ss; ++a)
-        for (int b = 0; b < ss; ++b)
-          samples.emplace_back(u - 0.5f + (b + 0.5f) / ss, v - 0.5f + (a + 0.5f) / ss);
-  std::vector<cv::Point2f> rays;
-  const cv::Matx33d kmat(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
-  cv::undistortPoints(samples, rays, kmat, in.distortion, cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-10));
+  const std::vector<Eigen::Vector2d>& rays = data_->rays[c];
   std::vector<double> acc(rays.size(), 128.0);
   std::vector<double> depth(rays.size(), 1e300);
-  const Pose world_from_camera = WorldFrom(cp.CameraChain(c, k), truth);
+  const Pose world_from_camera = WorldFrom(cp.CameraChain(c, k), truth_);
   for (int t = 0; t < cp.num_targets(); ++t) {
-    const TargetGeometry& g = cp.cell().targets[t].geometry;
-    if (g.kind != TargetKind::kMarker && g.kind != TargetKind::kArucoGrid && g.kind != TargetKind::kCharuco &&
-        g.kind != TargetKind::kChessboard)
-      continue;
-    if (!cp.TargetFrame(t)) continue;
-    const Pose target_from_camera = WorldFrom(cp.TargetChain(t, k), truth).Inverse() * world_from_camera;
-    const Pattern p = MakePattern(g);
+    if (!data_->patterns[t] || !cp.TargetFrame(t)) continue;
+    const Pattern& p = *data_->patterns[t];
+    const Pose camera_from_target = world_from_camera.Inverse() * WorldFrom(cp.TargetChain(t, k), truth_);
+    const Pose target_from_camera = camera_from_target.Inverse();
+    // The pixels the pattern can cover: its outline projected, with a margin (all of them when part of it is
+    // behind the camera or folded by the distortion).
+    int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
+    {
+      const double x_end = p.x0 + p.image.cols * p.m_per_px;
+      const double y_end = p.y_down ? p.y0 + p.image.rows * p.m_per_px : p.y0 - p.image.rows * p.m_per_px;
+      double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+      bool ok = true;
+      for (int e = 0; e <= 8 && ok; ++e)
+        for (int f = 0; f <= 8 && ok; ++f) {
+          const Eigen::Vector3d q(p.x0 + (x_end - p.x0) * e / 8.0, p.y0 + (y_end - p.y0) * f / 8.0, 0.0);
+          const Eigen::Vector3d pc = camera_from_target * q;
+          Eigen::Vector2d uv;
+          ok = pc.z() > 1e-6 && Project(in, pc, &uv) && std::abs(pc.x() / pc.z()) < 3 &&
+               std::abs(pc.y() / pc.z()) < 3;
+          if (ok)
+            umin = std::min(umin, uv.x()), umax = std::max(umax, uv.x()), vmin = std::min(vmin, uv.y()),
+            vmax = std::max(vmax, uv.y());
+        }
+      if (ok) {
+        if (umax < -5 || vmax < -5 || umin > w + 5 || vmin > h + 5) continue;  // not in this image
+        u0 = std::clamp(static_cast<int>(std::floor(umin)) - 4, 0, w - 1);
+        u1 = std::clamp(static_cast<int>(std::ceil(umax)) + 4, 0, w - 1);
+        v0 = std::clamp(static_cast<int>(std::floor(vmin)) - 4, 0, h - 1);
+        v1 = std::clamp(static_cast<int>(std::ceil(vmax)) + 4, 0, h - 1);
+      }
+    }
     const Eigen::Vector3d o = target_from_camera.translation;
     const Eigen::Matrix3d r = target_from_camera.rotation.toRotationMatrix();
-    for (size_t i = 0; i < rays.size(); ++i) {
-      const Eigen::Vector3d dir = r * Eigen::Vector3d(rays[i].x, rays[i].y, 1.0);
-      if (std::abs(dir.z()) < 1e-12) continue;
-      const double s = -o.z() / dir.z();  // ray parameter at the target plane (z = 0); camera z = s
-      if (s <= 0 || s >= depth[i]) continue;
-      bool inside = false;
-      const Eigen::Vector3d hit = o + s * dir;
-      const double value = Sample(p, hit.x(), hit.y(), &inside);
-      if (inside) acc[i] = value, depth[i] = s;
-    }
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u)
+        for (int q = 0; q < ss * ss; ++q) {
+          const size_t i = (static_cast<size_t>(v) * w + u) * ss * ss + q;
+          const Eigen::Vector3d dir = r * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
+          if (std::abs(dir.z()) < 1e-12) continue;
+          const double s = -o.z() / dir.z();  // ray parameter at the target plane (z = 0); camera z = s
+          if (s <= 0 || s >= depth[i]) continue;
+          bool inside = false;
+          const Eigen::Vector3d hit = o + s * dir;
+          const double value = Sample(p, hit.x(), hit.y(), &inside);
+          if (inside) acc[i] = value, depth[i] = s;
+        }
   }
   cv::Mat img(h, w, CV_64F);
   for (int v = 0; v < h; ++v)
@@ -142,6 +200,11 @@ std::vector<unsigned char> RenderImage(
       out[static_cast<size_t>(v) * w + u] =
           static_cast<unsigned char>(std::clamp(img.at<double>(v, u) + noise(rng), 0.0, 255.0) + 0.5);
   return out;
+}
+
+std::vector<unsigned char> RenderImage(
+    const CellProblem& cp, const std::vector<Pose>& truth, int k, int c, const RenderOptions& opt) {
+  return Renderer(cp, truth, opt).Render(k, c);
 }
 
 }  // namespace cellcal

@@ -11,15 +11,15 @@ namespace {
 
 template <int kCameraBlocks, int kTargetBlocks, bool kIntrinsics>
 ceres::CostFunction* CreateVariant(const CameraIntrinsics& intrinsics,
-                                   double pixel_sigma,
+                                   const std::vector<double>& pixel_sigmas,
                                    std::vector<Eigen::Vector3d> points,
                                    std::vector<Eigen::Vector2d> observed) {
   return ReprojectionResidual<kCameraBlocks, kTargetBlocks, kIntrinsics>::Create(
-      intrinsics, pixel_sigma, std::move(points), std::move(observed));
+      intrinsics, pixel_sigmas, std::move(points), std::move(observed));
 }
 
 using VariantFactory = ceres::CostFunction* (*)(const CameraIntrinsics&,
-                                                double,
+                                                const std::vector<double>&,
                                                 std::vector<Eigen::Vector3d>,
                                                 std::vector<Eigen::Vector2d>);
 
@@ -37,14 +37,15 @@ ceres::CostFunction* CreateReprojectionCost(int camera_blocks,
                                             int target_blocks,
                                             bool refine_intrinsics,
                                             const CameraIntrinsics& intrinsics,
-                                            double pixel_sigma,
+                                            const std::vector<double>& pixel_sigmas,
                                             std::vector<Eigen::Vector3d> points_in_target,
                                             std::vector<Eigen::Vector2d> observed_px) {
   CHECK(camera_blocks == 1 || camera_blocks == 2) << camera_blocks;
   CHECK(target_blocks == 1 || target_blocks == 2) << target_blocks;
   CHECK_EQ(points_in_target.size(), observed_px.size());
+  CHECK_EQ(points_in_target.size(), pixel_sigmas.size());
   return kVariants[camera_blocks - 1][target_blocks - 1][refine_intrinsics ? 1 : 0](
-      intrinsics, pixel_sigma, std::move(points_in_target), std::move(observed_px));
+      intrinsics, pixel_sigmas, std::move(points_in_target), std::move(observed_px));
 }
 
 PoseWhitening WhiteningOf(const Matrix6d& covariance) {

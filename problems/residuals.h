@@ -86,15 +86,17 @@ class ReprojectionResidual
  public:
   static constexpr int kBlocks = kCameraBlocks + kTargetBlocks + (kIntrinsics ? 1 : 0);
 
+  // `pixel_sigmas`: 1-sigma per image axis of each point (px).
   ReprojectionResidual(const CameraIntrinsics& intrinsics,
-                       double pixel_sigma,
+                       const std::vector<double>& pixel_sigmas,
                        std::vector<Eigen::Vector3d> points_in_target,
                        std::vector<Eigen::Vector2d> observed_px)
       : focal_center_(intrinsics.FocalAndCenter()),
         distortion_(intrinsics.distortion),
-        inv_sigma_(1.0 / pixel_sigma),
         points_(std::move(points_in_target)),
-        observed_(std::move(observed_px)) {}
+        observed_(std::move(observed_px)) {
+    for (double s : pixel_sigmas) inv_sigma_.push_back(1.0 / s);
+  }
 
   int num_residuals() const { return 2 * static_cast<int>(points_.size()); }
 
@@ -137,8 +139,8 @@ class ReprojectionResidual
         residuals[2 * k + 1] = T(0);
         continue;
       }
-      residuals[2 * k] = (uv[0] - T(observed_[k].x())) * T(inv_sigma_);
-      residuals[2 * k + 1] = (uv[1] - T(observed_[k].y())) * T(inv_sigma_);
+      residuals[2 * k] = (uv[0] - T(observed_[k].x())) * T(inv_sigma_[k]);
+      residuals[2 * k + 1] = (uv[1] - T(observed_[k].y())) * T(inv_sigma_[k]);
     }
     return true;
   }
@@ -155,17 +157,18 @@ class ReprojectionResidual
 
   Eigen::Vector4d focal_center_;
   std::vector<double> distortion_;
-  double inv_sigma_;
+  std::vector<double> inv_sigma_;
   std::vector<Eigen::Vector3d> points_;
   std::vector<Eigen::Vector2d> observed_;
 };
 
-// The reprojection cost of one target view, for the block counts the view's chains need (1 or 2 each).
+// The reprojection cost of one target view, for the block counts the view's chains need (1 or 2 each), with
+// the 1-sigma (px) of each point.
 ceres::CostFunction* CreateReprojectionCost(int camera_blocks,
                                             int target_blocks,
                                             bool refine_intrinsics,
                                             const CameraIntrinsics& intrinsics,
-                                            double pixel_sigma,
+                                            const std::vector<double>& pixel_sigmas,
                                             std::vector<Eigen::Vector3d> points_in_target,
                                             std::vector<Eigen::Vector2d> observed_px);
 

@@ -4,6 +4,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,9 @@
 #include "problems/errors.h"
 #include "solver/gauge.h"
 #include "solver/initialize.h"
+#include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
+#include "solver/variance_components.h"
 
 namespace cellcal {
 namespace {
@@ -39,10 +42,11 @@ struct Round {
 
 Round SolveOnce(const CellProblem& cp,
                 const SolveOptions& opt,
+                const NoiseModel& noise,
                 ParameterValues* values,
                 const std::vector<char>& dropped,
                 int round) {
-  BuiltProblem built = BuildProblem(cp, opt, values, dropped);
+  BuiltProblem built = BuildProblem(cp, opt, noise, values, dropped);
   ceres::Problem& problem = *built.problem;
   ceres::Solver::Options so;
   so.max_num_iterations = opt.max_iterations;
@@ -141,6 +145,98 @@ SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& op
   return SolveBundleAdjustment(CellProblem::Make(dataset), options);
 }
 
+namespace {
+
+// The observations beyond k sigma of the current estimate (a point dropped early comes back if it fits
+// later).
+std::vector<char> Outliers(const CellProblem& cp,
+                           const ParameterValues& values,
+                           const NoiseModel& noise,
+                           double k) {
+  const std::vector<Pose> poses = values.Poses();
+  const auto errors = ReprojectionErrors(cp, poses, values.Intrinsics(cp.cell()));
+  std::vector<char> out(cp.num_observations(), 0);
+  for (const TargetView& v : cp.views()) {
+    const double sigma = std::sqrt(
+        noise.cameras[cp.images()[v.image].camera].ViewVariance(ViewForeshortening(cp, v, poses, noise)));
+    for (int i = v.first; i < v.end; ++i) {
+      const double e = errors[i].norm();
+      out[i] = !std::isfinite(e) || e / sigma > k;
+    }
+  }
+  return out;
+}
+
+// A robust scale for every camera from the errors of a robust solution: sqrt(median |e|^2 / 1.386), the
+// median of a chi-square with 2 degrees of freedom. Replaces a declared value it contradicts by more than 2x,
+// so that a noise declared 100x too small does not make every point an outlier.
+bool RescaleRobustly(const CellProblem& cp,
+                     const ParameterValues& values,
+                     const std::vector<char>& dropped,
+                     NoiseModel* noise,
+                     std::vector<std::string>* log) {
+  const auto errors = ReprojectionErrors(cp, values.Poses(), values.Intrinsics(cp.cell()));
+  std::vector<std::vector<double>> squared(cp.num_cameras());
+  for (int i = 0; i < cp.num_observations(); ++i)
+    if (!dropped[i] && std::isfinite(errors[i].x()))
+      squared[cp.observations()[i].camera].push_back(errors[i].squaredNorm());
+  bool changed = false;
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    std::vector<double>& v = squared[c];
+    if (v.size() < 20) continue;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    const double robust = std::sqrt(v[v.size() / 2] / 1.386);
+    CameraNoise& n = noise->cameras[c];
+    if (robust > 0.5 * n.image_px && robust < 2.0 * n.image_px) continue;
+    log->push_back("camera/" + cp.cell().cameras[c].name + ": the pixels scatter " + std::to_string(robust) +
+                   " px, not the " + std::to_string(n.image_px) +
+                   " px assumed: restarted from the robust scale");
+    n.image_px = std::max(robust, n.frame_px);
+    changed = true;
+  }
+  return changed;
+}
+
+// Every image and every snapshot all of whose points were dropped.
+void DescribeDrops(const CellProblem& cp, SolveResult* r) {
+  std::vector<long> kept_per_snapshot(cp.num_snapshots(), 0), seen_per_snapshot(cp.num_snapshots(), 0);
+  long total = 0;
+  for (const Image& image : cp.images()) {
+    long kept = 0;
+    for (int i = image.first; i < image.end; ++i) kept += !r->dropped[i];
+    kept_per_snapshot[image.snapshot] += kept;
+    seen_per_snapshot[image.snapshot] += image.end - image.first;
+    if (kept == 0)
+      r->dropped_images.emplace_back(cp.dataset().snapshots[image.snapshot].id,
+                                     cp.cell().cameras[image.camera].name);
+  }
+  for (int k = 0; k < cp.num_snapshots(); ++k) {
+    if (seen_per_snapshot[k] > 0 && kept_per_snapshot[k] == 0)
+      r->dropped_snapshots.push_back(cp.dataset().snapshots[k].id);
+    total += seen_per_snapshot[k] - kept_per_snapshot[k];
+  }
+  r->dropped_fraction = cp.num_observations() ? static_cast<double>(total) / cp.num_observations() : 0.0;
+}
+
+// Refuses a problem that the (kept) data do not determine, in the words of the observability analysis.
+void CheckObservable(const CellProblem& cp,
+                     const SolveOptions& opt,
+                     const NoiseModel& noise,
+                     ParameterValues* values,
+                     const std::vector<char>& dropped,
+                     const std::string& when) {
+  SolveOptions plain = opt;
+  plain.loss = SolveOptions::Loss::kNone;
+  BuiltProblem built = BuildProblem(cp, plain, noise, values, dropped);
+  const NormalEquations normal(cp, &built, values, 1e-9);
+  if (normal.observable()) return;
+  std::vector<std::string> reasons;
+  for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
+  throw UnsolvableError(reasons);
+}
+
+}  // namespace
+
 SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                                   const SolveOptions& opt,
                                   const std::vector<Pose>* start) {
@@ -166,22 +262,21 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     result.initialization_log.push_back(init.log);
   }
   ParameterValues values(poses, DeclaredIntrinsics(cp.cell()));
-  // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
-  // drag far, then rounds that keep exactly the points within k sigma of the current estimate (a point
-  // dropped early comes back if it fits later) until the kept set stops changing.
+  const bool estimate = opt.noise == SolveOptions::Noise::kEstimate;
+  const NoiseModel declared = NoiseModel::Declared(cp.cell());
+  NoiseModel noise = declared;
+  noise.obliquity = estimate;
+  // Estimated, a static scene's persistent part is a variance component of its own, starting from the
+  // declared split.
+  if (estimate)
+    for (CameraNoise& n : noise.cameras) n.static_persistent_px = n.image_px;
+  // Repeated views of a static scene: their scatter is the per-frame part of the noise, the rest persists.
+  MeasureFrameNoise(cp, dropped, &noise);
+  // The data must determine every frame, whatever else goes wrong later.
+  CheckObservable(cp, opt, noise, &values, dropped, "");
+  SolveOptions plain = opt;
   const bool reject = opt.outlier_sigma > 0;
-  const bool robust_first = reject && opt.loss == SolveOptions::Loss::kNone;
-  for (int round = 0;; ++round) {
-    SolveOptions this_round = opt;
-    if (round == 0 && robust_first) {
-      this_round.loss = SolveOptions::Loss::kCauchy;
-      this_round.loss_scale = 2.0;
-      this_round.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
-      // It only has to find which points fit; the plain rounds after it converge tightly.
-      this_round.function_tolerance = std::max(opt.function_tolerance, 1e-6);
-      this_round.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
-    }
-    const Round r = SolveOnce(cp, this_round, &values, dropped, round);
+  auto record = [&](const Round& r, int round) {
     if (round == 0) result.initial_cost = r.summary.initial_cost;
     result.final_cost = r.summary.final_cost;
     result.iterations += static_cast<int>(r.summary.iterations.size());
@@ -191,17 +286,53 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     result.num_parameters = r.parameters;
     result.linear_solver = r.linear_solver;
     result.rounds = round + 1;
-    if (!result.usable || !reject || round > opt.max_rejection_rounds) break;
-    const auto errors = ReprojectionErrors(cp, values.Poses(), values.Intrinsics(cp.cell()));
-    std::vector<char> next(cp.num_observations(), 0);
-    for (int i = 0; i < cp.num_observations(); ++i) {
-      const double e = errors[i].norm();
-      next[i] = !std::isfinite(e) ||
-                e / cp.cell().cameras[cp.observations()[i].camera].pixel_noise_px > opt.outlier_sigma;
+  };
+  int round = 0;
+  result.usable = true;  // until a solve says otherwise
+  // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
+  // drag far; then rounds that keep exactly the points within k sigma of the current estimate until the kept
+  // set stops changing, the noise re-estimated from the kept points in every round.
+  if (reject && opt.loss == SolveOptions::Loss::kNone) {
+    SolveOptions robust = opt;
+    robust.loss = SolveOptions::Loss::kCauchy;
+    robust.loss_scale = 2.0;
+    robust.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
+    // It only has to find which points fit; the plain rounds after it converge tightly.
+    robust.function_tolerance = std::max(opt.function_tolerance, 1e-6);
+    robust.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
+    record(SolveOnce(cp, robust, noise, &values, dropped, round++), 0);
+    if (result.usable && estimate && RescaleRobustly(cp, values, dropped, &noise, &result.initialization_log))
+      record(SolveOnce(cp, robust, noise, &values, dropped, round++), 1);
+    if (result.usable) dropped = Outliers(cp, values, noise, opt.outlier_sigma);
+  }
+  for (int rejection = 0; result.usable; ++rejection) {
+    record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
+    ++round;
+    if (!result.usable) break;
+    if (estimate) {
+      MeasureFrameNoise(cp, dropped, &noise);
+      for (int it = 0; it < 20 && result.usable; ++it) {
+        BuiltProblem built = BuildProblem(cp, plain, noise, &values, dropped);
+        const NormalEquations normal(cp, &built, &values, 1e-9);
+        if (!normal.observable()) break;  // refused below, with the reason
+        double change = 0;
+        result.noise_estimates = EstimateVarianceComponents(cp, built, normal, declared, &noise, &change);
+        ++result.variance_iterations;
+        if (change < 0.01) break;
+        record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
+        ++round;
+      }
     }
-    // Stop once a plain (non-robust) round has run on the set it keeps.
-    if (next == dropped && !(round == 0 && robust_first)) break;
+    if (!reject || rejection >= opt.max_rejection_rounds) break;
+    const std::vector<char> next = Outliers(cp, values, noise, opt.outlier_sigma);
+    if (next == dropped) break;
     dropped = next;
+  }
+  result.noise = noise;
+  if (result.usable) {
+    const long n = std::count(dropped.begin(), dropped.end(), 1);
+    CheckObservable(cp, opt, noise, &values, dropped,
+                    n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers");
   }
   result.dropped = dropped;
   result.poses = values.Poses();
@@ -210,6 +341,17 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   if (result.num_residuals > result.num_parameters)
     result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
   Describe(cp, &result);
+  DescribeDrops(cp, &result);
+  // A result that lost most of its observations is not a calibration (docs/solver.md, the drop gate).
+  if (result.usable && result.dropped_fraction > 0.3) {
+    char why[200];
+    std::snprintf(
+        why, sizeof(why),
+        "%.0f %% of the observations were dropped as outliers (more than 30 %%): the declared conventions, "
+        "intrinsics or target layouts are likely wrong",
+        100.0 * result.dropped_fraction);
+    throw NotUsableError(why);
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

@@ -11,10 +11,15 @@
 #include <vector>
 
 #include "problems/cell_problem.h"
+#include "solver/noise.h"
 
 namespace cellcal {
 
 struct SolveOptions {
+  // The noise: estimated from the data (variance components, the declared values as the start), or as
+  // declared.
+  enum class Noise { kEstimate, kDeclared };
+  Noise noise = Noise::kEstimate;
   enum class Loss { kNone, kHuber, kCauchy };
   enum class LossScaleUnit { kPixels, kSigmas };  // the scale in pixels, or in each camera's pixel sigmas
   Loss loss = Loss::kNone;
@@ -78,6 +83,11 @@ struct SolveResult {
   std::vector<CameraIntrinsics> intrinsics;  // per camera: refined, or as declared when not refined
   bool intrinsics_refined = false;
   std::vector<char> dropped;  // per observation of problem->observations()
+  // The noise the final solve used (estimated, or as declared), and per noise group what was declared and
+  // estimated, with the redundancy behind it.
+  NoiseModel noise;
+  std::vector<NoiseGroupEstimate> noise_estimates;
+  int variance_iterations = 0;
 
   // The same, labelled for output.
   FrameSet frames;
@@ -86,6 +96,10 @@ struct SolveResult {
   ResidualStats overall;
   std::vector<RobotCorrection> robot_corrections;
   std::vector<DroppedObservation> dropped_observations;
+  std::vector<std::pair<int, std::string>>
+      dropped_images;                  // (snapshot id, camera): every point of the image dropped
+  std::vector<int> dropped_snapshots;  // snapshot ids: every point of the snapshot dropped
+  double dropped_fraction = 0;         // of all observations
   std::vector<std::string> initialization_log;
 };
 

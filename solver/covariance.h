@@ -77,7 +77,8 @@ CovarianceReport ComputeCovariance(const SolveResult& result, const CovarianceOp
 // noise as declared and the dataset's intrinsics; no observation dropped, no robust loss.
 CovarianceReport CovarianceAtPoses(const CellProblem& problem,
                                    const std::vector<Pose>& poses,
-                                   const SolveOptions& solve_options);
+                                   const SolveOptions& solve_options,
+                                   const NoiseModel* noise = nullptr);
 
 // Object origins, every corner of every target on an object or on world, and `points_in_object` (metres,
 // object frame, for every object and session), in world coordinates with their covariance.

@@ -60,7 +60,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   d.cell.boards = {"board"};
   d.cell.sessions = {"default"};
   for (size_t v = 0; v < views.size(); ++v) {
-    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt});
+    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt, {}});
     for (size_t q = 0; q < views[v].ids.size(); ++q)
       d.observations.push_back(
           {static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});
@@ -111,6 +111,9 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
   SolveOptions so;
   so.refine_intrinsics = true;
   so.outlier_sigma = 0;  // a calibration keeps every corner; images that stand out are named instead
+  // Uniform weights, the estimator of calibrateCamera (whose answer it reproduces); s0^2 scales the
+  // covariance.
+  so.noise = SolveOptions::Noise::kDeclared;
   so.fix_aspect_ratio = opt.fix_aspect_ratio;
   if (opt.fix_principal_point) so.held_intrinsics.insert(so.held_intrinsics.end(), {2, 3});
   if (opt.zero_tangential) so.held_intrinsics.insert(so.held_intrinsics.end(), {6, 7});

@@ -45,10 +45,17 @@ double Median(std::vector<double> v) {
 
 TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   TrialResult out;
-  const Simulation sim = Simulate(opt.scenario, opt.seed + static_cast<uint64_t>(i), opt.overrides);
-  const auto problem = CellProblem::Make(sim.dataset);
+  const uint64_t seed = opt.seed + static_cast<uint64_t>(i);
+  const Simulation sim = Simulate(opt.scenario, seed, opt.overrides);
+  std::shared_ptr<const CellProblem> problem;
+  try {
+    problem = CellProblem::Make(opt.observe ? opt.observe(sim, seed) : sim.dataset);
+  } catch (const std::exception&) {
+    return out;
+  }
   SolveOptions sopt;
   sopt.threads = 1;
+  sopt.noise = opt.noise;
   SolveResult r;
   try {
     r = SolveBundleAdjustment(problem, sopt);
@@ -61,7 +68,7 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   copt.per_snapshot = false;
   const CovarianceReport cov = ComputeCovariance(r, copt);
   const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
-  const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt);
+  const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise);
   if (!cov.observable || !crlb.observable) return out;
   for (const BlockCovariance& b : cov.blocks) {
     const BlockCovariance* bound = crlb.Find(b.frame);

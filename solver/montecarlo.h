@@ -5,11 +5,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
 #include "problems/simulator.h"
 #include "solver/baseline.h"
+#include "solver/bundle_adjustment.h"
 
 namespace cellcal {
 
@@ -22,6 +24,12 @@ struct MonteCarloOptions {
   bool progress = false;
   bool baseline = false;  // also run the averaging baseline on each replica
   BaselineOptions::Method baseline_method = BaselineOptions::Method::kPerMarker;
+  // How a replica's observations are made: the simulated ones when empty, else this (e.g. rendered images and
+  // detection, `--from_images`), given the simulation and the trial's seed.
+  std::function<Dataset(const Simulation&, uint64_t)> observe;
+  // The solve of every replica (noise estimated or declared); the covariance is scaled by the declared noise
+  // when it is declared, by the estimated noise otherwise.
+  SolveOptions::Noise noise = SolveOptions::Noise::kDeclared;
 };
 
 struct KindStatistics {

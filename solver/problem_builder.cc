@@ -5,6 +5,8 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 
 namespace cellcal {
 
@@ -63,18 +65,118 @@ ceres::LossFunction* NewLoss(const SolveOptions& opt, double pixel_sigma) {
 
 }  // namespace
 
+int NumNoiseGroups(int num_cameras) { return 2 * num_cameras + 5; }
+
+double ViewForeshortening(const CellProblem& cp,
+                          const TargetView& v,
+                          const std::vector<Pose>& poses,
+                          const NoiseModel& noise) {
+  if (!noise.obliquity) return 1.0;
+  const auto normal = cp.cell().targets[v.target].geometry.FrontNormal();
+  if (!normal) return 1.0;
+  const Pose camera_from_target =
+      WorldFrom(v.camera_chain, poses).Inverse() * WorldFrom(v.target_chain, poses);
+  const Eigen::Vector3d centre = camera_from_target * cp.PointInTarget(v.first);
+  if (!(centre.norm() > 0)) return 1.0;
+  return noise.Foreshortening(-(camera_from_target.rotation * *normal).dot(centre.normalized()));
+}
+
+int NoiseGroupIndex(NoiseGroupKind kind, int camera, int num_cameras) {
+  switch (kind) {
+    case NoiseGroupKind::kCameraPixels:
+      return camera;
+    case NoiseGroupKind::kCameraStaticScenes:
+      return num_cameras + camera;
+    case NoiseGroupKind::kRobotRotation:
+      return 2 * num_cameras;
+    case NoiseGroupKind::kRobotTranslation:
+      return 2 * num_cameras + 1;
+    case NoiseGroupKind::kRobot:
+      return 2 * num_cameras + 2;
+    case NoiseGroupKind::kCadRotation:
+      return 2 * num_cameras + 3;
+    case NoiseGroupKind::kCadTranslation:
+      return 2 * num_cameras + 4;
+  }
+  return 0;
+}
+
+namespace {
+
+// One reprojection block's points: positions in the target frame, pixels, their sigmas, and what they stand
+// for.
+struct ViewPoints {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<double> sigmas;
+  std::vector<std::vector<int>> observations;
+};
+
+// The points of a view, or of a static scene (the mean of each corner's detections over its views).
+ViewPoints Gather(const CellProblem& cp,
+                  const std::vector<int>& views,
+                  const CameraNoise& noise,
+                  double w,
+                  const std::vector<char>& dropped) {
+  const bool static_scene = cp.views()[views.front()].scene >= 0;
+  std::map<int, std::vector<int>> by_point;  // point id -> observations
+  for (int v : views)
+    for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i)
+      if (!dropped[i]) by_point[cp.observations()[i].point].push_back(i);
+  ViewPoints out;
+  for (const auto& [id, obs] : by_point) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : obs) mean += Eigen::Vector2d(cp.observations()[i].u_px, cp.observations()[i].v_px);
+    out.points.push_back(cp.PointInTarget(obs[0]));
+    out.pixels.push_back(mean / static_cast<double>(obs.size()));
+    const double variance =
+        static_scene ? noise.MeanVariance(static_cast<int>(obs.size()), w) : noise.ViewVariance(w);
+    out.sigmas.push_back(std::sqrt(variance));
+    out.observations.push_back(obs);
+  }
+  return out;
+}
+
+// Rows of a pose prior with this covariance: rotation and translation rows in their own groups when the
+// covariance is diagonal, one group (a factor on the whole covariance) otherwise.
+BlockRows PriorRows(const Matrix6d& covariance,
+                    NoiseGroupKind rotation,
+                    NoiseGroupKind translation,
+                    NoiseGroupKind whole,
+                    int num_cameras) {
+  BlockRows rows;
+  const bool diagonal = (covariance - Matrix6d(covariance.diagonal().asDiagonal())).isZero(0);
+  for (int i = 0; i < 6; ++i) {
+    if (!(covariance(i, i) > 0)) continue;
+    rows.group.push_back(
+        NoiseGroupIndex(diagonal ? (i < 3 ? rotation : translation) : whole, -1, num_cameras));
+    rows.variance.push_back(diagonal ? covariance(i, i) : 1.0);
+    rows.oblique.push_back(0.0);
+  }
+  return rows;
+}
+
+}  // namespace
+
 BuiltProblem BuildProblem(const CellProblem& cp,
                           const SolveOptions& opt,
+                          const NoiseModel& noise,
                           ParameterValues* values,
                           const std::vector<char>& dropped) {
   const Cell& cell = cp.cell();
+  const int nc = cp.num_cameras();
   CHECK_EQ(static_cast<int>(values->poses.size()), cp.num_frames());
   CHECK_EQ(static_cast<int>(dropped.size()), cp.num_observations());
   BuiltProblem built;
   built.problem = std::make_unique<ceres::Problem>();
   ceres::Problem& problem = *built.problem;
+  auto add_block = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
+                       const std::vector<double*>& params, BlockRows rows) {
+    built.blocks.push_back(problem.AddResidualBlock(cost, loss, params));
+    built.rows.push_back(std::move(rows));
+  };
   if (opt.refine_intrinsics)
-    for (int c = 0; c < cp.num_cameras(); ++c) {
+    for (int c = 0; c < nc; ++c) {
       const CameraIntrinsics& in = cell.cameras[c].intrinsics;
       // Coefficients beyond the camera's model stay 0.
       std::vector<int> held = opt.held_intrinsics;
@@ -83,10 +185,14 @@ BuiltProblem BuildProblem(const CellProblem& cp,
       auto* manifold = new IntrinsicsManifold(held, opt.fix_aspect_ratio, in.fx_px / in.fy_px);
       problem.AddParameterBlock(values->intrinsics[c].data(), kIntrinsicsBlockSize, manifold);
       built.intrinsics_manifold.push_back(manifold);
-      if (const auto& s = cell.cameras[c].intrinsics_sigma)
-        problem.AddResidualBlock(
-            IntrinsicsPriorResidual::Create(in, s->focal_px, s->center_px, s->distortion), nullptr,
-            values->intrinsics[c].data());
+      if (const auto& s = cell.cameras[c].intrinsics_sigma) {
+        BlockRows rows;
+        rows.group.assign(4 + in.distortion.size(), -1);  // not a noise group of the cell
+        rows.variance.assign(4 + in.distortion.size(), 1.0);
+        rows.oblique.assign(4 + in.distortion.size(), 0.0);
+        add_block(IntrinsicsPriorResidual::Create(in, s->focal_px, s->center_px, s->distortion), nullptr,
+                  {values->intrinsics[c].data()}, rows);
+      }
     }
   built.freedom.resize(cp.num_frames());
   std::vector<bool> per_snapshot(cp.num_frames(), false);
@@ -102,17 +208,26 @@ BuiltProblem BuildProblem(const CellProblem& cp,
       per_snapshot[i] = cp.frame(id).per_snapshot();
     }
   }
-  for (const TargetView& v : cp.views()) {
-    std::vector<Eigen::Vector3d> pts;
-    std::vector<Eigen::Vector2d> uv;
-    for (int i = v.first; i < v.end; ++i) {
-      if (dropped[i]) continue;
-      pts.push_back(cp.PointInTarget(i));
-      uv.emplace_back(cp.observations()[i].u_px, cp.observations()[i].v_px);
-    }
-    if (pts.empty()) continue;
+  // The reprojection blocks: one per view, one per static scene seen in several views (its first view stands
+  // for the chain, which is the same in all of them).
+  std::vector<std::vector<int>> blocks_of_views;
+  for (const StaticScene& scene : cp.static_scenes())
+    if (scene.views.size() > 1) blocks_of_views.push_back(scene.views);
+  for (size_t v = 0; v < cp.views().size(); ++v) {
+    const int scene = cp.views()[v].scene;
+    if (scene >= 0 && cp.static_scenes()[scene].views.size() > 1) continue;
+    blocks_of_views.push_back({static_cast<int>(v)});
+  }
+  std::sort(blocks_of_views.begin(), blocks_of_views.end());
+  const std::vector<Pose> poses = noise.obliquity ? values->Poses() : std::vector<Pose>();
+  for (const std::vector<int>& views : blocks_of_views) {
+    const TargetView& v = cp.views()[views.front()];
     const int camera = cp.images()[v.image].camera;
     const Camera& cam = cell.cameras[camera];
+    // How obliquely the camera sees the target now (the same in every view of a static scene).
+    const double w = ViewForeshortening(cp, v, poses, noise);
+    ViewPoints vp = Gather(cp, views, noise.cameras[camera], w, dropped);
+    if (vp.points.empty()) continue;
     // A mount both sides share (the flange of one snapshot) cancels out.
     const bool cancels = v.SharesMount();
     std::vector<double*> params;
@@ -129,32 +244,49 @@ BuiltProblem BuildProblem(const CellProblem& cp,
     built.shared_elimination = built.shared_elimination || per_snapshot_blocks > 1;
     const int camera_blocks = (cancels || v.camera_chain.mount.IsWorld()) ? 1 : 2;
     const int target_blocks = (cancels || v.target_chain.mount.IsWorld()) ? 1 : 2;
+    const NoiseGroupKind group_kind =
+        v.scene >= 0 ? NoiseGroupKind::kCameraStaticScenes : NoiseGroupKind::kCameraPixels;
+    auto rows_of = [&](size_t first, size_t count) {
+      BlockRows rows;
+      for (size_t k = first; k < first + count; ++k) {
+        rows.group.insert(rows.group.end(), 2, NoiseGroupIndex(group_kind, camera, nc));
+        rows.variance.insert(rows.variance.end(), 2, vp.sigmas[k] * vp.sigmas[k]);
+        rows.oblique.insert(rows.oblique.end(), 2, w - 1.0);
+        rows.points.push_back(vp.observations[k]);
+      }
+      return rows;
+    };
     if (opt.loss == SolveOptions::Loss::kNone) {
-      problem.AddResidualBlock(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics,
-                                                      cam.intrinsics, cam.pixel_noise_px, pts, uv),
-                               nullptr, params);
+      add_block(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics,
+                                       vp.sigmas, vp.points, vp.pixels),
+                nullptr, params, rows_of(0, vp.points.size()));
       continue;
     }
     // A robust loss acts on a whole residual block: one block per point, so that one bad corner is
     // down-weighted alone.
-    for (size_t k = 0; k < pts.size(); ++k)
-      problem.AddResidualBlock(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics,
-                                                      cam.intrinsics, cam.pixel_noise_px, {pts[k]}, {uv[k]}),
-                               NewLoss(opt, cam.pixel_noise_px), params);
+    for (size_t k = 0; k < vp.points.size(); ++k)
+      add_block(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics,
+                                       {vp.sigmas[k]}, {vp.points[k]}, {vp.pixels[k]}),
+                NewLoss(opt, vp.sigmas[k]), params, rows_of(k, 1));
   }
-  // Robot pose priors: the controller's report is a measurement with the declared repeatability.
-  const PoseWhitening robot_whitening = WhiteningOf(cell.robot.NoiseCovariance());
-  // Marker offsets from CAD, within the placement tolerance.
+  // Robot pose priors (the controller's report is a measurement with the declared repeatability) and marker
+  // offsets from CAD (within the placement tolerance).
   for (int i = 0; i < cp.num_frames(); ++i) {
     const FrameInfo& f = cp.frame(FrameId(i));
     if (built.freedom[i].None()) continue;
     double* b = values->poses[i].data();
-    if (f.kind == FrameKind::kFlange)
-      problem.AddResidualBlock(PosePriorResidual::Create(*f.given, robot_whitening), nullptr, b);
-    if (f.kind == FrameKind::kTarget && cell.targets[f.target].prior == OffsetPrior::kPrior)
-      problem.AddResidualBlock(
-          PosePriorResidual::Create(*f.given, WhiteningOf(cell.targets[f.target].PriorCovariance())), nullptr,
-          b);
+    std::optional<Matrix6d> covariance;
+    NoiseGroupKind rotation = NoiseGroupKind::kRobotRotation, translation = NoiseGroupKind::kRobotTranslation,
+                   whole = NoiseGroupKind::kRobot;
+    if (f.kind == FrameKind::kFlange) covariance = noise.robot_covariance;
+    if (f.kind == FrameKind::kTarget && cell.targets[f.target].prior == OffsetPrior::kPrior) {
+      covariance = noise.CadCovariance(cell.targets[f.target]);
+      rotation = NoiseGroupKind::kCadRotation, translation = NoiseGroupKind::kCadTranslation;
+      whole = NoiseGroupKind::kCadTranslation;  // CAD tolerances are always per axis
+    }
+    if (!covariance) continue;
+    BlockRows rows = PriorRows(*covariance, rotation, translation, whole, nc);
+    add_block(PosePriorResidual::Create(*f.given, WhiteningOf(*covariance)), nullptr, {b}, rows);
   }
   built.frame_in_problem.assign(cp.num_frames(), false);
   for (int i = 0; i < cp.num_frames(); ++i) {

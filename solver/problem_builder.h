@@ -16,6 +16,7 @@
 #include "problems/pose_block.h"
 #include "problems/residuals.h"
 #include "solver/bundle_adjustment.h"
+#include "solver/noise.h"
 
 namespace cellcal {
 
@@ -36,18 +37,47 @@ struct ParameterValues {
 // CAD prior's exactly known components are held.
 PoseFreedom FrameFreedom(const CellProblem& problem, FrameId frame);
 
+// The noise groups, numbered: one per camera, then robot rotation, robot translation, robot (a full
+// covariance, one factor), CAD rotation, CAD translation.
+int NumNoiseGroups(int num_cameras);
+int NoiseGroupIndex(NoiseGroupKind kind, int camera, int num_cameras);
+
+// How foreshortened a view's target is under `poses`: 1 / cos^2 of the view angle (1 without the obliquity
+// model).
+double ViewForeshortening(const CellProblem& problem,
+                          const TargetView& view,
+                          const std::vector<Pose>& poses,
+                          const NoiseModel& noise);
+
+// What the rows of one residual block stand for.
+struct BlockRows {
+  std::vector<int> group;  // per row: its noise group (-1: none, an intrinsics prior)
+  std::vector<double>
+      variance;  // per row: its variance in the group's unit (px^2, rad^2, m^2, or 1 for a factor)
+  std::vector<double>
+      oblique;  // per row: d variance / d (the group's oblique component), w - 1 (camera rows)
+  // Reprojection: per point (two rows), the observations it stands for (one, or the views of a static scene
+  // whose mean it is).
+  std::vector<std::vector<int>> points;
+};
+
 struct BuiltProblem {
   std::unique_ptr<ceres::Problem> problem;
-  std::vector<bool> frame_in_problem;  // per frame: a free block with at least one residual
-  std::vector<PoseFreedom> freedom;    // per frame
-  bool shared_elimination = false;     // a residual holds two per-snapshot blocks
+  std::vector<ceres::ResidualBlockId> blocks;  // every residual block, in the order added
+  std::vector<BlockRows> rows;                 // parallel to `blocks`
+  std::vector<bool> frame_in_problem;          // per frame: a free block with at least one residual
+  std::vector<PoseFreedom> freedom;            // per frame
+  bool shared_elimination = false;             // a residual holds two per-snapshot blocks
   // The intrinsics manifold of each camera when intrinsics are refined (owned by the problem).
   std::vector<const IntrinsicsManifold*> intrinsics_manifold;
 };
 
-// `values` must outlive the problem (it points into them). `dropped` marks observations left out.
+// `values` must outlive the problem (it points into them). `dropped` marks observations left out. A static
+// scene seen in several views enters as one residual per corner on the mean of its detections, with the
+// variance of that mean under `noise`.
 BuiltProblem BuildProblem(const CellProblem& problem,
                           const SolveOptions& options,
+                          const NoiseModel& noise,
                           ParameterValues* values,
                           const std::vector<char>& dropped);
 

@@ -38,7 +38,7 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
   // The same problem, through ceres::Covariance.
   const CellProblem& cp = *r.problem;
   ParameterValues values(r.poses, r.intrinsics);
-  BuiltProblem bp = BuildProblem(cp, sopt, &values, r.dropped);
+  BuiltProblem bp = BuildProblem(cp, sopt, r.noise, &values, r.dropped);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance cov(co);

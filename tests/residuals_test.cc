@@ -117,7 +117,8 @@ void CheckReprojection(uint32_t seed) {
     uv.push_back(q + Eigen::Vector2d(0.3, -0.2));
   }
   // The runtime choice of variant, as the problem builder makes it.
-  ceres::CostFunction* cost = CreateReprojectionCost(kC, kT, kI, TestCamera(), 0.5, pts, uv);
+  ceres::CostFunction* cost =
+      CreateReprojectionCost(kC, kT, kI, TestCamera(), std::vector<double>(pts.size(), 0.5), pts, uv);
   ASSERT_EQ(cost->parameter_block_sizes().size(), static_cast<size_t>(kC + kT + (kI ? 1 : 0)));
   std::vector<const double*> params;
   for (auto& b : blocks) params.push_back(b.data());
@@ -143,7 +144,7 @@ TEST(Residuals, ReprojectionArmCameraMountedTargetIntrinsics) { CheckReprojectio
 TEST(Residuals, PointBehindTheCameraContributesNothing) {
   const Pose camera_from_target(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, -0.5));
   std::unique_ptr<ceres::CostFunction> cost(CreateReprojectionCost(
-      1, 1, false, TestCamera(), 0.5, {Eigen::Vector3d::Zero()}, {Eigen::Vector2d(320, 240)}));
+      1, 1, false, TestCamera(), {0.5}, {Eigen::Vector3d::Zero()}, {Eigen::Vector2d(320, 240)}));
   // world_from_camera = identity, world_from_target = camera_from_target: the point is 0.5 m behind.
   const std::vector<double> a = Block(Pose::Identity()), b = Block(camera_from_target);
   const double* params[2] = {a.data(), b.data()};

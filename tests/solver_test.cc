@@ -248,7 +248,18 @@ TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
     c.intrinsics_sigma =
         Camera::IntrinsicsSigma{10.0, 10.0, std::vector<double>(c.intrinsics.distortion.size(), 0.05)};
   SolveOptions opt = Quiet();
+  opt.noise = SolveOptions::Noise::kDeclared;  // sigma0 against the declared (true) noise
   const SolveResult fixed = SolveBundleAdjustment(d, opt);
+  // With the noise estimated, the wrong intrinsics show as a larger pixel noise of the arm camera instead.
+  SolveOptions estimate = Quiet();
+  const SolveResult fixed_estimated = SolveBundleAdjustment(d, estimate);
+  bool arm_group_seen = false;
+  for (const NoiseGroupEstimate& g : fixed_estimated.noise_estimates) {
+    if (g.kind != NoiseGroupKind::kCameraPixels || g.camera != 2) continue;
+    arm_group_seen = true;
+    EXPECT_GT(g.estimated, 1.05 * g.declared);
+  }
+  EXPECT_TRUE(arm_group_seen);
   opt.refine_intrinsics = true;
   const SolveResult refined = SolveBundleAdjustment(d, opt);
   ASSERT_TRUE(fixed.usable && refined.usable);

@@ -41,7 +41,8 @@ int RunDetect() {
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
       for (size_t i = next++; i < images.size(); i = next++) {
-        ok[i] = DetectInImageFile(images[i].path, targets, &found[i], &errors[i]);
+        ok[i] = DetectInImageFile(images[i].path, targets, &found[i], &errors[i],
+                                  &d.cell.cameras[images[i].camera].intrinsics);
         const size_t n = ++done;
         if (tty) {
           std::lock_guard<std::mutex> lock(print);

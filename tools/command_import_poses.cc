@@ -63,6 +63,11 @@ std::vector<double> TextValues(const std::string& path) {
   return v;
 }
 
+// A file's transform in the direction cell.yaml declares for the robot's poses.
+Pose AsDeclared(const Pose& reported, const Robot& robot) {
+  return robot.pose_direction == PoseDirection::kWorldFromFlange ? reported : reported.Inverse();
+}
+
 Pose PoseFromFile(const std::string& path, const Robot& robot) {
   std::string ext = std::filesystem::path(path).extension().string();
   const bool text = ext == ".csv" || ext == ".txt";
@@ -80,7 +85,7 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
     r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
     if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
       fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
-    return Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit);
+    return AsDeclared(Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit), robot);
   }
   RotationConvention c = robot.pose_rotation;
   if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
@@ -92,7 +97,7 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
   std::string error;
   const auto q = RotationFromValues(c, v.data() + 3, &error);
   if (!q) fail(error);
-  return Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit);
+  return AsDeclared(Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit), robot);
 }
 
 }  // namespace
@@ -130,7 +135,7 @@ int RunImportPoses() {
     return kExitBadInput;
   }
   d.snapshots.clear();
-  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, PoseFromFile(path, d.cell.robot)});
+  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, PoseFromFile(path, d.cell.robot), {}});
   WriteFileAtomically((std::filesystem::path(FLAGS_dataset) / "snapshots.csv").string(), SnapshotsCsvText(d));
   std::printf("imported %zu robot poses (snapshots %d..%d) into %s/snapshots.csv\n", files.size(),
               files.begin()->first, files.rbegin()->first, FLAGS_dataset.c_str());

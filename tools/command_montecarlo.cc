@@ -4,6 +4,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "detect/rendered.h"
+#include "problems/errors.h"
 #include "solver/montecarlo.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -20,6 +22,21 @@ int RunMonteCarloCommand() {
   if (FlagGiven("pixel_noise")) opt.overrides.pixel_noise_px = FLAGS_pixel_noise;
   if (FlagGiven("snapshots")) opt.overrides.snapshots = FLAGS_snapshots;
   opt.baseline = FLAGS_baseline;
+  if (FLAGS_noise == "estimate")
+    opt.noise = SolveOptions::Noise::kEstimate;
+  else if (FLAGS_noise == "declared")
+    opt.noise = SolveOptions::Noise::kDeclared;
+  else
+    throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
+  if (FLAGS_from_images) {
+    // Rendered and detected: the detector's errors, not the simulated ones, so the noise must be learned.
+    if (!FlagGiven("noise")) opt.noise = SolveOptions::Noise::kEstimate;
+    opt.observe = [](const Simulation& sim, uint64_t seed) {
+      RenderOptions ro;
+      ro.seed = seed;
+      return DetectRendered(sim, ro);
+    };
+  }
   int method = 0;
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
   opt.baseline_method =

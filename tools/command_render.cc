@@ -29,6 +29,7 @@ int RunRender() {
   const std::vector<Pose> truth = problem.PosesFrom(ReadTruth(truth_path).frames);
   RenderOptions opt;
   opt.seed = FLAGS_seed;
+  const Renderer renderer(problem, truth, opt);
   const fs::path dir = fs::path(FLAGS_dataset) / "images";
   fs::create_directories(dir);
   struct Job {
@@ -49,7 +50,7 @@ int RunRender() {
     pool.emplace_back([&] {
       for (size_t i = next++; i < jobs.size(); i = next++) {
         const CameraIntrinsics& in = d.cell.cameras[jobs[i].camera].intrinsics;
-        std::vector<unsigned char> px = RenderImage(problem, truth, jobs[i].snapshot, jobs[i].camera, opt);
+        std::vector<unsigned char> px = renderer.Render(jobs[i].snapshot, jobs[i].camera);
         const cv::Mat img(in.height_px, in.width_px, CV_8U, px.data());
         if (!cv::imwrite((fs::path(FLAGS_dataset) / jobs[i].file).string(), img)) failed = true;
       }

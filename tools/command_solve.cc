@@ -37,6 +37,12 @@ std::vector<Eigen::Vector3d> PointsInObject() {
 
 SolveOptions OptionsFromFlags() {
   SolveOptions opt;
+  if (FLAGS_noise == "estimate")
+    opt.noise = SolveOptions::Noise::kEstimate;
+  else if (FLAGS_noise == "declared")
+    opt.noise = SolveOptions::Noise::kDeclared;
+  else
+    throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
   if (FLAGS_loss == "none")
     opt.loss = SolveOptions::Loss::kNone;
   else if (FLAGS_loss == "huber")
@@ -76,7 +82,20 @@ void PrintSummary(const SolveResult& r,
       cameras, hand_eye, targets, objects, r.robot_corrections.size());
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
-  std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the declared noise)", r.sigma0);
+  std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the noise model)", r.sigma0);
+  if (!r.noise_estimates.empty()) {
+    std::printf("\nnoise (declared -> estimated from the data, 1 sigma):");
+    for (const NoiseGroupEstimate& g : r.noise_estimates) {
+      std::printf("\n  %-58s %10.4g -> ", g.name.c_str(), g.declared);
+      if (g.estimable)
+        std::printf("%.4g +- %.2g %s (redundancy %.0f)", g.estimated, g.estimated_sigma, g.unit.c_str(),
+                    g.redundancy);
+      else
+        std::printf("kept as declared (redundancy %.1f, too little to estimate)", g.redundancy);
+      if (g.oblique_px > 0) std::printf(", oblique part %.3g px", g.oblique_px);
+      if (g.frame_px > 0) std::printf(", per frame %.3g px", g.frame_px);
+    }
+  }
   std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
   if (!cov) return;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",

@@ -38,6 +38,11 @@ DEFINE_int32(snapshots,
              "number of robot snapshots or board frames; per session for multi_object (if not given: the "
              "scenario's own)");
 
+DEFINE_string(
+    noise,
+    "estimate",
+    "estimate: every noise group (each camera's pixels, robot rotation and translation, marker placement) "
+    "estimated from the data, the declared values the start; declared: the declared values as they are");
 DEFINE_string(loss, "none", "robust loss on each point: none, huber or cauchy");
 DEFINE_double(loss_scale_px, 1.0, "robust loss scale, px");
 DEFINE_double(outlier_sigma,
@@ -82,6 +87,11 @@ DEFINE_bool(drop_outliers,
             false,
             "drop the images that stand out (RMS beyond 3x the median) and calibrate again");
 DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
+DEFINE_bool(
+    from_images,
+    false,
+    "render every replica's images and detect the targets in them (the image path), instead of using the "
+    "simulated observations; the noise is then estimated unless --noise is given");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
@@ -127,12 +137,12 @@ const std::vector<Command>& Commands() {
        RunSimulate},
       {"solve",
        "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
-       "cellcal solve --dataset=DIR --out=FILE [--loss=none|huber|cauchy] [--loss_scale_px=PX] "
-       "[--outlier_sigma=K]\n"
+       "cellcal solve --dataset=DIR --out=FILE [--noise=estimate|declared] [--loss=none|huber|cauchy]\n"
+       "              [--loss_scale_px=PX] [--outlier_sigma=K]\n"
        "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--noise_known] "
        "[--nocovariance]\n"
        "              [--point_in_object=X,Y,Z] [--quiet]",
-       {"dataset", "out", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads",
+       {"dataset", "out", "noise", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads",
         "refine_intrinsics", "noise_known", "covariance", "point_in_object", "quiet"},
        RunSolve},
       {"compare",
@@ -172,9 +182,10 @@ const std::vector<Command>& Commands() {
        "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
        "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--baseline] "
        "[--method=per_marker|per_image]\n"
-       "                   [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet]",
+       "                   [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet] [--from_images]\n"
+       "                   [--noise=estimate|declared]",
        {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "snapshots", "threads",
-        "quiet"},
+        "quiet", "from_images", "noise"},
        RunMonteCarloCommand},
   };
   return commands;

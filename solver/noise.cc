@@ -1,0 +1,74 @@
+// Implementation of the noise model and the per-frame noise measurement (see noise.h).
+#include "solver/noise.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace cellcal {
+
+double CameraNoise::persistent_px() const {
+  if (static_persistent_px) return *static_persistent_px;
+  return std::sqrt(std::max(0.0, image_px * image_px - frame_px * frame_px));
+}
+
+double CameraNoise::ViewVariance(double w) const {
+  return image_px * image_px + oblique_px * oblique_px * (w - 1.0);
+}
+
+double CameraNoise::MeanVariance(int n, double w) const {
+  if (n <= 1 && !static_persistent_px) return ViewVariance(w);
+  const double p = persistent_px();
+  return p * p + static_oblique_px * static_oblique_px * (w - 1.0) + frame_px * frame_px / std::max(n, 1);
+}
+
+NoiseModel NoiseModel::Declared(const Cell& cell) {
+  NoiseModel m;
+  for (const Camera& c : cell.cameras) m.cameras.push_back({c.pixel_noise_px, 0.0, 0.0, std::nullopt, 0.0});
+  if (cell.robot.present) m.robot_covariance = cell.robot.NoiseCovariance();
+  return m;
+}
+
+double NoiseModel::Foreshortening(double c) const {
+  if (!obliquity) return 1.0;
+  const double f = 1.0 / std::max(std::abs(c), kMinObliquityCosine);
+  return f * f;
+}
+
+Matrix6d NoiseModel::CadCovariance(const Target& t) const {
+  return DiagonalPoseCovariance(t.prior_sigma_rotation_rad * cad_rotation_scale,
+                                t.prior_sigma_translation_m * cad_translation_scale);
+}
+
+std::vector<long> MeasureFrameNoise(const CellProblem& cp,
+                                    const std::vector<char>& dropped,
+                                    NoiseModel* noise) {
+  std::vector<double> sum_squares(cp.num_cameras(), 0.0);
+  std::vector<long> dof(cp.num_cameras(), 0);
+  for (const StaticScene& scene : cp.static_scenes()) {
+    if (scene.views.size() < 2) continue;
+    std::map<int, std::vector<Eigen::Vector2d>> by_point;
+    for (int v : scene.views)
+      for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i)
+        if (dropped.empty() || !dropped[i])
+          by_point[cp.observations()[i].point].emplace_back(cp.observations()[i].u_px,
+                                                            cp.observations()[i].v_px);
+    for (const auto& [id, pixels] : by_point) {
+      if (pixels.size() < 2) continue;
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (const auto& p : pixels) mean += p;
+      mean /= static_cast<double>(pixels.size());
+      for (const auto& p : pixels) sum_squares[scene.camera] += (p - mean).squaredNorm();
+      dof[scene.camera] += 2 * (static_cast<long>(pixels.size()) - 1);
+    }
+  }
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    CameraNoise& n = noise->cameras[c];
+    // With too few repeats it is not measured; under the declared model it cannot exceed the whole.
+    const double measured = dof[c] >= 10 ? std::sqrt(sum_squares[c] / dof[c]) : 0.0;
+    n.frame_px = n.static_persistent_px ? measured : std::min(measured, n.image_px);
+  }
+  return dof;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,85 @@
+// The normal equations of a built problem at its current values, in the structure the cell gives them: J^T J
+// accumulated block by block over the static blocks (cameras, targets, objects, intrinsics) and the
+// per-snapshot blocks (flange and board poses), the per-snapshot blocks eliminated by their Schur complement,
+// observability from the eigenvalues of that complement, the inverse (the unscaled covariance, in the tangent
+// spaces), and the redundancy number of every residual row, r_i = 1 - j_i^T (J^T J)^-1 j_i (whitened), which
+// the variance components and the verdict use. Scales to a million observations: no general sparse product.
+#pragma once
+
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/observability.h"
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+
+class NormalEquations {
+ public:
+  // Evaluates the problem (residuals and Jacobian, robust losses applied as the built problem has them).
+  NormalEquations(const CellProblem& problem,
+                  BuiltProblem* built,
+                  ParameterValues* values,
+                  double eigen_threshold);
+
+  bool observable() const { return unobservable_.empty(); }
+  // What is not determined, and why, in words.
+  const std::vector<std::string>& unobservable() const { return unobservable_; }
+
+  // The free parameter blocks: static ones in column order, per-snapshot ones per snapshot.
+  const std::vector<CovarianceBlock>& statics() const { return statics_; }
+  const std::vector<std::vector<CovarianceBlock>>& groups() const { return groups_; }
+  int static_columns() const { return ns_; }
+
+  // Unscaled covariance of the static blocks in their tangent spaces (requires observable()).
+  const Eigen::MatrixXd& StaticCovariance() const { return sigma_; }
+  // Unscaled covariance of snapshot g's blocks in their tangent spaces, given the static one.
+  Eigen::MatrixXd GroupCovariance(int g) const;
+
+  // Per residual row, in the order of built->blocks: the whitened residual and its redundancy number.
+  const std::vector<double>& residuals() const { return residuals_; }
+  std::vector<double> Redundancy() const;
+  // First row of each residual block.
+  const std::vector<int>& block_rows() const { return block_first_row_; }
+
+  // For problems of at most `max_parameters` free tangent dimensions: the Helmert matrix of the row groups,
+  // H_kl = sum over rows i in group k and j in group l of R_ij^2 with R = I - J (J^T J)^-1 J^T (whitened),
+  // from which the variance components' own covariance is 2 H^-1 (Koch). `row_group` gives each row's group
+  // (-1: none).
+  std::optional<Eigen::MatrixXd> HelmertMatrix(const std::vector<int>& row_group,
+                                               int num_groups,
+                                               int max_parameters) const;
+
+ private:
+  struct Eliminated {
+    Eigen::MatrixXd C_inv, B;  // C_g^-1, and B_g on the static columns it touches
+    std::vector<int> touched;
+  };
+  void Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks);
+  void Eliminate(double eigen_threshold);
+  void Invert(const CellProblem& problem, double eigen_threshold);
+
+  std::vector<CovarianceBlock> statics_;
+  std::vector<std::vector<CovarianceBlock>> groups_;
+  int ns_ = 0;
+  std::vector<int> group_columns_;
+  std::vector<int> col_group_, col_local_;  // per column after the static ones
+  // J^T J by blocks: A (static x static), C_g (group x group), B_g (static column -> row of B_g).
+  Eigen::MatrixXd A_;
+  std::vector<Eigen::MatrixXd> C_;
+  std::vector<std::map<int, Eigen::VectorXd>> B_;
+  std::vector<Eliminated> eliminated_;
+  Eigen::MatrixXd S_, sigma_;
+  std::vector<std::string> unobservable_;
+  ceres::CRSMatrix jacobian_;
+  std::vector<double> residuals_;
+  std::vector<int> block_first_row_;
+};
+
+}  // namespace cellcal

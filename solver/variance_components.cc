@@ -1,0 +1,185 @@
+// Implementation of one step of variance-component estimation (see variance_components.h).
+#include "solver/variance_components.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+namespace {
+
+struct GroupSums {
+  // Camera groups have two components, the base (d v / d theta_a = 1) and the oblique part (d v / d theta_b =
+  // w - 1). With v a row's current variance: the score sum (e~^2 - r) d_k / v and the information
+  // sum r d_k d_l / v^2 of Fisher scoring.
+  Eigen::Vector2d score = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
+  double e2_white = 0;  // sum of whitened e^2
+  double r = 0;         // sum of r
+  long rows = 0;
+};
+
+}  // namespace
+
+std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp,
+                                                           const BuiltProblem& built,
+                                                           const NormalEquations& normal,
+                                                           const NoiseModel& declared,
+                                                           NoiseModel* noise,
+                                                           double* max_change) {
+  const int nc = cp.num_cameras();
+  std::vector<GroupSums> sums(NumNoiseGroups(nc));
+  const std::vector<double> redundancy = normal.Redundancy();
+  const std::vector<double>& residuals = normal.residuals();
+  std::vector<int> row_group(residuals.size(), -1);
+  for (size_t b = 0; b < built.rows.size(); ++b) {
+    const BlockRows& rows = built.rows[b];
+    const int first = normal.block_rows()[b];
+    for (size_t k = 0; k < rows.group.size(); ++k) {
+      row_group[first + k] = rows.group[k];
+      if (rows.group[k] < 0) continue;
+      const double e_white = residuals[first + k], r = std::max(0.0, redundancy[first + k]),
+                   v = rows.variance[k];
+      const Eigen::Vector2d d(1.0, rows.oblique[k]);
+      GroupSums& g = sums[rows.group[k]];
+      g.score += (e_white * e_white - r) / v * d;
+      g.information += r / (v * v) * d * d.transpose();
+      g.e2_white += e_white * e_white;
+      g.r += r;
+      ++g.rows;
+    }
+  }
+  *max_change = 0;
+  // The estimates' own covariance: 2 H^-1 over the estimable groups (Koch), H the Helmert matrix; for large
+  // problems only its diagonal part is affordable, 2 / sum(r), which ignores how groups trade off (a lower
+  // bound).
+  std::vector<int> estimable;
+  for (int k = 0; k < static_cast<int>(sums.size()); ++k)
+    if (sums[k].r >= kMinRedundancy) estimable.push_back(k);
+  std::vector<double> factor_variance(sums.size(), 0.0);
+  for (int k : estimable) factor_variance[k] = 2.0 / sums[k].r;
+  if (const auto H = normal.HelmertMatrix(row_group, static_cast<int>(sums.size()), 1500)) {
+    Eigen::MatrixXd h(estimable.size(), estimable.size());
+    for (size_t a = 0; a < estimable.size(); ++a)
+      for (size_t b = 0; b < estimable.size(); ++b) h(a, b) = (*H)(estimable[a], estimable[b]);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+      const Eigen::MatrixXd cov = 2.0 * ldlt.solve(Eigen::MatrixXd::Identity(h.rows(), h.cols()));
+      for (size_t a = 0; a < estimable.size(); ++a) factor_variance[estimable[a]] = std::max(0.0, cov(a, a));
+    }
+  }
+  std::vector<NoiseGroupEstimate> out;
+  auto finish = [&](NoiseGroupEstimate e, const GroupSums& g, int group) {
+    e.redundancy = g.r;
+    e.residuals = g.rows;
+    e.estimable = g.r >= kMinRedundancy;
+    // sigma is proportional to the square root of its factor: d sigma / sigma = d factor / 2.
+    e.estimated_sigma = e.estimable ? e.estimated * std::sqrt(factor_variance[group]) / 2.0 : 0.0;
+    out.push_back(e);
+  };
+  // Cameras. Views of their own: v_i = theta_a + theta_b (w_i - 1). Static scenes: the same plus frame^2 /
+  // n_i, theta the persistent parts. w_i = 1 / cos^2 of the view angle. One Fisher-scoring step on (theta_a,
+  // theta_b), exact when every w_i and n_i is 1 (theta_a = sum e^2 / sum r); the oblique part only where the
+  // views' angles differ enough to tell it from the base, and never below 0.
+  for (int c = 0; c < nc; ++c) {
+    CameraNoise& n = noise->cameras[c];
+    for (const NoiseGroupKind kind : {NoiseGroupKind::kCameraPixels, NoiseGroupKind::kCameraStaticScenes}) {
+      const int index = NoiseGroupIndex(kind, c, nc);
+      const GroupSums& g = sums[index];
+      if (g.rows == 0) continue;
+      const bool scenes = kind == NoiseGroupKind::kCameraStaticScenes;
+      NoiseGroupEstimate e;
+      e.kind = kind;
+      e.camera = c;
+      e.name =
+          "camera/" + cp.cell().cameras[c].name + (scenes ? " static scenes (persistent part)" : " pixels");
+      e.unit = "px";
+      e.declared = scenes ? declared.cameras[c].persistent_px() : declared.cameras[c].image_px;
+      e.frame_px = scenes ? n.frame_px : 0.0;
+      double& base_px = scenes ? n.static_persistent_px.emplace(n.persistent_px()) : n.image_px;
+      double& oblique_px = scenes ? n.static_oblique_px : n.oblique_px;
+      if (g.r >= kMinRedundancy && g.information(0, 0) > 0) {
+        const Eigen::Vector2d theta(base_px * base_px, oblique_px * oblique_px);
+        Eigen::Vector2d next = theta;
+        const double det = g.information.determinant();
+        const bool two = noise->obliquity && g.information(1, 1) > 0 &&
+                         det > 1e-6 * g.information(0, 0) * g.information(1, 1);
+        if (two) next = theta + g.information.inverse() * g.score;
+        if (!two || next[1] < 0) {
+          next[1] = two ? 0.0 : theta[1];
+          next[0] =
+              theta[0] + (g.score[0] - g.information(0, 1) * (next[1] - theta[1])) / g.information(0, 0);
+        }
+        next[0] = std::max(next[0], 1e-12);
+        *max_change = std::max({*max_change, std::abs(next[0] / std::max(theta[0], 1e-12) - 1.0),
+                                std::abs(next[1] - theta[1]) / std::max(next[0], 1e-12)});
+        base_px = std::sqrt(next[0]);
+        oblique_px = std::sqrt(next[1]);
+      }
+      e.estimated = base_px;
+      e.oblique_px = oblique_px;
+      finish(e, g, index);
+    }
+  }
+  // Robot and CAD groups: a factor s^2 = sum(whitened e^2) / sum(r) on the group's variances.
+  auto factor_of = [&](const GroupSums& g) { return g.r >= kMinRedundancy ? g.e2_white / g.r : 1.0; };
+  struct Scaled {
+    NoiseGroupKind kind;
+    const char* name;
+    const char* unit;
+  };
+  const Scaled scaled[] = {
+      {NoiseGroupKind::kRobotRotation, "robot rotation", "deg"},
+      {NoiseGroupKind::kRobotTranslation, "robot translation", "mm"},
+      {NoiseGroupKind::kRobot, "robot (factor on the declared covariance)", "x"},
+      {NoiseGroupKind::kCadRotation, "marker placement rotation (factor on the CAD tolerance)", "x"},
+      {NoiseGroupKind::kCadTranslation, "marker placement translation (factor on the CAD tolerance)", "x"}};
+  for (const Scaled& s : scaled) {
+    const GroupSums& g = sums[NoiseGroupIndex(s.kind, -1, nc)];
+    if (g.rows == 0) continue;
+    const double f2 = factor_of(g);
+    if (g.r >= kMinRedundancy) *max_change = std::max(*max_change, std::abs(f2 - 1.0));
+    NoiseGroupEstimate e;
+    e.kind = s.kind;
+    e.name = s.name;
+    e.unit = s.unit;
+    const double f = std::sqrt(f2);
+    switch (s.kind) {
+      case NoiseGroupKind::kRobotRotation:
+        noise->robot_covariance.topLeftCorner<3, 3>() *= f2;
+        e.declared = RadToDeg(std::sqrt(declared.robot_covariance(0, 0)));
+        e.estimated = RadToDeg(std::sqrt(noise->robot_covariance(0, 0)));
+        break;
+      case NoiseGroupKind::kRobotTranslation:
+        noise->robot_covariance.bottomRightCorner<3, 3>() *= f2;
+        e.declared = std::sqrt(declared.robot_covariance(3, 3)) * 1e3;
+        e.estimated = std::sqrt(noise->robot_covariance(3, 3)) * 1e3;
+        break;
+      case NoiseGroupKind::kRobot:
+        noise->robot_covariance *= f2;
+        e.declared = 1.0;
+        e.estimated = std::sqrt(noise->robot_covariance.trace() / declared.robot_covariance.trace());
+        break;
+      case NoiseGroupKind::kCadRotation:
+        noise->cad_rotation_scale *= f;
+        e.declared = 1.0;
+        e.estimated = noise->cad_rotation_scale;
+        break;
+      case NoiseGroupKind::kCadTranslation:
+        noise->cad_translation_scale *= f;
+        e.declared = 1.0;
+        e.estimated = noise->cad_translation_scale;
+        break;
+      default:
+        LOG(FATAL) << "not a scaled group";
+    }
+    finish(e, g, NoiseGroupIndex(s.kind, -1, nc));
+  }
+  return out;
+}
+
+}  // namespace cellcal
