@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
@@ -82,6 +83,39 @@ std::vector<cv::Point2f> FindChessboard(const cv::Mat& image, const TargetGeomet
   return corners;
 }
 
+// RMS (px) of the least-squares homography from the board plane to the corners of the markers found
+// (`index`: each marker's place on the board).
+double HomographyRms(const std::vector<std::vector<cv::Point2f>>& corners,
+                     const std::vector<int>& index,
+                     const cv::aruco::Board& board) {
+  std::vector<cv::Point2f> plane, image;
+  for (size_t i = 0; i < index.size(); ++i)
+    for (int c = 0; c < 4; ++c) {
+      const cv::Point3f& p = board.objPoints[index[i]][c];
+      plane.emplace_back(p.x, p.y), image.push_back(corners[i][c]);
+    }
+  const cv::Mat h = cv::findHomography(plane, image, 0);
+  if (h.empty()) return std::numeric_limits<double>::infinity();
+  std::vector<cv::Point2f> mapped;
+  cv::perspectiveTransform(plane, mapped, h);
+  double sum = 0;
+  for (size_t i = 0; i < image.size(); ++i)
+    sum += cv::norm(mapped[i] - image[i]) * cv::norm(mapped[i] - image[i]);
+  return std::sqrt(sum / (2.0 * image.size()));
+}
+
+// Board objects of OpenCV 4.6 for a grid or ChArUco geometry, with `cols` and `rows` as given.
+cv::Ptr<cv::aruco::Board> BoardOf(const TargetGeometry& g,
+                                  int cols,
+                                  int rows,
+                                  const cv::Ptr<cv::aruco::Dictionary>& dict) {
+  if (g.kind == TargetKind::kCharuco)
+    return cv::aruco::CharucoBoard::create(cols, rows, static_cast<float>(g.square_m),
+                                           static_cast<float>(g.marker_side_m), dict);
+  return cv::aruco::GridBoard::create(cols, rows, static_cast<float>(g.marker_side_m),
+                                      static_cast<float>(g.separation_m), dict);
+}
+
 void Add(TargetDetection* d, int id, const cv::Point2f& p) {
   d->ids.push_back(id);
   d->pixels_px.emplace_back(p.x, p.y);
@@ -93,6 +127,7 @@ void DetectDictionary(const cv::Mat& image,
                       const std::string& dict_name,
                       const std::vector<TargetGeometry>& targets,
                       std::map<int, TargetDetection>* found,
+                      std::vector<LayoutEvidence>* layouts,
                       int* unconfigured) {
   auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
   auto params = cv::aruco::DetectorParameters::create();
@@ -131,6 +166,25 @@ void DetectDictionary(const cv::Mat& image,
     if (g.dictionary != dict_name) continue;
     TargetDetection d;
     d.target = static_cast<int>(t);
+    // A board's layout against its swap, from the markers alone (a swapped ChArUco layout spoils the
+    // interpolated corners, the markers keep their ids).
+    if ((g.kind == TargetKind::kCharuco || g.kind == TargetKind::kArucoGrid) && g.cols != g.rows) {
+      std::vector<std::vector<cv::Point2f>> mine;
+      std::vector<int> index;
+      const int n = static_cast<int>(g.MarkerIds().size());
+      for (size_t i = 0; i < ids.size(); ++i) {
+        const int m = ids[i] - g.marker_id;
+        if (m >= 0 && m < n && id_count[ids[i]] == 1) mine.push_back(corners[i]), index.push_back(m);
+      }
+      if (mine.size() >= 4) {
+        LayoutEvidence e;
+        e.target = static_cast<int>(t);
+        e.markers = static_cast<int>(mine.size());
+        e.declared_px = HomographyRms(mine, index, *BoardOf(g, g.cols, g.rows, dict));
+        e.swapped_px = HomographyRms(mine, index, *BoardOf(g, g.rows, g.cols, dict));
+        layouts->push_back(e);
+      }
+    }
     if (g.kind == TargetKind::kMarker || g.kind == TargetKind::kArucoGrid) {
       const int n = g.kind == TargetKind::kMarker ? 1 : g.cols * g.rows;
       std::vector<std::pair<int, size_t>> mine;  // marker index in the target -> detection
@@ -182,7 +236,7 @@ ImageDetections DetectTargets(const cv::Mat& image,
   for (const TargetGeometry& g : targets)
     if (!g.dictionary.empty()) dictionaries.insert(g.dictionary);
   for (const std::string& dict : dictionaries)
-    DetectDictionary(image, intrinsics, dict, targets, &found, &out.unconfigured_markers);
+    DetectDictionary(image, intrinsics, dict, targets, &found, &out.layouts, &out.unconfigured_markers);
   for (size_t t = 0; t < targets.size(); ++t) {
     const TargetGeometry& g = targets[t];
     std::vector<cv::Point2f> c;
@@ -201,6 +255,33 @@ ImageDetections DetectTargets(const cv::Mat& image,
     found[d.target] = d;
   }
   for (auto& [t, d] : found) out.targets.push_back(std::move(d));
+  return out;
+}
+
+std::vector<LayoutEvidence> SwappedBoardLayouts(const std::vector<ImageDetections>& images) {
+  std::map<int, std::pair<std::vector<double>, std::vector<double>>> per_target;
+  std::map<int, int> markers;
+  for (const ImageDetections& d : images)
+    for (const LayoutEvidence& e : d.layouts) {
+      per_target[e.target].first.push_back(e.declared_px);
+      per_target[e.target].second.push_back(e.swapped_px);
+      markers[e.target] += e.markers;
+    }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<LayoutEvidence> out;
+  for (auto& [t, fits] : per_target) {
+    LayoutEvidence e;
+    e.target = t;
+    e.markers = markers[t];
+    e.images = static_cast<int>(fits.first.size());
+    e.declared_px = median(fits.first), e.swapped_px = median(fits.second);
+    // As the solver's convention check: a right layout fits within a few pixels, a swapped one is off by
+    // squares.
+    if (e.declared_px > 3.0 && e.swapped_px * 5.0 < e.declared_px) out.push_back(e);
+  }
   return out;
 }
 

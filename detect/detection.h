@@ -26,8 +26,18 @@ struct TargetDetection {
   std::vector<Eigen::Vector2d> pixels_px;
 };
 
+// How well the markers found on a board with marker ids (ChArUco, marker grid) fit its declared layout and
+// the layout with its two axes swapped: RMS (px) of a homography from the board plane to the marker corners.
+struct LayoutEvidence {
+  int target = 0;
+  int markers = 0;  // markers found (summed over the images for SwappedBoardLayouts)
+  int images = 1;
+  double declared_px = 0, swapped_px = 0;
+};
+
 struct ImageDetections {
   std::vector<TargetDetection> targets;  // targets ascending; those not found are absent
+  std::vector<LayoutEvidence> layouts;   // boards of cols != rows with at least 4 markers found
   int unconfigured_markers = 0;          // markers whose id no target carries (or seen twice)
   int width_px = 0, height_px = 0;
 };
@@ -44,6 +54,10 @@ bool DetectInImageFile(const std::string& path,
                        ImageDetections* out,
                        std::string* error,
                        const CameraIntrinsics* intrinsics = nullptr);
+
+// The boards whose markers, over all the images, fit their swapped layout far better than the declared one
+// (medians over the images; the same test as the solver's convention check): empty when every layout fits.
+std::vector<LayoutEvidence> SwappedBoardLayouts(const std::vector<ImageDetections>& images);
 
 // Writes a copy of the image with the detections drawn (a cross and "name:id" per point, one colour per
 // target).

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "problems/errors.h"
+#include "solver/conventions.h"
 #include "solver/gauge.h"
 #include "solver/initialize.h"
 #include "solver/normal_equations.h"
@@ -244,6 +245,12 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   if (const std::string e = opt.Check(); !e.empty()) throw InputError("solve options: " + e);
   const CellProblem& cp = *problem;
   if (auto problems = GaugeProblems(cp); !problems.empty()) throw UnsolvableError(problems);
+  if (opt.check_conventions && !start) {
+    std::vector<std::string> findings;
+    for (const ConventionFinding& f : CheckConventions(cp))
+      findings.push_back("cell.yaml: " + f.field + ": " + f.message);
+    if (!findings.empty()) throw InputErrors(findings);
+  }
   std::vector<char> dropped(cp.num_observations(), 0);
   SolveResult result;
   result.problem = problem;

@@ -20,6 +20,9 @@ struct SolveOptions {
   // declared.
   enum class Noise { kEstimate, kDeclared };
   Noise noise = Noise::kEstimate;
+  // Before the solve, check the robot's pose conventions and the boards' layouts against the data
+  // (conventions.h); a reading that fits far better than the declared one is an InputError naming the field.
+  bool check_conventions = true;
   enum class Loss { kNone, kHuber, kCauchy };
   enum class LossScaleUnit { kPixels, kSigmas };  // the scale in pixels, or in each camera's pixel sigmas
   Loss loss = Loss::kNone;

@@ -13,18 +13,13 @@ namespace {
 
 // One PnP measurement: a camera at a snapshot sees a group, either one target whose offset is unknown, or all
 // targets of one mount whose offsets are known (CAD or fixed), solved together.
-struct Measurement {
-  int snapshot = 0;  // index
-  int camera = 0;
-  MountChain camera_chain;
-  FrameId group_mount;                  // world, a flange, an object in a session, a board at a snapshot
-  std::optional<FrameId> group_target;  // a single target of unknown offset; none for a mount group
-  std::vector<Pose> camera_from_group;  // PnP solutions, best first
-};
+using Measurement = PnpMeasurement;
 
-std::vector<Measurement> Measure(const CellProblem& cp,
-                                 const std::vector<char>& dropped,
-                                 const InitOptions& opt) {
+}  // namespace
+
+std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
+                                          const std::vector<char>& dropped,
+                                          const InitOptions& opt) {
   const Cell& cell = cp.cell();
   std::vector<Measurement> out;
   for (const Image& image : cp.images()) {
@@ -70,6 +65,8 @@ std::vector<Measurement> Measure(const CellProblem& cp,
   }
   return out;
 }
+
+namespace {
 
 // Pose of a frame that is known; the world is the identity.
 class Known {
@@ -161,18 +158,58 @@ bool HandEyeStep(const CellProblem& cp,
   return true;
 }
 
-std::string WhyUndetermined(const FrameInfo& f, int usable_snapshots) {
+// Frames joined by views: a view ties together every frame of its two chains. A set of frames is connected to
+// the world when one of them is known in the world (a flange pose, a fixed or guessed global camera, a world
+// target's known offset); a frame outside every such set cannot be located, whatever the data.
+class Connectivity {
+ public:
+  Connectivity(const CellProblem& cp, const std::vector<std::optional<Pose>>& given)
+      : parent_(cp.num_frames()), anchored_(cp.num_frames(), false) {
+    for (size_t i = 0; i < parent_.size(); ++i) parent_[i] = static_cast<int>(i);
+    for (const TargetView& v : cp.views()) {
+      const FrameId frames[4] = {v.camera_chain.mount, v.camera_chain.frame, v.target_chain.mount,
+                                 v.target_chain.frame};
+      for (const FrameId& f : frames)
+        if (!f.IsWorld()) Join(f, v.camera_chain.frame);
+    }
+    for (int i = 0; i < cp.num_frames(); ++i) {
+      const FrameInfo& f = cp.frame(FrameId(i));
+      if (given[i] && (f.kind == FrameKind::kFlange || f.parent.kind == MountKind::kWorld))
+        anchored_[Find(FrameId(i))] = true;
+    }
+  }
+  bool ToWorld(FrameId f) { return f.IsWorld() || anchored_[Find(f)]; }
+
+ private:
+  int Find(FrameId f) {
+    int x = f.index();
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void Join(FrameId a, FrameId b) { parent_[Find(a)] = Find(b); }
+  std::vector<int> parent_;
+  std::vector<char> anchored_;  // per set root
+};
+
+std::string WhyUndetermined(const FrameInfo& f, int usable_snapshots, bool connected) {
+  if (!connected && f.kind == FrameKind::kCamera)
+    return f.name +
+           " is not connected to world: it sees no target whose pose is known or can be found (add views of "
+           "a "
+           "target on the flange or one that another calibrated camera sees)";
+  if (connected && f.kind == FrameKind::kCamera)
+    return f.name +
+           " could not be located: its views connect it to the world, but too few of them agree on one pose "
+           "(" +
+           std::to_string(usable_snapshots) +
+           " usable snapshot(s); check the robot's pose conventions in cell.yaml robot.poses, the targets' "
+           "layouts and the camera's intrinsics)";
   switch (f.kind) {
     case FrameKind::kHandEye:
       return "the hand-eye transform of " + f.name +
              " is not determined: it needs a static target seen in at least 3 snapshots with robot rotations "
              "about two non-parallel axes, or a target whose pose other cameras determine (it has " +
              std::to_string(usable_snapshots) + " usable snapshot(s))";
-    case FrameKind::kCamera:
-      return f.name +
-             " is not connected to world: it sees no target whose pose is known or can be found (add views "
-             "of a "
-             "target on the flange or one that another calibrated camera sees)";
     case FrameKind::kTarget:
       return f.name + " (on " + f.parent.ToString() +
              ") is not determined: no camera whose pose is known sees it";
@@ -195,11 +232,19 @@ std::vector<Pose> Initialization::Poses() const {
 }
 
 Initialization Initialize(const CellProblem& cp, const std::vector<char>& dropped, const InitOptions& opt) {
+  std::vector<std::optional<Pose>> given(cp.num_frames());
+  for (int i = 0; i < cp.num_frames(); ++i) given[i] = cp.frame(FrameId(i)).given;
+  return InitializeFrom(cp, MeasureImages(cp, dropped, opt), std::move(given), opt);
+}
+
+Initialization InitializeFrom(const CellProblem& cp,
+                              const std::vector<PnpMeasurement>& ms,
+                              std::vector<std::optional<Pose>> given,
+                              const InitOptions& opt) {
   Initialization init;
-  init.poses.resize(cp.num_frames());
-  for (int i = 0; i < cp.num_frames(); ++i) init.poses[i] = cp.frame(FrameId(i)).given;
+  Connectivity connectivity(cp, given);
+  init.poses = std::move(given);
   Known known(&init.poses);
-  const std::vector<Measurement> ms = Measure(cp, dropped, opt);
   std::ostringstream log;
   for (int round = 0; round < 1000; ++round) {
     const auto votes = Votes(ms, known);
@@ -219,7 +264,8 @@ Initialization Initialize(const CellProblem& cp, const std::vector<char>& droppe
   for (int i = 0; i < cp.num_frames(); ++i) {
     const FrameInfo& f = cp.frame(FrameId(i));
     if (!init.poses[i])
-      init.undetermined.push_back(WhyUndetermined(f, f.camera >= 0 ? snapshots_seen[f.camera] : 0));
+      init.undetermined.push_back(
+          WhyUndetermined(f, f.camera >= 0 ? snapshots_seen[f.camera] : 0, connectivity.ToWorld(FrameId(i))));
   }
   return init;
 }

@@ -29,4 +29,23 @@ Initialization Initialize(const CellProblem& problem,
                           const std::vector<char>& dropped = {},
                           const InitOptions& options = InitOptions());
 
+// The two halves of Initialize, for callers that try several robot poses on the same images (the convention
+// checks): the PnP of every image, which does not depend on the robot; then the propagation from `given`
+// (per frame of the problem: the known value, or nullopt).
+struct PnpMeasurement {
+  int snapshot = 0;  // index
+  int camera = 0;
+  MountChain camera_chain;
+  FrameId group_mount;                  // world, a flange, an object in a session, a board at a snapshot
+  std::optional<FrameId> group_target;  // a single target of unknown offset; none for a mount group
+  std::vector<Pose> camera_from_group;  // PnP solutions, best first
+};
+std::vector<PnpMeasurement> MeasureImages(const CellProblem& problem,
+                                          const std::vector<char>& dropped,
+                                          const InitOptions& options);
+Initialization InitializeFrom(const CellProblem& problem,
+                              const std::vector<PnpMeasurement>& measurements,
+                              std::vector<std::optional<Pose>> given,
+                              const InitOptions& options);
+
 }  // namespace cellcal

@@ -101,28 +101,11 @@ namespace {
 // with no initial guess, and the hand-eye comes out close to ViSP's published eMc, within 3 of its own
 // sigmas.
 TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
-  const std::string visp = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/visp_eye_in_hand";
-  if (!std::filesystem::exists(visp)) GTEST_SKIP() << "shared real data not found at " << visp;
   test::TempDir tmp;
-  // Intrinsics from franka_camera.xml (px, py, u0, v0; no distortion). The robot's noise is our assumption
-  // for a Panda (0.5 mm, 0.05 deg); the pixel noise is rescaled by s0 anyway.
-  test::WriteFile(
-      tmp / "cell.yaml",
-      "format: 1\nrobot:\n  noise: {translation_mm: 0.5, rotation_deg: 0.05}\n  poses: {length_unit: m, "
-      "rotation: rotation_vector_rad}\n"
-      "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
-      "     intrinsics: {width_px: 640, height_px: 480, fx_px: 607.5931396484375, fy_px: 607.574951171875, "
-      "cx_px: 323.46282958984375, "
-      "cy_px: 243.25529479980469}}\n"
-      "targets:\n  - {name: chessboard, kind: chessboard, cols: 9, rows: 6, square_m: 0.0236, mount: world}\n"
-      "images: {pattern: \"" +
-          visp + "/franka_image-{snapshot}.png\", camera: arm}\n");
-  ASSERT_EQ(test::RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=" + visp +
-                             "/franka_pose_rPe_{snapshot}.yaml")
-                .exit_code,
-            0);
-  const auto det = test::RunCellcal("detect --quiet --dataset=" + tmp.path());
-  ASSERT_EQ(det.exit_code, 0) << det.err;
+  // The robot's noise is our assumption for a Panda (0.5 mm, 0.05 deg); it is estimated from the data anyway.
+  const std::string why = test::MakeVispDataset(tmp.path(), "{translation_mm: 0.5, rotation_deg: 0.05}");
+  if (why.find("not found") != std::string::npos) GTEST_SKIP() << why;
+  ASSERT_EQ(why, "");
   const auto solve =
       test::RunCellcal("solve --quiet --dataset=" + tmp.path() + " --out=" + (tmp / "result.yaml"));
   ASSERT_EQ(solve.exit_code, 0) << solve.err;

@@ -71,6 +71,44 @@ inline void WriteFile(const std::string& path, const std::string& text) {
   f << text;
 }
 
+// Replaces the one occurrence of `from` in the file; false when it is absent or not unique.
+inline bool EditFile(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = ReadFile(path);
+  const size_t at = text.find(from);
+  if (at == std::string::npos || text.find(from, at + 1) != std::string::npos) return false;
+  text.replace(at, from.size(), to);
+  WriteFile(path, text);
+  return true;
+}
+
+// The real robot data of ../shared (Franka Panda, ViSP's eye-in-hand set) as a cellcal dataset in `dir`:
+// cell.yaml with the camera's published intrinsics and `robot_noise` ("{translation_mm: .., rotation_deg:
+// ..}"), the robot poses imported and the chessboard detected. Empty when it worked, else why not (the shared
+// data absent, or a command failed).
+inline std::string MakeVispDataset(const std::string& dir, const std::string& robot_noise) {
+  const std::string visp = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/visp_eye_in_hand";
+  if (!std::filesystem::exists(visp)) return "shared real data not found at " + visp;
+  std::filesystem::create_directories(dir);
+  // Intrinsics from franka_camera.xml (px, py, u0, v0; no distortion).
+  WriteFile(
+      dir + "/cell.yaml",
+      "format: 1\nrobot:\n  noise: " + robot_noise +
+          "\n  poses: {length_unit: m, rotation: rotation_vector_rad}\n"
+          "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+          "     intrinsics: {width_px: 640, height_px: 480, fx_px: 607.5931396484375, fy_px: "
+          "607.574951171875, cx_px: 323.46282958984375, cy_px: 243.25529479980469}}\n"
+          "targets:\n  - {name: chessboard, kind: chessboard, cols: 9, rows: 6, square_m: 0.0236, mount: "
+          "world}\n"
+          "images: {pattern: \"" +
+          visp + "/franka_image-{snapshot}.png\", camera: arm}\n");
+  const RunResult poses =
+      RunCellcal("import-poses --dataset=" + dir + " --pattern=" + visp + "/franka_pose_rPe_{snapshot}.yaml");
+  if (poses.exit_code != 0) return "import-poses failed: " + poses.err;
+  const RunResult det = RunCellcal("detect --quiet --dataset=" + dir);
+  if (det.exit_code != 0) return "detect failed: " + det.err;
+  return "";
+}
+
 inline void ExpectPoseNear(const Pose& a, const Pose& b, double tol, const std::string& what) {
   EXPECT_LT((a.translation - b.translation).norm(), tol) << what;
   EXPECT_LT(std::abs(a.rotation.angularDistance(b.rotation)), tol) << what;

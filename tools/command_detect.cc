@@ -17,6 +17,7 @@
 #include "io/result_io.h"
 #include "problems/errors.h"
 #include "solver/chessboard_order.h"
+#include "solver/conventions.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -64,6 +65,18 @@ int RunDetect() {
                     d.cell.cameras[images[i].camera].name + "' is " + std::to_string(in.width_px) + "x" +
                     std::to_string(in.height_px));
     unconfigured += found[i].unconfigured_markers;
+  }
+  // A board whose markers contradict its layout would give corners with wrong ids.
+  for (const LayoutEvidence& e : SwappedBoardLayouts(found)) {
+    const Target& t = d.cell.targets[e.target];
+    const auto keys = LayoutKeys(t.geometry.kind);
+    bad.push_back(FLAGS_dataset + "/cell.yaml: targets[" + t.name + "]." + keys.first +
+                  ": the board's layout looks swapped: the markers found fit " + keys.first + ": " +
+                  std::to_string(t.geometry.rows) + ", " + keys.second + ": " +
+                  std::to_string(t.geometry.cols) + " (median RMS " + FormatPx(e.swapped_px) + " over " +
+                  std::to_string(e.images) + " images) far better than the declared " +
+                  std::to_string(t.geometry.cols) + " x " + std::to_string(t.geometry.rows) + " (" +
+                  FormatPx(e.declared_px) + "): swap " + keys.first + " and " + keys.second);
   }
   if (!bad.empty()) {
     for (const auto& b : bad) std::cerr << "error: " << b << "\n";

@@ -15,6 +15,7 @@
 #include "io/target_spec.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
+#include "solver/conventions.h"
 #include "solver/intrinsic_calibration.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -63,6 +64,7 @@ int RunIntrinsics() {
   }
   std::vector<CalibrationView> views;
   std::vector<std::string> failed;
+  std::vector<ImageDetections> all;
   int width = 0, height = 0;
   for (const std::string& path : images) {
     std::string why;
@@ -71,6 +73,7 @@ int RunIntrinsics() {
       failed.push_back(path + ": " + why);
       continue;
     }
+    all.push_back(det);
     if (det.targets.empty()) {
       failed.push_back(path + ": " +
                        (target.kind == TargetKind::kChessboard ? "chessboard not found"
@@ -86,6 +89,15 @@ int RunIntrinsics() {
     }
     views.push_back({path, det.targets[0].ids, det.targets[0].pixels_px});
   }
+  for (const LayoutEvidence& e : SwappedBoardLayouts(all))
+    throw InputError("--target", 0, "",
+                     "the board's layout looks swapped: the markers found fit " +
+                         std::to_string(target.rows) + "x" + std::to_string(target.cols) +
+                         " squares (median RMS " + FormatPx(e.swapped_px) + " over " +
+                         std::to_string(e.images) + " images) far better than the declared " +
+                         std::to_string(target.cols) + "x" + std::to_string(target.rows) + " (" +
+                         FormatPx(e.declared_px) + "): give " + std::to_string(target.rows) + "x" +
+                         std::to_string(target.cols) + " in " + FLAGS_target);
   for (const auto& f : failed) std::cerr << "skipped " << f << "\n";
   IntrinsicsResult r;
   try {
