@@ -68,6 +68,8 @@ std::string ResultYamlText(const SolveResult& r,
   for (const NoiseGroupEstimate& g : r.noise_estimates) {
     o << "    - {name: " << Quote(g.name) << ", unit: " << Quote(g.unit)
       << ", declared: " << FormatDouble(g.declared) << ", estimated: " << FormatDouble(g.estimated)
+      << ", used: " << FormatDouble(g.used)
+      << ", agrees_with_declared: " << (g.agrees_with_declared ? "true" : "false")
       << ", sigma_of_estimate: " << FormatDouble(g.estimated_sigma)
       << ", redundancy: " << FormatDouble(g.redundancy) << ", residuals: " << g.residuals
       << ", estimable: " << (g.estimable ? "true" : "false");

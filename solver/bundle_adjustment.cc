@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -21,6 +22,9 @@
 
 namespace cellcal {
 namespace {
+
+// Pixel errors of this median size are no detector's noise.
+constexpr double kMisplacedCameraPx = 20.0;
 
 class ProgressLine : public ceres::IterationCallback {
  public:
@@ -168,34 +172,80 @@ std::vector<char> Outliers(const CellProblem& cp,
   return out;
 }
 
-// A robust scale for every camera from the errors of a robust solution: sqrt(median |e|^2 / 1.386), the
-// median of a chi-square with 2 degrees of freedom. Replaces a declared value it contradicts by more than 2x,
-// so that a noise declared 100x too small does not make every point an outlier.
-bool RescaleRobustly(const CellProblem& cp,
-                     const ParameterValues& values,
-                     const std::vector<char>& dropped,
-                     NoiseModel* noise,
-                     std::vector<std::string>* log) {
+// Per camera, a robust scale of its pixel errors at a robust solution: sqrt(median |e|^2 / 1.386), the
+// median of a chi-square with 2 degrees of freedom; 0 for a camera with fewer than 20 points.
+std::vector<double> RobustScales(const CellProblem& cp,
+                                 const ParameterValues& values,
+                                 const std::vector<char>& dropped) {
   const auto errors = ReprojectionErrors(cp, values.Poses(), values.Intrinsics(cp.cell()));
   std::vector<std::vector<double>> squared(cp.num_cameras());
   for (int i = 0; i < cp.num_observations(); ++i)
     if (!dropped[i] && std::isfinite(errors[i].x()))
       squared[cp.observations()[i].camera].push_back(errors[i].squaredNorm());
-  bool changed = false;
+  std::vector<double> out(cp.num_cameras(), 0.0);
   for (int c = 0; c < cp.num_cameras(); ++c) {
     std::vector<double>& v = squared[c];
     if (v.size() < 20) continue;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    const double robust = std::sqrt(v[v.size() / 2] / 1.386);
+    out[c] = std::sqrt(v[v.size() / 2] / 1.386);
+  }
+  return out;
+}
+
+// A scatter no detector has: the solve put the camera in a wrong place (a first pose from too few votes,
+// among outliers), not a noise to be learned.
+bool Misplaced(double robust_px, double declared_px) {
+  return robust_px > std::max(kMisplacedCameraPx, 10.0 * declared_px);
+}
+
+// Replaces every declared camera noise that the robust scale contradicts by more than 2x, so that a noise
+// declared 10x too small does not make every point an outlier. A misplaced camera is left alone.
+void RescaleRobustly(const CellProblem& cp,
+                     const std::vector<double>& scales,
+                     NoiseModel* noise,
+                     std::vector<std::string>* log) {
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    const double robust = scales[c];
     CameraNoise& n = noise->cameras[c];
-    if (robust > 0.5 * n.image_px && robust < 2.0 * n.image_px) continue;
+    if (robust == 0 || (robust > 0.5 * n.image_px && robust < 2.0 * n.image_px) ||
+        Misplaced(robust, n.image_px))
+      continue;
     log->push_back("camera/" + cp.cell().cameras[c].name + ": the pixels scatter " + std::to_string(robust) +
                    " px, not the " + std::to_string(n.image_px) +
                    " px assumed: restarted from the robust scale");
     n.image_px = std::max(robust, n.frame_px);
-    changed = true;
   }
-  return changed;
+}
+
+// Places again, from every view at the current values of everything else, each camera whose pixels a
+// robust solution could not explain; true when one moved.
+bool ReplaceMisplacedCameras(const CellProblem& cp,
+                             const std::vector<double>& scales,
+                             const NoiseModel& noise,
+                             ParameterValues* values,
+                             std::vector<std::string>* log) {
+  const std::vector<Pose> poses = values->Poses();
+  std::vector<std::optional<Pose>> given(poses.begin(), poses.end());
+  std::vector<int> misplaced;
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    const FrameId f = cp.CameraFrame(c);
+    if (scales[c] == 0 || cp.frame(f).constant || !Misplaced(scales[c], noise.cameras[c].image_px)) continue;
+    given[f.index()].reset();
+    misplaced.push_back(c);
+  }
+  if (misplaced.empty()) return false;
+  const InitOptions init_options;
+  const Initialization init = InitializeFrom(cp, MeasureImages(cp, {}, init_options), given, init_options);
+  bool moved = false;
+  for (int c : misplaced) {
+    const FrameId f = cp.CameraFrame(c);
+    if (!init.poses[f.index()]) continue;
+    values->poses[f.index()] = ToBlock(*init.poses[f.index()]);
+    log->push_back("camera/" + cp.cell().cameras[c].name + ": its pixels scattered " +
+                   std::to_string(scales[c]) + " px at the first solution: placed again from all its views");
+    moved = true;
+  }
+  return moved;
 }
 
 // Every image and every snapshot all of whose points were dropped.
@@ -219,21 +269,26 @@ void DescribeDrops(const CellProblem& cp, SolveResult* r) {
   r->dropped_fraction = cp.num_observations() ? static_cast<double>(total) / cp.num_observations() : 0.0;
 }
 
-// Refuses a problem that the (kept) data do not determine, in the words of the observability analysis.
-void CheckObservable(const CellProblem& cp,
-                     const SolveOptions& opt,
-                     const NoiseModel& noise,
-                     ParameterValues* values,
-                     const std::vector<char>& dropped,
-                     const std::string& when) {
+// What the (kept) data do not determine at these values, in the words of the observability analysis; empty
+// when they determine every frame.
+std::vector<std::string> Unobservable(const CellProblem& cp,
+                                      const SolveOptions& opt,
+                                      const NoiseModel& noise,
+                                      ParameterValues* values,
+                                      const std::vector<char>& dropped,
+                                      const std::string& when) {
   SolveOptions plain = opt;
   plain.loss = SolveOptions::Loss::kNone;
   BuiltProblem built = BuildProblem(cp, plain, noise, values, dropped);
   const NormalEquations normal(cp, &built, values, 1e-9);
-  if (normal.observable()) return;
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
-  throw UnsolvableError(reasons);
+  // A frame whose every observation was dropped is not in the problem at all.
+  for (int i = 0; i < cp.num_frames(); ++i)
+    if (!built.frame_in_problem[i] && !cp.frame(FrameId(i)).constant)
+      reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
+                        " is not determined: none of its observations is left");
+  return reasons;
 }
 
 }  // namespace
@@ -279,8 +334,17 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     for (CameraNoise& n : noise.cameras) n.static_persistent_px = n.image_px;
   // Repeated views of a static scene: their scatter is the per-frame part of the noise, the rest persists.
   MeasureFrameNoise(cp, dropped, &noise);
-  // The data must determine every frame, whatever else goes wrong later.
-  CheckObservable(cp, opt, noise, &values, dropped, "");
+  // The data must determine every frame, whatever else goes wrong later. Checked at the first values, and
+  // when they seem not to, again at the first solution before refusing: a rough first pose can put points
+  // behind their camera, where they have no gradient.
+  // The reasons are those found at the first values: a solve of an undetermined problem drifts along what is
+  // undetermined (a hand-eye translation to 1e16 m) and its analysis then names everything.
+  const std::vector<std::string> unobservable_at_start = Unobservable(cp, opt, noise, &values, dropped, "");
+  auto check_first_solution = [&]() {
+    if (unobservable_at_start.empty()) return;
+    if (!result.usable || !Unobservable(cp, opt, noise, &values, dropped, "").empty())
+      throw UnsolvableError(unobservable_at_start);
+  };
   SolveOptions plain = opt;
   const bool reject = opt.outlier_sigma > 0;
   auto record = [&](const Round& r, int round) {
@@ -299,47 +363,103 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   // With outlier rejection: a first solve under a Cauchy loss (scale 2 sigma per point) that outliers cannot
   // drag far; then rounds that keep exactly the points within k sigma of the current estimate until the kept
   // set stops changing, the noise re-estimated from the kept points in every round.
+  SolveOptions robust = opt;
+  robust.loss = SolveOptions::Loss::kCauchy;
+  robust.loss_scale = 2.0;
+  robust.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
+  // It only has to find which points fit; the plain rounds after it converge tightly.
+  robust.function_tolerance = std::max(opt.function_tolerance, 1e-6);
+  robust.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
   if (reject && opt.loss == SolveOptions::Loss::kNone) {
-    SolveOptions robust = opt;
-    robust.loss = SolveOptions::Loss::kCauchy;
-    robust.loss_scale = 2.0;
-    robust.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
-    // It only has to find which points fit; the plain rounds after it converge tightly.
-    robust.function_tolerance = std::max(opt.function_tolerance, 1e-6);
-    robust.parameter_tolerance = std::max(opt.parameter_tolerance, 1e-6);
-    record(SolveOnce(cp, robust, noise, &values, dropped, round++), 0);
-    if (result.usable && estimate && RescaleRobustly(cp, values, dropped, &noise, &result.initialization_log))
-      record(SolveOnce(cp, robust, noise, &values, dropped, round++), 1);
+    if (estimate) {
+      // The pixels' own scatter, measured where the robot and the CAD cannot force their errors into them: a
+      // robust solve with those priors ten times looser than declared. (Held to a robot declared ten times
+      // too precise, the arm camera's pixels take up the robot's errors and look like 2 px noise; from there
+      // the robot's noise can no longer be estimated.)
+      NoiseModel loose = noise;
+      loose.robot_covariance *= 100.0;
+      record(SolveOnce(cp, robust, loose, &values, dropped, round++), 0);
+      if (result.usable && ReplaceMisplacedCameras(cp, RobustScales(cp, values, dropped), noise, &values,
+                                                   &result.initialization_log)) {
+        record(SolveOnce(cp, robust, loose, &values, dropped, round), round);
+        ++round;
+      }
+      if (result.usable)
+        RescaleRobustly(cp, RobustScales(cp, values, dropped), &noise, &result.initialization_log);
+    }
+    if (result.usable) {
+      record(SolveOnce(cp, robust, noise, &values, dropped, round), round);
+      ++round;
+    }
     if (result.usable) dropped = Outliers(cp, values, noise, opt.outlier_sigma);
+    check_first_solution();  // on the points that fit it: a gross outlier's gradient means nothing
   }
   for (int rejection = 0; result.usable; ++rejection) {
     record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
     ++round;
     if (!result.usable) break;
+    if (rejection == 0) check_first_solution();
     if (estimate) {
       MeasureFrameNoise(cp, dropped, &noise);
-      for (int it = 0; it < 20 && result.usable; ++it) {
-        BuiltProblem built = BuildProblem(cp, plain, noise, &values, dropped);
-        const NormalEquations normal(cp, &built, &values, 1e-9);
-        if (!normal.observable()) break;  // refused below, with the reason
-        double change = 0;
-        result.noise_estimates = EstimateVarianceComponents(cp, built, normal, declared, &noise, &change);
-        ++result.variance_iterations;
-        if (change < 0.01) break;
-        record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
-        ++round;
+      // Every group estimated until the estimates settle; then the groups whose declared value the data
+      // confirm go back to it, and the others are estimated again with those held, until no more is
+      // confirmed (the held set only grows). A held group reports what the data said of it when free.
+      std::vector<char> held(NumNoiseGroups(cp.num_cameras()), 0);
+      std::map<int, NoiseGroupEstimate> when_free;
+      for (bool more = true; more && result.usable;) {
+        for (int it = 0; it < 20 && result.usable; ++it) {
+          BuiltProblem built = BuildProblem(cp, plain, noise, &values, dropped);
+          const NormalEquations normal(cp, &built, &values, 1e-9);
+          if (!normal.observable()) break;  // refused below, with the reason
+          double change = 0;
+          result.noise_estimates =
+              EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held);
+          ++result.variance_iterations;
+          if (change < 0.01 && it > 0) break;
+          record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
+          ++round;
+        }
+        more = false;
+        for (const NoiseGroupEstimate& g : result.noise_estimates) {
+          const int index = NoiseGroupIndex(g.kind, g.camera, cp.num_cameras());
+          if (held[index] || !ConfirmsDeclared(g)) continue;
+          held[index] = 1, when_free[index] = g, more = true;
+        }
+      }
+      for (NoiseGroupEstimate& g : result.noise_estimates) {
+        const auto f = when_free.find(NoiseGroupIndex(g.kind, g.camera, cp.num_cameras()));
+        if (f == when_free.end()) continue;
+        g.estimated = f->second.estimated, g.estimated_sigma = f->second.estimated_sigma;
+        g.redundancy = f->second.redundancy;
       }
     }
     if (!reject || rejection >= opt.max_rejection_rounds) break;
-    const std::vector<char> next = Outliers(cp, values, noise, opt.outlier_sigma);
-    if (next == dropped) break;
+    std::vector<char> next;
+    if (estimate && opt.loss == SolveOptions::Loss::kNone) {
+      // Every observation is tried again under the noise learned so far, from a robust solve over all of
+      // them: a good image dropped while the declared robot noise was too tight comes back once its
+      // snapshot may move as far as the robot really errs (its pixels alone, against a flange pose held by a
+      // wrong prior, would never fit again).
+      ParameterValues trial = values;
+      const Round r =
+          SolveOnce(cp, robust, noise, &trial, std::vector<char>(cp.num_observations(), 0), round);
+      if (!r.summary.IsSolutionUsable()) break;
+      next = Outliers(cp, trial, noise, opt.outlier_sigma);
+      if (next == dropped) break;  // the plain solution on the same points stands
+      values = trial;
+    } else {
+      next = Outliers(cp, values, noise, opt.outlier_sigma);
+      if (next == dropped) break;
+    }
     dropped = next;
   }
   result.noise = noise;
   if (result.usable) {
     const long n = std::count(dropped.begin(), dropped.end(), 1);
-    CheckObservable(cp, opt, noise, &values, dropped,
-                    n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers");
+    const auto reasons =
+        Unobservable(cp, opt, noise, &values, dropped,
+                     n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers");
+    if (!reasons.empty()) throw UnsolvableError(reasons);
   }
   result.dropped = dropped;
   result.poses = values.Poses();

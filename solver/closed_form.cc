@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 #include <set>
 
@@ -177,6 +178,31 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper,
     if (spread < best_spread) best_spread = spread, *x = cand, found = true;
   }
   return found;
+}
+
+std::string DegenerateMotion(const std::vector<Pose>& poses) {
+  if (poses.size() < 2)
+    return "it is seen in a single snapshot: take snapshots with the robot rotated about two different axes";
+  double max_angle = 0;
+  std::vector<Eigen::Vector3d> axes;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const Eigen::Vector3d rv =
+        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[i].rotation);
+    max_angle = std::max(max_angle, rv.norm());
+    if (rv.norm() > DegToRad(1.0)) axes.push_back(rv.normalized());
+  }
+  if (max_angle < DegToRad(1.0))
+    return "the robot only translated between snapshots (no rotation): rotate the flange about two different "
+           "axes";
+  for (const auto& a : axes)
+    if (a.cross(axes[0]).norm() >= std::sin(DegToRad(5.0))) return "";
+  const Eigen::Vector3d w = poses[0].rotation * axes[0];
+  char buf[160];
+  std::snprintf(
+      buf, sizeof(buf),
+      "all robot rotations were about one axis (%.2f, %.2f, %.2f in world): rotate about a second axis",
+      w.x(), w.y(), w.z());
+  return buf;
 }
 
 bool RansacHandEye(const std::vector<Pose>& base_from_gripper,

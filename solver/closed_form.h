@@ -4,6 +4,7 @@
 // pose averages. The thresholds are those of InitOptions, each with its reason.
 #pragma once
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -64,6 +65,11 @@ std::vector<std::pair<Pose, double>> SolveGroupPnp(const CameraIntrinsics& intri
                                                    const std::vector<std::vector<Eigen::Vector3d>>& points,
                                                    const std::vector<std::vector<Eigen::Vector2d>>& pixels,
                                                    const InitOptions& options = InitOptions());
+
+// Why these robot poses cannot determine a hand-eye transform, in words: a single snapshot, no rotation
+// between them, or rotations about one axis only (the translation along it is then free). Empty when they
+// can.
+std::string DegenerateMotion(const std::vector<Pose>& world_from_flange);
 
 // base_from_gripper[i] * X * camera_from_target[i] = const, by OpenCV's calibrateHandEye (Park, Daniilidis,
 // Horaud, Tsai; the most self-consistent wins). False when none gives a finite answer.

@@ -1,6 +1,7 @@
 // Implementation of the convention checks (see conventions.h).
 #include "solver/conventions.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -65,6 +66,20 @@ double InitialFit(const CellProblem& cp,
     }
   }
   return Median(e);
+}
+
+// Whether flange poses rotate about two axes at least (the second singular value of their rotations relative
+// to the first, RMS over the snapshots, above min_deg): only such motion tells one reading of the rotations
+// from another (under pure translations or turns about one axis every reading explains the pixels alike,
+// and which initialisation happens to succeed means nothing).
+bool RotatesAboutTwoAxes(const std::vector<Pose>& poses, double min_deg) {
+  if (poses.size() < 3) return false;
+  Eigen::MatrixXd w(poses.size() - 1, 3);
+  for (size_t k = 1; k < poses.size(); ++k)
+    w.row(k - 1) =
+        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[k].rotation).transpose();
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixXd>(w).singularValues();
+  return sv[1] / std::sqrt(static_cast<double>(w.rows())) > DegToRad(min_deg);
 }
 
 // Every reading of the reported values a user might have meant: the declared one first.
@@ -164,18 +179,21 @@ std::vector<ConventionFinding> CheckRobot(const CellProblem& full, const Convent
   std::vector<std::optional<Pose>> base(cp.num_frames());
   for (int i = 0; i < cp.num_frames(); ++i) base[i] = cp.frame(FrameId(i)).given;
   const std::vector<PnpMeasurement> ms = MeasureImages(cp, {}, opt.init);
-  auto fit = [&](const Robot& reading, const InitOptions& init) {
+  auto fit = [&](const Robot& reading, const InitOptions& init, bool alternative) {
     std::vector<std::optional<Pose>> given = base;
+    std::vector<Pose> flanges;
     for (int k = 0; k < cp.num_snapshots(); ++k) {
       if (flange[k] < 0) continue;
       std::string error;
       const auto pose = PoseFromReportedValues(reading, values[k], &error);
       if (!pose) return kInf;  // not a pose under this reading
       given[flange[k]] = *pose;
+      flanges.push_back(*pose);
     }
+    if (alternative && !RotatesAboutTwoAxes(flanges, opt.min_rotation_spread_deg)) return kInf;
     return InitialFit(cp, ms, given, init);
   };
-  const double declared_fit = fit(declared, opt.init);
+  const double declared_fit = fit(declared, opt.init, false);
   if (declared_fit <= opt.min_declared_error_px) return {};
   // A right reading agrees at RANSAC's first try (all snapshots) or soon after; a wrong one never does, so
   // the alternatives need few trials.
@@ -194,12 +212,16 @@ std::vector<ConventionFinding> CheckRobot(const CellProblem& full, const Convent
   std::vector<double> fits(readings.size(), kInf);
   for (size_t n = 1; n <= most && !(best_fit <= opt.min_declared_error_px); ++n) {
     for (size_t i = 1; i < readings.size(); ++i)
-      if (changes[i] == n) best_fit = std::min(best_fit, fits[i] = fit(readings[i], quick));
+      if (changes[i] == n) best_fit = std::min(best_fit, fits[i] = fit(readings[i], quick, true));
   }
   // Among the readings that fit about as well as the best, the one with fewest changes, then the first.
   for (size_t i = 1; i < readings.size(); ++i)
     if (fits[i] <= 1.5 * best_fit && (pick == 0 || changes[i] < changes[pick])) pick = i;
-  if (pick == 0 || !(best_fit * opt.min_improvement < declared_fit)) return {};
+  double max_sigma_px = 0;
+  for (const Camera& c : cp.cell().cameras) max_sigma_px = std::max(max_sigma_px, c.pixel_noise_px);
+  if (pick == 0 || !(best_fit * opt.min_improvement < declared_fit) ||
+      !(best_fit <= std::max(opt.max_alternative_error_px, 10.0 * max_sigma_px)))
+    return {};
   const auto diff = Differences(declared, readings[pick]);
   std::string set;
   for (const auto& [k, v] : diff) set += (set.empty() ? "" : ", ") + k + ": " + v;

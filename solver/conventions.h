@@ -27,11 +27,17 @@ struct ConventionCheckOptions {
   // An alternative is named when it explains the pixels this many times better (a wrong reading is tens of
   // pixels off or leaves frames undetermined).
   double min_improvement = 5.0;
+  // ... and when it explains them as a right reading does, to a median within this many pixels (or ten of
+  // the cameras' declared sigmas): a reading that merely fails less badly is no finding.
+  double max_alternative_error_px = 10.0;
   // The check runs on an even subsample of this many snapshots: enough to tell readings apart, cheap on a
   // cell of thousands.
   int max_snapshots = 40;
   int max_board_views = 60;
   int alternative_hand_eye_trials = 20;
+  // An alternative reading is scored only where its flange poses rotate about two axes by at least this
+  // much (RMS, degrees): otherwise every reading fits alike.
+  double min_rotation_spread_deg = 1.0;
   InitOptions init;
 };
 

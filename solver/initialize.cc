@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -118,7 +119,8 @@ bool HandEyeStep(const CellProblem& cp,
                  const std::vector<Measurement>& ms,
                  const InitOptions& opt,
                  Known* known,
-                 std::ostringstream* log) {
+                 std::ostringstream* log,
+                 std::map<int, std::string>* degenerate_motion) {
   using Chain = std::pair<std::vector<Pose>, std::vector<std::vector<Pose>>>;
   int best_camera = -1;
   Chain best_chain;
@@ -144,10 +146,18 @@ bool HandEyeStep(const CellProblem& cp,
         ch.second.push_back(m.camera_from_group);
       }
     }
-    for (auto& [key, ch] : chains)
+    for (auto& [key, ch] : chains) {
+      // Motions that cannot determine a hand-eye (pure translations, one axis): refused with the reason
+      // rather than solved into a value that is free along a direction.
+      const std::string degenerate = DegenerateMotion(ch.first);
+      if (!degenerate.empty()) {
+        degenerate_motion->emplace(c, degenerate);
+        continue;
+      }
       if (static_cast<int>(ch.first.size()) >= opt.min_hand_eye_snapshots &&
           ch.first.size() > best_chain.first.size())
         best_chain = ch, best_camera = c;
+    }
   }
   Pose x;
   if (best_camera < 0 || !RansacHandEye(best_chain.first, best_chain.second, &x, opt)) return false;
@@ -191,12 +201,22 @@ class Connectivity {
   std::vector<char> anchored_;  // per set root
 };
 
-std::string WhyUndetermined(const FrameInfo& f, int usable_snapshots, bool connected) {
+std::string WhyUndetermined(
+    const FrameInfo& f, int seen_snapshots, int usable_snapshots, int min_snapshots, bool connected) {
   if (!connected && f.kind == FrameKind::kCamera)
     return f.name +
            " is not connected to world: it sees no target whose pose is known or can be found (add views of "
            "a "
            "target on the flange or one that another calibrated camera sees)";
+  if (connected && f.kind == FrameKind::kCamera && seen_snapshots < min_snapshots)
+    return f.name + " is not determined: it has " + std::to_string(seen_snapshots) +
+           " snapshot(s); a fixed camera whose targets' poses are unknown needs a target on the flange "
+           "seen in at least " +
+           std::to_string(min_snapshots) + " snapshots with robot rotations about two non-parallel axes";
+  if (connected && f.kind == FrameKind::kCamera && usable_snapshots < min_snapshots)
+    return f.name + " could not be located: its points fit a target pose (PnP) in only " +
+           std::to_string(usable_snapshots) + " of its " + std::to_string(seen_snapshots) +
+           " snapshots (check the targets' layouts and the camera's intrinsics)";
   if (connected && f.kind == FrameKind::kCamera)
     return f.name +
            " could not be located: its views connect it to the world, but too few of them agree on one pose "
@@ -246,6 +266,7 @@ Initialization InitializeFrom(const CellProblem& cp,
   init.poses = std::move(given);
   Known known(&init.poses);
   std::ostringstream log;
+  std::map<int, std::string> degenerate_motion;  // per camera: why its robot motions determine no hand-eye
   for (int round = 0; round < 1000; ++round) {
     const auto votes = Votes(ms, known);
     if (!votes.empty()) {
@@ -255,17 +276,25 @@ Initialization InitializeFrom(const CellProblem& cp,
       }
       continue;
     }
-    if (!HandEyeStep(cp, ms, opt, &known, &log)) break;
+    if (!HandEyeStep(cp, ms, opt, &known, &log, &degenerate_motion)) break;
   }
   init.log = log.str();
   // What is still unknown, and why.
   std::vector<int> snapshots_seen(cp.num_cameras(), 0);
   for (const Measurement& m : ms) ++snapshots_seen[m.camera];
+  std::vector<std::set<int>> snapshots_imaged(cp.num_cameras());
+  for (const Image& image : cp.images()) snapshots_imaged[image.camera].insert(image.snapshot);
   for (int i = 0; i < cp.num_frames(); ++i) {
     const FrameInfo& f = cp.frame(FrameId(i));
-    if (!init.poses[i])
+    if (!init.poses[i] && f.camera >= 0 && degenerate_motion.count(f.camera) &&
+        (f.kind == FrameKind::kHandEye || f.kind == FrameKind::kCamera))
+      init.undetermined.push_back((f.kind == FrameKind::kHandEye ? "the hand-eye transform of " : "") +
+                                  f.name + " is not determined: " + degenerate_motion.at(f.camera));
+    else if (!init.poses[i])
       init.undetermined.push_back(
-          WhyUndetermined(f, f.camera >= 0 ? snapshots_seen[f.camera] : 0, connectivity.ToWorld(FrameId(i))));
+          WhyUndetermined(f, f.camera >= 0 ? static_cast<int>(snapshots_imaged[f.camera].size()) : 0,
+                          f.camera >= 0 ? snapshots_seen[f.camera] : 0, opt.min_hand_eye_snapshots,
+                          connectivity.ToWorld(FrameId(i))));
   }
   return init;
 }

@@ -32,6 +32,8 @@ struct BaselineAccumulator {
 
 struct TrialResult {
   bool ok = false;
+  long observations = 0, dropped = 0;
+  std::vector<NoiseGroupEstimate> noise;
   bool baseline_ok = true;
   std::map<std::string, Accumulator> kinds;
   std::map<std::string, BaselineAccumulator> baseline;
@@ -49,13 +51,20 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   const Simulation sim = Simulate(opt.scenario, seed, opt.overrides);
   std::shared_ptr<const CellProblem> problem;
   try {
-    problem = CellProblem::Make(opt.observe ? opt.observe(sim, seed) : sim.dataset);
+    Dataset d = opt.observe ? opt.observe(sim, seed) : sim.dataset;
+    for (Camera& c : d.cell.cameras)
+      if (opt.declared_pixel_noise_px) c.pixel_noise_px = *opt.declared_pixel_noise_px;
+    if (opt.declared_robot_noise_mm) d.cell.robot.noise_translation_m = *opt.declared_robot_noise_mm * 1e-3;
+    if (opt.declared_robot_noise_deg)
+      d.cell.robot.noise_rotation_rad = DegToRad(*opt.declared_robot_noise_deg);
+    problem = CellProblem::Make(std::move(d));
   } catch (const std::exception&) {
     return out;
   }
   SolveOptions sopt;
   sopt.threads = 1;
   sopt.noise = opt.noise;
+  sopt.check_conventions = false;  // simulated in memory: the conventions are right by construction
   SolveResult r;
   try {
     r = SolveBundleAdjustment(problem, sopt);
@@ -63,6 +72,9 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     return out;
   }
   if (!r.usable) return out;
+  out.observations = problem->num_observations();
+  out.dropped = std::count(r.dropped.begin(), r.dropped.end(), 1);
+  out.noise = r.noise_estimates;
   CovarianceOptions copt;
   copt.noise_known = true;  // the simulated noise is the declared one: test the covariance itself, not s0
   copt.per_snapshot = false;
@@ -112,21 +124,6 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
 
 }  // namespace
 
-double ChiSquareQuantile(double p, double k) {
-  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
-  double z;
-  if (std::abs(p - 0.025) < 1e-12)
-    z = -1.959963984540054;
-  else if (std::abs(p - 0.975) < 1e-12)
-    z = 1.959963984540054;
-  else if (std::abs(p - 0.5) < 1e-12)
-    z = 0.0;
-  else
-    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
-  const double a = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
-}
-
 MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   if (opt.trials < 1) throw InputError("--trials=" + std::to_string(opt.trials) + ": expected at least 1");
   Simulate(opt.scenario, opt.seed, opt.overrides);  // validates the scenario and overrides up front
@@ -161,6 +158,16 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
       continue;
     }
     if (!t.baseline_ok) ++res.baseline_failed;
+    res.observations += t.observations, res.dropped += t.dropped;
+    for (const NoiseGroupEstimate& g : t.noise) {
+      NoiseStatistics& n = res.noise[g.name];
+      n.unit = g.unit, n.declared = g.declared;
+      ++n.trials;
+      if (!g.estimable) continue;
+      ++n.estimable;
+      n.mean_estimated += g.estimated, n.rms_spread += g.estimated * g.estimated;
+      n.mean_redundancy += g.redundancy;
+    }
     for (const auto& [k, b] : t.baseline) {
       base[k].err_t.insert(base[k].err_t.end(), b.err_t.begin(), b.err_t.end());
       base[k].err_r.insert(base[k].err_r.end(), b.err_r.begin(), b.err_r.end());
@@ -173,6 +180,11 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
       s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
       s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
     }
+  }
+  for (auto& [name, n] : res.noise) {
+    if (n.estimable == 0) continue;
+    n.mean_estimated /= n.estimable, n.mean_redundancy /= n.estimable;
+    n.rms_spread = std::sqrt(std::max(0.0, n.rms_spread / n.estimable - n.mean_estimated * n.mean_estimated));
   }
   for (const auto& [k, s] : total) {
     KindStatistics ks;

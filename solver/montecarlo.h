@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "problems/simulator.h"
@@ -30,6 +31,18 @@ struct MonteCarloOptions {
   // The solve of every replica (noise estimated or declared); the covariance is scaled by the declared noise
   // when it is declared, by the estimated noise otherwise.
   SolveOptions::Noise noise = SolveOptions::Noise::kDeclared;
+  // The noise every replica's cell declares, when it is not the simulated one (a user who declares a
+  // datasheet value): every camera's pixel noise, the robot's translation and rotation noise.
+  std::optional<double> declared_pixel_noise_px, declared_robot_noise_mm, declared_robot_noise_deg;
+};
+
+// One noise group over the trials: what was declared, and the mean and spread of what was estimated.
+struct NoiseStatistics {
+  std::string unit;
+  double declared = 0;
+  long trials = 0, estimable = 0;             // trials with the group; of them, those with enough redundancy
+  double mean_estimated = 0, rms_spread = 0;  // over the estimable trials
+  double mean_redundancy = 0;
 };
 
 struct KindStatistics {
@@ -51,13 +64,12 @@ struct MonteCarloResult {
   std::string scenario;
   int trials = 0, failed = 0, baseline_failed = 0;
   double seconds = 0;
-  std::map<std::string, KindStatistics> kinds;  // "camera", "hand_eye", "object", "target"
+  std::map<std::string, KindStatistics> kinds;   // "camera", "hand_eye", "object", "target"
+  std::map<std::string, NoiseStatistics> noise;  // by noise group name ("camera/arm pixels", ...)
+  long observations = 0, dropped = 0;            // over the solved trials
 };
 
 // Throws InputError for a bad scenario or option.
 MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options);
-
-// Quantile of the chi-square distribution with k degrees of freedom (Wilson-Hilferty; accurate for k >= 10).
-double ChiSquareQuantile(double p, double k);
 
 }  // namespace cellcal

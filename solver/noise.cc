@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 namespace cellcal {
 
@@ -69,6 +70,21 @@ std::vector<long> MeasureFrameNoise(const CellProblem& cp,
     n.frame_px = n.static_persistent_px ? measured : std::min(measured, n.image_px);
   }
   return dof;
+}
+
+double ChiSquareQuantile(double p, double k) {
+  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
+  double z;
+  if (std::abs(p - 0.025) < 1e-12)
+    z = -1.959963984540054;
+  else if (std::abs(p - 0.975) < 1e-12)
+    z = 1.959963984540054;
+  else if (std::abs(p - 0.5) < 1e-12)
+    z = 0.0;
+  else
+    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
+  const double a = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
 }
 
 }  // namespace cellcal

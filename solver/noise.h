@@ -66,11 +66,16 @@ enum class NoiseGroupKind {
 
 struct NoiseGroupEstimate {
   NoiseGroupKind kind = NoiseGroupKind::kCameraPixels;
-  int camera = -1;             // kCameraPixels
-  std::string name;            // "camera/arm pixels", "robot rotation", ...
-  std::string unit;            // "px", "deg", "mm", "" (a factor on the declared covariance)
-  double declared = 0;         // 1-sigma as declared, in `unit` (1 for a factor)
-  double estimated = 0;        // 1-sigma as estimated (the declared value when not estimable)
+  int camera = -1;       // kCameraPixels
+  std::string name;      // "camera/arm pixels", "robot rotation", ...
+  std::string unit;      // "px", "deg", "mm", "" (a factor on the declared covariance)
+  double declared = 0;   // 1-sigma as declared, in `unit` (1 for a factor)
+  double estimated = 0;  // 1-sigma as estimated (the declared value when not estimable)
+  // The value the solve used: the estimate where the data contradict the declared value (further from it
+  // than the 95 % interval of what the declared value would give), else the declared value, which the data
+  // then confirm.
+  double used = 0;
+  bool agrees_with_declared = false;
   double estimated_sigma = 0;  // 1-sigma of the estimate itself
   double redundancy = 0;       // sum of the redundancy numbers of its residuals
   long residuals = 0;
@@ -81,6 +86,10 @@ struct NoiseGroupEstimate {
 };
 
 constexpr double kMinObliquityCosine = 0.2;  // 78 degrees: beyond it a point counts as seen at 78 degrees
+
+// Quantile of the chi-square distribution with k degrees of freedom, for p = 0.025, 0.5 or 0.975
+// (Wilson-Hilferty: within 1 % for k >= 10, a few % down to k = 3).
+double ChiSquareQuantile(double p, double k);
 
 // A group with less redundancy keeps its declared value.
 constexpr double kMinRedundancy = 3.0;

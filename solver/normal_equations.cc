@@ -115,7 +115,10 @@ void NormalEquations::Eliminate(double eigen_threshold) {
   S_ = A_;
   for (size_t g = 0; g < groups_.size(); ++g) {
     if (group_columns_[g] == 0) continue;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C_[g]);
+    // Scaled to a unit diagonal, so that a block whose parameters are known on different scales (a flange
+    // held by its prior, seen closely by one camera) is judged by what is missing, not by the spread.
+    const Eigen::VectorXd d = C_[g].diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d.asDiagonal() * C_[g] * d.asDiagonal());
     const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
     if (es.eigenvalues().minCoeff() < eigen_threshold * lmax) {
       for (const CovarianceBlock& b : groups_[g])
@@ -125,7 +128,9 @@ void NormalEquations::Eliminate(double eigen_threshold) {
     }
     Eliminated& e = eliminated_[g];
     e.C_inv =
-        es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+        d.asDiagonal() *
+        (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *
+        d.asDiagonal();
     for (const auto& [c, v] : B_[g]) e.touched.push_back(c);
     e.B.resize(e.touched.size(), group_columns_[g]);
     for (size_t i = 0; i < e.touched.size(); ++i) e.B.row(i) = B_[g].at(e.touched[i]).transpose();

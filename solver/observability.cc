@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <set>
 
+#include "solver/closed_form.h"
+
 namespace cellcal {
 namespace {
 
@@ -22,31 +24,8 @@ std::string RobotMotionDiagnosis(const CellProblem& cp, int camera) {
   for (int k : snapshots)
     if (cp.dataset().snapshots[k].measured_world_from_flange)
       poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
-  if (poses.size() < 2)
-    return "it is seen in a single snapshot: take snapshots with the robot rotated about two different axes";
-  double max_angle = 0;
-  std::vector<Eigen::Vector3d> axes;
-  for (size_t i = 1; i < poses.size(); ++i) {
-    const Eigen::Vector3d rv =
-        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[i].rotation);
-    max_angle = std::max(max_angle, rv.norm());
-    if (rv.norm() > DegToRad(1.0)) axes.push_back(rv.normalized());
-  }
-  if (max_angle < DegToRad(1.0))
-    return "the robot only translated between snapshots (no rotation): rotate the flange about two different "
-           "axes";
-  bool parallel = true;
-  for (const auto& a : axes) parallel = parallel && a.cross(axes[0]).norm() < std::sin(DegToRad(5.0));
-  if (parallel) {
-    const Eigen::Vector3d w = poses[0].rotation * axes[0];
-    char buf[160];
-    std::snprintf(
-        buf, sizeof(buf),
-        "all robot rotations were about one axis (%.2f, %.2f, %.2f in world): rotate about a second axis",
-        w.x(), w.y(), w.z());
-    return buf;
-  }
-  return "the robot motions do not determine it";
+  const std::string degenerate = DegenerateMotion(poses);
+  return degenerate.empty() ? "the robot motions do not determine it" : degenerate;
 }
 
 // Images in which the frame's camera or target appears.

@@ -30,7 +30,9 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
                                                            const NormalEquations& normal,
                                                            const NoiseModel& declared,
                                                            NoiseModel* noise,
-                                                           double* max_change) {
+                                                           double* max_change,
+                                                           const std::vector<char>& held) {
+  auto is_held = [&](int group) { return group < static_cast<int>(held.size()) && held[group]; };
   const int nc = cp.num_cameras();
   std::vector<GroupSums> sums(NumNoiseGroups(nc));
   const std::vector<double> redundancy = normal.Redundancy();
@@ -84,7 +86,7 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
   // Cameras. Views of their own: v_i = theta_a + theta_b (w_i - 1). Static scenes: the same plus frame^2 /
   // n_i, theta the persistent parts. w_i = 1 / cos^2 of the view angle. One Fisher-scoring step on (theta_a,
   // theta_b), exact when every w_i and n_i is 1 (theta_a = sum e^2 / sum r); the oblique part only where the
-  // views' angles differ enough to tell it from the base, and never below 0.
+  // views' angles differ enough to tell it from the base and it is significant, never below 0.
   for (int c = 0; c < nc; ++c) {
     CameraNoise& n = noise->cameras[c];
     for (const NoiseGroupKind kind : {NoiseGroupKind::kCameraPixels, NoiseGroupKind::kCameraStaticScenes}) {
@@ -108,25 +110,39 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
         const double det = g.information.determinant();
         const bool two = noise->obliquity && g.information(1, 1) > 0 &&
                          det > 1e-6 * g.information(0, 0) * g.information(1, 1);
-        if (two) next = theta + g.information.inverse() * g.score;
-        if (!two || next[1] < 0) {
+        // The oblique part is kept only where the data tell it from the base: above twice its own standard
+        // deviation, sqrt(2 (H^-1)_bb); a group of few points, or of points seen alike, has one component.
+        bool oblique_significant = false;
+        if (two) {
+          const Eigen::Matrix2d inverse = g.information.inverse();
+          next = theta + inverse * g.score;
+          oblique_significant = next[1] > 2.0 * std::sqrt(std::max(0.0, 2.0 * inverse(1, 1)));
+        }
+        if (!two || !oblique_significant) {
           next[1] = two ? 0.0 : theta[1];
           next[0] =
               theta[0] + (g.score[0] - g.information(0, 1) * (next[1] - theta[1])) / g.information(0, 0);
         }
         next[0] = std::max(next[0], 1e-12);
+        e.estimated = std::sqrt(next[0]);
+        e.oblique_px = std::sqrt(next[1]);
+        if (is_held(index)) next = Eigen::Vector2d(e.declared * e.declared, 0.0);
         *max_change = std::max({*max_change, std::abs(next[0] / std::max(theta[0], 1e-12) - 1.0),
                                 std::abs(next[1] - theta[1]) / std::max(next[0], 1e-12)});
         base_px = std::sqrt(next[0]);
         oblique_px = std::sqrt(next[1]);
+      } else {
+        e.estimated = base_px;
+        e.oblique_px = oblique_px;
       }
-      e.estimated = base_px;
-      e.oblique_px = oblique_px;
+      e.used = base_px;
+      e.agrees_with_declared = is_held(index);
       finish(e, g, index);
     }
   }
   // Robot and CAD groups: a factor s^2 = sum(whitened e^2) / sum(r) on the group's variances.
   auto factor_of = [&](const GroupSums& g) { return g.r >= kMinRedundancy ? g.e2_white / g.r : 1.0; };
+  // (Robot and CAD groups keep their declared correlations: only their scale is estimated.)
   struct Scaled {
     NoiseGroupKind kind;
     const char* name;
@@ -139,47 +155,86 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
       {NoiseGroupKind::kCadRotation, "marker placement rotation (factor on the CAD tolerance)", "x"},
       {NoiseGroupKind::kCadTranslation, "marker placement translation (factor on the CAD tolerance)", "x"}};
   for (const Scaled& s : scaled) {
-    const GroupSums& g = sums[NoiseGroupIndex(s.kind, -1, nc)];
+    const int index = NoiseGroupIndex(s.kind, -1, nc);
+    const GroupSums& g = sums[index];
     if (g.rows == 0) continue;
     const double f2 = factor_of(g);
-    if (g.r >= kMinRedundancy) *max_change = std::max(*max_change, std::abs(f2 - 1.0));
     NoiseGroupEstimate e;
     e.kind = s.kind;
     e.name = s.name;
     e.unit = s.unit;
-    const double f = std::sqrt(f2);
+    // The group's current scale on its declared variances, and the scale the data propose.
+    double current = 1.0;
     switch (s.kind) {
       case NoiseGroupKind::kRobotRotation:
-        noise->robot_covariance.topLeftCorner<3, 3>() *= f2;
-        e.declared = RadToDeg(std::sqrt(declared.robot_covariance(0, 0)));
-        e.estimated = RadToDeg(std::sqrt(noise->robot_covariance(0, 0)));
+        if (declared.robot_covariance(0, 0) > 0)
+          current = noise->robot_covariance(0, 0) / declared.robot_covariance(0, 0);
         break;
       case NoiseGroupKind::kRobotTranslation:
-        noise->robot_covariance.bottomRightCorner<3, 3>() *= f2;
-        e.declared = std::sqrt(declared.robot_covariance(3, 3)) * 1e3;
-        e.estimated = std::sqrt(noise->robot_covariance(3, 3)) * 1e3;
+        if (declared.robot_covariance(3, 3) > 0)
+          current = noise->robot_covariance(3, 3) / declared.robot_covariance(3, 3);
         break;
       case NoiseGroupKind::kRobot:
-        noise->robot_covariance *= f2;
-        e.declared = 1.0;
-        e.estimated = std::sqrt(noise->robot_covariance.trace() / declared.robot_covariance.trace());
+        if (declared.robot_covariance.trace() > 0)
+          current = noise->robot_covariance.trace() / declared.robot_covariance.trace();
         break;
       case NoiseGroupKind::kCadRotation:
-        noise->cad_rotation_scale *= f;
-        e.declared = 1.0;
-        e.estimated = noise->cad_rotation_scale;
+        current = noise->cad_rotation_scale * noise->cad_rotation_scale;
         break;
       case NoiseGroupKind::kCadTranslation:
-        noise->cad_translation_scale *= f;
-        e.declared = 1.0;
-        e.estimated = noise->cad_translation_scale;
+        current = noise->cad_translation_scale * noise->cad_translation_scale;
         break;
       default:
         LOG(FATAL) << "not a scaled group";
     }
-    finish(e, g, NoiseGroupIndex(s.kind, -1, nc));
+    const double proposed = current * f2;
+    e.agrees_with_declared = is_held(index);
+    const double next = e.agrees_with_declared ? 1.0 : g.r < kMinRedundancy ? current : proposed;
+    if (g.r >= kMinRedundancy) *max_change = std::max(*max_change, std::abs(next / current - 1.0));
+    const double root = std::sqrt(next);
+    switch (s.kind) {
+      case NoiseGroupKind::kRobotRotation:
+        noise->robot_covariance.topLeftCorner<3, 3>() =
+            declared.robot_covariance.topLeftCorner<3, 3>() * next;
+        e.declared = RadToDeg(std::sqrt(declared.robot_covariance(0, 0)));
+        break;
+      case NoiseGroupKind::kRobotTranslation:
+        noise->robot_covariance.bottomRightCorner<3, 3>() =
+            declared.robot_covariance.bottomRightCorner<3, 3>() * next;
+        e.declared = std::sqrt(declared.robot_covariance(3, 3)) * 1e3;
+        break;
+      case NoiseGroupKind::kRobot:
+        noise->robot_covariance = declared.robot_covariance * next;
+        e.declared = 1.0;
+        break;
+      case NoiseGroupKind::kCadRotation:
+        noise->cad_rotation_scale = root;
+        e.declared = 1.0;
+        break;
+      case NoiseGroupKind::kCadTranslation:
+        noise->cad_translation_scale = root;
+        e.declared = 1.0;
+        break;
+      default:
+        break;
+    }
+    e.estimated = e.declared * std::sqrt(g.r >= kMinRedundancy ? proposed : current);
+    e.used = e.declared * root;
+    finish(e, g, index);
   }
   return out;
+}
+
+bool ConfirmsDeclared(const NoiseGroupEstimate& e) {
+  if (!e.estimable || e.oblique_px > 0 || !(e.declared > 0)) return false;
+  const double factor = (e.estimated / e.declared) * (e.estimated / e.declared);
+  // The estimate's own degrees of freedom: 2 / var(factor), from its sigma (which counts what the group
+  // trades with others, e.g. the robot's rotation with its translation), never more than its redundancy.
+  double nu = e.redundancy;
+  if (e.estimated_sigma > 0)
+    nu = std::min(nu, 0.5 * (e.estimated / e.estimated_sigma) * (e.estimated / e.estimated_sigma));
+  nu = std::max(nu, 1.0);
+  return factor >= ChiSquareQuantile(0.025, nu) / nu && factor <= ChiSquareQuantile(0.975, nu) / nu;
 }
 
 }  // namespace cellcal

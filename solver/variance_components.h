@@ -12,13 +12,22 @@
 namespace cellcal {
 
 // Re-estimates `noise` from the residuals and redundancy numbers of `normal` (evaluated on `built`, a problem
-// without robust loss); `declared` gives the reported declared values. Returns every group's estimate and
-// sets `max_change` to the largest relative change of an estimable group's variance.
+// without robust loss); `declared` gives the reported declared values. Groups in `held` (by
+// NoiseGroupIndex) stay at their declared value; their estimate is still reported. Returns every group's
+// estimate and sets `max_change` to the largest relative change of an estimable group's variance.
 std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& problem,
                                                            const BuiltProblem& built,
                                                            const NormalEquations& normal,
                                                            const NoiseModel& declared,
                                                            NoiseModel* noise,
-                                                           double* max_change);
+                                                           double* max_change,
+                                                           const std::vector<char>& held = {});
+
+// Whether the data confirm a group's declared value: its estimate has no significant oblique part and its
+// variance factor on the declared value lies inside the two-sided 95 % interval chi-square(nu) / nu that the
+// declared value would give, nu the estimate's degrees of freedom (its redundancy, less what it trades with
+// other groups). Such a group keeps its declared value: replacing
+// it by a noisy estimate would only make the covariance less honest.
+bool ConfirmsDeclared(const NoiseGroupEstimate& estimate);
 
 }  // namespace cellcal

@@ -10,6 +10,7 @@
 #include "problems/simulator.h"
 #include "solver/initialize.h"
 #include "solver/problem_builder.h"
+#include "test_util.h"
 
 namespace cellcal {
 namespace {
@@ -123,34 +124,6 @@ TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
 
 // ----- degenerate cases -----
 
-Dataset EyeInHandWithMotions(const std::string& motion) {
-  // Replace the robot poses by a degenerate set, and re-simulate the chessboard pixels exactly.
-  Simulation sim = Simulate("eye_in_hand", 5, {});
-  Dataset& d = sim.dataset;
-  const Pose world_from_board = sim.truth.frames.Find("target/chessboard")->parent_from_frame;
-  const Pose hand_eye = sim.truth.frames.Find("camera/arm")->parent_from_frame;
-  const Pose base = *d.snapshots[0].measured_world_from_flange;
-  d.observations.clear();
-  for (size_t k = 0; k < d.snapshots.size(); ++k) {
-    Pose flange = base;
-    const double a = 0.05 * static_cast<double>(k) - 0.4;
-    if (motion == "translation")
-      flange.translation +=
-          Eigen::Vector3d(0.03 * std::sin(1.3 * k), 0.03 * std::cos(0.7 * k), 0.02 * std::sin(0.9 * k));
-    if (motion == "one_axis")
-      flange = base * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())),
-                           Eigen::Vector3d(0.02 * std::sin(1.3 * k), 0.02 * std::cos(0.7 * k), 0));
-    d.snapshots[k].measured_world_from_flange = flange;
-    const Pose camera_from_board = (flange * hand_eye).Inverse() * world_from_board;
-    for (const auto& p : d.cell.targets[0].geometry.Points()) {
-      Eigen::Vector2d uv;
-      if (!Project(d.cell.cameras[0].intrinsics, camera_from_board * p.position_m, &uv)) continue;
-      d.observations.push_back({static_cast<int>(k), 0, 0, p.id, uv.x(), uv.y()});
-    }
-  }
-  return d;
-}
-
 std::string Unobservable(const Dataset& d) {
   SolveResult r;
   try {
@@ -164,16 +137,29 @@ std::string Unobservable(const Dataset& d) {
   return all;
 }
 
+// The analysis in words, at the true values of a degenerate cell (the solve refuses it before, see
+// guards_test).
+std::string UnobservableAtTruth(const std::string& motion) {
+  FrameSet truth;
+  const auto problem = CellProblem::Make(test::EyeInHandWithMotions(motion, 0.0, &truth));
+  const auto rep = CovarianceAtPoses(*problem, problem->PosesFrom(truth), Quiet(), nullptr);
+  std::string all;
+  for (const auto& u : rep.unobservable) all += u + "\n";
+  return all;
+}
+
 TEST(Observability, HandEyeFromPureTranslations) {
-  const std::string why = Unobservable(EyeInHandWithMotions("translation"));
+  const std::string why = UnobservableAtTruth("translation");
   EXPECT_NE(why.find("camera/arm: translation"), std::string::npos) << why;
   EXPECT_NE(why.find("only translated"), std::string::npos) << why;
+  EXPECT_EQ(why.find("flange@"), std::string::npos) << why;
 }
 
 TEST(Observability, HandEyeFromRotationsAboutOneAxis) {
-  const std::string why = Unobservable(EyeInHandWithMotions("one_axis"));
+  const std::string why = UnobservableAtTruth("one_axis");
   EXPECT_NE(why.find("camera/arm: translation"), std::string::npos) << why;
   EXPECT_NE(why.find("about one axis"), std::string::npos) << why;
+  EXPECT_EQ(why.find("flange@"), std::string::npos) << why;
 }
 
 TEST(Observability, WellPosedProblemHasNoUnobservableDirection) {

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "problems/cell.h"
+#include "problems/random.h"
+#include "problems/simulator.h"
 
 namespace cellcal::test {
 
@@ -107,6 +109,47 @@ inline std::string MakeVispDataset(const std::string& dir, const std::string& ro
   const RunResult det = RunCellcal("detect --quiet --dataset=" + dir);
   if (det.exit_code != 0) return "detect failed: " + det.err;
   return "";
+}
+
+// The eye_in_hand cell with its robot poses replaced by a degenerate set ("translation": pure translations;
+// "one_axis": rotations about one axis), the chessboard's pixels simulated again from the truth with
+// `pixel_noise_px` of Gaussian noise (and the robot's reported poses exact). `truth`, when given, receives
+// the true frames (the flanges at their new poses).
+inline Dataset EyeInHandWithMotions(const std::string& motion,
+                                    double pixel_noise_px = 0.0,
+                                    FrameSet* truth = nullptr) {
+  Simulation sim = Simulate("eye_in_hand", 5, {});
+  Dataset& d = sim.dataset;
+  const Pose world_from_board = sim.truth.frames.Find("target/chessboard")->parent_from_frame;
+  const Pose hand_eye = sim.truth.frames.Find("camera/arm")->parent_from_frame;
+  const Pose base = *d.snapshots[0].measured_world_from_flange;
+  Rng rng(17);
+  d.observations.clear();
+  for (size_t k = 0; k < d.snapshots.size(); ++k) {
+    Pose flange = base;
+    const double a = 0.05 * static_cast<double>(k) - 0.4;
+    if (motion == "translation")
+      flange.translation +=
+          Eigen::Vector3d(0.03 * std::sin(1.3 * k), 0.03 * std::cos(0.7 * k), 0.02 * std::sin(0.9 * k));
+    if (motion == "one_axis")
+      flange = base * Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())),
+                           Eigen::Vector3d(0.02 * std::sin(1.3 * k), 0.02 * std::cos(0.7 * k), 0));
+    d.snapshots[k].measured_world_from_flange = flange;
+    d.snapshots[k].reported_values.clear();
+    for (Frame& f : sim.truth.frames.frames)
+      if (f.name == FlangeFrameName(d.snapshots[k].id)) f.parent_from_frame = flange;
+    const Pose camera_from_board = (flange * hand_eye).Inverse() * world_from_board;
+    for (const auto& p : d.cell.targets[0].geometry.Points()) {
+      Eigen::Vector2d uv;
+      if (!Project(d.cell.cameras[0].intrinsics, camera_from_board * p.position_m, &uv)) continue;
+      uv += pixel_noise_px * Eigen::Vector2d(rng.Normal(), rng.Normal());
+      const CameraIntrinsics& in = d.cell.cameras[0].intrinsics;
+      if (uv.x() < 0 || uv.y() < 0 || uv.x() > in.width_px - 1 || uv.y() > in.height_px - 1) continue;
+      d.observations.push_back({static_cast<int>(k), 0, 0, p.id, uv.x(), uv.y()});
+    }
+  }
+  if (truth) *truth = sim.truth.frames;
+  return d;
 }
 
 inline void ExpectPoseNear(const Pose& a, const Pose& b, double tol, const std::string& what) {

@@ -1,5 +1,6 @@
 // `cellcal montecarlo --scenario=NAME --trials=N --seed=S [--json]`: the covariance's consistency and
 // efficiency over N simulated replicas, per frame kind (docs/uncertainty.md).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -21,6 +22,17 @@ int RunMonteCarloCommand() {
   opt.progress = !FLAGS_quiet;
   if (FlagGiven("pixel_noise")) opt.overrides.pixel_noise_px = FLAGS_pixel_noise;
   if (FlagGiven("snapshots")) opt.overrides.snapshots = FLAGS_snapshots;
+  if (FlagGiven("robot_noise_mm")) opt.overrides.robot_noise_mm = FLAGS_robot_noise_mm;
+  if (FlagGiven("robot_noise_deg")) opt.overrides.robot_noise_deg = FLAGS_robot_noise_deg;
+  auto declared = [](const char* flag, double value) -> std::optional<double> {
+    if (!FlagGiven(flag)) return std::nullopt;
+    if (!(value > 0) || !std::isfinite(value))
+      throw InputError(std::string("--") + flag + "=" + std::to_string(value) + ": expected a noise > 0");
+    return value;
+  };
+  opt.declared_pixel_noise_px = declared("declare_pixel_noise", FLAGS_declare_pixel_noise);
+  opt.declared_robot_noise_mm = declared("declare_robot_noise_mm", FLAGS_declare_robot_noise_mm);
+  opt.declared_robot_noise_deg = declared("declare_robot_noise_deg", FLAGS_declare_robot_noise_deg);
   opt.baseline = FLAGS_baseline;
   if (FLAGS_noise == "estimate")
     opt.noise = SolveOptions::Noise::kEstimate;
@@ -48,6 +60,17 @@ int RunMonteCarloCommand() {
     j["trials"] = r.trials;
     j["failed"] = r.failed;
     j["seconds"] = r.seconds;
+    j["observations"] = r.observations;
+    j["dropped"] = r.dropped;
+    j["noise"] = nlohmann::json::object();
+    for (const auto& [name, n] : r.noise)
+      j["noise"][name] = {{"unit", n.unit},
+                          {"declared", n.declared},
+                          {"trials", n.trials},
+                          {"estimable", n.estimable},
+                          {"mean_estimated", n.mean_estimated},
+                          {"rms_spread", n.rms_spread},
+                          {"mean_redundancy", n.mean_redundancy}};
     j["kinds"] = nlohmann::json::object();
     for (const auto& [k, s] : r.kinds)
       j["kinds"][k] = {
@@ -94,6 +117,19 @@ int RunMonteCarloCommand() {
                     s.samples, s.anees_per_dof, s.anees_low, s.anees_high, s.rmse_translation_mm,
                     s.predicted_translation_mm, s.crlb_translation_mm, s.rmse_rotation_deg,
                     s.predicted_rotation_deg, s.crlb_rotation_deg);
+    std::printf("\n%ld of %ld observations dropped as outliers\n", r.dropped, r.observations);
+    if (!r.noise.empty()) {
+      std::printf(
+          "noise group                               declared   estimated (mean +- spread over trials)\n");
+      for (const auto& [name, n] : r.noise)
+        if (n.estimable > 0)
+          std::printf("  %-38s %8.4g %10.4g +- %-9.3g %s (%ld of %ld trials, redundancy %.0f)\n",
+                      name.c_str(), n.declared, n.mean_estimated, n.rms_spread, n.unit.c_str(), n.estimable,
+                      n.trials, n.mean_redundancy);
+        else
+          std::printf("  %-38s %8.4g %10s %s (too little redundancy)\n", name.c_str(), n.declared, "-",
+                      n.unit.c_str());
+    }
     if (opt.baseline) {
       std::printf("\nbaseline (%s), %d replicas where it failed outright; RMS (median) error:\n",
                   FLAGS_method.c_str(), r.baseline_failed);

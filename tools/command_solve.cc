@@ -87,10 +87,16 @@ void PrintSummary(const SolveResult& r,
     std::printf("\nnoise (declared -> estimated from the data, 1 sigma):");
     for (const NoiseGroupEstimate& g : r.noise_estimates) {
       std::printf("\n  %-58s %10.4g -> ", g.name.c_str(), g.declared);
-      if (g.estimable)
+      if (g.estimable) {
         std::printf("%.4g +- %.2g %s (redundancy %.0f)", g.estimated, g.estimated_sigma, g.unit.c_str(),
                     g.redundancy);
-      else
+        if (g.agrees_with_declared)
+          std::printf(", agrees: declared kept");
+        else if (g.estimated > 2 * g.declared || g.estimated < 0.5 * g.declared)
+          std::printf(", %.1fx the declared value: the estimate is used", g.estimated / g.declared);
+        else
+          std::printf(", the estimate is used");
+      } else
         std::printf("kept as declared (redundancy %.1f, too little to estimate)", g.redundancy);
       if (g.oblique_px > 0) std::printf(", oblique part %.3g px", g.oblique_px);
       if (g.frame_px > 0) std::printf(", per frame %.3g px", g.frame_px);

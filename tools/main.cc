@@ -24,6 +24,18 @@ DEFINE_double(pixel_noise,
               "camera's own, 1.0 global / 0.3 arm / 0.5 others)");
 DEFINE_double(robot_noise_mm, 0, "robot translation noise, mm, 1-sigma per axis (if not given: 0.1)");
 DEFINE_double(robot_noise_deg, 0, "robot rotation noise, degrees, 1-sigma per axis (if not given: 0.01)");
+DEFINE_double(
+    declare_pixel_noise,
+    0,
+    "montecarlo: the pixel noise every replica's cell declares, px (if not given: the simulated one)");
+DEFINE_double(
+    declare_robot_noise_mm,
+    0,
+    "montecarlo: the robot translation noise the cells declare, mm (if not given: the simulated one)");
+DEFINE_double(
+    declare_robot_noise_deg,
+    0,
+    "montecarlo: the robot rotation noise the cells declare, degrees (if not given: the simulated one)");
 DEFINE_double(marker_noise_mm,
               0,
               "marker placement error around CAD, mm, 1-sigma per axis (if not given: 0.5)");
@@ -182,10 +194,13 @@ const std::vector<Command>& Commands() {
        "consistency (NEES) and efficiency (RMSE / CRLB) of the covariance over simulated replicas",
        "cellcal montecarlo --scenario=NAME [--trials=N] [--seed=S] [--json] [--baseline] "
        "[--method=per_marker|per_image]\n"
-       "                   [--pixel_noise=PX] [--snapshots=N] [--threads=N] [--quiet] [--from_images]\n"
-       "                   [--noise=estimate|declared]",
-       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "snapshots", "threads",
-        "quiet", "from_images", "noise"},
+       "                   [--pixel_noise=PX] [--robot_noise_mm=MM] [--robot_noise_deg=DEG] [--snapshots=N]\n"
+       "                   [--declare_pixel_noise=PX] [--declare_robot_noise_mm=MM] "
+       "[--declare_robot_noise_deg=DEG]\n"
+       "                   [--threads=N] [--quiet] [--from_images] [--noise=estimate|declared]",
+       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "robot_noise_mm",
+        "robot_noise_deg", "snapshots", "declare_pixel_noise", "declare_robot_noise_mm",
+        "declare_robot_noise_deg", "threads", "quiet", "from_images", "noise"},
        RunMonteCarloCommand},
   };
   return commands;
