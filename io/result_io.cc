@@ -24,10 +24,9 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
-std::string ResultYamlText(const SolveResult& r,
-                           const std::string& dataset_dir,
-                           const CovarianceReport* cov,
-                           const std::vector<PointUncertainty>* points) {
+std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const ResultExtras& extras) {
+  const CovarianceReport* cov = extras.covariance;
+  const std::vector<PointUncertainty>* points = extras.points;
   Truth t;
   t.frames = r.frames;
   t.provenance["dataset"] = dataset_dir;
@@ -93,7 +92,8 @@ std::string ResultYamlText(const SolveResult& r,
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
   if (cov) {
     o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
-      << (cov->variance_factor == 1.0 ? "declared noise" : "a-posteriori variance factor s0^2")
+      << (cov->variance_factor == 1.0 ? "the noise model" : "a-posteriori variance factor s0^2")
+      << "\n  inflated_by_cross_validation: " << FormatDouble(extras.covariance_inflation)
       << "\n  seconds: " << FormatDouble(cov->seconds)
       << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
     for (const auto& s : cov->strong)
@@ -111,6 +111,27 @@ std::string ResultYamlText(const SolveResult& r,
       for (int i = 0; i < 9; ++i) o << (i ? ", " : "") << FormatDouble(p.covariance(i / 3, i % 3) * 1e6);
       o << "]}\n";
     }
+  }
+  if (const CrossValidationResult* cv = extras.cross_validation) {
+    o << "cross_validation:\n  folds: " << cv->folds << "\n  points: " << cv->points
+      << "\n  unpredictable_points: " << cv->unpredictable
+      << "\n  static_scene_points: " << cv->static_scene_points << "\n  failed_folds: " << cv->failed_folds
+      << "\n  calibration_factor: " << FormatDouble(cv->calibration_factor)
+      << "\n  rms_px: " << FormatDouble(cv->rms_px) << "\n  rms_mm: " << FormatDouble(cv->rms_mm)
+      << "\n  snapshots:" << (cv->snapshots.empty() ? " []" : "") << "\n";
+    for (const HeldOutSnapshot& h : cv->snapshots)
+      o << "    - {snapshot: " << h.snapshot_id << ", fold: " << h.fold << ", points: " << h.points
+        << ", rms_px: " << FormatDouble(h.rms_px) << ", rms_mm: " << FormatDouble(h.rms_mm)
+        << ", calibration_factor: " << FormatDouble(h.calibration_factor) << "}\n";
+  }
+  if (const Verdict* v = extras.verdict) {
+    o << "verdict:\n  rating: " << Quote(RatingName(v->rating))
+      << "\n  suspect: " << (v->suspect ? "true" : "false")
+      << "\n  reasons:" << (v->reasons.empty() ? " []" : "") << "\n";
+    for (const VerdictReason& reason : v->reasons)
+      o << "    - {severity: " << Quote(reason.severity == Rating::kGood ? "note" : RatingName(reason.severity))
+        << ", finding: " << Quote(reason.finding)
+        << ", advice: " << Quote(reason.advice) << "}\n";
   }
   return text + o.str();
 }

@@ -8,14 +8,23 @@
 #include "io/atomic_file.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
+#include "solver/cross_validation.h"
+#include "solver/verdict.h"
 
 namespace cellcal {
 
-// `covariance` and `points` may be null (not computed). The frames of `result` carry their covariance when
-// set.
+// What a result file holds besides the solve itself; any may be null (not computed).
+struct ResultExtras {
+  const CovarianceReport* covariance = nullptr;
+  const std::vector<PointUncertainty>* points = nullptr;
+  const CrossValidationResult* cross_validation = nullptr;
+  double covariance_inflation = 1.0;  // the factor the covariance was scaled by (--inflate_covariance)
+  const Verdict* verdict = nullptr;
+};
+
+// The frames of `result` carry their covariance when set.
 std::string ResultYamlText(const SolveResult& result,
                            const std::string& dataset_dir,
-                           const CovarianceReport* covariance,
-                           const std::vector<PointUncertainty>* points);
+                           const ResultExtras& extras);
 
 }  // namespace cellcal

@@ -29,7 +29,8 @@ DatasetSummary Summarize(const CellProblem& problem) {
       warnings.push_back("fixed camera '" + c.cameras[scene.camera].name + "' sees static target '" +
                          c.targets[scene.target].name + "' in " + std::to_string(scene.views.size()) +
                          " snapshots of session '" + c.sessions[scene.session] +
-                         "': the same scene, whose corner errors repeat; keep one image per session");
+                         "': the same scene, whose corner errors repeat; solve counts them once (the mean "
+                         "of each corner, docs/solver.md), so they add little beyond the first");
   DatasetSummary s;
   nlohmann::json& j = s.json;
   j["valid"] = true;

@@ -483,4 +483,34 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   return result;
 }
 
+SolveResult RefitWithout(const SolveResult& full, const std::vector<char>& dropped) {
+  const CellProblem& cp = *full.problem;
+  SolveResult r;
+  r.problem = full.problem;
+  r.options = full.options;
+  r.noise = full.noise;
+  r.noise_estimates = full.noise_estimates;
+  r.dropped = dropped;
+  r.intrinsics_refined = full.intrinsics_refined;
+  ParameterValues values(full.poses, full.intrinsics);
+  SolveOptions plain = full.options;
+  plain.loss = SolveOptions::Loss::kNone;
+  plain.progress = false;
+  const Round round = SolveOnce(cp, plain, full.noise, &values, dropped, 0);
+  r.usable = round.summary.IsSolutionUsable();
+  r.termination = round.summary.message;
+  r.initial_cost = round.summary.initial_cost;
+  r.final_cost = round.summary.final_cost;
+  r.iterations = static_cast<int>(round.summary.iterations.size());
+  r.rounds = 1;
+  r.num_residuals = round.residuals;
+  r.num_parameters = round.parameters;
+  r.linear_solver = round.linear_solver;
+  if (r.num_residuals > r.num_parameters)
+    r.sigma0 = std::sqrt(2.0 * r.final_cost / (r.num_residuals - r.num_parameters));
+  r.poses = values.Poses();
+  r.intrinsics = values.Intrinsics(cp.cell());
+  return r;
+}
+
 }  // namespace cellcal

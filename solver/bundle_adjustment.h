@@ -114,4 +114,9 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
 // The same for a dataset, indexed first.
 SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& options);
 
+// What the rest of the data say without some of it: `result`'s problem solved again from its values under
+// its noise (neither re-estimated nor re-weighted, no outlier rounds), with `dropped` (per observation; its
+// own dropped ones included) left out. For cross-validation.
+SolveResult RefitWithout(const SolveResult& result, const std::vector<char>& dropped);
+
 }  // namespace cellcal

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "io/dataset_io.h"
 #include "io/result_io.h"
@@ -11,6 +12,8 @@
 #include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
+#include "solver/cross_validation.h"
+#include "solver/verdict.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -105,7 +108,7 @@ void PrintSummary(const SolveResult& r,
   std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
   if (!cov) return;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",
-              FLAGS_noise_known ? "declared noise" : "scaled by s0^2");
+              FLAGS_noise_known ? "the noise model as is" : "scaled by s0^2");
   for (const BlockCovariance& b : cov->blocks) {
     if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
     std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
@@ -126,6 +129,29 @@ void PrintSummary(const SolveResult& r,
                 cov->strong.size());
 }
 
+void PrintCrossValidation(const CrossValidationResult& cv, double inflation) {
+  if (!cv.applicable()) {
+    std::printf("cross-validation: no held-out point could be predicted (%d folds)\n", cv.folds);
+    return;
+  }
+  std::printf(
+      "cross-validation (%d folds, %ld held-out points): prediction error %.3f px, %.3f mm at the target "
+      "(RMS "
+      "per axis); calibration factor %.2f (1 = honest sigmas)%s\n",
+      cv.folds, cv.points, cv.rms_px, cv.rms_mm, cv.calibration_factor,
+      inflation > 1.0 ? "; the covariance is inflated by it" : "");
+}
+
+void PrintVerdict(const Verdict& v) {
+  std::printf("verdict: %s%s\n", RatingName(v.rating), v.suspect ? " (suspect: observations dropped)" : "");
+  for (const VerdictReason& r : v.reasons) {
+    std::printf("  - %s%s\n",
+                r.severity == Rating::kGood ? "" : (std::string("[") + RatingName(r.severity) + "] ").c_str(),
+                r.finding.c_str());
+    if (!r.advice.empty()) std::printf("      -> %s\n", r.advice.c_str());
+  }
+}
+
 }  // namespace
 
 int RunSolve() {
@@ -137,6 +163,16 @@ int RunSolve() {
   if (!r.usable) throw NotUsableError("the solver found no usable solution: " + r.termination);
   CovarianceReport cov;
   std::vector<PointUncertainty> points;
+  std::optional<CrossValidationResult> cv;
+  if (FLAGS_cross_validate >= 0 || FLAGS_inflate_covariance) {
+    CrossValidationOptions co;
+    co.folds = std::max(0, FLAGS_cross_validate);
+    co.threads = FLAGS_threads;
+    cv = CrossValidate(r, co);
+  }
+  double inflation = 1.0;
+  if (FLAGS_inflate_covariance && cv && cv->applicable() && cv->calibration_factor > 1.0)
+    inflation = cv->calibration_factor;
   if (FLAGS_covariance) {
     CovarianceOptions copt;
     copt.noise_known = FLAGS_noise_known;
@@ -146,13 +182,25 @@ int RunSolve() {
       reasons.insert(reasons.end(), cov.unobservable.begin(), cov.unobservable.end());
       throw UnsolvableError(reasons);
     }
+    // Inflated by the held-out calibration factor: sigmas scale by it, covariances by its square.
+    const double f2 = inflation * inflation;
+    cov.static_covariance *= f2;
+    for (BlockCovariance& b : cov.blocks) b.covariance *= f2;
     for (int i = 0; i < problem->num_frames(); ++i)
       if (const BlockCovariance* b = cov.Find(FrameId(i))) r.frames.frames[i].covariance = b->covariance;
     points = PropagateToPoints(*problem, r.poses, cov, points_in_object);
   }
-  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, FLAGS_covariance ? &cov : nullptr,
-                                                FLAGS_covariance ? &points : nullptr));
+  const Verdict verdict = AssessSolution(r, FLAGS_covariance ? &cov : nullptr, cv ? &*cv : nullptr);
+  ResultExtras extras;
+  extras.covariance = FLAGS_covariance ? &cov : nullptr;
+  extras.points = FLAGS_covariance ? &points : nullptr;
+  extras.cross_validation = cv ? &*cv : nullptr;
+  extras.covariance_inflation = inflation;
+  extras.verdict = &verdict;
+  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, extras));
   PrintSummary(r, FLAGS_covariance ? &cov : nullptr, points);
+  if (cv) PrintCrossValidation(*cv, inflation);
+  PrintVerdict(verdict);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;
 }

@@ -15,6 +15,8 @@ DECLARE_double(pixel_noise);
 DECLARE_double(robot_noise_mm);
 DECLARE_double(robot_noise_deg);
 DECLARE_double(declare_pixel_noise);
+DECLARE_int32(cross_validate);
+DECLARE_bool(inflate_covariance);
 DECLARE_double(declare_robot_noise_mm);
 DECLARE_double(declare_robot_noise_deg);
 DECLARE_double(marker_noise_mm);

@@ -104,6 +104,16 @@ DEFINE_bool(
     false,
     "render every replica's images and detect the targets in them (the image path), instead of using the "
     "simulated observations; the noise is then estimated unless --noise is given");
+DEFINE_int32(
+    cross_validate,
+    -1,
+    "held-out validation: --cross_validate alone leaves one snapshot out at a time (up to 50 folds), "
+    "--cross_validate=K uses K folds over the snapshots; off when not given");
+DEFINE_bool(
+    inflate_covariance,
+    false,
+    "scale the reported covariance by the square of the cross-validation's calibration factor when it "
+    "is above 1 (implies --cross_validate)");
 DEFINE_string(truth, "", "truth file (truth.yaml of a simulated dataset)");
 DEFINE_string(result, "", "result file written by cellcal solve");
 
@@ -153,9 +163,10 @@ const std::vector<Command>& Commands() {
        "              [--loss_scale_px=PX] [--outlier_sigma=K]\n"
        "              [--max_iterations=N] [--threads=N] [--refine_intrinsics] [--noise_known] "
        "[--nocovariance]\n"
-       "              [--point_in_object=X,Y,Z] [--quiet]",
+       "              [--point_in_object=X,Y,Z] [--cross_validate[=K]] [--inflate_covariance] [--quiet]",
        {"dataset", "out", "noise", "loss", "loss_scale_px", "outlier_sigma", "max_iterations", "threads",
-        "refine_intrinsics", "noise_known", "covariance", "point_in_object", "quiet"},
+        "refine_intrinsics", "noise_known", "covariance", "point_in_object", "cross_validate",
+        "inflate_covariance", "quiet"},
        RunSolve},
       {"compare",
        "translation and rotation error of every frame of a result against truth",
@@ -210,7 +221,7 @@ void PrintMainHelp(std::ostream& o) {
   o << "cellcal: joint bundle adjustment for robot work cells\n\nusage: cellcal <command> "
        "[--flags]\n\ncommands:\n";
   for (const Command& c : Commands())
-    o << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
+    o << "  " << c.name << std::string(std::max<size_t>(2, 14 - c.name.size()), ' ') << c.summary << "\n";
   o << "\n`cellcal <command> --help` lists a command's flags. Exit codes: 0 ok, 1 internal error, 2 bad "
        "input,\n"
        "3 a problem that cannot be solved as posed, 4 no usable solution.\n";
@@ -273,6 +284,8 @@ int main(int argc, char** argv) {
       std::cerr << "cellcal " << command->name << ": unknown flag --" << name << " (see cellcal "
                 << command->name << " --help)\n";
       return kExitBadInput;
+    } else if (eq == std::string::npos && name == "cross_validate") {
+      value = "0";  // the flag alone: the default folds
     } else if (eq == std::string::npos) {
       gflags::GetCommandLineFlagInfo(name.c_str(), &info);
       if (info.type != "bool") {

@@ -1,0 +1,276 @@
+// Implementation of the held-out validation (see cross_validation.h).
+#include "solver/cross_validation.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "problems/errors.h"
+#include "solver/covariance.h"
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+namespace {
+
+// A frame of a predicted chain and where its uncertainty comes from.
+struct Involved {
+  FrameId frame;
+  int static_offset = -1;  // rows in the fold's static covariance; -1 for a flange (the robot's noise)
+  Matrix6d covariance = Matrix6d::Zero();  // the flange's, in the parent-frame tangent
+};
+
+struct FoldSums {
+  long points = 0, unpredictable = 0;
+  double z2 = 0, e2_px = 0, e2_mm = 0;
+};
+
+Pose Perturbed(const Pose& p, const Vector6d& d) {
+  return Pose(QuaternionFromRotationVector(d.head<3>()) * p.rotation, p.translation + d.tail<3>());
+}
+
+// The pixel of observation i, and the point's depth (m) in the camera, under `poses` and `intrinsics`.
+bool Predict(const CellProblem& cp,
+             const TargetView& v,
+             int i,
+             const std::vector<Pose>& poses,
+             const CameraIntrinsics& intrinsics,
+             Eigen::Vector2d* uv,
+             double* depth = nullptr) {
+  const Eigen::Vector3d p =
+      WorldFrom(v.camera_chain, poses).Inverse() * (WorldFrom(v.target_chain, poses) * cp.PointInTarget(i));
+  if (depth) *depth = p.z();
+  return Project(intrinsics, p, uv);
+}
+
+double IntrinsicsEntry(const CameraIntrinsics& in, int k) {
+  const double fc[4] = {in.fx_px, in.fy_px, in.cx_px, in.cy_px};
+  return k < 4 ? fc[k] : (k - 4 < static_cast<int>(in.distortion.size()) ? in.distortion[k - 4] : 0.0);
+}
+void SetIntrinsicsEntry(CameraIntrinsics* in, int k, double v) {
+  double* fc[4] = {&in->fx_px, &in->fy_px, &in->cx_px, &in->cy_px};
+  if (k < 4)
+    *fc[k] = v;
+  else if (k - 4 < static_cast<int>(in->distortion.size()))
+    in->distortion[k - 4] = v;
+}
+
+// Predicts the held-out views of one fold from its re-solve.
+FoldSums PredictFold(const SolveResult& fold,
+                     const std::vector<int>& held_views,
+                     const std::vector<char>& outliers,
+                     std::vector<HeldOutSnapshot>* per_snapshot,
+                     std::mutex* lock) {
+  const CellProblem& cp = *fold.problem;
+  FoldSums sums;
+  CovarianceOptions copt;
+  copt.per_snapshot = false;
+  const CovarianceReport cov = ComputeCovariance(fold, copt);
+  if (!cov.observable) return sums;
+  // Held-out flanges at what the robot reported: the prediction a user makes with the calibration.
+  std::vector<Pose> poses = fold.poses;
+  for (int view : held_views)
+    for (const FrameId f : {cp.views()[view].camera_chain.mount, cp.views()[view].target_chain.mount})
+      if (!f.IsWorld() && cp.frame(f).kind == FrameKind::kFlange && cp.frame(f).given)
+        poses[f.index()] = *cp.frame(f).given;
+  std::map<int, FoldSums> by_snapshot;
+  for (int view : held_views) {
+    const TargetView& v = cp.views()[view];
+    const Image& image = cp.images()[v.image];
+    FoldSums& s = by_snapshot[image.snapshot];
+    // The frames of both chains, each with its source of uncertainty; a frame only the held-out snapshots
+    // determine makes the view unpredictable.
+    std::vector<Involved> involved;
+    bool predictable = true;
+    for (const FrameId f :
+         {v.camera_chain.mount, v.camera_chain.frame, v.target_chain.mount, v.target_chain.frame}) {
+      if (f.IsWorld() ||
+          std::any_of(involved.begin(), involved.end(), [&](const Involved& x) { return x.frame == f; }))
+        continue;
+      const FrameInfo& info = cp.frame(f);
+      Involved in;
+      in.frame = f;
+      if (info.kind == FrameKind::kFlange) {
+        if (!info.given) predictable = false;
+        // The robot's noise, declared in the flange frame, in the parent-frame tangent.
+        Matrix6d rot = Matrix6d::Zero();
+        rot.topLeftCorner<3, 3>() = rot.bottomRightCorner<3, 3>() =
+            poses[f.index()].rotation.toRotationMatrix();
+        in.covariance =
+            info.constant ? Matrix6d::Zero() : Matrix6d(rot * fold.noise.robot_covariance * rot.transpose());
+      } else if (info.constant) {
+        // held exactly: no uncertainty
+      } else if (cov.frame_offset[f.index()] >= 0) {
+        in.static_offset = cov.frame_offset[f.index()];
+      } else {
+        predictable = false;
+      }
+      involved.push_back(in);
+    }
+    const int camera = image.camera;
+    const int intrinsics_offset =
+        camera < static_cast<int>(cov.intrinsics_offset.size()) ? cov.intrinsics_offset[camera] : -1;
+    if (!predictable) {
+      for (int i = v.first; i < v.end; ++i) s.unpredictable += !outliers[i];
+      continue;
+    }
+    // Joint covariance of the involved parameters: the poses (6 each), then the refined intrinsics (18).
+    const int n_pose = 6 * static_cast<int>(involved.size());
+    const int n = n_pose + (intrinsics_offset >= 0 ? 18 : 0);
+    Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(n, n);
+    std::vector<int> offset;  // static-covariance row of each 6 / 18 block, -1 for none
+    for (size_t a = 0; a < involved.size(); ++a) offset.push_back(involved[a].static_offset);
+    if (intrinsics_offset >= 0) offset.push_back(intrinsics_offset);
+    auto size_of = [&](size_t a) { return a < involved.size() ? 6 : 18; };
+    auto start_of = [&](size_t a) { return a < involved.size() ? 6 * static_cast<int>(a) : n_pose; };
+    for (size_t a = 0; a < offset.size(); ++a) {
+      if (a < involved.size() && offset[a] < 0) {
+        sigma.block<6, 6>(start_of(a), start_of(a)) = involved[a].covariance;
+        continue;
+      }
+      for (size_t b = 0; b < offset.size(); ++b)
+        if (offset[b] >= 0)
+          sigma.block(start_of(a), start_of(b), size_of(a), size_of(b)) =
+              cov.static_covariance.block(offset[a], offset[b], size_of(a), size_of(b));
+    }
+    const CameraIntrinsics& intrinsics = fold.intrinsics[camera];
+    const double pixel_variance =
+        fold.noise.cameras[camera].ViewVariance(ViewForeshortening(cp, v, poses, fold.noise));
+    for (int i = v.first; i < v.end; ++i) {
+      if (outliers[i]) continue;  // the solution's outliers stay out
+      Eigen::Vector2d uv;
+      double depth = 0;
+      if (!Predict(cp, v, i, poses, intrinsics, &uv, &depth)) {
+        s.unpredictable += 1;
+        continue;
+      }
+      Eigen::MatrixXd J(2, n);
+      for (size_t a = 0; a < involved.size(); ++a)
+        for (int k = 0; k < 6; ++k) {
+          const double h = 1e-6;
+          Vector6d d = Vector6d::Zero();
+          d[k] = h;
+          std::vector<Pose> plus = poses, minus = poses;
+          plus[involved[a].frame.index()] = Perturbed(poses[involved[a].frame.index()], d);
+          minus[involved[a].frame.index()] = Perturbed(poses[involved[a].frame.index()], -d);
+          Eigen::Vector2d up, um;
+          if (!Predict(cp, v, i, plus, intrinsics, &up) || !Predict(cp, v, i, minus, intrinsics, &um))
+            up = um = uv;
+          J.col(6 * a + k) = (up - um) / (2 * h);
+        }
+      if (intrinsics_offset >= 0)
+        for (int k = 0; k < 18; ++k) {
+          const double x = IntrinsicsEntry(intrinsics, k);
+          const double h = std::max(1e-6, 1e-6 * std::abs(x));
+          CameraIntrinsics plus = intrinsics, minus = intrinsics;
+          SetIntrinsicsEntry(&plus, k, x + h), SetIntrinsicsEntry(&minus, k, x - h);
+          Eigen::Vector2d up, um;
+          if (!Predict(cp, v, i, poses, plus, &up) || !Predict(cp, v, i, poses, minus, &um)) up = um = uv;
+          J.col(n_pose + k) = (up - um) / (2 * h);
+        }
+      const Eigen::Matrix2d S = J * sigma * J.transpose() + pixel_variance * Eigen::Matrix2d::Identity();
+      const Observation& o = cp.observations()[i];
+      const Eigen::Vector2d e = Eigen::Vector2d(o.u_px, o.v_px) - uv;
+      const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
+      if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+        s.unpredictable += 1;
+        continue;
+      }
+      s.points += 1;
+      s.z2 += e.dot(ldlt.solve(e));
+      s.e2_px += e.squaredNorm();
+      const Eigen::Vector2d mm(e.x() * depth / intrinsics.fx_px, e.y() * depth / intrinsics.fy_px);
+      s.e2_mm += mm.squaredNorm() * 1e6;
+    }
+  }
+  std::lock_guard<std::mutex> guard(*lock);
+  for (const auto& [k, s] : by_snapshot) {
+    HeldOutSnapshot& h = (*per_snapshot)[k];
+    h.points = s.points;
+    if (s.points > 0) {
+      h.rms_px = std::sqrt(s.e2_px / (2.0 * s.points));
+      h.rms_mm = std::sqrt(s.e2_mm / (2.0 * s.points));
+      h.calibration_factor = std::sqrt(s.z2 / (2.0 * s.points));
+    }
+    sums.points += s.points, sums.unpredictable += s.unpredictable;
+    sums.z2 += s.z2, sums.e2_px += s.e2_px, sums.e2_mm += s.e2_mm;
+  }
+  return sums;
+}
+
+}  // namespace
+
+CrossValidationResult CrossValidate(const SolveResult& solution, const CrossValidationOptions& opt) {
+  if (opt.folds < 0 || opt.folds == 1)
+    throw InputError("--cross_validate=" + std::to_string(opt.folds) +
+                     ": expected a number of folds >= 2 (or no value: one per snapshot up to " +
+                     std::to_string(kMaxDefaultFolds) + ")");
+  const CellProblem& cp = *solution.problem;
+  const int n = cp.num_snapshots();
+  CrossValidationResult out;
+  out.folds = std::min(n, opt.folds > 0 ? opt.folds : kMaxDefaultFolds);
+  if (out.folds < 2) return out;
+  // Folds round-robin over the snapshots in their order; in each, its snapshots' views except static scenes.
+  std::vector<std::vector<int>> held(out.folds);
+  for (int v = 0; v < static_cast<int>(cp.views().size()); ++v) {
+    const TargetView& view = cp.views()[v];
+    if (view.scene >= 0) {
+      out.static_scene_points += view.size();
+      continue;
+    }
+    held[cp.images()[view.image].snapshot % out.folds].push_back(v);
+  }
+  out.snapshots.resize(n);
+  for (int k = 0; k < n; ++k)
+    out.snapshots[k].snapshot_id = cp.dataset().snapshots[k].id, out.snapshots[k].fold = k % out.folds;
+  std::vector<FoldSums> sums(out.folds);
+  std::vector<char> failed(out.folds, 0);
+  std::mutex lock;
+  std::atomic<int> next{0};
+  const int workers = std::max(
+      1, std::min(out.folds,
+                  opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
+  SolveResult base = solution;
+  base.options.threads = 1;
+  base.options.progress = false;
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (int f = next++; f < out.folds; f = next++) {
+        if (held[f].empty()) continue;
+        std::vector<char> dropped = solution.dropped;
+        bool any = false;
+        for (int v : held[f])
+          for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i) any |= !dropped[i], dropped[i] = 1;
+        if (!any) continue;
+        try {
+          const SolveResult fold = RefitWithout(base, dropped);
+          if (!fold.usable) {
+            failed[f] = 1;
+            continue;
+          }
+          sums[f] = PredictFold(fold, held[f], solution.dropped, &out.snapshots, &lock);
+          if (sums[f].points == 0 && sums[f].unpredictable == 0) failed[f] = 1;
+        } catch (const std::exception&) {
+          failed[f] = 1;
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  double z2 = 0, e2_px = 0, e2_mm = 0;
+  for (int f = 0; f < out.folds; ++f) {
+    out.failed_folds += failed[f];
+    out.points += sums[f].points, out.unpredictable += sums[f].unpredictable;
+    z2 += sums[f].z2, e2_px += sums[f].e2_px, e2_mm += sums[f].e2_mm;
+  }
+  if (out.points > 0) {
+    out.calibration_factor = std::sqrt(z2 / (2.0 * out.points));
+    out.rms_px = std::sqrt(e2_px / (2.0 * out.points));
+    out.rms_mm = std::sqrt(e2_mm / (2.0 * out.points));
+  }
+  return out;
+}
+
+}  // namespace cellcal

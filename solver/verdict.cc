@@ -1,0 +1,219 @@
+// Implementation of the verdict (see verdict.h).
+#include "solver/verdict.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace cellcal {
+namespace {
+
+std::string Format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d);
+  return buf;
+}
+
+std::string Join(const std::vector<std::string>& v, size_t max = 8) {
+  std::string s;
+  for (size_t i = 0; i < v.size() && i < max; ++i) s += (i ? ", " : "") + v[i];
+  if (v.size() > max) s += " and " + std::to_string(v.size() - max) + " more";
+  return s;
+}
+
+void NoiseReasons(const SolveResult& r, Verdict* v) {
+  if (r.options.noise == SolveOptions::Noise::kDeclared) {
+    if (r.sigma0 > 1.5 || (r.sigma0 > 0 && r.sigma0 < 0.67))
+      v->reasons.push_back({Rating::kUseWithCaution,
+                            Format("the residuals are %.2f times the declared noise (sigma0) and the noise "
+                                   "was taken as declared",
+                                   r.sigma0),
+                            "solve with --noise=estimate (the default), or correct the declared noise"});
+    return;
+  }
+  for (const NoiseGroupEstimate& g : r.noise_estimates) {
+    if (!g.estimable || g.agrees_with_declared || !(g.declared > 0)) continue;
+    const double ratio = g.estimated / g.declared;
+    if (ratio <= kNoiseRatioNoted && ratio >= 1.0 / kNoiseRatioNoted) continue;
+    const bool larger = ratio > 1;
+    std::string advice;
+    switch (g.kind) {
+      case NoiseGroupKind::kCameraPixels:
+      case NoiseGroupKind::kCameraStaticScenes:
+        advice = larger ? "check this camera's intrinsics (--refine_intrinsics, or calibrate it again), its "
+                          "focus and its detections (detect --annotate); or declare its pixel_noise_px"
+                        : "declare the smaller pixel_noise_px";
+        break;
+      case NoiseGroupKind::kRobotRotation:
+      case NoiseGroupKind::kRobotTranslation:
+      case NoiseGroupKind::kRobot:
+        advice = larger ? "the robot errs more than declared: what counts here is its accuracy over the "
+                          "workspace, not its repeatability; declare robot.noise from these estimates, or "
+                          "calibrate the robot's kinematics"
+                        : "declare the smaller robot.noise";
+        break;
+      default:
+        advice = larger ? "the markers sit further from their CAD poses than their tolerance says: widen the "
+                          "offset prior or leave them free"
+                        : "the markers sit closer to CAD than their tolerance says";
+    }
+    v->reasons.push_back({Rating::kUseWithCaution,
+                          g.name + ": estimated " + Format("%.3g", g.estimated) + " " + g.unit + ", " +
+                              Format("%.1fx", ratio) + " the declared " + Format("%.3g", g.declared) + " " +
+                              g.unit + " (the estimate was used)",
+                          advice});
+  }
+}
+
+void DropReasons(const SolveResult& r, Verdict* v) {
+  if (r.dropped_fraction > kDroppedFractionSuspect) {
+    v->suspect = true;
+    v->reasons.push_back(
+        {Rating::kUseWithCaution,
+         Format("%.0f %% of the points were dropped as outliers (more than 10 %%)", 100 * r.dropped_fraction),
+         "look at the images with the most dropped points (detect --annotate) and check the targets' layouts "
+         "and "
+         "ids, the intrinsics and the robot's pose conventions"});
+  }
+  if (!r.dropped_snapshots.empty()) {
+    v->suspect = true;
+    std::vector<std::string> ids;
+    for (int id : r.dropped_snapshots) ids.push_back(std::to_string(id));
+    v->reasons.push_back(
+        {Rating::kUseWithCaution, "every point of snapshot(s) " + Join(ids) + " was dropped",
+         "check the robot pose recorded for them (a pose of another moment, a typo) and their "
+         "images"});
+  }
+  std::vector<std::string> images;
+  std::set<int> whole(r.dropped_snapshots.begin(), r.dropped_snapshots.end());
+  for (const auto& [id, camera] : r.dropped_images)
+    if (!whole.count(id)) images.push_back(camera + "@" + std::to_string(id));
+  if (!images.empty())
+    v->reasons.push_back({Rating::kGood, "whole images dropped: " + Join(images),
+                          "look at them (detect --annotate): a wrong id, a reflection, motion blur"});
+}
+
+void CrossValidationReasons(const CrossValidationResult* cv, Verdict* v) {
+  if (!cv) {
+    v->reasons.push_back({Rating::kGood, "the sigmas were not tested on held-out snapshots",
+                          "run solve with --cross_validate to test them"});
+    return;
+  }
+  if (!cv->applicable()) {
+    v->reasons.push_back(
+        {Rating::kGood,
+         "cross-validation could not predict any held-out point (every view is a static "
+         "scene or needs its own snapshot's board or object pose)",
+         "held-out validation needs views through the robot: arm-camera images or targets on "
+         "the flange"});
+    return;
+  }
+  const double f = cv->calibration_factor;
+  const std::string numbers =
+      Format("calibration factor %.2f over %.0f held-out points in %.0f folds", f,
+             static_cast<double>(cv->points), cv->folds) +
+      Format(" (prediction error %.3g px, %.3g mm at the target, RMS per axis)", cv->rms_px, cv->rms_mm);
+  if (f > kCalibrationFactorCaution)
+    v->reasons.push_back(
+        {f > kCalibrationFactorUntrustworthy ? Rating::kNotTrustworthy : Rating::kUseWithCaution,
+         numbers + ": the reported sigmas are " + Format("%.1f", f) +
+             " times too small for snapshots the solve did not see",
+         "pass --inflate_covariance to scale the reported covariance by it, and look for what "
+         "the model lacks (intrinsics to refine, the robot's kinematics, moving targets)"});
+  else if (f < 1.0 / kCalibrationFactorCaution)
+    v->reasons.push_back({Rating::kGood, numbers + ": the reported sigmas are conservative", ""});
+  else
+    v->reasons.push_back({Rating::kGood, numbers + ": the reported sigmas predict held-out snapshots", ""});
+}
+
+// Rotations of the flange between the snapshots a camera saw: the singular values (RMS, degrees) and axes
+// (in the flange frame of the first) of their rotation vectors.
+bool RotationSpread(const CellProblem& cp, int camera, Eigen::Vector3d* spread_deg, Eigen::Matrix3d* axes) {
+  std::set<int> snapshots;
+  for (const Image& image : cp.images())
+    if (image.camera == camera) snapshots.insert(image.snapshot);
+  std::vector<Pose> poses;
+  for (int k : snapshots)
+    if (cp.dataset().snapshots[k].measured_world_from_flange)
+      poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
+  if (poses.size() < 3) return false;
+  Eigen::MatrixXd w(poses.size() - 1, 3);
+  for (size_t k = 1; k < poses.size(); ++k)
+    w.row(k - 1) =
+        RotationVectorFromQuaternion(poses[0].rotation.conjugate() * poses[k].rotation).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(w, Eigen::ComputeFullV);
+  *spread_deg = svd.singularValues() / std::sqrt(static_cast<double>(w.rows())) * RadToDeg(1.0);
+  *axes = svd.matrixV();
+  return true;
+}
+
+void GeometryReasons(const SolveResult& r, const CovarianceReport& cov, Verdict* v) {
+  const CellProblem& cp = *r.problem;
+  for (const BlockCovariance& b : cov.blocks) {
+    if (b.per_snapshot || (b.kind != FrameKind::kHandEye && b.kind != FrameKind::kCamera)) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(b.covariance.bottomRightCorner<3, 3>());
+    const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0);
+    if (!(l[2] > 0) || !(l[0] > 0) || std::sqrt(l[2] / l[0]) < kWeakDirectionRatio) continue;
+    const Eigen::Vector3d dir = es.eigenvectors().col(2);
+    std::string finding = b.name +
+                          Format(": its translation along (%.2f, %.2f, %.2f)", dir.x(), dir.y(), dir.z()) +
+                          " in " + cp.frame(b.frame).parent.ToString() +
+                          Format(" is %.0f times less certain than across it (sigma %.3g mm)",
+                                 std::sqrt(l[2] / l[0]), std::sqrt(l[2]) * 1e3);
+    std::string advice = "add views that constrain it";
+    Eigen::Vector3d spread;
+    Eigen::Matrix3d axes;
+    const FrameInfo& f = cp.frame(b.frame);
+    if (f.camera >= 0 && b.kind == FrameKind::kHandEye && RotationSpread(cp, f.camera, &spread, &axes)) {
+      const Eigen::Vector3d a = axes.col(0);
+      finding +=
+          Format(
+              "; the robot's rotations between its snapshots are mostly about (%.2f, %.2f, %.2f) in the "
+              "flange",
+              a.x(), a.y(), a.z()) +
+          Format(" (%.1f deg RMS, against %.1f and %.1f about the others)", spread[0], spread[1], spread[2]);
+      advice = "add snapshots with the flange rotated about axes across that one";
+    }
+    v->reasons.push_back({Rating::kGood, finding, advice});
+  }
+  std::vector<std::string> pairs;
+  for (const StrongCorrelation& s : cov.strong)
+    if (std::abs(s.rho) > kCorrelationNoted) pairs.push_back(s.a + " ~ " + s.b + Format(" (%.3f)", s.rho));
+  if (!pairs.empty())
+    v->reasons.push_back({Rating::kGood,
+                          "strongly correlated parameters of different frames: " + Join(pairs, 4),
+                          "the data tell them apart poorly: views from more directions, or a prior on one of "
+                          "them, separate them"});
+}
+
+}  // namespace
+
+const char* RatingName(Rating rating) {
+  switch (rating) {
+    case Rating::kGood:
+      return "good";
+    case Rating::kUseWithCaution:
+      return "use with caution";
+    case Rating::kNotTrustworthy:
+      return "not trustworthy";
+  }
+  return "?";
+}
+
+Verdict AssessSolution(const SolveResult& r, const CovarianceReport* cov, const CrossValidationResult* cv) {
+  Verdict v;
+  NoiseReasons(r, &v);
+  DropReasons(r, &v);
+  CrossValidationReasons(cv, &v);
+  if (cov && cov->observable) GeometryReasons(r, *cov, &v);
+  for (const VerdictReason& reason : v.reasons) v.rating = std::max(v.rating, reason.severity);
+  // Most severe first, in the order found.
+  std::stable_sort(v.reasons.begin(), v.reasons.end(),
+                   [](const VerdictReason& a, const VerdictReason& b) { return a.severity > b.severity; });
+  return v;
+}
+
+}  // namespace cellcal
