@@ -129,9 +129,9 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << "\n  suspect: " << (v->suspect ? "true" : "false")
       << "\n  reasons:" << (v->reasons.empty() ? " []" : "") << "\n";
     for (const VerdictReason& reason : v->reasons)
-      o << "    - {severity: " << Quote(reason.severity == Rating::kGood ? "note" : RatingName(reason.severity))
-        << ", finding: " << Quote(reason.finding)
-        << ", advice: " << Quote(reason.advice) << "}\n";
+      o << "    - {severity: "
+        << Quote(reason.severity == Rating::kGood ? "note" : RatingName(reason.severity))
+        << ", finding: " << Quote(reason.finding) << ", advice: " << Quote(reason.advice) << "}\n";
   }
   return text + o.str();
 }
