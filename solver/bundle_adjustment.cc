@@ -162,8 +162,11 @@ std::vector<char> Outliers(const CellProblem& cp,
   const auto errors = ReprojectionErrors(cp, poses, values.Intrinsics(cp.cell()));
   std::vector<char> out(cp.num_observations(), 0);
   for (const TargetView& v : cp.views()) {
-    const double sigma = std::sqrt(
-        noise.cameras[cp.images()[v.image].camera].ViewVariance(ViewForeshortening(cp, v, poses, noise)));
+    // One detection of a static scene errs by its persistent and its per-frame part; a view of its own by
+    // the camera's own-view noise, which can be far smaller (e.g. a moving target seen sharper).
+    const CameraNoise& camera = noise.cameras[cp.images()[v.image].camera];
+    const double w = ViewForeshortening(cp, v, poses, noise);
+    const double sigma = std::sqrt(v.scene >= 0 ? camera.MeanVariance(1, w) : camera.ViewVariance(w));
     for (int i = v.first; i < v.end; ++i) {
       const double e = errors[i].norm();
       out[i] = !std::isfinite(e) || e / sigma > k;

@@ -93,6 +93,9 @@ double ChiSquareQuantile(double p, double k);
 
 // A group with less redundancy keeps its declared value.
 constexpr double kMinRedundancy = 3.0;
+// ... except that a robot or CAD group with at least this much whose residuals are still significantly too
+// large is loosened (variance_components.cc): a group declared far too precise has almost no redundancy.
+constexpr double kMinRedundancyToLoosen = 0.05;
 
 // The per-frame part of every camera's noise from the scatter of its repeated detections of static corners
 // (pooled sample variance, observations marked in `dropped` left out). Returns the degrees of freedom per

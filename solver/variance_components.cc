@@ -187,10 +187,17 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
       default:
         LOG(FATAL) << "not a scaled group";
     }
-    const double proposed = current * f2;
+    double proposed = current * f2;
     e.agrees_with_declared = is_held(index);
-    const double next = e.agrees_with_declared ? 1.0 : g.r < kMinRedundancy ? current : proposed;
-    if (g.r >= kMinRedundancy) *max_change = std::max(*max_change, std::abs(next / current - 1.0));
+    // A group declared far too precise has almost no redundancy (the fit obeys it), so it could never be
+    // estimated and would stay overconfident. Where its few residuals are still significantly too large
+    // (beyond the 97.5 % point of one degree of freedom), it is loosened, at most 100x in variance per step,
+    // until it has the redundancy to be estimated. Never tightened on so little.
+    const bool loosen = g.r < kMinRedundancy && g.r >= kMinRedundancyToLoosen &&
+                        g.e2_white / g.r > ChiSquareQuantile(0.975, 1.0) && !e.agrees_with_declared;
+    if (loosen) proposed = current * std::min(g.e2_white / g.r, 100.0);
+    const double next = e.agrees_with_declared ? 1.0 : g.r >= kMinRedundancy || loosen ? proposed : current;
+    if (g.r >= kMinRedundancy || loosen) *max_change = std::max(*max_change, std::abs(next / current - 1.0));
     const double root = std::sqrt(next);
     switch (s.kind) {
       case NoiseGroupKind::kRobotRotation:

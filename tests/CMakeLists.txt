@@ -30,7 +30,7 @@ cellcal_test(covariance_test Ceres::ceres)
 # The Monte Carlo acceptance study takes minutes: label it "slow" (ctest -L slow), out of the default run.
 add_executable(montecarlo_test montecarlo_test.cc)
 target_include_directories(montecarlo_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(montecarlo_test PRIVATE cellcal_solver GTest::gtest GTest::gtest_main)
+target_link_libraries(montecarlo_test PRIVATE cellcal_solver cellcal_detect GTest::gtest GTest::gtest_main)
 gtest_discover_tests(montecarlo_test TEST_FILTER "-Slow/*" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(montecarlo_test TEST_FILTER "Slow/*" TEST_PREFIX "slow." PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 cellcal_test(baseline_test)

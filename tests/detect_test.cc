@@ -2,6 +2,7 @@
 // board is found in every image, the observations validate and solve to sub-pixel residuals; a manifest
 // naming a missing file or an image of the wrong size is refused and nothing is written.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 
@@ -100,15 +101,18 @@ namespace {
 // A real robot (Franka Panda, ViSP's eye-in-hand data): images and robot poses go in, detect and solve run
 // with no initial guess, and the hand-eye comes out close to ViSP's published eMc, within 3 of its own
 // sigmas.
-TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
+void ExpectVispHandEye(const std::string& robot_noise) {
   test::TempDir tmp;
-  // The robot's noise is our assumption for a Panda (0.5 mm, 0.05 deg); it is estimated from the data anyway.
-  const std::string why = test::MakeVispDataset(tmp.path(), "{translation_mm: 0.5, rotation_deg: 0.05}");
+  const std::string why = test::MakeVispDataset(tmp.path(), robot_noise);
   if (why.find("not found") != std::string::npos) GTEST_SKIP() << why;
   ASSERT_EQ(why, "");
   const auto solve =
       test::RunCellcal("solve --quiet --dataset=" + tmp.path() + " --out=" + (tmp / "result.yaml"));
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  // No snapshot is thrown away for the robot's noise being other than declared: it is learned instead.
+  const YAML::Node yaml = YAML::LoadFile(tmp / "result.yaml");
+  ASSERT_TRUE(yaml["dropped_snapshots"].IsSequence());
+  EXPECT_EQ(yaml["dropped_snapshots"].size(), 0u);
   const Truth result = ReadTruth(tmp / "result.yaml");
   const Frame* he = result.frames.Find("camera/arm");
   ASSERT_NE(he, nullptr);
@@ -121,8 +125,19 @@ TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
   EXPECT_LT(RadToDeg(e.head<3>().norm()), 0.2);
   for (int i = 0; i < 6; ++i)
     EXPECT_LT(std::abs(e[i]), 3 * std::sqrt((*he->covariance)(i, i))) << "axis " << i;
-  std::printf("hand-eye vs ViSP: %.3f mm, %.3f deg\n", e.tail<3>().norm() * 1e3,
-              RadToDeg(e.head<3>().norm()));
+  std::printf("hand-eye vs ViSP (robot declared %s): %.3f mm, %.3f deg\n", robot_noise.c_str(),
+              e.tail<3>().norm() * 1e3, RadToDeg(e.head<3>().norm()));
+}
+
+TEST(Visp, EyeInHandFromImagesAndRobotPoses) {
+  // The robot's noise is our assumption for a Panda (0.5 mm, 0.05 deg); it is estimated from the data anyway.
+  ExpectVispHandEye("{translation_mm: 0.5, rotation_deg: 0.05}");
+}
+
+TEST(Visp, DatasheetRobotNoiseIsCorrectedNotObeyed) {
+  // A Panda's datasheet repeatability (0.1 mm, 0.01 deg) is far tighter than the poses this dataset reports:
+  // the robot's noise must be learned from the pixels, with no snapshot dropped and the hand-eye as good.
+  ExpectVispHandEye("{translation_mm: 0.1, rotation_deg: 0.01}");
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
-// The Monte Carlo study: a short run in the default test set (the statistics are sane and the chi-square
-// interval is right), and the 200-trial acceptance study on four scenarios, labelled "slow" (run with
-// `ctest -L slow`; its numbers are in docs/uncertainty.md).
+// The Monte Carlo study: short runs in the default test set (the statistics are sane, the chi-square interval
+// is right, a noise declared ten times wrong is learned back), and the long studies labelled "slow" (run with
+// `ctest -L slow`; their numbers are in docs/uncertainty.md): the 200-trial acceptance study on four
+// scenarios, the image path (rendered images, detected), and the wrongly declared noise on the paper's cell.
 #include "solver/montecarlo.h"
 
 #include <gtest/gtest.h>
+
+#include "detect/rendered.h"
 
 namespace cellcal {
 namespace {
@@ -54,6 +57,116 @@ TEST_P(Acceptance, TwoHundredTrialsMatchTheCovarianceAndTheBound) {
 INSTANTIATE_TEST_SUITE_P(Slow,
                          Acceptance,
                          ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera"));
+
+// A cell that declares a noise ten times too small or too large: the estimated noise must come back to the
+// simulated one, nothing may be dropped for it, and the covariance must stay consistent.
+struct WrongNoise {
+  std::string name;
+  std::string group_suffix;  // the noise groups that were declared wrong ("pixels", "robot translation", ...)
+  double truth;              // the simulated value, in the group's unit
+  double declared_factor;    // declared = truth x this
+};
+
+void ExpectNoiseLearned(const std::string& scenario, int trials, const WrongNoise& w) {
+  MonteCarloOptions opt;
+  opt.scenario = scenario;
+  opt.trials = trials;
+  opt.noise = SolveOptions::Noise::kEstimate;
+  opt.overrides.pixel_noise_px = 0.5;
+  // A robot noise the pixels can see (1 mm, 0.1 deg): at 0.1 mm the eye-in-hand cell's robot translation
+  // has too little redundancy to be estimated at all, and is kept as declared.
+  opt.overrides.robot_noise_mm = 1.0;
+  opt.overrides.robot_noise_deg = 0.1;
+  const double declared = w.truth * w.declared_factor;
+  if (w.group_suffix == "pixels") opt.declared_pixel_noise_px = declared;
+  if (w.group_suffix == "robot translation") opt.declared_robot_noise_mm = declared;
+  if (w.group_suffix == "robot rotation") opt.declared_robot_noise_deg = declared;
+  const MonteCarloResult r = RunMonteCarlo(opt);
+  EXPECT_EQ(r.failed, 0) << w.name;
+  EXPECT_EQ(r.dropped, 0) << w.name << ": observations dropped because the declared noise was wrong";
+  int groups = 0;
+  for (const auto& [group, n] : r.noise) {
+    if (group.size() < w.group_suffix.size() ||
+        group.compare(group.size() - w.group_suffix.size(), w.group_suffix.size(), w.group_suffix) != 0)
+      continue;
+    ++groups;
+    EXPECT_NEAR(n.declared, declared, 1e-9 * declared) << w.name << " " << group;
+    // A trial or two may lack the redundancy (then the group keeps its declared value there).
+    EXPECT_GE(n.estimable, 0.9 * n.trials) << w.name << " " << group;
+    EXPECT_NEAR(n.mean_estimated / w.truth, 1.0, 0.15) << w.name << " " << group;
+  }
+  EXPECT_GT(groups, 0) << w.name << ": no noise group ends in \"" << w.group_suffix << "\"";
+  for (const auto& [kind, s] : r.kinds) {
+    EXPECT_GT(s.anees_per_dof, 0.67) << w.name << " " << kind;
+    EXPECT_LT(s.anees_per_dof, 1.5) << w.name << " " << kind;
+  }
+}
+
+const std::vector<WrongNoise>& WrongNoises() {
+  static const std::vector<WrongNoise> cases = {
+      {"pixels_declared_10x_too_small", "pixels", 0.5, 0.1},
+      {"pixels_declared_10x_too_large", "pixels", 0.5, 10},
+      {"robot_translation_declared_10x_too_small", "robot translation", 1.0, 0.1},
+      {"robot_rotation_declared_10x_too_large", "robot rotation", 0.1, 10},
+  };
+  return cases;
+}
+
+class WrongDeclaredNoise : public ::testing::TestWithParam<WrongNoise> {};
+
+TEST_P(WrongDeclaredNoise, IsLearnedBackOnTheEyeInHandCell) {
+  ExpectNoiseLearned("eye_in_hand", 30, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Short, WrongDeclaredNoise, ::testing::ValuesIn(WrongNoises()), [](const auto& info) {
+  return info.param.name;
+});
+
+class WrongDeclaredNoiseStudy : public ::testing::TestWithParam<WrongNoise> {};
+
+TEST_P(WrongDeclaredNoiseStudy, IsLearnedBackOnThePapersCell) {
+  ExpectNoiseLearned("paper_cell", 50, GetParam());
+}
+
+const std::vector<WrongNoise>& AllWrongNoises() {
+  static const std::vector<WrongNoise> cases = [] {
+    std::vector<WrongNoise> c = WrongNoises();
+    c.push_back({"robot_translation_declared_10x_too_large", "robot translation", 1.0, 10});
+    c.push_back({"robot_rotation_declared_10x_too_small", "robot rotation", 0.1, 0.1});
+    return c;
+  }();
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Slow,
+                         WrongDeclaredNoiseStudy,
+                         ::testing::ValuesIn(AllWrongNoises()),
+                         [](const auto& info) { return info.param.name; });
+
+// The image path: every replica's images rendered (lens distortion, blur, sensor noise) and detected, the
+// noise estimated. The covariance must be as consistent as on simulated observations.
+class FromImages : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FromImages, FiftyRenderedReplicasMatchTheCovariance) {
+  MonteCarloOptions opt;
+  opt.scenario = GetParam();
+  opt.trials = 50;
+  opt.noise = SolveOptions::Noise::kEstimate;
+  opt.observe = [](const Simulation& sim, uint64_t seed) {
+    RenderOptions ro;
+    ro.seed = seed;
+    return DetectRendered(sim, ro);
+  };
+  const MonteCarloResult r = RunMonteCarlo(opt);
+  EXPECT_EQ(r.failed, 0);
+  ASSERT_FALSE(r.kinds.empty());
+  for (const auto& [kind, s] : r.kinds) {
+    EXPECT_GT(s.anees_per_dof, 0.67) << kind;
+    EXPECT_LT(s.anees_per_dof, 1.5) << kind;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Slow, FromImages, ::testing::Values("eye_in_hand", "paper_cell"));
 
 }  // namespace
 }  // namespace cellcal

@@ -16,7 +16,9 @@ DEFINE_string(scenario,
               "paper_cell",
               "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_object, large_cell");
 DEFINE_uint64(seed, 1, "random seed; the same seed gives the same bytes");
-DEFINE_string(out, "", "output directory");
+DEFINE_string(out,
+              "",
+              "output: the directory (simulate, render) or the result file (solve, baseline, intrinsics)");
 // The overrides' defaults are placeholders: a scenario's own values apply unless a flag is given.
 DEFINE_double(pixel_noise,
               0,
