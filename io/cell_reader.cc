@@ -42,8 +42,8 @@ CameraIntrinsics ReadInlineIntrinsics(const YamlField& f) {
 }
 
 Camera ReadCamera(const YamlField& f, const std::string& dir) {
-  f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "intrinsics_sigma", "pixel_noise_px",
-               "extrinsics", "fixed"});
+  f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "intrinsics_sigma", "intrinsics_covariance",
+               "pixel_noise_px", "extrinsics", "fixed"});
   Camera c;
   c.name = f.Get("name").AsName();
   const YamlField mount = f.Get("mount");
@@ -76,7 +76,7 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     }
     const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(dir) / rel;
     if (!fs::exists(p)) fi.Get("path").Fail("file '" + p.string() + "' does not exist");
-    c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string());
+    c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string(), &c.intrinsics_covariance);
   }
   c.pixel_noise_px = f.Get("pixel_noise_px").AsPositive();
   if (auto s = f.Find("intrinsics_sigma")) {
@@ -93,6 +93,20 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
               std::to_string(c.intrinsics.distortion.size()) + " here)");
     }
     c.intrinsics_sigma = sig;
+  }
+  if (auto cov = f.Find("intrinsics_covariance")) {
+    if (c.intrinsics_sigma) cov->Fail("give intrinsics_sigma or intrinsics_covariance, not both");
+    const int n = 4 + static_cast<int>(c.intrinsics.distortion.size());
+    const std::vector<double> v = cov->AsDoubles(n * n);
+    Eigen::MatrixXd m =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), n,
+                                                                                                 n);
+    const double scale = std::max(m.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale ||
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff() < -1e-9 * scale)
+      cov->Fail("expected a symmetric positive semi-definite " + std::to_string(n) + "x" + std::to_string(n) +
+                " matrix, row-major over fx, fy, cx, cy (px) and the distortion coefficients");
+    c.intrinsics_covariance = m;
   }
   if (auto e = f.Find("extrinsics")) c.mount_from_camera = e->AsPose();
   if (auto fx = f.Find("fixed")) c.fixed = fx->AsBool();

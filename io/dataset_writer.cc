@@ -54,6 +54,11 @@ std::string CellYamlText(const Dataset& d) {
         << Vec(cam.intrinsics_sigma->distortion.data(),
                static_cast<int>(cam.intrinsics_sigma->distortion.size()))
         << "}\n";
+    if (cam.intrinsics_covariance && !cam.intrinsics_sigma) {
+      const Eigen::MatrixXd& m = *cam.intrinsics_covariance;
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+      o << "    intrinsics_covariance: " << Vec(row_major.data(), static_cast<int>(m.size())) << "\n";
+    }
     if (cam.mount_from_camera) o << "    extrinsics: " << PoseYaml(*cam.mount_from_camera) << "\n";
     if (cam.fixed) o << "    fixed: true\n";
   }

@@ -48,7 +48,8 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "points",
                                                 "baseline",
                                                 "verdict",
-                                                "cross_validation"};
+                                                "cross_validation",
+                                                "coverage"};
   return keys;
 }
 const std::vector<std::string>& FrameFileSchema::FrameKeys() {

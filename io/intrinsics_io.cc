@@ -1,6 +1,7 @@
 // Readers for OpenCV FileStorage and ROS camera_info intrinsics files.
 #include "io/intrinsics_io.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -24,7 +25,9 @@ void CheckIntrinsics(const CameraIntrinsics& in, const std::string& file) {
     if (!std::isfinite(d)) throw InputError(file, 0, "distortion_coefficients", "expected finite numbers");
 }
 
-CameraIntrinsics ReadOpenCv(const std::string& path, const std::string& name) {
+CameraIntrinsics ReadOpenCv(const std::string& path,
+                            const std::string& name,
+                            std::optional<Eigen::MatrixXd>* covariance) {
   CameraIntrinsics in;
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
@@ -49,6 +52,28 @@ CameraIntrinsics ReadOpenCv(const std::string& path, const std::string& name) {
       throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
     in.width_px = static_cast<int>(w.real());
     in.height_px = static_cast<int>(h.real());
+    // The covariance cellcal intrinsics writes, over [fx, fy, cx, cy, distortion coefficients].
+    const cv::FileNode cn = fs["intrinsics_covariance"];
+    if (covariance && !cn.empty()) {
+      cv::Mat c;
+      cn >> c;
+      const int n = 4 + static_cast<int>(in.distortion.size());
+      if (c.rows != n || c.cols != n)
+        throw InputError(name, 0, "intrinsics_covariance",
+                         "expected a " + std::to_string(n) + "x" + std::to_string(n) +
+                             " matrix over fx, fy, cx, cy and the distortion coefficients, got " +
+                             std::to_string(c.rows) + "x" + std::to_string(c.cols));
+      c.convertTo(c, CV_64F);
+      Eigen::MatrixXd m(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) m(i, j) = c.at<double>(i, j);
+      const double scale = std::max(m.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+      if (!m.allFinite() || (m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale ||
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff() < -1e-9 * scale)
+        throw InputError(name, 0, "intrinsics_covariance",
+                         "expected a symmetric positive semi-definite matrix");
+      *covariance = m;
+    }
   } catch (const cv::Exception& e) {
     throw InputError(name, 0, "", std::string("not a readable OpenCV FileStorage file: ") + e.msg);
   }
@@ -86,7 +111,9 @@ CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
 
 CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,
-                                    const std::string& name) {
+                                    const std::string& name,
+                                    std::optional<Eigen::MatrixXd>* covariance) {
+  if (covariance) covariance->reset();
   if (format == IntrinsicsFormat::kAuto) {
     std::ifstream f(path);
     if (!f) throw InputError(name, 0, "", "cannot open the intrinsics file");
@@ -95,7 +122,7 @@ CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
     format = (first.rfind("%YAML", 0) == 0 || first.rfind("<?xml", 0) == 0) ? IntrinsicsFormat::kOpenCv
                                                                             : IntrinsicsFormat::kRos;
   }
-  return format == IntrinsicsFormat::kOpenCv ? ReadOpenCv(path, name) : ReadRos(path, name);
+  return format == IntrinsicsFormat::kOpenCv ? ReadOpenCv(path, name, covariance) : ReadRos(path, name);
 }
 
 }  // namespace cellcal

@@ -3,6 +3,8 @@
 // field.
 #pragma once
 
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "problems/camera_model.h"
@@ -12,9 +14,11 @@ namespace cellcal {
 enum class IntrinsicsFormat { kAuto, kOpenCv, kRos };
 
 // `display_name` is how the file is named in error messages. kAuto: a file starting with "%YAML:1.0" or
-// "<?xml" is OpenCV FileStorage, anything else ROS camera_info.
+// "<?xml" is OpenCV FileStorage, anything else ROS camera_info. `covariance`, when given, receives the
+// file's `intrinsics_covariance` (OpenCV files written by cellcal intrinsics) or nothing.
 CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,
-                                    const std::string& display_name);
+                                    const std::string& display_name,
+                                    std::optional<Eigen::MatrixXd>* covariance = nullptr);
 
 }  // namespace cellcal

@@ -10,6 +10,7 @@
 #include "io/frame_file.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
+#include "solver/coverage.h"
 
 namespace cellcal {
 namespace {
@@ -53,8 +54,34 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
       << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px) << ", distortion: [";
     for (size_t i = 0; i < in.distortion.size(); ++i) o << (i ? ", " : "") << FormatDouble(in.distortion[i]);
-    o << "]}\n";
+    o << "]";
+    // 1-sigma of every entry: estimated when refined, else the declared uncertainty (carried into the
+    // extrinsics, uncertainty.from_intrinsics).
+    const int n = 4 + static_cast<int>(in.distortion.size());
+    Eigen::VectorXd sigma;
+    const char* source = nullptr;
+    if (r.intrinsics_refined && cov && cov->intrinsics_offset.size() > c && cov->intrinsics_offset[c] >= 0) {
+      sigma = cov->Intrinsics(static_cast<int>(c)).diagonal().head(n).cwiseMax(0.0).cwiseSqrt();
+      source = "estimated";
+    } else if (const auto declared = IntrinsicsCovariance(r.problem->cell().cameras[c])) {
+      sigma = declared->diagonal().cwiseMax(0.0).cwiseSqrt();
+      source = "declared";
+    }
+    if (source) {
+      o << ", sigma: {source: " << source << ", fx_px: " << FormatDouble(sigma[0])
+        << ", fy_px: " << FormatDouble(sigma[1]) << ", cx_px: " << FormatDouble(sigma[2])
+        << ", cy_px: " << FormatDouble(sigma[3]) << ", distortion: [";
+      for (int i = 4; i < n; ++i) o << (i > 4 ? ", " : "") << FormatDouble(sigma[i]);
+      o << "]}";
+    }
+    o << "}\n";
   }
+  o << "coverage:\n";
+  const std::vector<ImageCoverage> coverage = MeasureCoverage(*r.problem, r.intrinsics, r.dropped);
+  for (size_t c = 0; c < coverage.size(); ++c)
+    o << "  " << r.problem->cell().cameras[c].name << ": {cells_seen: " << coverage[c].cells_seen
+      << ", cells: " << coverage[c].cells << ", min_radius: " << FormatDouble(coverage[c].min_radius)
+      << ", max_radius: " << FormatDouble(coverage[c].max_radius) << "}\n";
   o << "reprojection_rms_px:\n  overall: " << Stats(r.overall) << "\n  per_camera:\n";
   for (const auto& [k, s] : r.per_camera) o << "    " << k << ": " << Stats(s) << "\n";
   o << "  per_target:\n";
@@ -98,6 +125,15 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
     for (const auto& s : cov->strong)
       o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
+    o << "  intrinsics_considered: " << (cov->intrinsics_considered ? "true" : "false") << "\n";
+    if (cov->intrinsics_considered) {
+      o << "  from_intrinsics:\n";
+      for (const BlockCovariance& b : cov->blocks)
+        if (!b.per_snapshot)
+          o << "    - {frame: " << b.name
+            << ", translation_share: " << FormatDouble(b.intrinsics_share_translation())
+            << ", rotation_share: " << FormatDouble(b.intrinsics_share_rotation()) << "}\n";
+    }
   }
   if (points) {
     o << "points:" << (points->empty() ? " []" : "") << "\n";

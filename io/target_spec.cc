@@ -39,9 +39,11 @@ bool ParseSize(const std::string& s, int* a, int* b) {
 TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag) {
   const auto p = Split(spec, ':');
   auto fail = [&](const std::string& why) {
-    throw InputError(flag + "=" + spec + ": " + why +
-                     " (expected chessboard:COLSxROWS:SQUARE_M or "
-                     "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY)");
+    throw InputError(
+        flag + "=" + spec + ": " + why +
+        " (expected chessboard:COLSxROWS:SQUARE_M, "
+        "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY, circle_grid:COLSxROWS:SPACING_M "
+        "or asymmetric_circle_grid:COLSxROWS:SPACING_M)");
   };
   TargetGeometry g;
   if (p.empty()) fail("empty");
@@ -66,6 +68,12 @@ TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag)
     if (!DictionarySize(g.dictionary)) fail("unknown dictionary '" + g.dictionary + "'");
     if (static_cast<int>(g.MarkerIds().size()) > *DictionarySize(g.dictionary))
       fail("the board needs more markers than " + g.dictionary + " has");
+  } else if (p[0] == "circle_grid" || p[0] == "asymmetric_circle_grid") {
+    // As in cell.yaml: COLSxROWS centres and their spacing (the asymmetric grid's, OpenCV's convention).
+    if (p.size() != 3) fail("a circle grid has 3 fields");
+    g.kind = p[0] == "circle_grid" ? TargetKind::kCircleGrid : TargetKind::kAsymmetricCircleGrid;
+    if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not COLSxROWS circle centres");
+    g.square_m = length(p[2]);
   } else {
     fail("unknown target kind '" + p[0] + "'");
   }

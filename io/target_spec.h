@@ -10,7 +10,9 @@
 namespace cellcal {
 
 // "chessboard:COLSxROWS:SQUARE_M" (inner corners, square side in metres), e.g. chessboard:9x6:0.025;
-// "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY", e.g. charuco:5x7:0.04:0.02:DICT_6X6_250.
+// "charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY", e.g. charuco:5x7:0.04:0.02:DICT_6X6_250;
+// "circle_grid:COLSxROWS:SPACING_M" and "asymmetric_circle_grid:COLSxROWS:SPACING_M" (circle centres and
+// their spacing, as the circle grids of cell.yaml).
 // Throws InputError naming `flag` on a malformed spec.
 TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag);
 

@@ -17,6 +17,19 @@ std::string Mount::ToString() const {
   return "?";
 }
 
+std::optional<Eigen::MatrixXd> IntrinsicsCovariance(const Camera& camera) {
+  const int n = 4 + static_cast<int>(camera.intrinsics.distortion.size());
+  if (const auto& s = camera.intrinsics_sigma) {
+    Eigen::VectorXd sigma(n);
+    sigma << s->focal_px, s->focal_px, s->center_px, s->center_px,
+        Eigen::Map<const Eigen::VectorXd>(s->distortion.data(), static_cast<int>(s->distortion.size()));
+    return Eigen::MatrixXd(sigma.cwiseAbs2().asDiagonal());
+  }
+  if (camera.intrinsics_covariance && camera.intrinsics_covariance->rows() == n)
+    return camera.intrinsics_covariance;
+  return std::nullopt;
+}
+
 Matrix6d DiagonalPoseCovariance(double sigma_rotation_rad, double sigma_translation_m) {
   Eigen::Matrix<double, 6, 1> v;
   v << Eigen::Vector3d::Constant(sigma_rotation_rad * sigma_rotation_rad),

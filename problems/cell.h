@@ -42,9 +42,17 @@ struct Camera {
     std::vector<double> distortion;
   };
   std::optional<IntrinsicsSigma> intrinsics_sigma;
+  // The intrinsics' full covariance over [fx, fy, cx, cy (px), distortion coefficients], from the
+  // intrinsics file (cellcal intrinsics writes it); intrinsics_sigma, when given, takes its place.
+  std::optional<Eigen::MatrixXd> intrinsics_covariance;
   std::optional<Pose> mount_from_camera;  // an initial guess, or the value when `fixed`
   bool fixed = false;                     // e.g. camera 0 defining `world` in a rig without a robot
 };
+
+// The uncertainty of a camera's declared intrinsics, over [fx, fy, cx, cy (px), distortion coefficients]
+// (4 + distortion count square): intrinsics_sigma's variances, else the file's covariance; none when neither
+// is given. The prior of --refine_intrinsics, and without it the covariance carried into the extrinsics.
+std::optional<Eigen::MatrixXd> IntrinsicsCovariance(const Camera& camera);
 
 // How a target's offset on its mount is known.
 enum class OffsetPrior {

@@ -68,6 +68,21 @@ Pattern MakePattern(const TargetGeometry& g) {
         if ((x + y) % 2 == 0) p.image(cv::Rect(margin + x * sq, margin + y * sq, sq, sq)).setTo(0);
     p.m_per_px = g.square_m / sq;
     p.x0 = p.y0 = -g.square_m - margin * p.m_per_px;  // inner corner (0, 0) is one square in
+  } else if (g.kind == TargetKind::kCircleGrid || g.kind == TargetKind::kAsymmetricCircleGrid) {
+    // Black dots of half the spacing across on white, centres where TargetPoints puts them.
+    const int px = 48, margin = px;  // pattern pixels per spacing
+    const bool asym = g.kind == TargetKind::kAsymmetricCircleGrid;
+    const int nx = asym ? 2 * g.cols : g.cols, ny = g.rows;
+    p.image = cv::Mat(ny * px + 2 * margin, nx * px + 2 * margin, CV_8U, cv::Scalar(255));
+    const int shift = 4;  // sub-pixel centres
+    for (const TargetPoint& tp : g.Points()) {
+      const cv::Point centre(
+          static_cast<int>(std::lround((margin + tp.position_m.x() / g.square_m * px) * (1 << shift))),
+          static_cast<int>(std::lround((margin + tp.position_m.y() / g.square_m * px) * (1 << shift))));
+      cv::circle(p.image, centre, (px / 4) << shift, cv::Scalar(0), cv::FILLED, cv::LINE_AA, shift);
+    }
+    p.m_per_px = g.square_m / px;
+    p.x0 = p.y0 = -margin * p.m_per_px;
   }
   return p;
 }
@@ -119,7 +134,8 @@ Renderer::Renderer(const CellProblem& problem, std::vector<Pose> true_poses, con
   for (const Target& t : problem_.cell().targets) {
     const TargetKind k = t.geometry.kind;
     const bool drawn = k == TargetKind::kMarker || k == TargetKind::kArucoGrid || k == TargetKind::kCharuco ||
-                       k == TargetKind::kChessboard;
+                       k == TargetKind::kChessboard || k == TargetKind::kCircleGrid ||
+                       k == TargetKind::kAsymmetricCircleGrid;
     data_->patterns.push_back(drawn ? std::optional<Pattern>(MakePattern(t.geometry)) : std::nullopt);
   }
 }

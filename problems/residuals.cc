@@ -1,10 +1,11 @@
 // The residuals' non-template parts (see residuals.h): the choice of reprojection variant for a view's
-// chains, and the whitening of a pose covariance.
+// chains, and the whitening of a pose covariance and of an intrinsics covariance.
 #include "problems/residuals.h"
 
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace cellcal {
 namespace {
@@ -69,6 +70,24 @@ PoseWhitening WhiteningOf(const Matrix6d& covariance) {
   for (int r = 0; r < k; ++r)
     for (int c = 0; c < k; ++c) w(r, free[c]) = l_inverse(r, c);
   return w;
+}
+
+IntrinsicsPriorResidual::IntrinsicsPriorResidual(const CameraIntrinsics& nominal,
+                                                 const Eigen::MatrixXd& covariance) {
+  const int n = 4 + static_cast<int>(nominal.distortion.size());
+  CHECK_EQ(covariance.rows(), n) << "intrinsics covariance over fx, fy, cx, cy and the distortion";
+  nominal_.resize(n);
+  nominal_.head<4>() = nominal.FocalAndCenter();
+  for (int i = 4; i < n; ++i) nominal_[i] = nominal.distortion[i - 4];
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (covariance + covariance.transpose()));
+  const double largest = std::max(es.eigenvalues().maxCoeff(), 0.0);
+  std::vector<int> kept;
+  for (int k = 0; k < n; ++k)
+    if (es.eigenvalues()[k] > 1e-14 * largest && es.eigenvalues()[k] > 0) kept.push_back(k);
+  whitening_.resize(static_cast<int>(kept.size()), n);
+  for (size_t k = 0; k < kept.size(); ++k)
+    whitening_.row(static_cast<int>(k)) =
+        es.eigenvectors().col(kept[k]).transpose() / std::sqrt(es.eigenvalues()[kept[k]]);
 }
 
 }  // namespace cellcal

@@ -210,38 +210,30 @@ class PosePriorResidual
   PoseWhitening whitening_;
 };
 
-// Prior on an intrinsics block: (value - nominal) / sigma for fx, fy, cx, cy and each distortion coefficient
-// of the camera's model (the held-at-zero ones carry no residual).
+// Prior on an intrinsics block: the difference from the nominal values over [fx, fy, cx, cy, the camera
+// model's distortion coefficients], whitened by their covariance (a full matrix, e.g. from an intrinsic
+// calibration; a direction of zero variance carries no residual). The held-at-zero coefficients beyond the
+// model carry none either.
 class IntrinsicsPriorResidual
     : public AutoDiffCostFunctor<IntrinsicsPriorResidual, ceres::DYNAMIC, BlockSizes<kIntrinsicsBlockSize>> {
  public:
-  IntrinsicsPriorResidual(const CameraIntrinsics& nominal,
-                          double sigma_focal_px,
-                          double sigma_center_px,
-                          std::vector<double> sigma_distortion)
-      : nominal_(nominal.FocalAndCenter()),
-        distortion_(nominal.distortion),
-        sigma_distortion_(std::move(sigma_distortion)),
-        sigma_focal_(sigma_focal_px),
-        sigma_center_(sigma_center_px) {}
+  IntrinsicsPriorResidual(const CameraIntrinsics& nominal, const Eigen::MatrixXd& covariance);
 
-  int num_residuals() const { return 4 + static_cast<int>(distortion_.size()); }
+  int num_residuals() const { return static_cast<int>(whitening_.rows()); }
 
   template <typename T>
   bool operator()(const T* in, T* r) const {
-    r[0] = (in[0] - T(nominal_[0])) / T(sigma_focal_);
-    r[1] = (in[1] - T(nominal_[1])) / T(sigma_focal_);
-    r[2] = (in[2] - T(nominal_[2])) / T(sigma_center_);
-    r[3] = (in[3] - T(nominal_[3])) / T(sigma_center_);
-    for (size_t i = 0; i < distortion_.size(); ++i)
-      r[4 + i] = (in[4 + i] - T(distortion_[i])) / T(sigma_distortion_[i]);
+    const int n = static_cast<int>(nominal_.size());
+    for (int k = 0; k < whitening_.rows(); ++k) {
+      r[k] = T(0);
+      for (int i = 0; i < n; ++i) r[k] += T(whitening_(k, i)) * (in[i] - T(nominal_[i]));
+    }
     return true;
   }
 
  private:
-  Eigen::Vector4d nominal_;
-  std::vector<double> distortion_, sigma_distortion_;
-  double sigma_focal_, sigma_center_;
+  Eigen::VectorXd nominal_;    // fx, fy, cx, cy, distortion
+  Eigen::MatrixXd whitening_;  // rank x n: D^-1/2 V^T of the covariance's eigen decomposition
 };
 
 }  // namespace cellcal

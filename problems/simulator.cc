@@ -137,6 +137,7 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   CheckOverride(ov.marker_noise_mm, "marker_noise_mm", 0, 100);
   CheckOverride(ov.marker_noise_deg, "marker_noise_deg", 0, 10);
   CheckOverride(ov.outliers, "outliers", 0, 0.5);
+  CheckOverride(ov.intrinsics_sigma_px, "intrinsics_sigma_px", 0, 100);
   if (ov.snapshots && (*ov.snapshots < 1 || *ov.snapshots > 100000))
     throw InputError("--snapshots=" + std::to_string(*ov.snapshots) + ": expected an integer in [1, 100000]");
 
@@ -196,6 +197,22 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   for (size_t c = 0; c < s.cell.cameras.size(); ++c)
     truth.pixel_noise_px[s.cell.cameras[c].name] = s.pixel_noise_px[c];
   Observe(s, &rng, st.outliers, &d, &truth);
+  // Declared intrinsics off the truth (after the pixels, which the true ones made; a stream of their own so
+  // that every other draw stays as it was).
+  for (const Camera& cam : d.cell.cameras) sim.intrinsics.push_back(cam.intrinsics);
+  if (ov.intrinsics_sigma_px && *ov.intrinsics_sigma_px > 0) {
+    const double sigma = *ov.intrinsics_sigma_px, sigma_distortion = 1e-3;
+    Rng intrinsics_rng(seed * 0x9e3779b97f4a7c15ULL + 29);
+    for (Camera& cam : d.cell.cameras) {
+      CameraIntrinsics& in = cam.intrinsics;
+      in.fx_px += sigma * intrinsics_rng.Normal(), in.fy_px += sigma * intrinsics_rng.Normal();
+      in.cx_px += sigma * intrinsics_rng.Normal(), in.cy_px += sigma * intrinsics_rng.Normal();
+      for (double& k : in.distortion) k += sigma_distortion * intrinsics_rng.Normal();
+      cam.intrinsics_sigma =
+          Camera::IntrinsicsSigma{sigma, sigma, std::vector<double>(in.distortion.size(), sigma_distortion)};
+    }
+    truth.provenance["intrinsics_sigma_px"] = Num(sigma);
+  }
   truth.provenance["scenario"] = scenario;
   truth.provenance["seed"] = std::to_string(seed);
   truth.provenance["snapshots"] = std::to_string(st.snapshots);

@@ -20,11 +20,17 @@ struct SimulationOverrides {
   std::optional<double> marker_noise_deg;
   std::optional<double> outliers;  // fraction of point observations made outliers, in [0, 0.5]
   std::optional<int> snapshots;    // number of snapshots (multi_object: per session)
+  // Every camera's declared intrinsics off the truth by a draw of this 1-sigma (px) on fx, fy, cx, cy (and
+  // 1e-3 on each distortion coefficient), and declared with that sigma (intrinsics_sigma): the pixels are
+  // made with the true intrinsics. None: the declared intrinsics are the truth and carry no sigma.
+  std::optional<double> intrinsics_sigma_px;
 };
 
 struct Simulation {
   Dataset dataset;
   Truth truth;
+  // Every camera's true intrinsics (the dataset declares them off the truth with intrinsics_sigma_px).
+  std::vector<CameraIntrinsics> intrinsics;
 };
 
 const std::vector<std::string>& ScenarioNames();

@@ -216,7 +216,10 @@ void RescaleRobustly(const CellProblem& cp,
     log->push_back("camera/" + cp.cell().cameras[c].name + ": the pixels scatter " + std::to_string(robust) +
                    " px, not the " + std::to_string(n.image_px) +
                    " px assumed: restarted from the robust scale");
+    // The static scenes' persistent part, a component of its own once estimated, scales with it.
+    if (n.static_persistent_px) *n.static_persistent_px *= std::max(robust, n.frame_px) / n.image_px;
     n.image_px = std::max(robust, n.frame_px);
+    VLOG(1) << log->back();
   }
 }
 
@@ -397,6 +400,11 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     if (result.usable) dropped = Outliers(cp, values, noise, opt.outlier_sigma);
     check_first_solution();  // on the points that fit it: a gross outlier's gradient means nothing
   }
+  // The robot's noise is learned from above: started ten times looser than declared, its residuals are
+  // free to show the robot's real errors and it has the redundancy to be estimated. Started from a
+  // declaration far too precise, the fit obeys it, the pixels take up the robot's errors, and the group keeps
+  // too little redundancy to ever be corrected.
+  if (estimate) noise.robot_covariance = declared.robot_covariance * 100.0;
   for (int rejection = 0; result.usable; ++rejection) {
     record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
     ++round;
@@ -418,6 +426,11 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
           result.noise_estimates =
               EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held);
           ++result.variance_iterations;
+          if (VLOG_IS_ON(1))
+            for (const NoiseGroupEstimate& g : result.noise_estimates)
+              VLOG(1) << "variance step " << result.variance_iterations << " " << g.name << ": estimated "
+                      << g.estimated << " used " << g.used << " redundancy " << g.redundancy
+                      << (held[NoiseGroupIndex(g.kind, g.camera, cp.num_cameras())] ? " (held)" : "");
           if (change < 0.01 && it > 0) break;
           record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
           ++round;

@@ -21,6 +21,56 @@ namespace {
 
 constexpr double kStrongCorrelation = 0.95;
 
+// The covariance that intrinsics held fixed but uncertain add to the static blocks (tangent, over the
+// columns of `fixed`): G C_k G^T with G = A^-1 B, A^-1 the fixed problem's static covariance and B the
+// information between the static poses and the intrinsics, both after the per-snapshot blocks are
+// eliminated (so G is the sensitivity with the snapshots re-estimated). None when no camera has a covariance.
+std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
+                                              const SolveOptions& sopt,
+                                              const NoiseModel& noise,
+                                              const ParameterValues& values,
+                                              const std::vector<char>& dropped,
+                                              const CovarianceOptions& copt,
+                                              const NormalEquations& fixed) {
+  std::vector<std::optional<Eigen::MatrixXd>> covariance(cp.num_cameras());
+  bool any = false;
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    covariance[c] = IntrinsicsCovariance(cp.cell().cameras[c]);
+    any = any || covariance[c].has_value();
+  }
+  if (!any) return std::nullopt;
+  SolveOptions refined = sopt;
+  refined.refine_intrinsics = true;
+  ParameterValues copy = values;
+  BuiltProblem built = BuildProblem(cp, refined, noise, &copy, dropped);
+  const NormalEquations with(cp, &built, &copy, copt.eigen_threshold);
+  const int nx = fixed.static_columns();
+  const Eigen::MatrixXd& S = with.StaticInformation();
+  // The intrinsics columns of the cameras with a covariance, and that covariance in their tangent.
+  std::vector<std::pair<int, Eigen::MatrixXd>> columns;  // first column, tangent covariance
+  int nk = 0;
+  for (const CovarianceBlock& b : with.statics()) {
+    if (b.pose || !covariance[b.camera] || b.tangent == 0) continue;
+    const Eigen::MatrixXd& ambient = *covariance[b.camera];
+    const int n = static_cast<int>(ambient.rows());
+    const Eigen::MatrixXd P = b.to_report.topRows(n);  // d ambient / d tangent
+    const Eigen::MatrixXd pinv = (P.transpose() * P).ldlt().solve(P.transpose());
+    columns.emplace_back(b.column, pinv * ambient * pinv.transpose());
+    nk += b.tangent;
+  }
+  if (nk == 0) return std::nullopt;
+  Eigen::MatrixXd B(nx, nk), Ck = Eigen::MatrixXd::Zero(nk, nk);
+  int k = 0;
+  for (const auto& [column, c] : columns) {
+    const int t = static_cast<int>(c.rows());
+    B.middleCols(k, t) = S.block(0, column, nx, t);
+    Ck.block(k, k, t, t) = c;
+    k += t;
+  }
+  const Eigen::MatrixXd G = fixed.StaticCovariance() * B;
+  return Eigen::MatrixXd(G * Ck * G.transpose());
+}
+
 CovarianceReport Compute(const CellProblem& cp,
                          const SolveOptions& sopt,
                          const NoiseModel& noise,
@@ -45,7 +95,14 @@ CovarianceReport Compute(const CellProblem& cp,
   const int ns = normal.static_columns();
   const std::vector<CovarianceBlock>& statics = normal.statics();
   // Tangent covariance of the static blocks, then in the reported convention.
-  const Eigen::MatrixXd sigma = normal.StaticCovariance() * variance_factor;
+  Eigen::MatrixXd sigma = normal.StaticCovariance() * variance_factor;
+  Eigen::MatrixXd considered;  // the intrinsics' part of sigma
+  if (copt.consider_intrinsics && !sopt.refine_intrinsics)
+    if (auto part = IntrinsicsPart(cp, sopt, noise, *values, dropped, copt, normal)) {
+      considered = std::move(*part);
+      sigma += considered;
+      report.intrinsics_considered = true;
+    }
   int rows = 0;
   report.frame_offset.assign(cp.num_frames(), -1);
   report.intrinsics_offset.assign(cp.num_cameras(), -1);
@@ -59,11 +116,15 @@ CovarianceReport Compute(const CellProblem& cp,
     to_report.block(offset, b.column, b.to_report.rows(), b.tangent) = b.to_report;
   }
   report.static_covariance = to_report * sigma * to_report.transpose();
+  const Eigen::MatrixXd from_intrinsics =
+      considered.size() ? Eigen::MatrixXd(to_report * considered * to_report.transpose()) : Eigen::MatrixXd();
   for (const CovarianceBlock& b : statics) {
     if (!b.pose) continue;
     const FrameInfo& f = cp.frame(b.frame);
     const int o = report.frame_offset[b.frame.index()];
-    report.blocks.push_back({b.frame, f.name, f.kind, false, report.static_covariance.block<6, 6>(o, o)});
+    BlockCovariance block{b.frame, f.name, f.kind, false, report.static_covariance.block<6, 6>(o, o)};
+    if (from_intrinsics.size()) block.from_intrinsics = from_intrinsics.block<6, 6>(o, o);
+    report.blocks.push_back(block);
   }
   // Per-snapshot blocks.
   if (copt.per_snapshot)
@@ -110,6 +171,16 @@ Eigen::Vector3d BlockCovariance::sigma_rotation_deg() const {
 }
 Eigen::Vector3d BlockCovariance::sigma_translation_mm() const {
   return covariance.diagonal().tail<3>().cwiseSqrt() * 1e3;
+}
+
+double BlockCovariance::intrinsics_share_translation() const {
+  const double total = covariance.bottomRightCorner<3, 3>().trace();
+  return total > 0 ? from_intrinsics.bottomRightCorner<3, 3>().trace() / total : 0.0;
+}
+
+double BlockCovariance::intrinsics_share_rotation() const {
+  const double total = covariance.topLeftCorner<3, 3>().trace();
+  return total > 0 ? from_intrinsics.topLeftCorner<3, 3>().trace() / total : 0.0;
 }
 
 const BlockCovariance* CovarianceReport::Find(FrameId frame) const {

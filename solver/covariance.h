@@ -24,6 +24,11 @@ struct BlockCovariance {
   FrameKind kind = FrameKind::kCamera;
   bool per_snapshot = false;
   Matrix6d covariance = Matrix6d::Zero();  // [rotation rad, translation m], parent frame
+  // The part of `covariance` that comes from the uncertainty of intrinsics held fixed (zero when none).
+  Matrix6d from_intrinsics = Matrix6d::Zero();
+  // Fraction of the translation and of the rotation variance (traces) that comes from the intrinsics.
+  double intrinsics_share_translation() const;
+  double intrinsics_share_rotation() const;
   Eigen::Vector3d sigma_rotation_deg() const;
   Eigen::Vector3d sigma_translation_mm() const;
 };
@@ -47,6 +52,10 @@ struct CovarianceOptions {
   // Relative eigenvalue (after scaling to unit diagonal) below which a direction is unobservable.
   double eigen_threshold = 1e-9;
   bool per_snapshot = true;  // also report flange and board covariances
+  // Intrinsics held fixed (no --refine_intrinsics) but uncertain (IntrinsicsCovariance): their covariance
+  // carried into the static blocks, C = A^-1 (s0^2) + G C_k G^T with G = A^-1 B the sensitivity of the
+  // estimate to the fixed intrinsics ("consider" covariance). Per-snapshot blocks do not get it.
+  bool consider_intrinsics = true;
 };
 
 using Matrix18d = Eigen::Matrix<double, 18, 18>;
@@ -55,6 +64,7 @@ struct CovarianceReport {
   bool observable = false;
   double variance_factor = 1.0;           // s0^2 applied (1 with noise_known)
   std::vector<std::string> unobservable;  // what is not determined, and why, in words
+  bool intrinsics_considered = false;     // the fixed intrinsics' covariance is in the static blocks
   std::vector<BlockCovariance> blocks;    // static blocks first, then per-snapshot ones
   std::vector<StrongCorrelation> strong;  // |rho| > 0.95 between parameters of different blocks
   double seconds = 0;

@@ -140,6 +140,7 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<CalibrationView>& views,
     if (std::find(so.held_intrinsics.begin(), so.held_intrinsics.end(), i) == so.held_intrinsics.end())
       free.push_back(i);
   const Matrix18d all = cov.Intrinsics(0);
+  res.full_covariance = all.topLeftCorner(4 + opt.distortion_coefficients, 4 + opt.distortion_coefficients);
   res.covariance.resize(free.size(), free.size());
   for (size_t i = 0; i < free.size(); ++i)
     for (size_t j = 0; j < free.size(); ++j) res.covariance(i, j) = all(free[i], free[j]);

@@ -39,6 +39,9 @@ struct IntrinsicsResult {
   // errors of both image axes by the number of points instead of residuals: sigma * sqrt((2N - n) / (N - n)).
   std::vector<double> sigma_opencv_convention;
   Eigen::MatrixXd covariance;  // of the free parameters, scaled by s0^2
+  // Over every entry [fx, fy, cx, cy, the distortion coefficients] (held ones 0, a tied fx moving with fy):
+  // what an intrinsics file carries as intrinsics_covariance, for solve to use.
+  Eigen::MatrixXd full_covariance;
   std::vector<std::pair<std::string, double>> per_image_rms_px;
   std::vector<std::string> outlier_images;           // RMS beyond outlier_image_factor x median
   double Sigma(const std::string& parameter) const;  // 0 when held

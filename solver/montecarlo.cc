@@ -3,6 +3,7 @@
 
 #include <glog/logging.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,12 +17,14 @@
 #include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
+#include "solver/problem_builder.h"
 
 namespace cellcal {
 namespace {
 
 struct Accumulator {
   long n = 0;
+  double dof = 0;
   double nees = 0, err_t2 = 0, err_r2 = 0, pred_t2 = 0, pred_r2 = 0, crlb_t2 = 0, crlb_r2 = 0;
   std::vector<double> err_t, err_r;  // norms, for medians
 };
@@ -65,6 +68,7 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   sopt.threads = 1;
   sopt.noise = opt.noise;
   sopt.check_conventions = false;  // simulated in memory: the conventions are right by construction
+  sopt.refine_intrinsics = opt.refine_intrinsics;
   SolveResult r;
   try {
     r = SolveBundleAdjustment(problem, sopt);
@@ -78,6 +82,7 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   CovarianceOptions copt;
   copt.noise_known = true;  // the simulated noise is the declared one: test the covariance itself, not s0
   copt.per_snapshot = false;
+  copt.consider_intrinsics = opt.consider_intrinsics;
   const CovarianceReport cov = ComputeCovariance(r, copt);
   const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
   const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise);
@@ -89,6 +94,7 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     const Vector6d e = TangentError(truth[b.frame.index()], r.poses[b.frame.index()]);
     Accumulator& a = out.kinds[FrameKindName(b.kind)];
     a.n += 1;
+    a.dof += 6;
     a.nees += *nees;
     a.err_r2 += e.head<3>().squaredNorm();
     a.err_t2 += e.tail<3>().squaredNorm();
@@ -99,6 +105,39 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     a.err_t.push_back(e.tail<3>().norm());
     a.err_r.push_back(e.head<3>().norm());
   }
+  if (opt.refine_intrinsics)
+    for (int c = 0; c < problem->num_cameras(); ++c) {
+      // NEES over the entries the solve moved (held ones have zero variance).
+      const Matrix18d k = cov.Intrinsics(c);
+      const IntrinsicsBlock estimated = ToIntrinsicsBlock(r.intrinsics[c]),
+                            truth_block = ToIntrinsicsBlock(sim.intrinsics[c]);
+      Eigen::Matrix<double, 18, 1> e;
+      for (int i = 0; i < 18; ++i) e[i] = estimated[i] - truth_block[i];
+      std::vector<int> free;
+      for (int i = 0; i < 18; ++i)
+        if (k(i, i) > 0) free.push_back(i);
+      if (free.empty()) continue;
+      Eigen::MatrixXd kf(free.size(), free.size());
+      Eigen::VectorXd ef(free.size());
+      for (size_t i = 0; i < free.size(); ++i) {
+        ef[i] = e[free[i]];
+        for (size_t j = 0; j < free.size(); ++j) kf(i, j) = k(free[i], free[j]);
+      }
+      // A tied aspect ratio makes fx and fy one parameter: the NEES over the independent directions.
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(kf);
+      const double top = es.eigenvalues().maxCoeff();
+      double nees = 0;
+      int dof = 0;
+      for (int i = 0; i < es.eigenvalues().size(); ++i)
+        if (es.eigenvalues()[i] > 1e-12 * top) {
+          const double p = es.eigenvectors().col(i).dot(ef);
+          nees += p * p / es.eigenvalues()[i], ++dof;
+        }
+      Accumulator& a = out.kinds["intrinsics"];
+      a.n += 1;
+      a.dof += dof;
+      a.nees += nees;
+    }
   out.ok = true;
   if (opt.baseline) {
     try {
@@ -174,8 +213,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
     }
     for (const auto& [k, a] : t.kinds) {
       Accumulator& s = total[k];
-      s.n += a.n, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2, s.pred_t2 += a.pred_t2,
-          s.pred_r2 += a.pred_r2;
+      s.n += a.n, s.dof += a.dof, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2,
+          s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
       s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
       s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
       s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
@@ -189,7 +228,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   for (const auto& [k, s] : total) {
     KindStatistics ks;
     ks.samples = s.n;
-    const double dof = 6.0 * s.n;
+    const double dof = s.dof;
+    ks.dof = dof;
     ks.anees_per_dof = s.nees / dof;
     ks.anees_low = ChiSquareQuantile(0.025, dof) / dof;
     ks.anees_high = ChiSquareQuantile(0.975, dof) / dof;

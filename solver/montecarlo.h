@@ -34,6 +34,11 @@ struct MonteCarloOptions {
   // The noise every replica's cell declares, when it is not the simulated one (a user who declares a
   // datasheet value): every camera's pixel noise, the robot's translation and rotation noise.
   std::optional<double> declared_pixel_noise_px, declared_robot_noise_mm, declared_robot_noise_deg;
+  // Every replica solved with --refine_intrinsics (the intrinsics then get a kind of their own,
+  // "intrinsics": their NEES over the free entries against the true intrinsics; no RMSE columns).
+  bool refine_intrinsics = false;
+  // Fixed but uncertain intrinsics (overrides.intrinsics_sigma_px) carried into the covariance.
+  bool consider_intrinsics = true;
 };
 
 // One noise group over the trials: what was declared, and the mean and spread of what was estimated.
@@ -47,6 +52,7 @@ struct NoiseStatistics {
 
 struct KindStatistics {
   long samples = 0;  // frames x trials
+  double dof = 0;    // degrees of freedom of the NEES over all samples (6 per pose)
   double anees_per_dof = 0, anees_low = 0,
          anees_high = 0;  // mean NEES / 6 and the 95 % interval of that mean
   double rmse_translation_mm = 0, predicted_translation_mm = 0,

@@ -37,6 +37,8 @@ class NormalEquations {
   const std::vector<std::vector<CovarianceBlock>>& groups() const { return groups_; }
   int static_columns() const { return ns_; }
 
+  // The static blocks' information with the per-snapshot blocks eliminated (their Schur complement).
+  const Eigen::MatrixXd& StaticInformation() const { return S_; }
   // Unscaled covariance of the static blocks in their tangent spaces (requires observable()).
   const Eigen::MatrixXd& StaticCovariance() const { return sigma_; }
   // Unscaled covariance of snapshot g's blocks in their tangent spaces, given the static one.

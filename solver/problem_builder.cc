@@ -185,13 +185,14 @@ BuiltProblem BuildProblem(const CellProblem& cp,
       auto* manifold = new IntrinsicsManifold(held, opt.fix_aspect_ratio, in.fx_px / in.fy_px);
       problem.AddParameterBlock(values->intrinsics[c].data(), kIntrinsicsBlockSize, manifold);
       built.intrinsics_manifold.push_back(manifold);
-      if (const auto& s = cell.cameras[c].intrinsics_sigma) {
+      if (const auto covariance = IntrinsicsCovariance(cell.cameras[c])) {
+        ceres::CostFunction* cost = IntrinsicsPriorResidual::Create(in, *covariance);
         BlockRows rows;
-        rows.group.assign(4 + in.distortion.size(), -1);  // not a noise group of the cell
-        rows.variance.assign(4 + in.distortion.size(), 1.0);
-        rows.oblique.assign(4 + in.distortion.size(), 0.0);
-        add_block(IntrinsicsPriorResidual::Create(in, s->focal_px, s->center_px, s->distortion), nullptr,
-                  {values->intrinsics[c].data()}, rows);
+        const size_t n = static_cast<size_t>(cost->num_residuals());
+        rows.group.assign(n, -1);  // not a noise group of the cell
+        rows.variance.assign(n, 1.0);
+        rows.oblique.assign(n, 0.0);
+        add_block(cost, nullptr, {values->intrinsics[c].data()}, rows);
       }
     }
   built.freedom.resize(cp.num_frames());

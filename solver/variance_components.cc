@@ -196,8 +196,9 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
     const bool loosen = g.r < kMinRedundancy && g.r >= kMinRedundancyToLoosen &&
                         g.e2_white / g.r > ChiSquareQuantile(0.975, 1.0) && !e.agrees_with_declared;
     if (loosen) proposed = current * std::min(g.e2_white / g.r, 100.0);
-    const double next = e.agrees_with_declared ? 1.0 : g.r >= kMinRedundancy || loosen ? proposed : current;
-    if (g.r >= kMinRedundancy || loosen) *max_change = std::max(*max_change, std::abs(next / current - 1.0));
+    // Too little redundancy to estimate: the declared value (not wherever the iterations left it).
+    const double next = e.agrees_with_declared ? 1.0 : g.r >= kMinRedundancy || loosen ? proposed : 1.0;
+    *max_change = std::max(*max_change, std::abs(next / current - 1.0));
     const double root = std::sqrt(next);
     switch (s.kind) {
       case NoiseGroupKind::kRobotRotation:
@@ -240,6 +241,9 @@ bool ConfirmsDeclared(const NoiseGroupEstimate& e) {
   double nu = e.redundancy;
   if (e.estimated_sigma > 0)
     nu = std::min(nu, 0.5 * (e.estimated / e.estimated_sigma) * (e.estimated / e.estimated_sigma));
+  // An estimate too uncertain to refute the declared value (within two of its own sigmas) confirms it too:
+  // below one degree of freedom the chi-square interval is no longer a fair test.
+  if (e.estimated_sigma > 0 && std::abs(e.estimated - e.declared) <= 2.0 * e.estimated_sigma) return true;
   nu = std::max(nu, 1.0);
   return factor >= ChiSquareQuantile(0.025, nu) / nu && factor <= ChiSquareQuantile(0.975, nu) / nu;
 }

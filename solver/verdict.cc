@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <set>
 
+#include "solver/coverage.h"
+
 namespace cellcal {
 namespace {
 
@@ -203,9 +205,23 @@ const char* RatingName(Rating rating) {
   return "?";
 }
 
+// Refined intrinsics are known only where the points were: a camera whose points cover little of its image
+// has a distortion extrapolated beyond them, whatever its sigmas say.
+void CoverageReasons(const SolveResult& r, Verdict* v) {
+  if (!r.intrinsics_refined || !r.problem) return;
+  const std::vector<ImageCoverage> coverage = MeasureCoverage(*r.problem, r.intrinsics, r.dropped);
+  for (size_t c = 0; c < coverage.size(); ++c)
+    if (coverage[c].Poor())
+      v->reasons.push_back({Rating::kUseWithCaution,
+                            "camera " + r.problem->cell().cameras[c].name + ": " + coverage[c].Describe(),
+                            "add views that put the target into the image's corners and edges, or calibrate "
+                            "the intrinsics on such views (cellcal intrinsics) and keep them fixed"});
+}
+
 Verdict AssessSolution(const SolveResult& r, const CovarianceReport* cov, const CrossValidationResult* cv) {
   Verdict v;
   NoiseReasons(r, &v);
+  CoverageReasons(r, &v);
   DropReasons(r, &v);
   CrossValidationReasons(cv, &v);
   if (cov && cov->observable) GeometryReasons(r, *cov, &v);

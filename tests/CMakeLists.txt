@@ -34,7 +34,7 @@ target_link_libraries(montecarlo_test PRIVATE cellcal_solver cellcal_detect GTes
 gtest_discover_tests(montecarlo_test TEST_FILTER "-Slow/*" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(montecarlo_test TEST_FILTER "Slow/*" TEST_PREFIX "slow." PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 cellcal_test(baseline_test)
-cellcal_test(intrinsics_test cellcal_detect opencv_calib3d opencv_core)
+cellcal_test(intrinsics_test cellcal_detect opencv_calib3d opencv_core opencv_imgcodecs)
 cellcal_test(detect_test cellcal_detect)
 cellcal_test(regression_test)
 cellcal_test(detection_test cellcal_detect opencv_imgcodecs)

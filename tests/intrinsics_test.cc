@@ -1,17 +1,23 @@
 // Intrinsic calibration: the published OpenCV sample calibration reproduced from its own images (read in
 // place from ../shared when present), equality with OpenCV's calibrateCamera on the same detections, the
-// ChArUco reference, the reported 1-sigma checked by Monte Carlo on synthetic views, and clear refusals of
-// bad input.
+// ChArUco reference, the reported 1-sigma checked by Monte Carlo on synthetic views, rendered circle grids
+// and an inverted ChArUco board calibrated end to end, the image coverage, and clear refusals of bad input.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "detect/detection.h"
 #include "io/intrinsics_io.h"
 #include "io/target_spec.h"
+#include "problems/cell_problem.h"
 #include "problems/errors.h"
+#include "problems/render.h"
+#include "problems/simulator.h"
+#include "solver/coverage.h"
 #include "solver/intrinsic_calibration.h"
 #include "test_util.h"
 
@@ -255,6 +261,110 @@ TEST(Command, DropOutliersRecalibratesWithoutThem) {
   EXPECT_NE(r.out.find("\"dropped_images\""), std::string::npos);
   EXPECT_EQ(r.out.find("left02.jpg\": "), std::string::npos)
       << "the dropped image has no per-image RMS any more";
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// The eye_in_hand cell's views with its chessboard replaced by `board` (at the same pose), rendered and
+// written to `dir` as PNG images; returns the true intrinsics of the camera.
+CameraIntrinsics RenderBoardViews(const TargetGeometry& board,
+                                  const std::string& dir,
+                                  bool inverted = false) {
+  Simulation sim = Simulate("eye_in_hand", 5, {});
+  sim.dataset.cell.targets[0].geometry = board;
+  sim.dataset.observations.clear();  // the chessboard's; the images are all that is needed
+  const CellProblem problem(sim.dataset, CellProblem::Frames::kAll);
+  const std::vector<Pose> truth = problem.PosesFrom(sim.truth.frames);
+  const CameraIntrinsics& in = sim.dataset.cell.cameras[0].intrinsics;
+  std::filesystem::create_directories(dir);
+  for (int k = 0; k < problem.num_snapshots(); ++k) {
+    const std::vector<unsigned char> px = RenderImage(problem, truth, k, 0, RenderOptions());
+    cv::Mat image(in.height_px, in.width_px, CV_8U, const_cast<unsigned char*>(px.data()));
+    if (inverted) image = 255 - image;
+    char name[64];
+    std::snprintf(name, sizeof(name), "/view_%02d.png", k);
+    cv::imwrite(dir + name, image);
+  }
+  return in;
+}
+
+void ExpectCalibrates(const std::string& spec, const TargetGeometry& board) {
+  test::TempDir tmp;
+  const CameraIntrinsics truth = RenderBoardViews(board, tmp / "views");
+  const std::string out = tmp / "cam.yml";
+  const auto r = test::RunCellcal("intrinsics --images=" + (tmp / "views") + " --target=" + spec +
+                                  " --json --out=" + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["failed_images"].size(), 0u);
+  // Within 3 of the reported sigmas of the true values, and within 1 %.
+  for (const auto& [key, value] : {std::pair<const char*, double>{"fx", truth.fx_px},
+                                   {"fy", truth.fy_px},
+                                   {"cx", truth.cx_px},
+                                   {"cy", truth.cy_px}}) {
+    const double estimated = j[std::string(key) + "_px"].get<double>(), sigma = j["sigma"][key].get<double>();
+    EXPECT_LT(std::abs(estimated - value), 3 * sigma + 0.05)
+        << spec << " " << key << " " << estimated << " vs " << value;
+    EXPECT_LT(std::abs(estimated - value), 0.01 * truth.fx_px) << spec << " " << key;
+  }
+  // The file carries the full covariance that solve reads back.
+  std::optional<Eigen::MatrixXd> covariance;
+  ReadIntrinsicsFile(out, IntrinsicsFormat::kAuto, out, &covariance);
+  ASSERT_TRUE(covariance.has_value());
+  EXPECT_NEAR(std::sqrt((*covariance)(0, 0)), j["sigma"]["fx"].get<double>(), 1e-9);
+}
+
+TEST(RenderedBoards, SymmetricCircleGridCalibratesEndToEnd) {
+  TargetGeometry g;
+  g.kind = TargetKind::kCircleGrid;
+  g.cols = 9, g.rows = 6, g.square_m = 0.03;
+  ExpectCalibrates("circle_grid:9x6:0.03", g);
+}
+
+TEST(RenderedBoards, AsymmetricCircleGridCalibratesEndToEnd) {
+  TargetGeometry g;
+  g.kind = TargetKind::kAsymmetricCircleGrid;
+  g.cols = 4, g.rows = 11, g.square_m = 0.02;
+  ExpectCalibrates("asymmetric_circle_grid:4x11:0.02", g);
+}
+
+TEST(RenderedBoards, InvertedCharucoCalibratesEndToEnd) {
+  TargetGeometry g;
+  g.kind = TargetKind::kCharuco;
+  g.cols = 9, g.rows = 6, g.square_m = 0.03, g.marker_side_m = 0.022, g.dictionary = "DICT_5X5_100";
+  test::TempDir tmp;
+  const CameraIntrinsics truth = RenderBoardViews(g, tmp / "views", /*inverted=*/true);
+  const auto r =
+      test::RunCellcal("intrinsics --images=" + (tmp / "views") +
+                       " --target=charuco:9x6:0.03:0.022:DICT_5X5_100 --json --out=" + (tmp / "c.yml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(std::abs(j["fx_px"].get<double>() - truth.fx_px), 3 * j["sigma"]["fx"].get<double>() + 0.05);
+  EXPECT_LT(std::abs(j["cy_px"].get<double>() - truth.cy_px), 3 * j["sigma"]["cy"].get<double>() + 0.05);
+}
+
+TEST(Coverage, FewCellsAreNamedWithTheRadiusReached) {
+  CameraIntrinsics in;
+  in.width_px = 800, in.height_px = 500, in.fx_px = in.fy_px = 600, in.cx_px = 400, in.cy_px = 250;
+  std::vector<Eigen::Vector2d> centre_only;
+  for (int i = 0; i < 100; ++i) centre_only.emplace_back(350 + i % 10 * 10, 220 + i / 10 * 6);
+  const ImageCoverage poor = MeasureCoverage(centre_only, in);
+  EXPECT_LE(poor.cells_seen, 4);
+  EXPECT_LT(poor.max_radius, 0.2);
+  EXPECT_TRUE(poor.Poor());
+  EXPECT_NE(poor.Describe().find("none near the corners of the image"), std::string::npos) << poor.Describe();
+  std::vector<Eigen::Vector2d> everywhere;
+  for (int y = 0; y < 50; ++y)
+    for (int x = 0; x < 80; ++x) everywhere.emplace_back(5 + x * 10, 5 + y * 10);
+  const ImageCoverage good = MeasureCoverage(everywhere, in);
+  EXPECT_EQ(good.cells_seen, good.cells);
+  EXPECT_GT(good.max_radius, 0.95);
+  EXPECT_FALSE(good.Poor());
+  EXPECT_EQ(good.Describe(), "");
 }
 
 }  // namespace

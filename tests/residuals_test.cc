@@ -218,17 +218,44 @@ TEST(Residuals, IntrinsicsPrior) {
   CameraIntrinsics moved = nominal;
   moved.fx_px += 2, moved.cy_px -= 3, moved.distortion[1] += 0.01;
   const std::vector<double> sigma_distortion = {0.05, 0.05, 0.001, 0.001, 0.02};
-  ceres::CostFunction* cost = IntrinsicsPriorResidual::Create(nominal, 4.0, 6.0, sigma_distortion);
+  Camera camera;
+  camera.intrinsics = nominal;
+  camera.intrinsics_sigma = Camera::IntrinsicsSigma{4.0, 6.0, sigma_distortion};
+  ceres::CostFunction* cost = IntrinsicsPriorResidual::Create(nominal, *IntrinsicsCovariance(camera));
   ASSERT_EQ(cost->num_residuals(), 9);
   const std::vector<double> b = IntrinsicsValues(moved);
   const double* params[1] = {b.data()};
   double r[9];
   ASSERT_TRUE(cost->Evaluate(params, r, nullptr));
-  EXPECT_NEAR(r[0], 0.5, 1e-12);
-  EXPECT_NEAR(r[3], -0.5, 1e-12);
-  EXPECT_NEAR(r[5], 0.2, 1e-12);
-  EXPECT_NEAR(r[1] * r[1] + r[2] * r[2] + r[4] * r[4] + r[6] * r[6] + r[7] * r[7] + r[8] * r[8], 0.0, 1e-20);
+  // Whitened by independent sigmas: the squared norm is the sum of (difference / sigma)^2.
+  double chi2 = 0;
+  for (double v : r) chi2 += v * v;
+  EXPECT_NEAR(chi2, 0.5 * 0.5 + 0.5 * 0.5 + 0.2 * 0.2, 1e-12);
   Check(cost, {b});
+}
+
+TEST(Residuals, IntrinsicsPriorWithACorrelatedCovariance) {
+  // fx and fy correlated (rho 0.9): moving both together costs less than moving one alone, by the
+  // Mahalanobis distance d^T C^-1 d.
+  const CameraIntrinsics nominal = TestCamera();
+  const int n = 4 + static_cast<int>(nominal.distortion.size());
+  Eigen::MatrixXd c = Eigen::MatrixXd::Identity(n, n) * 1e-4;
+  c.topLeftCorner<2, 2>() << 4.0, 3.6, 3.6, 4.0;
+  c(2, 2) = c(3, 3) = 9.0;
+  ceres::CostFunction* cost = IntrinsicsPriorResidual::Create(nominal, c);
+  ASSERT_EQ(cost->num_residuals(), n);
+  for (const Eigen::Vector2d& d : {Eigen::Vector2d(2, 2), Eigen::Vector2d(2, 0), Eigen::Vector2d(2, -2)}) {
+    CameraIntrinsics moved = nominal;
+    moved.fx_px += d.x(), moved.fy_px += d.y();
+    const std::vector<double> b = IntrinsicsValues(moved);
+    const double* params[1] = {b.data()};
+    std::vector<double> r(n);
+    ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+    double chi2 = 0;
+    for (double v : r) chi2 += v * v;
+    EXPECT_NEAR(chi2, d.dot(c.topLeftCorner<2, 2>().inverse() * d), 1e-9) << d.transpose();
+  }
+  Check(cost, {IntrinsicsValues(nominal)});
 }
 
 TEST(Manifolds, PoseManifoldsHoldTheirInvariants) {

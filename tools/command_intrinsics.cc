@@ -16,6 +16,7 @@
 #include "io/text_format.h"
 #include "problems/errors.h"
 #include "solver/conventions.h"
+#include "solver/coverage.h"
 #include "solver/intrinsic_calibration.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -77,7 +78,9 @@ int RunIntrinsics() {
     if (det.targets.empty()) {
       failed.push_back(path + ": " +
                        (target.kind == TargetKind::kChessboard ? "chessboard not found"
-                                                               : "board not found (fewer than 6 corners)"));
+                        : target.kind == TargetKind::kCharuco
+                            ? "board not found (fewer than 6 corners)"
+                            : "circle grid not found (it is found whole or not at all)"));
       continue;
     }
     const int w = det.width_px, h = det.height_px;
@@ -122,6 +125,11 @@ int RunIntrinsics() {
     }
     views = kept;
   }
+  // Where the corners were: the distortion is known there and extrapolated beyond.
+  std::vector<Eigen::Vector2d> all_pixels;
+  for (const CalibrationView& v : views)
+    all_pixels.insert(all_pixels.end(), v.pixels.begin(), v.pixels.end());
+  const ImageCoverage coverage = MeasureCoverage(all_pixels, r.intrinsics);
   // OpenCV FileStorage, written to a temporary name and renamed: the file appears whole or not at all.
   const std::string tmp = FLAGS_out + ".partial.yml";
   {
@@ -139,7 +147,16 @@ int RunIntrinsics() {
     fs << "]"
        << "parameter_sigmas" << cv::Mat(r.sigma).reshape(1, 1);
     fs << "parameter_sigmas_opencv_convention" << cv::Mat(r.sigma_opencv_convention).reshape(1, 1);
+    // Read back by cell.yaml's intrinsics_file: solve carries it into the extrinsics, or uses it as the prior
+    // of --refine_intrinsics.
+    cv::Mat full(static_cast<int>(r.full_covariance.rows()), static_cast<int>(r.full_covariance.cols()),
+                 CV_64F);
+    for (int i = 0; i < full.rows; ++i)
+      for (int j = 0; j < full.cols; ++j) full.at<double>(i, j) = r.full_covariance(i, j);
+    fs << "intrinsics_covariance" << full;
     fs << "nframes" << static_cast<int>(views.size());
+    fs << "coverage_cells_seen" << coverage.cells_seen << "coverage_cells" << coverage.cells;
+    fs << "coverage_max_radius" << coverage.max_radius;
   }
   std::filesystem::rename(tmp, FLAGS_out);
   const std::string ros =
@@ -160,6 +177,9 @@ int RunIntrinsics() {
     j["outlier_images"] = r.outlier_images;
     j["failed_images"] = failed;
     j["dropped_images"] = dropped;
+    j["coverage"] = {{"cells_seen", coverage.cells_seen}, {"cells", coverage.cells},
+                     {"min_radius", coverage.min_radius}, {"max_radius", coverage.max_radius},
+                     {"poor", coverage.Poor()},           {"finding", coverage.Describe()}};
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -177,6 +197,12 @@ int RunIntrinsics() {
   for (const auto& o : r.outlier_images)
     std::printf("  outlier image (RMS beyond 3x the median): %s\n", o.c_str());
   for (const auto& o : dropped) std::printf("  dropped (--drop_outliers): %s\n", o.c_str());
+  std::printf(
+      "  coverage: corners in %d of %d image cells, radius %.2f to %.2f of the image corners' distance\n",
+      coverage.cells_seen, coverage.cells, coverage.min_radius, coverage.max_radius);
+  if (coverage.Poor())
+    std::printf("  warning: %s; add views that put the target into the image's corners and edges\n",
+                coverage.Describe().c_str());
   std::printf("written: %s (OpenCV FileStorage), %s (ROS camera_info)\n", FLAGS_out.c_str(), ros.c_str());
   return kExitOk;
 }

@@ -34,6 +34,9 @@ int RunMonteCarloCommand() {
   opt.declared_robot_noise_mm = declared("declare_robot_noise_mm", FLAGS_declare_robot_noise_mm);
   opt.declared_robot_noise_deg = declared("declare_robot_noise_deg", FLAGS_declare_robot_noise_deg);
   opt.baseline = FLAGS_baseline;
+  if (FlagGiven("intrinsics_sigma_px")) opt.overrides.intrinsics_sigma_px = FLAGS_intrinsics_sigma_px;
+  opt.consider_intrinsics = FLAGS_consider_intrinsics;
+  opt.refine_intrinsics = FLAGS_refine_intrinsics;
   if (FLAGS_noise == "estimate")
     opt.noise = SolveOptions::Noise::kEstimate;
   else if (FLAGS_noise == "declared")

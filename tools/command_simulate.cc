@@ -18,6 +18,7 @@ int RunSimulate() {
   if (FlagGiven("marker_noise_mm")) ov.marker_noise_mm = FLAGS_marker_noise_mm;
   if (FlagGiven("marker_noise_deg")) ov.marker_noise_deg = FLAGS_marker_noise_deg;
   if (FlagGiven("outliers")) ov.outliers = FLAGS_outliers;
+  if (FlagGiven("intrinsics_sigma_px")) ov.intrinsics_sigma_px = FLAGS_intrinsics_sigma_px;
   if (FlagGiven("snapshots")) ov.snapshots = FLAGS_snapshots;
   const Simulation sim = Simulate(FLAGS_scenario, FLAGS_seed, ov);
   WriteDataset(FLAGS_out, sim.dataset, &sim.truth);

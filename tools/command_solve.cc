@@ -111,9 +111,23 @@ void PrintSummary(const SolveResult& r,
               FLAGS_noise_known ? "the noise model as is" : "scaled by s0^2");
   for (const BlockCovariance& b : cov->blocks) {
     if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
-    std::printf("  %-28s %8.3f mm %8.4f deg\n", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
+    std::printf("  %-28s %8.3f mm %8.4f deg", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
                 b.sigma_rotation_deg().maxCoeff());
+    if (cov->intrinsics_considered)
+      std::printf("   (from the intrinsics: %.0f %% of the translation variance, %.0f %% of the rotation's)",
+                  100 * b.intrinsics_share_translation(), 100 * b.intrinsics_share_rotation());
+    std::printf("\n");
   }
+  if (r.intrinsics_refined)
+    for (size_t c = 0; c < r.intrinsics.size(); ++c)
+      if (cov->intrinsics_offset.size() > c && cov->intrinsics_offset[c] >= 0) {
+        const Matrix18d k = cov->Intrinsics(static_cast<int>(c));
+        const CameraIntrinsics& in = r.intrinsics[c];
+        std::printf(
+            "  intrinsics/%-17s fx %.2f +- %.2f  fy %.2f +- %.2f  cx %.2f +- %.2f  cy %.2f +- %.2f px\n",
+            r.problem->cell().cameras[c].name.c_str(), in.fx_px, std::sqrt(k(0, 0)), in.fy_px,
+            std::sqrt(k(1, 1)), in.cx_px, std::sqrt(k(2, 2)), in.cy_px, std::sqrt(k(3, 3)));
+      }
   for (const PointUncertainty& p : points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
       const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();

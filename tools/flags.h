@@ -23,6 +23,8 @@ DECLARE_double(marker_noise_mm);
 DECLARE_double(marker_noise_deg);
 DECLARE_double(outliers);
 DECLARE_int32(snapshots);
+DECLARE_double(intrinsics_sigma_px);
+DECLARE_bool(consider_intrinsics);
 DECLARE_string(noise);
 DECLARE_string(loss);
 DECLARE_double(loss_scale_px);

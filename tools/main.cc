@@ -47,6 +47,15 @@ DEFINE_double(marker_noise_deg,
 DEFINE_double(outliers,
               0,
               "fraction of point observations made outliers (wrong pixels, swapped marker ids), 0..0.5");
+DEFINE_double(intrinsics_sigma_px,
+              0,
+              "declared intrinsics off the truth by this 1-sigma on fx, fy, cx, cy, px (and 1e-3 on each "
+              "distortion coefficient), and declared with it as intrinsics_sigma (if not given: exact)");
+DEFINE_bool(
+    consider_intrinsics,
+    true,
+    "montecarlo: carry the uncertainty of fixed intrinsics into the covariance (--noconsider_intrinsics: "
+    "treat them as exact)");
 DEFINE_int32(snapshots,
              0,
              "number of robot snapshots or board frames; per session for multi_object (if not given: the "
@@ -155,9 +164,9 @@ const std::vector<Command>& Commands() {
        "cellcal simulate --out=DIR [--scenario=NAME] [--seed=N] [--pixel_noise=PX] [--robot_noise_mm=MM]\n"
        "                 [--robot_noise_deg=DEG] [--marker_noise_mm=MM] [--marker_noise_deg=DEG] "
        "[--outliers=FRACTION]\n"
-       "                 [--snapshots=N]",
+       "                 [--snapshots=N] [--intrinsics_sigma_px=PX]",
        {"scenario", "seed", "out", "pixel_noise", "robot_noise_mm", "robot_noise_deg", "marker_noise_mm",
-        "marker_noise_deg", "outliers", "snapshots"},
+        "marker_noise_deg", "outliers", "snapshots", "intrinsics_sigma_px"},
        RunSimulate},
       {"solve",
        "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
@@ -210,10 +219,28 @@ const std::vector<Command>& Commands() {
        "                   [--pixel_noise=PX] [--robot_noise_mm=MM] [--robot_noise_deg=DEG] [--snapshots=N]\n"
        "                   [--declare_pixel_noise=PX] [--declare_robot_noise_mm=MM] "
        "[--declare_robot_noise_deg=DEG]\n"
-       "                   [--threads=N] [--quiet] [--from_images] [--noise=estimate|declared]",
-       {"scenario", "trials", "seed", "json", "baseline", "method", "pixel_noise", "robot_noise_mm",
-        "robot_noise_deg", "snapshots", "declare_pixel_noise", "declare_robot_noise_mm",
-        "declare_robot_noise_deg", "threads", "quiet", "from_images", "noise"},
+       "                   [--threads=N] [--quiet] [--from_images] [--noise=estimate|declared]\n"
+       "                   [--intrinsics_sigma_px=PX] [--noconsider_intrinsics] [--refine_intrinsics]",
+       {"scenario",
+        "trials",
+        "seed",
+        "json",
+        "baseline",
+        "method",
+        "pixel_noise",
+        "robot_noise_mm",
+        "robot_noise_deg",
+        "snapshots",
+        "declare_pixel_noise",
+        "declare_robot_noise_mm",
+        "declare_robot_noise_deg",
+        "threads",
+        "quiet",
+        "from_images",
+        "noise",
+        "intrinsics_sigma_px",
+        "consider_intrinsics",
+        "refine_intrinsics"},
        RunMonteCarloCommand},
   };
   return commands;
