@@ -301,6 +301,14 @@ bool DetectInImageFile(const std::string& path,
     *error = "unreadable image (not an image file, or corrupt)";
     return false;
   }
+  return DetectInImage(image, targets, out, error, intrinsics);
+}
+
+bool DetectInImage(const cv::Mat& image,
+                   const std::vector<TargetGeometry>& targets,
+                   ImageDetections* out,
+                   std::string* error,
+                   const CameraIntrinsics* intrinsics) {
   try {
     *out = DetectTargets(image, targets, intrinsics);
   } catch (const cv::Exception& e) {
@@ -312,11 +320,10 @@ bool DetectInImageFile(const std::string& path,
   return true;
 }
 
-bool WriteAnnotatedImage(const std::string& image_path,
+bool WriteAnnotatedImage(cv::Mat image,
                          const std::vector<std::string>& target_names,
                          const ImageDetections& detections,
                          const std::string& out_path) {
-  cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
   if (image.empty()) return false;
   for (const TargetDetection& d : detections.targets) {
     const int t = d.target;

@@ -48,6 +48,13 @@ ImageDetections DetectTargets(const cv::Mat& grey,
                               const std::vector<TargetGeometry>& targets,
                               const CameraIntrinsics* intrinsics = nullptr);
 
+// The same, false (with `error`) for an image the detectors cannot read (too small for their windows).
+bool DetectInImage(const cv::Mat& grey,
+                   const std::vector<TargetGeometry>& targets,
+                   ImageDetections* out,
+                   std::string* error,
+                   const CameraIntrinsics* intrinsics = nullptr);
+
 // The same for an image file; false (with `error`) for an unreadable image or one the detectors cannot read.
 bool DetectInImageFile(const std::string& path,
                        const std::vector<TargetGeometry>& targets,
@@ -61,7 +68,7 @@ std::vector<LayoutEvidence> SwappedBoardLayouts(const std::vector<ImageDetection
 
 // Writes a copy of the image with the detections drawn (a cross and "name:id" per point, one colour per
 // target).
-bool WriteAnnotatedImage(const std::string& image_path,
+bool WriteAnnotatedImage(cv::Mat image,  // BGR
                          const std::vector<std::string>& target_names,
                          const ImageDetections& detections,
                          const std::string& out_path);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/image_source.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
 
@@ -80,27 +81,35 @@ TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag)
   return g;
 }
 
-std::vector<std::string> ListImages(const std::string& arg, const std::string& flag) {
+std::vector<std::string> ListImages(const std::string& arg, const std::string& flag, int frame_step) {
   namespace fs = std::filesystem;
-  std::vector<std::string> out;
-  auto is_image = [](const fs::path& p) {
-    std::string e = p.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), ::tolower);
-    return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff";
-  };
+  std::vector<std::string> files;
+  auto usable = [](const fs::path& p) { return IsImageFile(p.string()) || IsVideoFile(p.string()); };
   if (fs::is_directory(arg)) {
     for (const auto& e : fs::directory_iterator(arg))
-      if (e.is_regular_file() && is_image(e.path())) out.push_back(e.path().string());
+      if (e.is_regular_file() && usable(e.path())) files.push_back(e.path().string());
   } else {
     glob_t g;
     if (::glob(arg.c_str(), 0, nullptr, &g) == 0)
       for (size_t i = 0; i < g.gl_pathc; ++i)
-        if (is_image(g.gl_pathv[i])) out.push_back(g.gl_pathv[i]);
+        if (usable(g.gl_pathv[i])) files.push_back(g.gl_pathv[i]);
     ::globfree(&g);
   }
-  std::sort(out.begin(), out.end());
-  if (out.empty())
-    throw InputError(flag + "=" + arg + ": no image files (.png, .jpg, .jpeg, .bmp, .tif) found there");
+  std::sort(files.begin(), files.end(), NaturalLess);
+  if (files.empty())
+    throw InputError(
+        flag + "=" + arg +
+        ": no image files (.png, .jpg, .jpeg, .bmp, .tif) or videos (.mp4, .avi, .mov, .mkv) found "
+        "there");
+  std::vector<std::string> out;
+  for (const std::string& f : files) {
+    if (!IsVideoFile(f)) {
+      out.push_back(f);
+      continue;
+    }
+    const std::vector<std::string> frames = VideoFrameRefs(f, frame_step);
+    out.insert(out.end(), frames.begin(), frames.end());
+  }
   return out;
 }
 

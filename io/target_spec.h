@@ -16,8 +16,11 @@ namespace cellcal {
 // Throws InputError naming `flag` on a malformed spec.
 TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag);
 
-// Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern.
-// Throws InputError naming `flag` when nothing matches.
-std::vector<std::string> ListImages(const std::string& dir_or_glob, const std::string& flag);
+// Image files named by a directory (every .png/.jpg/.jpeg/.bmp/.tif/.tiff in it, sorted) or a glob pattern;
+// a video among them (.mp4/.avi/.mov/.mkv/.webm/.m4v) stands for every `frame_step`-th of its frames
+// ("FILE#N", image_source.h). Throws InputError naming `flag` when nothing matches.
+std::vector<std::string> ListImages(const std::string& dir_or_glob,
+                                    const std::string& flag,
+                                    int frame_step = 1);
 
 }  // namespace cellcal

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "solver/coverage.h"
@@ -218,10 +219,59 @@ void CoverageReasons(const SolveResult& r, Verdict* v) {
                             "the intrinsics on such views (cellcal intrinsics) and keep them fixed"});
 }
 
+// A moving board seen by several cameras at once: a camera whose views of it are shifted as a whole, far
+// beyond what its pixel noise allows a view's mean, saw the board at another moment (cameras not triggered
+// together, or a rolling shutter). The board pose of each snapshot is shared by all cameras, so such a shift
+// cannot be fitted away.
+void SynchronyReasons(const SolveResult& r, Verdict* v) {
+  if (!r.problem || r.noise.cameras.empty()) return;
+  const CellProblem& cp = *r.problem;
+  std::map<std::pair<int, int>, int> cameras_on_board;  // (snapshot, target) -> cameras
+  for (const TargetView& view : cp.views())
+    if (cp.cell().targets[view.target].mount.kind == MountKind::kBoard)
+      ++cameras_on_board[{cp.images()[view.image].snapshot, view.target}];
+  const std::vector<Eigen::Vector2d> errors = ReprojectionErrors(cp, r.poses, r.intrinsics);
+  std::vector<double> statistic(cp.num_cameras(), 0.0), shift(cp.num_cameras(), 0.0);
+  std::vector<int> views(cp.num_cameras(), 0);
+  for (const TargetView& view : cp.views()) {
+    const Image& image = cp.images()[view.image];
+    if (cp.cell().targets[view.target].mount.kind != MountKind::kBoard ||
+        cameras_on_board[{image.snapshot, view.target}] < 2)
+      continue;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (int i = view.first; i < view.end; ++i)
+      if (!r.dropped[i] && errors[i].allFinite()) mean += errors[i], ++n;
+    if (n < 4) continue;
+    mean /= n;
+    const double sigma = r.noise.cameras[image.camera].image_px;
+    statistic[image.camera] += n * mean.squaredNorm() / (sigma * sigma);
+    shift[image.camera] += mean.norm();
+    ++views[image.camera];
+  }
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    // Per view, the mean of n points has 2 degrees of freedom at most (less what the shared board pose
+    // absorbs): nine times that (three times the sigma of a view's mean), over at least 5 views, is no
+    // chance.
+    if (views[c] < 5 || statistic[c] < kShiftedViewsFactor * 2.0 * views[c]) continue;
+    char finding[256];
+    std::snprintf(
+        finding, sizeof(finding),
+        "camera %s: its views of the moving board are shifted as a whole, by %.2f px on average, %.0fx "
+        "the shift its pixel noise allows",
+        cp.cell().cameras[c].name.c_str(), shift[c] / views[c], std::sqrt(statistic[c] / (2.0 * views[c])));
+    v->reasons.push_back(
+        {Rating::kUseWithCaution, finding,
+         "check that the cameras were triggered together (a time offset, or a rolling shutter "
+         "with a moving board, shifts whole views); hold the board still for each snapshot"});
+  }
+}
+
 Verdict AssessSolution(const SolveResult& r, const CovarianceReport* cov, const CrossValidationResult* cv) {
   Verdict v;
   NoiseReasons(r, &v);
   CoverageReasons(r, &v);
+  SynchronyReasons(r, &v);
   DropReasons(r, &v);
   CrossValidationReasons(cv, &v);
   if (cov && cov->observable) GeometryReasons(r, *cov, &v);

@@ -43,5 +43,7 @@ constexpr double kCalibrationFactorCaution = 1.5;
 constexpr double kCalibrationFactorUntrustworthy = 3.0;
 constexpr double kWeakDirectionRatio = 10.0;  // largest / smallest translation sigma of a frame
 constexpr double kCorrelationNoted = 0.99;
+constexpr double kShiftedViewsFactor =
+    9.0;  // a camera's whole-view shifts of a moving board vs its noise, chi-square per dof
 
 }  // namespace cellcal

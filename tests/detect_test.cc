@@ -194,3 +194,34 @@ TEST(EndToEnd, RenderDetectSolveThePaperCell) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// A folder per camera instead of a manifest: the i-th image of a camera's folder (in name order, numbers by
+// value) is the i-th snapshot; the same observations as through the manifest. A folder with more images
+// than snapshots is refused with the counts.
+TEST(ImageLayouts, PerCameraFoldersNeedNoManifest) {
+  test::TempDir tmp;
+  const std::string ds = tmp / "eih";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=eye_in_hand --seed=2 --out=" + ds).exit_code, 0);
+  ASSERT_EQ(test::RunCellcal("render --dataset=" + ds).exit_code, 0);
+  ASSERT_EQ(test::RunCellcal("detect --quiet --dataset=" + ds).exit_code, 0);
+  const std::string by_manifest = test::ReadFile(ds + "/observations.csv");
+  const Dataset d = ReadDataset(ds);
+  std::filesystem::create_directories(ds + "/views/arm");
+  for (const Snapshot& s : d.snapshots)
+    std::filesystem::copy_file(ds + "/images/arm_" + std::to_string(s.id) + ".png",
+                               ds + "/views/arm/frame_" + std::to_string(s.id) + ".png");
+  test::EditFile(ds + "/cell.yaml", "images: {manifest: images.csv}", "images: {per_camera: views}");
+  const auto det = test::RunCellcal("detect --quiet --dataset=" + ds);
+  ASSERT_EQ(det.exit_code, 0) << det.err;
+  EXPECT_EQ(test::ReadFile(ds + "/observations.csv"), by_manifest);
+  std::filesystem::copy_file(ds + "/images/arm_0.png", ds + "/views/arm/frame_99.png");
+  const auto extra = test::RunCellcal("detect --quiet --dataset=" + ds);
+  EXPECT_EQ(extra.exit_code, 2);
+  EXPECT_NE(extra.err.find("camera 'arm' has 21 images"), std::string::npos) << extra.err;
+}
+
+}  // namespace
+}  // namespace cellcal

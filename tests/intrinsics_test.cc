@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <random>
 
 #include "detect/detection.h"
@@ -270,10 +271,11 @@ namespace cellcal {
 namespace {
 
 // The eye_in_hand cell's views with its chessboard replaced by `board` (at the same pose), rendered and
-// written to `dir` as PNG images; returns the true intrinsics of the camera.
+// written to `dir` as PNG images, or as one MJPEG video `dir`/views.avi; returns the true intrinsics.
 CameraIntrinsics RenderBoardViews(const TargetGeometry& board,
                                   const std::string& dir,
-                                  bool inverted = false) {
+                                  bool inverted = false,
+                                  bool video = false) {
   Simulation sim = Simulate("eye_in_hand", 5, {});
   sim.dataset.cell.targets[0].geometry = board;
   sim.dataset.observations.clear();  // the chessboard's; the images are all that is needed
@@ -281,10 +283,18 @@ CameraIntrinsics RenderBoardViews(const TargetGeometry& board,
   const std::vector<Pose> truth = problem.PosesFrom(sim.truth.frames);
   const CameraIntrinsics& in = sim.dataset.cell.cameras[0].intrinsics;
   std::filesystem::create_directories(dir);
+  cv::VideoWriter writer;
+  if (video)
+    writer.open(dir + "/views.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                cv::Size(in.width_px, in.height_px), /*isColor=*/false);
   for (int k = 0; k < problem.num_snapshots(); ++k) {
     const std::vector<unsigned char> px = RenderImage(problem, truth, k, 0, RenderOptions());
     cv::Mat image(in.height_px, in.width_px, CV_8U, const_cast<unsigned char*>(px.data()));
     if (inverted) image = 255 - image;
+    if (video) {
+      writer.write(image);
+      continue;
+    }
     char name[64];
     std::snprintf(name, sizeof(name), "/view_%02d.png", k);
     cv::imwrite(dir + name, image);
@@ -332,19 +342,27 @@ TEST(RenderedBoards, AsymmetricCircleGridCalibratesEndToEnd) {
   ExpectCalibrates("asymmetric_circle_grid:4x11:0.02", g);
 }
 
-TEST(RenderedBoards, InvertedCharucoCalibratesEndToEnd) {
+TEST(RenderedBoards, InvertedCharucoVideoCalibratesEndToEnd) {
+  // A white-on-black ChArUco print filmed: one MJPEG video, no frames extracted by hand.
   TargetGeometry g;
   g.kind = TargetKind::kCharuco;
   g.cols = 9, g.rows = 6, g.square_m = 0.03, g.marker_side_m = 0.022, g.dictionary = "DICT_5X5_100";
   test::TempDir tmp;
-  const CameraIntrinsics truth = RenderBoardViews(g, tmp / "views", /*inverted=*/true);
+  const CameraIntrinsics truth = RenderBoardViews(g, tmp / "views", /*inverted=*/true, /*video=*/true);
+  const std::string spec = " --target=charuco:9x6:0.03:0.022:DICT_5X5_100 --json --out=";
   const auto r =
-      test::RunCellcal("intrinsics --images=" + (tmp / "views") +
-                       " --target=charuco:9x6:0.03:0.022:DICT_5X5_100 --json --out=" + (tmp / "c.yml"));
+      test::RunCellcal("intrinsics --images=" + (tmp / "views/views.avi") + spec + (tmp / "c.yml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["per_image_rms_px"].size(), 18u);  // the video's frames, named FILE#N
+  EXPECT_TRUE(j["per_image_rms_px"].contains(tmp / "views/views.avi#0")) << j["per_image_rms_px"].dump();
   EXPECT_LT(std::abs(j["fx_px"].get<double>() - truth.fx_px), 3 * j["sigma"]["fx"].get<double>() + 0.05);
   EXPECT_LT(std::abs(j["cy_px"].get<double>() - truth.cy_px), 3 * j["sigma"]["cy"].get<double>() + 0.05);
+  // Every other frame.
+  const auto half = test::RunCellcal("intrinsics --frame_step=2 --images=" + (tmp / "views/views.avi") +
+                                     spec + (tmp / "h.yml"));
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  EXPECT_EQ(nlohmann::json::parse(half.out)["per_image_rms_px"].size(), 10u);
 }
 
 TEST(Coverage, FewCellsAreNamedWithTheRadiusReached) {

@@ -67,6 +67,8 @@ struct WrongNoise {
   double declared_factor;    // declared = truth x this
 };
 
+void PrintTo(const WrongNoise& w, std::ostream* os) { *os << w.name; }
+
 void ExpectNoiseLearned(const std::string& scenario, int trials, const WrongNoise& w) {
   MonteCarloOptions opt;
   opt.scenario = scenario;
@@ -167,6 +169,56 @@ TEST_P(FromImages, FiftyRenderedReplicasMatchTheCovariance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Slow, FromImages, ::testing::Values("eye_in_hand", "paper_cell"));
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// The four-camera rig (multi_camera: each camera sees the board in 9 to 14 of 40 image cells, none near
+// the image corners) with every camera's declared intrinsics off the truth by 2 px (1-sigma, declared as
+// its intrinsics_sigma).
+MonteCarloOptions PerturbedIntrinsicsRig(int trials) {
+  MonteCarloOptions opt;
+  opt.scenario = "multi_camera";
+  opt.trials = trials;
+  opt.noise = SolveOptions::Noise::kDeclared;
+  opt.overrides.intrinsics_sigma_px = 2.0;
+  return opt;
+}
+
+void ExpectInBand(const MonteCarloResult& r, const std::string& what) {
+  EXPECT_EQ(r.failed, 0) << what;
+  ASSERT_FALSE(r.kinds.empty()) << what;
+  for (const auto& [kind, s] : r.kinds) {
+    EXPECT_GE(s.anees_per_dof, s.anees_low) << what << " " << kind;
+    EXPECT_LE(s.anees_per_dof, s.anees_high) << what << " " << kind;
+  }
+}
+
+TEST(FixedIntrinsics, TheirUncertaintyIsCarriedIntoTheExtrinsics) {
+  MonteCarloOptions opt = PerturbedIntrinsicsRig(30);
+  const MonteCarloResult carried = RunMonteCarlo(opt);
+  ExpectInBand(carried, "intrinsics fixed, their covariance carried");
+  // Treated as exact, the same intrinsics make the extrinsic covariance hundreds of times too small.
+  opt.consider_intrinsics = false;
+  const MonteCarloResult exact = RunMonteCarlo(opt);
+  ASSERT_TRUE(exact.kinds.count("camera"));
+  EXPECT_GT(exact.kinds.at("camera").anees_per_dof, 10.0);
+}
+
+TEST(SlowIntrinsics, FiftyTrialsRefinedJointlyFromNominalValues) {
+  MonteCarloOptions opt = PerturbedIntrinsicsRig(50);
+  opt.refine_intrinsics = true;
+  const MonteCarloResult r = RunMonteCarlo(opt);
+  ASSERT_TRUE(r.kinds.count("intrinsics"));
+  ExpectInBand(r, "intrinsics refined jointly");
+}
+
+TEST(SlowIntrinsics, FiftyTrialsFixedAtPerturbedValues) {
+  ExpectInBand(RunMonteCarlo(PerturbedIntrinsicsRig(50)), "intrinsics fixed, their covariance carried");
+}
 
 }  // namespace
 }  // namespace cellcal

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "io/dataset_io.h"
 #include "io/frame_file.h"
@@ -148,6 +149,42 @@ TEST(Verdict, SolveWritesCrossValidationAndVerdict) {
   const auto five = test::RunCellcal(common + " --cross_validate=5 --out=" + (tmp / "d.yaml"));
   ASSERT_EQ(five.exit_code, 0) << five.err;
   EXPECT_NE(test::ReadFile(tmp / "d.yaml").find("cross_validation:\n  folds: 5"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// A camera of the four-camera rig that saw the moving board at another moment than the others (every one of
+// its views shifted as a whole by 1.5 px, as a time offset does) is named; the rig as simulated is not.
+TEST(Verdict, NamesACameraWhoseViewsOfTheMovingBoardAreShifted) {
+  Simulation sim = Simulate("multi_camera", 2, {});
+  const SolveResult clean = SolveBundleAdjustment(sim.dataset, Threads2());
+  const Verdict v_clean = AssessSolution(clean, nullptr, nullptr);
+  for (const VerdictReason& r : v_clean.reasons)
+    EXPECT_EQ(r.finding.find("shifted as a whole"), std::string::npos) << r.finding;
+  const int shifted = sim.dataset.cell.CameraIndex("cam_2");
+  ASSERT_GE(shifted, 0);
+  std::map<int, Eigen::Vector2d> offset;  // per snapshot
+  for (Observation& o : sim.dataset.observations) {
+    if (o.camera != shifted) continue;
+    if (!offset.count(o.snapshot)) {
+      const double a = 2.399963 * o.snapshot;  // directions spread round the circle
+      offset[o.snapshot] = 1.5 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    o.u_px += offset[o.snapshot].x(), o.v_px += offset[o.snapshot].y();
+  }
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, Threads2());
+  const Verdict v = AssessSolution(r, nullptr, nullptr);
+  EXPECT_TRUE(
+      HasReason(v, Rating::kUseWithCaution, "camera cam_2: its views of the moving board are shifted"))
+      << Reasons(v);
+  for (const VerdictReason& reason : v.reasons) {
+    if (reason.finding.find("shifted as a whole") == std::string::npos) continue;
+    EXPECT_NE(reason.finding.find("cam_2"), std::string::npos) << reason.finding;
+  }
 }
 
 }  // namespace

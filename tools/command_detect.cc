@@ -14,6 +14,7 @@
 #include "detect/detection.h"
 #include "io/dataset_io.h"
 #include "io/image_manifest.h"
+#include "io/image_source.h"
 #include "io/result_io.h"
 #include "problems/errors.h"
 #include "solver/chessboard_order.h"
@@ -42,8 +43,9 @@ int RunDetect() {
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
       for (size_t i = next++; i < images.size(); i = next++) {
-        ok[i] = DetectInImageFile(images[i].path, targets, &found[i], &errors[i],
-                                  &d.cell.cameras[images[i].camera].intrinsics);
+        const cv::Mat grey = ReadImage(images[i].path, /*colour=*/false, &errors[i]);
+        ok[i] = !grey.empty() && DetectInImage(grey, targets, &found[i], &errors[i],
+                                               &d.cell.cameras[images[i].camera].intrinsics);
         const size_t n = ++done;
         if (tty) {
           std::lock_guard<std::mutex> lock(print);
@@ -103,10 +105,13 @@ int RunDetect() {
   if (!FLAGS_annotate.empty()) {
     std::filesystem::create_directories(FLAGS_annotate);
     for (size_t i = 0; i < images.size(); ++i) {
-      const std::string name = std::filesystem::path(images[i].path).stem().string() + "_" +
+      const auto [file, frame] = SplitFrameRef(images[i].path);
+      const std::string name = std::filesystem::path(file).stem().string() +
+                               (frame >= 0 ? "_frame" + std::to_string(frame) : std::string()) + "_" +
                                d.cell.cameras[images[i].camera].name + "_" +
                                std::to_string(d.snapshots[images[i].snapshot].id) + ".png";
-      if (!WriteAnnotatedImage(images[i].path, target_names, found[i],
+      std::string why;
+      if (!WriteAnnotatedImage(ReadImage(images[i].path, /*colour=*/true, &why), target_names, found[i],
                                (std::filesystem::path(FLAGS_annotate) / name).string()))
         std::cerr << "warning: cannot write the annotated copy of " << images[i].path << "\n";
     }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "detect/detection.h"
+#include "io/image_source.h"
 #include "io/result_io.h"
 #include "io/target_spec.h"
 #include "io/text_format.h"
@@ -53,7 +54,7 @@ int RunIntrinsics() {
   RequireFlags({"images", "target", "out"},
                "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE");
   const TargetGeometry target = ParseTargetSpec(FLAGS_target, "--target");
-  const std::vector<std::string> images = ListImages(FLAGS_images, "--images");
+  const std::vector<std::string> images = ListImages(FLAGS_images, "--images", FLAGS_frame_step);
   IntrinsicsOptions opt;
   opt.distortion_coefficients = FLAGS_distortion;
   opt.fix_aspect_ratio = FLAGS_fix_aspect_ratio;
@@ -70,7 +71,8 @@ int RunIntrinsics() {
   for (const std::string& path : images) {
     std::string why;
     ImageDetections det;
-    if (!DetectInImageFile(path, {target}, &det, &why)) {
+    const cv::Mat grey = ReadImage(path, /*colour=*/false, &why);
+    if (grey.empty() || !DetectInImage(grey, {target}, &det, &why)) {
       failed.push_back(path + ": " + why);
       continue;
     }

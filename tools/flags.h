@@ -25,6 +25,7 @@ DECLARE_double(outliers);
 DECLARE_int32(snapshots);
 DECLARE_double(intrinsics_sigma_px);
 DECLARE_bool(consider_intrinsics);
+DECLARE_int32(frame_step);
 DECLARE_string(noise);
 DECLARE_string(loss);
 DECLARE_double(loss_scale_px);

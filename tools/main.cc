@@ -56,6 +56,7 @@ DEFINE_bool(
     true,
     "montecarlo: carry the uncertainty of fixed intrinsics into the covariance (--noconsider_intrinsics: "
     "treat them as exact)");
+DEFINE_int32(frame_step, 1, "intrinsics: of a video among the images, use every N-th frame");
 DEFINE_int32(snapshots,
              0,
              "number of robot snapshots or board frames; per session for multi_object (if not given: the "
@@ -91,7 +92,7 @@ DEFINE_string(method,
               "per_marker",
               "baseline: per_marker (one PnP per marker) or per_image (one PnP over all markers of an object "
               "in an image)");
-DEFINE_string(images, "", "a directory of images, or a glob pattern (quote it)");
+DEFINE_string(images, "", "a directory of images or videos, a video, or a glob pattern (quote it)");
 DEFINE_string(annotate, "", "also write a copy of every image with its detections drawn into this directory");
 DEFINE_string(pattern,
               "",
@@ -100,7 +101,8 @@ DEFINE_string(pattern,
 DEFINE_string(
     target,
     "",
-    "target spec: chessboard:COLSxROWS:SQUARE_M or charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY");
+    "target spec: chessboard:COLSxROWS:SQUARE_M, charuco:SQUARES_XxSQUARES_Y:SQUARE_M:MARKER_M:DICTIONARY, "
+    "circle_grid:COLSxROWS:SPACING_M or asymmetric_circle_grid:COLSxROWS:SPACING_M");
 DEFINE_string(ros_out, "", "ROS camera_info YAML to write as well (default: OUT with _camera_info.yaml)");
 DEFINE_int32(distortion, 5, "number of distortion coefficients: 4, 5, 8, 12 or 14 (cv::projectPoints order)");
 DEFINE_bool(fix_aspect_ratio, false, "hold fx / fy (OpenCV CALIB_FIX_ASPECT_RATIO)");
@@ -200,12 +202,14 @@ const std::vector<Command>& Commands() {
        {"dataset", "annotate", "threads", "quiet"},
        RunDetect},
       {"intrinsics",
-       "intrinsic calibration from images of a chessboard or ChArUco board (Zhang, then bundle adjustment)",
+       "intrinsic calibration from images or videos of a chessboard, ChArUco board or circle grid (Zhang, "
+       "then bundle adjustment)",
        "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE [--ros_out=FILE] [--distortion=N] "
        "[--fix_aspect_ratio]\n"
-       "                   [--fix_principal_point] [--zero_tangent] [--drop_outliers] [--json]",
+       "                   [--fix_principal_point] [--zero_tangent] [--drop_outliers] [--frame_step=N] "
+       "[--json]",
        {"images", "target", "out", "ros_out", "distortion", "fix_aspect_ratio", "fix_principal_point",
-        "zero_tangent", "drop_outliers", "json"},
+        "zero_tangent", "drop_outliers", "frame_step", "json"},
        RunIntrinsics},
       {"baseline",
        "the averaging baseline of Schmidt & Wang 2013 (closed forms and averages), for comparison",

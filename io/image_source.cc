@@ -1,0 +1,121 @@
+// Implementation of the image sources (see image_source.h).
+#include "io/image_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "problems/errors.h"
+
+namespace cellcal {
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+}  // namespace
+
+bool IsVideoFile(const std::string& path) {
+  const std::string e = Extension(path);
+  return e == ".mp4" || e == ".avi" || e == ".mov" || e == ".mkv" || e == ".webm" || e == ".m4v";
+}
+
+bool IsImageFile(const std::string& path) {
+  const std::string e = Extension(path);
+  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff";
+}
+
+bool NaturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      // Compare by value: strip leading zeros, then by length, then digit by digit.
+      size_t si = i, sj = j;
+      while (si + 1 < ei && a[si] == '0') ++si;
+      while (sj + 1 < ej && b[sj] == '0') ++sj;
+      if (ei - si != ej - sj) return ei - si < ej - sj;
+      const int c = a.compare(si, ei - si, b, sj, ej - sj);
+      if (c != 0) return c < 0;
+      i = ei, j = ej;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i, ++j;
+  }
+  return a.size() - i < b.size() - j;
+}
+
+std::string FrameRef(const std::string& video, int frame) { return video + "#" + std::to_string(frame); }
+
+std::pair<std::string, int> SplitFrameRef(const std::string& ref) {
+  const size_t hash = ref.rfind('#');
+  if (hash == std::string::npos || hash + 1 >= ref.size() || !IsVideoFile(ref.substr(0, hash)))
+    return {ref, -1};
+  for (size_t i = hash + 1; i < ref.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(ref[i]))) return {ref, -1};
+  return {ref.substr(0, hash), std::stoi(ref.substr(hash + 1))};
+}
+
+std::vector<std::string> VideoFrameRefs(const std::string& video, int step) {
+  if (step < 1) throw InputError("--frame_step=" + std::to_string(step) + ": expected an integer >= 1");
+  cv::VideoCapture capture(video);
+  if (!capture.isOpened()) throw InputError(video, 0, "", "cannot be read as a video");
+  // Counted by reading: the container's frame count is an estimate for some codecs.
+  int frames = 0;
+  while (capture.grab()) ++frames;
+  if (frames == 0) throw InputError(video, 0, "", "the video has no frame that can be read");
+  std::vector<std::string> out;
+  for (int k = 0; k < frames; k += step) out.push_back(FrameRef(video, k));
+  return out;
+}
+
+cv::Mat ReadImage(const std::string& ref, bool colour, std::string* error) {
+  const auto [file, frame] = SplitFrameRef(ref);
+  cv::Mat image;
+  try {
+    if (frame < 0) {
+      image = cv::imread(file, colour ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+      if (image.empty()) *error = "unreadable image (not an image file, or corrupt)";
+      return image;
+    }
+    cv::VideoCapture capture(file);
+    if (!capture.isOpened()) {
+      *error = "cannot be read as a video";
+      return image;
+    }
+    // Seeking is exact for intra-coded videos (MJPEG) and FFmpeg's best effort otherwise; frames are read
+    // in order up to the one asked for when the seek is refused.
+    if (!capture.set(cv::CAP_PROP_POS_FRAMES, frame) ||
+        static_cast<int>(capture.get(cv::CAP_PROP_POS_FRAMES)) != frame) {
+      capture.release();
+      capture.open(file);
+      for (int k = 0; k < frame && capture.grab(); ++k) {
+      }
+    }
+    cv::Mat bgr;
+    if (!capture.read(bgr) || bgr.empty()) {
+      *error = "frame " + std::to_string(frame) + " cannot be read";
+      return image;
+    }
+    const bool grey = bgr.channels() == 1;
+    if (colour == !grey)
+      image = bgr;
+    else
+      cv::cvtColor(bgr, image, grey ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2GRAY);
+  } catch (const cv::Exception& e) {
+    *error = "unreadable: " + std::string(e.msg);
+    image.release();
+  }
+  return image;
+}
+
+}  // namespace cellcal
