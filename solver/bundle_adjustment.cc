@@ -16,6 +16,7 @@
 #include "solver/conventions.h"
 #include "solver/gauge.h"
 #include "solver/initialize.h"
+#include "solver/intrinsic_calibration.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
 #include "solver/variance_components.h"
@@ -323,13 +324,23 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                        std::to_string(cp.num_frames()) + " frames");
     poses = *start;
     result.initialization_log.push_back("started from the given values");
-  } else {
-    const Initialization init = Initialize(cp, dropped);
+  }
+  // Refined intrinsics start where the views put them, not where nominal values far off would.
+  std::vector<CameraIntrinsics> start_intrinsics = DeclaredIntrinsics(cp.cell());
+  if (opt.refine_intrinsics && !start) start_intrinsics = IntrinsicsStart(cp, &result.initialization_log);
+  if (!start) {
+    std::shared_ptr<const CellProblem> started = problem;
+    if (start_intrinsics != DeclaredIntrinsics(cp.cell())) {
+      Dataset d = cp.dataset();
+      for (int c = 0; c < cp.num_cameras(); ++c) d.cell.cameras[c].intrinsics = start_intrinsics[c];
+      started = CellProblem::Make(std::move(d));
+    }
+    const Initialization init = Initialize(*started, dropped);
     if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
     poses = init.Poses();
     result.initialization_log.push_back(init.log);
   }
-  ParameterValues values(poses, DeclaredIntrinsics(cp.cell()));
+  ParameterValues values(poses, start_intrinsics);
   const bool estimate = opt.noise == SolveOptions::Noise::kEstimate;
   const NoiseModel declared = NoiseModel::Declared(cp.cell());
   NoiseModel noise = declared;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "problems/camera_model.h"
+#include "problems/cell_problem.h"
 #include "problems/targets.h"
 
 namespace cellcal {
@@ -46,6 +47,12 @@ struct IntrinsicsResult {
   std::vector<std::string> outlier_images;           // RMS beyond outlier_image_factor x median
   double Sigma(const std::string& parameter) const;  // 0 when held
 };
+
+// Starting intrinsics for a joint refine (solve --refine_intrinsics): per camera, Zhang's method (OpenCV's
+// calibrateCamera from the declared values, the camera's model kept) on its views of planar targets, used
+// where it explains the pixels at least twice as well as the declared intrinsics do (nominal values far off
+// put a PnP start out of reach); the declared intrinsics elsewhere. `log` gets a line per camera started so.
+std::vector<CameraIntrinsics> IntrinsicsStart(const CellProblem& problem, std::vector<std::string>* log);
 
 // Throws UnsolvableError with the reason when the views cannot calibrate (fewer than 3 views, an unobservable
 // parameter), NotUsableError when the refinement fails, InputError for inconsistent options.
