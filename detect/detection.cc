@@ -309,6 +309,13 @@ bool DetectInImage(const cv::Mat& image,
                    ImageDetections* out,
                    std::string* error,
                    const CameraIntrinsics* intrinsics) {
+  // Below this the detectors' windows do not fit (OpenCV asserts on them): no target can be found anyway.
+  constexpr int kMinSidePx = 32;
+  if (image.cols < kMinSidePx || image.rows < kMinSidePx) {
+    *error = "the image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+             " px, too small to find a target in (at least " + std::to_string(kMinSidePx) + " px a side)";
+    return false;
+  }
   try {
     *out = DetectTargets(image, targets, intrinsics);
   } catch (const cv::Exception& e) {

@@ -1,6 +1,7 @@
 // Implementation of the atomic writers (see atomic_file.h).
 #include "io/atomic_file.h"
 
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -15,6 +16,17 @@ namespace {
 
 std::string TemporaryName(const std::string& path) { return path + ".partial-" + std::to_string(::getpid()); }
 
+// A new, unique file next to `path` (mkstemps): no two writers, and no leftover of a killed one, collide.
+std::string UniqueTemporary(const std::string& path, const std::string& extension) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::string name = (dir / ("." + p.filename().string() + ".partial-XXXXXX" + extension)).string();
+  const int fd = ::mkstemps(name.data(), static_cast<int>(extension.size()));
+  if (fd < 0) throw InputError(path, 0, "", "cannot create a temporary file in " + dir.string());
+  ::close(fd);
+  return name;
+}
+
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
@@ -24,18 +36,55 @@ void WriteText(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = TemporaryName(path);
+void CheckOutputFile(const std::string& path, const std::string& flag) {
+  const std::string what = (flag.empty() ? "" : flag + "=") + path;
+  if (path.empty()) throw InputError(what + ": expected a file name");
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (fs::exists(st)) {
+    const char* kind = fs::is_directory(st)        ? "a directory"
+                       : fs::is_symlink(st)        ? "a symbolic link"
+                       : fs::is_character_file(st) ? "a character device"
+                       : fs::is_block_file(st)     ? "a block device"
+                       : fs::is_fifo(st)           ? "a FIFO"
+                       : fs::is_socket(st)         ? "a socket"
+                       : fs::is_regular_file(st)   ? nullptr
+                                                   : "not a regular file";
+    if (kind)
+      throw InputError(what + ": is " + std::string(kind) +
+                       "; the output must be a regular file or a new name (it would be replaced)");
+  }
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec))
+    throw InputError(what + ": the directory " + dir.string() + " does not exist");
+}
+
+void WriteFileAtomicallyWith(const std::string& path,
+                             const std::string& extension,
+                             const std::function<void(const std::string& temporary)>& write) {
+  CheckOutputFile(path, "");
+  const std::string tmp = UniqueTemporary(path, extension);
   try {
-    WriteText(tmp, text);
-  } catch (const InputError&) {
+    write(tmp);
+  } catch (...) {
     std::remove(tmp.c_str());
-    throw InputError(path, 0, "", "cannot write the file");
+    throw;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw InputError(path, 0, "", "cannot write the file");
   }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  WriteFileAtomicallyWith(path, "", [&](const std::string& tmp) {
+    try {
+      WriteText(tmp, text);
+    } catch (const InputError&) {
+      throw InputError(path, 0, "", "cannot write the file");
+    }
+  });
 }
 
 void WriteDirectoryAtomically(const std::string& dir,

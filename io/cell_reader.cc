@@ -12,6 +12,7 @@
 #include "io/input_errors.h"
 #include "io/intrinsics_io.h"
 #include "io/names.h"
+#include "io/text_format.h"
 #include "io/yaml_field.h"
 
 namespace cellcal {
@@ -39,6 +40,16 @@ CameraIntrinsics ReadInlineIntrinsics(const YamlField& f) {
           std::to_string(in.distortion.size()));
   }
   return in;
+}
+
+// A 1-sigma read where a division by it follows: 0 (exact, where allowed) or within [low, high] of its unit
+// (docs/format.md §2.2), so that neither 1e-300 nor 1e300 reaches the solver.
+double ReadSigma(const YamlField& v, double low, double high, bool zero_allowed, const char* unit) {
+  const double x = zero_allowed ? v.AsNonNegative() : v.AsPositive();
+  if ((x != 0 || !zero_allowed) && (x < low || x > high))
+    v.Fail("expected " + std::string(zero_allowed ? "0 (exact) or " : "") + "a sigma in [" +
+           FormatDouble(low) + ", " + FormatDouble(high) + "] " + unit + ", got " + FormatDouble(x));
+  return x;
 }
 
 Camera ReadCamera(const YamlField& f, const std::string& dir) {
@@ -78,7 +89,7 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     if (!fs::exists(p)) fi.Get("path").Fail("file '" + p.string() + "' does not exist");
     c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string(), &c.intrinsics_covariance);
   }
-  c.pixel_noise_px = f.Get("pixel_noise_px").AsPositive();
+  c.pixel_noise_px = ReadSigma(f.Get("pixel_noise_px"), 1e-3, 1e3, false, "px");
   if (auto s = f.Find("intrinsics_sigma")) {
     s->CheckKeys({"focal_px", "center_px", "distortion"});
     Camera::IntrinsicsSigma sig;
@@ -116,11 +127,16 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
   return c;
 }
 
-int ReadCount(const YamlField& f, const char* key, int min_value) {
+// Counts and ids of a target's layout: bounded (docs/format.md §3.5) so that no layout allocates billions of
+// points and no marker id overflows.
+constexpr int kMaxLayoutCount = 1000, kMaxMarkerId = 100000;
+
+int ReadCount(const YamlField& f, const char* key, int min_value, int max_value = kMaxLayoutCount) {
   const YamlField v = f.Get(key);
   const int n = v.AsInt();
-  if (n < min_value)
-    v.Fail("expected an integer >= " + std::to_string(min_value) + ", got " + std::to_string(n));
+  if (n < min_value || n > max_value)
+    v.Fail("expected an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) +
+           "], got " + std::to_string(n));
   return n;
 }
 
@@ -142,14 +158,14 @@ TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
     case TargetKind::kMarker:
       allow({"dictionary", "id", "side_m", "side_mm"});
       g.dictionary = ReadDictionary(f);
-      g.marker_id = ReadCount(f, "id", 0);
+      g.marker_id = ReadCount(f, "id", 0, kMaxMarkerId);
       g.marker_side_m = f.LengthField("side");
       break;
     case TargetKind::kArucoGrid:
       allow({"dictionary", "first_id", "markers_x", "markers_y", "side_m", "side_mm", "separation_m",
              "separation_mm"});
       g.dictionary = ReadDictionary(f);
-      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0) : 0;
+      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0, kMaxMarkerId) : 0;
       g.cols = ReadCount(f, "markers_x", 1);
       g.rows = ReadCount(f, "markers_y", 1);
       g.marker_side_m = f.LengthField("side");
@@ -165,7 +181,7 @@ TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
       allow({"dictionary", "first_id", "squares_x", "squares_y", "square_m", "square_mm", "marker_side_m",
              "marker_side_mm"});
       g.dictionary = ReadDictionary(f);
-      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0) : 0;
+      g.marker_id = f.Has("first_id") ? ReadCount(f, "first_id", 0, kMaxMarkerId) : 0;
       g.cols = ReadCount(f, "squares_x", 2);
       g.rows = ReadCount(f, "squares_y", 2);
       g.square_m = f.LengthField("square");
@@ -251,8 +267,8 @@ Target ReadTarget(const YamlField& f, const Cell& cell) {
     } else {
       p->CheckKeys({"translation_mm", "rotation_deg"});
       t.prior = OffsetPrior::kPrior;
-      t.prior_sigma_translation_m = p->Get("translation_mm").AsNonNegative() * 1e-3;
-      t.prior_sigma_rotation_rad = DegToRad(p->Get("rotation_deg").AsNonNegative());
+      t.prior_sigma_translation_m = ReadSigma(p->Get("translation_mm"), 1e-6, 1e4, true, "mm") * 1e-3;
+      t.prior_sigma_rotation_rad = DegToRad(ReadSigma(p->Get("rotation_deg"), 1e-6, 90, true, "degrees"));
       if (t.prior_sigma_translation_m == 0 && t.prior_sigma_rotation_rad == 0)
         p->Fail("both sigmas are 0: write offset_prior: fixed for an exactly known offset");
     }
@@ -317,8 +333,8 @@ Robot ReadRobot(const YamlField& f) {
     r.noise_translation_m = std::sqrt(r.noise_covariance->diagonal().tail<3>().maxCoeff());
     r.noise_rotation_rad = std::sqrt(r.noise_covariance->diagonal().head<3>().maxCoeff());
   } else {
-    r.noise_translation_m = noise.Get("translation_mm").AsNonNegative() * 1e-3;
-    r.noise_rotation_rad = DegToRad(noise.Get("rotation_deg").AsNonNegative());
+    r.noise_translation_m = ReadSigma(noise.Get("translation_mm"), 1e-6, 1e4, true, "mm") * 1e-3;
+    r.noise_rotation_rad = DegToRad(ReadSigma(noise.Get("rotation_deg"), 1e-6, 90, true, "degrees"));
   }
   const YamlField poses = f.Get("poses");
   poses.CheckKeys({"length_unit", "rotation", "euler_sequence", "euler_frame", "direction"});
@@ -364,6 +380,17 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
     cell.sessions = ReadNameList(root, "sessions", {"default"});
     if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
   });
+  // The image manifest is read by detect (image_manifest.cc); its form is checked with the rest of the cell.
+  errors.Try([&] {
+    if (auto im = root.Find("images")) {
+      if (!im->IsMap())
+        im->Fail("expected {manifest: FILE}, {pattern: P, camera: NAME} or {per_camera: DIR}");
+      im->CheckKeys({"manifest", "pattern", "camera", "per_camera", "frame_step"});
+      if (im->Has("manifest") + im->Has("pattern") + im->Has("per_camera") != 1)
+        im->Fail("give exactly one of manifest, pattern (with camera) or per_camera");
+      if (im->Has("pattern") != im->Has("camera")) im->Fail("pattern and camera go together");
+    }
+  });
   errors.Try([&] { cell.objects = ReadNameList(root, "objects", {}); });
   errors.Try([&] { cell.boards = ReadNameList(root, "boards", {}); });
   errors.Try([&] {
@@ -377,7 +404,8 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
       errors.Try([&] {
         Camera cam = ReadCamera(c, dir);
         if (cell.CameraIndex(cam.name) >= 0) c.Get("name").Fail("duplicate camera name '" + cam.name + "'");
-        if (cam.mount.kind == MountKind::kFlange && !cell.robot.present)
+        // A robot section that failed to read has its own error: no second, wrong one here.
+        if (cam.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
           c.Get("mount").Fail(
               "a camera on the flange needs a robot: add a robot section with the flange poses");
         cell.cameras.push_back(cam);
@@ -392,7 +420,7 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
       errors.Try([&] {
         Target tg = ReadTarget(t, cell);
         if (cell.TargetIndex(tg.name) >= 0) t.Get("name").Fail("duplicate target name '" + tg.name + "'");
-        if (tg.mount.kind == MountKind::kFlange && !cell.robot.present)
+        if (tg.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
           t.Get("mount").Fail(
               "a target on the flange needs a robot: add a robot section with the flange poses");
         for (int id : tg.geometry.MarkerIds()) {

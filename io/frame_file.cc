@@ -1,6 +1,7 @@
 // Implementation of the frame file writer and reader (see frame_file.h).
 #include "io/frame_file.h"
 
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -111,13 +112,24 @@ Truth ReadTruth(const std::string& path) {
   const YamlField kind = root.Get(Top(kKind));
   if (kind.AsString() != "truth" && kind.AsString() != "result")
     kind.Fail("expected truth or result, got '" + kind.AsString() + "'");
+  // Maps of text and of numbers, each value checked where it stands (a list or a map is refused by name).
+  auto map_of = [&](const YamlField& m,
+                    const std::function<void(const std::string&, const YamlField&)>& read) {
+    if (!m.IsMap()) m.Fail("expected a map of name: value");
+    for (auto it = m.node().begin(); it != m.node().end(); ++it) {
+      const YamlField key(it->first, path, m.path());
+      if (!key.IsScalar()) key.Fail("expected a name as the key");
+      const std::string name = it->first.Scalar();
+      read(name, YamlField(it->second, path, m.path() + "." + name, m.line()));
+    }
+  };
   if (auto p = root.Find(Top(kProvenance)))
-    for (auto it = p->node().begin(); it != p->node().end(); ++it)
-      t.provenance[it->first.as<std::string>()] = it->second.as<std::string>();
+    map_of(*p, [&](const std::string& k, const YamlField& v) {
+      if (!v.IsScalar()) v.Fail("expected a text value");
+      t.provenance[k] = v.node().Scalar();
+    });
   if (auto p = root.Find(Top(kPixelNoise)))
-    for (auto it = p->node().begin(); it != p->node().end(); ++it)
-      t.pixel_noise_px[it->first.as<std::string>()] =
-          YamlField(it->second, path, Top(kPixelNoise) + "." + it->first.as<std::string>()).AsNonNegative();
+    map_of(*p, [&](const std::string& k, const YamlField& v) { t.pixel_noise_px[k] = v.AsNonNegative(); });
   std::set<std::string> names;
   for (const YamlField& f : root.Get(Top(kFrames)).Elements())
     errors.Try([&] {

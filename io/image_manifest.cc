@@ -97,7 +97,7 @@ std::vector<ImageEntry> ReadImageManifest(const std::string& dir, const Dataset&
     ForEachRow(
         file, {"snapshot", "camera", "file"}, &errors, [&](int line, const std::vector<std::string_view>& f) {
           const auto id = ParseInt(f[0]);
-          const int k = id ? d.SnapshotIndex(static_cast<int>(*id)) : -1;
+          const int k = id && *id >= 0 && *id <= kMaxId ? d.SnapshotIndex(static_cast<int>(*id)) : -1;
           if (k < 0)
             throw InputError(file.name, line, "column snapshot",
                              "unknown snapshot '" + std::string(f[0]) + "' (not in the snapshots file)");

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -78,9 +81,59 @@ std::vector<std::string> VideoFrameRefs(const std::string& video, int step) {
   return out;
 }
 
+std::optional<std::pair<int, int>> ImageHeaderSize(const std::string& ref) {
+  if (SplitFrameRef(ref).second >= 0) return std::nullopt;
+  std::ifstream in(ref, std::ios::binary);
+  if (!in) return std::nullopt;
+  unsigned char h[32] = {0};
+  in.read(reinterpret_cast<char*>(h), sizeof(h));
+  if (in.gcount() < 26) return std::nullopt;
+  auto be32 = [](const unsigned char* p) {
+    return static_cast<long long>(p[0]) << 24 | p[1] << 16 | p[2] << 8 | p[3];
+  };
+  auto le32 = [](const unsigned char* p) {
+    return static_cast<long long>(p[3]) << 24 | p[2] << 16 | p[1] << 8 | p[0];
+  };
+  auto fits = [](long long w, long long hh) -> std::optional<std::pair<int, int>> {
+    if (w <= 0 || hh <= 0 || w > (1LL << 30) || hh > (1LL << 30)) return std::nullopt;
+    return std::make_pair(static_cast<int>(w), static_cast<int>(hh));
+  };
+  if (h[0] == 0x89 && h[1] == 'P' && h[2] == 'N' && h[3] == 'G') return fits(be32(h + 16), be32(h + 20));
+  if (h[0] == 'B' && h[1] == 'M') return fits(le32(h + 18), std::llabs(static_cast<int32_t>(le32(h + 22))));
+  if (h[0] == 0xFF && h[1] == 0xD8) {
+    // JPEG: walk the markers to the first start of frame (SOF0..SOF15 but DHT, JPG and DAC).
+    in.clear();
+    in.seekg(2);
+    for (int guard = 0; guard < 1000 && in; ++guard) {
+      int c = in.get();
+      while (in && c != 0xFF) c = in.get();
+      while (in && c == 0xFF) c = in.get();
+      if (!in) break;
+      const int marker = c;
+      unsigned char len[2];
+      if (!in.read(reinterpret_cast<char*>(len), 2)) break;
+      const int length = len[0] << 8 | len[1];
+      if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+        unsigned char sof[5];
+        if (!in.read(reinterpret_cast<char*>(sof), 5)) break;
+        return fits(sof[3] << 8 | sof[4], sof[1] << 8 | sof[2]);
+      }
+      if (length < 2) break;
+      in.seekg(length - 2, std::ios::cur);
+    }
+  }
+  return std::nullopt;
+}
+
 cv::Mat ReadImage(const std::string& ref, bool colour, std::string* error) {
   const auto [file, frame] = SplitFrameRef(ref);
   cv::Mat image;
+  if (const auto size = ImageHeaderSize(ref);
+      size && static_cast<long long>(size->first) * size->second > kMaxImagePixels) {
+    *error = "image is " + std::to_string(size->first) + "x" + std::to_string(size->second) +
+             " px, beyond the limit of " + std::to_string(kMaxImagePixels / 1000000) + " Mpx (not decoded)";
+    return image;
+  }
   try {
     if (frame < 0) {
       image = cv::imread(file, colour ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);

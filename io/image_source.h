@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,6 +25,13 @@ std::pair<std::string, int> SplitFrameRef(const std::string& ref);
 // Every `step`-th frame of a video (0, step, 2 step, ...) as references. Throws InputError naming the file
 // when it cannot be read as a video or has no frame.
 std::vector<std::string> VideoFrameRefs(const std::string& video, int step);
+
+// Width and height (px) from an image file's header, without decoding it (PNG, JPEG, BMP); none for other
+// formats, video frames or a header that cannot be read.
+std::optional<std::pair<int, int>> ImageHeaderSize(const std::string& ref);
+
+// The largest image read, in pixels (docs/format.md §3.8): a bigger one is refused from its header.
+constexpr long long kMaxImagePixels = 100000000;
 
 // The image (8-bit grey, or BGR with `colour`) of an image file or a video frame; empty with `error` set
 // when it cannot be read.

@@ -32,9 +32,20 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError(name, 0, "", "cannot open as OpenCV FileStorage");
+    // Each matrix read on its own, so that a malformed one is named (OpenCV's own message is an assertion).
+    auto read_matrix = [&](const char* key, cv::Mat* m) {
+      try {
+        fs[key] >> *m;
+      } catch (const cv::Exception&) {
+        throw InputError(
+            name, 0, key,
+            "expected an OpenCV matrix (!!opencv-matrix with rows, cols, dt and rows x cols numbers "
+            "in data)");
+      }
+    };
     cv::Mat k, d;
-    fs["camera_matrix"] >> k;
-    fs["distortion_coefficients"] >> d;
+    read_matrix("camera_matrix", &k);
+    read_matrix("distortion_coefficients", &d);
     if (k.empty()) throw InputError(name, 0, "camera_matrix", "missing field (expected a 3x3 matrix)");
     if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
     k.convertTo(k, CV_64F);
@@ -56,7 +67,7 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
     const cv::FileNode cn = fs["intrinsics_covariance"];
     if (covariance && !cn.empty()) {
       cv::Mat c;
-      cn >> c;
+      read_matrix("intrinsics_covariance", &c);
       const int n = 4 + static_cast<int>(in.distortion.size());
       if (c.rows != n || c.cols != n)
         throw InputError(name, 0, "intrinsics_covariance",

@@ -1,6 +1,7 @@
 // Implementation of Summarize (see summary.h).
 #include "io/summary.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -20,6 +21,14 @@ DatasetSummary Summarize(const CellProblem& problem) {
     ++per_session[d.snapshots[o.snapshot].session];
   }
   std::vector<std::string> warnings;
+  {
+    std::vector<char> seen(d.snapshots.size(), 0);
+    for (const Observation& o : d.observations) seen[o.snapshot] = 1;
+    const long unseen = std::count(seen.begin(), seen.end(), 0);
+    if (unseen > 0 && !d.observations.empty())
+      warnings.push_back(std::to_string(unseen) +
+                         " snapshot(s) that no camera observes (solve leaves them out)");
+  }
   for (size_t i = 0; i < c.cameras.size(); ++i)
     if (per_camera[i] == 0) warnings.push_back("camera '" + c.cameras[i].name + "' has no observations");
   for (size_t i = 0; i < c.targets.size(); ++i)

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -16,11 +17,16 @@
 namespace cellcal {
 
 CsvFile LoadText(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw InputError(path, 0, "", "is a directory (expected a CSV file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file (does it exist and is it readable?)");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return {path, ss.str()};
+  std::string text = ss.str();
+  // A UTF-8 byte order mark (spreadsheet exports write one) is not part of the header.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return {path, text};
 }
 
 std::vector<std::string> SnapshotHeader(const Robot& robot) {
@@ -44,8 +50,9 @@ std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
     };
     Snapshot s;
     const auto id = ParseInt(f[0]);
-    if (!id || *id < 0 || *id > 1000000000)
-      fail(0, "expected a snapshot id (integer >= 0), got '" + std::string(f[0]) + "'");
+    if (!id || *id < 0 || *id > kMaxId)
+      fail(0, "expected a snapshot id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
+                  std::string(f[0]) + "'");
     s.id = static_cast<int>(*id);
     if (!ids.insert(s.id).second) fail(0, "duplicate snapshot id " + std::to_string(s.id));
     s.session = cell.SessionIndex(std::string(f[1]));
@@ -105,7 +112,9 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
     };
     Observation o;
     const auto id = ParseInt(f[0]);
-    if (!id) fail(0, "expected a snapshot id, got '" + std::string(f[0]) + "'");
+    if (!id || *id < 0 || *id > kMaxId)
+      fail(0, "expected a snapshot id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
+                  std::string(f[0]) + "'");
     auto si = snapshot_index.find(static_cast<int>(*id));
     if (si == snapshot_index.end())
       fail(0, "unknown snapshot " + std::to_string(*id) + " (not in the snapshots file)");
@@ -132,7 +141,9 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
       last_tgt = std::string(f[2]);
     }
     const auto p = ParseInt(f[3]);
-    if (!p) fail(3, "expected a point id (integer), got '" + std::string(f[3]) + "'");
+    if (!p || *p < 0 || *p > kMaxId)
+      fail(3, "expected a point id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
+                  std::string(f[3]) + "'");
     if (!point_ids[o.target].count(static_cast<int>(*p)))
       fail(3, "target '" + d.cell.targets[o.target].name + "' has no point " + std::to_string(*p) +
                   " (it has " + std::to_string(point_ids[o.target].size()) + " points)");

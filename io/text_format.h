@@ -32,6 +32,9 @@ inline std::optional<double> ParseDouble(std::string_view s) {
   return v;
 }
 
+// The largest snapshot or point id the format accepts (docs/format.md §2.2): ids are stored as int.
+constexpr long long kMaxId = 1000000000;
+
 inline std::optional<long long> ParseInt(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);

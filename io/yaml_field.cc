@@ -2,7 +2,9 @@
 #include "io/yaml_field.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 namespace cellcal {
@@ -10,17 +12,54 @@ namespace cellcal {
 YamlField::YamlField(YAML::Node node, std::string file, std::string path, int fallback_line)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), fallback_line_(fallback_line) {}
 
+namespace {
+
+// yaml-cpp keeps every pair of a map but looks up the first: a key written twice would be read silently once.
+void RefuseDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsMap()) {
+    std::map<std::string, int> lines;
+    for (const auto& kv : node) {
+      const int line = kv.first.Mark().is_null() ? 0 : kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar())
+        throw InputError(file, line, path.empty() ? "(top level)" : path,
+                         "a key that is a list or a map (expected a name)");
+      const std::string key = kv.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (const auto [it, inserted] = lines.emplace(key, line); !inserted)
+        throw InputError(file, line, child,
+                         "duplicate key (also on line " + std::to_string(it->second) + "): write it once");
+      RefuseDuplicateKeys(kv.second, file, child);
+    }
+  } else if (node.IsSequence()) {
+    int i = 0;
+    for (const auto& e : node) RefuseDuplicateKeys(e, file, path + "[" + std::to_string(i++) + "]");
+  }
+}
+
+}  // namespace
+
 YamlField YamlField::Load(const std::string& path, const std::string& display_name) {
+  if (std::filesystem::is_directory(path))
+    throw InputError(display_name, 0, "", "is a directory (expected a YAML file)");
   std::ifstream in(path);
   if (!in) throw InputError(display_name, 0, "", "cannot open the file (does it exist and is it readable?)");
   try {
-    YAML::Node root = YAML::LoadFile(path);
+    const std::vector<YAML::Node> documents = YAML::LoadAllFromFile(path);
+    if (documents.size() > 1)
+      throw InputError(display_name, documents[1].Mark().is_null() ? 0 : documents[1].Mark().line + 1, "",
+                       "a second YAML document (---): the file must hold one");
+    YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
+    RefuseDuplicateKeys(root, display_name, "");
     if (!root.IsDefined() || root.IsNull())
       throw InputError(display_name, 0, "", "the file is empty (expected a YAML map)");
     if (!root.IsMap()) throw InputError(display_name, 1, "", "expected a YAML map at the top level");
     return YamlField(root, display_name, "", 1);
   } catch (const YAML::Exception& e) {
-    throw InputError(display_name, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    // yaml-cpp reports a document it gives up on (nesting too deep for it, binary content) as "bad file".
+    if (e.msg == "bad file")
+      throw InputError(display_name, 0, "",
+                       "cannot be read as YAML (nested too deeply, or not a YAML text file)");
+    throw InputError(display_name, e.mark.is_null() ? 0 : e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }
 }
 
@@ -123,12 +162,11 @@ int YamlField::AsInt() const {
 }
 
 bool YamlField::AsBool() const {
-  if (!node_.IsScalar()) Fail("expected true or false");
-  try {
-    return node_.as<bool>();
-  } catch (const YAML::Exception&) {
-    Fail("expected true or false, got '" + node_.Scalar() + "'");
-  }
+  // YAML 1.1's yes/no/on/off are not the format's booleans (docs/format.md §2.2).
+  if (!node_.IsScalar() || (node_.Scalar() != "true" && node_.Scalar() != "false"))
+    Fail("expected true or false, got '" +
+         (node_.IsScalar() ? node_.Scalar() : std::string("a list or map")) + "'");
+  return node_.Scalar() == "true";
 }
 
 std::vector<double> YamlField::AsDoubles(int expected_size) const {

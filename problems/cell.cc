@@ -17,6 +17,25 @@ std::string Mount::ToString() const {
   return "?";
 }
 
+Dataset WithoutUnobservedSnapshots(Dataset d, std::vector<int>* dropped) {
+  std::vector<char> seen(d.snapshots.size(), 0);
+  for (const Observation& o : d.observations) seen[o.snapshot] = 1;
+  std::vector<int> index(d.snapshots.size(), -1);
+  std::vector<Snapshot> kept;
+  for (size_t k = 0; k < d.snapshots.size(); ++k) {
+    if (!seen[k]) {
+      if (dropped) dropped->push_back(d.snapshots[k].id);
+      continue;
+    }
+    index[k] = static_cast<int>(kept.size());
+    kept.push_back(d.snapshots[k]);
+  }
+  if (kept.size() == d.snapshots.size()) return d;
+  for (Observation& o : d.observations) o.snapshot = index[o.snapshot];
+  d.snapshots = std::move(kept);
+  return d;
+}
+
 std::optional<Eigen::MatrixXd> IntrinsicsCovariance(const Camera& camera) {
   const int n = 4 + static_cast<int>(camera.intrinsics.distortion.size());
   if (const auto& s = camera.intrinsics_sigma) {

@@ -152,6 +152,11 @@ struct Dataset {
   int SnapshotIndex(int id) const;  // -1 if absent
 };
 
+// The dataset without the snapshots no observation refers to (observations re-indexed); `dropped`, when
+// given, receives their ids. A snapshot nothing sees carries only its robot reading: nothing to estimate
+// from, and left in it would only cost (docs/format.md §5).
+Dataset WithoutUnobservedSnapshots(Dataset dataset, std::vector<int>* dropped = nullptr);
+
 // ----- Frames shared by truth files and results -----
 enum class FrameKind { kCamera, kHandEye, kTarget, kObject, kFlange, kBoard };
 const char* FrameKindName(FrameKind kind);

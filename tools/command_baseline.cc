@@ -16,11 +16,13 @@ namespace cellcal {
 
 int RunBaselineCommand() {
   RequireFlags({"dataset", "out"}, "cellcal baseline --dataset=DIR --out=FILE");
+  CheckOutputFile(FLAGS_out, "--out");
   BaselineOptions opt;
   int method = 0;
   if (!ParseBaselineMethodFlag(&method)) return kExitBadInput;
   opt.method = method == 1 ? BaselineOptions::Method::kPerImage : BaselineOptions::Method::kPerMarker;
-  const BaselineResult r = RunBaseline(CellProblem(ReadDataset(FLAGS_dataset)), opt);
+  const BaselineResult r =
+      RunBaseline(CellProblem(WithoutUnobservedSnapshots(ReadDataset(FLAGS_dataset))), opt);
   Truth t;
   t.frames = r.frames;
   t.provenance["dataset"] = FLAGS_dataset;

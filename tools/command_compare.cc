@@ -33,7 +33,7 @@ int RunCompare() {
       if (r.nees) f["nees"] = *r.nees;
       j["frames"].push_back(f);
     }
-    std::cout << j.dump(2) << "\n";
+    std::cout << JsonText(j) << "\n";
     return kExitOk;
   }
   std::printf("%-32s %-9s %14s %14s %10s\n", "frame", "kind", "transl. (mm)", "rot. (deg)", "NEES (6)");

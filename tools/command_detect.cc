@@ -27,7 +27,16 @@ namespace cellcal {
 int RunDetect() {
   RequireFlags({"dataset"}, "cellcal detect --dataset=DIR");
   Dataset d = ReadDataset(FLAGS_dataset, /*with_observations=*/false);
+  if (!FLAGS_annotate.empty() && std::filesystem::exists(FLAGS_annotate) &&
+      !std::filesystem::is_directory(FLAGS_annotate))
+    throw InputError("--annotate=" + FLAGS_annotate +
+                     ": exists and is not a directory (expected a folder for the "
+                     "annotated copies)");
   const std::vector<ImageEntry> images = ReadImageManifest(FLAGS_dataset, d);
+  // Nothing to detect is no reason to replace the observations a dataset has.
+  if (images.empty())
+    throw InputError(FLAGS_dataset + "/cell.yaml", 0, "images",
+                     "the image manifest names no image: nothing to detect (observations.csv left as it is)");
   std::vector<TargetGeometry> targets;
   std::vector<std::string> target_names;
   for (const Target& t : d.cell.targets) targets.push_back(t.geometry), target_names.push_back(t.name);
@@ -43,6 +52,15 @@ int RunDetect() {
   for (int w = 0; w < workers; ++w)
     pool.emplace_back([&] {
       for (size_t i = next++; i < images.size(); i = next++) {
+        // The size from the header first: an image of another camera (or a huge one) is not decoded.
+        const CameraIntrinsics& in = d.cell.cameras[images[i].camera].intrinsics;
+        if (const auto size = ImageHeaderSize(images[i].path);
+            size && (size->first != in.width_px || size->second != in.height_px)) {
+          found[i].width_px = size->first, found[i].height_px = size->second;
+          ok[i] = 1;  // reported below as a size mismatch
+          ++done;
+          continue;
+        }
         const cv::Mat grey = ReadImage(images[i].path, /*colour=*/false, &errors[i]);
         ok[i] = !grey.empty() && DetectInImage(grey, targets, &found[i], &errors[i],
                                                &d.cell.cameras[images[i].camera].intrinsics);
@@ -103,7 +121,9 @@ int RunDetect() {
   if (relabelled > 0)
     std::printf("  %d chessboard view(s) renumbered from the other end to agree with the rest\n", relabelled);
   if (!FLAGS_annotate.empty()) {
-    std::filesystem::create_directories(FLAGS_annotate);
+    std::error_code ec;
+    std::filesystem::create_directories(FLAGS_annotate, ec);
+    if (ec) throw InputError("--annotate=" + FLAGS_annotate + ": cannot create the folder: " + ec.message());
     for (size_t i = 0; i < images.size(); ++i) {
       const auto [file, frame] = SplitFrameRef(images[i].path);
       const std::string name = std::filesystem::path(file).stem().string() +

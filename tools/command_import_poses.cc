@@ -85,6 +85,17 @@ Pose PoseFromFile(const std::string& path, const Robot& robot) {
     r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
     if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
       fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
+    // A homogeneous 4x4 ends in 0 0 0 1; a column-major one carries its translation there instead.
+    if (v.size() == 16 && (std::abs(v[12]) > 1e-9 || std::abs(v[13]) > 1e-9 || std::abs(v[14]) > 1e-9 ||
+                           std::abs(v[15] - 1) > 1e-9)) {
+      const bool column_major = std::abs(v[3]) < 1e-12 && std::abs(v[7]) < 1e-12 && std::abs(v[11]) < 1e-12 &&
+                                std::abs(v[15] - 1) < 1e-9;
+      fail("the bottom row of the 4x4 transform must be 0 0 0 1, got " + FormatDouble(v[12]) + " " +
+           FormatDouble(v[13]) + " " + FormatDouble(v[14]) + " " + FormatDouble(v[15]) +
+           (column_major
+                ? " (the matrix looks column-major: write it row by row, translation in the last column)"
+                : ""));
+    }
     return AsDeclared(Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit), robot);
   }
   RotationConvention c = robot.pose_rotation;
@@ -119,6 +130,7 @@ int RunImportPoses() {
   const std::string glob_pattern = prefix + "*" + suffix;
   glob_t g;
   std::map<int, std::string> files;
+  std::vector<std::string> bad;
   if (::glob(glob_pattern.c_str(), 0, nullptr, &g) == 0)
     for (size_t i = 0; i < g.gl_pathc; ++i) {
       // The id is the run of digits where {snapshot} stands (the rest of the pattern may hold glob
@@ -127,9 +139,17 @@ int RunImportPoses() {
       size_t end = prefix.size();
       while (end < p.size() && std::isdigit(static_cast<unsigned char>(p[end]))) ++end;
       const auto id = ParseInt(p.substr(prefix.size(), end - prefix.size()));
-      if (id && *id >= 0) files[static_cast<int>(*id)] = p;
+      if (!id || *id < 0 || *id > kMaxId) {
+        bad.push_back(p + ": the snapshot id where {snapshot} stands is not an integer in [0, " +
+                      std::to_string(kMaxId) + "]");
+        continue;
+      }
+      // p_3 and p_03 name the same snapshot: refused, never one silently replacing the other.
+      if (const auto [it, inserted] = files.emplace(static_cast<int>(*id), p); !inserted)
+        bad.push_back(p + ": snapshot " + std::to_string(*id) + " is also named by " + it->second);
     }
   ::globfree(&g);
+  if (!bad.empty()) throw InputErrors(bad);
   if (files.empty()) {
     std::cerr << "error: --pattern=" << FLAGS_pattern << ": no file matches\n";
     return kExitBadInput;

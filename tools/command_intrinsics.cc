@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "detect/detection.h"
+#include "io/atomic_file.h"
 #include "io/image_source.h"
 #include "io/result_io.h"
 #include "io/target_spec.h"
@@ -54,6 +55,8 @@ int RunIntrinsics() {
   RequireFlags({"images", "target", "out"},
                "cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE");
   const TargetGeometry target = ParseTargetSpec(FLAGS_target, "--target");
+  CheckOutputFile(FLAGS_out, "--out");
+  if (!FLAGS_ros_out.empty()) CheckOutputFile(FLAGS_ros_out, "--ros_out");
   const std::vector<std::string> images = ListImages(FLAGS_images, "--images", FLAGS_frame_step);
   IntrinsicsOptions opt;
   opt.distortion_coefficients = FLAGS_distortion;
@@ -133,8 +136,7 @@ int RunIntrinsics() {
     all_pixels.insert(all_pixels.end(), v.pixels.begin(), v.pixels.end());
   const ImageCoverage coverage = MeasureCoverage(all_pixels, r.intrinsics);
   // OpenCV FileStorage, written to a temporary name and renamed: the file appears whole or not at all.
-  const std::string tmp = FLAGS_out + ".partial.yml";
-  {
+  WriteFileAtomicallyWith(FLAGS_out, ".yml", [&](const std::string& tmp) {
     cv::FileStorage fs(tmp, cv::FileStorage::WRITE);
     if (!fs.isOpened()) throw InputError(FLAGS_out, 0, "", "cannot write the file");
     fs << "image_width" << width << "image_height" << height;
@@ -159,8 +161,8 @@ int RunIntrinsics() {
     fs << "nframes" << static_cast<int>(views.size());
     fs << "coverage_cells_seen" << coverage.cells_seen << "coverage_cells" << coverage.cells;
     fs << "coverage_max_radius" << coverage.max_radius;
-  }
-  std::filesystem::rename(tmp, FLAGS_out);
+    fs.release();
+  });
   const std::string ros =
       !FLAGS_ros_out.empty()
           ? FLAGS_ros_out
@@ -182,7 +184,7 @@ int RunIntrinsics() {
     j["coverage"] = {{"cells_seen", coverage.cells_seen}, {"cells", coverage.cells},
                      {"min_radius", coverage.min_radius}, {"max_radius", coverage.max_radius},
                      {"poor", coverage.Poor()},           {"finding", coverage.Describe()}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << JsonText(j) << "\n";
     return kExitOk;
   }
   std::printf(

@@ -170,9 +170,14 @@ void PrintVerdict(const Verdict& v) {
 
 int RunSolve() {
   RequireFlags({"dataset", "out"}, "cellcal solve --dataset=DIR --out=FILE");
+  CheckOutputFile(FLAGS_out, "--out");
   const SolveOptions opt = OptionsFromFlags();
   const std::vector<Eigen::Vector3d> points_in_object = PointsInObject();
-  const auto problem = CellProblem::Make(ReadDataset(FLAGS_dataset));
+  std::vector<int> unobserved;
+  const auto problem = CellProblem::Make(WithoutUnobservedSnapshots(ReadDataset(FLAGS_dataset), &unobserved));
+  if (!unobserved.empty() && !FLAGS_quiet)
+    std::fprintf(stderr, "note: %zu snapshot(s) that no camera observes left out (first: %d)\n",
+                 unobserved.size(), unobserved.front());
   SolveResult r = SolveBundleAdjustment(problem, opt);
   if (!r.usable) throw NotUsableError("the solver found no usable solution: " + r.termination);
   CovarianceReport cov;

@@ -17,7 +17,7 @@ int RunValidate() {
     const Dataset d = ReadDataset(FLAGS_dataset);
     const DatasetSummary s = Summarize(CellProblem(d));
     if (FLAGS_json)
-      std::cout << s.json.dump(2) << "\n";
+      std::cout << JsonText(s.json) << "\n";
     else
       std::cout << s.text;
     return kExitOk;
@@ -27,7 +27,7 @@ int RunValidate() {
     errors = {e.what()};
   }
   for (const auto& m : errors) std::cerr << "error: " << m << "\n";
-  if (FLAGS_json) std::cout << nlohmann::json{{"valid", false}, {"errors", errors}}.dump(2) << "\n";
+  if (FLAGS_json) std::cout << JsonText(nlohmann::json{{"valid", false}, {"errors", errors}}) << "\n";
   return kExitBadInput;
 }
 

@@ -3,6 +3,7 @@
 // 3 a problem that cannot be solved as posed, 4 no usable solution.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@ struct Command {
   std::vector<std::string> flags;  // the flags it reads
   int (*run)();
 };
+
+// JSON for stdout: indented, and a byte that is not UTF-8 (a Latin-1 name in a message) replaced by U+FFFD
+// instead of aborting the output.
+inline std::string JsonText(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 int RunValidate();
 int RunSimulate();

@@ -335,6 +335,11 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
   }
+  if (FLAGS_threads < 0 || FLAGS_threads > 1024) {
+    std::cerr << "error: --threads=" << FLAGS_threads
+              << ": expected an integer in [0, 1024] (0 = all cores)\n";
+    return kExitBadInput;
+  }
   try {
     return command->run();
   } catch (const InputErrors& e) {
