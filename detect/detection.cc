@@ -224,6 +224,23 @@ void DetectDictionary(const cv::Mat& image,
   for (bool u : used) *unconfigured += !u;
 }
 
+// The dark area (px) of the dot centred at `centre`: pixels darker than the midpoint of the window's
+// extremes, in a window of 0.45 of the spacing of the grid's first two centres.
+double DotArea(const cv::Mat& image, const cv::Point2f& centre, const std::vector<cv::Point2f>& grid) {
+  const double spacing = cv::norm(grid[1] - grid[0]);
+  const int r = std::max(2, static_cast<int>(0.45 * spacing));
+  const cv::Rect window =
+      cv::Rect(static_cast<int>(centre.x) - r, static_cast<int>(centre.y) - r, 2 * r + 1, 2 * r + 1) &
+      cv::Rect(0, 0, image.cols, image.rows);
+  if (window.area() == 0) return 0;
+  const cv::Mat patch = image(window);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(patch, &lo, &hi);
+  cv::Mat dark;
+  cv::compare(patch, (lo + hi) / 2, dark, cv::CMP_LT);
+  return cv::countNonZero(dark);
+}
+
 }  // namespace
 
 ImageDetections DetectTargets(const cv::Mat& image,
@@ -247,6 +264,9 @@ ImageDetections DetectTargets(const cv::Mat& image,
               image, cv::Size(g.cols, g.rows), c,
               g.kind == TargetKind::kCircleGrid ? cv::CALIB_CB_SYMMETRIC_GRID : cv::CALIB_CB_ASYMMETRIC_GRID))
         c.clear();
+      // The larger dot is point 0: a grid found from its other end is renumbered.
+      if (g.origin_dot && c.size() > 1 && DotArea(image, c.back(), c) > DotArea(image, c.front(), c))
+        std::reverse(c.begin(), c.end());
     }
     if (c.empty()) continue;
     TargetDetection d;

@@ -193,9 +193,15 @@ TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
     case TargetKind::kCircleGrid:
     case TargetKind::kAsymmetricCircleGrid:
       allow({"cols", "rows", "spacing_m", "spacing_mm"});
+      if (kind == TargetKind::kCircleGrid) allow({"origin_dot"});
       g.cols = ReadCount(f, "cols", 2);
       g.rows = ReadCount(f, "rows", 2);
       g.square_m = f.LengthField("spacing");
+      if (auto od = f.Find("origin_dot")) {
+        g.origin_dot = od->AsBool();
+        if (g.origin_dot && g.cols == g.rows)
+          od->Fail("an origin dot resolves a half turn only: give a grid with cols != rows");
+      }
       break;
     case TargetKind::kPoints: {
       allow({"points"});

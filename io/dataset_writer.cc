@@ -91,6 +91,7 @@ std::string CellYamlText(const Dataset& d) {
       case TargetKind::kAsymmetricCircleGrid:
         o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    "
           << LengthKey("spacing", g.square_m) << "\n";
+        if (g.origin_dot) o << "    origin_dot: true\n";
         break;
       case TargetKind::kPoints:
         o << "    points:\n";

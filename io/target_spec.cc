@@ -71,10 +71,15 @@ TargetGeometry ParseTargetSpec(const std::string& spec, const std::string& flag)
       fail("the board needs more markers than " + g.dictionary + " has");
   } else if (p[0] == "circle_grid" || p[0] == "asymmetric_circle_grid") {
     // As in cell.yaml: COLSxROWS centres and their spacing (the asymmetric grid's, OpenCV's convention).
-    if (p.size() != 3) fail("a circle grid has 3 fields");
     g.kind = p[0] == "circle_grid" ? TargetKind::kCircleGrid : TargetKind::kAsymmetricCircleGrid;
+    const bool origin = g.kind == TargetKind::kCircleGrid && p.size() == 4 && p[3] == "origin";
+    if (p.size() != 3 && !origin)
+      fail("a circle grid has 3 fields (a symmetric one may end in :origin, for a larger dot at point 0)");
     if (!ParseSize(p[1], &g.cols, &g.rows)) fail("'" + p[1] + "' is not COLSxROWS circle centres");
     g.square_m = length(p[2]);
+    g.origin_dot = origin;
+    if (origin && g.cols == g.rows)
+      fail("an origin dot resolves a half turn only: give a grid with cols != rows");
   } else {
     fail("unknown target kind '" + p[0] + "'");
   }

@@ -76,10 +76,11 @@ Pattern MakePattern(const TargetGeometry& g) {
     p.image = cv::Mat(ny * px + 2 * margin, nx * px + 2 * margin, CV_8U, cv::Scalar(255));
     const int shift = 4;  // sub-pixel centres
     for (const TargetPoint& tp : g.Points()) {
+      const int radius = (tp.id == 0 && g.origin_dot ? px * 3 / 8 : px / 4) << shift;
       const cv::Point centre(
           static_cast<int>(std::lround((margin + tp.position_m.x() / g.square_m * px) * (1 << shift))),
           static_cast<int>(std::lround((margin + tp.position_m.y() / g.square_m * px) * (1 << shift))));
-      cv::circle(p.image, centre, (px / 4) << shift, cv::Scalar(0), cv::FILLED, cv::LINE_AA, shift);
+      cv::circle(p.image, centre, radius, cv::Scalar(0), cv::FILLED, cv::LINE_AA, shift);
     }
     p.m_per_px = g.square_m / px;
     p.x0 = p.y0 = -margin * p.m_per_px;

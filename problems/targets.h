@@ -44,6 +44,9 @@ struct TargetGeometry {
   int cols = 0, rows = 0;    // chessboard and circle grids: points; aruco grid: markers; charuco: squares
   double square_m = 0;       // chessboard, charuco: square side; circle grids: centre spacing
   double separation_m = 0;   // aruco grid: gap between markers
+  // Symmetric circle grid: the dot of point 0 is printed larger (1.5x the diameter), which tells the grid's
+  // numbering apart from its half turn (a plain symmetric grid reads the same both ways).
+  bool origin_dot = false;
   std::vector<TargetPoint> points;  // kPoints only
 
   // All points of the target, ids ascending.

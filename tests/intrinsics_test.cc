@@ -463,3 +463,50 @@ TEST(ThroughSolve, OpenCvCharucoGivesTheSameIntrinsics) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal {
+namespace {
+
+// A symmetric circle grid reads the same under a half turn; with its origin dot printed larger, detection
+// numbers it from that dot in every view: point 0 is found where point 0 truly projects, and it calibrates.
+TEST(RenderedBoards, OriginDotFixesTheCircleGridsNumbering) {
+  TargetGeometry g;
+  g.kind = TargetKind::kCircleGrid;
+  g.cols = 9, g.rows = 6, g.square_m = 0.03, g.origin_dot = true;
+  test::TempDir tmp;
+  RenderBoardViews(g, tmp / "views");
+  // Where point 0 truly projects in each view: a zero observation of it per snapshot, minus its error.
+  Simulation sim = Simulate("eye_in_hand", 5, {});
+  sim.dataset.cell.targets[0].geometry = g;
+  sim.dataset.observations.clear();
+  for (size_t k = 0; k < sim.dataset.snapshots.size(); ++k)
+    sim.dataset.observations.push_back({static_cast<int>(k), 0, 0, 0, 0.0, 0.0});
+  const CellProblem problem(sim.dataset, CellProblem::Frames::kAll);
+  const std::vector<Eigen::Vector2d> errors =
+      ReprojectionErrors(problem, problem.PosesFrom(sim.truth.frames));
+  int found = 0, plain_found = 0, plain_flipped = 0;
+  TargetGeometry plain = g;
+  plain.origin_dot = false;
+  for (size_t k = 0; k < sim.dataset.snapshots.size(); ++k) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "views/view_%02zu.png", k);
+    const cv::Mat image = cv::imread(tmp / name, cv::IMREAD_GRAYSCALE);
+    const Eigen::Vector2d truth = -errors[k];
+    const ImageDetections p = DetectTargets(image, {plain});
+    if (!p.targets.empty()) ++plain_found;
+    if (!p.targets.empty() && (p.targets[0].pixels_px[0] - truth).norm() > 10) ++plain_flipped;
+    const ImageDetections d = DetectTargets(image, {g});
+    if (d.targets.empty()) continue;
+    ++found;
+    EXPECT_LT((d.targets[0].pixels_px[0] - truth).norm(), 1.0) << name;
+  }
+  // Found wherever the plain reading of the same grid finds it.
+  EXPECT_EQ(found, plain_found);
+  EXPECT_GT(plain_flipped, 0) << "no view shows the half turn the origin dot is there to resolve";
+  const auto r = test::RunCellcal("intrinsics --images=" + (tmp / "views") +
+                                  " --target=circle_grid:9x6:0.03:origin --json --out=" + (tmp / "c.yml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace cellcal
