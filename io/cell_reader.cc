@@ -112,9 +112,7 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     Eigen::MatrixXd m =
         Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), n,
                                                                                                  n);
-    const double scale = std::max(m.diagonal().cwiseAbs().maxCoeff(), 1e-300);
-    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale ||
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff() < -1e-9 * scale)
+    if (!IsCovariance(m))
       cov->Fail("expected a symmetric positive semi-definite " + std::to_string(n) + "x" + std::to_string(n) +
                 " matrix, row-major over fx, fy, cx, cy (px) and the distortion coefficients");
     c.intrinsics_covariance = m;

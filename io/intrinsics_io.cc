@@ -78,9 +78,7 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
       Eigen::MatrixXd m(n, n);
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) m(i, j) = c.at<double>(i, j);
-      const double scale = std::max(m.diagonal().cwiseAbs().maxCoeff(), 1e-300);
-      if (!m.allFinite() || (m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale ||
-          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff() < -1e-9 * scale)
+      if (!IsCovariance(m))
         throw InputError(name, 0, "intrinsics_covariance",
                          "expected a symmetric positive semi-definite matrix");
       *covariance = m;

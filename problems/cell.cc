@@ -1,6 +1,8 @@
 // Small helpers of the cell model: mount and frame names, lookups by name.
 #include "problems/cell.h"
 
+#include <Eigen/Eigenvalues>
+
 namespace cellcal {
 
 std::string Mount::ToString() const {
@@ -34,6 +36,13 @@ Dataset WithoutUnobservedSnapshots(Dataset d, std::vector<int>* dropped) {
   for (Observation& o : d.observations) o.snapshot = index[o.snapshot];
   d.snapshots = std::move(kept);
   return d;
+}
+
+bool IsCovariance(const Eigen::MatrixXd& m) {
+  if (m.rows() != m.cols() || !m.allFinite()) return false;
+  const double scale = std::max(m.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+  return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale &&
+         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff() >= -1e-9 * scale;
 }
 
 std::optional<Eigen::MatrixXd> IntrinsicsCovariance(const Camera& camera) {

@@ -54,6 +54,10 @@ struct Camera {
 // is given. The prior of --refine_intrinsics, and without it the covariance carried into the extrinsics.
 std::optional<Eigen::MatrixXd> IntrinsicsCovariance(const Camera& camera);
 
+// A covariance as read from a file: finite, symmetric and positive semi-definite, to 1e-9 of its largest
+// diagonal entry.
+bool IsCovariance(const Eigen::MatrixXd& m);
+
 // How a target's offset on its mount is known.
 enum class OffsetPrior {
   kFree,   // unknown

@@ -337,4 +337,15 @@ Pose MeanPose(const std::vector<Pose>& samples) {
   return Pose(mean, t / static_cast<double>(samples.size()));
 }
 
+std::vector<Pose> ReportedFlangePosesSeenBy(const CellProblem& cp, int camera) {
+  std::set<int> snapshots;
+  for (const Image& image : cp.images())
+    if (image.camera == camera) snapshots.insert(image.snapshot);
+  std::vector<Pose> poses;
+  for (int k : snapshots)
+    if (cp.dataset().snapshots[k].measured_world_from_flange)
+      poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
+  return poses;
+}
+
 }  // namespace cellcal

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "problems/camera_model.h"
+#include "problems/cell_problem.h"
 #include "problems/geometry.h"
 
 namespace cellcal {
@@ -70,6 +71,9 @@ std::vector<std::pair<Pose, double>> SolveGroupPnp(const CameraIntrinsics& intri
 // between them, or rotations about one axis only (the translation along it is then free). Empty when they
 // can.
 std::string DegenerateMotion(const std::vector<Pose>& world_from_flange);
+
+// The robot's reported flange poses of the snapshots in which `camera` saw anything, in snapshot order.
+std::vector<Pose> ReportedFlangePosesSeenBy(const CellProblem& problem, int camera);
 
 // base_from_gripper[i] * X * camera_from_target[i] = const, by OpenCV's calibrateHandEye (Park, Daniilidis,
 // Horaud, Tsai; the most self-consistent wins). False when none gives a finite answer.

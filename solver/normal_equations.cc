@@ -61,6 +61,22 @@ NormalEquations::NormalEquations(const CellProblem& cp,
   Invert(cp, eigen_threshold);
 }
 
+int NormalEquations::SplitRow(int r,
+                              std::vector<std::pair<int, double>>* static_entries,
+                              std::vector<std::pair<int, double>>* group_entries) const {
+  static_entries->clear(), group_entries->clear();
+  const ceres::CRSMatrix& jac = jacobian_;
+  int g = -1;
+  for (int i = jac.rows[r]; i < jac.rows[r + 1]; ++i) {
+    const int c = jac.cols[i];
+    if (c < ns_)
+      static_entries->emplace_back(c, jac.values[i]);
+    else
+      g = col_group_[c - ns_], group_entries->emplace_back(col_local_[c - ns_], jac.values[i]);
+  }
+  return g;
+}
+
 void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks) {
   std::vector<double*> order;
   for (const CovarianceBlock& b : statics_) order.push_back(b.data);
@@ -88,15 +104,7 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   std::vector<std::pair<int, double>> s_entries, e_entries;
   const ceres::CRSMatrix& jac = jacobian_;
   for (int r = 0; r < jac.num_rows; ++r) {
-    s_entries.clear(), e_entries.clear();
-    int g = -1;
-    for (int i = jac.rows[r]; i < jac.rows[r + 1]; ++i) {
-      const int c = jac.cols[i];
-      if (c < ns_)
-        s_entries.emplace_back(c, jac.values[i]);
-      else
-        g = col_group_[c - ns_], e_entries.emplace_back(col_local_[c - ns_], jac.values[i]);
-    }
+    const int g = SplitRow(r, &s_entries, &e_entries);
     for (const auto& [a, va] : s_entries)
       for (const auto& [b, vb] : s_entries) A_(a, b) += va * vb;
     if (g < 0) continue;
@@ -195,15 +203,7 @@ std::vector<double> NormalEquations::Redundancy() const {
   std::vector<double> out(jac.num_rows, 1.0);
   std::vector<std::pair<int, double>> s_entries, e_entries;
   for (int r = 0; r < jac.num_rows; ++r) {
-    s_entries.clear(), e_entries.clear();
-    int g = -1;
-    for (int i = jac.rows[r]; i < jac.rows[r + 1]; ++i) {
-      const int c = jac.cols[i];
-      if (c < ns_)
-        s_entries.emplace_back(c, jac.values[i]);
-      else
-        g = col_group_[c - ns_], e_entries.emplace_back(col_local_[c - ns_], jac.values[i]);
-    }
+    const int g = SplitRow(r, &s_entries, &e_entries);
     double h = 0;
     for (const auto& [a, va] : s_entries)
       for (const auto& [b, vb] : s_entries) h += va * vb * sigma_(a, b);

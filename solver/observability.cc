@@ -17,14 +17,7 @@ const char* kIntrinsicsNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p
 
 // Why a hand-eye direction may be undetermined, from the robot motions of the snapshots the camera saw.
 std::string RobotMotionDiagnosis(const CellProblem& cp, int camera) {
-  std::set<int> snapshots;
-  for (const Image& image : cp.images())
-    if (image.camera == camera) snapshots.insert(image.snapshot);
-  std::vector<Pose> poses;
-  for (int k : snapshots)
-    if (cp.dataset().snapshots[k].measured_world_from_flange)
-      poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
-  const std::string degenerate = DegenerateMotion(poses);
+  const std::string degenerate = DegenerateMotion(ReportedFlangePosesSeenBy(cp, camera));
   return degenerate.empty() ? "the robot motions do not determine it" : degenerate;
 }
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "solver/closed_form.h"
 #include "solver/coverage.h"
 
 namespace cellcal {
@@ -135,13 +136,7 @@ void CrossValidationReasons(const CrossValidationResult* cv, Verdict* v) {
 // Rotations of the flange between the snapshots a camera saw: the singular values (RMS, degrees) and axes
 // (in the flange frame of the first) of their rotation vectors.
 bool RotationSpread(const CellProblem& cp, int camera, Eigen::Vector3d* spread_deg, Eigen::Matrix3d* axes) {
-  std::set<int> snapshots;
-  for (const Image& image : cp.images())
-    if (image.camera == camera) snapshots.insert(image.snapshot);
-  std::vector<Pose> poses;
-  for (int k : snapshots)
-    if (cp.dataset().snapshots[k].measured_world_from_flange)
-      poses.push_back(*cp.dataset().snapshots[k].measured_world_from_flange);
+  const std::vector<Pose> poses = ReportedFlangePosesSeenBy(cp, camera);
   if (poses.size() < 3) return false;
   Eigen::MatrixXd w(poses.size() - 1, 3);
   for (size_t k = 1; k < poses.size(); ++k)

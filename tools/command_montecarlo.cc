@@ -37,12 +37,7 @@ int RunMonteCarloCommand() {
   if (FlagGiven("intrinsics_sigma_px")) opt.overrides.intrinsics_sigma_px = FLAGS_intrinsics_sigma_px;
   opt.consider_intrinsics = FLAGS_consider_intrinsics;
   opt.refine_intrinsics = FLAGS_refine_intrinsics;
-  if (FLAGS_noise == "estimate")
-    opt.noise = SolveOptions::Noise::kEstimate;
-  else if (FLAGS_noise == "declared")
-    opt.noise = SolveOptions::Noise::kDeclared;
-  else
-    throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
+  opt.noise = NoiseFromFlag();
   if (FLAGS_from_images) {
     // Rendered and detected: the detector's errors, not the simulated ones, so the noise must be learned.
     if (!FlagGiven("noise")) opt.noise = SolveOptions::Noise::kEstimate;

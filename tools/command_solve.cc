@@ -40,12 +40,7 @@ std::vector<Eigen::Vector3d> PointsInObject() {
 
 SolveOptions OptionsFromFlags() {
   SolveOptions opt;
-  if (FLAGS_noise == "estimate")
-    opt.noise = SolveOptions::Noise::kEstimate;
-  else if (FLAGS_noise == "declared")
-    opt.noise = SolveOptions::Noise::kDeclared;
-  else
-    throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
+  opt.noise = NoiseFromFlag();
   if (FLAGS_loss == "none")
     opt.loss = SolveOptions::Loss::kNone;
   else if (FLAGS_loss == "huber")

@@ -6,6 +6,8 @@
 #include <initializer_list>
 #include <string>
 
+#include "solver/bundle_adjustment.h"
+
 DECLARE_string(dataset);
 DECLARE_bool(json);
 DECLARE_string(scenario);
@@ -61,4 +63,6 @@ bool ParseBaselineMethodFlag(int* method_out);
 inline bool FlagGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
 // Throws InputError for the first of these (string) flags that is empty: "--NAME: missing (usage: USAGE)".
 void RequireFlags(std::initializer_list<const char*> names, const std::string& usage);
+// --noise=estimate|declared; InputError otherwise.
+SolveOptions::Noise NoiseFromFlag();
 }  // namespace cellcal

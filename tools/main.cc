@@ -140,6 +140,12 @@ void RequireFlags(std::initializer_list<const char*> names, const std::string& u
   }
 }
 
+SolveOptions::Noise NoiseFromFlag() {
+  if (FLAGS_noise == "estimate") return SolveOptions::Noise::kEstimate;
+  if (FLAGS_noise == "declared") return SolveOptions::Noise::kDeclared;
+  throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
+}
+
 bool ParseBaselineMethodFlag(int* method) {
   if (FLAGS_method == "per_marker")
     *method = 0;
