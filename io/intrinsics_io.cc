@@ -2,7 +2,9 @@
 #include "io/intrinsics_io.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
 
@@ -33,9 +35,22 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError(name, 0, "", "cannot open as OpenCV FileStorage");
     // Each matrix read on its own, so that a malformed one is named (OpenCV's own message is an assertion).
+    // The shape is checked before OpenCV allocates it: rows and cols as written are trusted by its reader.
     auto read_matrix = [&](const char* key, cv::Mat* m) {
+      const cv::FileNode node = fs[key];
+      if (node.empty()) return;
+      const std::string expected =
+          "expected an OpenCV matrix (!!opencv-matrix with rows, cols, dt and rows x cols numbers in data)";
+      if (!node.isMap()) throw InputError(name, 0, key, expected);
+      const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(rows) > 64 ||
+          static_cast<int>(cols) < 1 || static_cast<int>(cols) > 64)
+        throw InputError(name, 0, key, expected + ", rows and cols integers in [1, 64]");
+      if (!data.isSeq() ||
+          data.size() != static_cast<size_t>(static_cast<int>(rows) * static_cast<int>(cols)))
+        throw InputError(name, 0, key, expected);
       try {
-        fs[key] >> *m;
+        node >> *m;
       } catch (const cv::Exception&) {
         throw InputError(
             name, 0, key,
@@ -61,8 +76,11 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
     const cv::FileNode w = fs["image_width"], h = fs["image_height"];
     if (w.empty() || h.empty())
       throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
-    in.width_px = static_cast<int>(w.real());
-    in.height_px = static_cast<int>(h.real());
+    if (!w.isInt() || !h.isInt())
+      throw InputError(name, 0, w.isInt() ? "image_height" : "image_width",
+                       "expected the image size in pixels (an integer)");
+    in.width_px = static_cast<int>(w);
+    in.height_px = static_cast<int>(h);
     // The covariance cellcal intrinsics writes, over [fx, fy, cx, cy, distortion coefficients].
     const cv::FileNode cn = fs["intrinsics_covariance"];
     if (covariance && !cn.empty()) {
@@ -83,8 +101,13 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
                          "expected a symmetric positive semi-definite matrix");
       *covariance = m;
     }
+  } catch (const InputError&) {
+    throw;
   } catch (const cv::Exception& e) {
     throw InputError(name, 0, "", std::string("not a readable OpenCV FileStorage file: ") + e.msg);
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets standard exceptions out of a malformed file (std::length_error).
+    throw InputError(name, 0, "", "not a readable OpenCV FileStorage file (its parser failed)");
   }
   CheckIntrinsics(in, name);
   return in;
@@ -123,6 +146,18 @@ CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     const std::string& name,
                                     std::optional<Eigen::MatrixXd>* covariance) {
   if (covariance) covariance->reset();
+  if (std::filesystem::is_directory(path))
+    throw InputError(name, 0, "", "is a directory (expected an intrinsics file)");
+  {
+    // Binary content is refused before a parser sees it (OpenCV's misreads a NUL inside a key).
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw InputError(name, 0, "", "cannot open the intrinsics file");
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (const size_t at = text.find('\0'); at != std::string::npos)
+      throw InputError(
+          name, 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')), "",
+          "a NUL byte: not a text file (expected OpenCV FileStorage YAML/XML or ROS camera_info)");
+  }
   if (format == IntrinsicsFormat::kAuto) {
     std::ifstream f(path);
     if (!f) throw InputError(name, 0, "", "cannot open the intrinsics file");

@@ -103,7 +103,8 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
     }
   };
   std::unordered_set<std::array<int, 4>, KeyHash> seen;
-  // Fast path for repeated names: observations come grouped by image.
+  // Fast path for repeated names: observations come grouped by image (only once a name was resolved: an
+  // empty field must not match the empty initial name).
   std::string last_cam, last_tgt;
   int last_c = -1, last_t = -1;
   ForEachRow(file, header, &errors, [&](int line, const std::vector<std::string_view>& f) {
@@ -119,7 +120,7 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
     if (si == snapshot_index.end())
       fail(0, "unknown snapshot " + std::to_string(*id) + " (not in the snapshots file)");
     o.snapshot = si->second;
-    if (f[1] == last_cam)
+    if (last_c >= 0 && f[1] == last_cam)
       o.camera = last_c;
     else {
       auto it = camera_index.find(std::string(f[1]));
@@ -131,7 +132,7 @@ std::vector<Observation> ReadObservations(const std::string& path, const Dataset
       o.camera = last_c = it->second;
       last_cam = std::string(f[1]);
     }
-    if (f[2] == last_tgt)
+    if (last_t >= 0 && f[2] == last_tgt)
       o.target = last_t;
     else {
       auto it = target_index.find(std::string(f[2]));

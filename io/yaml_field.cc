@@ -1,11 +1,15 @@
 // Implementation of YamlField: typed, checked access to YAML with file/line/field error messages.
 #include "io/yaml_field.h"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace cellcal {
 
@@ -36,6 +40,40 @@ void RefuseDuplicateKeys(const YAML::Node& node, const std::string& file, const 
   }
 }
 
+// Records where a document starts and ignores its content: used to find a second document without
+// YAML::LoadAll, which loops forever (allocating without bound) on text such as a line starting with ','.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  int first_line = 0;
+  void OnDocumentStart(const YAML::Mark& mark) override { first_line = mark.is_null() ? 0 : mark.line + 1; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&,
+                       const std::string&,
+                       YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  }
+  void OnMapEnd() override {}
+};
+
+// The first line holding something other than blanks, comments and document markers, or 0.
+int FirstContentLine(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const size_t at = line.find_first_not_of(" \t\r");
+    if (at == std::string::npos || line[at] == '#' || line.compare(at, 3, "---") == 0 ||
+        line.compare(at, 3, "...") == 0 || line.compare(at, 5, "%YAML") == 0)
+      continue;
+    return n;
+  }
+  return 0;
+}
+
 }  // namespace
 
 YamlField YamlField::Load(const std::string& path, const std::string& display_name) {
@@ -43,15 +81,26 @@ YamlField YamlField::Load(const std::string& path, const std::string& display_na
     throw InputError(display_name, 0, "", "is a directory (expected a YAML file)");
   std::ifstream in(path);
   if (!in) throw InputError(display_name, 0, "", "cannot open the file (does it exist and is it readable?)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAllFromFile(path);
-    if (documents.size() > 1)
-      throw InputError(display_name, documents[1].Mark().is_null() ? 0 : documents[1].Mark().line + 1, "",
-                       "a second YAML document (---): the file must hold one");
-    YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
+    std::istringstream first(text);
+    YAML::Node root = YAML::Load(first);
     RefuseDuplicateKeys(root, display_name, "");
-    if (!root.IsDefined() || root.IsNull())
+    if (!root.IsDefined() || root.IsNull()) {
+      if (const int line = FirstContentLine(text))
+        throw InputError(display_name, line, "",
+                         "YAML syntax error: no document could be read (a stray character such as ',' "
+                         "where a key belongs?)");
       throw InputError(display_name, 0, "", "the file is empty (expected a YAML map)");
+    }
+    // At most two documents are parsed (a second one is refused), so a parser that keeps finding empty
+    // documents cannot loop.
+    std::istringstream events(text);
+    YAML::Parser parser(events);
+    DocumentStarts starts;
+    if (parser.HandleNextDocument(starts) && parser.HandleNextDocument(starts))
+      throw InputError(display_name, starts.first_line, "",
+                       "a second YAML document (---): the file must hold one");
     if (!root.IsMap()) throw InputError(display_name, 1, "", "expected a YAML map at the top level");
     return YamlField(root, display_name, "", 1);
   } catch (const YAML::Exception& e) {

@@ -26,6 +26,10 @@ namespace {
 
 // Pixel errors of this median size are no detector's noise.
 constexpr double kMisplacedCameraPx = 20.0;
+// A camera placed again from its views this far from the first solution gets a second robust solve from
+// there.
+constexpr double kSecondOpinionDeg = 5.0;
+constexpr double kSecondOpinionM = 0.1;
 
 class ProgressLine : public ceres::IterationCallback {
  public:
@@ -255,6 +259,62 @@ bool ReplaceMisplacedCameras(const CellProblem& cp,
   return moved;
 }
 
+// A second opinion on each free camera after the first robust solve: placed again, with the boards it sees,
+// from the views at the current values of everything else (by the consensus of their pixels). Where that
+// puts it elsewhere, the robust solve is run again from there and kept when its cost is lower: under heavy
+// noise, a first pose from a few ambiguous planar views can lead the solve into a wrong minimum that fits
+// every pixel only a little worse. True when a solution was replaced.
+bool SecondOpinionOnCameras(const CellProblem& cp,
+                            const SolveOptions& robust,
+                            const NoiseModel& noise,
+                            const std::vector<char>& dropped,
+                            int round,
+                            double* cost,
+                            ParameterValues* values,
+                            std::vector<std::string>* log) {
+  const InitOptions init_options;
+  const std::vector<PnpMeasurement> ms = MeasureImages(cp, dropped, init_options);
+  bool replaced = false;
+  for (int pass = 0; pass < 2; ++pass) {
+    bool improved = false;
+    for (int c = 0; c < cp.num_cameras(); ++c) {
+      const FrameId camera = cp.CameraFrame(c);
+      if (cp.frame(camera).constant) continue;
+      const std::vector<Pose> poses = values->Poses();
+      std::vector<std::optional<Pose>> given(poses.begin(), poses.end());
+      std::vector<FrameId> again = {camera};
+      for (const PnpMeasurement& m : ms)
+        if (m.camera == c && !m.group_mount.IsWorld() && cp.frame(m.group_mount).kind == FrameKind::kBoard &&
+            !cp.frame(m.group_mount).constant)
+          again.push_back(m.group_mount);
+      for (FrameId f : again) given[f.index()].reset();
+      const Initialization init = InitializeFrom(cp, ms, given, init_options);
+      if (!init.undetermined.empty() || !init.poses[camera.index()]) continue;
+      const Pose& now = poses[camera.index()];
+      const Pose& other = *init.poses[camera.index()];
+      if (RotationAngle(now.rotation.conjugate() * other.rotation) < DegToRad(kSecondOpinionDeg) &&
+          (now.translation - other.translation).norm() < kSecondOpinionM)
+        continue;
+      VLOG(1) << "second opinion: camera/" << cp.cell().cameras[c].name << " placed again "
+              << RadToDeg(RotationAngle(now.rotation.conjugate() * other.rotation)) << " deg, "
+              << (now.translation - other.translation).norm() << " m away: solving from there";
+      ParameterValues trial = *values;
+      for (FrameId f : again) trial.poses[f.index()] = ToBlock(*init.poses[f.index()]);
+      const Round r = SolveOnce(cp, robust, noise, &trial, dropped, round);
+      if (!r.summary.IsSolutionUsable() || !(r.summary.final_cost < *cost * (1 - 1e-6))) continue;
+      log->push_back("camera/" + cp.cell().cameras[c].name +
+                     ": placed again from its views at the first solution, the solve found a lower cost (" +
+                     std::to_string(r.summary.final_cost) + " < " + std::to_string(*cost) + "): kept");
+      VLOG(1) << log->back();
+      *values = std::move(trial);
+      *cost = r.summary.final_cost;
+      improved = replaced = true;
+    }
+    if (!improved) break;
+  }
+  return replaced;
+}
+
 // Every image and every snapshot all of whose points were dropped.
 void DescribeDrops(const CellProblem& cp, SolveResult* r) {
   std::vector<long> kept_per_snapshot(cp.num_snapshots(), 0), seen_per_snapshot(cp.num_snapshots(), 0);
@@ -396,6 +456,9 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       NoiseModel loose = noise;
       loose.robot_covariance *= 100.0;
       record(SolveOnce(cp, robust, loose, &values, dropped, round++), 0);
+      if (result.usable && SecondOpinionOnCameras(cp, robust, loose, dropped, round, &result.final_cost,
+                                                  &values, &result.initialization_log))
+        ++round;
       if (result.usable && ReplaceMisplacedCameras(cp, RobustScales(cp, values, dropped), noise, &values,
                                                    &result.initialization_log)) {
         record(SolveOnce(cp, robust, loose, &values, dropped, round), round);
@@ -408,6 +471,10 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       record(SolveOnce(cp, robust, noise, &values, dropped, round), round);
       ++round;
     }
+    if (result.usable && !estimate &&
+        SecondOpinionOnCameras(cp, robust, noise, dropped, round, &result.final_cost, &values,
+                               &result.initialization_log))
+      ++round;
     if (result.usable) dropped = Outliers(cp, values, noise, opt.outlier_sigma);
     check_first_solution();  // on the points that fit it: a gross outlier's gradient means nothing
   }

@@ -16,6 +16,8 @@ namespace {
 // targets of one mount whose offsets are known (CAD or fixed), solved together.
 using Measurement = PnpMeasurement;
 
+constexpr size_t kCheckPoints = 16;  // points per measurement kept to check poses against
+
 }  // namespace
 
 std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
@@ -61,6 +63,14 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
       m.group_mount = FrameId(key.first);
       if (key.second >= 0) m.group_target = FrameId(key.second);
       for (const auto& s : solutions) m.camera_from_group.push_back(s.first);
+      size_t n = 0;
+      for (const auto& p : g.points) n += p.size();
+      const size_t stride = std::max<size_t>(1, n / kCheckPoints);
+      size_t k = 0;
+      for (size_t t = 0; t < g.points.size(); ++t)
+        for (size_t i = 0; i < g.points[t].size(); ++i, ++k)
+          if (k % stride == 0)
+            m.check_points.push_back(g.points[t][i]), m.check_pixels.push_back(g.pixels[t][i]);
       out.push_back(m);
     }
   }
@@ -69,48 +79,161 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
 
 namespace {
 
-// Pose of a frame that is known; the world is the identity.
+// Pose of a frame that is known; the world is the identity. One frame may be supposed known for a moment
+// (Supposing), to see what a measurement would then say of another.
 class Known {
  public:
   explicit Known(std::vector<std::optional<Pose>>* poses) : poses_(poses) {}
-  bool Has(FrameId f) const { return f.IsWorld() || (*poses_)[f.index()].has_value(); }
+  bool Has(FrameId f) const {
+    if (f.IsWorld()) return true;
+    for (const auto& s : supposed_)
+      if (s.first == f) return true;
+    return (*poses_)[f.index()].has_value();
+  }
   Pose Get(FrameId f) const {
     if (f.IsWorld()) return Pose::Identity();
+    for (const auto& s : supposed_)
+      if (s.first == f) return s.second;
     CHECK((*poses_)[f.index()].has_value());
     return *(*poses_)[f.index()];
   }
   Pose GetOrIdentity(const std::optional<FrameId>& f) const { return f ? Get(*f) : Pose::Identity(); }
   void Set(FrameId f, const Pose& p) { (*poses_)[f.index()] = p; }
+  Known Supposing(FrameId f, const Pose& p) const {
+    Known k = *this;
+    k.supposed_.emplace_back(f, p);
+    return k;
+  }
 
  private:
   std::vector<std::optional<Pose>>* poses_;
+  std::vector<std::pair<FrameId, Pose>> supposed_;  // at most two
 };
 
-// Every measurement with exactly one unknown frame votes for it; returns the votes per frame.
-std::map<FrameId, std::vector<Pose>> Votes(const std::vector<Measurement>& ms, const Known& known) {
-  std::map<FrameId, std::vector<Pose>> votes;
+// The frames of a measurement that are not known yet.
+std::vector<FrameId> UnknownFrames(const Measurement& m, const Known& known) {
+  std::vector<FrameId> unknown;
+  for (const std::optional<FrameId>& f :
+       {std::optional<FrameId>(m.camera_chain.frame), std::optional<FrameId>(m.group_mount), m.group_target})
+    if (f && !known.Has(*f)) unknown.push_back(*f);
+  return unknown;
+}
+
+// What a measurement with exactly one unknown frame `u` says of it: one pose per PnP solution.
+std::vector<Pose> VoteOf(const Measurement& m, FrameId u, const Known& known) {
+  std::vector<Pose> alternatives;
+  const Pose world_from_camera_mount = known.Get(m.camera_chain.mount);
+  for (const Pose& camera_from_group : m.camera_from_group) {
+    if (u == m.camera_chain.frame) {
+      alternatives.push_back(world_from_camera_mount.Inverse() * known.Get(m.group_mount) *
+                             known.GetOrIdentity(m.group_target) * camera_from_group.Inverse());
+    } else if (u == m.group_mount) {
+      alternatives.push_back(world_from_camera_mount * known.Get(m.camera_chain.frame) * camera_from_group *
+                             known.GetOrIdentity(m.group_target).Inverse());
+    } else {
+      alternatives.push_back(known.Get(m.group_mount).Inverse() * world_from_camera_mount *
+                             known.Get(m.camera_chain.frame) * camera_from_group);
+    }
+  }
+  return alternatives;
+}
+
+// One measurement's vote for a frame: its alternatives (at most one of which is right: the planar PnP
+// ambiguity), made through a frame `via` that is itself ambiguous when one is named (one alternative per
+// alternative of `via`, several each).
+struct VoteGroup {
+  const Measurement* m = nullptr;
+  std::optional<FrameId> via;
+  std::vector<Pose> via_alternatives;
+  std::vector<Pose> alternatives;
+};
+using Votes = std::map<FrameId, std::vector<VoteGroup>>;
+
+// Every measurement with exactly one unknown frame votes for it.
+Votes DirectVotes(const std::vector<Measurement>& ms, const Known& known) {
+  Votes votes;
+  for (const Measurement& m : ms)
+    if (const auto unknown = UnknownFrames(m, known); unknown.size() == 1)
+      votes[unknown[0]].push_back({&m, std::nullopt, {}, VoteOf(m, unknown[0], known)});
+  return votes;
+}
+
+// A frame voted for by one measurement that offers several alternatives (a board seen by one camera, far
+// away or under heavy noise) cannot be told right from flipped by its own votes.
+bool Ambiguous(const std::vector<VoteGroup>& v) { return v.size() == 1 && v[0].alternatives.size() > 1; }
+
+// Votes through an ambiguous frame: a measurement whose only other unknown is that frame votes, for each of
+// the frame's alternatives, with its own; so a second camera seeing the same board is found by the
+// consensus over many snapshots, where one snapshot could not choose the board's flip.
+Votes TwoHopVotes(const std::vector<Measurement>& ms, const Known& known, const Votes& direct) {
+  Votes votes;
   for (const Measurement& m : ms) {
-    std::vector<FrameId> unknown;
-    for (const std::optional<FrameId>& f : {std::optional<FrameId>(m.camera_chain.frame),
-                                            std::optional<FrameId>(m.group_mount), m.group_target})
-      if (f && !known.Has(*f)) unknown.push_back(*f);
-    if (unknown.size() != 1) continue;
-    const FrameId u = unknown[0];
-    const Pose world_from_camera_mount = known.Get(m.camera_chain.mount);
-    for (const Pose& camera_from_group : m.camera_from_group) {
-      if (u == m.camera_chain.frame) {
-        votes[u].push_back(world_from_camera_mount.Inverse() * known.Get(m.group_mount) *
-                           known.GetOrIdentity(m.group_target) * camera_from_group.Inverse());
-      } else if (u == m.group_mount) {
-        votes[u].push_back(world_from_camera_mount * known.Get(m.camera_chain.frame) * camera_from_group *
-                           known.GetOrIdentity(m.group_target).Inverse());
-      } else {
-        votes[u].push_back(known.Get(m.group_mount).Inverse() * world_from_camera_mount *
-                           known.Get(m.camera_chain.frame) * camera_from_group);
-      }
+    const auto unknown = UnknownFrames(m, known);
+    if (unknown.size() != 2) continue;
+    for (int k = 0; k < 2; ++k) {
+      const FrameId via = unknown[k], target = unknown[1 - k];
+      const auto d = direct.find(via);
+      if (d == direct.end() || !Ambiguous(d->second)) continue;
+      VoteGroup g{&m, via, d->second[0].alternatives, {}};
+      for (const Pose& v : g.via_alternatives)
+        for (const Pose& p : VoteOf(m, target, known.Supposing(via, v))) g.alternatives.push_back(p);
+      votes[target].push_back(std::move(g));
     }
   }
   return votes;
+}
+
+// How well a measurement's pixels fit when every frame of its chains is known: truncated at 1 (MSAC), 1
+// meaning no better than `limit_px` RMS.
+double PixelCost(const CellProblem& cp, const Measurement& m, const Known& k, const InitOptions& opt) {
+  const double sigma = cp.cell().cameras[m.camera].pixel_noise_px;
+  const double limit = std::max(opt.min_pnp_rms_px, opt.pnp_rms_sigmas * sigma);
+  const Pose camera_from_group = (k.Get(m.camera_chain.mount) * k.Get(m.camera_chain.frame)).Inverse() *
+                                 k.Get(m.group_mount) * k.GetOrIdentity(m.group_target);
+  const double rms = ReprojectionRms(cp.cell().cameras[m.camera].intrinsics, camera_from_group,
+                                     m.check_points, m.check_pixels);
+  return std::min(1.0, std::pow(rms / limit, 2));
+}
+
+// One pose per vote group: the alternative that agrees with the consensus. The consensus is the candidate
+// (any alternative of any group) under which the groups' pixels fit best: each group's measurement
+// reprojected with the candidate (and the best of its `via` frame's alternatives), its cost truncated
+// (MSAC). A group with one alternative gives it unchanged.
+std::vector<Pose> ConsensusChoice(const CellProblem& cp,
+                                  FrameId frame,
+                                  const std::vector<VoteGroup>& votes,
+                                  const Known& known,
+                                  const InitOptions& opt) {
+  std::vector<const Pose*> candidates;
+  for (const auto& g : votes)
+    for (const Pose& p : g.alternatives) candidates.push_back(&p);
+  const size_t stride = std::max<size_t>(1, candidates.size() / opt.medoid_max_samples);
+  const size_t group_stride = std::max<size_t>(1, votes.size() / opt.medoid_max_samples);
+  const Pose* centre = candidates[0];
+  double best_cost = 1e300;
+  for (size_t c = 0; c < candidates.size(); c += stride) {
+    const Known with = known.Supposing(frame, *candidates[c]);
+    double cost = 0;
+    for (size_t i = 0; i < votes.size(); i += group_stride) {
+      const VoteGroup& g = votes[i];
+      double best = g.via ? 1.0 : PixelCost(cp, *g.m, with, opt);
+      for (const Pose& v : g.via_alternatives)
+        best = std::min(best, PixelCost(cp, *g.m, with.Supposing(*g.via, v), opt));
+      cost += best;
+    }
+    if (cost < best_cost) best_cost = cost, centre = candidates[c];
+  }
+  std::vector<Pose> chosen;
+  for (const auto& g : votes) {
+    size_t best = 0;
+    double angle = 1e300;
+    for (size_t i = 0; i < g.alternatives.size(); ++i)
+      if (const double a = RotationAngle(centre->rotation.conjugate() * g.alternatives[i].rotation);
+          a < angle)
+        angle = a, best = i;
+    chosen.push_back(g.alternatives[best]);
+  }
+  return chosen;
 }
 
 // Stalled: closed-form hand-eye for a camera whose frame and whose scene are both unknown; the camera with
@@ -267,16 +390,39 @@ Initialization InitializeFrom(const CellProblem& cp,
   Known known(&init.poses);
   std::ostringstream log;
   std::map<int, std::string> degenerate_motion;  // per camera: why its robot motions determine no hand-eye
+  auto set_from = [&](const Votes& votes, const char* how) {
+    for (const auto& [frame, v] : votes) {
+      known.Set(frame, RobustAveragePose(ConsensusChoice(cp, frame, v, known, opt), opt));
+      log << cp.frame(frame).name << ": averaged " << v.size() << how << "\n";
+    }
+  };
   for (int round = 0; round < 1000; ++round) {
-    const auto votes = Votes(ms, known);
-    if (!votes.empty()) {
-      for (const auto& [frame, v] : votes) {
-        known.Set(frame, RobustAveragePose(v, opt));
-        log << cp.frame(frame).name << ": averaged " << v.size() << " PnP votes\n";
-      }
+    Votes direct = DirectVotes(ms, known);
+    if (direct.empty()) {
+      if (!HandEyeStep(cp, ms, opt, &known, &log, &degenerate_motion)) break;
       continue;
     }
-    if (!HandEyeStep(cp, ms, opt, &known, &log, &degenerate_motion)) break;
+    // Frames the votes determine go first. Where only ambiguous ones are left, a frame seen through them by
+    // at least two measurements is found by their consensus before any of them is guessed.
+    Votes determined;
+    for (auto& [frame, v] : direct)
+      if (!Ambiguous(v)) determined[frame] = std::move(v);
+    if (!determined.empty()) {
+      set_from(determined, " PnP votes");
+      continue;
+    }
+    // One at a time, the best supported first: its views then determine the frames it shares with the
+    // known ones, and the next frame has more to go on.
+    const Votes through = TwoHopVotes(ms, known, direct);
+    auto most = through.end();
+    for (auto it = through.begin(); it != through.end(); ++it)
+      if (it->second.size() >= 2 && (most == through.end() || it->second.size() > most->second.size()))
+        most = it;
+    if (most != through.end()) {
+      set_from(Votes{*most}, " PnP votes through ambiguous frames");
+      continue;
+    }
+    set_from(direct, " PnP votes (one view, the best solution)");
   }
   init.log = log.str();
   // What is still unknown, and why.

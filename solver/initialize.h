@@ -39,6 +39,10 @@ struct PnpMeasurement {
   FrameId group_mount;                  // world, a flange, an object in a session, a board at a snapshot
   std::optional<FrameId> group_target;  // a single target of unknown offset; none for a mount group
   std::vector<Pose> camera_from_group;  // PnP solutions, best first
+  // A few of the group's points (in the group's frame) and their pixels, spread over the group: a pose that
+  // other views suggest is checked against the pixels of this one.
+  std::vector<Eigen::Vector3d> check_points;
+  std::vector<Eigen::Vector2d> check_pixels;
 };
 std::vector<PnpMeasurement> MeasureImages(const CellProblem& problem,
                                           const std::vector<char>& dropped,

@@ -10,6 +10,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "io/intrinsics_io.h"
+#include "problems/errors.h"
 #include "test_util.h"
 
 namespace cellcal {
@@ -220,6 +222,65 @@ TEST(Hostile, FlagsOutOfRangeAreRefused) {
   ASSERT_EQ(test::RunCellcal("render --dataset=" + ds).exit_code, 0);
   ExpectRefused(test::RunCellcal("detect --quiet --dataset=" + ds + " --annotate=" + (tmp / "afile")),
                 "exists and is not a directory");
+}
+
+// Heavy pixel noise, declared correctly (reproducer 01): one snapshot's planar views cannot tell a board from
+// its flip, and a first pose from them led the solve into a wrong minimum, cameras metres off and "good". The
+// seeds are those that did (1 before the consensus initialisation, 5 and 8 before the second opinion).
+TEST(Hostile, HeavyPixelNoiseFindsTheRightMinimum) {
+  test::TempDir tmp;
+  for (int seed : {1, 5, 8}) {
+    const std::string ds = tmp / ("s" + std::to_string(seed)),
+                      out = tmp / ("r" + std::to_string(seed) + ".yaml");
+    ASSERT_EQ(test::RunCellcal("simulate --scenario=multi_camera --pixel_noise=20 --seed=" +
+                               std::to_string(seed) + " --out=" + ds)
+                  .exit_code,
+              0);
+    const auto r = test::RunCellcal("solve --quiet --dataset=" + ds + " --out=" + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto c = test::RunCellcal("compare --json --truth=" + ds + "/truth.yaml --result=" + out);
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    int cameras = 0;
+    const nlohmann::json frames = nlohmann::json::parse(c.out)["frames"];
+    for (const auto& f : frames) {
+      if (f["kind"] != "camera" || !f.contains("nees")) continue;
+      ++cameras;
+      // Within the result's own 3 sigma: the 99.73 % point of a chi-square with 6 degrees of freedom.
+      EXPECT_LT(f["nees"].get<double>(), 20.06) << "seed " << seed << " " << f["name"];
+    }
+    EXPECT_EQ(cameras, 3) << c.out;
+  }
+}
+
+// Inputs the readers' fuzzers (tests/fuzz/) found, as the binary meets them.
+TEST(Hostile, WhatTheFuzzersFoundIsRefusedCleanly) {
+  test::TempDir tmp;
+  const std::string ds = Simulated(tmp, "paper_cell");
+  const std::string obs = test::ReadFile(ds + "/observations.csv");
+  // A stray ',' starting the file made yaml-cpp's multi-document loader loop and allocate without bound.
+  const std::string cell = test::ReadFile(ds + "/cell.yaml");
+  test::WriteFile(ds + "/cell.yaml", ", " + cell);
+  ExpectRefused(test::RunCellcal("validate --dataset=" + ds), "cell.yaml:1: YAML syntax error");
+  test::WriteFile(ds + "/cell.yaml", cell);
+  // An empty camera or target name on the first row matched the name cache's empty start.
+  std::string bad = obs;
+  bad.insert(bad.find('\n') + 1, "0,,,0,1,1\n");
+  test::WriteFile(ds + "/observations.csv", bad);
+  ExpectRefused(test::RunCellcal("validate --dataset=" + ds),
+                "observations.csv:2: column camera: unknown camera ''");
+  // An OpenCV matrix whose cols does not parse made OpenCV allocate 48 GB.
+  const std::string k = tmp / "k.yml";
+  test::WriteFile(k,
+                  "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+                  "   rows: 3\n   cols: ,\n   dt: d\n   data: [ 500, 0, 320, 0, 500, 240, 0, 0, 1 ]\n");
+  try {
+    ReadIntrinsicsFile(k, IntrinsicsFormat::kAuto, "k.yml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.yml: camera_matrix: expected an OpenCV matrix"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -10,108 +10,18 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <optional>
-#include <sstream>
 
 #include "io/dataset_io.h"
+#include "io/pose_file.h"
 #include "io/result_io.h"
 #include "io/text_format.h"
-#include "io/yaml_field.h"
 #include "problems/errors.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
 namespace cellcal {
-namespace {
-
-std::vector<double> FlatValues(const YamlField& f) {
-  // data: [a, b, ...] or data: [[a], [b], ...] (OpenCV-style rows)
-  std::vector<double> v;
-  for (const YamlField& e : f.Elements()) {
-    if (e.IsSequence())
-      for (const YamlField& x : e.Elements()) v.push_back(x.AsDouble());
-    else
-      v.push_back(e.AsDouble());
-  }
-  return v;
-}
-
-// The numbers of a .csv / .txt pose file: separated by commas, spaces or new lines ('#' starts a comment).
-std::vector<double> TextValues(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the pose file");
-  std::vector<double> v;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    line = line.substr(0, line.find('#'));
-    for (char& c : line)
-      if (c == ',' || c == ';' || c == '\t') c = ' ';
-    std::istringstream ss(line);
-    std::string tok;
-    while (ss >> tok) {
-      const auto x = ParseDouble(tok);
-      if (!x || !std::isfinite(*x))
-        throw InputError(path, line_no, "", "expected a number, got '" + tok + "'");
-      v.push_back(*x);
-    }
-  }
-  return v;
-}
-
-// A file's transform in the direction cell.yaml declares for the robot's poses.
-Pose AsDeclared(const Pose& reported, const Robot& robot) {
-  return robot.pose_direction == PoseDirection::kWorldFromFlange ? reported : reported.Inverse();
-}
-
-Pose PoseFromFile(const std::string& path, const Robot& robot) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  const bool text = ext == ".csv" || ext == ".txt";
-  const std::optional<YamlField> root =
-      text ? std::nullopt : std::optional<YamlField>(YamlField::Load(path, path));
-  const std::optional<YamlField> data = text ? std::nullopt : std::optional<YamlField>(root->Get("data"));
-  const std::vector<double> v = text ? TextValues(path) : FlatValues(*data);
-  auto fail = [&](const std::string& m) {
-    if (data) data->Fail(m);
-    throw InputError(path, 0, "", m);
-  };
-  const double unit = MetresPerUnit(robot.pose_length_unit);
-  if (v.size() == 12 || v.size() == 16) {
-    Eigen::Matrix3d r;
-    r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
-    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
-      fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
-    // A homogeneous 4x4 ends in 0 0 0 1; a column-major one carries its translation there instead.
-    if (v.size() == 16 && (std::abs(v[12]) > 1e-9 || std::abs(v[13]) > 1e-9 || std::abs(v[14]) > 1e-9 ||
-                           std::abs(v[15] - 1) > 1e-9)) {
-      const bool column_major = std::abs(v[3]) < 1e-12 && std::abs(v[7]) < 1e-12 && std::abs(v[11]) < 1e-12 &&
-                                std::abs(v[15] - 1) < 1e-9;
-      fail("the bottom row of the 4x4 transform must be 0 0 0 1, got " + FormatDouble(v[12]) + " " +
-           FormatDouble(v[13]) + " " + FormatDouble(v[14]) + " " + FormatDouble(v[15]) +
-           (column_major
-                ? " (the matrix looks column-major: write it row by row, translation in the last column)"
-                : ""));
-    }
-    return AsDeclared(Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit), robot);
-  }
-  RotationConvention c = robot.pose_rotation;
-  if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
-  if (v.size() != static_cast<size_t>(3 + c.NumValues()))
-    fail(
-        "expected 6 values (translation, rotation as cell.yaml robot.poses declares), 7 (translation, "
-        "quaternion), 12 or 16, got " +
-        std::to_string(v.size()));
-  std::string error;
-  const auto q = RotationFromValues(c, v.data() + 3, &error);
-  if (!q) fail(error);
-  return AsDeclared(Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit), robot);
-}
-
-}  // namespace
 
 int RunImportPoses() {
   RequireFlags({"dataset", "pattern"}, "cellcal import-poses --dataset=DIR --pattern=FILES");
@@ -155,7 +65,7 @@ int RunImportPoses() {
     return kExitBadInput;
   }
   d.snapshots.clear();
-  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, PoseFromFile(path, d.cell.robot), {}});
+  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}});
   WriteFileAtomically((std::filesystem::path(FLAGS_dataset) / "snapshots.csv").string(), SnapshotsCsvText(d));
   std::printf("imported %zu robot poses (snapshots %d..%d) into %s/snapshots.csv\n", files.size(),
               files.begin()->first, files.rbegin()->first, FLAGS_dataset.c_str());

@@ -1,0 +1,17 @@
+// One robot pose file, as controllers and tools write them: an OpenCV-style matrix YAML {rows, cols, data} or
+// a .csv/.txt file of numbers; 6 values (translation, rotation as cell.yaml robot.poses declares), 7
+// (translation, quaternion), 12 (3x4) or 16 (4x4) values of a row-major transform. Used by `cellcal
+// import-poses`.
+#pragma once
+
+#include <string>
+
+#include "problems/cell.h"
+
+namespace cellcal {
+
+// The file's pose in the direction and units cell.yaml declares for the robot; throws InputError naming the
+// file and the field.
+Pose ReadPoseFile(const std::string& path, const Robot& robot);
+
+}  // namespace cellcal
