@@ -23,7 +23,7 @@ find_package(glog REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Werror)
 
 # Sanitizer builds for CI (setup.sh): CELLCAL_SANITIZE=address,undefined or thread instruments every target;
-# CELLCAL_FUZZ=ON (clang) adds coverage instrumentation and the libFuzzer harnesses of tests/fuzz/.
+# CELLCAL_FUZZ=ON (clang) adds coverage instrumentation to the readers and the libFuzzer harnesses of tests/fuzz/.
 set(CELLCAL_SANITIZE "" CACHE STRING "sanitizers to build with (address,undefined or thread), empty for none")
 option(CELLCAL_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 if(CELLCAL_SANITIZE)
@@ -34,7 +34,6 @@ if(CELLCAL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CELLCAL_FUZZ needs clang (CXX=clang++)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(problems)
@@ -50,5 +49,8 @@ if(CELLCAL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(CELLCAL_FUZZ)
+  # Coverage feedback for the fuzzer from the readers and the cell model they build, not from the solver.
+  target_compile_options(cellcal_io PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(cellcal_problems PRIVATE -fsanitize=fuzzer-no-link)
   add_subdirectory(tests/fuzz)
 endif()

@@ -37,7 +37,12 @@ class Rng {
     has_spare_ = true;
     return r * std::cos(2.0 * 3.14159265358979323846 * u2);
   }
-  Eigen::Vector3d Normal3(double sigma) { return Eigen::Vector3d(Normal(), Normal(), Normal()) * sigma; }
+  // z, y, x: one draw per statement (the order GCC gave the bundled datasets; within one expression it would
+  // be the compiler's choice).
+  Eigen::Vector3d Normal3(double sigma) {
+    const double z = Normal(), y = Normal(), x = Normal();
+    return Eigen::Vector3d(x, y, z) * sigma;
+  }
 
  private:
   uint64_t state_;

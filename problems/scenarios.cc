@@ -46,8 +46,9 @@ void AddArmShots(Scene* s,
     const auto& [obj, faces] = object_faces[(k + attempt) % object_faces.size()];
     const Face f = BoxFace(size, faces[rng->Index(static_cast<int>(faces.size()))]);
     const Pose& wo = s->world_from_object[obj][session];
-    const Eigen::Vector3d at_obj = f.centre + rng->Uniform(-0.05, 0.05) * f.rotation.col(0) +
-                                   rng->Uniform(-0.04, 0.04) * f.rotation.col(1);
+    // One draw per statement: the order of draws is the dataset (these orders keep the datasets GCC made).
+    const double dv = rng->Uniform(-0.04, 0.04), du = rng->Uniform(-0.05, 0.05);
+    const Eigen::Vector3d at_obj = f.centre + du * f.rotation.col(0) + dv * f.rotation.col(1);
     const Eigen::Vector3d at = wo * at_obj;
     const Eigen::Vector3d dir = RandomInCone(rng, wo.rotation * f.rotation.col(2), DegToRad(cone_deg));
     const Eigen::Vector3d pos = at + rng->Uniform(d_min, d_max) * dir;
@@ -171,10 +172,12 @@ Scene BuildEyeInHand(Rng* rng, const Settings& st) {
   const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
   const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
   AddShots(&s, st.snapshots, "eye-in-hand", [&](int k, int) -> std::optional<Scene::Shot> {
-    const Eigen::Vector3d at =
-        centre + Eigen::Vector3d(rng->Uniform(-0.03, 0.03), rng->Uniform(-0.03, 0.03), 0);
-    const Eigen::Vector3d pos =
-        at + rng->Uniform(0.35, 0.6) * RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
+    // One draw per statement: the order of draws is the dataset, and within one expression it would be the
+    // compiler's choice (these orders keep the datasets GCC made).
+    const double dy = rng->Uniform(-0.03, 0.03), dx = rng->Uniform(-0.03, 0.03);
+    const Eigen::Vector3d at = centre + Eigen::Vector3d(dx, dy, 0);
+    const Eigen::Vector3d dir = RandomInCone(rng, Eigen::Vector3d::UnitZ(), DegToRad(40));
+    const Eigen::Vector3d pos = at + rng->Uniform(0.35, 0.6) * dir;
     Scene::Shot shot;
     shot.id = k;
     shot.world_from_flange =
@@ -204,8 +207,8 @@ Scene BuildEyeToHand(Rng* rng, const Settings& st) {
             flange_from_board);
   const Eigen::Vector3d cam_pos = s.mount_from_camera[cam].translation;
   AddShots(&s, st.snapshots, "eye-to-hand", [&](int k, int) -> std::optional<Scene::Shot> {
-    const Eigen::Vector3d p =
-        look + Eigen::Vector3d(rng->Uniform(-0.15, 0.15), rng->Uniform(-0.1, 0.1), rng->Uniform(-0.1, 0.1));
+    const double dz = rng->Uniform(-0.1, 0.1), dy = rng->Uniform(-0.1, 0.1), dx = rng->Uniform(-0.15, 0.15);
+    const Eigen::Vector3d p = look + Eigen::Vector3d(dx, dy, dz);
     const Eigen::Vector3d n = RandomInCone(rng, cam_pos - p, DegToRad(35));
     const Pose world_from_board =
         LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-90, 90))) *
@@ -245,8 +248,8 @@ Scene BuildMultiCamera(Rng* rng, const Settings& st) {
             Pose::Identity());
   const Eigen::Vector3d board_centre(0.12, 0.16, 0);
   AddShots(&s, st.snapshots, "multi-camera", [&](int k, int) -> std::optional<Scene::Shot> {
-    const Eigen::Vector3d p =
-        centre + Eigen::Vector3d(rng->Uniform(-0.4, 0.4), rng->Uniform(-0.4, 0.4), rng->Uniform(-0.3, 0.3));
+    const double dz = rng->Uniform(-0.3, 0.3), dy = rng->Uniform(-0.4, 0.4), dx = rng->Uniform(-0.4, 0.4);
+    const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, dz);
     const int i = rng->Index(4);
     const Eigen::Vector3d mid = (room_from_camera[i].translation - p).normalized() +
                                 (room_from_camera[(i + 1) % 4].translation - p).normalized();

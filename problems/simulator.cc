@@ -75,7 +75,9 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
           }
         }
         for (const auto& [id, uv_true] : seen[t]) {
-          Eigen::Vector2d uv = uv_true + Eigen::Vector2d(rng->Normal(), rng->Normal()) * sigma;
+          // One draw per statement, v first: the order GCC gave the bundled datasets.
+          const double nv = rng->Normal(), nu = rng->Normal();
+          Eigen::Vector2d uv = uv_true + Eigen::Vector2d(nu, nv) * sigma;
           std::string outlier_kind = label != static_cast<int>(t) ? "swapped_id" : "";
           if (outlier_kind.empty() && pixel_fraction > 0 && rng->Uniform() < pixel_fraction) {
             for (int attempt = 0; attempt < 20 && outlier_kind.empty(); ++attempt) {
