@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs cellcal on Debian 12 (as root, or with sudo):
 #   ./setup.sh demo   install what is missing, build, run the main job on the bundled paper cell
-#   ./setup.sh test   install what is missing, build, run the test suite (CI runs exactly this)
+#   ./setup.sh test   install what is missing, build, run the test suite, then the sanitizer builds: the suite
+#                     under AddressSanitizer + UndefinedBehaviorSanitizer with the readers' fuzzers, the
+#                     threaded paths under ThreadSanitizer (CI runs exactly this)
 #   ./setup.sh build  install what is missing and build
+#   ./setup.sh sanitize  every default test under AddressSanitizer + UndefinedBehaviorSanitizer, the fuzzers,
+#                     ThreadSanitizer (docs/testing.md)
 # Installing is idempotent: apt-get runs only when a package is missing.
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config clang-format
+PACKAGES=(build-essential cmake ninja-build pkg-config clang-format clang libclang-rt-14-dev
   libeigen3-dev libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
@@ -45,6 +49,61 @@ build() {
   cmake --build build -j"$(nproc)"
 }
 
+# The sanitizer builds use clang (libFuzzer and the sanitizer runtimes come with it) with line tables, so that
+# reports name the source line (-O2 where tests run long, -O1 where the build dominates); Ceres, OpenCV and the
+# other libraries are Debian's, not instrumented.
+sanitizer_build() {  # DIR SANITIZERS OPTIMIZATION [cmake flags...]
+  local dir=$1 sanitizers=$2 opt=$3
+  shift 3
+  CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="$opt -DNDEBUG -gline-tables-only" \
+    -DCELLCAL_SANITIZE="$sanitizers" "$@" >/dev/null
+}
+
+# Test binaries under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails): in CI those of the
+# readers, the cell model, the residuals, the covariance and hostile input (about 3 minutes; the accuracy
+# studies repeat the same code for minutes under the sanitizers); `./setup.sh sanitize` runs every default
+# test. Then every reader's fuzz harness for CELLCAL_FUZZ_SECONDS (default 15) from its corpus.
+ASAN_TESTS=(geometry_test camera_model_test targets_test residuals_test intrinsics_io_test simulator_test
+  dataset_io_test malformed_dataset_test covariance_test reliability_test)
+ALL_TESTS=("${ASAN_TESTS[@]}" cli_test validation_test conventions_test detect_test detection_test intrinsics_test
+  baseline_test regression_test guards_test solver_test montecarlo_test)
+asan() {  # asan TEST...
+  sanitizer_build build-asan address,undefined -O2 -DCELLCAL_FUZZ=ON
+  local fuzzers=(fuzz_cell_yaml fuzz_snapshots_csv fuzz_observations_csv fuzz_pose_file fuzz_intrinsics_file
+    fuzz_frame_file fuzz_image_manifest)
+  cmake --build build-asan -j"$(nproc)" --target cellcal "${fuzzers[@]}" "$@"
+  mkdir -p build-asan/logs
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # Two binaries at a time; the reproducer of heavy pixel noise is an accuracy study, left to the full run.
+  local filter='-Slow*:Slow/*'
+  [ "$#" -eq "${#ALL_TESTS[@]}" ] || filter="$filter:*HeavyPixelNoise*"
+  if ! printf '%s\n' "$@" | xargs -P"$(nproc)" -I{} sh -c \
+    "build-asan/tests/{} --gtest_filter='$filter' --gtest_brief=1 >build-asan/logs/{}.log 2>&1 || { echo 'asan: {} FAILED' >&2; tail -40 build-asan/logs/{}.log >&2; exit 1; }"; then
+    exit 1
+  fi
+  unset ASAN_OPTIONS UBSAN_OPTIONS
+  echo "asan+ubsan: $# test binaries clean"
+  tests/fuzz/run.sh build-asan "${CELLCAL_FUZZ_SECONDS:-15}"
+}
+
+# The threaded paths under ThreadSanitizer, through the binary as a user runs them: detection of rendered images
+# on two threads, a solve with the solver's threads, Monte Carlo trials on two threads (any report fails).
+tsan() {
+  sanitizer_build build-tsan thread -O1 -DCELLCAL_BUILD_TESTS=OFF
+  cmake --build build-tsan -j"$(nproc)" --target cellcal
+  local c=build-tsan/tools/cellcal tmp
+  tmp=$(mktemp -d)
+  export TSAN_OPTIONS="halt_on_error=1 suppressions=$PWD/tests/tsan_suppressions.txt"
+  $c simulate --scenario=eye_in_hand --seed=1 --snapshots=6 --out="$tmp/ds" >/dev/null
+  $c render --dataset="$tmp/ds" >/dev/null
+  $c detect --dataset="$tmp/ds" --threads=2 --quiet >/dev/null
+  $c solve --dataset="$tmp/ds" --threads=2 --out="$tmp/r.yaml" --quiet >/dev/null
+  $c montecarlo --scenario=eye_in_hand --snapshots=8 --trials=4 --threads=2 >/dev/null
+  unset TSAN_OPTIONS
+  rm -rf "$tmp"
+  echo "tsan: detect, solve and montecarlo threads clean"
+}
+
 demo() {
   local out=build/demo
   mkdir -p "$out"
@@ -66,7 +125,11 @@ demo() {
 
 case "${1:-}" in
   demo) install_missing; build; demo ;;
-  test) install_missing; check_format; build; ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow ;;
+  test)
+    install_missing; check_format; build
+    ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
+    asan "${ASAN_TESTS[@]}"; tsan ;;
+  sanitize) install_missing; asan "${ALL_TESTS[@]}"; tsan ;;
   build) install_missing; build ;;
-  *) echo "usage: ./setup.sh demo|test|build" >&2; exit 2 ;;
+  *) echo "usage: ./setup.sh demo|test|build|sanitize" >&2; exit 2 ;;
 esac

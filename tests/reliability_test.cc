@@ -281,6 +281,14 @@ TEST(Hostile, WhatTheFuzzersFoundIsRefusedCleanly) {
               std::string::npos)
         << e.what();
   }
+  // A NUL byte inside a key made OpenCV's parser throw std::length_error.
+  test::WriteFile(k, std::string("%YAML:1.0\n---\nimage_widt\0h: 640\n", 32));
+  try {
+    ReadIntrinsicsFile(k, IntrinsicsFormat::kAuto, "k.yml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.yml:3: a NUL byte"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -30,11 +30,11 @@ for name in cell_yaml snapshots_csv observations_csv pose_file intrinsics_file f
   if "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
     -print_final_stats=1 -artifact_prefix="$out/$name-" "$seeds/work_$name" "$seeds/$name" \
     "tests/fuzz/corpus/$name" >"$log" 2>&1; then
-    echo "fuzz $name: clean, $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s"
+    echo "fuzz $name: clean, $(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s"
   else
     status=1
     echo "fuzz $name: FAILED (log $log, input in $out/$name-*)" >&2
-    grep -E "ERROR|SUMMARY|terminate|what\(\)" "$log" | head -5 >&2 || true
+    grep -aE "ERROR|SUMMARY|terminate|what\(\)" "$log" | head -5 >&2 || true
   fi
 done
 exit $status
