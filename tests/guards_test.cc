@@ -80,6 +80,11 @@ TEST(Guards, TwentyPercentOutliersNeverConfidentlyWrong) {
     } catch (const NotUsableError& e) {
       ++refused;
       continue;
+    } catch (const UnsolvableError& e) {
+      // Refused with the reason (exit 3): a camera whose every point was dropped is not determined. Seen in
+      // the clang build, whose last bits differ.
+      ++refused;
+      continue;
     }
     ASSERT_TRUE(r.usable) << "seed " << seed;
     ++solved;
