@@ -26,10 +26,12 @@ seed frame_file datasets/*/truth.yaml tests/data/regression/*_s1.yaml
 status=0
 for name in cell_yaml snapshots_csv observations_csv pose_file intrinsics_file frame_file image_manifest; do
   mkdir -p "$seeds/$name" "$seeds/work_$name"
+  corpus=()
+  [ -d "tests/fuzz/corpus/$name" ] && corpus=("tests/fuzz/corpus/$name")
   log="$out/$name.log"
   if "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
     -print_final_stats=1 -artifact_prefix="$out/$name-" "$seeds/work_$name" "$seeds/$name" \
-    "tests/fuzz/corpus/$name" >"$log" 2>&1; then
+    "${corpus[@]}" >"$log" 2>&1; then
     echo "fuzz $name: clean, $(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s"
   else
     status=1
