@@ -56,9 +56,10 @@ Round SolveOnce(const CellProblem& cp,
                 ParameterValues* values,
                 const std::vector<char>& dropped,
                 int round) {
-  BuiltProblem built = BuildProblem(cp, opt, noise, values, dropped);
+  BuiltProblem built = BuildProblem(cp, opt, noise, values, dropped, BuildPurpose::kSolve);
   ceres::Problem& problem = *built.problem;
   ceres::Solver::Options so;
+  const bool reference = opt.formulation == SolveOptions::Formulation::kReference;
   so.max_num_iterations = opt.max_iterations;
   so.num_threads =
       opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -73,7 +74,10 @@ Round SolveOnce(const CellProblem& cp,
   for (int i = 0; i < cp.num_frames(); ++i)
     if (built.frame_in_problem[i] && cp.frame(FrameId(i)).per_snapshot())
       e_group.push_back(values->poses[i].data());
-  if (!e_group.empty() && !built.shared_elimination) {
+  if (reference) {
+    // Ceres' defaults (SPARSE_NORMAL_CHOLESKY with SuiteSparse, one thread) but the tolerances.
+    so.num_threads = 1;
+  } else if (!e_group.empty() && !built.shared_elimination) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> all;
     problem.GetParameterBlocks(&all);

@@ -1,6 +1,8 @@
 // Implementation of BuildProblem (see problem_builder.h).
 #include "solver/problem_builder.h"
 
+#include "problems/reprojection_cost.h"
+
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
@@ -61,6 +63,11 @@ ceres::LossFunction* NewLoss(const SolveOptions& opt, double pixel_sigma) {
                                                                                : opt.loss_scale;
   if (opt.loss == SolveOptions::Loss::kHuber) return new ceres::HuberLoss(s);
   return new ceres::CauchyLoss(s);
+}
+
+// The points of one view, all with one sigma, share one loss scale in pixels.
+bool OneSigma(const std::vector<double>& sigmas) {
+  return std::all_of(sigmas.begin(), sigmas.end(), [&](double s) { return s == sigmas.front(); });
 }
 
 }  // namespace
@@ -162,7 +169,8 @@ BuiltProblem BuildProblem(const CellProblem& cp,
                           const SolveOptions& opt,
                           const NoiseModel& noise,
                           ParameterValues* values,
-                          const std::vector<char>& dropped) {
+                          const std::vector<char>& dropped,
+                          BuildPurpose purpose) {
   const Cell& cell = cp.cell();
   const int nc = cp.num_cameras();
   CHECK_EQ(static_cast<int>(values->poses.size()), cp.num_frames());
@@ -257,18 +265,35 @@ BuiltProblem BuildProblem(const CellProblem& cp,
       }
       return rows;
     };
-    if (opt.loss == SolveOptions::Loss::kNone) {
-      add_block(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics,
-                                       vp.sigmas, vp.points, vp.pixels),
-                nullptr, params, rows_of(0, vp.points.size()));
+    const bool reference = opt.formulation == SolveOptions::Formulation::kReference;
+    auto cost_of = [&](const std::vector<double>& sigmas, std::vector<Eigen::Vector3d> points,
+                       std::vector<Eigen::Vector2d> pixels,
+                       std::shared_ptr<const ceres::LossFunction> loss) -> ceres::CostFunction* {
+      if (reference)
+        return CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics,
+                                      sigmas, std::move(points), std::move(pixels));
+      return new ReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics, sigmas,
+                                  std::move(points), std::move(pixels), std::move(loss));
+    };
+    if (opt.loss == SolveOptions::Loss::kNone && !reference) {
+      add_block(cost_of(vp.sigmas, vp.points, vp.pixels, nullptr), nullptr, params,
+                rows_of(0, vp.points.size()));
       continue;
     }
-    // A robust loss acts on a whole residual block: one block per point, so that one bad corner is
-    // down-weighted alone.
+    // For the solve, a robust loss acts on each point inside the view's block (ReprojectionCost), when the
+    // view's points share its scale: the same cost as a block per point.
+    if (purpose == BuildPurpose::kSolve && !reference &&
+        (opt.loss_scale_unit == SolveOptions::LossScaleUnit::kSigmas || OneSigma(vp.sigmas))) {
+      std::shared_ptr<const ceres::LossFunction> loss(NewLoss(opt, vp.sigmas.front()));
+      add_block(cost_of(vp.sigmas, vp.points, vp.pixels, loss), nullptr, params, rows_of(0, vp.points.size()));
+      continue;
+    }
+    // Otherwise one block per point, so that one bad corner is down-weighted alone by Ceres' loss (whose
+    // corrected Jacobian the covariance of a robust fit uses).
     for (size_t k = 0; k < vp.points.size(); ++k)
-      add_block(CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, cam.intrinsics,
-                                       {vp.sigmas[k]}, {vp.points[k]}, {vp.pixels[k]}),
-                NewLoss(opt, vp.sigmas[k]), params, rows_of(k, 1));
+      add_block(cost_of({vp.sigmas[k]}, {vp.points[k]}, {vp.pixels[k]}, nullptr),
+                opt.loss == SolveOptions::Loss::kNone ? nullptr : NewLoss(opt, vp.sigmas[k]), params,
+                rows_of(k, 1));
   }
   // Robot pose priors (the controller's report is a measurement with the declared repeatability) and marker
   // offsets from CAD (within the placement tolerance).

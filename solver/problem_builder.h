@@ -75,10 +75,15 @@ struct BuiltProblem {
 // `values` must outlive the problem (it points into them). `dropped` marks observations left out. A static
 // scene seen in several views enters as one residual per corner on the mean of its detections, with the
 // variance of that mean under `noise`.
+// kSolve: the problem Ceres minimises (under a robust loss, one block per view with the loss acting per point
+// inside it); kAnalysis: the one whose Jacobian the covariance and the variance components read (under a robust
+// loss, one block per point with Ceres' loss and its corrected Jacobian). Without a loss they are the same.
+enum class BuildPurpose { kSolve, kAnalysis };
 BuiltProblem BuildProblem(const CellProblem& problem,
                           const SolveOptions& options,
                           const NoiseModel& noise,
                           ParameterValues* values,
-                          const std::vector<char>& dropped);
+                          const std::vector<char>& dropped,
+                          BuildPurpose purpose = BuildPurpose::kAnalysis);
 
 }  // namespace cellcal

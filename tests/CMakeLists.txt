@@ -24,6 +24,7 @@ cellcal_test(malformed_dataset_test)
 cellcal_test(intrinsics_io_test opencv_core)
 cellcal_test(cli_test)
 cellcal_test(residuals_test Ceres::ceres GTest::gmock)
+cellcal_test(reprojection_cost_test Ceres::ceres)
 cellcal_test(solver_test)
 cellcal_test(covariance_test Ceres::ceres)
 

@@ -1,0 +1,51 @@
+// The reprojection residual of one target view with analytic derivatives, the form the solver uses (the
+// templated ReprojectionResidual of residuals.h, differentiated automatically, is its reference and is
+// checked against it in residuals_test). The pose chain (camera side and target side, one or two blocks
+// each) is composed once per view with its 7x7 Jacobians; each point then costs one rotation, one
+// projection and a 2x7 product per block. A robust loss, when given, acts on each point alone inside the
+// block (residual sqrt(rho(s)) along the point's error, s its squared whitened error): the cost is exactly
+// the sum of rho over the points that per-point blocks with a Ceres loss would have, so the minimum is the
+// same, and one block per view keeps the problem small.
+#pragma once
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "problems/camera_model.h"
+
+namespace cellcal {
+
+class ReprojectionCost final : public ceres::CostFunction {
+ public:
+  // Parameter blocks in the order of ReprojectionResidual: the camera side (`camera_blocks` pose blocks,
+  // world_from_camera or world_from_mount, mount_from_camera), the target side (`target_blocks`), then the
+  // 18-value intrinsics block when `refine_intrinsics`. `sigmas_px`: the 1-sigma of each point (px).
+  // `loss`: per-point robust loss on the whitened squared error (none when null).
+  ReprojectionCost(int camera_blocks,
+                   int target_blocks,
+                   bool refine_intrinsics,
+                   const CameraIntrinsics& intrinsics,
+                   const std::vector<double>& sigmas_px,
+                   std::vector<Eigen::Vector3d> points_in_target,
+                   std::vector<Eigen::Vector2d> observed_px,
+                   std::shared_ptr<const ceres::LossFunction> loss = nullptr);
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  int camera_blocks_, target_blocks_;
+  bool refine_intrinsics_;
+  double focal_center_[4];
+  double distortion_[14] = {};
+  int num_distortion_;
+  std::vector<double> inv_sigma_;
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<Eigen::Vector2d> observed_;
+  std::shared_ptr<const ceres::LossFunction> loss_;
+};
+
+}  // namespace cellcal
