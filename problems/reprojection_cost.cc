@@ -29,7 +29,8 @@ Mat3 Skew(const Vec3& v) {
 // UnitQuaternionRotatePoint(q, p) = p + 2 q0 (v x p) + 2 (v (v.p) - p |v|^2), v = q[1..3]: its matrix in p.
 Mat3 RotationMatrix(const double* q) {
   const Vec3 v(q[1], q[2], q[3]);
-  return Mat3::Identity() + 2.0 * q[0] * Skew(v) + 2.0 * (v * v.transpose() - v.squaredNorm() * Mat3::Identity());
+  return Mat3::Identity() + 2.0 * q[0] * Skew(v) +
+         2.0 * (v * v.transpose() - v.squaredNorm() * Mat3::Identity());
 }
 
 // Its derivative in the four quaternion values at point p.
@@ -113,12 +114,14 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
   for (int i = 0; i < 4; ++i) focal_center_[i] = fc[i];
   for (int i = 0; i < num_distortion_; ++i) distortion_[i] = intrinsics.distortion[i];
   for (double s : sigmas_px) inv_sigma_.push_back(1.0 / s);
-  set_num_residuals(2 * static_cast<int>(points_.size()));
+  set_num_residuals((loss_ ? 3 : 2) * static_cast<int>(points_.size()));
   for (int i = 0; i < camera_blocks + target_blocks; ++i) mutable_parameter_block_sizes()->push_back(7);
   if (refine_intrinsics) mutable_parameter_block_sizes()->push_back(18);
 }
 
-bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool ReprojectionCost::Evaluate(double const* const* parameters,
+                                double* residuals,
+                                double** jacobians) const {
   const int num_pose_blocks = camera_blocks_ + target_blocks_;
   // The chain: camera_from_target = (world_from_camera)^-1 world_from_target, and its Jacobian in every
   // pose block (chain[i]).
@@ -161,16 +164,18 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
   const Mat3 rotation = RotationMatrix(camera_from_target);
   const Vec3 translation(camera_from_target[4], camera_from_target[5], camera_from_target[6]);
   const int n = static_cast<int>(points_.size());
+  const int rows_per_point = loss_ ? 3 : 2;
   for (int p = 0; p < n; ++p) {
-    double* r = residuals + 2 * p;
+    double* r = residuals + rows_per_point * p;
     const Vec3 pc = rotation * points_[p] + translation;
     auto zero_rows = [&] {
-      r[0] = r[1] = 0;
+      std::fill(r, r + rows_per_point, 0.0);
       if (!want_jacobians) return;
       for (int b = 0; b < num_pose_blocks + (refine_intrinsics_ ? 1 : 0); ++b) {
         if (!jacobians[b]) continue;
         const int size = b < num_pose_blocks ? 7 : 18;
-        std::fill(jacobians[b] + 2 * p * size, jacobians[b] + (2 * p + 2) * size, 0.0);
+        std::fill(jacobians[b] + rows_per_point * p * size, jacobians[b] + rows_per_point * (p + 1) * size,
+                  0.0);
       }
     };
     // Behind the camera: no information about this point here, as the reference has it.
@@ -193,59 +198,59 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
     }
     const double e0 = (fc[0] * xd + fc[2] - observed_[p].x()) * inv_sigma_[p];
     const double e1 = (fc[1] * yd + fc[3] - observed_[p].y()) * inv_sigma_[p];
-    // Per-point robust loss: r = f e with f = sqrt(rho(s) / s), d r = (f I + 2 f' e e^T) d e.
-    double f = 1, f_prime = 0;
+    // Per-point robust loss: residual f e with f = sqrt(rho(s) / s), so that the cost is rho(s) / 2. As its
+    // Jacobian, the model of Ceres' loss on a point (which takes rho'' as 0 for Huber and Cauchy): with
+    // n = e / |e|, rows A de, A = (rho' / f) n n^T + sqrt(rho') (1 - n n^T), and a third row c n^T de with
+    // residual 0 and c^2 = rho' - (rho' / f)^2: the gradient A^T f e = rho' e is exact and the curvature is
+    // rho' J^T J in every direction (two rows could not hold it along the error as well).
+    double f = 1;
+    Eigen::Matrix<double, 3, 2> model = Eigen::Matrix<double, 3, 2>::Zero();
+    model.topRows<2>().setIdentity();
     if (loss_) {
       const double s = e0 * e0 + e1 * e1;
       double rho[3];
       loss_->Evaluate(s, rho);
-      if (s > 1e-12) {
+      const double root = std::sqrt(rho[1]);
+      if (s > 1e-300 && rho[0] > 0) {
         f = std::sqrt(rho[0] / s);
-        f_prime = (rho[1] * s - rho[0]) / (2 * f * s * s);
+        const Eigen::Vector2d n = Eigen::Vector2d(e0, e1) / std::sqrt(s);
+        const double along = rho[1] / f;
+        model.topRows<2>() = root * Eigen::Matrix2d::Identity() + (along - root) * n * n.transpose();
+        model.row(2) = std::sqrt(std::max(0.0, rho[1] - along * along)) * n.transpose();
       } else {
-        f = std::sqrt(rho[1]);  // rho(s) ~ rho'(0) s + rho''(0) s^2 / 2 near 0
-        f_prime = rho[2] / (4 * f);
+        f = root;  // rho(s) ~ rho'(0) s near 0
+        model.topRows<2>() *= root;
       }
     }
     r[0] = f * e0;
     r[1] = f * e1;
+    if (loss_) r[2] = 0;
     if (!want_jacobians) continue;
     // d (xd, yd) / d (x, y), before the tilt.
-    const double dradial = ((k[0] + 2 * k[1] * r2 + 3 * k[4] * r4) * den -
-                            num * (k[5] + 2 * k[6] * r2 + 3 * k[7] * r4)) /
-                           (den * den);  // d radial / d r2
+    const double dradial =
+        ((k[0] + 2 * k[1] * r2 + 3 * k[4] * r4) * den - num * (k[5] + 2 * k[6] * r2 + 3 * k[7] * r4)) /
+        (den * den);  // d radial / d r2
     Eigen::Matrix2d d_distort;
-    d_distort(0, 0) = radial + 2 * x * x * dradial + 2 * k[2] * y + 6 * k[3] * x + 2 * k[8] * x + 4 * k[9] * r2 * x;
+    d_distort(0, 0) =
+        radial + 2 * x * x * dradial + 2 * k[2] * y + 6 * k[3] * x + 2 * k[8] * x + 4 * k[9] * r2 * x;
     d_distort(0, 1) = 2 * x * y * dradial + 2 * k[2] * x + 2 * k[3] * y + 2 * k[8] * y + 4 * k[9] * r2 * y;
     d_distort(1, 0) = 2 * x * y * dradial + 2 * k[2] * x + 2 * k[3] * y + 2 * k[10] * x + 4 * k[11] * r2 * x;
-    d_distort(1, 1) = radial + 2 * y * y * dradial + 6 * k[2] * y + 2 * k[3] * x + 2 * k[10] * y + 4 * k[11] * r2 * y;
+    d_distort(1, 1) =
+        radial + 2 * y * y * dradial + 6 * k[2] * y + 2 * k[3] * x + 2 * k[10] * y + 4 * k[11] * r2 * y;
     if (num_distortion_ == 14) d_distort = d_tilt.leftCols<2>() * d_distort;
-    // The whitened, robustified error's derivative in the normalised image coordinates (x, y)...
-    Eigen::Matrix2d outer = f * Eigen::Matrix2d::Identity();
-    if (loss_) outer += 2 * f_prime * Eigen::Vector2d(e0, e1) * Eigen::RowVector2d(e0, e1);
-    const Eigen::Matrix2d d_pixel =
-        outer * (Eigen::Vector2d(fc[0], fc[1]) * inv_sigma_[p]).asDiagonal();  // d r / d (xd, yd)
-    const Eigen::Matrix2d d_xy = d_pixel * d_distort;
-    // ... in the camera-frame point, and in camera_from_target's 7 values.
     const double iz = 1.0 / pc.z();
     Eigen::Matrix<double, 2, 3> d_pc;
     d_pc << iz, 0, -x * iz, 0, iz, -y * iz;
-    const Eigen::Matrix<double, 2, 3> d_point = d_xy * d_pc;
+    // d (xd, yd) / d camera_from_target's 7 values.
     Eigen::Matrix<double, 2, 7> d_pose;
+    const Eigen::Matrix<double, 2, 3> d_point = d_distort * d_pc;
     d_pose.leftCols<4>() = d_point * RotationDerivative(camera_from_target, points_[p]);
     d_pose.rightCols<3>() = d_point;
-    for (int b = 0; b < num_pose_blocks; ++b) {
-      if (!jacobians[b]) continue;
-      Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>>(jacobians[b] + 14 * p) = d_pose * chain[b];
-    }
+    // d (xd, yd) / d the intrinsics block.
+    Eigen::Matrix<double, 2, 18> d_intrinsics;
     if (refine_intrinsics_ && jacobians[num_pose_blocks]) {
-      Eigen::Map<Eigen::Matrix<double, 2, 18, Eigen::RowMajor>> ji(jacobians[num_pose_blocks] + 36 * p);
-      ji.setZero();
-      const double s = inv_sigma_[p];
-      // Focal lengths and centre, then the coefficients (through the tilt when there is one).
-      Eigen::Matrix<double, 2, 4> d_focal;
-      d_focal << xd * s, 0, s, 0, 0, yd * s, 0, s;
-      ji.leftCols<4>() = outer * d_focal;
+      d_intrinsics.setZero();
+      d_intrinsics.leftCols<4>() << xd, 0, 1, 0, 0, yd, 0, 1;
       Eigen::Matrix<double, 2, 14> d_k = Eigen::Matrix<double, 2, 14>::Zero();
       const double iden = 1.0 / den;
       d_k(0, 0) = x * r2 * iden, d_k(1, 0) = y * r2 * iden;
@@ -263,7 +268,30 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
         d_k.leftCols<12>() = before;
         d_k.rightCols<2>() = d_tilt.rightCols<2>();
       }
-      ji.middleCols(4, num_distortion_) = d_pixel * d_k.leftCols(num_distortion_);
+      // Focal lengths scale the coefficients' effect.
+      d_intrinsics.middleCols(4, num_distortion_) =
+          Eigen::Vector2d(fc[0], fc[1]).asDiagonal() * d_k.leftCols(num_distortion_);
+    }
+    // The residual rows: the model (rows x 2) times the whitened pixel derivative (px in xd, yd).
+    const Eigen::Matrix2d d_pixel = (Eigen::Vector2d(fc[0], fc[1]) * inv_sigma_[p]).asDiagonal();
+    auto write = [&](const auto& rows) {
+      constexpr int kRows = std::decay_t<decltype(rows)>::RowsAtCompileTime;
+      const Eigen::Matrix<double, kRows, 7> d_r = (rows * d_pixel) * d_pose;
+      for (int b = 0; b < num_pose_blocks; ++b) {
+        if (!jacobians[b]) continue;
+        Eigen::Map<Eigen::Matrix<double, kRows, 7, Eigen::RowMajor>>(jacobians[b] + 7 * kRows * p) =
+            d_r * chain[b];
+      }
+      if (refine_intrinsics_ && jacobians[num_pose_blocks]) {
+        Eigen::Map<Eigen::Matrix<double, kRows, 18, Eigen::RowMajor>> ji(jacobians[num_pose_blocks] +
+                                                                         18 * kRows * p);
+        ji = rows * (d_intrinsics * inv_sigma_[p]);
+      }
+    };
+    if (loss_) {
+      write(model);
+    } else {
+      write(Eigen::Matrix2d(model.topRows<2>()));
     }
   }
   return true;

@@ -48,7 +48,12 @@ struct Round {
   ceres::Solver::Summary summary;
   long residuals = 0, parameters = 0;
   std::string linear_solver;
+  double build_seconds = 0, solve_seconds = 0;
 };
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 Round SolveOnce(const CellProblem& cp,
                 const SolveOptions& opt,
@@ -56,7 +61,9 @@ Round SolveOnce(const CellProblem& cp,
                 ParameterValues* values,
                 const std::vector<char>& dropped,
                 int round) {
+  const auto build_start = std::chrono::steady_clock::now();
   BuiltProblem built = BuildProblem(cp, opt, noise, values, dropped, BuildPurpose::kSolve);
+  const double build_seconds = SecondsSince(build_start);
   ceres::Problem& problem = *built.problem;
   ceres::Solver::Options so;
   const bool reference = opt.formulation == SolveOptions::Formulation::kReference;
@@ -91,8 +98,13 @@ Round SolveOnce(const CellProblem& cp,
   ProgressLine progress(round);
   if (opt.progress) so.callbacks.push_back(&progress);
   Round r;
+  r.build_seconds = build_seconds;
+  const auto solve_start = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &r.summary);
-  r.residuals = problem.NumResiduals();
+  r.solve_seconds = SecondsSince(solve_start);
+  VLOG(2) << r.summary.FullReport();
+  // The measurements' rows (a robust view's block holds a third, zero row per point for its model).
+  for (const BlockRows& rows : built.rows) r.residuals += static_cast<long>(rows.group.size());
   std::vector<double*> all_blocks;
   problem.GetParameterBlocks(&all_blocks);
   for (double* b : all_blocks)
@@ -380,6 +392,14 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   std::vector<char> dropped(cp.num_observations(), 0);
   SolveResult result;
   result.problem = problem;
+  // Time since the last mark, under a name; a round's build and solve under their own, the time before it
+  // (checks, second opinions, variance components) under `before`.
+  auto last_mark = start_time;
+  auto mark = [&](const std::string& name) {
+    result.phase_seconds.emplace_back(name, SecondsSince(last_mark));
+    last_mark = std::chrono::steady_clock::now();
+  };
+  mark("gauge and conventions");
   result.options = opt;
   std::vector<Pose> poses;
   if (start) {
@@ -400,6 +420,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       started = CellProblem::Make(std::move(d));
     }
     const Initialization init = Initialize(*started, dropped);
+    mark("initialization");
     if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
     poses = init.Poses();
     result.initialization_log.push_back(init.log);
@@ -421,6 +442,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   // The reasons are those found at the first values: a solve of an undetermined problem drifts along what is
   // undetermined (a hand-eye translation to 1e16 m) and its analysis then names everything.
   const std::vector<std::string> unobservable_at_start = Unobservable(cp, opt, noise, &values, dropped, "");
+  mark("observability");
   auto check_first_solution = [&]() {
     if (unobservable_at_start.empty()) return;
     if (!result.usable || !Unobservable(cp, opt, noise, &values, dropped, "").empty())
@@ -428,7 +450,13 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   };
   SolveOptions plain = opt;
   const bool reject = opt.outlier_sigma > 0;
-  auto record = [&](const Round& r, int round) {
+  auto record = [&](const Round& r, int round, const char* kind, const char* before) {
+    const double other = SecondsSince(last_mark) - r.build_seconds - r.solve_seconds;
+    if (other > 1e-3) result.phase_seconds.emplace_back(before, other);
+    const std::string name = "round " + std::to_string(round) + " (" + kind + ")";
+    result.phase_seconds.emplace_back(name + " build", r.build_seconds);
+    result.phase_seconds.emplace_back(name + " solve", r.solve_seconds);
+    last_mark = std::chrono::steady_clock::now();
     if (round == 0) result.initial_cost = r.summary.initial_cost;
     result.final_cost = r.summary.final_cost;
     result.iterations += static_cast<int>(r.summary.iterations.size());
@@ -459,28 +487,32 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       // the robot's noise can no longer be estimated.)
       NoiseModel loose = noise;
       loose.robot_covariance *= 100.0;
-      record(SolveOnce(cp, robust, loose, &values, dropped, round++), 0);
+      record(SolveOnce(cp, robust, loose, &values, dropped, round++), 0, "robust, loose priors", "setup");
       if (result.usable && SecondOpinionOnCameras(cp, robust, loose, dropped, round, &result.final_cost,
                                                   &values, &result.initialization_log))
         ++round;
+      mark("second opinion");
       if (result.usable && ReplaceMisplacedCameras(cp, RobustScales(cp, values, dropped), noise, &values,
                                                    &result.initialization_log)) {
-        record(SolveOnce(cp, robust, loose, &values, dropped, round), round);
+        record(SolveOnce(cp, robust, loose, &values, dropped, round), round, "robust, loose priors", "setup");
         ++round;
       }
       if (result.usable)
         RescaleRobustly(cp, RobustScales(cp, values, dropped), &noise, &result.initialization_log);
+      mark("robust scales");
     }
     if (result.usable) {
-      record(SolveOnce(cp, robust, noise, &values, dropped, round), round);
+      record(SolveOnce(cp, robust, noise, &values, dropped, round), round, "robust", "setup");
       ++round;
     }
     if (result.usable && !estimate &&
         SecondOpinionOnCameras(cp, robust, noise, dropped, round, &result.final_cost, &values,
                                &result.initialization_log))
       ++round;
+    if (!estimate) mark("second opinion");
     if (result.usable) dropped = Outliers(cp, values, noise, opt.outlier_sigma);
     check_first_solution();  // on the points that fit it: a gross outlier's gradient means nothing
+    mark("outliers");
   }
   // The robot's noise is learned from above: started ten times looser than declared, its residuals are
   // free to show the robot's real errors and it has the redundancy to be estimated. Started from a
@@ -488,7 +520,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   // too little redundancy to ever be corrected.
   if (estimate) noise.robot_covariance = declared.robot_covariance * 100.0;
   for (int rejection = 0; result.usable; ++rejection) {
-    record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
+    record(SolveOnce(cp, plain, noise, &values, dropped, round), round, "plain", "setup");
     ++round;
     if (!result.usable) break;
     if (rejection == 0) check_first_solution();
@@ -505,8 +537,15 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
           const NormalEquations normal(cp, &built, &values, 1e-9);
           if (!normal.observable()) break;  // refused below, with the reason
           double change = 0;
+          const NoiseModel before = noise;
           result.noise_estimates =
-              EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held);
+              EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held, false);
+          // The last step's estimates carry their sigmas from the Helmert matrix (the same step again).
+          if ((change < 0.01 && it > 0) || it == 19) {
+            noise = before;
+            result.noise_estimates =
+                EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held, true);
+          }
           ++result.variance_iterations;
           if (VLOG_IS_ON(1))
             for (const NoiseGroupEstimate& g : result.noise_estimates)
@@ -514,7 +553,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                       << g.estimated << " used " << g.used << " redundancy " << g.redundancy
                       << (held[NoiseGroupIndex(g.kind, g.camera, cp.num_cameras())] ? " (held)" : "");
           if (change < 0.01 && it > 0) break;
-          record(SolveOnce(cp, plain, noise, &values, dropped, round), round);
+          record(SolveOnce(cp, plain, noise, &values, dropped, round), round, "plain", "variance components");
           ++round;
         }
         more = false;
@@ -551,6 +590,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     }
     dropped = next;
   }
+  mark("variance components, outliers");
   result.noise = noise;
   if (result.usable) {
     const long n = std::count(dropped.begin(), dropped.end(), 1);
@@ -565,6 +605,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   result.intrinsics_refined = opt.refine_intrinsics;
   if (result.num_residuals > result.num_parameters)
     result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
+  mark("observability");
   Describe(cp, &result);
   DescribeDrops(cp, &result);
   // A result that lost most of its observations is not a calibration (docs/solver.md, the drop gate).
@@ -577,7 +618,8 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
         100.0 * result.dropped_fraction);
     throw NotUsableError(why);
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  mark("statistics");
+  result.seconds = SecondsSince(start_time);
   return result;
 }
 

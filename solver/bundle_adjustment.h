@@ -81,6 +81,9 @@ struct SolveResult {
   int iterations = 0;
   int rounds = 0;
   double seconds = 0;
+  // Where the time went (wall seconds), in order: "initialization", "observability", every solve round
+  // ("round N build" and "round N solve"), "variance components", "outliers", "statistics".
+  std::vector<std::pair<std::string, double>> phase_seconds;
   long num_residuals = 0, num_parameters = 0;  // parameters: free tangent-space dimensions (6 per free pose)
   // A-posteriori standard deviation of unit weight, sqrt(2 cost / (residuals - parameters)): 1 when the
   // declared noise is right (the statistically fair reading of reprojection RMS, which the estimated

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <thread>
@@ -56,9 +57,16 @@ NormalEquations::NormalEquations(const CellProblem& cp,
     ns_ += b.tangent;
     statics_.push_back(b);
   }
+  const auto t0 = std::chrono::steady_clock::now();
   Accumulate(*built->problem, built->blocks);
+  const auto t1 = std::chrono::steady_clock::now();
   Eliminate(eigen_threshold);
+  const auto t2 = std::chrono::steady_clock::now();
   Invert(cp, eigen_threshold);
+  const auto t3 = std::chrono::steady_clock::now();
+  auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  VLOG(1) << "normal equations: accumulate " << s(t0, t1) << " s, eliminate " << s(t1, t2) << " s, invert "
+          << s(t2, t3) << " s";
 }
 
 int NormalEquations::SplitRow(int r,
@@ -91,7 +99,10 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   eo.apply_loss_function = true;
   eo.num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double cost = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   problem.Evaluate(eo, &cost, &residuals_, nullptr, &jacobian_);
+  VLOG(1) << "normal equations: evaluate "
+          << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
   int row = 0;
   for (ceres::ResidualBlockId b : blocks) {
     block_first_row_.push_back(row);

@@ -1,14 +1,14 @@
 // Implementation of BuildProblem (see problem_builder.h).
 #include "solver/problem_builder.h"
 
-#include "problems/reprojection_cost.h"
-
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "problems/reprojection_cost.h"
 
 namespace cellcal {
 
@@ -178,8 +178,18 @@ BuiltProblem BuildProblem(const CellProblem& cp,
   BuiltProblem built;
   built.problem = std::make_unique<ceres::Problem>();
   ceres::Problem& problem = *built.problem;
+  std::vector<char> used(cp.num_frames(), 0);  // per frame: in a residual block
+  static_assert(sizeof(PoseBlock) == kPoseBlockSize * sizeof(double), "pose blocks are one array");
+  const auto first_pose =
+      values->poses.empty() ? 0 : reinterpret_cast<std::uintptr_t>(values->poses.front().data());
   auto add_block = [&](ceres::CostFunction* cost, ceres::LossFunction* loss,
                        const std::vector<double*>& params, BlockRows rows) {
+    for (const double* p : params) {
+      const auto address = reinterpret_cast<std::uintptr_t>(p);
+      if (address < first_pose) continue;
+      const std::uintptr_t frame = (address - first_pose) / sizeof(PoseBlock);
+      if (frame < used.size()) used[frame] = 1;
+    }
     built.blocks.push_back(problem.AddResidualBlock(cost, loss, params));
     built.rows.push_back(std::move(rows));
   };
@@ -285,7 +295,8 @@ BuiltProblem BuildProblem(const CellProblem& cp,
     if (purpose == BuildPurpose::kSolve && !reference &&
         (opt.loss_scale_unit == SolveOptions::LossScaleUnit::kSigmas || OneSigma(vp.sigmas))) {
       std::shared_ptr<const ceres::LossFunction> loss(NewLoss(opt, vp.sigmas.front()));
-      add_block(cost_of(vp.sigmas, vp.points, vp.pixels, loss), nullptr, params, rows_of(0, vp.points.size()));
+      add_block(cost_of(vp.sigmas, vp.points, vp.pixels, loss), nullptr, params,
+                rows_of(0, vp.points.size()));
       continue;
     }
     // Otherwise one block per point, so that one bad corner is down-weighted alone by Ceres' loss (whose
@@ -314,14 +325,10 @@ BuiltProblem BuildProblem(const CellProblem& cp,
     BlockRows rows = PriorRows(*covariance, rotation, translation, whole, nc);
     add_block(PosePriorResidual::Create(*f.given, WhiteningOf(*covariance)), nullptr, {b}, rows);
   }
+  // (Ceres' own GetResidualBlocksForParameterBlock scans every residual block per call.)
   built.frame_in_problem.assign(cp.num_frames(), false);
-  for (int i = 0; i < cp.num_frames(); ++i) {
-    double* b = values->poses[i].data();
-    if (problem.IsParameterBlockConstant(b)) continue;
-    std::vector<ceres::ResidualBlockId> blocks;
-    problem.GetResidualBlocksForParameterBlock(b, &blocks);
-    built.frame_in_problem[i] = !blocks.empty();
-  }
+  for (int i = 0; i < cp.num_frames(); ++i)
+    built.frame_in_problem[i] = used[i] && !problem.IsParameterBlockConstant(values->poses[i].data());
   return built;
 }
 

@@ -31,7 +31,8 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
                                                            const NoiseModel& declared,
                                                            NoiseModel* noise,
                                                            double* max_change,
-                                                           const std::vector<char>& held) {
+                                                           const std::vector<char>& held,
+                                                           bool exact_sigmas) {
   auto is_held = [&](int group) { return group < static_cast<int>(held.size()) && held[group]; };
   const int nc = cp.num_cameras();
   std::vector<GroupSums> sums(NumNoiseGroups(nc));
@@ -64,7 +65,8 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
     if (sums[k].r >= kMinRedundancy) estimable.push_back(k);
   std::vector<double> factor_variance(sums.size(), 0.0);
   for (int k : estimable) factor_variance[k] = 2.0 / sums[k].r;
-  if (const auto H = normal.HelmertMatrix(row_group, static_cast<int>(sums.size()), 1500)) {
+  if (const auto H = exact_sigmas ? normal.HelmertMatrix(row_group, static_cast<int>(sums.size()), 1500)
+                                  : std::nullopt) {
     Eigen::MatrixXd h(estimable.size(), estimable.size());
     for (size_t a = 0; a < estimable.size(); ++a)
       for (size_t b = 0; b < estimable.size(); ++b) h(a, b) = (*H)(estimable[a], estimable[b]);

@@ -1,12 +1,11 @@
 // The analytic reprojection cost against its reference: for every variant (arm or fixed camera, target on a
 // mount or in the world, intrinsics refined or not) and every distortion model, its residuals and Jacobians
-// equal automatic differentiation of the templated ReprojectionResidual; with a per-point robust loss its cost
-// is the per-point blocks' cost and its Jacobian matches numeric differentiation; and a robust solve with one
-// block per view finds the same estimate as one with a Ceres loss on a block per point.
+// equal automatic differentiation of the templated ReprojectionResidual; with a per-point robust loss its
+// cost is the per-point blocks' cost and its Jacobian matches numeric differentiation; and a robust solve
+// with one block per view finds the same estimate as one with a Ceres loss on a block per point.
 #include "problems/reprojection_cost.h"
 
 #include <ceres/ceres.h>
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -25,14 +24,15 @@ Pose RandomPose(std::mt19937* rng, double t_scale) {
   std::normal_distribution<double> n(0, 1);
   const double a = n(*rng), b = n(*rng), c = n(*rng);
   const double x = n(*rng), y = n(*rng), z = n(*rng);
-  return Pose(QuaternionFromRotationVector(Eigen::Vector3d(a, b, c) * 0.5), Eigen::Vector3d(x, y, z) * t_scale);
+  return Pose(QuaternionFromRotationVector(Eigen::Vector3d(a, b, c) * 0.5),
+              Eigen::Vector3d(x, y, z) * t_scale);
 }
 
 CameraIntrinsics Camera(int num_distortion) {
   CameraIntrinsics in;
   in.width_px = 640, in.height_px = 480, in.fx_px = 595.5, in.fy_px = 596.4, in.cx_px = 310.6,
   in.cy_px = 236.4;
-  const std::vector<double> all = {-0.42, 0.17, 0.0027, 0.0002, 0.01, 0.02,  -0.03,
+  const std::vector<double> all = {-0.42, 0.17,  0.0027, 0.0002, 0.01,   0.02, -0.03,
                                    0.015, 0.001, -0.002, 0.0015, 0.0007, 0.01, -0.02};
   in.distortion.assign(all.begin(), all.begin() + num_distortion);
   return in;
@@ -51,7 +51,8 @@ struct Case {
 Case MakeCase(int kc, int kt, bool intrinsics, int num_distortion, uint32_t seed, double off_unit) {
   std::mt19937 rng(seed);
   Case c;
-  const Pose camera_from_target(QuaternionFromRotationVector({2.8, 0.2, -0.3}), Eigen::Vector3d(0.02, -0.03, 0.5));
+  const Pose camera_from_target(QuaternionFromRotationVector({2.8, 0.2, -0.3}),
+                                Eigen::Vector3d(0.02, -0.03, 0.5));
   const Pose world_from_mount_c = RandomPose(&rng, 0.5);
   const Pose mount_from_camera = RandomPose(&rng, 0.1);
   const Pose single_camera = RandomPose(&rng, 1.0);
@@ -90,7 +91,7 @@ Case MakeCase(int kc, int kt, bool intrinsics, int num_distortion, uint32_t seed
     c.pixels.push_back(q + Eigen::Vector2d(ex, ey));
     c.sigmas.push_back(0.4 + 0.05 * k);
   }
-  c.pixels[3] += Eigen::Vector2d(60, -45);                                     // an outlier
+  c.pixels[3] += Eigen::Vector2d(60, -45);                                         // an outlier
   c.points.push_back(camera_from_target.Inverse() * Eigen::Vector3d(0, 0, -0.2));  // behind the camera
   c.pixels.emplace_back(310, 240);
   c.sigmas.push_back(0.5);
@@ -158,44 +159,68 @@ INSTANTIATE_TEST_SUITE_P(CamerasTargetsIntrinsicsDistortion,
                                             ::testing::Bool(),
                                             ::testing::Values(0, 4, 5, 8, 12, 14)));
 
-TEST(RobustPerPoint, CostIsTheSumOfTheLossOverPointsAndJacobianMatchesNumericDifferentiation) {
+// Robust: three rows per point, the cost the per-point loss's, its gradient exact (against central
+// differences of that cost) and its model J^T J Ceres' for a loss on each point: sum of rho'(s_i) J_i^T J_i
+// with J_i the plain residual's Jacobian (itself checked against automatic differentiation above).
+TEST(RobustPerPoint, CostGradientAndModelAreThoseOfALossOnEachPoint) {
   for (const int kc : {1, 2})
     for (const bool intrinsics : {false, true}) {
       const Case c = MakeCase(kc, 2, intrinsics, 5, 11 + kc, 1.0);
       const CameraIntrinsics in = Camera(5);
       auto loss = std::make_shared<ceres::CauchyLoss>(2.0);
       const ReprojectionCost robust(kc, 2, intrinsics, in, c.sigmas, c.points, c.pixels, loss);
-      std::unique_ptr<ceres::CostFunction> plain(
-          CreateReprojectionCost(kc, 2, intrinsics, in, c.sigmas, c.points, c.pixels));
-      std::vector<double> rr(robust.num_residuals()), rp(plain->num_residuals());
-      ASSERT_TRUE(robust.Evaluate(Pointers(c).data(), rr.data(), nullptr));
-      ASSERT_TRUE(plain->Evaluate(Pointers(c).data(), rp.data(), nullptr));
-      for (size_t k = 0; k + 1 < rp.size(); k += 2) {
+      const ReprojectionCost plain(kc, 2, intrinsics, in, c.sigmas, c.points, c.pixels);
+      const size_t n = c.points.size();
+      ASSERT_EQ(robust.num_residuals(), static_cast<int>(3 * n));
+      const Evaluated er = EvaluateCost(robust, c), ep = EvaluateCost(plain, c);
+      auto cost_at = [&](const Case& at) {
+        std::vector<double> e(plain.num_residuals());
+        EXPECT_TRUE(plain.Evaluate(Pointers(at).data(), e.data(), nullptr));
+        double total = 0;
+        for (size_t k = 0; k < n; ++k) {
+          double rho[3];
+          loss->Evaluate(e[2 * k] * e[2 * k] + e[2 * k + 1] * e[2 * k + 1], rho);
+          total += 0.5 * rho[0];
+        }
+        return total;
+      };
+      double cost = 0;
+      for (double v : er.residuals) cost += 0.5 * v * v;
+      EXPECT_NEAR(cost, cost_at(c), 1e-12 * cost);
+      std::vector<double> weight(n);  // rho'(s_k)
+      for (size_t k = 0; k < n; ++k) {
         double rho[3];
-        loss->Evaluate(rp[k] * rp[k] + rp[k + 1] * rp[k + 1], rho);
-        EXPECT_NEAR(rr[k] * rr[k] + rr[k + 1] * rr[k + 1], rho[0], 1e-12 * std::max(1.0, rho[0])) << k / 2;
-        // Along the point's own error.
-        EXPECT_NEAR(rr[k] * rp[k + 1] - rr[k + 1] * rp[k], 0.0, 1e-12 * std::max(1.0, std::abs(rp[k])));
+        loss->Evaluate(
+            ep.residuals[2 * k] * ep.residuals[2 * k] + ep.residuals[2 * k + 1] * ep.residuals[2 * k + 1],
+            rho);
+        weight[k] = rho[1];
+        EXPECT_EQ(er.residuals[3 * k + 2], 0.0);
       }
       // The outlier's pull is bounded: its residual is far below its raw error.
-      EXPECT_LT(std::hypot(rr[6], rr[7]), 0.1 * std::hypot(rp[6], rp[7]));
-      ceres::NumericDiffOptions numeric;
-      numeric.ridders_relative_initial_step_size = 1e-4;
-      const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-      ceres::GradientChecker checker(&robust, no_manifolds, numeric);
-      ceres::GradientChecker::ProbeResults results;
-      checker.Probe(Pointers(c).data(), 1e-6, &results);
-      ASSERT_TRUE(results.return_value);
-      // Relative agreement, with a floor for entries that are themselves tiny (a distortion coefficient near
-      // the image centre), where numeric differentiation has only its own round-off to offer.
-      for (size_t b = 0; b < results.jacobians.size(); ++b) {
-        const Eigen::MatrixXd& user = results.jacobians[b];
-        const Eigen::MatrixXd& numeric_j = results.numeric_jacobians[b];
-        const double scale = std::max(1.0, numeric_j.cwiseAbs().maxCoeff());
-        for (int r = 0; r < user.rows(); ++r)
-          for (int col = 0; col < user.cols(); ++col)
-            EXPECT_NEAR(user(r, col), numeric_j(r, col), 1e-6 * std::abs(numeric_j(r, col)) + 1e-9 * scale)
-                << "block " << b << " row " << r << " column " << col;
+      EXPECT_LT(std::hypot(er.residuals[9], er.residuals[10]),
+                0.1 * std::hypot(ep.residuals[6], ep.residuals[7]));
+      for (size_t b = 0; b < c.blocks.size(); ++b) {
+        const int m = static_cast<int>(c.blocks[b].size());
+        using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        const Eigen::Map<const RowMajor> jr(er.jacobians[b].data(), 3 * n, m);
+        const Eigen::Map<const RowMajor> jp(ep.jacobians[b].data(), 2 * n, m);
+        const Eigen::Map<const Eigen::VectorXd> r(er.residuals.data(), 3 * n);
+        const Eigen::VectorXd gradient = jr.transpose() * r;
+        Eigen::MatrixXd model = Eigen::MatrixXd::Zero(m, m);
+        for (size_t k = 0; k < n; ++k) {
+          const Eigen::MatrixXd jk = jp.middleRows(2 * k, 2);
+          model += weight[k] * jk.transpose() * jk;
+        }
+        const Eigen::MatrixXd jtj = jr.transpose() * jr;
+        EXPECT_LT((jtj - model).cwiseAbs().maxCoeff(), 1e-9 * model.cwiseAbs().maxCoeff()) << "block " << b;
+        for (int i = 0; i < m; ++i) {
+          const double h = 1e-8 * std::max(1.0, std::abs(c.blocks[b][i]));
+          Case up = c, down = c;
+          up.blocks[b][i] += h, down.blocks[b][i] -= h;
+          const double numeric = (cost_at(up) - cost_at(down)) / (2 * h);
+          EXPECT_NEAR(gradient[i], numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+              << "block " << b << " parameter " << i;
+        }
       }
     }
 }

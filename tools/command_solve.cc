@@ -1,6 +1,8 @@
 // `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess. Writes the
 // result only when Ceres reports a usable solution (else exit 4); an ill-posed problem is refused (exit 3)
 // with reasons.
+#include <glog/logging.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -174,6 +176,7 @@ int RunSolve() {
     std::fprintf(stderr, "note: %zu snapshot(s) that no camera observes left out (first: %d)\n",
                  unobserved.size(), unobserved.front());
   SolveResult r = SolveBundleAdjustment(problem, opt);
+  for (const auto& [phase, seconds] : r.phase_seconds) VLOG(1) << "time: " << phase << " " << seconds << " s";
   if (!r.usable) throw NotUsableError("the solver found no usable solution: " + r.termination);
   CovarianceReport cov;
   std::vector<PointUncertainty> points;

@@ -39,5 +39,6 @@ int RunIntrinsics();
 int RunDetect();
 int RunImportPoses();
 int RunRender();
+int RunBench();
 
 }  // namespace cellcal

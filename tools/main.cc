@@ -252,6 +252,13 @@ const std::vector<Command>& Commands() {
         "consider_intrinsics",
         "refine_intrinsics"},
        RunMonteCarloCommand},
+      {"bench",
+       "where the time goes: reading, initialisation, evaluation, each solve round, covariance, memory; the "
+       "solver's formulation against the plain reference one, side by side",
+       "cellcal bench [--scenario=NAME] [--snapshots=N | --sweep=N1,N2,...] [--seed=S] [--repetitions=R]\n"
+       "              [--noreference] [--process] [--threads=N] [--json]",
+       {"scenario", "snapshots", "sweep", "seed", "repetitions", "reference", "process", "threads", "json"},
+       RunBench},
   };
   return commands;
 }
