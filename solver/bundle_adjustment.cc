@@ -533,18 +533,20 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       std::map<int, NoiseGroupEstimate> when_free;
       for (bool more = true; more && result.usable;) {
         for (int it = 0; it < 20 && result.usable; ++it) {
-          BuiltProblem built = BuildProblem(cp, plain, noise, &values, dropped);
-          const NormalEquations normal(cp, &built, &values, 1e-9);
+          // The analysis problem and its normal equations are freed before the solve builds its own.
+          auto built = std::make_unique<BuiltProblem>(BuildProblem(cp, plain, noise, &values, dropped));
+          auto normal_equations = std::make_unique<NormalEquations>(cp, built.get(), &values, 1e-9);
+          const NormalEquations& normal = *normal_equations;
           if (!normal.observable()) break;  // refused below, with the reason
           double change = 0;
           const NoiseModel before = noise;
           result.noise_estimates =
-              EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held, false);
+              EstimateVarianceComponents(cp, *built, normal, declared, &noise, &change, held, false);
           // The last step's estimates carry their sigmas from the Helmert matrix (the same step again).
           if ((change < 0.01 && it > 0) || it == 19) {
             noise = before;
             result.noise_estimates =
-                EstimateVarianceComponents(cp, built, normal, declared, &noise, &change, held, true);
+                EstimateVarianceComponents(cp, *built, normal, declared, &noise, &change, held, true);
           }
           ++result.variance_iterations;
           if (VLOG_IS_ON(1))
@@ -553,6 +555,8 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                       << g.estimated << " used " << g.used << " redundancy " << g.redundancy
                       << (held[NoiseGroupIndex(g.kind, g.camera, cp.num_cameras())] ? " (held)" : "");
           if (change < 0.01 && it > 0) break;
+          normal_equations.reset();
+          built.reset();
           record(SolveOnce(cp, plain, noise, &values, dropped, round), round, "plain", "variance components");
           ++round;
         }

@@ -4,9 +4,11 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 namespace cellcal {
@@ -24,8 +26,11 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
                                           const std::vector<char>& dropped,
                                           const InitOptions& opt) {
   const Cell& cell = cp.cell();
-  std::vector<Measurement> out;
-  for (const Image& image : cp.images()) {
+  // Each image's PnP alone, the images shared among the cores; the measurements in image order.
+  std::vector<std::vector<Measurement>> per_image(cp.images().size());
+  auto measure = [&](size_t index) {
+    const Image& image = cp.images()[index];
+    std::vector<Measurement>& out = per_image[index];
     // Groups of this image: (mount frame, target frame or -1) -> points and pixels per target.
     struct Group {
       std::vector<std::vector<Eigen::Vector3d>> points;
@@ -73,7 +78,18 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
             m.check_points.push_back(g.points[t][i]), m.check_pixels.push_back(g.pixels[t][i]);
       out.push_back(m);
     }
-  }
+  };
+  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), 8u));
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < per_image.size(); i = next++) measure(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  std::vector<Measurement> out;
+  for (std::vector<Measurement>& m : per_image) out.insert(out.end(), m.begin(), m.end());
   return out;
 }
 

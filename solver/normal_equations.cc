@@ -160,22 +160,39 @@ void NormalEquations::Eliminate(double eigen_threshold) {
 }
 
 void NormalEquations::Invert(const CellProblem& cp, double eigen_threshold) {
-  // Observability: eigenvalues of S scaled to a unit diagonal.
+  // Observability: eigenvalues of S scaled to a unit diagonal. The eigenvalues alone first (several times
+  // cheaper than with the vectors); the vectors only to describe what is not determined.
   Eigen::VectorXd dinv = Eigen::VectorXd::Zero(ns_);
-  for (int i = 0; i < ns_; ++i) dinv[i] = S_(i, i) > 0 ? 1.0 / std::sqrt(S_(i, i)) : 0.0;
-  // No static block (every one held, e.g. a fixed camera looking at free boards): only per-snapshot blocks.
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-  if (ns_ > 0) es.compute(dinv.asDiagonal() * S_ * dinv.asDiagonal());
-  const double lmax = ns_ > 0 ? std::max(es.eigenvalues().maxCoeff(), 1e-300) : 1.0;
+  bool zero_diagonal = false;
   for (int i = 0; i < ns_; ++i) {
-    const bool zero_diagonal = S_(i, i) <= 0;
-    if (!zero_diagonal && es.eigenvalues()[i] >= eigen_threshold * lmax) continue;
-    Eigen::VectorXd v = zero_diagonal ? Eigen::VectorXd::Unit(ns_, i)
-                                      : Eigen::VectorXd(dinv.asDiagonal() * es.eigenvectors().col(i));
-    unobservable_.push_back(DescribeUnobservable(cp, statics_, v.normalized()));
+    dinv[i] = S_(i, i) > 0 ? 1.0 / std::sqrt(S_(i, i)) : 0.0;
+    zero_diagonal = zero_diagonal || !(S_(i, i) > 0);
   }
   sigma_ = Eigen::MatrixXd::Zero(ns_, ns_);
-  if (!unobservable_.empty() || ns_ == 0) return;
+  // No static block (every one held, e.g. a fixed camera looking at free boards): only per-snapshot blocks.
+  if (ns_ == 0) return;
+  const Eigen::MatrixXd scaled = dinv.asDiagonal() * S_ * dinv.asDiagonal();
+  if (!zero_diagonal) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> values(scaled, Eigen::EigenvaluesOnly);
+    const double lmax = std::max(values.eigenvalues().maxCoeff(), 1e-300);
+    if (values.eigenvalues().minCoeff() >= eigen_threshold * lmax) {
+      const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+      if (llt.info() == Eigen::Success) {
+        sigma_ = dinv.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(ns_, ns_)) * dinv.asDiagonal();
+        return;
+      }
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(scaled);
+  const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
+  for (int i = 0; i < ns_; ++i) {
+    const bool zero = S_(i, i) <= 0;
+    if (!zero && es.eigenvalues()[i] >= eigen_threshold * lmax) continue;
+    Eigen::VectorXd v =
+        zero ? Eigen::VectorXd::Unit(ns_, i) : Eigen::VectorXd(dinv.asDiagonal() * es.eigenvectors().col(i));
+    unobservable_.push_back(DescribeUnobservable(cp, statics_, v.normalized()));
+  }
+  if (!unobservable_.empty()) return;
   sigma_ =
       dinv.asDiagonal() *
       (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *

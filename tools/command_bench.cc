@@ -144,9 +144,12 @@ nlohmann::json BenchCase(const std::string& scenario, std::optional<int> snapsho
       std::filesystem::temp_directory_path() / ("cellcal_bench_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   WriteDataset(dir.string(), sim.dataset, &sim.truth);
+  // Large cases once per step: their times are long enough to read alone.
+  const bool large = sim.dataset.observations.size() > 100000;
+  const int setup_reps = large ? 1 : std::min(reps, 3);
   std::vector<double> read_times;
   Dataset read;
-  for (int rep = 0; rep < std::min(reps, 3); ++rep) {
+  for (int rep = 0; rep < setup_reps; ++rep) {
     t = Clock::now();
     read = ReadDataset(dir.string());
     read_times.push_back(Since(t));
@@ -157,7 +160,7 @@ nlohmann::json BenchCase(const std::string& scenario, std::optional<int> snapsho
   j["index_seconds"] = Since(t);
   std::vector<double> init_times;
   Initialization init;
-  for (int rep = 0; rep < std::min(reps, 3); ++rep) {
+  for (int rep = 0; rep < setup_reps; ++rep) {
     t = Clock::now();
     init = Initialize(*cp, std::vector<char>(cp->num_observations(), 0));
     init_times.push_back(Since(t));
@@ -171,10 +174,10 @@ nlohmann::json BenchCase(const std::string& scenario, std::optional<int> snapsho
   // One residual + Jacobian evaluation per corner.
   SolveOptions fast, reference;
   reference.formulation = SolveOptions::Formulation::kReference;
-  const double eval_fast = EvaluationSeconds(*cp, fast, start, reps);
+  const double eval_fast = EvaluationSeconds(*cp, fast, start, large ? 1 : reps);
   j["evaluate"]["fast_ns_per_corner"] = 1e9 * eval_fast / corners;
   if (FLAGS_reference) {
-    const double eval_reference = EvaluationSeconds(*cp, reference, start, std::min(reps, 3));
+    const double eval_reference = EvaluationSeconds(*cp, reference, start, setup_reps);
     j["evaluate"]["reference_ns_per_corner"] = 1e9 * eval_reference / corners;
     j["evaluate"]["ratio"] = eval_reference / eval_fast;
   }
@@ -207,7 +210,7 @@ nlohmann::json BenchCase(const std::string& scenario, std::optional<int> snapsho
 
   // The whole solve as `cellcal solve` runs it (from no guess, noise estimated, outliers rejected), and the
   // covariance, `repetitions` times on small cases.
-  const int solve_reps = corners < 1e5 ? reps : 1;
+  const int solve_reps = large ? 1 : reps;
   std::vector<double> solve_times, covariance_times, total_times;
   SolveResult full;
   for (int rep = 0; rep < solve_reps; ++rep) {
