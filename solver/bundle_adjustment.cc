@@ -284,12 +284,16 @@ bool SecondOpinionOnCameras(const CellProblem& cp,
                             const SolveOptions& robust,
                             const NoiseModel& noise,
                             const std::vector<char>& dropped,
+                            const std::vector<PnpMeasurement>& initial,
                             int round,
                             double* cost,
                             ParameterValues* values,
                             std::vector<std::string>* log) {
   const InitOptions init_options;
-  const std::vector<PnpMeasurement> ms = MeasureImages(cp, dropped, init_options);
+  // The images' PnP of the initialisation when it measured these observations, else measured again.
+  const bool none_dropped = std::find(dropped.begin(), dropped.end(), 1) == dropped.end();
+  const std::vector<PnpMeasurement> ms =
+      none_dropped && !initial.empty() ? initial : MeasureImages(cp, dropped, init_options);
   bool replaced = false;
   for (int pass = 0; pass < 2; ++pass) {
     bool improved = false;
@@ -402,6 +406,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   mark("gauge and conventions");
   result.options = opt;
   std::vector<Pose> poses;
+  std::vector<PnpMeasurement> measured;  // the initialisation's PnP of the images
   if (start) {
     if (static_cast<int>(start->size()) != cp.num_frames())
       throw InputError("solve: the start has " + std::to_string(start->size()) + " poses, the problem " +
@@ -419,8 +424,10 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       for (int c = 0; c < cp.num_cameras(); ++c) d.cell.cameras[c].intrinsics = start_intrinsics[c];
       started = CellProblem::Make(std::move(d));
     }
-    const Initialization init = Initialize(*started, dropped);
+    Initialization init = Initialize(*started, dropped);
     mark("initialization");
+    // Measured with the declared intrinsics: reusable where those are the problem's.
+    if (started == problem) measured = std::move(init.measurements);
     if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
     poses = init.Poses();
     result.initialization_log.push_back(init.log);
@@ -488,8 +495,8 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       NoiseModel loose = noise;
       loose.robot_covariance *= 100.0;
       record(SolveOnce(cp, robust, loose, &values, dropped, round++), 0, "robust, loose priors", "setup");
-      if (result.usable && SecondOpinionOnCameras(cp, robust, loose, dropped, round, &result.final_cost,
-                                                  &values, &result.initialization_log))
+      if (result.usable && SecondOpinionOnCameras(cp, robust, loose, dropped, measured, round,
+                                                  &result.final_cost, &values, &result.initialization_log))
         ++round;
       mark("second opinion");
       if (result.usable && ReplaceMisplacedCameras(cp, RobustScales(cp, values, dropped), noise, &values,
@@ -506,7 +513,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       ++round;
     }
     if (result.usable && !estimate &&
-        SecondOpinionOnCameras(cp, robust, noise, dropped, round, &result.final_cost, &values,
+        SecondOpinionOnCameras(cp, robust, noise, dropped, measured, round, &result.final_cost, &values,
                                &result.initialization_log))
       ++round;
     if (!estimate) mark("second opinion");

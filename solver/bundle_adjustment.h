@@ -39,8 +39,8 @@ struct SolveOptions {
   int max_iterations = 200;
   int threads = 0;        // 0 = all cores
   bool progress = false;  // one line per iteration on stderr
-  // The formulation of the problem: kFast, the solver's own (analytic Jacobians, one residual block per target
-  // view with the robust loss per point inside it, the per-snapshot blocks eliminated by the Schur
+  // The formulation of the problem: kFast, the solver's own (analytic Jacobians, one residual block per
+  // target view with the robust loss per point inside it, the per-snapshot blocks eliminated by the Schur
   // complement); kReference, the plain one it is measured against (automatic differentiation, one residual
   // block per corner, Ceres' default solver options), for the benchmark.
   enum class Formulation { kFast, kReference };

@@ -1,9 +1,13 @@
 // Implementation of the closed-form building blocks (see closed_form.h).
 #include "solver/closed_form.h"
 
+#include <ceres/jet.h>
+#include <ceres/rotation.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <set>
 
@@ -16,6 +20,75 @@ Pose FromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
   tvec.convertTo(t, CV_64F);
   return Pose(QuaternionFromRotationVector({r.at<double>(0), r.at<double>(1), r.at<double>(2)}),
               Eigen::Vector3d(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
+}
+
+// Levenberg-Marquardt on the reprojection error of one pose, from `start`, through the project's camera model
+// (the same minimum as OpenCV's solvePnPRefineLM, without its matrix allocations per iteration). The pose
+// moves as exp(dr) R, t + dt; derivatives by a 6-dimensional jet. A step that puts a point behind the camera
+// is refused.
+Pose RefinePose(const CameraIntrinsics& in,
+                const std::vector<Eigen::Vector3d>& obj,
+                const std::vector<Eigen::Vector2d>& img,
+                Pose pose) {
+  using J = ceres::Jet<double, 6>;
+  const Eigen::Vector4d fc = in.FocalAndCenter();
+  const int nd = static_cast<int>(in.distortion.size());
+  const J fcj[4] = {J(fc[0]), J(fc[1]), J(fc[2]), J(fc[3])};
+  J dist[14];
+  for (int i = 0; i < nd; ++i) dist[i] = J(in.distortion[i]);
+  const size_t n = obj.size();
+  auto cost_of = [&](const Pose& p) {
+    double sum = 0;
+    for (size_t i = 0; i < n; ++i) {
+      Eigen::Vector2d uv;
+      if (!Project(in, p * obj[i], &uv)) return std::numeric_limits<double>::infinity();
+      sum += (uv - img[i]).squaredNorm();
+    }
+    return sum;
+  };
+  double cost = cost_of(pose);
+  double lambda = 1e-3;
+  Eigen::MatrixXd jac(2 * n, 6);
+  Eigen::VectorXd res(2 * n);
+  for (int iteration = 0; iteration < 30 && std::isfinite(cost); ++iteration) {
+    const J dr[3] = {J(0.0, 0), J(0.0, 1), J(0.0, 2)};
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d rotated = pose.rotation * obj[i];
+      const J q[3] = {J(rotated.x()), J(rotated.y()), J(rotated.z())};
+      J pc[3];
+      ceres::AngleAxisRotatePoint(dr, q, pc);
+      for (int k = 0; k < 3; ++k) pc[k] += J(pose.translation[k], 3 + k);
+      J uv[2];
+      if (!ProjectPoint(fcj, dist, nd, pc, uv)) return pose;
+      for (int k = 0; k < 2; ++k) {
+        res[2 * i + k] = uv[k].a - img[i][k];
+        jac.row(2 * i + k) = uv[k].v.transpose();
+      }
+    }
+    const Eigen::Matrix<double, 6, 6> jtj = jac.transpose() * jac;
+    const Eigen::Matrix<double, 6, 1> g = jac.transpose() * res;
+    bool improved = false;
+    for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
+      Eigen::Matrix<double, 6, 6> a = jtj;
+      a.diagonal() *= 1.0 + lambda;
+      const Eigen::Matrix<double, 6, 1> step = -a.ldlt().solve(g);
+      Pose next(QuaternionFromRotationVector(step.head<3>()) * pose.rotation,
+                pose.translation + step.tail<3>());
+      const double next_cost = cost_of(next);
+      if (next_cost < cost) {
+        const double change = cost - next_cost;
+        pose = next;
+        cost = next_cost;
+        lambda = std::max(lambda * 0.1, 1e-12);
+        improved = true;
+        if (change < 1e-12 * std::max(cost, 1e-12) || step.norm() < 1e-12) return pose;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  return pose;
 }
 
 }  // namespace
@@ -64,7 +137,6 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in,
     std::vector<cv::Mat> r, t;
     try {
       cv::solvePnPGeneric(op, ip, k, dist, r, t, false, static_cast<cv::SolvePnPMethod>(method));
-      for (size_t i = 0; i < r.size(); ++i) cv::solvePnPRefineLM(op, ip, k, dist, r[i], t[i]);
     } catch (const cv::Exception&) {
       continue;
     }
@@ -72,7 +144,9 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in,
     tvecs.insert(tvecs.end(), t.begin(), t.end());
   }
   for (size_t i = 0; i < rvecs.size(); ++i) {
-    const Pose pose = FromRvecTvec(rvecs[i], tvecs[i]);
+    const Pose start = FromRvecTvec(rvecs[i], tvecs[i]);
+    if (!start.translation.allFinite() || !start.rotation.coeffs().allFinite()) continue;
+    const Pose pose = RefinePose(in, obj, img, start);
     bool in_front = true;
     for (const auto& p : obj) in_front = in_front && (pose * p).z() > 0;
     if (in_front) out.emplace_back(pose, ReprojectionRms(in, pose, obj, img));

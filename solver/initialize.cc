@@ -393,7 +393,10 @@ std::vector<Pose> Initialization::Poses() const {
 Initialization Initialize(const CellProblem& cp, const std::vector<char>& dropped, const InitOptions& opt) {
   std::vector<std::optional<Pose>> given(cp.num_frames());
   for (int i = 0; i < cp.num_frames(); ++i) given[i] = cp.frame(FrameId(i)).given;
-  return InitializeFrom(cp, MeasureImages(cp, dropped, opt), std::move(given), opt);
+  std::vector<PnpMeasurement> measurements = MeasureImages(cp, dropped, opt);
+  Initialization init = InitializeFrom(cp, measurements, std::move(given), opt);
+  init.measurements = std::move(measurements);
+  return init;
 }
 
 Initialization InitializeFrom(const CellProblem& cp,

@@ -16,22 +16,7 @@
 
 namespace cellcal {
 
-struct Initialization {
-  std::vector<std::optional<Pose>> poses;  // per frame of the problem; empty where nothing determines it
-  std::vector<std::string> undetermined;   // the frames nothing determines, each with the reason
-  std::string log;                         // how each frame was found
-  // Every frame's value; CHECKs that none is undetermined.
-  std::vector<Pose> Poses() const;
-};
-
-// `dropped` (per observation, may be empty) marks observations to leave out.
-Initialization Initialize(const CellProblem& problem,
-                          const std::vector<char>& dropped = {},
-                          const InitOptions& options = InitOptions());
-
-// The two halves of Initialize, for callers that try several robot poses on the same images (the convention
-// checks): the PnP of every image, which does not depend on the robot; then the propagation from `given`
-// (per frame of the problem: the known value, or nullopt).
+// The PnP of one image's group of targets (see MeasureImages).
 struct PnpMeasurement {
   int snapshot = 0;  // index
   int camera = 0;
@@ -44,6 +29,24 @@ struct PnpMeasurement {
   std::vector<Eigen::Vector3d> check_points;
   std::vector<Eigen::Vector2d> check_pixels;
 };
+
+struct Initialization {
+  std::vector<std::optional<Pose>> poses;    // per frame of the problem; empty where nothing determines it
+  std::vector<std::string> undetermined;     // the frames nothing determines, each with the reason
+  std::string log;                           // how each frame was found
+  std::vector<PnpMeasurement> measurements;  // the images' PnP it started from (MeasureImages)
+  // Every frame's value; CHECKs that none is undetermined.
+  std::vector<Pose> Poses() const;
+};
+
+// `dropped` (per observation, may be empty) marks observations to leave out.
+Initialization Initialize(const CellProblem& problem,
+                          const std::vector<char>& dropped = {},
+                          const InitOptions& options = InitOptions());
+
+// The two halves of Initialize, for callers that try several robot poses on the same images (the convention
+// checks): the PnP of every image, which does not depend on the robot; then the propagation from `given`
+// (per frame of the problem: the known value, or nullopt).
 std::vector<PnpMeasurement> MeasureImages(const CellProblem& problem,
                                           const std::vector<char>& dropped,
                                           const InitOptions& options);

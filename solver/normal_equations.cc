@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -85,6 +86,111 @@ int NormalEquations::SplitRow(int r,
   return g;
 }
 
+bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
+                                       const std::vector<ceres::ResidualBlockId>& blocks,
+                                       const std::vector<double*>& order) {
+  for (ceres::ResidualBlockId b : blocks)
+    if (problem.GetLossFunctionForResidualBlock(b)) return false;
+  // Each free block's first column and the Jacobian of its manifold's Plus (ambient x tangent).
+  struct Columns {
+    int first = 0;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus;
+  };
+  std::map<const double*, Columns> columns;
+  int num_columns = 0;
+  for (double* p : order) {
+    Columns c;
+    c.first = num_columns;
+    const int ambient = problem.ParameterBlockSize(p);
+    const int tangent = problem.ParameterBlockTangentSize(p);
+    c.plus.resize(ambient, tangent);
+    if (const ceres::Manifold* m = problem.GetManifold(p))
+      m->PlusJacobian(p, c.plus.data());
+    else
+      c.plus.setIdentity();
+    num_columns += tangent;
+    columns.emplace(p, std::move(c));
+  }
+  // Rows and entries per block, then every block evaluated on its own (in parallel) into its rows.
+  struct Block {
+    std::vector<double*> params;
+    std::vector<const Columns*> cols;  // null for a constant block
+    long first_row = 0, first_entry = 0;
+    int rows = 0, row_entries = 0;
+  };
+  std::vector<Block> info(blocks.size());
+  long num_rows = 0, num_entries = 0;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    Block& b = info[i];
+    problem.GetParameterBlocksForResidualBlock(blocks[i], &b.params);
+    for (double* p : b.params) {
+      const auto it = columns.find(p);
+      b.cols.push_back(it == columns.end() ? nullptr : &it->second);
+      if (b.cols.back()) b.row_entries += static_cast<int>(b.cols.back()->plus.cols());
+    }
+    b.rows = problem.GetCostFunctionForResidualBlock(blocks[i])->num_residuals();
+    b.first_row = num_rows, b.first_entry = num_entries;
+    num_rows += b.rows;
+    num_entries += static_cast<long>(b.rows) * b.row_entries;
+  }
+  jacobian_.num_rows = static_cast<int>(num_rows);
+  jacobian_.num_cols = num_columns;
+  jacobian_.rows.assign(num_rows + 1, 0);
+  jacobian_.cols.assign(num_entries, 0);
+  jacobian_.values.assign(num_entries, 0.0);
+  residuals_.assign(num_rows, 0.0);
+  std::atomic<bool> failed{false};
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    std::vector<std::vector<double>> ambient;
+    std::vector<double*> jacobians;
+    for (size_t i = next++; i < blocks.size(); i = next++) {
+      const Block& b = info[i];
+      const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(blocks[i]);
+      ambient.resize(b.params.size());
+      jacobians.assign(b.params.size(), nullptr);
+      for (size_t k = 0; k < b.params.size(); ++k)
+        if (b.cols[k]) {
+          ambient[k].resize(static_cast<size_t>(b.rows) * cost->parameter_block_sizes()[k]);
+          jacobians[k] = ambient[k].data();
+        }
+      if (!cost->Evaluate(b.params.data(), residuals_.data() + b.first_row, jacobians.data())) {
+        failed = true;
+        continue;
+      }
+      // Columns in the order of `order` (ascending), as Ceres writes them.
+      std::vector<size_t> by_column;
+      for (size_t k = 0; k < b.params.size(); ++k)
+        if (b.cols[k]) by_column.push_back(k);
+      std::sort(by_column.begin(), by_column.end(),
+                [&](size_t x, size_t y) { return b.cols[x]->first < b.cols[y]->first; });
+      for (int r = 0; r < b.rows; ++r) {
+        const long row = b.first_row + r;
+        long entry = b.first_entry + static_cast<long>(r) * b.row_entries;
+        jacobian_.rows[row + 1] = static_cast<int>(entry + b.row_entries);
+        for (size_t k : by_column) {
+          const Columns& c = *b.cols[k];
+          const int n_ambient = static_cast<int>(c.plus.rows());
+          const Eigen::Map<const Eigen::RowVectorXd> a(ambient[k].data() + static_cast<size_t>(r) * n_ambient,
+                                                       n_ambient);
+          const Eigen::RowVectorXd t = a * c.plus;
+          for (int j = 0; j < t.size(); ++j, ++entry) {
+            jacobian_.cols[entry] = c.first + j;
+            jacobian_.values[entry] = t[j];
+          }
+        }
+      }
+    }
+  };
+  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  CHECK(!failed) << "a residual block failed to evaluate";
+  return true;
+}
+
 void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks) {
   std::vector<double*> order;
   for (const CovarianceBlock& b : statics_) order.push_back(b.data);
@@ -93,17 +199,21 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
     for (int i = 0; i < group_columns_[g]; ++i)
       col_group_.push_back(static_cast<int>(g)), col_local_.push_back(i);
   }
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = order;
-  eo.residual_blocks = blocks;
-  eo.apply_loss_function = true;
-  eo.num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  double cost = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  problem.Evaluate(eo, &cost, &residuals_, nullptr, &jacobian_);
+  if (!EvaluateDirectly(problem, blocks, order)) {
+    // A robust loss: Ceres applies it (with its corrected Jacobian).
+    ceres::Problem::EvaluateOptions eo;
+    eo.parameter_blocks = order;
+    eo.residual_blocks = blocks;
+    eo.apply_loss_function = true;
+    eo.num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    double cost = 0;
+    problem.Evaluate(eo, &cost, &residuals_, nullptr, &jacobian_);
+  }
   VLOG(1) << "normal equations: evaluate "
           << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
   int row = 0;
+  block_first_row_.clear();
   for (ceres::ResidualBlockId b : blocks) {
     block_first_row_.push_back(row);
     row += problem.GetCostFunctionForResidualBlock(b)->num_residuals();
@@ -112,19 +222,38 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   B_.resize(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g)
     C_.push_back(Eigen::MatrixXd::Zero(group_columns_[g], group_columns_[g]));
-  std::vector<std::pair<int, double>> s_entries, e_entries;
+  // Block by block: the rows of one residual block share their columns (contiguous in the compressed rows),
+  // so J_b^T J_b is one small dense product, scattered once.
   const ceres::CRSMatrix& jac = jacobian_;
-  for (int r = 0; r < jac.num_rows; ++r) {
-    const int g = SplitRow(r, &s_entries, &e_entries);
-    for (const auto& [a, va] : s_entries)
-      for (const auto& [b, vb] : s_entries) A_(a, b) += va * vb;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const int first = block_first_row_[b];
+    const int end = b + 1 < blocks.size() ? block_first_row_[b + 1] : jac.num_rows;
+    if (end == first) continue;
+    const int k = jac.rows[first + 1] - jac.rows[first];
+    if (k == 0) continue;
+    const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const int* cols = jac.cols.data() + jac.rows[first];
+    int g = -1;
+    std::vector<int> s_at, e_at;  // positions in the block's columns
+    for (int i = 0; i < k; ++i) {
+      if (cols[i] < ns_) {
+        s_at.push_back(i);
+      } else {
+        e_at.push_back(i);
+        g = col_group_[cols[i] - ns_];
+      }
+    }
+    for (int a : s_at)
+      for (int c : s_at) A_(cols[a], cols[c]) += JtJ(a, c);
     if (g < 0) continue;
-    for (const auto& [a, va] : e_entries)
-      for (const auto& [b, vb] : e_entries) C_[g](a, b) += va * vb;
-    for (const auto& [a, va] : s_entries) {
-      auto it = B_[g].find(a);
-      if (it == B_[g].end()) it = B_[g].emplace(a, Eigen::VectorXd::Zero(group_columns_[g])).first;
-      for (const auto& [b, vb] : e_entries) it->second[b] += va * vb;
+    for (int a : e_at)
+      for (int c : e_at) C_[g](col_local_[cols[a] - ns_], col_local_[cols[c] - ns_]) += JtJ(a, c);
+    for (int a : s_at) {
+      auto it = B_[g].find(cols[a]);
+      if (it == B_[g].end()) it = B_[g].emplace(cols[a], Eigen::VectorXd::Zero(group_columns_[g])).first;
+      for (int c : e_at) it->second[col_local_[cols[c] - ns_]] += JtJ(a, c);
     }
   }
 }

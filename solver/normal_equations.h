@@ -64,6 +64,12 @@ class NormalEquations {
     std::vector<int> touched;
   };
   void Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks);
+  // Residuals and Jacobian (in the tangent spaces, columns in `order`) by evaluating each block's cost
+  // function on all cores, straight into the row-compressed matrix; false (nothing done) when a block has a
+  // robust loss.
+  bool EvaluateDirectly(ceres::Problem& problem,
+                        const std::vector<ceres::ResidualBlockId>& blocks,
+                        const std::vector<double*>& order);
   // Jacobian row r's entries on the static columns and on its snapshot's columns (local); the snapshot group,
   // or -1 when the row touches none.
   int SplitRow(int r,

@@ -76,8 +76,9 @@ struct BuiltProblem {
 // scene seen in several views enters as one residual per corner on the mean of its detections, with the
 // variance of that mean under `noise`.
 // kSolve: the problem Ceres minimises (under a robust loss, one block per view with the loss acting per point
-// inside it); kAnalysis: the one whose Jacobian the covariance and the variance components read (under a robust
-// loss, one block per point with Ceres' loss and its corrected Jacobian). Without a loss they are the same.
+// inside it); kAnalysis: the one whose Jacobian the covariance and the variance components read (under a
+// robust loss, one block per point with Ceres' loss and its corrected Jacobian). Without a loss they are the
+// same.
 enum class BuildPurpose { kSolve, kAnalysis };
 BuiltProblem BuildProblem(const CellProblem& problem,
                           const SolveOptions& options,

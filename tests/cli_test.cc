@@ -312,3 +312,31 @@ TEST(ImportPoses, EveryFileFormReadsToTheSamePose) {
 
 }  // namespace
 }  // namespace cellcal
+
+namespace cellcal::test {
+// The benchmark measures both formulations on the same problem: they must find the same estimate (far below
+// a sigma), and every step it reports must be there. Timings are printed, never asserted.
+TEST(Cli, BenchFindsTheSameEstimateWithBothFormulations) {
+  const RunResult r = RunCellcal("bench --scenario=paper_cell --repetitions=1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["cases"].size(), 1u);
+  const auto& c = j["cases"][0];
+  EXPECT_GT(c["corners"].get<int>(), 100);
+  for (const char* key : {"read_seconds", "initialize_seconds", "peak_mb"})
+    EXPECT_GT(c[key].get<double>(), 0) << key;
+  EXPECT_GT(c["evaluate"]["fast_ns_per_corner"].get<double>(), 0);
+  EXPECT_GT(c["evaluate"]["reference_ns_per_corner"].get<double>(), 0);
+  EXPECT_LT(c["plain_solve"]["largest_difference_sigmas"].get<double>(), 1e-3);
+  EXPECT_GT(c["solve"]["phases"].size(), 3u);
+  EXPECT_GT(c["solve"]["covariance_seconds"].get<double>(), 0);
+}
+
+TEST(Cli, BenchRefusesABadSweep) {
+  const RunResult r = RunCellcal("bench --sweep=30,abc");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--sweep"), std::string::npos) << r.err;
+  const RunResult both = RunCellcal("bench --sweep=30 --snapshots=40");
+  EXPECT_EQ(both.exit_code, 2);
+}
+}  // namespace cellcal::test
