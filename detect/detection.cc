@@ -8,11 +8,12 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* flags only; files through image_codecs.h
 #include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "detect/marker_corners.h"
+#include "problems/image_codecs.h"
 
 namespace cellcal {
 namespace {
@@ -312,7 +313,7 @@ bool DetectInImageFile(const std::string& path,
                        const CameraIntrinsics* intrinsics) {
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    image = ReadImageFile(path, cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception& e) {
     *error = "unreadable image: " + std::string(e.msg);
     return false;
@@ -364,7 +365,7 @@ bool WriteAnnotatedImage(cv::Mat image,
     }
   }
   try {
-    return cv::imwrite(out_path, image);
+    return WriteImageFile(out_path, image);
   } catch (const cv::Exception&) {
     return false;
   }

@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* flags only; files through image_codecs.h
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "problems/errors.h"
+#include "problems/image_codecs.h"
 
 namespace cellcal {
 namespace {
@@ -70,11 +70,11 @@ std::pair<std::string, int> SplitFrameRef(const std::string& ref) {
 
 std::vector<std::string> VideoFrameRefs(const std::string& video, int step) {
   if (step < 1) throw InputError("--frame_step=" + std::to_string(step) + ": expected an integer >= 1");
-  cv::VideoCapture capture(video);
-  if (!capture.isOpened()) throw InputError(video, 0, "", "cannot be read as a video");
+  VideoFile capture(video);
+  if (!capture.IsOpened()) throw InputError(video, 0, "", "cannot be read as a video");
   // Counted by reading: the container's frame count is an estimate for some codecs.
   int frames = 0;
-  while (capture.grab()) ++frames;
+  while (capture.Grab()) ++frames;
   if (frames == 0) throw InputError(video, 0, "", "the video has no frame that can be read");
   std::vector<std::string> out;
   for (int k = 0; k < frames; k += step) out.push_back(FrameRef(video, k));
@@ -136,26 +136,24 @@ cv::Mat ReadImage(const std::string& ref, bool colour, std::string* error) {
   }
   try {
     if (frame < 0) {
-      image = cv::imread(file, colour ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+      image = ReadImageFile(file, colour ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
       if (image.empty()) *error = "unreadable image (not an image file, or corrupt)";
       return image;
     }
-    cv::VideoCapture capture(file);
-    if (!capture.isOpened()) {
+    VideoFile capture(file);
+    if (!capture.IsOpened()) {
       *error = "cannot be read as a video";
       return image;
     }
     // Seeking is exact for intra-coded videos (MJPEG) and FFmpeg's best effort otherwise; frames are read
     // in order up to the one asked for when the seek is refused.
-    if (!capture.set(cv::CAP_PROP_POS_FRAMES, frame) ||
-        static_cast<int>(capture.get(cv::CAP_PROP_POS_FRAMES)) != frame) {
-      capture.release();
-      capture.open(file);
-      for (int k = 0; k < frame && capture.grab(); ++k) {
+    if (!capture.Seek(frame)) {
+      capture.Reopen();
+      for (int k = 0; k < frame && capture.Grab(); ++k) {
       }
     }
     cv::Mat bgr;
-    if (!capture.read(bgr) || bgr.empty()) {
+    if (!capture.Read(&bgr) || bgr.empty()) {
       *error = "frame " + std::to_string(frame) + " cannot be read";
       return image;
     }

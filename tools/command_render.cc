@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <thread>
 
 #include "io/dataset_io.h"
 #include "io/result_io.h"
 #include "problems/errors.h"
+#include "problems/image_codecs.h"
 #include "problems/render.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -52,7 +52,7 @@ int RunRender() {
         const CameraIntrinsics& in = d.cell.cameras[jobs[i].camera].intrinsics;
         std::vector<unsigned char> px = renderer.Render(jobs[i].snapshot, jobs[i].camera);
         const cv::Mat img(in.height_px, in.width_px, CV_8U, px.data());
-        if (!cv::imwrite((fs::path(FLAGS_dataset) / jobs[i].file).string(), img)) failed = true;
+        if (!WriteImageFile((fs::path(FLAGS_dataset) / jobs[i].file).string(), img)) failed = true;
       }
     });
   for (auto& t : pool) t.join();
