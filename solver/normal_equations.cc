@@ -70,22 +70,6 @@ NormalEquations::NormalEquations(const CellProblem& cp,
           << s(t2, t3) << " s";
 }
 
-int NormalEquations::SplitRow(int r,
-                              std::vector<std::pair<int, double>>* static_entries,
-                              std::vector<std::pair<int, double>>* group_entries) const {
-  static_entries->clear(), group_entries->clear();
-  const ceres::CRSMatrix& jac = jacobian_;
-  int g = -1;
-  for (int i = jac.rows[r]; i < jac.rows[r + 1]; ++i) {
-    const int c = jac.cols[i];
-    if (c < ns_)
-      static_entries->emplace_back(c, jac.values[i]);
-    else
-      g = col_group_[c - ns_], group_entries->emplace_back(col_local_[c - ns_], jac.values[i]);
-  }
-  return g;
-}
-
 bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
                                        const std::vector<ceres::ResidualBlockId>& blocks,
                                        const std::vector<double*>& order) {
@@ -356,24 +340,54 @@ std::vector<double> NormalEquations::Redundancy() const {
     }
     cross[g] = -sub * e.B * e.C_inv;
   }
+  // Block by block (the rows of a residual block share their columns): h_i = j_i^T Sigma_b j_i with Sigma_b
+  // the covariance of the block's columns, on all cores.
   const ceres::CRSMatrix& jac = jacobian_;
   std::vector<double> out(jac.num_rows, 1.0);
-  std::vector<std::pair<int, double>> s_entries, e_entries;
-  for (int r = 0; r < jac.num_rows; ++r) {
-    const int g = SplitRow(r, &s_entries, &e_entries);
-    double h = 0;
-    for (const auto& [a, va] : s_entries)
-      for (const auto& [b, vb] : s_entries) h += va * vb * sigma_(a, b);
-    if (g >= 0 && group_cov[g].size() > 0) {
-      for (const auto& [a, va] : e_entries)
-        for (const auto& [b, vb] : e_entries) h += va * vb * group_cov[g](a, b);
-      for (const auto& [a, va] : s_entries) {
-        const int t = touched_index[g].at(a);
-        for (const auto& [b, vb] : e_entries) h += 2 * va * vb * cross[g](t, b);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const size_t num_blocks = block_first_row_.size();
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    Eigen::MatrixXd sub;
+    for (size_t b = next++; b < num_blocks; b = next++) {
+      const int first = block_first_row_[b];
+      const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;
+      if (end == first) continue;
+      const int k = jac.rows[first + 1] - jac.rows[first];
+      if (k == 0) continue;
+      const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
+      const int* cols = jac.cols.data() + jac.rows[first];
+      int g = -1;
+      for (int i = 0; i < k; ++i)
+        if (cols[i] >= ns_) g = col_group_[cols[i] - ns_];
+      const bool with_group = g >= 0 && group_cov[g].size() > 0;
+      sub.setZero(k, k);
+      for (int i = 0; i < k; ++i) {
+        const bool si = cols[i] < ns_;
+        for (int j = 0; j < k; ++j) {
+          const bool sj = cols[j] < ns_;
+          if (si && sj) {
+            sub(i, j) = sigma_(cols[i], cols[j]);
+          } else if (!with_group) {
+            continue;
+          } else if (!si && !sj) {
+            sub(i, j) = group_cov[g](col_local_[cols[i] - ns_], col_local_[cols[j] - ns_]);
+          } else if (si) {
+            sub(i, j) = cross[g](touched_index[g].at(cols[i]), col_local_[cols[j] - ns_]);
+          } else {
+            sub(i, j) = cross[g](touched_index[g].at(cols[j]), col_local_[cols[i] - ns_]);
+          }
+        }
       }
+      const Eigen::VectorXd h = ((J * sub).array() * J.array()).rowwise().sum();
+      for (int r = first; r < end; ++r) out[r] = 1.0 - h[r - first];
     }
-    out[r] = 1.0 - h;
-  }
+  };
+  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   return out;
 }
 

@@ -70,11 +70,6 @@ class NormalEquations {
   bool EvaluateDirectly(ceres::Problem& problem,
                         const std::vector<ceres::ResidualBlockId>& blocks,
                         const std::vector<double*>& order);
-  // Jacobian row r's entries on the static columns and on its snapshot's columns (local); the snapshot group,
-  // or -1 when the row touches none.
-  int SplitRow(int r,
-               std::vector<std::pair<int, double>>* static_entries,
-               std::vector<std::pair<int, double>>* group_entries) const;
   void Eliminate(double eigen_threshold);
   void Invert(const CellProblem& problem, double eigen_threshold);
 

@@ -12,6 +12,11 @@
 namespace cellcal {
 namespace {
 
+// The Helmert matrix costs a dense solve of every free parameter per noise group: beyond this many parameters
+// (a large cell with few snapshots: 1 500 parameters took 20 s and 400 MB) the estimates' sigmas take its
+// diagonal part.
+constexpr int kMaxHelmertParameters = 600;
+
 struct GroupSums {
   // Camera groups have two components, the base (d v / d theta_a = 1) and the oblique part (d v / d theta_b =
   // w - 1). With v a row's current variance: the score sum (e~^2 - r) d_k / v and the information
@@ -65,8 +70,9 @@ std::vector<NoiseGroupEstimate> EstimateVarianceComponents(const CellProblem& cp
     if (sums[k].r >= kMinRedundancy) estimable.push_back(k);
   std::vector<double> factor_variance(sums.size(), 0.0);
   for (int k : estimable) factor_variance[k] = 2.0 / sums[k].r;
-  if (const auto H = exact_sigmas ? normal.HelmertMatrix(row_group, static_cast<int>(sums.size()), 1500)
-                                  : std::nullopt) {
+  if (const auto H =
+          exact_sigmas ? normal.HelmertMatrix(row_group, static_cast<int>(sums.size()), kMaxHelmertParameters)
+                       : std::nullopt) {
     Eigen::MatrixXd h(estimable.size(), estimable.size());
     for (size_t a = 0; a < estimable.size(); ++a)
       for (size_t b = 0; b < estimable.size(); ++b) h(a, b) = (*H)(estimable[a], estimable[b]);

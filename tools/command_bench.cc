@@ -2,6 +2,7 @@
 // [--process] [--json]`: where the time of a calibration goes, per simulated case, with the solver's own
 // formulation and the plain reference one (automatic differentiation, one block per corner, Ceres' defaults)
 // measured side by side in the same run, so that every figure is also a ratio (docs/performance.md).
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,6 +113,9 @@ double ProcessSeconds(const std::string& dir, int repetitions) {
     const auto t = Clock::now();
     const pid_t pid = fork();
     if (pid == 0) {
+      // Its summary is not this command's output.
+      const int null = open("/dev/null", O_WRONLY);
+      if (null >= 0) dup2(null, 1), dup2(null, 2);
       const std::string dataset = "--dataset=" + dir, out = "--out=" + dir + "/result.yaml";
       execl(self.c_str(), self.c_str(), "solve", dataset.c_str(), out.c_str(), "--quiet",
             static_cast<char*>(nullptr));
