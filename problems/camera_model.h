@@ -34,11 +34,27 @@ struct CameraIntrinsics {
 // Projects a point given in the camera frame (metres; +z forward, +x right, +y down) to pixels.
 // focal_center = [fx, fy, cx, cy]; distortion holds num_distortion coefficients. Returns false (uv untouched)
 // when the point is not in front of the camera.
+// The tilted-sensor (Scheimpflug) stage of the 14-coefficient model, as OpenCV's computeTiltProjectionMatrix:
+// distorted normalised coordinates (x, y) through the tilt (tau_x, tau_y), in place.
+template <typename T>
+void TiltPoint(const T& tau_x, const T& tau_y, T* x, T* y) {
+  using std::cos;
+  using std::sin;
+  const T ctx = cos(tau_x), stx = sin(tau_x), cty = cos(tau_y), sty = sin(tau_y);
+  Eigen::Matrix<T, 3, 3> rot_x, rot_y;
+  rot_x << T(1), T(0), T(0), T(0), ctx, stx, T(0), -stx, ctx;
+  rot_y << cty, T(0), -sty, T(0), T(1), T(0), sty, T(0), cty;
+  const Eigen::Matrix<T, 3, 3> rot_xy = rot_y * rot_x;
+  Eigen::Matrix<T, 3, 3> proj_z;
+  proj_z << rot_xy(2, 2), T(0), -rot_xy(0, 2), T(0), rot_xy(2, 2), -rot_xy(1, 2), T(0), T(0), T(1);
+  const Eigen::Matrix<T, 3, 1> v = (proj_z * rot_xy) * Eigen::Matrix<T, 3, 1>(*x, *y, T(1));
+  *x = v[0] / v[2];
+  *y = v[1] / v[2];
+}
+
 template <typename T>
 bool ProjectPoint(
     const T* focal_center, const T* distortion, int num_distortion, const T* point_in_camera, T* uv) {
-  using std::cos;
-  using std::sin;
   if (!(point_in_camera[2] > T(0))) return false;
   const T x = point_in_camera[0] / point_in_camera[2];
   const T y = point_in_camera[1] / point_in_camera[2];
@@ -51,19 +67,7 @@ bool ProjectPoint(
   const T two_xy = T(2) * x * y;
   T xd = x * radial + k[2] * two_xy + k[3] * (r2 + T(2) * x * x) + k[8] * r2 + k[9] * r4;
   T yd = y * radial + k[2] * (r2 + T(2) * y * y) + k[3] * two_xy + k[10] * r2 + k[11] * r4;
-  if (num_distortion == 14) {
-    // Tilted sensor (Scheimpflug), as OpenCV's computeTiltProjectionMatrix.
-    const T ctx = cos(k[12]), stx = sin(k[12]), cty = cos(k[13]), sty = sin(k[13]);
-    Eigen::Matrix<T, 3, 3> rot_x, rot_y;
-    rot_x << T(1), T(0), T(0), T(0), ctx, stx, T(0), -stx, ctx;
-    rot_y << cty, T(0), -sty, T(0), T(1), T(0), sty, T(0), cty;
-    const Eigen::Matrix<T, 3, 3> rot_xy = rot_y * rot_x;
-    Eigen::Matrix<T, 3, 3> proj_z;
-    proj_z << rot_xy(2, 2), T(0), -rot_xy(0, 2), T(0), rot_xy(2, 2), -rot_xy(1, 2), T(0), T(0), T(1);
-    const Eigen::Matrix<T, 3, 1> v = (proj_z * rot_xy) * Eigen::Matrix<T, 3, 1>(xd, yd, T(1));
-    xd = v[0] / v[2];
-    yd = v[1] / v[2];
-  }
+  if (num_distortion == 14) TiltPoint(k[12], k[13], &xd, &yd);
   uv[0] = focal_center[0] * xd + focal_center[2];
   uv[1] = focal_center[1] * yd + focal_center[3];
   return true;

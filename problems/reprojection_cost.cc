@@ -73,19 +73,11 @@ void Invert(const double* a, double* out, Mat7* da) {
 // value and d (x, y)_tilted / d (xd, yd, tau_x, tau_y).
 void Tilt(double xd, double yd, double tau_x, double tau_y, double* out, Eigen::Matrix<double, 2, 4>* d) {
   using J = ceres::Jet<double, 4>;
-  const J x(xd, 0), y(yd, 1), tx(tau_x, 2), ty(tau_y, 3);
-  const J ctx = cos(tx), stx = sin(tx), cty = cos(ty), sty = sin(ty);
-  Eigen::Matrix<J, 3, 3> rot_x, rot_y;
-  rot_x << J(1), J(0), J(0), J(0), ctx, stx, J(0), -stx, ctx;
-  rot_y << cty, J(0), -sty, J(0), J(1), J(0), sty, J(0), cty;
-  const Eigen::Matrix<J, 3, 3> rot_xy = rot_y * rot_x;
-  Eigen::Matrix<J, 3, 3> proj_z;
-  proj_z << rot_xy(2, 2), J(0), -rot_xy(0, 2), J(0), rot_xy(2, 2), -rot_xy(1, 2), J(0), J(0), J(1);
-  const Eigen::Matrix<J, 3, 1> v = (proj_z * rot_xy) * Eigen::Matrix<J, 3, 1>(x, y, J(1));
-  const J u = v[0] / v[2], w = v[1] / v[2];
-  out[0] = u.a, out[1] = w.a;
-  d->row(0) = u.v.transpose();
-  d->row(1) = w.v.transpose();
+  J x(xd, 0), y(yd, 1);
+  TiltPoint(J(tau_x, 2), J(tau_y, 3), &x, &y);
+  out[0] = x.a, out[1] = y.a;
+  d->row(0) = x.v.transpose();
+  d->row(1) = y.v.transpose();
 }
 
 }  // namespace
