@@ -63,7 +63,7 @@ sanitizer_build() {  # DIR SANITIZERS OPTIMIZATION [cmake flags...]
 # readers, the cell model, the residuals, the covariance and hostile input (about 3 minutes; the accuracy
 # studies repeat the same code for minutes under the sanitizers); `./setup.sh sanitize` runs every default
 # test. Then every reader's fuzz harness for CELLCAL_FUZZ_SECONDS (default 15) from its corpus.
-ASAN_TESTS=(geometry_test camera_model_test targets_test residuals_test intrinsics_io_test simulator_test
+ASAN_TESTS=(geometry_test camera_model_test targets_test residuals_test reprojection_cost_test intrinsics_io_test simulator_test
   dataset_io_test malformed_dataset_test covariance_test reliability_test)
 ALL_TESTS=("${ASAN_TESTS[@]}" cli_test validation_test conventions_test detect_test detection_test intrinsics_test
   baseline_test regression_test guards_test solver_test montecarlo_test)
