@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
+#include <sstream>
 
 #include "io/yaml_field.h"
 #include "problems/errors.h"
@@ -27,10 +28,38 @@ void CheckIntrinsics(const CameraIntrinsics& in, const std::string& file) {
     if (!std::isfinite(d)) throw InputError(file, 0, "distortion_coefficients", "expected finite numbers");
 }
 
+// OpenCV 4.6's YAML reader loops for ever on a line indented less than the first key (found by the fuzzer:
+// " c: 3" then "d---"). OpenCV writes its keys at column 0, so such a layout is refused before it reads.
+void CheckOpenCvYamlIndentation(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0, first_indent = -1, first_line = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const size_t start = line.find_first_not_of(" \t\r");
+    if (start == std::string::npos || line[start] == '#' || line[start] == '%' || line.rfind("---", 0) == 0 ||
+        line.rfind("...", 0) == 0)
+      continue;
+    const int indent = static_cast<int>(start);
+    if (first_indent < 0) {
+      first_indent = indent, first_line = number;
+    } else if (indent < first_indent) {
+      throw InputError(name, number, "",
+                       "indented less than the first key (line " + std::to_string(first_line) +
+                           "): not the layout of an OpenCV FileStorage YAML file (keys at the left margin)");
+    }
+  }
+}
+
 CameraIntrinsics ReadOpenCv(const std::string& path,
                             const std::string& name,
                             std::optional<Eigen::MatrixXd>* covariance) {
   CameraIntrinsics in;
+  {
+    std::ifstream f(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (text.rfind("%YAML", 0) == 0) CheckOpenCvYamlIndentation(text, name);
+  }
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError(name, 0, "", "cannot open as OpenCV FileStorage");

@@ -289,6 +289,16 @@ TEST(Hostile, WhatTheFuzzersFoundIsRefusedCleanly) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("k.yml:3: a NUL byte"), std::string::npos) << e.what();
   }
+  // A line indented less than the first key made OpenCV's YAML reader loop for ever.
+  test::WriteFile(k, "%YAML:1.0\n%rows: 3\n   cols: 3\n   dt: d\n   data: [ 5. ]\ndi---s\nimat");
+  try {
+    ReadIntrinsicsFile(k, IntrinsicsFormat::kAuto, "k.yml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.yml:6: indented less than the first key (line 3)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ for name in cell_yaml snapshots_csv observations_csv pose_file intrinsics_file f
   corpus=()
   [ -d "tests/fuzz/corpus/$name" ] && corpus=("tests/fuzz/corpus/$name")
   log="$out/$name.log"
-  if "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+  if "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -seed="${CELLCAL_FUZZ_SEED:-1}" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=16384 \
     -print_final_stats=1 -artifact_prefix="$out/$name-" "$seeds/work_$name" "$seeds/$name" \
     "${corpus[@]}" >"$log" 2>&1; then
     echo "fuzz $name: clean, $(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s"
