@@ -11,6 +11,8 @@
 #include <thread>
 #include <tuple>
 
+#include "solver/parallel.h"
+
 namespace cellcal {
 namespace {
 
@@ -79,15 +81,7 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
       out.push_back(m);
     }
   };
-  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), 8u));
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i = next++; i < per_image.size(); i = next++) measure(i);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  ForEachOnAllCores(per_image.size(), measure);
   std::vector<Measurement> out;
   for (std::vector<Measurement>& m : per_image) out.insert(out.end(), m.begin(), m.end());
   return out;

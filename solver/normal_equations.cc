@@ -13,6 +13,8 @@
 #include <map>
 #include <thread>
 
+#include "solver/parallel.h"
+
 namespace cellcal {
 
 NormalEquations::NormalEquations(const CellProblem& cp,
@@ -124,53 +126,45 @@ bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
   jacobian_.values.assign(num_entries, 0.0);
   residuals_.assign(num_rows, 0.0);
   std::atomic<bool> failed{false};
-  std::atomic<size_t> next{0};
-  auto work = [&] {
+  ForEachOnAllCores(blocks.size(), [&](size_t i) {
     std::vector<std::vector<double>> ambient;
     std::vector<double*> jacobians;
-    for (size_t i = next++; i < blocks.size(); i = next++) {
-      const Block& b = info[i];
-      const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(blocks[i]);
-      ambient.resize(b.params.size());
-      jacobians.assign(b.params.size(), nullptr);
-      for (size_t k = 0; k < b.params.size(); ++k)
-        if (b.cols[k]) {
-          ambient[k].resize(static_cast<size_t>(b.rows) * cost->parameter_block_sizes()[k]);
-          jacobians[k] = ambient[k].data();
-        }
-      if (!cost->Evaluate(b.params.data(), residuals_.data() + b.first_row, jacobians.data())) {
-        failed = true;
-        continue;
+    const Block& b = info[i];
+    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(blocks[i]);
+    ambient.resize(b.params.size());
+    jacobians.assign(b.params.size(), nullptr);
+    for (size_t k = 0; k < b.params.size(); ++k)
+      if (b.cols[k]) {
+        ambient[k].resize(static_cast<size_t>(b.rows) * cost->parameter_block_sizes()[k]);
+        jacobians[k] = ambient[k].data();
       }
-      // Columns in the order of `order` (ascending), as Ceres writes them.
-      std::vector<size_t> by_column;
-      for (size_t k = 0; k < b.params.size(); ++k)
-        if (b.cols[k]) by_column.push_back(k);
-      std::sort(by_column.begin(), by_column.end(),
-                [&](size_t x, size_t y) { return b.cols[x]->first < b.cols[y]->first; });
-      for (int r = 0; r < b.rows; ++r) {
-        const long row = b.first_row + r;
-        long entry = b.first_entry + static_cast<long>(r) * b.row_entries;
-        jacobian_.rows[row + 1] = static_cast<int>(entry + b.row_entries);
-        for (size_t k : by_column) {
-          const Columns& c = *b.cols[k];
-          const int n_ambient = static_cast<int>(c.plus.rows());
-          const Eigen::Map<const Eigen::RowVectorXd> a(ambient[k].data() + static_cast<size_t>(r) * n_ambient,
-                                                       n_ambient);
-          const Eigen::RowVectorXd t = a * c.plus;
-          for (int j = 0; j < t.size(); ++j, ++entry) {
-            jacobian_.cols[entry] = c.first + j;
-            jacobian_.values[entry] = t[j];
-          }
+    if (!cost->Evaluate(b.params.data(), residuals_.data() + b.first_row, jacobians.data())) {
+      failed = true;
+      return;
+    }
+    // Columns in the order of `order` (ascending), as Ceres writes them.
+    std::vector<size_t> by_column;
+    for (size_t k = 0; k < b.params.size(); ++k)
+      if (b.cols[k]) by_column.push_back(k);
+    std::sort(by_column.begin(), by_column.end(),
+              [&](size_t x, size_t y) { return b.cols[x]->first < b.cols[y]->first; });
+    for (int r = 0; r < b.rows; ++r) {
+      const long row = b.first_row + r;
+      long entry = b.first_entry + static_cast<long>(r) * b.row_entries;
+      jacobian_.rows[row + 1] = static_cast<int>(entry + b.row_entries);
+      for (size_t k : by_column) {
+        const Columns& c = *b.cols[k];
+        const int n_ambient = static_cast<int>(c.plus.rows());
+        const Eigen::Map<const Eigen::RowVectorXd> a(ambient[k].data() + static_cast<size_t>(r) * n_ambient,
+                                                     n_ambient);
+        const Eigen::RowVectorXd t = a * c.plus;
+        for (int j = 0; j < t.size(); ++j, ++entry) {
+          jacobian_.cols[entry] = c.first + j;
+          jacobian_.values[entry] = t[j];
         }
       }
     }
-  };
-  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
   CHECK(!failed) << "a residual block failed to evaluate";
   return true;
 }
@@ -346,48 +340,40 @@ std::vector<double> NormalEquations::Redundancy() const {
   std::vector<double> out(jac.num_rows, 1.0);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const size_t num_blocks = block_first_row_.size();
-  std::atomic<size_t> next{0};
-  auto work = [&] {
+  ForEachOnAllCores(num_blocks, [&](size_t b) {
     Eigen::MatrixXd sub;
-    for (size_t b = next++; b < num_blocks; b = next++) {
-      const int first = block_first_row_[b];
-      const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;
-      if (end == first) continue;
-      const int k = jac.rows[first + 1] - jac.rows[first];
-      if (k == 0) continue;
-      const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
-      const int* cols = jac.cols.data() + jac.rows[first];
-      int g = -1;
-      for (int i = 0; i < k; ++i)
-        if (cols[i] >= ns_) g = col_group_[cols[i] - ns_];
-      const bool with_group = g >= 0 && group_cov[g].size() > 0;
-      sub.setZero(k, k);
-      for (int i = 0; i < k; ++i) {
-        const bool si = cols[i] < ns_;
-        for (int j = 0; j < k; ++j) {
-          const bool sj = cols[j] < ns_;
-          if (si && sj) {
-            sub(i, j) = sigma_(cols[i], cols[j]);
-          } else if (!with_group) {
-            continue;
-          } else if (!si && !sj) {
-            sub(i, j) = group_cov[g](col_local_[cols[i] - ns_], col_local_[cols[j] - ns_]);
-          } else if (si) {
-            sub(i, j) = cross[g](touched_index[g].at(cols[i]), col_local_[cols[j] - ns_]);
-          } else {
-            sub(i, j) = cross[g](touched_index[g].at(cols[j]), col_local_[cols[i] - ns_]);
-          }
+    const int first = block_first_row_[b];
+    const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;
+    if (end == first) return;
+    const int k = jac.rows[first + 1] - jac.rows[first];
+    if (k == 0) return;
+    const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
+    const int* cols = jac.cols.data() + jac.rows[first];
+    int g = -1;
+    for (int i = 0; i < k; ++i)
+      if (cols[i] >= ns_) g = col_group_[cols[i] - ns_];
+    const bool with_group = g >= 0 && group_cov[g].size() > 0;
+    sub.setZero(k, k);
+    for (int i = 0; i < k; ++i) {
+      const bool si = cols[i] < ns_;
+      for (int j = 0; j < k; ++j) {
+        const bool sj = cols[j] < ns_;
+        if (si && sj) {
+          sub(i, j) = sigma_(cols[i], cols[j]);
+        } else if (!with_group) {
+          continue;
+        } else if (!si && !sj) {
+          sub(i, j) = group_cov[g](col_local_[cols[i] - ns_], col_local_[cols[j] - ns_]);
+        } else if (si) {
+          sub(i, j) = cross[g](touched_index[g].at(cols[i]), col_local_[cols[j] - ns_]);
+        } else {
+          sub(i, j) = cross[g](touched_index[g].at(cols[j]), col_local_[cols[i] - ns_]);
         }
       }
-      const Eigen::VectorXd h = ((J * sub).array() * J.array()).rowwise().sum();
-      for (int r = first; r < end; ++r) out[r] = 1.0 - h[r - first];
     }
-  };
-  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+    const Eigen::VectorXd h = ((J * sub).array() * J.array()).rowwise().sum();
+    for (int r = first; r < end; ++r) out[r] = 1.0 - h[r - first];
+  });
   return out;
 }
 
