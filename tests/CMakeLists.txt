@@ -16,6 +16,7 @@ function(cellcal_test name)
 endfunction()
 
 cellcal_test(geometry_test)
+cellcal_test(parallel_test)
 cellcal_test(camera_model_test opencv_calib3d opencv_core Ceres::ceres)
 cellcal_test(targets_test opencv_aruco opencv_calib3d opencv_core)
 cellcal_test(simulator_test)

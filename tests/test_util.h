@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,11 +43,18 @@ struct RunResult {
   std::string out, err;
 };
 
+// The cellcal binary the tests run: the build's, or CELLCAL_TEST_BINARY from the environment (the regression
+// guard stores its outputs with the binary of before a refactor).
+inline std::string CellcalBinary() {
+  const char* binary = std::getenv("CELLCAL_TEST_BINARY");
+  return binary && *binary ? binary : CELLCAL_BINARY;
+}
+
 // Runs `cellcal ARGS` (ARGS already shell-quoted where needed), capturing stdout and stderr.
 inline RunResult RunCellcal(const std::string& args) {
   TempDir tmp;
   const std::string cmd =
-      std::string(CELLCAL_BINARY) + " " + args + " >" + (tmp / "out") + " 2>" + (tmp / "err") + " </dev/null";
+      CellcalBinary() + " " + args + " >" + (tmp / "out") + " 2>" + (tmp / "err") + " </dev/null";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -106,6 +114,45 @@ inline std::string MakeVispDataset(const std::string& dir, const std::string& ro
   const RunResult poses =
       RunCellcal("import-poses --dataset=" + dir + " --pattern=" + visp + "/franka_pose_rPe_{snapshot}.yaml");
   if (poses.exit_code != 0) return "import-poses failed: " + poses.err;
+  const RunResult det = RunCellcal("detect --quiet --dataset=" + dir);
+  if (det.exit_code != 0) return "detect failed: " + det.err;
+  return "";
+}
+
+// OpenCV's stereo pair of ../shared (opencv_chessboard: 13 left and right images of a 9x6 chessboard with 25
+// mm squares) as a cellcal dataset in `dir`: each camera's intrinsics by `cellcal intrinsics`, left fixed as
+// world, the board free in every snapshot, the corners detected. Empty when it worked, else why not.
+inline std::string MakeStereoDataset(const std::string& dir) {
+  const std::string real = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/opencv_chessboard";
+  if (!std::filesystem::exists(real)) return "shared real data not found at " + real;
+  std::filesystem::create_directories(dir);
+  for (const std::string side : {"left", "right"}) {
+    const RunResult r = RunCellcal("intrinsics --images='" + real + "/" + side +
+                                   "*.jpg' --target=chessboard:9x6:0.025 --out=" + dir + "/" + side + ".yml");
+    if (r.exit_code != 0) return "intrinsics failed: " + r.err;
+  }
+  WriteFile(
+      dir + "/cell.yaml",
+      "format: 1\nsessions: [s]\nboards: [board]\ncameras:\n"
+      "  - {name: left, mount: world, intrinsics_file: {path: left.yml, format: opencv}, pixel_noise_px: "
+      "0.3,\n"
+      "     extrinsics: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, fixed: true}\n"
+      "  - {name: right, mount: world, intrinsics_file: {path: right.yml, format: opencv}, "
+      "pixel_noise_px: 0.3}\n"
+      "targets:\n"
+      "  - {name: chess, kind: chessboard, mount: board/board, cols: 9, rows: 6, square_m: 0.025,\n"
+      "     offset: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, offset_prior: fixed}\n"
+      "images: {manifest: images.csv}\n");
+  std::string snapshots = "snapshot,session\n", images = "snapshot,camera,file\n";
+  for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14}) {
+    char n[8];
+    std::snprintf(n, sizeof(n), "%02d", i);
+    snapshots += std::to_string(i) + ",s\n";
+    images += std::to_string(i) + ",left," + real + "/left" + n + ".jpg\n" + std::to_string(i) + ",right," +
+              real + "/right" + n + ".jpg\n";
+  }
+  WriteFile(dir + "/snapshots.csv", snapshots);
+  WriteFile(dir + "/images.csv", images);
   const RunResult det = RunCellcal("detect --quiet --dataset=" + dir);
   if (det.exit_code != 0) return "detect failed: " + det.err;
   return "";

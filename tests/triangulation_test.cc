@@ -665,38 +665,10 @@ namespace {
 // `cellcal solve` (left fixed as world), then every corner triangulated from the two views alone, without the
 // board's model: neighbouring corners must lie 25 mm apart, within the pixel part of their covariance.
 TEST(TriangulateRealStereo, NeighbouringCornersOfOpenCvsStereoPairAre25MillimetresApart) {
-  const std::string real = std::string(CELLCAL_SHARED_DIR) + "/datasets/real/opencv_chessboard";
-  if (!std::filesystem::exists(real)) GTEST_SKIP() << "shared/datasets/real/opencv_chessboard is not here";
   test::TempDir tmp;
-  for (const char* side : {"left", "right"})
-    ASSERT_EQ(
-        test::RunCellcal(std::string("intrinsics --images='") + real + "/" + side +
-                         "*.jpg' --target=chessboard:9x6:0.025 --out=" + (tmp / (std::string(side) + ".yml")))
-            .exit_code,
-        0);
-  std::ofstream(tmp / "cell.yaml")
-      << "format: 1\nsessions: [s]\nboards: [board]\ncameras:\n"
-         "  - {name: left, mount: world, intrinsics_file: {path: left.yml, format: opencv}, pixel_noise_px: "
-         "0.3,\n"
-         "     extrinsics: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, fixed: true}\n"
-         "  - {name: right, mount: world, intrinsics_file: {path: right.yml, format: opencv}, "
-         "pixel_noise_px: 0.3}\n"
-         "targets:\n"
-         "  - {name: chess, kind: chessboard, mount: board/board, cols: 9, rows: 6, square_m: 0.025,\n"
-         "     offset: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}, offset_prior: fixed}\n"
-         "images: {manifest: images.csv}\n";
-  std::ofstream snapshots(tmp / "snapshots.csv"), images(tmp / "images.csv");
-  snapshots << "snapshot,session\n";
-  images << "snapshot,camera,file\n";
-  for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14}) {
-    char n[8];
-    std::snprintf(n, sizeof(n), "%02d", i);
-    snapshots << i << ",s\n";
-    images << i << ",left," << real << "/left" << n << ".jpg\n"
-           << i << ",right," << real << "/right" << n << ".jpg\n";
-  }
-  snapshots.close(), images.close();
-  ASSERT_EQ(test::RunCellcal("detect --quiet --dataset=" + tmp.path()).exit_code, 0);
+  const std::string why = test::MakeStereoDataset(tmp.path());
+  if (why.find("not found") != std::string::npos) GTEST_SKIP() << why;
+  ASSERT_EQ(why, "");
   const test::RunResult solve =
       test::RunCellcal("solve --quiet --dataset=" + tmp.path() + " --out=" + (tmp / "result.yaml"));
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
