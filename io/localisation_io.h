@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/triangulation.h"
+#include "solver/localise/triangulation.h"
 
 namespace cellcal {
 

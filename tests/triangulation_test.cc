@@ -1,9 +1,10 @@
-// Tests of the localisation (solver/triangulation.h, solver/ball_tracking.h, io/localisation_io.h): exact
-// recovery without noise through strong distortion, the pixel part of the covariance against a numeric
-// linearisation through OpenCV's own projection, the cameras' part against finite differences of the
-// estimator, the flange camera's covariance against finite differences of the pose chain, gating, rays,
-// inconsistent pairs, the Monte Carlo bound and NEES, the report's baseline, and the files' errors.
-#include "solver/triangulation.h"
+// Tests of the localisation (solver/localise/triangulation.h, solver/localise/ball_tracking.h,
+// io/localisation_io.h): exact recovery without noise through strong distortion, the pixel part of the
+// covariance against a numeric linearisation through OpenCV's own projection, the cameras' part against
+// finite differences of the estimator, the flange camera's covariance against finite differences of the pose
+// chain, gating, rays, inconsistent pairs, the Monte Carlo bound and NEES, the report's baseline, and the
+// files' errors.
+#include "solver/localise/triangulation.h"
 
 #include <gtest/gtest.h>
 
@@ -16,10 +17,10 @@
 #include "io/localisation_io.h"
 #include "problems/errors.h"
 #include "problems/random.h"
-#include "solver/ball_tracking.h"
+#include "solver/localise/ball_tracking.h"
+#include "solver/localise/time_offset.h"
+#include "solver/localise/trajectory_smoother.h"
 #include "solver/parallel.h"
-#include "solver/time_offset.h"
-#include "solver/trajectory_smoother.h"
 #include "test_util.h"
 
 namespace cellcal {

@@ -15,7 +15,7 @@
 #include "io/text_format.h"
 #include "problems/errors.h"
 #include "problems/image_codecs.h"
-#include "solver/ball_tracking.h"
+#include "solver/localise/ball_tracking.h"
 #include "solver/parallel.h"
 #include "tools/commands.h"
 #include "tools/flags.h"

@@ -16,9 +16,9 @@
 #include "io/target_spec.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
+#include "solver/localise/time_offset.h"
+#include "solver/localise/trajectory_smoother.h"
 #include "solver/parallel.h"
-#include "solver/time_offset.h"
-#include "solver/trajectory_smoother.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

@@ -1,5 +1,5 @@
 // Implementation of the triangulation (see triangulation.h).
-#include "solver/triangulation.h"
+#include "solver/localise/triangulation.h"
 
 #include <ceres/jet.h>
 #include <ceres/rotation.h>

@@ -1,5 +1,5 @@
 // Implementation of the time offset estimate (see time_offset.h).
-#include "solver/time_offset.h"
+#include "solver/localise/time_offset.h"
 
 #include <cmath>
 #include <limits>

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "solver/triangulation.h"
+#include "solver/localise/triangulation.h"
 
 namespace cellcal {
 

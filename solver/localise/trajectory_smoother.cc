@@ -1,5 +1,5 @@
 // Implementation of the trajectory smoother (see trajectory_smoother.h).
-#include "solver/trajectory_smoother.h"
+#include "solver/localise/trajectory_smoother.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -1,5 +1,5 @@
 // Implementation of the ball_tracking scenario and its Monte Carlo study (see ball_tracking.h).
-#include "solver/ball_tracking.h"
+#include "solver/localise/ball_tracking.h"
 
 #include <cmath>
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "solver/triangulation.h"
+#include "solver/localise/triangulation.h"
 
 namespace cellcal {
 
