@@ -13,7 +13,7 @@
 #include <set>
 
 #include "detect/marker_corners.h"
-#include "problems/image_codecs.h"
+#include "problems/images/image_codecs.h"
 
 namespace cellcal {
 namespace {

@@ -3,8 +3,8 @@
 // --from_images`, which measures the image path's consistency as the observation path's is measured.
 #pragma once
 
-#include "problems/render.h"
-#include "problems/simulator.h"
+#include "problems/simulation/render.h"
+#include "problems/simulation/simulator.h"
 
 namespace cellcal {
 

@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "problems/errors.h"
-#include "problems/image_codecs.h"
+#include "problems/images/image_codecs.h"
 
 namespace cellcal {
 namespace {

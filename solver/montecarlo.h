@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/baseline.h"
 #include "solver/bundle_adjustment.h"
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
 

@@ -13,7 +13,7 @@
 #include "io/dataset_io.h"
 #include "problems/errors.h"
 #include "problems/pose_values.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "test_util.h"
 

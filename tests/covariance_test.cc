@@ -7,7 +7,7 @@
 #include <ceres/covariance.h>
 #include <gtest/gtest.h>
 
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/initialize.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"

@@ -7,7 +7,7 @@
 
 #include "io/yaml_field.h"
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "test_util.h"
 
 namespace cellcal {

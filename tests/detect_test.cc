@@ -147,7 +147,7 @@ TEST(Visp, DatasheetRobotNoiseIsCorrectedNotObeyed) {
 }  // namespace
 }  // namespace cellcal
 
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
 

@@ -10,8 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "problems/cell_problem.h"
-#include "problems/render.h"
-#include "problems/simulator.h"
+#include "problems/simulation/render.h"
+#include "problems/simulation/simulator.h"
 
 namespace cellcal {
 namespace {

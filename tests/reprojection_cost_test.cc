@@ -13,7 +13,7 @@
 
 #include "problems/pose_block.h"
 #include "problems/residuals.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/initialize.h"
 #include "solver/problem_builder.h"
 

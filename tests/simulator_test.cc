@@ -2,7 +2,7 @@
 // to 1e-5 px when noise-free), obeys the visibility rules (checked here independently), a fixed camera sees a
 // static target once per session, the injected outliers are where truth.yaml says, noise has the declared
 // size, and the same seed gives the same bytes.
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 
 #include <gtest/gtest.h>
 

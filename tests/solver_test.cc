@@ -9,7 +9,7 @@
 #include <set>
 
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/compare.h"
 #include "solver/covariance.h"

@@ -14,7 +14,7 @@
 
 #include "problems/cell.h"
 #include "problems/random.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 
 namespace cellcal::test {
 

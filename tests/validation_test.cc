@@ -11,7 +11,7 @@
 #include "io/dataset_io.h"
 #include "io/frame_file.h"
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/cross_validation.h"
 #include "solver/verdict.h"
 #include "test_util.h"

@@ -14,7 +14,7 @@
 #include "io/localisation_io.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
-#include "problems/image_codecs.h"
+#include "problems/images/image_codecs.h"
 #include "solver/localise/ball_tracking.h"
 #include "solver/parallel.h"
 #include "tools/commands.h"

@@ -18,7 +18,7 @@
 
 #include "io/dataset_io.h"
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 #include "solver/initialize.h"

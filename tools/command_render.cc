@@ -11,8 +11,8 @@
 #include "io/dataset_io.h"
 #include "io/result_io.h"
 #include "problems/errors.h"
-#include "problems/image_codecs.h"
-#include "problems/render.h"
+#include "problems/images/image_codecs.h"
+#include "problems/simulation/render.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

@@ -4,7 +4,7 @@
 
 #include "io/dataset_io.h"
 #include "problems/errors.h"
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

@@ -1,6 +1,7 @@
-// The simulator's scene (internal to problems/): what a scenario builder decides (the cell as declared, the
-// true poses of every frame, the snapshots), and the helpers the builders and the observation model share:
-// cameras and targets added with their truth, box faces, random directions, and which points a camera sees.
+// The simulator's scene (internal to the simulation library): what a scenario builder decides (the cell as
+// declared, the true poses of every frame, the snapshots), and the helpers the builders and the observation
+// model share: cameras and targets added with their truth, box faces, random directions, and which points a
+// camera sees.
 #pragma once
 
 #include <functional>

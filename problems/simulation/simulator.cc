@@ -2,7 +2,7 @@
 // of every target is projected into every camera at every snapshot, kept when a real camera would detect it,
 // and given pixel noise and outliers; the robot's reports get its repeatability. A fixed camera sees a static
 // target once per session (its corner errors would repeat in every further image of the same scene).
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "problems/cell_problem.h"
 #include "problems/errors.h"
-#include "problems/scene.h"
+#include "problems/simulation/scene.h"
 
 namespace cellcal {
 namespace {

@@ -1,13 +1,13 @@
 // The simulator's scene helpers (see scene.h): camera and target set-up with their truth, box faces, random
 // directions and the visibility rules.
-#include "problems/scene.h"
+#include "problems/simulation/scene.h"
 
 #include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "problems/simulator.h"
+#include "problems/simulation/simulator.h"
 
 namespace cellcal::simulation {
 

@@ -1,6 +1,6 @@
 // Implementation of the renderer (see render.h): inverse mapping. Every pixel's ray (undistorted once per
 // camera) is intersected with each target's plane and the target's printed pattern is sampled there.
-#include "problems/render.h"
+#include "problems/simulation/render.h"
 
 #include <algorithm>
 #include <cmath>

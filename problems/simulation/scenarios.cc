@@ -7,7 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "problems/scene.h"
+#include "problems/simulation/scene.h"
 
 namespace cellcal::simulation {
 namespace {

@@ -1,6 +1,6 @@
 // Implementation of image_codecs.h: opens the codecs module once (thread-safe), finds its entry points, and
 // forwards to them.
-#include "problems/image_codecs.h"
+#include "problems/images/image_codecs.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
