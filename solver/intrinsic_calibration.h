@@ -1,6 +1,7 @@
 // Intrinsic calibration (Zhang's method, as in both source papers): OpenCV's calibrateCamera gives the first
 // values, then the joint bundle adjustment engine refines them (intrinsics free, one board pose per image)
-// and reports their covariance, the RMS of every image, and the images that stand out.
+// and reports their covariance, the RMS of every image, and the images that stand out. It calls the engine;
+// the engine's own Zhang start of a joint refine is in intrinsics_start.h, below it.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +11,8 @@
 #include "problems/camera_model.h"
 #include "problems/cell_problem.h"
 #include "problems/targets.h"
+// IntrinsicsStart, declared here before it had a file of its own (bundle_adjustment.cc still includes this).
+#include "solver/intrinsics_start.h"
 
 namespace cellcal {
 
@@ -47,12 +50,6 @@ struct IntrinsicsResult {
   std::vector<std::string> outlier_images;           // RMS beyond outlier_image_factor x median
   double Sigma(const std::string& parameter) const;  // 0 when held
 };
-
-// Starting intrinsics for a joint refine (solve --refine_intrinsics): per camera, Zhang's method (OpenCV's
-// calibrateCamera from the declared values, the camera's model kept) on its views of planar targets, used
-// where it explains the pixels at least twice as well as the declared intrinsics do (nominal values far off
-// put a PnP start out of reach); the declared intrinsics elsewhere. `log` gets a line per camera started so.
-std::vector<CameraIntrinsics> IntrinsicsStart(const CellProblem& problem, std::vector<std::string>* log);
 
 // Throws UnsolvableError with the reason when the views cannot calibrate (fewer than 3 views, an unobservable
 // parameter), NotUsableError when the refinement fails, InputError for inconsistent options.
