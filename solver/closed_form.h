@@ -44,6 +44,7 @@ struct InitOptions {
   double average_translation_floor_m = 0.005;
   // The medoid of this many rotations is as good a centre as that of all of them.
   int medoid_max_samples = 200;
+  int threads = 0;  // images measured (PnP) in parallel (0 = all cores)
 };
 
 // RMS reprojection error (px) of points under camera_from_points; 1e9 when a point is behind the camera.

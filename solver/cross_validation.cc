@@ -3,12 +3,11 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
 
 #include "problems/errors.h"
+#include "problems/parallel.h"
 #include "solver/covariance.h"
 #include "solver/problem_builder.h"
 
@@ -228,37 +227,28 @@ CrossValidationResult CrossValidate(const SolveResult& solution, const CrossVali
   std::vector<FoldSums> sums(out.folds);
   std::vector<char> failed(out.folds, 0);
   std::mutex lock;
-  std::atomic<int> next{0};
-  const int workers = std::max(
-      1, std::min(out.folds,
-                  opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
   SolveResult base = solution;
-  base.options.threads = 1;
+  base.options.threads = 1;  // the folds are the parallel work
   base.options.progress = false;
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w)
-    pool.emplace_back([&] {
-      for (int f = next++; f < out.folds; f = next++) {
-        if (held[f].empty()) continue;
-        std::vector<char> dropped = solution.dropped;
-        bool any = false;
-        for (int v : held[f])
-          for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i) any |= !dropped[i], dropped[i] = 1;
-        if (!any) continue;
-        try {
-          const SolveResult fold = RefitWithout(base, dropped);
-          if (!fold.usable) {
-            failed[f] = 1;
-            continue;
-          }
-          sums[f] = PredictFold(fold, held[f], solution.dropped, &out.snapshots, &lock);
-          if (sums[f].points == 0 && sums[f].unpredictable == 0) failed[f] = 1;
-        } catch (const std::exception&) {
-          failed[f] = 1;
-        }
+  ParallelFor(static_cast<size_t>(out.folds), opt.threads, [&](size_t f) {
+    if (held[f].empty()) return;
+    std::vector<char> dropped = solution.dropped;
+    bool any = false;
+    for (int v : held[f])
+      for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i) any |= !dropped[i], dropped[i] = 1;
+    if (!any) return;
+    try {
+      const SolveResult fold = RefitWithout(base, dropped);
+      if (!fold.usable) {
+        failed[f] = 1;
+        return;
       }
-    });
-  for (auto& t : pool) t.join();
+      sums[f] = PredictFold(fold, held[f], solution.dropped, &out.snapshots, &lock);
+      if (sums[f].points == 0 && sums[f].unpredictable == 0) failed[f] = 1;
+    } catch (const std::exception&) {
+      failed[f] = 1;  // a fold that cannot be re-solved is counted, not fatal
+    }
+  });
   double z2 = 0, e2_px = 0, e2_mm = 0;
   for (int f = 0; f < out.folds; ++f) {
     out.failed_folds += failed[f];

@@ -4,14 +4,12 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
 #include <map>
 #include <set>
 #include <sstream>
-#include <thread>
 #include <tuple>
 
-#include "solver/parallel.h"
+#include "problems/parallel.h"
 
 namespace cellcal {
 namespace {
@@ -28,7 +26,7 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
                                           const std::vector<char>& dropped,
                                           const InitOptions& opt) {
   const Cell& cell = cp.cell();
-  // Each image's PnP alone, the images shared among the cores; the measurements in image order.
+  // Each image's PnP alone, the images shared among the threads; the measurements in image order.
   std::vector<std::vector<Measurement>> per_image(cp.images().size());
   auto measure = [&](size_t index) {
     const Image& image = cp.images()[index];
@@ -81,7 +79,7 @@ std::vector<PnpMeasurement> MeasureImages(const CellProblem& cp,
       out.push_back(m);
     }
   };
-  ForEachOnAllCores(per_image.size(), measure);
+  ParallelFor(per_image.size(), opt.threads, measure);
   std::vector<Measurement> out;
   for (std::vector<Measurement>& m : per_image) out.insert(out.end(), m.begin(), m.end());
   return out;

@@ -5,13 +5,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "problems/errors.h"
@@ -168,24 +164,9 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   Simulate(opt.scenario, opt.seed, opt.overrides);  // validates the scenario and overrides up front
   const auto start = std::chrono::steady_clock::now();
   std::vector<TrialResult> trials(opt.trials);
-  std::atomic<int> next{0}, done{0};
-  std::mutex print;
-  const int workers = std::max(
-      1, std::min(opt.trials,
-                  opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w)
-    pool.emplace_back([&] {
-      for (int i = next++; i < opt.trials; i = next++) {
-        trials[i] = RunTrial(opt, i);
-        const int n = ++done;
-        if (opt.progress && (n % 10 == 0 || n == opt.trials)) {
-          std::lock_guard<std::mutex> lock(print);
-          std::fprintf(stderr, "montecarlo %s: %d/%d trials\n", opt.scenario.c_str(), n, opt.trials);
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
+  ParallelFor(
+      trials.size(), opt.threads, [&](size_t i) { trials[i] = RunTrial(opt, static_cast<int>(i)); },
+      opt.progress);
   MonteCarloResult res;
   res.scenario = opt.scenario;
   res.trials = opt.trials;

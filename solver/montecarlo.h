@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "problems/parallel.h"
 #include "problems/simulation/simulator.h"
 #include "solver/baseline.h"
 #include "solver/bundle_adjustment.h"
@@ -22,7 +23,8 @@ struct MonteCarloOptions {
   uint64_t seed = 1;  // trial i uses seed + i
   SimulationOverrides overrides;
   int threads = 0;  // trials run in parallel, one solver thread each (0 = all cores)
-  bool progress = false;
+  // Called after each trial with the trials done and their number, one call at a time; may throw to stop.
+  ProgressCallback progress;
   bool baseline = false;  // also run the averaging baseline on each replica
   BaselineOptions::Method baseline_method = BaselineOptions::Method::kPerMarker;
   // How a replica's observations are made: the simulated ones when empty, else this (e.g. rendered images and

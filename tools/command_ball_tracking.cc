@@ -169,7 +169,8 @@ int RunMonteCarloBallTracking() {
   RefuseCellFlags({"robot_noise_mm", "robot_noise_deg", "snapshots", "declare_pixel_noise",
                    "declare_robot_noise_mm", "declare_robot_noise_deg", "baseline", "from_images", "noise",
                    "intrinsics_sigma_px", "refine_intrinsics"});
-  const BallTrackingOptions opt = OptionsFromFlags();
+  BallTrackingOptions opt = OptionsFromFlags();
+  opt.threads = FLAGS_threads;
   const BallTrackingMonteCarlo mc = RunBallTrackingMonteCarlo(opt, FLAGS_trials, FLAGS_seed);
   auto json_of = [](const LocalisationStatistics& s) {
     return nlohmann::json{{"points", s.points},

@@ -23,7 +23,11 @@ int RunMonteCarloCommand() {
   opt.trials = FLAGS_trials;
   opt.seed = FLAGS_seed;
   opt.threads = FLAGS_threads;
-  opt.progress = !FLAGS_quiet;
+  if (!FLAGS_quiet)
+    opt.progress = [](size_t done, size_t total) {
+      if (done % 10 == 0 || done == total)
+        std::fprintf(stderr, "montecarlo %s: %zu/%zu trials\n", FLAGS_scenario.c_str(), done, total);
+    };
   if (FlagGiven("pixel_noise")) opt.overrides.pixel_noise_px = FLAGS_pixel_noise;
   if (FlagGiven("snapshots")) opt.overrides.snapshots = FLAGS_snapshots;
   if (FlagGiven("robot_noise_mm")) opt.overrides.robot_noise_mm = FLAGS_robot_noise_mm;

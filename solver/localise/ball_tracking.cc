@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "problems/errors.h"
+#include "problems/parallel.h"
 #include "problems/random.h"
 #include "solver/noise.h"
-#include "solver/parallel.h"
 
 namespace cellcal {
 namespace {
@@ -138,7 +138,7 @@ BallTrackingMonteCarlo RunBallTrackingMonteCarlo(const BallTrackingOptions& opt,
     long baseline_points = 0;
   };
   std::vector<Sums> known(trials), uncertain(trials);
-  ForEachOnAllCores(static_cast<size_t>(trials), [&](size_t i) {
+  ParallelFor(static_cast<size_t>(trials), opt.threads, [&](size_t i) {
     const BallTrackingSimulation sim = SimulateBallTracking(seed + i, opt);
     for (int mode = 0; mode < 2; ++mode) {
       const bool with_cameras = mode == 1;

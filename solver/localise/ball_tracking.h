@@ -23,6 +23,7 @@ struct BallTrackingOptions {
   double camera_translation_sigma_mm = 1.0;  // the calibration's 1-sigma per axis of each camera position
   double camera_rotation_sigma_deg = 0.05;   // and of its orientation
   double ball_radius_m = 0.035;
+  int threads = 0;            // RunBallTrackingMonteCarlo's trials run in parallel (0 = all cores)
   std::string Check() const;  // empty when valid, else what is wrong
 };
 
@@ -68,7 +69,7 @@ struct BallTrackingMonteCarlo {
   LocalisationStatistics uncertain_cameras;  // the calibrated cameras, their covariance propagated
 };
 
-// Trial i uses seed + i; trials run on every core.
+// Trial i uses seed + i; the trials run on options.threads threads.
 BallTrackingMonteCarlo RunBallTrackingMonteCarlo(const BallTrackingOptions& options,
                                                  int trials,
                                                  uint64_t seed);

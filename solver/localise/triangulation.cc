@@ -14,7 +14,7 @@
 #include <map>
 #include <optional>
 
-#include "solver/parallel.h"
+#include "problems/parallel.h"
 
 namespace cellcal {
 namespace {
@@ -353,7 +353,7 @@ std::vector<LocalisedPoint> Localise(const Calibration& calibration,
   std::vector<std::pair<const std::pair<long, std::string>*, const std::vector<const Detection*>*>> order;
   for (const auto& [key, group] : groups) order.emplace_back(&key, &group);
   std::vector<LocalisedPoint> out(order.size());
-  ForEachOnAllCores(order.size(), [&](size_t i) {
+  ParallelFor(order.size(), options.threads, [&](size_t i) {
     const auto& group = *order[i].second;
     LocalisedPoint& p = out[i];
     p.id = order[i].first->second;

@@ -115,6 +115,7 @@ struct LocalisationOptions {
   bool camera_uncertainty = true;  // the cameras' covariance in the weights and in the reported one
   std::optional<double>
       pixel_noise_px;  // every detection's 1-sigma (else each camera's from the calibration)
+  int threads = 0;     // groups triangulated in parallel (0 = all cores)
 };
 
 struct LocalisedPoint {
