@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <thread>
 
 #include "problems/errors.h"
+#include "problems/parallel.h"
 #include "solver/conventions.h"
 #include "solver/gauge.h"
 #include "solver/initialize.h"
@@ -31,17 +33,21 @@ constexpr double kMisplacedCameraPx = 20.0;
 constexpr double kSecondOpinionDeg = 5.0;
 constexpr double kSecondOpinionM = 0.1;
 
+// One line per solver iteration, to the options' progress callback.
 class ProgressLine : public ceres::IterationCallback {
  public:
-  explicit ProgressLine(int round) : round_(round) {}
+  ProgressLine(int round, const std::function<void(const std::string&)>& line) : round_(round), line_(line) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    std::fprintf(stderr, "round %d  iter %3d  cost %.6e  step %.3e  %.2f s\n", round_, s.iteration, s.cost,
-                 s.step_norm, s.cumulative_time_in_seconds);
+    char text[160];
+    std::snprintf(text, sizeof(text), "round %d  iter %3d  cost %.6e  step %.3e  %.2f s", round_, s.iteration,
+                  s.cost, s.step_norm, s.cumulative_time_in_seconds);
+    line_(text);
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   int round_;
+  const std::function<void(const std::string&)>& line_;
 };
 
 struct Round {
@@ -58,7 +64,7 @@ double SecondsSince(std::chrono::steady_clock::time_point t) {
 Round SolveOnce(const CellProblem& cp,
                 const SolveOptions& opt,
                 const NoiseModel& noise,
-                ParameterValues* values,
+                ParameterTable* values,
                 const std::vector<char>& dropped,
                 int round) {
   const auto build_start = std::chrono::steady_clock::now();
@@ -78,9 +84,8 @@ Round SolveOnce(const CellProblem& cp,
   // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are
   // independent of each other.
   std::vector<double*> e_group;
-  for (int i = 0; i < cp.num_frames(); ++i)
-    if (built.frame_in_problem[i] && cp.frame(FrameId(i)).per_snapshot())
-      e_group.push_back(values->poses[i].data());
+  for (int i = 0; i < values->size(); ++i)
+    if (built.in_problem[i] && values->block(i).snapshot >= 0) e_group.push_back(values->data(i));
   if (reference) {
     // Ceres' defaults (SPARSE_NORMAL_CHOLESKY with SuiteSparse, one thread) but the tolerances.
     so.num_threads = 1;
@@ -95,8 +100,8 @@ Round SolveOnce(const CellProblem& cp,
   } else {
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   }
-  ProgressLine progress(round);
-  if (opt.progress) so.callbacks.push_back(&progress);
+  ProgressLine progress(round, opt.progress_line);
+  if (opt.progress && opt.progress_line) so.callbacks.push_back(&progress);
   Round r;
   r.build_seconds = build_seconds;
   const auto solve_start = std::chrono::steady_clock::now();
@@ -153,20 +158,6 @@ void Describe(const CellProblem& cp, SolveResult* r) {
 
 }  // namespace
 
-std::string SolveOptions::Check() const {
-  if (!(loss_scale > 0) || !std::isfinite(loss_scale))
-    return "the robust loss scale must be a positive number";
-  if (!(outlier_sigma >= 0) || !std::isfinite(outlier_sigma))
-    return "outlier_sigma must be a number >= 0 (0 keeps every observation)";
-  if (outlier_sigma > 0 && outlier_sigma < 2) return "outlier_sigma below 2 would drop good observations";
-  if (max_rejection_rounds < 0) return "max_rejection_rounds must be >= 0";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (threads < 0) return "threads must be >= 0 (0 = all cores)";
-  for (int h : held_intrinsics)
-    if (h < 0 || h >= 18) return "held_intrinsics entries must be in 0..17";
-  return "";
-}
-
 SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& options) {
   return SolveBundleAdjustment(CellProblem::Make(dataset), options);
 }
@@ -176,11 +167,11 @@ namespace {
 // The observations beyond k sigma of the current estimate (a point dropped early comes back if it fits
 // later).
 std::vector<char> Outliers(const CellProblem& cp,
-                           const ParameterValues& values,
+                           const ParameterTable& values,
                            const NoiseModel& noise,
                            double k) {
   const std::vector<Pose> poses = values.Poses();
-  const auto errors = ReprojectionErrors(cp, poses, values.Intrinsics(cp.cell()));
+  const auto errors = ReprojectionErrors(cp, poses, values.Intrinsics(DeclaredIntrinsics(cp.cell())));
   std::vector<char> out(cp.num_observations(), 0);
   for (const TargetView& v : cp.views()) {
     // One detection of a static scene errs by its persistent and its per-frame part; a view of its own by
@@ -199,9 +190,10 @@ std::vector<char> Outliers(const CellProblem& cp,
 // Per camera, a robust scale of its pixel errors at a robust solution: sqrt(median |e|^2 / 1.386), the
 // median of a chi-square with 2 degrees of freedom; 0 for a camera with fewer than 20 points.
 std::vector<double> RobustScales(const CellProblem& cp,
-                                 const ParameterValues& values,
+                                 const ParameterTable& values,
                                  const std::vector<char>& dropped) {
-  const auto errors = ReprojectionErrors(cp, values.Poses(), values.Intrinsics(cp.cell()));
+  const auto errors =
+      ReprojectionErrors(cp, values.Poses(), values.Intrinsics(DeclaredIntrinsics(cp.cell())));
   std::vector<std::vector<double>> squared(cp.num_cameras());
   for (int i = 0; i < cp.num_observations(); ++i)
     if (!dropped[i] && std::isfinite(errors[i].x()))
@@ -249,7 +241,7 @@ void RescaleRobustly(const CellProblem& cp,
 bool ReplaceMisplacedCameras(const CellProblem& cp,
                              const std::vector<double>& scales,
                              const NoiseModel& noise,
-                             ParameterValues* values,
+                             ParameterTable* values,
                              std::vector<std::string>* log) {
   const std::vector<Pose> poses = values->Poses();
   std::vector<std::optional<Pose>> given(poses.begin(), poses.end());
@@ -267,7 +259,8 @@ bool ReplaceMisplacedCameras(const CellProblem& cp,
   for (int c : misplaced) {
     const FrameId f = cp.CameraFrame(c);
     if (!init.poses[f.index()]) continue;
-    values->poses[f.index()] = ToBlock(*init.poses[f.index()]);
+    const PoseBlock block = ToBlock(*init.poses[f.index()]);
+    std::copy(block.begin(), block.end(), values->pose(f));
     log->push_back("camera/" + cp.cell().cameras[c].name + ": its pixels scattered " +
                    std::to_string(scales[c]) + " px at the first solution: placed again from all its views");
     moved = true;
@@ -287,7 +280,7 @@ bool SecondOpinionOnCameras(const CellProblem& cp,
                             const std::vector<PnpMeasurement>& initial,
                             int round,
                             double* cost,
-                            ParameterValues* values,
+                            ParameterTable* values,
                             std::vector<std::string>* log) {
   const InitOptions init_options;
   // The images' PnP of the initialisation when it measured these observations, else measured again.
@@ -318,8 +311,11 @@ bool SecondOpinionOnCameras(const CellProblem& cp,
       VLOG(1) << "second opinion: camera/" << cp.cell().cameras[c].name << " placed again "
               << RadToDeg(RotationAngle(now.rotation.conjugate() * other.rotation)) << " deg, "
               << (now.translation - other.translation).norm() << " m away: solving from there";
-      ParameterValues trial = *values;
-      for (FrameId f : again) trial.poses[f.index()] = ToBlock(*init.poses[f.index()]);
+      ParameterTable trial = *values;
+      for (FrameId f : again) {
+        const PoseBlock block = ToBlock(*init.poses[f.index()]);
+        std::copy(block.begin(), block.end(), trial.pose(f));
+      }
       const Round r = SolveOnce(cp, robust, noise, &trial, dropped, round);
       if (!r.summary.IsSolutionUsable() || !(r.summary.final_cost < *cost * (1 - 1e-6))) continue;
       log->push_back("camera/" + cp.cell().cameras[c].name +
@@ -361,18 +357,18 @@ void DescribeDrops(const CellProblem& cp, SolveResult* r) {
 std::vector<std::string> Unobservable(const CellProblem& cp,
                                       const SolveOptions& opt,
                                       const NoiseModel& noise,
-                                      ParameterValues* values,
+                                      ParameterTable* values,
                                       const std::vector<char>& dropped,
                                       const std::string& when) {
   SolveOptions plain = opt;
   plain.loss = SolveOptions::Loss::kNone;
   BuiltProblem built = BuildProblem(cp, plain, noise, values, dropped);
-  const NormalEquations normal(cp, &built, values, 1e-9);
+  const NormalEquations normal(cp, &built, values, opt.eigen_threshold, opt.threads);
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
   // A frame whose every observation was dropped is not in the problem at all.
   for (int i = 0; i < cp.num_frames(); ++i)
-    if (!built.frame_in_problem[i] && !cp.frame(FrameId(i)).constant)
+    if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant)
       reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
                         " is not determined: none of its observations is left");
   return reasons;
@@ -435,7 +431,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
     poses = init.Poses();
     result.initialization_log.push_back(init.log);
   }
-  ParameterValues values(poses, start_intrinsics);
+  ParameterTable values = RegisterUnknowns(cp, opt, poses, start_intrinsics);
   const bool estimate = opt.noise == SolveOptions::Noise::kEstimate;
   const NoiseModel declared = NoiseModel::Declared(cp.cell());
   NoiseModel noise = declared;
@@ -539,27 +535,31 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       // Every group estimated until the estimates settle; then the groups whose declared value the data
       // confirm go back to it, and the others are estimated again with those held, until no more is
       // confirmed (the held set only grows). A held group reports what the data said of it when free.
-      std::vector<char> held(NumNoiseGroups(cp.num_cameras()), 0);
+      std::vector<char> held(RegisterNoiseGroups(cp, plain).size(), 0);
       std::map<int, NoiseGroupEstimate> when_free;
       for (bool more = true; more && result.usable;) {
         for (int it = 0; it < 20 && result.usable; ++it) {
           // The analysis problem and its normal equations are freed before the solve builds its own.
           auto built = std::make_unique<BuiltProblem>(BuildProblem(cp, plain, noise, &values, dropped));
-          auto normal_equations = std::make_unique<NormalEquations>(cp, built.get(), &values, 1e-9);
+          auto normal_equations =
+              std::make_unique<NormalEquations>(cp, built.get(), &values, opt.eigen_threshold, opt.threads);
           const NormalEquations& normal = *normal_equations;
           if (!normal.observable()) break;  // refused below, with the reason
           double change = 0, change_in_sigmas = 0;
           const std::vector<NoiseGroupEstimate> previous = result.noise_estimates;
           const NoiseModel before = noise;
-          result.noise_estimates = EstimateVarianceComponents(cp, *built, normal, declared, &noise, &change,
-                                                              held, false, &change_in_sigmas);
+          VarianceStep step =
+              EstimateVarianceComponents(*built, normal, declared, opt.variance, {held, false}, &noise);
+          change = step.max_change, change_in_sigmas = step.max_change_in_sigmas;
+          result.noise_estimates = std::move(step.estimates);
           // Settled: the step is a tenth of the estimates' own uncertainty, or 1 % of the variance.
           const bool settled = it > 0 && (change < 0.01 || change_in_sigmas < 0.1);
           // The last step's estimates carry their sigmas from the Helmert matrix (the same step again).
           if (settled || it == 19) {
             noise = before;
             result.noise_estimates =
-                EstimateVarianceComponents(cp, *built, normal, declared, &noise, &change, held, true);
+                EstimateVarianceComponents(*built, normal, declared, opt.variance, {held, true}, &noise)
+                    .estimates;
           }
           // A group whose estimate heads for zero (the likelihood's maximum on its boundary: the data cannot
           // tell its noise from the others') loses its redundancy on the way; it keeps its declared value
@@ -568,7 +568,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
           bool collapsed = false;
           if (it > 0)
             for (const NoiseGroupEstimate& g : result.noise_estimates) {
-              const int index = NoiseGroupIndex(g.kind, g.camera, cp.num_cameras());
+              const int index = g.group;
               if (held[index] || g.estimable) continue;
               for (const NoiseGroupEstimate& p : previous)
                 if (p.kind == g.kind && p.camera == g.camera && p.estimable && p.used < p.declared) {
@@ -582,7 +582,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
             for (const NoiseGroupEstimate& g : result.noise_estimates)
               VLOG(1) << "variance step " << result.variance_iterations << " " << g.name << ": estimated "
                       << g.estimated << " used " << g.used << " redundancy " << g.redundancy
-                      << (held[NoiseGroupIndex(g.kind, g.camera, cp.num_cameras())] ? " (held)" : "");
+                      << (held[g.group] ? " (held)" : "");
           if (settled && !collapsed) break;
           normal_equations.reset();
           built.reset();
@@ -590,20 +590,18 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
           ++round;
           // Every group held at its declared value: that solve is the answer, nothing is left to estimate.
           if (std::all_of(result.noise_estimates.begin(), result.noise_estimates.end(),
-                          [&](const NoiseGroupEstimate& g) {
-                            return held[NoiseGroupIndex(g.kind, g.camera, cp.num_cameras())] != 0;
-                          }))
+                          [&](const NoiseGroupEstimate& g) { return held[g.group] != 0; }))
             break;
         }
         more = false;
         for (const NoiseGroupEstimate& g : result.noise_estimates) {
-          const int index = NoiseGroupIndex(g.kind, g.camera, cp.num_cameras());
+          const int index = g.group;
           if (held[index] || !ConfirmsDeclared(g)) continue;
           held[index] = 1, when_free[index] = g, more = true;
         }
       }
       for (NoiseGroupEstimate& g : result.noise_estimates) {
-        const auto f = when_free.find(NoiseGroupIndex(g.kind, g.camera, cp.num_cameras()));
+        const auto f = when_free.find(g.group);
         if (f == when_free.end()) continue;
         g.estimated = f->second.estimated, g.estimated_sigma = f->second.estimated_sigma;
         g.redundancy = f->second.redundancy;
@@ -616,7 +614,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
       // them: a good image dropped while the declared robot noise was too tight comes back once its
       // snapshot may move as far as the robot really errs (its pixels alone, against a flange pose held by a
       // wrong prior, would never fit again).
-      ParameterValues trial = values;
+      ParameterTable trial = values;
       const Round r =
           SolveOnce(cp, robust, noise, &trial, std::vector<char>(cp.num_observations(), 0), round);
       if (!r.summary.IsSolutionUsable()) break;
@@ -640,8 +638,9 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   }
   result.dropped = dropped;
   result.poses = values.Poses();
-  result.intrinsics = values.Intrinsics(cp.cell());
+  result.intrinsics = values.Intrinsics(start_intrinsics);
   result.intrinsics_refined = opt.refine_intrinsics;
+  result.parameters = std::move(values);
   if (result.num_residuals > result.num_parameters)
     result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
   mark("observability");
@@ -671,7 +670,7 @@ SolveResult RefitWithout(const SolveResult& full, const std::vector<char>& dropp
   r.noise_estimates = full.noise_estimates;
   r.dropped = dropped;
   r.intrinsics_refined = full.intrinsics_refined;
-  ParameterValues values(full.poses, full.intrinsics);
+  ParameterTable values = RegisterUnknowns(cp, full.options, full.poses, full.intrinsics, &full.parameters);
   SolveOptions plain = full.options;
   plain.loss = SolveOptions::Loss::kNone;
   plain.progress = false;
@@ -688,7 +687,8 @@ SolveResult RefitWithout(const SolveResult& full, const std::vector<char>& dropp
   if (r.num_residuals > r.num_parameters)
     r.sigma0 = std::sqrt(2.0 * r.final_cost / (r.num_residuals - r.num_parameters));
   r.poses = values.Poses();
-  r.intrinsics = values.Intrinsics(cp.cell());
+  r.intrinsics = values.Intrinsics(full.intrinsics);
+  r.parameters = std::move(values);
   return r;
 }
 

@@ -12,46 +12,10 @@
 
 #include "problems/cell_problem.h"
 #include "solver/noise.h"
+#include "solver/parameter_table.h"
+#include "solver/solve_options.h"
 
 namespace cellcal {
-
-struct SolveOptions {
-  // The noise: estimated from the data (variance components, the declared values as the start), or as
-  // declared.
-  enum class Noise { kEstimate, kDeclared };
-  Noise noise = Noise::kEstimate;
-  // Before the solve, check the robot's pose conventions and the boards' layouts against the data
-  // (conventions.h); a reading that fits far better than the declared one is an InputError naming the field.
-  bool check_conventions = true;
-  enum class Loss { kNone, kHuber, kCauchy };
-  enum class LossScaleUnit { kPixels, kSigmas };  // the scale in pixels, or in each camera's pixel sigmas
-  Loss loss = Loss::kNone;
-  double loss_scale = 1.0;  // robust loss scale (applied per point), in loss_scale_unit
-  LossScaleUnit loss_scale_unit = LossScaleUnit::kPixels;
-  double outlier_sigma = 5.0;  // drop points whose whitened reprojection error exceeds this; 0 = keep all
-  int max_rejection_rounds = 5;
-  // Refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma (free without one).
-  bool refine_intrinsics = false;
-  // With refine_intrinsics: entries of the 18-value intrinsics block held at their value (0-3: fx, fy, cx,
-  // cy; 4+i: distortion coefficient i), and fx / fy held at its initial ratio.
-  std::vector<int> held_intrinsics;
-  bool fix_aspect_ratio = false;
-  int max_iterations = 200;
-  int threads = 0;        // 0 = all cores
-  bool progress = false;  // one line per iteration on stderr
-  // The formulation of the problem: kFast, the solver's own (analytic Jacobians, one residual block per
-  // target view with the robust loss per point inside it, the per-snapshot blocks eliminated by the Schur
-  // complement); kReference, the plain one it is measured against (automatic differentiation, one residual
-  // block per corner, Ceres' default solver options), for the benchmark.
-  enum class Formulation { kFast, kReference };
-  Formulation formulation = Formulation::kFast;
-  double function_tolerance = 1e-12;
-  double parameter_tolerance = 1e-12;
-  double gradient_tolerance = 1e-14;
-
-  // Empty when the options are consistent, else what is wrong.
-  std::string Check() const;
-};
 
 struct DroppedObservation {
   int snapshot_id = 0;
@@ -91,6 +55,8 @@ struct SolveResult {
   double sigma0 = 0;
   std::string linear_solver;
 
+  // Every unknown of the solve at its final value (the frames' poses, refined intrinsics, the families' own).
+  ParameterTable parameters;
   std::vector<Pose> poses;                   // per frame of the problem (the constant ones too)
   std::vector<CameraIntrinsics> intrinsics;  // per camera: refined, or as declared when not refined
   bool intrinsics_refined = false;

@@ -29,7 +29,7 @@ constexpr double kStrongCorrelation = 0.95;
 std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
                                               const SolveOptions& sopt,
                                               const NoiseModel& noise,
-                                              const ParameterValues& values,
+                                              const ParameterTable& values,
                                               const std::vector<char>& dropped,
                                               const CovarianceOptions& copt,
                                               const NormalEquations& fixed) {
@@ -42,9 +42,10 @@ std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
   if (!any) return std::nullopt;
   SolveOptions refined = sopt;
   refined.refine_intrinsics = true;
-  ParameterValues copy = values;
+  ParameterTable copy = RegisterUnknowns(cp, refined, values.Poses(),
+                                         values.Intrinsics(DeclaredIntrinsics(cp.cell())), &values);
   BuiltProblem built = BuildProblem(cp, refined, noise, &copy, dropped);
-  const NormalEquations with(cp, &built, &copy, copt.eigen_threshold);
+  const NormalEquations with(cp, &built, &copy, copt.eigen_threshold, sopt.threads);
   const int nx = fixed.static_columns();
   const Eigen::MatrixXd& S = with.StaticInformation();
   // The intrinsics columns of the cameras with a covariance, and that covariance in their tangent.
@@ -75,7 +76,7 @@ std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
 CovarianceReport Compute(const CellProblem& cp,
                          const SolveOptions& sopt,
                          const NoiseModel& noise,
-                         ParameterValues* values,
+                         ParameterTable* values,
                          const std::vector<char>& dropped,
                          const CovarianceOptions& copt,
                          double variance_factor) {
@@ -114,18 +115,21 @@ CovarianceReport Compute(const CellProblem& cp,
     return b.pose ? report.frame_offset[b.frame.index()] : report.intrinsics_offset[b.camera];
   };
   for (const CovarianceBlock& b : statics) {
-    offset_of(b) = rows;
+    if (b.pose || b.camera >= 0) offset_of(b) = rows;
+    report.parameters.push_back({b.kind, b.owner, b.label, b.row_names, rows, Eigen::MatrixXd()});
     rows += static_cast<int>(b.to_report.rows());
   }
   // T Sigma T^T with T block-diagonal (each block's tangent to its reported convention), block pair by block
   // pair: the dense product costs 2 n^3 (4.6 GFlop for a cell of 1320 static columns), this n^2 x 12.
   auto in_reported = [&](const Eigen::MatrixXd& tangent) {
     Eigen::MatrixXd out(rows, rows);
-    for (const CovarianceBlock& a : statics) {
-      const int oa = offset_of(a);
+    for (size_t i = 0; i < statics.size(); ++i) {
+      const CovarianceBlock& a = statics[i];
+      const int oa = report.parameters[i].offset;
       const Eigen::MatrixXd ta = a.to_report * tangent.middleRows(a.column, a.tangent);
-      for (const CovarianceBlock& b : statics) {
-        const int ob = offset_of(b);
+      for (size_t j = 0; j < statics.size(); ++j) {
+        const CovarianceBlock& b = statics[j];
+        const int ob = report.parameters[j].offset;
         out.block(oa, ob, a.to_report.rows(), b.to_report.rows()) =
             ta.middleCols(b.column, b.tangent) * b.to_report.transpose();
       }
@@ -133,6 +137,10 @@ CovarianceReport Compute(const CellProblem& cp,
     return out;
   };
   report.static_covariance = in_reported(sigma);
+  for (ParameterCovariance& p : report.parameters) {
+    const int n = static_cast<int>(p.row_names.size());
+    p.covariance = report.static_covariance.block(p.offset, p.offset, n, n);
+  }
   const Eigen::MatrixXd from_intrinsics = considered.size() ? in_reported(considered) : Eigen::MatrixXd();
   for (const CovarianceBlock& b : statics) {
     if (!b.pose) continue;
@@ -160,7 +168,7 @@ CovarianceReport Compute(const CellProblem& cp,
   std::vector<int> owner(rows);
   for (size_t k = 0; k < statics.size(); ++k) {
     const CovarianceBlock& b = statics[k];
-    const int o = offset_of(b);
+    const int o = report.parameters[k].offset;
     for (int r = 0; r < b.to_report.rows(); ++r)
       row_name[o + r] = b.label + "." + b.RowName(r), owner[o + r] = static_cast<int>(k);
   }
@@ -215,10 +223,15 @@ const BlockCovariance* CovarianceReport::Find(const std::string& name) const {
   return nullptr;
 }
 
+const ParameterCovariance* CovarianceReport::Find(const std::string& kind, int owner) const {
+  for (const ParameterCovariance& p : parameters)
+    if (p.kind == kind && p.owner == owner) return &p;
+  return nullptr;
+}
+
 Matrix18d CovarianceReport::Intrinsics(int camera) const {
-  if (camera >= static_cast<int>(intrinsics_offset.size()) || intrinsics_offset[camera] < 0)
-    return Matrix18d::Zero();
-  return static_covariance.block<18, 18>(intrinsics_offset[camera], intrinsics_offset[camera]);
+  const ParameterCovariance* p = Find(kIntrinsicsKind, camera);
+  return p ? Matrix18d(p->covariance) : Matrix18d::Zero();
 }
 
 Vector6d TangentError(const Pose& truth, const Pose& estimate) {
@@ -246,7 +259,7 @@ std::optional<double> Nees(const Vector6d& error, const Matrix6d& covariance) {
 
 CovarianceReport ComputeCovariance(const SolveResult& r, const CovarianceOptions& copt) {
   CHECK(r.problem) << "a solve result without its problem";
-  ParameterValues values(r.poses, r.intrinsics);
+  ParameterTable values = RegisterUnknowns(*r.problem, r.options, r.poses, r.intrinsics, &r.parameters);
   const double factor = copt.noise_known ? 1.0 : r.sigma0 * r.sigma0;
   return Compute(*r.problem, r.options, r.noise, &values, r.dropped, copt, factor);
 }
@@ -255,7 +268,7 @@ CovarianceReport CovarianceAtPoses(const CellProblem& cp,
                                    const std::vector<Pose>& poses,
                                    const SolveOptions& sopt,
                                    const NoiseModel* noise) {
-  ParameterValues values(poses, DeclaredIntrinsics(cp.cell()));
+  ParameterTable values = RegisterUnknowns(cp, sopt, poses, DeclaredIntrinsics(cp.cell()));
   SolveOptions plain = sopt;
   plain.loss = SolveOptions::Loss::kNone;
   CovarianceOptions copt;

@@ -60,6 +60,17 @@ struct CovarianceOptions {
 
 using Matrix18d = Eigen::Matrix<double, 18, 18>;
 
+// The covariance of one static unknown of the parameter table, over its reported rows (a pose: [rotation rad,
+// translation m] in the parent frame; intrinsics: the 18 entries; a family's kind: its own rows).
+struct ParameterCovariance {
+  std::string kind;  // the parameter table's kind and owner
+  int owner = -1;
+  std::string label;
+  std::vector<std::string> row_names;
+  int offset = 0;  // its first row in the joint static covariance
+  Eigen::MatrixXd covariance;
+};
+
 struct CovarianceReport {
   bool observable = false;
   double variance_factor = 1.0;           // s0^2 applied (1 with noise_known)
@@ -72,10 +83,13 @@ struct CovarianceReport {
   // and 18 per refined intrinsics block; where each frame's and each camera's rows start (-1: not a static
   // block).
   Eigen::MatrixXd static_covariance;
-  std::vector<int> frame_offset;       // per frame of the problem
-  std::vector<int> intrinsics_offset;  // per camera
+  std::vector<int> frame_offset;                // per frame of the problem
+  std::vector<int> intrinsics_offset;           // per camera
+  std::vector<ParameterCovariance> parameters;  // every static unknown, in column order
   const BlockCovariance* Find(FrameId frame) const;
   const BlockCovariance* Find(const std::string& name) const;
+  // A static unknown by (kind, owner) of the parameter table; null when it is none.
+  const ParameterCovariance* Find(const std::string& kind, int owner) const;
   // The refined intrinsics' covariance of a camera (zero where held); all zero when they were not refined.
   Matrix18d Intrinsics(int camera) const;
 };

@@ -36,6 +36,11 @@ double NoiseModel::Foreshortening(double c) const {
   return f * f;
 }
 
+double NoiseModel::Factor(const std::string& group) const {
+  const auto f = factors.find(group);
+  return f == factors.end() ? 1.0 : f->second;
+}
+
 Matrix6d NoiseModel::CadCovariance(const Target& t) const {
   return DiagonalPoseCovariance(t.prior_sigma_rotation_rad * cad_rotation_scale,
                                 t.prior_sigma_translation_m * cad_translation_scale);

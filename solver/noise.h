@@ -8,6 +8,7 @@
 // sum(r / v), iterated until every estimable group's factor is 1.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ struct NoiseModel {
   Matrix6d robot_covariance = Matrix6d::Zero();  // [rotation rad, translation m], flange frame
   double cad_rotation_scale = 1.0;               // factors on every target's declared CAD tolerance
   double cad_translation_scale = 1.0;
+  // The variance factors of the groups residual families add (noise_groups.h FactorGroup), by group name; a
+  // group absent is as declared (1).
+  std::map<std::string, double> factors;
+  double Factor(const std::string& group) const;
   // A planar target seen obliquely is foreshortened and its points are found less precisely (on rendered
   // images: 0.16 px / cos(view angle) within 10 % from 15 to 85 degrees, docs/solver.md). With `obliquity`
   // the oblique parts are variance components of their own; the declared model has none.
@@ -61,12 +66,14 @@ enum class NoiseGroupKind {
   kRobotTranslation,
   kRobot,
   kCadRotation,
-  kCadTranslation
+  kCadTranslation,
+  kFactor  // a residual family's own group: a factor on its declared variances
 };
 
 struct NoiseGroupEstimate {
   NoiseGroupKind kind = NoiseGroupKind::kCameraPixels;
-  int camera = -1;       // kCameraPixels
+  int camera = -1;       // camera groups
+  int group = -1;        // its index in the noise groups of the problem (noise_groups.h)
   std::string name;      // "camera/arm pixels", "robot rotation", ...
   std::string unit;      // "px", "deg", "mm", "" (a factor on the declared covariance)
   double declared = 0;   // 1-sigma as declared, in `unit` (1 for a factor)

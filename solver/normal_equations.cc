@@ -13,52 +13,49 @@
 #include <map>
 #include <thread>
 
-#include "solver/parallel.h"
+#include "problems/parallel.h"
 
 namespace cellcal {
 
-NormalEquations::NormalEquations(const CellProblem& cp,
-                                 BuiltProblem* built,
-                                 ParameterValues* values,
-                                 double eigen_threshold) {
+NormalEquations::NormalEquations(
+    const CellProblem& cp, BuiltProblem* built, ParameterTable* values, double eigen_threshold, int threads)
+    : threads_(threads) {
   groups_.resize(cp.num_snapshots());
   group_columns_.assign(cp.num_snapshots(), 0);
-  for (int i = 0; i < cp.num_frames(); ++i) {
-    if (!built->frame_in_problem[i]) continue;
-    const FrameInfo& f = cp.frame(FrameId(i));
+  for (int i = 0; i < values->size(); ++i) {
+    if (!built->in_problem[i]) continue;
+    const ParameterBlock& p = values->block(i);
+    const ceres::Manifold* manifold = built->manifolds[i];
     CovarianceBlock b;
-    b.data = values->poses[i].data();
-    b.frame = FrameId(i);
-    b.label = f.name;
-    const std::vector<int> axes = built->freedom[i].Axes();
-    b.tangent = static_cast<int>(axes.size());
-    b.to_report = Eigen::MatrixXd::Zero(6, b.tangent);
-    // Ceres' quaternion tangent is half the rotation vector.
-    for (int j = 0; j < b.tangent; ++j) b.to_report(axes[j], j) = axes[j] < 3 ? 2.0 : 1.0;
-    if (f.per_snapshot()) {
-      b.group = f.snapshot;
-      b.column = group_columns_[f.snapshot];
-      group_columns_[f.snapshot] += b.tangent;
-      groups_[f.snapshot].push_back(b);
+    b.block = i;
+    b.data = values->data(i);
+    b.kind = p.kind;
+    b.owner = p.owner;
+    b.pose = p.kind == kPoseKind;
+    if (b.pose) b.frame = FrameId(p.owner);
+    if (p.kind == kIntrinsicsKind) b.camera = p.owner;
+    b.label = p.label;
+    b.row_names = p.row_names;
+    b.tangent = manifold ? manifold->TangentSize() : p.ambient;
+    if (p.reported_from_tangent) {
+      b.to_report = p.reported_from_tangent(b.data, manifold);
+    } else if (manifold) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(p.ambient, b.tangent);
+      manifold->PlusJacobian(b.data, plus.data());
+      b.to_report = plus;
+    } else {
+      b.to_report = Eigen::MatrixXd::Identity(p.ambient, p.ambient);
+    }
+    if (p.snapshot >= 0) {
+      b.group = p.snapshot;
+      b.column = group_columns_[p.snapshot];
+      group_columns_[p.snapshot] += b.tangent;
+      groups_[p.snapshot].push_back(b);
     } else {
       b.column = ns_;
       ns_ += b.tangent;
       statics_.push_back(b);
     }
-  }
-  for (size_t c = 0; c < built->intrinsics_manifold.size(); ++c) {
-    CovarianceBlock b;
-    b.pose = false;
-    b.camera = static_cast<int>(c);
-    b.data = values->intrinsics[c].data();
-    b.label = "intrinsics/" + cp.cell().cameras[c].name;
-    b.tangent = built->intrinsics_manifold[c]->TangentSize();
-    Eigen::Matrix<double, 18, Eigen::Dynamic, Eigen::RowMajor> plus(18, b.tangent);
-    built->intrinsics_manifold[c]->PlusJacobian(b.data, plus.data());
-    b.to_report = plus;
-    b.column = ns_;
-    ns_ += b.tangent;
-    statics_.push_back(b);
   }
   const auto t0 = std::chrono::steady_clock::now();
   Accumulate(*built->problem, built->blocks);
@@ -126,7 +123,7 @@ bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
   jacobian_.values.assign(num_entries, 0.0);
   residuals_.assign(num_rows, 0.0);
   std::atomic<bool> failed{false};
-  ForEachOnAllCores(blocks.size(), [&](size_t i) {
+  ParallelFor(blocks.size(), threads_, [&](size_t i) {
     std::vector<std::vector<double>> ambient;
     std::vector<double*> jacobians;
     const Block& b = info[i];
@@ -184,7 +181,7 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
     eo.parameter_blocks = order;
     eo.residual_blocks = blocks;
     eo.apply_loss_function = true;
-    eo.num_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    eo.num_threads = ThreadCount(threads_, blocks.size());
     double cost = 0;
     problem.Evaluate(eo, &cost, &residuals_, nullptr, &jacobian_);
   }
@@ -221,7 +218,7 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   }
   std::vector<Eigen::MatrixXd> part_A(kParts);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  ForEachOnAllCores(kParts, [&](size_t part) {
+  ParallelFor(kParts, threads_, [&](size_t part) {
     Eigen::MatrixXd& A = part_A[part];
     A = Eigen::MatrixXd::Zero(ns_, ns_);
     std::vector<int> s_at, e_at;  // positions in the block's columns
@@ -376,7 +373,7 @@ std::vector<double> NormalEquations::Redundancy() const {
   std::vector<double> out(jac.num_rows, 1.0);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const size_t num_blocks = block_first_row_.size();
-  ForEachOnAllCores(num_blocks, [&](size_t b) {
+  ParallelFor(num_blocks, threads_, [&](size_t b) {
     Eigen::MatrixXd sub;
     const int first = block_first_row_[b];
     const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;

@@ -23,10 +23,12 @@ namespace cellcal {
 class NormalEquations {
  public:
   // Evaluates the problem (residuals and Jacobian, robust losses applied as the built problem has them).
+  // `threads`: 0 for every core.
   NormalEquations(const CellProblem& problem,
                   BuiltProblem* built,
-                  ParameterValues* values,
-                  double eigen_threshold);
+                  ParameterTable* values,
+                  double eigen_threshold,
+                  int threads = 0);
 
   bool observable() const { return unobservable_.empty(); }
   // What is not determined, and why, in words.
@@ -76,6 +78,7 @@ class NormalEquations {
   void Eliminate(double eigen_threshold);
   void Invert(const CellProblem& problem, double eigen_threshold);
 
+  int threads_ = 0;
   std::vector<CovarianceBlock> statics_;
   std::vector<std::vector<CovarianceBlock>> groups_;
   int ns_ = 0;

@@ -11,10 +11,6 @@
 namespace cellcal {
 namespace {
 
-const char* kPoseAxes[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
-const char* kIntrinsicsNames[18] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2",    "k3",
-                                    "k4", "k5", "k6", "s1", "s2", "s3", "s4", "tau_x", "tau_y"};
-
 // Why a hand-eye direction may be undetermined, from the robot motions of the snapshots the camera saw.
 std::string RobotMotionDiagnosis(const CellProblem& cp, int camera) {
   const std::string degenerate = DegenerateMotion(ReportedFlangePosesSeenBy(cp, camera));
@@ -33,8 +29,6 @@ int ImagesOf(const CellProblem& cp, const FrameInfo& f) {
 }
 
 }  // namespace
-
-std::string CovarianceBlock::RowName(int r) const { return pose ? kPoseAxes[r] : kIntrinsicsNames[r]; }
 
 std::string DescribeUnobservable(const CellProblem& cp,
                                  const std::vector<CovarianceBlock>& statics,

@@ -39,7 +39,7 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
 
   // The same problem, through ceres::Covariance.
   const CellProblem& cp = *r.problem;
-  ParameterValues values(r.poses, r.intrinsics);
+  ParameterTable values = RegisterUnknowns(cp, sopt, r.poses, r.intrinsics);
   BuiltProblem bp = BuildProblem(cp, sopt, r.noise, &values, r.dropped);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
@@ -47,8 +47,8 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
   std::vector<std::pair<const double*, const double*>> pairs;
   std::vector<FrameId> frames;
   for (int i = 0; i < cp.num_frames(); ++i) {
-    if (!bp.frame_in_problem[i]) continue;
-    pairs.emplace_back(values.poses[i].data(), values.poses[i].data());
+    if (!bp.FrameInProblem(FrameId(i))) continue;
+    pairs.emplace_back(values.pose(FrameId(i)), values.pose(FrameId(i)));
     frames.push_back(FrameId(i));
   }
   ASSERT_TRUE(cov.Compute(pairs, bp.problem.get()));
@@ -57,7 +57,7 @@ TEST_P(AgainstCeres, StaticAndPerSnapshotBlocksAgreeWithCeresCovariance) {
   int compared = 0;
   for (FrameId f : frames) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
-    const double* b = values.poses[f.index()].data();
+    const double* b = values.pose(f);
     ASSERT_TRUE(cov.GetCovarianceBlockInTangentSpace(b, b, c.data()));
     const Matrix6d expected = t6.asDiagonal() * Matrix6d(c) * t6.asDiagonal();
     const BlockCovariance* got = rep.Find(f);
@@ -82,7 +82,7 @@ TEST(Covariance, HelmertMatrixMatchesItsDefinition) {
   const SolveResult r = SolveBundleAdjustment(sim.dataset, sopt);
   ASSERT_TRUE(r.usable);
   const CellProblem& cp = *r.problem;
-  ParameterValues values(r.poses, r.intrinsics);
+  ParameterTable values = RegisterUnknowns(cp, sopt, r.poses, r.intrinsics);
   BuiltProblem bp = BuildProblem(cp, sopt, r.noise, &values, r.dropped);
   const NormalEquations normal(cp, &bp, &values, 1e-9);
   ASSERT_TRUE(normal.observable());

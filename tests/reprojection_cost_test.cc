@@ -241,7 +241,7 @@ TEST(RobustPerPoint, OneBlockPerViewFindsTheEstimateOfOneBlockPerPoint) {
   std::vector<std::vector<Pose>> found;
   std::vector<size_t> blocks;
   for (const BuildPurpose purpose : {BuildPurpose::kSolve, BuildPurpose::kAnalysis}) {
-    ParameterValues values(init.Poses(), DeclaredIntrinsics(cp->cell()));
+    ParameterTable values = RegisterUnknowns(*cp, opt, init.Poses(), DeclaredIntrinsics(cp->cell()));
     BuiltProblem built = BuildProblem(*cp, opt, noise, &values, none, purpose);
     blocks.push_back(built.blocks.size());
     ceres::Solver::Options o;

@@ -55,7 +55,7 @@ double EvaluationSeconds(const CellProblem& cp,
                          const SolveOptions& opt,
                          const std::vector<Pose>& poses,
                          int repetitions) {
-  ParameterValues values(poses, DeclaredIntrinsics(cp.cell()));
+  ParameterTable values = RegisterUnknowns(cp, opt, poses, DeclaredIntrinsics(cp.cell()));
   const NoiseModel noise = NoiseModel::Declared(cp.cell());
   BuiltProblem built = BuildProblem(cp, opt, noise, &values, std::vector<char>(cp.num_observations(), 0),
                                     BuildPurpose::kSolve);

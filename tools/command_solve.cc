@@ -59,6 +59,7 @@ SolveOptions OptionsFromFlags() {
   opt.max_iterations = FLAGS_max_iterations;
   opt.threads = FLAGS_threads;
   opt.progress = !FLAGS_quiet;
+  opt.progress_line = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   opt.refine_intrinsics = FLAGS_refine_intrinsics;
   if (const std::string e = opt.Check(); !e.empty()) throw InputError("solve: " + e);
   return opt;

@@ -1,0 +1,20 @@
+// The built-in residual families of the joint problem (residual_family.h), one file each.
+#pragma once
+
+#include <memory>
+
+#include "solver/residual_family.h"
+
+namespace cellcal {
+
+// The refined intrinsics (when SolveOptions::refine_intrinsics) and their prior from each camera's
+// intrinsics_sigma or intrinsics file covariance.
+std::shared_ptr<const ResidualFamily> IntrinsicsFamily();
+// Every detected target point in every image (MODEL.md: one residual type for every camera and target).
+std::shared_ptr<const ResidualFamily> ReprojectionFamily();
+// The controller's reported flange pose of every snapshot, a measurement with the robot's noise.
+std::shared_ptr<const ResidualFamily> RobotPosePriorFamily();
+// The CAD offset of every target placed with a tolerance.
+std::shared_ptr<const ResidualFamily> MarkerPlacementPriorFamily();
+
+}  // namespace cellcal

@@ -1,0 +1,126 @@
+// The table of unknowns (see parameter_table.h): registration, lookup, and the frames' pose blocks.
+#include "solver/parameter_table.h"
+
+#include <stdexcept>
+
+#include "problems/pose_block.h"
+#include "solver/residual_family.h"
+
+namespace cellcal {
+namespace {
+
+const std::vector<std::string> kPoseRows = {"rx", "ry", "rz", "tx", "ty", "tz"};
+
+// A pose block's tangent as reported, [rotation rad; translation m] in the parent frame: Ceres' quaternion
+// tangent is half the rotation vector.
+Eigen::MatrixXd PoseReportedFromTangent(const PoseFreedom& freedom) {
+  const std::vector<int> axes = freedom.Axes();
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(6, static_cast<int>(axes.size()));
+  for (size_t j = 0; j < axes.size(); ++j) m(axes[j], static_cast<int>(j)) = axes[j] < 3 ? 2.0 : 1.0;
+  return m;
+}
+
+}  // namespace
+
+int ParameterTable::Add(ParameterBlock block, const std::vector<double>& values) {
+  if (static_cast<int>(values.size()) != block.ambient)
+    throw std::logic_error("parameter " + block.label + ": " + std::to_string(values.size()) +
+                           " values for an ambient size of " + std::to_string(block.ambient));
+  const int index = size();
+  if (!index_.emplace(std::make_pair(block.kind, block.owner), index).second)
+    throw std::logic_error("parameter " + block.label + " (" + block.kind + " " +
+                           std::to_string(block.owner) + ") registered twice");
+  block.offset = static_cast<int>(values_.size());
+  values_.insert(values_.end(), values.begin(), values.end());
+  blocks_.push_back(std::move(block));
+  return index;
+}
+
+std::vector<double> ParameterTable::Values(int index) const {
+  const double* d = data(index);
+  return std::vector<double>(d, d + blocks_[index].ambient);
+}
+
+std::optional<int> ParameterTable::Find(const ParameterKind& kind, int owner) const {
+  const auto it = index_.find({kind, owner});
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<Pose> ParameterTable::Poses() const {
+  std::vector<Pose> out;
+  for (int i = 0; i < size() && blocks_[i].kind == kPoseKind; ++i) out.push_back(FromBlock(data(i)));
+  return out;
+}
+
+std::vector<CameraIntrinsics> ParameterTable::Intrinsics(
+    const std::vector<CameraIntrinsics>& declared) const {
+  std::vector<CameraIntrinsics> out = declared;
+  for (size_t c = 0; c < out.size(); ++c)
+    if (const auto b = Find(kIntrinsicsKind, static_cast<int>(c)))
+      out[c] = FromIntrinsicsBlock(data(*b), out[c]);
+  return out;
+}
+
+void ParameterTable::CopyValuesFrom(const ParameterTable& other) {
+  for (int i = 0; i < size(); ++i)
+    if (const auto j = other.Find(blocks_[i].kind, blocks_[i].owner))
+      if (other.block(*j).ambient == blocks_[i].ambient)
+        std::copy(other.data(*j), other.data(*j) + blocks_[i].ambient, data(i));
+}
+
+IntrinsicsBlock ToIntrinsicsBlock(const CameraIntrinsics& in) {
+  IntrinsicsBlock b{};
+  b[0] = in.fx_px, b[1] = in.fy_px, b[2] = in.cx_px, b[3] = in.cy_px;
+  for (size_t i = 0; i < in.distortion.size(); ++i) b[4 + i] = in.distortion[i];
+  return b;
+}
+
+CameraIntrinsics FromIntrinsicsBlock(const double* b, CameraIntrinsics in) {
+  in.fx_px = b[0], in.fy_px = b[1], in.cx_px = b[2], in.cy_px = b[3];
+  for (size_t i = 0; i < in.distortion.size(); ++i) in.distortion[i] = b[4 + i];
+  return in;
+}
+
+PoseFreedom FrameFreedom(const CellProblem& problem, FrameId id) {
+  const FrameInfo& f = problem.frame(id);
+  PoseFreedom none;
+  none.rotation = false;
+  none.translation = {false, false, false};
+  if (f.constant) return none;
+  if (f.kind == FrameKind::kFlange) return FreedomFromCovariance(problem.cell().robot.NoiseCovariance());
+  if (f.kind == FrameKind::kTarget && problem.cell().targets[f.target].prior == OffsetPrior::kPrior)
+    return FreedomFromCovariance(problem.cell().targets[f.target].PriorCovariance());
+  return PoseFreedom();
+}
+
+ParameterTable RegisterUnknowns(const CellProblem& cp,
+                                const SolveOptions& options,
+                                const std::vector<Pose>& poses,
+                                const std::vector<CameraIntrinsics>& intrinsics,
+                                const ParameterTable* previous) {
+  ParameterTable table;
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    const FrameInfo& f = cp.frame(FrameId(i));
+    const PoseFreedom freedom = FrameFreedom(cp, FrameId(i));
+    ParameterBlock b;
+    b.kind = kPoseKind;
+    b.owner = i;
+    b.label = f.name;
+    b.ambient = kPoseBlockSize;
+    b.snapshot = f.per_snapshot() ? f.snapshot : -1;
+    b.constant = freedom.None();
+    if (!b.constant) b.new_manifold = [freedom] { return NewPoseManifold(freedom); };
+    b.row_names = kPoseRows;
+    b.reported_from_tangent = [freedom](const double*, const ceres::Manifold*) {
+      return PoseReportedFromTangent(freedom);
+    };
+    const PoseBlock values = ToBlock(poses[i]);
+    table.Add(std::move(b), std::vector<double>(values.begin(), values.end()));
+  }
+  for (const auto& family : Families(options)) family->RegisterUnknowns(cp, options, intrinsics, &table);
+  if (previous) table.CopyValuesFrom(*previous);
+  return table;
+}
+
+}  // namespace cellcal

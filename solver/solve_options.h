@@ -1,0 +1,111 @@
+// The options of a joint bundle adjustment: what is solved (the noise model, the robust loss, the outlier
+// rejection, refined intrinsics, families of residuals beyond the built-in ones) and every threshold of the
+// staged solve (docs/solver.md), each with its unit and the reason for its value. `Check()` says what is
+// wrong with a set of options, in words, or returns empty.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cellcal {
+
+class ResidualFamily;
+
+// The noise learned from the data (variance components, docs/solver.md §7).
+struct VarianceOptions {
+  int max_steps = 20;  // variance steps (each with a re-solve) before the estimates are taken as they are
+  // Settled when no estimable group's variance moves by more than this fraction in one step, or by more than
+  // `settle_sigmas` of the estimate's own sigma.
+  double settle_relative = 0.01;
+  double settle_sigmas = 0.1;
+  // A group with less redundancy keeps its declared value (its estimate would be noise).
+  double min_redundancy = 3.0;
+  // ... except that a robot or CAD group with at least this much whose residuals are still significantly too
+  // large is loosened, at most `max_loosening` in variance per step: a group declared far too precise has
+  // almost no redundancy.
+  double min_redundancy_to_loosen = 0.05;
+  double max_loosening = 100.0;
+  // Fisher scoring moves a factor down by at most this much in one step (a multiplier on the variance).
+  double max_step_down = 0.25;
+  // The Helmert matrix (the estimates' own covariance) costs a dense inverse of every free parameter: beyond
+  // this many parameters the estimates' sigmas take its diagonal part.
+  int max_helmert_parameters = 600;
+  // The robot's noise is learned from above: its variance starts this many times the declared one.
+  double robot_start_factor = 100.0;
+  std::string Check() const;
+};
+
+// The robust start of a solve with outlier rejection (docs/solver.md §3).
+struct RobustStartOptions {
+  double cauchy_scale_sigmas = 2.0;  // the first solve's Cauchy loss, per point, in its camera's sigmas
+  double tolerance = 1e-6;           // its function and parameter tolerance: it only finds which points fit
+  // With the noise learned, the first solve holds the robot and CAD priors this many times looser in
+  // variance, so the pixels show their own scatter rather than the robot's errors.
+  double loose_prior_factor = 100.0;
+  // A camera whose pixels scatter more than this (px), and more than `misplaced_ratio` times its declared
+  // noise, at the robust solution is misplaced, not noisy: it is placed again from its views.
+  double misplaced_px = 20.0;
+  double misplaced_ratio = 10.0;
+  // A declared camera noise the robust scale contradicts by more than this factor is restarted from it.
+  double rescale_ratio = 2.0;
+  // A camera placed again from its views this far from the first solution (degrees, metres) gets a second
+  // robust solve from there.
+  double second_opinion_deg = 5.0;
+  double second_opinion_m = 0.1;
+  std::string Check() const;
+};
+
+struct SolveOptions {
+  // The noise: estimated from the data (variance components, the declared values as the start), or as
+  // declared.
+  enum class Noise { kEstimate, kDeclared };
+  Noise noise = Noise::kEstimate;
+  // Before the solve, check the robot's pose conventions and the boards' layouts against the data
+  // (conventions.h); a reading that fits far better than the declared one is an InputError naming the field.
+  bool check_conventions = true;
+  enum class Loss { kNone, kHuber, kCauchy };
+  enum class LossScaleUnit { kPixels, kSigmas };  // the scale in pixels, or in each camera's pixel sigmas
+  Loss loss = Loss::kNone;
+  double loss_scale = 1.0;  // robust loss scale (applied per point), in loss_scale_unit
+  LossScaleUnit loss_scale_unit = LossScaleUnit::kPixels;
+  double outlier_sigma = 5.0;  // drop points whose whitened reprojection error exceeds this; 0 = keep all
+  int max_rejection_rounds = 5;
+  // A result that lost more than this fraction of its observations as outliers is not a calibration.
+  double max_dropped_fraction = 0.3;
+  // Refine every camera's intrinsics jointly, under the prior of its intrinsics_sigma (free without one).
+  bool refine_intrinsics = false;
+  // With refine_intrinsics: entries of the 18-value intrinsics block held at their value (0-3: fx, fy, cx,
+  // cy; 4+i: distortion coefficient i), and fx / fy held at its initial ratio.
+  std::vector<int> held_intrinsics;
+  bool fix_aspect_ratio = false;
+  int max_iterations = 200;
+  int threads = 0;  // 0 = all cores
+  // With `progress`, one line per solver iteration goes to `progress_line` (the library prints nothing).
+  bool progress = false;
+  std::function<void(const std::string& line)> progress_line;
+  // The formulation of the problem: kFast, the solver's own (analytic Jacobians, one residual block per
+  // target view with the robust loss per point inside it, the per-snapshot blocks eliminated by the Schur
+  // complement); kReference, the plain one it is measured against (automatic differentiation, one residual
+  // block per corner, Ceres' default solver options), for the benchmark.
+  enum class Formulation { kFast, kReference };
+  Formulation formulation = Formulation::kFast;
+  double function_tolerance = 1e-12;
+  double parameter_tolerance = 1e-12;
+  double gradient_tolerance = 1e-14;
+  // A direction of the normal equations whose eigenvalue (scaled to a unit diagonal) is below this fraction
+  // of the largest is not determined by the data.
+  double eigen_threshold = 1e-9;
+  VarianceOptions variance;
+  RobustStartOptions robust_start;
+  // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
+  // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
+  // (residual_family.h).
+  std::vector<std::shared_ptr<const ResidualFamily>> families;
+
+  // Empty when the options are consistent, else what is wrong.
+  std::string Check() const;
+};
+
+}  // namespace cellcal
