@@ -1,0 +1,123 @@
+// The noise learned from the data within a solve (see solve_stages.h): variance-component steps with
+// re-solves between them until the estimates settle; groups whose estimate falls to zero held at their
+// declared value; then the groups the data confirm held and the others estimated again.
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+#include "solver/normal_equations.h"
+#include "solver/problem_builder.h"
+#include "solver/solve_stages.h"
+#include "solver/variance_components.h"
+
+namespace cellcal {
+namespace {
+
+// Which groups are held at their declared value, and what the data said of each when it was free.
+struct HeldGroups {
+  std::vector<char> held;
+  std::map<int, NoiseGroupEstimate> when_free;
+  void Hold(const NoiseGroupEstimate& free_estimate, int group) {
+    held[group] = 1;
+    when_free[group] = free_estimate;
+  }
+  bool AllHeld(const std::vector<NoiseGroupEstimate>& estimates) const {
+    return std::all_of(estimates.begin(), estimates.end(),
+                       [&](const NoiseGroupEstimate& g) { return held[g.group] != 0; });
+  }
+};
+
+// A group whose estimate heads for zero (the likelihood's maximum on its boundary: the data cannot tell its
+// noise from the others') loses its redundancy on the way; it keeps its declared value from then on, and
+// reports its last estimate, instead of restarting from the declared value and falling again step after step.
+// True when one was held.
+bool HoldCollapsed(const std::vector<NoiseGroupEstimate>& previous,
+                   const std::vector<NoiseGroupEstimate>& estimates,
+                   HeldGroups* groups) {
+  bool collapsed = false;
+  for (const NoiseGroupEstimate& g : estimates) {
+    if (groups->held[g.group] || g.estimable) continue;
+    for (const NoiseGroupEstimate& p : previous)
+      if (p.group == g.group && p.estimable && p.used < p.declared) {
+        groups->Hold(p, g.group);
+        collapsed = true;
+        VLOG(1) << g.name << " lost its redundancy on the way down: held at its declared value";
+      }
+  }
+  return collapsed;
+}
+
+void LogStep(const SolveState& s, const HeldGroups& groups) {
+  if (!VLOG_IS_ON(1)) return;
+  for (const NoiseGroupEstimate& g : s.result.noise_estimates)
+    VLOG(1) << "variance step " << s.result.variance_iterations << " " << g.name << ": estimated "
+            << g.estimated << " used " << g.used << " redundancy " << g.redundancy
+            << (groups.held[g.group] ? " (held)" : "");
+}
+
+// Every group not held estimated until the estimates settle (or the step cap), a re-solve after each step.
+void VarianceIterations(SolveState* s, HeldGroups* groups) {
+  const VarianceOptions& opt = s->options.variance;
+  for (int it = 0; it < opt.max_steps && s->usable(); ++it) {
+    // The analysis problem and its normal equations are freed before the solve builds its own.
+    auto built =
+        std::make_unique<BuiltProblem>(BuildProblem(s->problem, s->plain, s->noise, &s->values, s->dropped));
+    auto normal = std::make_unique<NormalEquations>(s->problem, built.get(), &s->values,
+                                                    s->options.eigen_threshold, s->options.threads);
+    if (!normal->observable()) break;  // refused by Finish, with the reason
+    const std::vector<NoiseGroupEstimate> previous = s->result.noise_estimates;
+    const NoiseModel before = s->noise;
+    VarianceStep step =
+        EstimateVarianceComponents(*built, *normal, s->declared, opt, {groups->held, false}, &s->noise);
+    // Settled: the step is a small fraction of the estimates' own uncertainty, or of the variance.
+    const bool settled =
+        it > 0 && (step.max_change < opt.settle_relative || step.max_change_in_sigmas < opt.settle_sigmas);
+    s->result.noise_estimates = std::move(step.estimates);
+    // The last step's estimates carry their sigmas from the Helmert matrix (the same step again).
+    if (settled || it == opt.max_steps - 1) {
+      s->noise = before;
+      s->result.noise_estimates =
+          EstimateVarianceComponents(*built, *normal, s->declared, opt, {groups->held, true}, &s->noise)
+              .estimates;
+    }
+    const bool collapsed = it > 0 && HoldCollapsed(previous, s->result.noise_estimates, groups);
+    ++s->result.variance_iterations;
+    LogStep(*s, *groups);
+    if (settled && !collapsed) break;
+    normal.reset();
+    built.reset();
+    s->Solve(s->plain, s->noise, "plain", "variance components");
+    // Every group held at its declared value: that solve is the answer, nothing is left to estimate.
+    if (groups->AllHeld(s->result.noise_estimates)) break;
+  }
+}
+
+}  // namespace
+
+// Every group estimated until the estimates settle; then the groups whose declared value the data confirm go
+// back to it, and the others are estimated again with those held, until no more is confirmed (the held set
+// only grows). A held group reports what the data said of it when free.
+void LearnNoise(SolveState* s) {
+  MeasureFrameNoise(s->problem, s->dropped, &s->noise);
+  HeldGroups groups;
+  groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
+  for (bool more = true; more && s->usable();) {
+    VarianceIterations(s, &groups);
+    more = false;
+    for (const NoiseGroupEstimate& g : s->result.noise_estimates) {
+      if (groups.held[g.group] || !ConfirmsDeclared(g)) continue;
+      groups.Hold(g, g.group);
+      more = true;
+    }
+  }
+  for (NoiseGroupEstimate& g : s->result.noise_estimates) {
+    const auto f = groups.when_free.find(g.group);
+    if (f == groups.when_free.end()) continue;
+    g.estimated = f->second.estimated, g.estimated_sigma = f->second.estimated_sigma;
+    g.redundancy = f->second.redundancy;
+  }
+}
+
+}  // namespace cellcal

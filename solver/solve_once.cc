@@ -1,0 +1,98 @@
+// Implementation of one solve of the joint problem (see solve_once.h).
+#include "solver/solve_once.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <thread>
+
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+namespace {
+
+// One line per solver iteration, to the options' progress callback.
+class ProgressLine : public ceres::IterationCallback {
+ public:
+  ProgressLine(int round, const std::function<void(const std::string&)>& line) : round_(round), line_(line) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    char text[160];
+    std::snprintf(text, sizeof(text), "round %d  iter %3d  cost %.6e  step %.3e  %.2f s", round_, s.iteration,
+                  s.cost, s.step_norm, s.cumulative_time_in_seconds);
+    line_(text);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  int round_;
+  const std::function<void(const std::string&)>& line_;
+};
+
+}  // namespace
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+Round SolveOnce(const CellProblem& cp,
+                const SolveOptions& opt,
+                const NoiseModel& noise,
+                ParameterTable* values,
+                const std::vector<char>& dropped,
+                int round) {
+  const auto build_start = std::chrono::steady_clock::now();
+  BuiltProblem built = BuildProblem(cp, opt, noise, values, dropped, BuildPurpose::kSolve);
+  const double build_seconds = SecondsSince(build_start);
+  ceres::Problem& problem = *built.problem;
+  ceres::Solver::Options so;
+  const bool reference = opt.formulation == SolveOptions::Formulation::kReference;
+  so.max_num_iterations = opt.max_iterations;
+  so.num_threads =
+      opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  so.function_tolerance = opt.function_tolerance;
+  so.parameter_tolerance = opt.parameter_tolerance;
+  so.gradient_tolerance = opt.gradient_tolerance;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are
+  // independent of each other.
+  std::vector<double*> e_group;
+  for (int i = 0; i < values->size(); ++i)
+    if (built.in_problem[i] && values->block(i).snapshot >= 0) e_group.push_back(values->data(i));
+  if (reference) {
+    // Ceres' defaults (SPARSE_NORMAL_CHOLESKY with SuiteSparse, one thread) but the tolerances.
+    so.num_threads = 1;
+  } else if (!e_group.empty() && !built.shared_elimination) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    std::vector<double*> all;
+    problem.GetParameterBlocks(&all);
+    for (double* b : all) ordering->AddElementToGroup(b, 1);
+    for (double* b : e_group) ordering->AddElementToGroup(b, 0);
+    so.linear_solver_ordering = ordering;
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+  } else {
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  ProgressLine progress(round, opt.progress_line);
+  if (opt.progress && opt.progress_line) so.callbacks.push_back(&progress);
+  Round r;
+  r.build_seconds = build_seconds;
+  const auto solve_start = std::chrono::steady_clock::now();
+  ceres::Solve(so, &problem, &r.summary);
+  r.solve_seconds = SecondsSince(solve_start);
+  VLOG(2) << r.summary.FullReport();
+  // The measurements' rows (a robust view's block holds a third, zero row per point for its model).
+  for (const BlockRows& rows : built.rows) r.residuals += static_cast<long>(rows.group.size());
+  std::vector<double*> all_blocks;
+  problem.GetParameterBlocks(&all_blocks);
+  for (double* b : all_blocks)
+    if (!problem.IsParameterBlockConstant(b)) r.parameters += problem.ParameterBlockTangentSize(b);
+  r.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
+  return r;
+}
+
+}  // namespace cellcal

@@ -1,0 +1,278 @@
+// The stages of the joint bundle adjustment (see solve_stages.h) and the bookkeeping of the solve's state.
+#include "solver/solve_stages.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "problems/errors.h"
+#include "solver/conventions.h"
+#include "solver/gauge.h"
+#include "solver/intrinsic_calibration.h"
+#include "solver/normal_equations.h"
+#include "solver/problem_builder.h"
+#include "solver/result_statistics.h"
+
+namespace cellcal {
+
+SolveState::SolveState(std::shared_ptr<const CellProblem> p,
+                       const SolveOptions& opt,
+                       const std::vector<Pose>* s)
+    : problem_ptr(std::move(p)),
+      problem(*problem_ptr),
+      options(opt),
+      start(s),
+      estimate(opt.noise == SolveOptions::Noise::kEstimate),
+      reject(opt.outlier_sigma > 0),
+      plain(opt),
+      robust(opt),
+      dropped(problem.num_observations(), 0),
+      start_time_(std::chrono::steady_clock::now()),
+      last_mark_(start_time_) {
+  robust.loss = SolveOptions::Loss::kCauchy;
+  robust.loss_scale = opt.robust_start.cauchy_scale_sigmas;
+  robust.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
+  robust.function_tolerance = std::max(opt.function_tolerance, opt.robust_start.tolerance);
+  robust.parameter_tolerance = std::max(opt.parameter_tolerance, opt.robust_start.tolerance);
+  result.problem = problem_ptr;
+  result.options = opt;
+  result.usable = true;  // until a solve says otherwise
+}
+
+void SolveState::Mark(const std::string& name) {
+  result.phase_seconds.emplace_back(name, SecondsSince(last_mark_));
+  last_mark_ = std::chrono::steady_clock::now();
+}
+
+void SolveState::Record(const Round& r, int number, const char* kind, const char* before) {
+  const double other = SecondsSince(last_mark_) - r.build_seconds - r.solve_seconds;
+  if (other > 1e-3) result.phase_seconds.emplace_back(before, other);
+  const std::string name = "round " + std::to_string(number) + " (" + kind + ")";
+  result.phase_seconds.emplace_back(name + " build", r.build_seconds);
+  result.phase_seconds.emplace_back(name + " solve", r.solve_seconds);
+  last_mark_ = std::chrono::steady_clock::now();
+  if (number == 0) result.initial_cost = r.summary.initial_cost;
+  result.final_cost = r.summary.final_cost;
+  result.iterations += static_cast<int>(r.summary.iterations.size());
+  result.termination = r.summary.message;
+  result.usable = r.summary.IsSolutionUsable();
+  result.num_residuals = r.residuals;
+  result.num_parameters = r.parameters;
+  result.linear_solver = r.linear_solver;
+  result.rounds = number + 1;
+}
+
+void SolveState::Solve(const SolveOptions& o, const NoiseModel& n, const char* kind, const char* before) {
+  Record(SolveOnce(problem, o, n, &values, dropped, round), round, kind, before);
+  ++round;
+}
+
+std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
+  const CellProblem& cp = s->problem;
+  SolveOptions plain = s->options;
+  plain.loss = SolveOptions::Loss::kNone;
+  BuiltProblem built = BuildProblem(cp, plain, s->noise, &s->values, s->dropped);
+  const NormalEquations normal(cp, &built, &s->values, plain.eigen_threshold, plain.threads);
+  std::vector<std::string> reasons;
+  for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
+  // A frame whose every observation was dropped is not in the problem at all.
+  for (int i = 0; i < cp.num_frames(); ++i)
+    if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant)
+      reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
+                        " is not determined: none of its observations is left");
+  return reasons;
+}
+
+void CheckSolvable(SolveState* s) {
+  if (const std::string e = s->options.Check(); !e.empty()) throw InputError("solve options: " + e);
+  if (auto problems = GaugeProblems(s->problem); !problems.empty()) throw UnsolvableError(problems);
+  if (s->options.check_conventions && !s->start) {
+    std::vector<std::string> findings;
+    Initialization init;
+    for (const ConventionFinding& f : CheckConventions(s->problem, {}, &init))
+      findings.push_back("cell.yaml: " + f.field + ": " + f.message);
+    if (!findings.empty()) throw InputErrors(findings);
+    if (!init.poses.empty()) s->checked = std::move(init);
+  }
+  s->Mark("gauge and conventions");
+}
+
+namespace {
+
+// The first poses: the automatic initialisation (from the intrinsics' start where they are refined), or
+// the convention check's when it made the same one.
+std::vector<Pose> InitialPoses(SolveState* s) {
+  const CellProblem& cp = s->problem;
+  std::shared_ptr<const CellProblem> started = s->problem_ptr;
+  if (s->start_intrinsics != DeclaredIntrinsics(cp.cell())) {
+    Dataset d = cp.dataset();
+    for (int c = 0; c < cp.num_cameras(); ++c) d.cell.cameras[c].intrinsics = s->start_intrinsics[c];
+    started = CellProblem::Make(std::move(d));
+  }
+  const bool same = started == s->problem_ptr;
+  Initialization init = same && s->checked ? std::move(*s->checked) : Initialize(*started, s->dropped);
+  s->Mark("initialization");
+  // Measured with the declared intrinsics: reusable where those are the problem's.
+  if (same) s->measured = std::move(init.measurements);
+  if (!init.undetermined.empty()) throw UnsolvableError(init.undetermined);
+  s->result.initialization_log.push_back(init.log);
+  return init.Poses();
+}
+
+}  // namespace
+
+void Start(SolveState* s) {
+  const CellProblem& cp = s->problem;
+  std::vector<Pose> poses;
+  if (s->start) {
+    if (static_cast<int>(s->start->size()) != cp.num_frames())
+      throw InputError("solve: the start has " + std::to_string(s->start->size()) + " poses, the problem " +
+                       std::to_string(cp.num_frames()) + " frames");
+    poses = *s->start;
+    s->result.initialization_log.push_back("started from the given values");
+  }
+  // Refined intrinsics start where the views put them, not where nominal values far off would.
+  s->start_intrinsics = DeclaredIntrinsics(cp.cell());
+  if (s->options.refine_intrinsics && !s->start)
+    s->start_intrinsics = IntrinsicsStart(cp, &s->result.initialization_log);
+  if (!s->start) poses = InitialPoses(s);
+  s->values = RegisterUnknowns(cp, s->options, poses, s->start_intrinsics);
+  s->declared = NoiseModel::Declared(cp.cell());
+  s->noise = s->declared;
+  s->noise.obliquity = s->estimate;
+  // Estimated, a static scene's persistent part is a variance component of its own, starting from the
+  // declared split.
+  if (s->estimate)
+    for (CameraNoise& n : s->noise.cameras) n.static_persistent_px = n.image_px;
+  // Repeated views of a static scene: their scatter is the per-frame part of the noise, the rest persists.
+  MeasureFrameNoise(cp, s->dropped, &s->noise);
+}
+
+// The data must determine every frame, whatever else goes wrong later. Checked at the first values, and when
+// they seem not to, again at the first solution before refusing (CheckFirstSolution): a rough first pose can
+// put points behind their camera, where they have no gradient. The reasons are those found at the first
+// values: a solve of an undetermined problem drifts along what is undetermined (a hand-eye translation to
+// 1e16 m) and its analysis then names everything.
+void CheckObservability(SolveState* s) {
+  s->unobservable_at_start = Unobservable(s, "");
+  s->Mark("observability");
+}
+
+namespace {
+
+void CheckFirstSolution(SolveState* s) {
+  if (s->unobservable_at_start.empty()) return;
+  if (!s->usable() || !Unobservable(s, "").empty()) throw UnsolvableError(s->unobservable_at_start);
+}
+
+// With the noise learned: the pixels' own scatter, measured where the robot cannot force its errors into
+// them, by a robust solve with the robot's prior looser than declared. (Held to a robot declared ten times
+// too precise, the arm camera's pixels take up the robot's errors and look like 2 px noise; from there the
+// robot's noise can no longer be estimated.)
+void LooseRobustStart(SolveState* s) {
+  NoiseModel loose = s->noise;
+  loose.robot_covariance *= s->options.robust_start.loose_prior_factor;
+  s->Solve(s->robust, loose, "robust, loose priors", "setup");
+  if (s->usable() && SecondOpinionOnCameras(s, loose)) ++s->round;
+  s->Mark("second opinion");
+  if (s->usable() && ReplaceMisplacedCameras(s)) s->Solve(s->robust, loose, "robust, loose priors", "setup");
+  if (s->usable()) RescaleRobustly(s);
+  s->Mark("robust scales");
+}
+
+}  // namespace
+
+// With outlier rejection: a first solve under a Cauchy loss (per point, in sigmas) that outliers cannot drag
+// far; the points within k sigma of it are kept.
+void RobustPass(SolveState* s) {
+  if (!s->reject || s->options.loss != SolveOptions::Loss::kNone) return;
+  if (s->estimate) LooseRobustStart(s);
+  if (s->usable()) s->Solve(s->robust, s->noise, "robust", "setup");
+  if (!s->estimate) {
+    if (s->usable() && SecondOpinionOnCameras(s, s->noise)) ++s->round;
+    s->Mark("second opinion");
+  }
+  if (s->usable()) s->dropped = Outliers(s->problem, s->values, s->noise, s->options.outlier_sigma);
+  CheckFirstSolution(s);  // on the points that fit it: a gross outlier's gradient means nothing
+  s->Mark("outliers");
+}
+
+namespace {
+
+// The next outlier set, true when it differs from the current one (and is taken). With the noise learned,
+// every observation is tried again under the noise learned so far, from a robust solve over all of them: a
+// good image dropped while the declared robot noise was too tight comes back once its snapshot may move as
+// far as the robot really errs (its pixels alone, against a flange pose held by a wrong prior, would never
+// fit again).
+bool NextOutlierSet(SolveState* s) {
+  const CellProblem& cp = s->problem;
+  std::vector<char> next;
+  if (s->estimate && s->options.loss == SolveOptions::Loss::kNone) {
+    ParameterTable trial = s->values;
+    const Round r =
+        SolveOnce(cp, s->robust, s->noise, &trial, std::vector<char>(cp.num_observations(), 0), s->round);
+    if (!r.summary.IsSolutionUsable()) return false;
+    next = Outliers(cp, trial, s->noise, s->options.outlier_sigma);
+    if (next == s->dropped) return false;  // the plain solution on the same points stands
+    s->values = std::move(trial);
+  } else {
+    next = Outliers(cp, s->values, s->noise, s->options.outlier_sigma);
+    if (next == s->dropped) return false;
+  }
+  s->dropped = std::move(next);
+  return true;
+}
+
+}  // namespace
+
+// Rounds that keep exactly the points within k sigma of the current estimate until the kept set stops
+// changing, the noise re-estimated from the kept points in every round. The robot's noise is learned from
+// above: started looser than declared, its residuals are free to show the robot's real errors and it has
+// the redundancy to be estimated. Started from a declaration far too precise, the fit obeys it, the pixels
+// take up the robot's errors, and the group keeps too little redundancy to ever be corrected.
+void SettleNoiseAndOutliers(SolveState* s) {
+  if (s->estimate)
+    s->noise.robot_covariance = s->declared.robot_covariance * s->options.variance.robot_start_factor;
+  for (int rejection = 0; s->usable(); ++rejection) {
+    s->Solve(s->plain, s->noise, "plain", "setup");
+    if (!s->usable()) break;
+    if (rejection == 0) CheckFirstSolution(s);
+    if (s->estimate) LearnNoise(s);
+    if (!s->reject || rejection >= s->options.max_rejection_rounds) break;
+    if (!NextOutlierSet(s)) break;
+  }
+  s->Mark("variance components, outliers");
+}
+
+void Finish(SolveState* s) {
+  const CellProblem& cp = s->problem;
+  SolveResult& result = s->result;
+  result.noise = s->noise;
+  if (result.usable) {
+    const long n = std::count(s->dropped.begin(), s->dropped.end(), 1);
+    const auto reasons = Unobservable(
+        s, n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers");
+    if (!reasons.empty()) throw UnsolvableError(reasons);
+  }
+  result.dropped = s->dropped;
+  result.poses = s->values.Poses();
+  result.intrinsics = s->values.Intrinsics(s->start_intrinsics);
+  result.intrinsics_refined = s->options.refine_intrinsics;
+  result.parameters = s->values;
+  if (result.num_residuals > result.num_parameters)
+    result.sigma0 = std::sqrt(2.0 * result.final_cost / (result.num_residuals - result.num_parameters));
+  s->Mark("observability");
+  DescribeSolution(cp, &result);
+  // A result that lost most of its observations is not a calibration (docs/solver.md, the drop gate).
+  if (result.usable && result.dropped_fraction > s->options.max_dropped_fraction) {
+    char why[240];
+    std::snprintf(why, sizeof(why),
+                  "%.0f %% of the observations were dropped as outliers (more than %.0f %%): the declared "
+                  "conventions, intrinsics or target layouts are likely wrong",
+                  100.0 * result.dropped_fraction, 100.0 * s->options.max_dropped_fraction);
+    throw NotUsableError(why);
+  }
+  s->Mark("statistics");
+  result.seconds = s->Elapsed();
+}
+
+}  // namespace cellcal
