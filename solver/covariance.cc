@@ -73,6 +73,117 @@ std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
   return Eigen::MatrixXd(G * Ck * G.transpose());
 }
 
+// Where every static block's reported rows start (report->parameters, frame_offset, intrinsics_offset);
+// returns the number of reported rows.
+int LayOutStatics(const CellProblem& cp,
+                  const std::vector<CovarianceBlock>& statics,
+                  CovarianceReport* report) {
+  int rows = 0;
+  report->frame_offset.assign(cp.num_frames(), -1);
+  report->intrinsics_offset.assign(cp.num_cameras(), -1);
+  for (const CovarianceBlock& b : statics) {
+    if (b.pose) report->frame_offset[b.frame.index()] = rows;
+    if (b.camera >= 0) report->intrinsics_offset[b.camera] = rows;
+    report->parameters.push_back({b.kind, b.owner, b.label, b.row_names, rows, Eigen::MatrixXd()});
+    rows += static_cast<int>(b.to_report.rows());
+  }
+  return rows;
+}
+
+// T Sigma T^T with T block-diagonal (each block's tangent to its reported convention), block pair by block
+// pair: the dense product costs 2 n^3 (4.6 GFlop for a cell of 1320 static columns), this n^2 x 12.
+Eigen::MatrixXd InReported(const std::vector<CovarianceBlock>& statics,
+                           const CovarianceReport& report,
+                           int rows,
+                           const Eigen::MatrixXd& tangent) {
+  Eigen::MatrixXd out(rows, rows);
+  for (size_t i = 0; i < statics.size(); ++i) {
+    const CovarianceBlock& a = statics[i];
+    const int oa = report.parameters[i].offset;
+    const Eigen::MatrixXd ta = a.to_report * tangent.middleRows(a.column, a.tangent);
+    for (size_t j = 0; j < statics.size(); ++j) {
+      const CovarianceBlock& b = statics[j];
+      out.block(oa, report.parameters[j].offset, a.to_report.rows(), b.to_report.rows()) =
+          ta.middleCols(b.column, b.tangent) * b.to_report.transpose();
+    }
+  }
+  return out;
+}
+
+// The static blocks in the reported convention: the joint covariance, each unknown's, each pose's (with the
+// part the fixed intrinsics add, `considered`, where there is one).
+void ReportStatics(const CellProblem& cp,
+                   const std::vector<CovarianceBlock>& statics,
+                   const Eigen::MatrixXd& sigma,
+                   const Eigen::MatrixXd& considered,
+                   CovarianceReport* report) {
+  const int rows = LayOutStatics(cp, statics, report);
+  report->static_covariance = InReported(statics, *report, rows, sigma);
+  for (ParameterCovariance& p : report->parameters) {
+    const int n = static_cast<int>(p.row_names.size());
+    p.covariance = report->static_covariance.block(p.offset, p.offset, n, n);
+  }
+  const Eigen::MatrixXd from_intrinsics =
+      considered.size() ? InReported(statics, *report, rows, considered) : Eigen::MatrixXd();
+  for (const CovarianceBlock& b : statics) {
+    if (!b.pose) continue;
+    const FrameInfo& f = cp.frame(b.frame);
+    const int o = report->frame_offset[b.frame.index()];
+    BlockCovariance block{b.frame, f.name, f.kind, false, report->static_covariance.block<6, 6>(o, o)};
+    if (from_intrinsics.size()) block.from_intrinsics = from_intrinsics.block<6, 6>(o, o);
+    report->blocks.push_back(block);
+  }
+}
+
+// The per-snapshot blocks (flange and board poses) given the static ones.
+void ReportPerSnapshot(const CellProblem& cp,
+                       const NormalEquations& normal,
+                       double variance_factor,
+                       CovarianceReport* report) {
+  for (size_t g = 0; g < normal.groups().size(); ++g) {
+    const Eigen::MatrixXd cov = variance_factor * normal.GroupCovariance(static_cast<int>(g));
+    if (cov.size() == 0) continue;
+    for (const CovarianceBlock& b : normal.groups()[g]) {
+      const FrameInfo& f = cp.frame(b.frame);
+      const Matrix6d c =
+          b.to_report * cov.block(b.column, b.column, b.tangent, b.tangent) * b.to_report.transpose();
+      report->blocks.push_back({b.frame, f.name, f.kind, true, c});
+    }
+  }
+}
+
+// The strongest correlations between parameters of different static blocks (the 50 strongest only: a large
+// cell has hundreds of thousands above the limit).
+std::vector<StrongCorrelation> StrongCorrelations(const std::vector<CovarianceBlock>& statics,
+                                                  const CovarianceReport& report) {
+  const Eigen::MatrixXd& C = report.static_covariance;
+  const int rows = static_cast<int>(C.rows());
+  std::vector<std::string> row_name(rows);
+  std::vector<int> owner(rows);
+  for (size_t k = 0; k < statics.size(); ++k) {
+    const CovarianceBlock& b = statics[k];
+    const int o = report.parameters[k].offset;
+    for (int r = 0; r < b.to_report.rows(); ++r)
+      row_name[o + r] = b.label + "." + b.RowName(r), owner[o + r] = static_cast<int>(k);
+  }
+  std::vector<std::pair<double, std::pair<int, int>>> strong;
+  for (int i = 0; i < rows; ++i)
+    for (int j = i + 1; j < rows; ++j) {
+      if (owner[i] == owner[j] || !(C(i, i) > 0) || !(C(j, j) > 0)) continue;
+      const double rho = C(i, j) / std::sqrt(C(i, i) * C(j, j));
+      if (std::abs(rho) > kStrongCorrelation) strong.push_back({std::abs(rho), {i, j}});
+    }
+  const size_t kept = std::min<size_t>(strong.size(), 50);
+  std::partial_sort(strong.begin(), strong.begin() + kept, strong.end(), std::greater<>());
+  strong.resize(kept);
+  std::vector<StrongCorrelation> out;
+  for (size_t k = 0; k < strong.size(); ++k) {
+    const int i = strong[k].second.first, j = strong[k].second.second;
+    out.push_back({row_name[i], row_name[j], C(i, j) / std::sqrt(C(i, i) * C(j, j))});
+  }
+  return out;
+}
+
 CovarianceReport Compute(const CellProblem& cp,
                          const SolveOptions& sopt,
                          const NoiseModel& noise,
@@ -87,17 +198,14 @@ CovarianceReport Compute(const CellProblem& cp,
   CovarianceReport report;
   report.variance_factor = variance_factor;
   BuiltProblem built = BuildProblem(cp, sopt, noise, values, dropped);
-  const double built_seconds = elapsed();
-  const NormalEquations normal(cp, &built, values, copt.eigen_threshold);
-  VLOG(1) << "covariance: build " << built_seconds << " s, normal equations " << elapsed() - built_seconds
-          << " s";
+  const NormalEquations normal(cp, &built, values, copt.eigen_threshold, sopt.threads);
+  VLOG(1) << "covariance: normal equations at " << elapsed() << " s";
   report.unobservable = normal.unobservable();
   report.observable = normal.observable();
   if (!report.observable) {
     report.seconds = elapsed();
     return report;
   }
-  const std::vector<CovarianceBlock>& statics = normal.statics();
   // Tangent covariance of the static blocks, then in the reported convention.
   Eigen::MatrixXd sigma = normal.StaticCovariance() * variance_factor;
   Eigen::MatrixXd considered;  // the intrinsics' part of sigma
@@ -107,87 +215,10 @@ CovarianceReport Compute(const CellProblem& cp,
       sigma += considered;
       report.intrinsics_considered = true;
     }
-  int rows = 0;
-  report.frame_offset.assign(cp.num_frames(), -1);
-  report.intrinsics_offset.assign(cp.num_cameras(), -1);
-  // A static block's first row in the reported covariance.
-  auto offset_of = [&](const CovarianceBlock& b) -> int& {
-    return b.pose ? report.frame_offset[b.frame.index()] : report.intrinsics_offset[b.camera];
-  };
-  for (const CovarianceBlock& b : statics) {
-    if (b.pose || b.camera >= 0) offset_of(b) = rows;
-    report.parameters.push_back({b.kind, b.owner, b.label, b.row_names, rows, Eigen::MatrixXd()});
-    rows += static_cast<int>(b.to_report.rows());
-  }
-  // T Sigma T^T with T block-diagonal (each block's tangent to its reported convention), block pair by block
-  // pair: the dense product costs 2 n^3 (4.6 GFlop for a cell of 1320 static columns), this n^2 x 12.
-  auto in_reported = [&](const Eigen::MatrixXd& tangent) {
-    Eigen::MatrixXd out(rows, rows);
-    for (size_t i = 0; i < statics.size(); ++i) {
-      const CovarianceBlock& a = statics[i];
-      const int oa = report.parameters[i].offset;
-      const Eigen::MatrixXd ta = a.to_report * tangent.middleRows(a.column, a.tangent);
-      for (size_t j = 0; j < statics.size(); ++j) {
-        const CovarianceBlock& b = statics[j];
-        const int ob = report.parameters[j].offset;
-        out.block(oa, ob, a.to_report.rows(), b.to_report.rows()) =
-            ta.middleCols(b.column, b.tangent) * b.to_report.transpose();
-      }
-    }
-    return out;
-  };
-  report.static_covariance = in_reported(sigma);
-  for (ParameterCovariance& p : report.parameters) {
-    const int n = static_cast<int>(p.row_names.size());
-    p.covariance = report.static_covariance.block(p.offset, p.offset, n, n);
-  }
-  const Eigen::MatrixXd from_intrinsics = considered.size() ? in_reported(considered) : Eigen::MatrixXd();
-  for (const CovarianceBlock& b : statics) {
-    if (!b.pose) continue;
-    const FrameInfo& f = cp.frame(b.frame);
-    const int o = report.frame_offset[b.frame.index()];
-    BlockCovariance block{b.frame, f.name, f.kind, false, report.static_covariance.block<6, 6>(o, o)};
-    if (from_intrinsics.size()) block.from_intrinsics = from_intrinsics.block<6, 6>(o, o);
-    report.blocks.push_back(block);
-  }
-  // Per-snapshot blocks.
-  if (copt.per_snapshot)
-    for (size_t g = 0; g < normal.groups().size(); ++g) {
-      const Eigen::MatrixXd cov = variance_factor * normal.GroupCovariance(static_cast<int>(g));
-      if (cov.size() == 0) continue;
-      for (const CovarianceBlock& b : normal.groups()[g]) {
-        const FrameInfo& f = cp.frame(b.frame);
-        const Matrix6d c =
-            b.to_report * cov.block(b.column, b.column, b.tangent, b.tangent) * b.to_report.transpose();
-        report.blocks.push_back({b.frame, f.name, f.kind, true, c});
-      }
-    }
+  ReportStatics(cp, normal.statics(), sigma, considered, &report);
+  if (copt.per_snapshot) ReportPerSnapshot(cp, normal, variance_factor, &report);
   VLOG(1) << "covariance: every block at " << elapsed() << " s";
-  // Strong correlations between parameters of different static blocks.
-  std::vector<std::string> row_name(rows);
-  std::vector<int> owner(rows);
-  for (size_t k = 0; k < statics.size(); ++k) {
-    const CovarianceBlock& b = statics[k];
-    const int o = report.parameters[k].offset;
-    for (int r = 0; r < b.to_report.rows(); ++r)
-      row_name[o + r] = b.label + "." + b.RowName(r), owner[o + r] = static_cast<int>(k);
-  }
-  const Eigen::MatrixXd& C = report.static_covariance;
-  std::vector<std::pair<double, std::pair<int, int>>> strong;
-  for (int i = 0; i < rows; ++i)
-    for (int j = i + 1; j < rows; ++j) {
-      if (owner[i] == owner[j] || !(C(i, i) > 0) || !(C(j, j) > 0)) continue;
-      const double rho = C(i, j) / std::sqrt(C(i, i) * C(j, j));
-      if (std::abs(rho) > kStrongCorrelation) strong.push_back({std::abs(rho), {i, j}});
-    }
-  // The 50 strongest only (a large cell has hundreds of thousands above the limit).
-  const size_t kept = std::min<size_t>(strong.size(), 50);
-  std::partial_sort(strong.begin(), strong.begin() + kept, strong.end(), std::greater<>());
-  strong.resize(kept);
-  for (size_t k = 0; k < strong.size(); ++k) {
-    const int i = strong[k].second.first, j = strong[k].second.second;
-    report.strong.push_back({row_name[i], row_name[j], C(i, j) / std::sqrt(C(i, i) * C(j, j))});
-  }
+  report.strong = StrongCorrelations(normal.statics(), report);
   report.seconds = elapsed();
   return report;
 }

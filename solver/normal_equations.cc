@@ -69,42 +69,92 @@ NormalEquations::NormalEquations(
           << s(t2, t3) << " s";
 }
 
-bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
-                                       const std::vector<ceres::ResidualBlockId>& blocks,
-                                       const std::vector<double*>& order) {
-  for (ceres::ResidualBlockId b : blocks)
-    if (problem.GetLossFunctionForResidualBlock(b)) return false;
-  // Each free block's first column and the Jacobian of its manifold's Plus (ambient x tangent).
-  struct Columns {
-    int first = 0;
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus;
-  };
+namespace {
+
+// A free block's first column and the Jacobian of its manifold's Plus (ambient x tangent).
+struct Columns {
+  int first = 0;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus;
+};
+
+// A residual block's parameters, their columns (null for a constant block) and where its rows and entries go.
+struct BlockLayout {
+  std::vector<double*> params;
+  std::vector<const Columns*> cols;
+  long first_row = 0, first_entry = 0;
+  int rows = 0, row_entries = 0;
+};
+
+std::map<const double*, Columns> ColumnsOf(ceres::Problem& problem, const std::vector<double*>& order) {
   std::map<const double*, Columns> columns;
   int num_columns = 0;
   for (double* p : order) {
     Columns c;
     c.first = num_columns;
-    const int ambient = problem.ParameterBlockSize(p);
-    const int tangent = problem.ParameterBlockTangentSize(p);
-    c.plus.resize(ambient, tangent);
+    c.plus.resize(problem.ParameterBlockSize(p), problem.ParameterBlockTangentSize(p));
     if (const ceres::Manifold* m = problem.GetManifold(p))
       m->PlusJacobian(p, c.plus.data());
     else
       c.plus.setIdentity();
-    num_columns += tangent;
+    num_columns += static_cast<int>(c.plus.cols());
     columns.emplace(p, std::move(c));
   }
+  return columns;
+}
+
+// Evaluates one block into its rows of the row-compressed Jacobian (columns ascending, as Ceres writes
+// them) and of the residuals; false when its cost function fails.
+bool EvaluateInto(const ceres::CostFunction* cost,
+                  const BlockLayout& b,
+                  ceres::CRSMatrix* jac,
+                  double* residuals) {
+  std::vector<std::vector<double>> ambient(b.params.size());
+  std::vector<double*> jacobians(b.params.size(), nullptr);
+  for (size_t k = 0; k < b.params.size(); ++k)
+    if (b.cols[k]) {
+      ambient[k].resize(static_cast<size_t>(b.rows) * cost->parameter_block_sizes()[k]);
+      jacobians[k] = ambient[k].data();
+    }
+  if (!cost->Evaluate(b.params.data(), residuals + b.first_row, jacobians.data())) return false;
+  std::vector<size_t> by_column;
+  for (size_t k = 0; k < b.params.size(); ++k)
+    if (b.cols[k]) by_column.push_back(k);
+  std::sort(by_column.begin(), by_column.end(),
+            [&](size_t x, size_t y) { return b.cols[x]->first < b.cols[y]->first; });
+  for (int r = 0; r < b.rows; ++r) {
+    const long row = b.first_row + r;
+    long entry = b.first_entry + static_cast<long>(r) * b.row_entries;
+    jac->rows[row + 1] = static_cast<int>(entry + b.row_entries);
+    for (size_t k : by_column) {
+      const Columns& c = *b.cols[k];
+      const int n_ambient = static_cast<int>(c.plus.rows());
+      const Eigen::Map<const Eigen::RowVectorXd> a(ambient[k].data() + static_cast<size_t>(r) * n_ambient,
+                                                   n_ambient);
+      const Eigen::RowVectorXd t = a * c.plus;
+      for (int j = 0; j < t.size(); ++j, ++entry) {
+        jac->cols[entry] = c.first + j;
+        jac->values[entry] = t[j];
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
+                                       const std::vector<ceres::ResidualBlockId>& blocks,
+                                       const std::vector<double*>& order) {
+  for (ceres::ResidualBlockId b : blocks)
+    if (problem.GetLossFunctionForResidualBlock(b)) return false;
+  const std::map<const double*, Columns> columns = ColumnsOf(problem, order);
+  int num_columns = 0;
+  for (const auto& [p, c] : columns) num_columns += static_cast<int>(c.plus.cols());
   // Rows and entries per block, then every block evaluated on its own (in parallel) into its rows.
-  struct Block {
-    std::vector<double*> params;
-    std::vector<const Columns*> cols;  // null for a constant block
-    long first_row = 0, first_entry = 0;
-    int rows = 0, row_entries = 0;
-  };
-  std::vector<Block> info(blocks.size());
+  std::vector<BlockLayout> info(blocks.size());
   long num_rows = 0, num_entries = 0;
   for (size_t i = 0; i < blocks.size(); ++i) {
-    Block& b = info[i];
+    BlockLayout& b = info[i];
     problem.GetParameterBlocksForResidualBlock(blocks[i], &b.params);
     for (double* p : b.params) {
       const auto it = columns.find(p);
@@ -124,43 +174,9 @@ bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
   residuals_.assign(num_rows, 0.0);
   std::atomic<bool> failed{false};
   ParallelFor(blocks.size(), threads_, [&](size_t i) {
-    std::vector<std::vector<double>> ambient;
-    std::vector<double*> jacobians;
-    const Block& b = info[i];
-    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(blocks[i]);
-    ambient.resize(b.params.size());
-    jacobians.assign(b.params.size(), nullptr);
-    for (size_t k = 0; k < b.params.size(); ++k)
-      if (b.cols[k]) {
-        ambient[k].resize(static_cast<size_t>(b.rows) * cost->parameter_block_sizes()[k]);
-        jacobians[k] = ambient[k].data();
-      }
-    if (!cost->Evaluate(b.params.data(), residuals_.data() + b.first_row, jacobians.data())) {
+    if (!EvaluateInto(problem.GetCostFunctionForResidualBlock(blocks[i]), info[i], &jacobian_,
+                      residuals_.data()))
       failed = true;
-      return;
-    }
-    // Columns in the order of `order` (ascending), as Ceres writes them.
-    std::vector<size_t> by_column;
-    for (size_t k = 0; k < b.params.size(); ++k)
-      if (b.cols[k]) by_column.push_back(k);
-    std::sort(by_column.begin(), by_column.end(),
-              [&](size_t x, size_t y) { return b.cols[x]->first < b.cols[y]->first; });
-    for (int r = 0; r < b.rows; ++r) {
-      const long row = b.first_row + r;
-      long entry = b.first_entry + static_cast<long>(r) * b.row_entries;
-      jacobian_.rows[row + 1] = static_cast<int>(entry + b.row_entries);
-      for (size_t k : by_column) {
-        const Columns& c = *b.cols[k];
-        const int n_ambient = static_cast<int>(c.plus.rows());
-        const Eigen::Map<const Eigen::RowVectorXd> a(ambient[k].data() + static_cast<size_t>(r) * n_ambient,
-                                                     n_ambient);
-        const Eigen::RowVectorXd t = a * c.plus;
-        for (int j = 0; j < t.size(); ++j, ++entry) {
-          jacobian_.cols[entry] = c.first + j;
-          jacobian_.values[entry] = t[j];
-        }
-      }
-    }
   });
   CHECK(!failed) << "a residual block failed to evaluate";
   return true;
@@ -217,43 +233,46 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
     part_blocks[(g < 0 ? b : static_cast<size_t>(g)) % kParts].push_back(b);
   }
   std::vector<Eigen::MatrixXd> part_A(kParts);
+  ParallelFor(kParts, threads_, [&](size_t part) { AccumulatePart(part_blocks[part], &part_A[part]); });
+  for (const Eigen::MatrixXd& A : part_A) A_ += A;
+}
+
+void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::MatrixXd* static_part) {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  ParallelFor(kParts, threads_, [&](size_t part) {
-    Eigen::MatrixXd& A = part_A[part];
-    A = Eigen::MatrixXd::Zero(ns_, ns_);
-    std::vector<int> s_at, e_at;  // positions in the block's columns
-    for (size_t b : part_blocks[part]) {
-      const int first = block_first_row_[b];
-      const int end = block_end(b);
-      if (end == first) continue;
-      const int k = jac.rows[first + 1] - jac.rows[first];
-      if (k == 0) continue;
-      const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
-      const Eigen::MatrixXd JtJ = J.transpose() * J;
-      const int* cols = jac.cols.data() + jac.rows[first];
-      int g = -1;
-      s_at.clear(), e_at.clear();
-      for (int i = 0; i < k; ++i) {
-        if (cols[i] < ns_) {
-          s_at.push_back(i);
-        } else {
-          e_at.push_back(i);
-          g = col_group_[cols[i] - ns_];
-        }
-      }
-      for (int a : s_at)
-        for (int c : s_at) A(cols[a], cols[c]) += JtJ(a, c);
-      if (g < 0) continue;
-      for (int a : e_at)
-        for (int c : e_at) C_[g](col_local_[cols[a] - ns_], col_local_[cols[c] - ns_]) += JtJ(a, c);
-      for (int a : s_at) {
-        auto it = B_[g].find(cols[a]);
-        if (it == B_[g].end()) it = B_[g].emplace(cols[a], Eigen::VectorXd::Zero(group_columns_[g])).first;
-        for (int c : e_at) it->second[col_local_[cols[c] - ns_]] += JtJ(a, c);
+  const ceres::CRSMatrix& jac = jacobian_;
+  Eigen::MatrixXd& A = *static_part;
+  A = Eigen::MatrixXd::Zero(ns_, ns_);
+  std::vector<int> s_at, e_at;  // positions in the block's columns
+  for (size_t b : blocks) {
+    const int first = block_first_row_[b];
+    const int end = b + 1 < block_first_row_.size() ? block_first_row_[b + 1] : jac.num_rows;
+    if (end == first) continue;
+    const int k = jac.rows[first + 1] - jac.rows[first];
+    if (k == 0) continue;
+    const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const int* cols = jac.cols.data() + jac.rows[first];
+    int g = -1;
+    s_at.clear(), e_at.clear();
+    for (int i = 0; i < k; ++i) {
+      if (cols[i] < ns_) {
+        s_at.push_back(i);
+      } else {
+        e_at.push_back(i);
+        g = col_group_[cols[i] - ns_];
       }
     }
-  });
-  for (const Eigen::MatrixXd& A : part_A) A_ += A;
+    for (int a : s_at)
+      for (int c : s_at) A(cols[a], cols[c]) += JtJ(a, c);
+    if (g < 0) continue;
+    for (int a : e_at)
+      for (int c : e_at) C_[g](col_local_[cols[a] - ns_], col_local_[cols[c] - ns_]) += JtJ(a, c);
+    for (int a : s_at) {
+      auto it = B_[g].find(cols[a]);
+      if (it == B_[g].end()) it = B_[g].emplace(cols[a], Eigen::VectorXd::Zero(group_columns_[g])).first;
+      for (int c : e_at) it->second[col_local_[cols[c] - ns_]] += JtJ(a, c);
+    }
+  }
 }
 
 void NormalEquations::Eliminate(double eigen_threshold) {

@@ -69,6 +69,9 @@ class NormalEquations {
     std::vector<int> touched;
   };
   void Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks);
+  // J^T J of `blocks` (each snapshot's blocks in one part only): the static part into `static_part`, C_g and
+  // B_g of their snapshots in place.
+  void AccumulatePart(const std::vector<size_t>& blocks, Eigen::MatrixXd* static_part);
   // Residuals and Jacobian (in the tangent spaces, columns in `order`) by evaluating each block's cost
   // function on all cores, straight into the row-compressed matrix; false (nothing done) when a block has a
   // robust loss.
