@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -73,6 +75,28 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
         << ", cy_px: " << FormatDouble(sigma[3]) << ", distortion: [";
       for (int i = 4; i < n; ++i) o << (i > 4 ? ", " : "") << FormatDouble(sigma[i]);
       o << "]}";
+    }
+    o << "}\n";
+  }
+  // The unknowns residual families add beyond the frames and the intrinsics (a kind of their own).
+  bool any_unknown = false;
+  for (const ParameterBlock& b : r.parameters.blocks()) {
+    if (b.kind == kPoseKind || b.kind == kIntrinsicsKind) continue;
+    if (!any_unknown) o << "unknowns:\n";
+    any_unknown = true;
+    const auto index = r.parameters.Find(b.kind, b.owner);
+    o << "  - {label: " << Quote(b.label) << ", kind: " << Quote(b.kind) << ", owner: " << b.owner
+      << ", values: [";
+    const std::vector<double> values = r.parameters.Values(*index);
+    for (size_t i = 0; i < values.size(); ++i) o << (i ? ", " : "") << FormatDouble(values[i]);
+    o << "]";
+    if (const ParameterCovariance* c = cov ? cov->Find(b.kind, b.owner) : nullptr) {
+      o << ", rows: [";
+      for (size_t i = 0; i < c->row_names.size(); ++i) o << (i ? ", " : "") << c->row_names[i];
+      o << "], sigma: [";
+      for (int i = 0; i < c->covariance.rows(); ++i)
+        o << (i ? ", " : "") << FormatDouble(std::sqrt(std::max(0.0, c->covariance(i, i))));
+      o << "]";
     }
     o << "}\n";
   }
