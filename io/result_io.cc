@@ -62,7 +62,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
     const int n = 4 + static_cast<int>(in.distortion.size());
     Eigen::VectorXd sigma;
     const char* source = nullptr;
-    if (r.intrinsics_refined && cov && cov->intrinsics_offset.size() > c && cov->intrinsics_offset[c] >= 0) {
+    if (r.intrinsics_refined && cov && cov->Find(kIntrinsicsKind, static_cast<int>(c))) {
       sigma = cov->Intrinsics(static_cast<int>(c)).diagonal().head(n).cwiseMax(0.0).cwiseSqrt();
       source = "estimated";
     } else if (const auto declared = IntrinsicsCovariance(r.problem->cell().cameras[c])) {

@@ -42,7 +42,11 @@ std::vector<PointUncertainty> PropagateToPoints(const CellProblem& cp,
                                                 const CovarianceReport& cov,
                                                 const std::vector<Eigen::Vector3d>& points_in_object) {
   std::vector<PointUncertainty> out;
-  auto offset = [&](FrameId f) { return cov.frame_offset.empty() ? -1 : cov.frame_offset[f.index()]; };
+  // A frame's first row in the joint static covariance; -1 for a frame without one (held, or per snapshot).
+  auto offset = [&](FrameId f) {
+    const ParameterCovariance* p = cov.Find(kPoseKind, f.index());
+    return p ? p->offset : -1;
+  };
   // Covariance of p = f(blocks) given its Jacobians (3x6) with respect to the listed blocks.
   auto propagate = [&](const std::vector<std::pair<int, PointJacobian>>& parts) {
     Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
