@@ -401,14 +401,20 @@ std::vector<std::pair<int, int>> ChessboardLayoutsFound(const cv::Mat& grey, con
       }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& x, const auto& y) { return x.first * x.second > y.first * y.second; });
-  for (const auto& [cols, rows] : candidates) {
+  if (const auto found = FirstChessboardFound(grey, candidates)) return {*found};
+  return {};
+}
+
+std::optional<std::pair<int, int>> FirstChessboardFound(const cv::Mat& grey,
+                                                        const std::vector<std::pair<int, int>>& layouts) {
+  for (const auto& [cols, rows] : layouts) {
     std::vector<cv::Point2f> corners;
     if (cv::findChessboardCorners(
             grey, cv::Size(cols, rows), corners,
             cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK))
-      return {{cols, rows}};
+      return std::make_pair(cols, rows);
   }
-  return {};
+  return std::nullopt;
 }
 
 }  // namespace cellcal

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -75,6 +76,10 @@ std::map<std::string, std::set<int>> MarkersOfEveryDictionary(const cv::Mat& gre
 // The largest chessboard layout (inner corners, cols x rows) within 2 of the declared one, its swap included,
 // that OpenCV finds in the image; empty when none.
 std::vector<std::pair<int, int>> ChessboardLayoutsFound(const cv::Mat& grey, const TargetGeometry& declared);
+// The first of `layouts` (inner corners, cols x rows) whose chessboard OpenCV finds in the image (its fast
+// check); none when none is. Largest first finds the board itself, not a smaller one inside it.
+std::optional<std::pair<int, int>> FirstChessboardFound(const cv::Mat& grey,
+                                                        const std::vector<std::pair<int, int>>& layouts);
 
 // Writes a copy of the image with the detections drawn (a cross and "name:id" per point, one colour per
 // target).

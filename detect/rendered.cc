@@ -26,4 +26,10 @@ Dataset DetectRendered(const Simulation& sim, const RenderOptions& options) {
   return out;
 }
 
+Dataset DetectRenderedWithSeed(const Simulation& sim, uint64_t seed) {
+  RenderOptions options;
+  options.seed = seed;
+  return DetectRendered(sim, options);
+}
+
 }  // namespace cellcal

@@ -11,4 +11,8 @@ namespace cellcal {
 // The simulation's dataset with its observations replaced by those detected in the rendered images.
 Dataset DetectRendered(const Simulation& simulation, const RenderOptions& options);
 
+// The same with the default rendering and its noise seeded by `seed`: a replica's observations for
+// MonteCarloOptions::observe.
+Dataset DetectRenderedWithSeed(const Simulation& simulation, uint64_t seed);
+
 }  // namespace cellcal

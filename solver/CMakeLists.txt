@@ -1,5 +1,6 @@
 # solver/: building and solving the joint bundle adjustment over the cell model: automatic initialisation, gauge
 # and solvability checks, the Ceres problem, outlier rejection, frame lookups and reprojection statistics.
-add_library(cellcal_solver initialize.cc conventions.cc cross_validation.cc verdict.cc coverage.cc gauge.cc problem_builder.cc bundle_adjustment.cc compare.cc covariance.cc normal_equations.cc noise.cc variance_components.cc observability.cc propagation.cc closed_form.cc chessboard_order.cc montecarlo.cc baseline.cc intrinsic_calibration.cc triangulation.cc ball_tracking.cc trajectory_smoother.cc time_offset.cc)
+add_library(cellcal_solver initialize.cc conventions.cc cross_validation.cc verdict.cc coverage.cc gauge.cc problem_builder.cc bundle_adjustment.cc compare.cc covariance.cc normal_equations.cc noise.cc variance_components.cc observability.cc propagation.cc closed_form.cc chessboard_order.cc montecarlo.cc baseline.cc intrinsic_calibration.cc triangulation.cc ball_tracking.cc trajectory_smoother.cc time_offset.cc
+                           covariance_scaling.cc solve_cell.cc track.cc)
 target_include_directories(cellcal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cellcal_solver PUBLIC cellcal_problems Ceres::ceres opencv_calib3d opencv_core)

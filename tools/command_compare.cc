@@ -7,35 +7,31 @@
 #include <nlohmann/json.hpp>
 
 #include "io/dataset_io.h"
+#include "problems/errors.h"
 #include "solver/compare.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
-namespace cellcal {
+DEFINE_string(truth, "", "the truth file (truth.yaml of a simulated dataset)");
 
-int RunCompare() {
-  RequireFlags({"truth", "result"}, "cellcal compare --truth=FILE --result=FILE");
-  const Truth truth = ReadTruth(FLAGS_truth);
-  const Truth result = ReadTruth(FLAGS_result);
-  const auto rows = CompareFrames(truth.frames, result.frames);
-  if (rows.empty()) {
-    std::cerr << "error: " << FLAGS_truth << " and " << FLAGS_result << " have no frame name in common\n";
-    return kExitBadInput;
+namespace cellcal {
+namespace {
+
+void PrintJson(const std::vector<FrameError>& rows) {
+  nlohmann::json j;
+  j["frames"] = nlohmann::json::array();
+  for (const auto& r : rows) {
+    nlohmann::json f = {{"name", r.name},
+                        {"kind", FrameKindName(r.kind)},
+                        {"translation_error_mm", r.translation_error_mm},
+                        {"rotation_error_deg", r.rotation_error_deg}};
+    if (r.nees) f["nees"] = *r.nees;
+    j["frames"].push_back(f);
   }
-  if (FLAGS_json) {
-    nlohmann::json j;
-    j["frames"] = nlohmann::json::array();
-    for (const auto& r : rows) {
-      nlohmann::json f = {{"name", r.name},
-                          {"kind", FrameKindName(r.kind)},
-                          {"translation_error_mm", r.translation_error_mm},
-                          {"rotation_error_deg", r.rotation_error_deg}};
-      if (r.nees) f["nees"] = *r.nees;
-      j["frames"].push_back(f);
-    }
-    std::cout << JsonText(j) << "\n";
-    return kExitOk;
-  }
+  std::cout << JsonText(j) << "\n";
+}
+
+void PrintTable(const std::vector<FrameError>& rows) {
   std::printf("%-32s %-9s %14s %14s %10s\n", "frame", "kind", "transl. (mm)", "rot. (deg)", "NEES (6)");
   struct Worst {
     double t = 0, r = 0;
@@ -53,7 +49,25 @@ int RunCompare() {
   std::printf("\nworst per kind:\n");
   for (const auto& [k, w] : by_kind)
     std::printf("  %-9s %5d frames  %10.4f mm  %10.5f deg\n", k.c_str(), w.n, w.t, w.r);
+}
+
+int Run() {
+  const auto rows = CompareFrames(ReadTruth(FLAGS_truth).frames, ReadTruth(FLAGS_result).frames);
+  if (rows.empty()) throw InputError(FLAGS_truth + " and " + FLAGS_result + " have no frame name in common");
+  if (FLAGS_json)
+    PrintJson(rows);
+  else
+    PrintTable(rows);
   return kExitOk;
+}
+
+}  // namespace
+
+Command CompareCommand() {
+  return {"compare",
+          "translation and rotation error of every frame of a result against truth",
+          {Flag("truth", "=FILE").Required(), ResultFlag(), JsonFlag()},
+          Run};
 }
 
 }  // namespace cellcal

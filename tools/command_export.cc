@@ -9,10 +9,14 @@
 #include "tools/commands.h"
 #include "tools/flags.h"
 
-namespace cellcal {
+DEFINE_string(format, "", "json, urdf, ros, camera_info, kalibr, abb, kuka, ur or fanuc");
+DEFINE_string(base_link, "base_link", "the link (ROS frame) of the robot base, cellcal's world");
+DEFINE_string(flange_link, "tool0", "the link (ROS frame) of the flange (ROS-Industrial's tool0)");
 
-int RunExport() {
-  RequireFlags({"result", "format"}, "cellcal export --result=FILE --format=F [--out=FILE]");
+namespace cellcal {
+namespace {
+
+ExportOptions OptionsFromFlags() {
   ExportOptions opt;
   opt.base_link = FLAGS_base_link;
   opt.flange_link = FLAGS_flange_link;
@@ -21,6 +25,11 @@ int RunExport() {
     if (value.empty() || value.find_first_of(" \t\"<>&'") != std::string::npos)
       throw InputError(std::string("--") + flag + "=" + value +
                        ": expected a link name without spaces, quotes or <>&");
+  return opt;
+}
+
+int Run() {
+  const ExportOptions opt = OptionsFromFlags();
   const bool directory = ExportWritesDirectory(FLAGS_format);
   if (directory && FLAGS_out.empty())
     throw InputError("--format=" + FLAGS_format +
@@ -44,6 +53,22 @@ int RunExport() {
   std::cerr << "exported " << FLAGS_result << " as " << FLAGS_format << ": " << files.size() << " files -> "
             << FLAGS_out << "\n";
   return kExitOk;
+}
+
+}  // namespace
+
+Command ExportCommand() {
+  return {
+      "export",
+      "the frames of a result for URDF, ROS, camera drivers, Kalibr and robot controllers, or as JSON",
+      {ResultFlag("the result file of cellcal solve"),
+       Flag("format", "=json|urdf|ros|camera_info|kalibr|abb|kuka|ur|fanuc").Required(),
+       OutFlag("=FILE_OR_DIR",
+               "the file to write (json, urdf, kalibr, abb, kuka, ur, fanuc; printed to stdout without it) "
+               "or the folder (ros, camera_info)",
+               /*optional=*/true),
+       Flag("base_link", "=NAME"), Flag("flange_link", "=NAME")},
+      Run};
 }
 
 }  // namespace cellcal

@@ -1,305 +1,70 @@
-// `cellcal init --out=DIR --images=FOLDER_OR_VIDEO [--poses=PATTERN]`: a start for a new cell (docs/cli.md):
-// one camera per image folder or video with its image size, the markers (every predefined dictionary tried)
-// and chessboards (the common layouts tried) seen in a sample of its images with their ids, the robot pose
-// files and the convention guessed from their numbers, written as a commented cell.yaml with every value the
-// user must confirm marked CONFIRM, an image manifest and snapshots.csv.
-#include <glob.h>
-
-#include <algorithm>
-#include <cmath>
+// `cellcal init --out=DIR --images=FOLDER_OR_VIDEO [--poses=PATTERN]`: a start for a new cell (docs/cli.md;
+// io/cell_skeleton.h): the cameras, markers and chessboards the images show and the robot pose files, written
+// as a commented cell.yaml with every guess marked CONFIRM, an image manifest and snapshots.csv; with
+// --poses, the robot poses imported as import-poses does.
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
-#include <opencv2/calib3d.hpp>
-#include <set>
-#include <sstream>
 
-#include "detect/detection.h"
 #include "io/atomic_file.h"
-#include "io/image_source.h"
-#include "io/pose_file.h"
-#include "io/target_spec.h"
-#include "io/text_format.h"
+#include "io/cell_skeleton.h"
+#include "io/pose_import.h"
 #include "problems/errors.h"
-#include "problems/targets.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
+
+DEFINE_string(poses, "", "the robot's pose files, one per snapshot, the snapshot id written {snapshot}");
 
 namespace cellcal {
 namespace {
 namespace fs = std::filesystem;
 
-struct InitCamera {
-  std::string name;
-  std::vector<std::string> images;  // image files or FILE#N video frames
-  int width = 0, height = 0;
-};
-
-std::string CameraName(const std::string& stem) {
-  std::string s;
-  for (char c : stem) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ? c : '_';
-  return s.empty() ? "camera" : s;
+void PrintSkeleton(const CellSkeleton& k) {
+  std::cout << "init: " << k.cameras.size() << " camera(s)";
+  for (const SkeletonCamera& c : k.cameras)
+    std::cout << " " << c.name << " (" << c.images.size() << " images, " << c.width << "x" << c.height << ")";
+  std::cout << "; ";
+  if (k.board_images > 0)
+    std::cout << "a chessboard of " << k.board.first << " x " << k.board.second << " inner corners; ";
+  if (!k.marker_ids.empty()) {
+    std::string ids;
+    for (int id : k.marker_ids) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    std::cout << k.marker_ids.size() << " " << k.dictionary << " markers (ids " << ids << "); ";
+  }
+  std::cout << "-> " << FLAGS_out << "/cell.yaml (check every CONFIRM)\n";
 }
 
-// One camera per sub-folder with images or per video; a folder of images alone is one camera.
-std::vector<InitCamera> FindCameras(const std::string& images) {
-  std::vector<InitCamera> out;
-  if (fs::is_directory(images)) {
-    std::vector<fs::path> entries;
-    for (const auto& e : fs::directory_iterator(images)) entries.push_back(e.path());
-    std::sort(entries.begin(), entries.end());
-    for (const fs::path& p : entries) {
-      if (fs::is_directory(p)) {
-        bool has_images = false;
-        for (const auto& e : fs::directory_iterator(p)) has_images |= IsImageFile(e.path().string());
-        if (has_images)
-          out.push_back({CameraName(p.filename().string()), ListImages(p.string(), "--images"), 0, 0});
-      } else if (IsVideoFile(p.string())) {
-        out.push_back({CameraName(p.stem().string()), VideoFrameRefs(p.string(), 1), 0, 0});
-      }
-    }
-    if (out.empty()) out.push_back({"camera", ListImages(images, "--images"), 0, 0});
-  } else if (IsVideoFile(images)) {
-    out.push_back({CameraName(fs::path(images).stem().string()), VideoFrameRefs(images, 1), 0, 0});
-  } else {
-    throw InputError("--images=" + images +
-                     ": expected a folder (of images, of one folder or video per camera) or a video");
-  }
-  for (InitCamera& c : out) {
-    std::string why;
-    const cv::Mat first = ReadImage(c.images.front(), false, &why);
-    if (first.empty()) throw InputError(c.images.front() + ": " + why);
-    c.width = first.cols, c.height = first.rows;
-  }
-  return out;
-}
-
-// The snapshot ids: the number in every image name of a single camera when each has its own (so that pose
-// files numbered alike pair with them), else 0, 1, 2, ... in order.
-std::vector<int> SnapshotIds(const std::vector<InitCamera>& cameras) {
-  const size_t n = cameras.front().images.size();
-  std::vector<int> ids(n);
-  for (size_t i = 0; i < n; ++i) ids[i] = static_cast<int>(i);
-  if (cameras.size() != 1) return ids;
-  std::set<int> seen;
-  std::vector<int> named;
-  for (const std::string& ref : cameras.front().images) {
-    const std::string stem = fs::path(SplitFrameRef(ref).first).stem().string();
-    if (SplitFrameRef(ref).second >= 0) return ids;
-    const size_t end = stem.find_last_of("0123456789");
-    if (end == std::string::npos) return ids;
-    size_t start = end;
-    while (start > 0 && std::isdigit(static_cast<unsigned char>(stem[start - 1]))) --start;
-    const auto v = ParseInt(stem.substr(start, end - start + 1));
-    if (!v || *v > kMaxId || !seen.insert(static_cast<int>(*v)).second) return ids;
-    named.push_back(static_cast<int>(*v));
-  }
-  return named;
-}
-
-// A guess of robot.poses from the first pose file: the count of values, the size of the translation (above
-// 20: millimetres), angles beyond 2 pi (degrees, as KUKA's A, B, C). solve checks the convention against the
-// pixels and names a better one.
-std::string GuessedConvention(const std::string& pattern) {
-  const size_t at = pattern.find("{snapshot}");
-  glob_t g;
-  std::string first;
-  if (::glob((pattern.substr(0, at) + "*" + pattern.substr(at + 10)).c_str(), 0, nullptr, &g) == 0 &&
-      g.gl_pathc > 0)
-    first = g.gl_pathv[0];
-  ::globfree(&g);
-  if (first.empty()) throw InputError("--poses=" + pattern + ": no file matches");
-  const std::vector<double> v = PoseFileNumbers(first);
-  const std::string from = "  # CONFIRM: guessed from " + fs::path(first).filename().string() + ": ";
-  double t = 0, r = 0;
-  for (size_t i = 0; i < std::min<size_t>(3, v.size()); ++i) t = std::max(t, std::abs(v[i]));
-  const std::string unit = t > 20 ? "mm" : "m";
-  const std::string unit_why =
-      "translation up to " + FormatFixed(t, 3) + (t > 20 ? " (millimetres)" : " (metres)");
-  if (v.size() == 6) {
-    for (size_t i = 3; i < 6; ++i) r = std::max(r, std::abs(v[i]));
-    if (r > 2 * kPi)
-      return "{length_unit: " + unit + ", rotation: euler_deg, euler_sequence: ZYX, euler_frame: intrinsic}" +
-             from + "6 values, " + unit_why + ", angles up to " + FormatFixed(r, 1) +
-             " (degrees; ZYX as KUKA's A, B, C)";
-    return "{length_unit: " + unit + ", rotation: rotation_vector_rad}" + from + "6 values, " + unit_why +
-           ", angles up to " + FormatFixed(r, 3) + " (a rotation vector in radians)";
-  }
-  if (v.size() == 7)  // w first or last: the numbers of a unit quaternion cannot tell
-    return "{length_unit: " + unit + ", rotation: quaternion_wxyz}" + from + "7 values, " + unit_why +
-           ", a quaternion taken as w, x, y, z (x, y, z, w cannot be told from the numbers: solve checks the "
-           "convention against the pixels and names the better one)";
-  if (v.size() == 12 || v.size() == 16) {
-    for (size_t i : {3, 7, 11}) t = std::max(t, std::abs(v[i]));
-    return "{length_unit: " + std::string(t > 20 ? "mm" : "m") + ", rotation: quaternion_wxyz}" + from +
-           std::to_string(v.size()) + " values, a transform (rotation key unused)";
-  }
-  return "{length_unit: m, rotation: quaternion_wxyz}" + from + "key-value pairs or another layout";
-}
-
-std::string ListText(const std::set<int>& ids) {
-  std::string s;
-  for (int id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
-  return s;
-}
-
-}  // namespace
-
-int RunInit() {
-  RequireFlags({"out", "images"}, "cellcal init --out=DIR --images=FOLDER_OR_VIDEO [--poses=PATTERN]");
+int Run() {
   if (fs::exists(FLAGS_out) && !fs::is_directory(FLAGS_out))
     throw InputError("--out=" + FLAGS_out + ": exists and is not a folder");
   if (fs::exists(fs::path(FLAGS_out) / "cell.yaml"))
     throw InputError("--out=" + FLAGS_out +
                      ": holds a cell.yaml already (init writes a new cell; nothing written)");
-  const std::vector<InitCamera> cameras = FindCameras(FLAGS_images);
-  for (const InitCamera& c : cameras)
-    if (c.images.size() != cameras.front().images.size())
-      throw InputError("--images=" + FLAGS_images + ": camera " + c.name + " has " +
-                       std::to_string(c.images.size()) + " images, camera " + cameras.front().name + " " +
-                       std::to_string(cameras.front().images.size()) +
-                       ": the i-th images of the cameras are one snapshot, so every camera needs as many");
-  const std::vector<int> ids = SnapshotIds(cameras);
-  // What the images show, from up to 8 images per camera spread over the sequence.
-  std::map<std::string, std::map<int, int>> markers;  // dictionary -> id -> images
-  std::map<std::pair<int, int>, int> boards;          // chessboard layout -> images
-  const std::vector<std::pair<int, int>> layouts = {{13, 9}, {12, 9}, {11, 8}, {10, 7}, {9, 7},
-                                                    {9, 6},  {8, 6},  {7, 6},  {8, 5},  {7, 5},
-                                                    {6, 5},  {6, 4},  {5, 4}};
-  for (const InitCamera& c : cameras) {
-    const size_t tries = std::min<size_t>(8, c.images.size());
-    for (size_t k = 0; k < tries; ++k) {
-      std::string why;
-      const cv::Mat grey = ReadImage(c.images[k * c.images.size() / tries], false, &why);
-      if (grey.empty()) continue;
-      for (const auto& [dict, found] : MarkersOfEveryDictionary(grey))
-        for (int id : found) ++markers[dict][id];
-      for (const auto& [cols, rows] : layouts) {
-        std::vector<cv::Point2f> corners;
-        if (cv::findChessboardCorners(
-                grey, cv::Size(cols, rows), corners,
-                cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
-          ++boards[{cols, rows}];
-          break;  // the largest found: a board shows every smaller one inside it
-        }
-      }
-    }
-  }
-  // The dictionary with the most sightings; among equals the smallest (4X4_50 before 4X4_1000).
-  std::string dictionary;
-  long best = 0;
-  for (const std::string& d : DictionaryNames()) {
-    const auto m = markers.find(d);
-    if (m == markers.end()) continue;
-    long hits = 0;
-    for (const auto& [id, n] : m->second) hits += n;
-    if (hits > best || (hits == best && DictionarySize(d) < DictionarySize(dictionary)))
-      best = hits, dictionary = d;
-  }
-  // A marker of the cell is seen in many of the images tried; a false detection (ARUCO_ORIGINAL's codes are
-  // close to each other and to plain squares) in a few.
-  std::set<int> marker_ids;
-  if (!dictionary.empty()) {
-    int most = 0;
-    for (const auto& [id, n] : markers[dictionary]) most = std::max(most, n);
-    for (const auto& [id, n] : markers[dictionary])
-      if (n >= std::max(2.0, 0.25 * most)) marker_ids.insert(id);
-  }
-  std::pair<int, int> board{0, 0};
-  int board_images = 0;
-  for (const auto& [l, n] : boards)
-    if (n > board_images) board = l, board_images = n;
-  if (marker_ids.empty() && board_images == 0)
-    throw InputError("--images=" + FLAGS_images +
-                     ": no ArUco or AprilTag marker of any predefined dictionary and no "
-                     "chessboard of a common layout in the images tried: nothing to start a cell from");
-  const bool robot = !FLAGS_poses.empty();
-  // The pose files as given, from the current directory (the new dataset's folder is not where they are).
-  const std::string pattern = robot ? fs::absolute(FLAGS_poses).string() : "";
-  if (robot && pattern.find("{snapshot}") == std::string::npos)
-    throw InputError("--poses=" + FLAGS_poses + ": expected a file pattern containing {snapshot}");
-  // cell.yaml, every guess marked.
-  std::ostringstream cell;
-  cell << "# cellcal cell description written by `cellcal init` from " << FLAGS_images
-       << " (docs/format.md).\n"
-       << "# Every value marked CONFIRM is a guess: check it against the cell, then run\n"
-       << "#   cellcal detect --dataset=" << FLAGS_out << " && cellcal solve --dataset=" << FLAGS_out
-       << " --out=result.yaml\n"
-       << "format: 1\nsessions: [session_0]\n";
-  if (!robot)
-    cell << "boards: [board]  # CONFIRM: the targets are on a board moved in front of the cameras\n";
-  if (robot) {
-    cell << "robot:\n"
-         << "  noise: {translation_mm: 0.1, rotation_deg: 0.01}  # CONFIRM: the robot's repeatability "
-            "(estimated by solve "
-            "anyway)\n"
-         << "  poses: " << GuessedConvention(pattern) << "\n";
-  }
-  cell << "cameras:\n";
-  for (size_t i = 0; i < cameras.size(); ++i) {
-    const InitCamera& c = cameras[i];
-    const bool on_flange = robot && cameras.size() == 1;
-    cell << "  - name: " << c.name << "\n"
-         << "    mount: " << (on_flange ? "flange" : "world")
-         << "  # CONFIRM: flange (on the robot) or world (fixed)\n"
-         << "    # CONFIRM: a guess from the image size; calibrate with cellcal intrinsics, or give "
-            "intrinsics_file\n"
-         << "    intrinsics: {width_px: " << c.width << ", height_px: " << c.height << ", fx_px: " << c.width
-         << ", fy_px: " << c.width << ", cx_px: " << FormatDouble((c.width - 1) / 2.0)
-         << ", cy_px: " << FormatDouble((c.height - 1) / 2.0) << "}\n"
-         << "    pixel_noise_px: 0.5  # CONFIRM (estimated by solve anyway)\n";
-    if (!robot && i == 0)
-      cell << "    extrinsics: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}\n    fixed: true  # "
-              "this camera "
-              "defines the world\n";
-  }
-  cell << "targets:\n";
-  const std::string mount = robot ? "world" : "board/board";
-  if (board_images > 0)
-    cell << "  - name: chessboard  # seen in " << board_images << " of the images tried\n"
-         << "    kind: chessboard\n    cols: " << board.first << "\n    rows: " << board.second
-         << "  # inner corners\n"
-         << "    square_m: 0.025  # CONFIRM: the side of a square, metres\n"
-         << "    mount: " << mount << "  # CONFIRM\n"
-         << (robot ? ""
-                   : "    offset: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}\n    "
-                     "offset_prior: fixed\n");
-  if (!marker_ids.empty())
-    cell << "  # " << dictionary << " markers seen, ids " << ListText(marker_ids)
-         << ". Markers on one object: give them mount: object/NAME (listed under objects:) and their "
-            "offsets; markers\n"
-         << "  # of one board (a ChArUco board or a marker grid): replace them by one target of that kind.\n";
-  for (int id : marker_ids)
-    cell << "  - name: marker_" << id << "\n    kind: marker\n    dictionary: " << dictionary
-         << "\n    id: " << id << "\n    side_m: 0.05  # CONFIRM: the printed marker's side, metres\n"
-         << "    mount: " << mount << "  # CONFIRM\n";
-  cell << "images: {manifest: images.csv}\n";
-  std::ostringstream manifest, snapshots;
-  manifest << "snapshot,camera,file\n";
-  for (size_t i = 0; i < ids.size(); ++i)
-    for (const InitCamera& c : cameras)
-      manifest << ids[i] << "," << c.name << "," << fs::absolute(c.images[i]).string() << "\n";
-  snapshots << "snapshot,session\n";
-  for (int id : ids) snapshots << id << ",session_0\n";
-  WriteDirectoryAtomically(
-      FLAGS_out,
-      {{"cell.yaml", cell.str()}, {"images.csv", manifest.str()}, {"snapshots.csv", snapshots.str()}}, {},
-      "a cell skeleton");
-  std::cout << "init: " << cameras.size() << " camera(s)";
-  for (const InitCamera& c : cameras)
-    std::cout << " " << c.name << " (" << c.images.size() << " images, " << c.width << "x" << c.height << ")";
-  std::cout << "; ";
-  if (board_images > 0)
-    std::cout << "a chessboard of " << board.first << " x " << board.second << " inner corners; ";
-  if (!marker_ids.empty())
-    std::cout << marker_ids.size() << " " << dictionary << " markers (ids " << ListText(marker_ids) << "); ";
-  std::cout << "-> " << FLAGS_out << "/cell.yaml (check every CONFIRM)\n";
-  if (robot) {
-    FLAGS_dataset = FLAGS_out;
-    FLAGS_pattern = pattern;
-    return RunImportPoses();
-  }
+  const CellSkeleton k = SurveyCell(FLAGS_images, FLAGS_poses);
+  WriteDirectoryAtomically(FLAGS_out, CellSkeletonFiles(k, FLAGS_images, FLAGS_out), {}, "a cell skeleton");
+  PrintSkeleton(k);
+  if (k.poses.empty()) return kExitOk;
+  const ImportedPoses r = ImportPoses(FLAGS_out, k.poses, "--poses");
+  std::printf("imported %zu robot poses (snapshots %d..%d) into %s\n", r.poses, r.first_snapshot,
+              r.last_snapshot, r.snapshots_file.c_str());
   return kExitOk;
+}
+
+}  // namespace
+
+Command InitCommand() {
+  return {
+      "init",
+      "a start for a new cell: cell.yaml written from the images (cameras, markers, boards, ids) and robot "
+      "pose files, every guess marked CONFIRM",
+      {OutFlag("=DIR", "the folder of the new dataset (cell.yaml, images.csv, snapshots.csv)"),
+       ImagesFlag("=FOLDER_OR_VIDEO",
+                  "a folder with one folder of images or one video per camera (named by it), a folder of "
+                  "images (one camera), or a video"),
+       Flag("poses", "=POSE_FILES_WITH_{snapshot}")
+           .Help("the robot's pose files, one per snapshot, the snapshot id written {snapshot} (as "
+                 "import-poses reads them); the images' numbers are the snapshot ids")},
+      Run};
 }
 
 }  // namespace cellcal

@@ -8,13 +8,24 @@
 #include "tools/flags.h"
 
 namespace cellcal {
+namespace {
 
-int RunReport() {
-  RequireFlags({"dataset", "result", "out"}, "cellcal report --dataset=DIR --result=FILE --out=report.html");
+int Run() {
   CheckOutputFile(FLAGS_out, "--out");
   WriteFileAtomically(FLAGS_out, ReportHtml(FLAGS_dataset, FLAGS_result));
   std::cout << "report written to " << FLAGS_out << "\n";
   return kExitOk;
+}
+
+}  // namespace
+
+Command ReportCommand() {
+  return {
+      "report",
+      "a self-contained HTML report of a solve: verdict, residuals, coverage, corrections, the cell in 3-D",
+      {DatasetFlag(), ResultFlag("the result file of cellcal solve on the dataset"),
+       OutFlag("=report.html", "the HTML file to write (self-contained: every script and datum inlined)")},
+      Run};
 }
 
 }  // namespace cellcal

@@ -1,25 +1,49 @@
-// `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess. Writes the
-// result only when Ceres reports a usable solution (else exit 4); an ill-posed problem is refused (exit 3)
-// with reasons.
+// `cellcal solve --dataset=DIR --out=FILE`: the joint bundle adjustment from no initial guess, with its
+// covariance, cross-validation and verdict (solver/solve_cell.h). Writes the result only when Ceres reports a
+// usable solution (else exit 4); an ill-posed problem is refused (exit 3) with reasons.
 #include <glog/logging.h>
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <nlohmann/json.hpp>
-#include <optional>
 
+#include "io/atomic_file.h"
 #include "io/dataset_io.h"
 #include "io/report.h"
 #include "io/result_io.h"
+#include "io/solve_summary.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
-#include "solver/bundle_adjustment.h"
-#include "solver/covariance.h"
-#include "solver/cross_validation.h"
-#include "solver/verdict.h"
+#include "solver/solve_cell.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
+
+DEFINE_string(loss, "none", "robust loss on each point: none, huber or cauchy");
+DEFINE_double(loss_scale_px, 1.0, "robust loss scale, px");
+DEFINE_double(outlier_sigma,
+              5.0,
+              "after convergence drop points whose reprojection error exceeds this many sigmas and solve "
+              "again; 0 keeps all");
+DEFINE_int32(max_iterations, 200, "Ceres iterations per solve");
+DEFINE_bool(noise_known,
+            false,
+            "scale the covariance by the declared noise instead of the a-posteriori variance factor s0^2");
+DEFINE_bool(covariance, true, "compute the covariance of every estimated frame and propagate it to points");
+DEFINE_string(point_in_object,
+              "",
+              "a point x,y,z in metres in each object's frame (e.g. a weld start) whose world position and "
+              "uncertainty are reported");
+DEFINE_int32(
+    cross_validate,
+    -1,
+    "held-out validation: --cross_validate alone leaves one snapshot out at a time (up to 50 folds), "
+    "--cross_validate=K uses K folds over the snapshots; off when not given");
+DEFINE_bool(
+    inflate_covariance,
+    false,
+    "scale the reported covariance by the square of the cross-validation's calibration factor when it "
+    "is above 1 (implies --cross_validate)");
+DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
 namespace {
@@ -42,31 +66,59 @@ std::vector<Eigen::Vector3d> PointsInObject() {
   return {Eigen::Vector3d(v[0], v[1], v[2])};
 }
 
-SolveOptions OptionsFromFlags() {
-  SolveOptions opt;
-  opt.noise = NoiseFromFlag();
-  if (FLAGS_loss == "none")
-    opt.loss = SolveOptions::Loss::kNone;
-  else if (FLAGS_loss == "huber")
-    opt.loss = SolveOptions::Loss::kHuber;
-  else if (FLAGS_loss == "cauchy")
-    opt.loss = SolveOptions::Loss::kCauchy;
-  else
-    throw InputError("--loss=" + FLAGS_loss + ": expected none, huber or cauchy");
-  opt.loss_scale = FLAGS_loss_scale_px;
-  opt.loss_scale_unit = SolveOptions::LossScaleUnit::kPixels;
-  opt.outlier_sigma = FLAGS_outlier_sigma;
-  opt.max_iterations = FLAGS_max_iterations;
-  opt.threads = FLAGS_threads;
-  opt.progress = !FLAGS_quiet;
-  opt.refine_intrinsics = FLAGS_refine_intrinsics;
-  if (const std::string e = opt.Check(); !e.empty()) throw InputError("solve: " + e);
+SolveOptions::Loss LossFromFlag() {
+  if (FLAGS_loss == "none") return SolveOptions::Loss::kNone;
+  if (FLAGS_loss == "huber") return SolveOptions::Loss::kHuber;
+  if (FLAGS_loss == "cauchy") return SolveOptions::Loss::kCauchy;
+  throw InputError("--loss=" + FLAGS_loss + ": expected none, huber or cauchy");
+}
+
+CellSolveOptions OptionsFromFlags() {
+  CellSolveOptions opt;
+  SolveOptions& s = opt.solve;
+  s.noise = NoiseFromFlag();
+  s.loss = LossFromFlag();
+  s.loss_scale = FLAGS_loss_scale_px;
+  s.loss_scale_unit = SolveOptions::LossScaleUnit::kPixels;
+  s.outlier_sigma = FLAGS_outlier_sigma;
+  s.max_iterations = FLAGS_max_iterations;
+  s.threads = ThreadsFromFlag();
+  s.progress = !FLAGS_quiet;
+  s.refine_intrinsics = FLAGS_refine_intrinsics;
+  if (const std::string e = s.Check(); !e.empty()) throw InputError("solve: " + e);
+  opt.covariance = FLAGS_covariance;
+  opt.covariance_options.noise_known = FLAGS_noise_known;
+  if (FLAGS_cross_validate >= 0 || FLAGS_inflate_covariance) {
+    opt.cross_validation = CrossValidationOptions();
+    opt.cross_validation->folds = std::max(0, FLAGS_cross_validate);
+    opt.cross_validation->threads = s.threads;
+  }
+  opt.inflate_covariance = FLAGS_inflate_covariance;
+  opt.points_in_object = PointsInObject();
   return opt;
 }
 
-void PrintSummary(const SolveResult& r,
-                  const CovarianceReport* cov,
-                  const std::vector<PointUncertainty>& points) {
+void PrintNoise(const SolveResult& r) {
+  std::printf("\nnoise (declared -> estimated from the data, 1 sigma):");
+  for (const NoiseGroupEstimate& g : r.noise_estimates) {
+    std::printf("\n  %-58s %10.4g -> ", g.name.c_str(), g.declared);
+    if (g.estimable) {
+      std::printf("%.4g +- %.2g %s (redundancy %.0f)", g.estimated, g.estimated_sigma, g.unit.c_str(),
+                  g.redundancy);
+      if (g.agrees_with_declared)
+        std::printf(", agrees: declared kept");
+      else if (g.estimated > 2 * g.declared || g.estimated < 0.5 * g.declared)
+        std::printf(", %.1fx the declared value: the estimate is used", g.estimated / g.declared);
+      else
+        std::printf(", the estimate is used");
+    } else
+      std::printf("kept as declared (redundancy %.1f, too little to estimate)", g.redundancy);
+    if (g.oblique_px > 0) std::printf(", oblique part %.3g px", g.oblique_px);
+    if (g.frame_px > 0) std::printf(", per frame %.3g px", g.frame_px);
+  }
+}
+
+void PrintSolve(const SolveResult& r) {
   int cameras = 0, hand_eye = 0, targets = 0, objects = 0;
   for (const Frame& f : r.frames.frames) {
     cameras += f.kind == FrameKind::kCamera;
@@ -85,61 +137,49 @@ void PrintSummary(const SolveResult& r,
   std::printf("reprojection RMS per axis: %.3f px overall", r.overall.rms_px);
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
   std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the noise model)", r.sigma0);
-  if (!r.noise_estimates.empty()) {
-    std::printf("\nnoise (declared -> estimated from the data, 1 sigma):");
-    for (const NoiseGroupEstimate& g : r.noise_estimates) {
-      std::printf("\n  %-58s %10.4g -> ", g.name.c_str(), g.declared);
-      if (g.estimable) {
-        std::printf("%.4g +- %.2g %s (redundancy %.0f)", g.estimated, g.estimated_sigma, g.unit.c_str(),
-                    g.redundancy);
-        if (g.agrees_with_declared)
-          std::printf(", agrees: declared kept");
-        else if (g.estimated > 2 * g.declared || g.estimated < 0.5 * g.declared)
-          std::printf(", %.1fx the declared value: the estimate is used", g.estimated / g.declared);
-        else
-          std::printf(", the estimate is used");
-      } else
-        std::printf("kept as declared (redundancy %.1f, too little to estimate)", g.redundancy);
-      if (g.oblique_px > 0) std::printf(", oblique part %.3g px", g.oblique_px);
-      if (g.frame_px > 0) std::printf(", per frame %.3g px", g.frame_px);
-    }
-  }
+  if (!r.noise_estimates.empty()) PrintNoise(r);
   std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
-  if (!cov) return;
+}
+
+void PrintIntrinsics(const SolveResult& r, const CovarianceReport& cov) {
+  for (size_t c = 0; c < r.intrinsics.size(); ++c)
+    if (cov.intrinsics_offset.size() > c && cov.intrinsics_offset[c] >= 0) {
+      const Matrix18d k = cov.Intrinsics(static_cast<int>(c));
+      const CameraIntrinsics& in = r.intrinsics[c];
+      std::printf(
+          "  intrinsics/%-17s fx %.2f +- %.2f  fy %.2f +- %.2f  cx %.2f +- %.2f  cy %.2f +- %.2f px\n",
+          r.problem->cell().cameras[c].name.c_str(), in.fx_px, std::sqrt(k(0, 0)), in.fy_px,
+          std::sqrt(k(1, 1)), in.cx_px, std::sqrt(k(2, 2)), in.cy_px, std::sqrt(k(3, 3)));
+    }
+}
+
+void PrintUncertainty(const CellSolution& s) {
+  const CovarianceReport& cov = *s.covariance;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",
               FLAGS_noise_known ? "the noise model as is" : "scaled by s0^2");
-  for (const BlockCovariance& b : cov->blocks) {
+  for (const BlockCovariance& b : cov.blocks) {
     if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
     std::printf("  %-28s %8.3f mm %8.4f deg", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
                 b.sigma_rotation_deg().maxCoeff());
-    if (cov->intrinsics_considered)
+    if (cov.intrinsics_considered)
       std::printf("   (from the intrinsics: %.0f %% of the translation variance, %.0f %% of the rotation's)",
                   100 * b.intrinsics_share_translation(), 100 * b.intrinsics_share_rotation());
     std::printf("\n");
   }
-  if (r.intrinsics_refined)
-    for (size_t c = 0; c < r.intrinsics.size(); ++c)
-      if (cov->intrinsics_offset.size() > c && cov->intrinsics_offset[c] >= 0) {
-        const Matrix18d k = cov->Intrinsics(static_cast<int>(c));
-        const CameraIntrinsics& in = r.intrinsics[c];
-        std::printf(
-            "  intrinsics/%-17s fx %.2f +- %.2f  fy %.2f +- %.2f  cx %.2f +- %.2f  cy %.2f +- %.2f px\n",
-            r.problem->cell().cameras[c].name.c_str(), in.fx_px, std::sqrt(k(0, 0)), in.fy_px,
-            std::sqrt(k(1, 1)), in.cx_px, std::sqrt(k(2, 2)), in.cy_px, std::sqrt(k(3, 3)));
-      }
-  for (const PointUncertainty& p : points)
+  if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
+  for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
-      const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
+      const Eigen::Vector3d sd = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
       std::printf(
           "  %s at (%.4f, %.4f, %.4f) m in world: sigma (%.3f, %.3f, %.3f) mm, 95%% ellipsoid semi-axes "
           "(%.3f, "
           "%.3f, %.3f) mm\n",
-          p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), s.x(), s.y(), s.z(), e.x(),
+          p.name.c_str(), p.position_m.x(), p.position_m.y(), p.position_m.z(), sd.x(), sd.y(), sd.z(), e.x(),
           e.y(), e.z());
     }
-  if (!cov->strong.empty())
+  if (!cov.strong.empty())
     std::printf("  %zu strongly correlated parameter pairs (|rho| > 0.95) listed in the result\n",
-                cov->strong.size());
+                cov.strong.size());
 }
 
 void PrintCrossValidation(const CrossValidationResult& cv, double inflation) {
@@ -165,140 +205,51 @@ void PrintVerdict(const Verdict& v) {
   }
 }
 
-// The summary for scripts (docs/cli.md): what the text summary says, as JSON.
-nlohmann::json SummaryJson(const SolveResult& r,
-                           const CovarianceReport* cov,
-                           const std::optional<CrossValidationResult>& cv,
-                           const Verdict& verdict) {
-  auto stats = [](const ResidualStats& s) {
-    return nlohmann::json{{"points", s.points}, {"rms_px", s.rms_px}};
-  };
-  nlohmann::json j;
-  j["dataset"] = FLAGS_dataset;
-  j["result"] = FLAGS_out;
-  j["verdict"] = {{"rating", RatingName(verdict.rating)},
-                  {"suspect", verdict.suspect},
-                  {"reasons", nlohmann::json::array()}};
-  for (const VerdictReason& v : verdict.reasons)
-    j["verdict"]["reasons"].push_back(
-        {{"severity", v.severity == Rating::kGood ? "note" : RatingName(v.severity)},
-         {"finding", v.finding},
-         {"advice", v.advice}});
-  j["solver"] = {{"seconds", r.seconds},
-                 {"rounds", r.rounds},
-                 {"iterations", r.iterations},
-                 {"residuals", r.num_residuals},
-                 {"parameters", r.num_parameters},
-                 {"linear_solver", r.linear_solver},
-                 {"sigma0", r.sigma0},
-                 {"termination", r.termination}};
-  j["reprojection_rms_px"] = {{"overall", stats(r.overall)},
-                              {"per_camera", nlohmann::json::object()},
-                              {"per_target", nlohmann::json::object()}};
-  for (const auto& [name, s] : r.per_camera) j["reprojection_rms_px"]["per_camera"][name] = stats(s);
-  for (const auto& [name, s] : r.per_target) j["reprojection_rms_px"]["per_target"][name] = stats(s);
-  j["noise"] = {{"mode", r.options.noise == SolveOptions::Noise::kEstimate ? "estimated" : "declared"},
-                {"groups", nlohmann::json::array()}};
-  for (const NoiseGroupEstimate& g : r.noise_estimates)
-    j["noise"]["groups"].push_back({{"name", g.name},
-                                    {"unit", g.unit.empty() ? "x" : g.unit},
-                                    {"declared", g.declared},
-                                    {"estimated", g.estimated},
-                                    {"used", g.used},
-                                    {"agrees_with_declared", g.agrees_with_declared},
-                                    {"sigma_of_estimate", g.estimated_sigma},
-                                    {"redundancy", g.redundancy},
-                                    {"estimable", g.estimable}});
-  j["dropped"] = {{"points", r.dropped_observations.size()},
-                  {"fraction", r.dropped_fraction},
-                  {"snapshots", r.dropped_snapshots},
-                  {"images", nlohmann::json::array()}};
-  for (const auto& [snapshot, camera] : r.dropped_images)
-    j["dropped"]["images"].push_back({{"snapshot", snapshot}, {"camera", camera}});
-  j["uncertainty"] = nlohmann::json::array();
-  if (cov)
-    for (const BlockCovariance& b : cov->blocks) {
-      if (b.per_snapshot) continue;
-      const Eigen::Vector3d t = b.sigma_translation_mm(), q = b.sigma_rotation_deg();
-      j["uncertainty"].push_back({{"frame", b.name},
-                                  {"sigma_translation_mm", {t.x(), t.y(), t.z()}},
-                                  {"sigma_rotation_deg", {q.x(), q.y(), q.z()}}});
-    }
-  if (cv && cv->applicable())
-    j["cross_validation"] = {{"folds", cv->folds},
-                             {"points", cv->points},
-                             {"rms_px", cv->rms_px},
-                             {"rms_mm", cv->rms_mm},
-                             {"calibration_factor", cv->calibration_factor}};
-  j["timing_s"] = nlohmann::json::array();
-  for (const auto& [phase, seconds] : r.phase_seconds)
-    j["timing_s"].push_back({{"phase", phase}, {"seconds", seconds}});
-  return j;
-}
-
-}  // namespace
-
-int RunSolve() {
-  RequireFlags({"dataset", "out"}, "cellcal solve --dataset=DIR --out=FILE");
+int Run() {
   CheckOutputFile(FLAGS_out, "--out");
   if (!FLAGS_report.empty()) CheckOutputFile(FLAGS_report, "--report"), FindReportLibraries();
-  const SolveOptions opt = OptionsFromFlags();
-  const std::vector<Eigen::Vector3d> points_in_object = PointsInObject();
+  const CellSolveOptions opt = OptionsFromFlags();
   std::vector<int> unobserved;
   const auto problem = CellProblem::Make(WithoutUnobservedSnapshots(ReadDataset(FLAGS_dataset), &unobserved));
   if (!unobserved.empty() && !FLAGS_quiet)
     std::fprintf(stderr, "note: %zu snapshot(s) that no camera observes left out (first: %d)\n",
                  unobserved.size(), unobserved.front());
-  SolveResult r = SolveBundleAdjustment(problem, opt);
-  for (const auto& [phase, seconds] : r.phase_seconds) VLOG(1) << "time: " << phase << " " << seconds << " s";
-  if (!r.usable) throw NotUsableError("the solver found no usable solution: " + r.termination);
-  CovarianceReport cov;
-  std::vector<PointUncertainty> points;
-  std::optional<CrossValidationResult> cv;
-  if (FLAGS_cross_validate >= 0 || FLAGS_inflate_covariance) {
-    CrossValidationOptions co;
-    co.folds = std::max(0, FLAGS_cross_validate);
-    co.threads = FLAGS_threads;
-    cv = CrossValidate(r, co);
-  }
-  double inflation = 1.0;
-  if (FLAGS_inflate_covariance && cv && cv->applicable() && cv->calibration_factor > 1.0)
-    inflation = cv->calibration_factor;
-  if (FLAGS_covariance) {
-    CovarianceOptions copt;
-    copt.noise_known = FLAGS_noise_known;
-    cov = ComputeCovariance(r, copt);
-    if (!cov.observable) {
-      std::vector<std::string> reasons = {"the problem is rank deficient (nothing written):"};
-      reasons.insert(reasons.end(), cov.unobservable.begin(), cov.unobservable.end());
-      throw UnsolvableError(reasons);
-    }
-    // Inflated by the held-out calibration factor: sigmas scale by it, covariances by its square.
-    const double f2 = inflation * inflation;
-    cov.static_covariance *= f2;
-    for (BlockCovariance& b : cov.blocks) b.covariance *= f2;
-    for (int i = 0; i < problem->num_frames(); ++i)
-      if (const BlockCovariance* b = cov.Find(FrameId(i))) r.frames.frames[i].covariance = b->covariance;
-    points = PropagateToPoints(*problem, r.poses, cov, points_in_object);
-  }
-  const Verdict verdict = AssessSolution(r, FLAGS_covariance ? &cov : nullptr, cv ? &*cv : nullptr);
+  const CellSolution s = SolveCell(problem, opt);
+  for (const auto& [phase, seconds] : s.result.phase_seconds)
+    VLOG(1) << "time: " << phase << " " << seconds << " s";
   ResultExtras extras;
-  extras.covariance = FLAGS_covariance ? &cov : nullptr;
-  extras.points = FLAGS_covariance ? &points : nullptr;
-  extras.cross_validation = cv ? &*cv : nullptr;
-  extras.covariance_inflation = inflation;
-  extras.verdict = &verdict;
-  WriteFileAtomically(FLAGS_out, ResultYamlText(r, FLAGS_dataset, extras));
+  extras.covariance = s.covariance ? &*s.covariance : nullptr;
+  extras.points = s.covariance ? &s.points : nullptr;
+  extras.cross_validation = s.cross_validation ? &*s.cross_validation : nullptr;
+  extras.covariance_inflation = s.covariance_inflation;
+  extras.verdict = &s.verdict;
+  WriteFileAtomically(FLAGS_out, ResultYamlText(s.result, FLAGS_dataset, extras));
   if (!FLAGS_report.empty()) WriteFileAtomically(FLAGS_report, ReportHtml(FLAGS_dataset, FLAGS_out));
   if (FLAGS_json) {
-    std::cout << JsonText(SummaryJson(r, FLAGS_covariance ? &cov : nullptr, cv, verdict)) << "\n";
+    std::cout << JsonText(SolveSummaryJson(s, FLAGS_dataset, FLAGS_out)) << "\n";
     return kExitOk;
   }
-  PrintSummary(r, FLAGS_covariance ? &cov : nullptr, points);
-  if (cv) PrintCrossValidation(*cv, inflation);
-  PrintVerdict(verdict);
+  PrintSolve(s.result);
+  if (s.covariance) PrintUncertainty(s);
+  if (s.cross_validation) PrintCrossValidation(*s.cross_validation, s.covariance_inflation);
+  PrintVerdict(s.verdict);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;
+}
+
+}  // namespace
+
+Command SolveCommand() {
+  return {"solve",
+          "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
+          {DatasetFlag(), OutFlag("=FILE", "the result file to write (YAML, docs/format.md §7)"), NoiseFlag(),
+           Flag("loss", "=none|huber|cauchy"), Flag("loss_scale_px", "=PX"), Flag("outlier_sigma", "=K"),
+           Flag("max_iterations", "=N"), ThreadsFlag("threads (0 = all cores)"), RefineIntrinsicsFlag(),
+           Flag("noise_known"), Flag("covariance"), Flag("point_in_object", "=X,Y,Z"),
+           Flag("cross_validate", "[=K]").Alone("0"), Flag("inflate_covariance"), QuietFlag(),
+           JsonFlag("print the summary as JSON instead of text (the result file is written as always)"),
+           Flag("report", "=FILE.html")},
+          Run};
 }
 
 }  // namespace cellcal

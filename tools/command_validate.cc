@@ -1,4 +1,6 @@
-// `cellcal validate --dataset=DIR [--json]`: reads a dataset, prints what it holds, or the errors (exit 2).
+// `cellcal validate --dataset=DIR [--json]`: reads a dataset, prints what it holds, or the errors (exit 2;
+// with
+// --json stdout also gets {"valid": false, "errors": [...]}).
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -9,26 +11,32 @@
 #include "tools/flags.h"
 
 namespace cellcal {
+namespace {
 
-int RunValidate() {
-  RequireFlags({"dataset"}, "cellcal validate --dataset=DIR, e.g. --dataset=datasets/paper_cell");
-  std::vector<std::string> errors;
+// The errors for --json: the lines of several, or the one.
+void PrintInvalidJson(const std::vector<std::string>& errors) {
+  std::cout << JsonText(nlohmann::json{{"valid", false}, {"errors", errors}}) << "\n";
+}
+
+int Run() {
   try {
-    const Dataset d = ReadDataset(FLAGS_dataset);
-    const DatasetSummary s = Summarize(CellProblem(d));
-    if (FLAGS_json)
-      std::cout << JsonText(s.json) << "\n";
-    else
-      std::cout << s.text;
+    const DatasetSummary s = Summarize(CellProblem(ReadDataset(FLAGS_dataset)));
+    std::cout << (FLAGS_json ? JsonText(s.json) + "\n" : s.text);
     return kExitOk;
   } catch (const InputErrors& e) {
-    errors = e.messages();
+    if (FLAGS_json) PrintInvalidJson(e.messages());
+    throw;
   } catch (const InputError& e) {
-    errors = {e.what()};
+    if (FLAGS_json) PrintInvalidJson({e.what()});
+    throw;
   }
-  for (const auto& m : errors) std::cerr << "error: " << m << "\n";
-  if (FLAGS_json) std::cout << JsonText(nlohmann::json{{"valid", false}, {"errors", errors}}) << "\n";
-  return kExitBadInput;
+}
+
+}  // namespace
+
+Command ValidateCommand() {
+  return {
+      "validate", "read a dataset, check everything, print what it holds", {DatasetFlag(), JsonFlag()}, Run};
 }
 
 }  // namespace cellcal

@@ -1,0 +1,94 @@
+// The robot poses of a dataset from one pose file per snapshot (io/pose_import.h).
+#include "io/pose_import.h"
+
+#include <glob.h>
+
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "io/dataset_io.h"
+#include "io/pose_file.h"
+#include "io/text_format.h"
+#include "problems/errors.h"
+
+namespace cellcal {
+namespace {
+
+// The files matching the pattern with {snapshot} as "*".
+std::vector<std::string> Matches(const std::string& pattern) {
+  const size_t at = pattern.find("{snapshot}");
+  glob_t g;
+  std::vector<std::string> out;
+  if (::glob((pattern.substr(0, at) + "*" + pattern.substr(at + 10)).c_str(), 0, nullptr, &g) == 0)
+    for (size_t i = 0; i < g.gl_pathc; ++i) out.push_back(g.gl_pathv[i]);
+  ::globfree(&g);
+  return out;
+}
+
+// Snapshot id -> file. The id is the run of digits where {snapshot} stands (the rest of the pattern may hold
+// glob characters); p_3 and p_03 name the same snapshot: refused, never one silently replacing the other.
+std::map<int, std::string> FilesById(const std::string& pattern) {
+  const size_t prefix = pattern.find("{snapshot}");
+  std::map<int, std::string> files;
+  std::vector<std::string> bad;
+  for (const std::string& p : Matches(pattern)) {
+    size_t end = prefix;
+    while (end < p.size() && std::isdigit(static_cast<unsigned char>(p[end]))) ++end;
+    const auto id = ParseInt(p.substr(prefix, end - prefix));
+    if (!id || *id < 0 || *id > kMaxId) {
+      bad.push_back(p + ": the snapshot id where {snapshot} stands is not an integer in [0, " +
+                    std::to_string(kMaxId) + "]");
+      continue;
+    }
+    if (const auto [it, inserted] = files.emplace(static_cast<int>(*id), p); !inserted)
+      bad.push_back(p + ": snapshot " + std::to_string(*id) + " is also named by " + it->second);
+  }
+  if (!bad.empty()) throw InputErrors(bad);
+  return files;
+}
+
+}  // namespace
+
+ImportedPoses ImportPoses(const std::string& dataset_dir,
+                          const std::string& pattern,
+                          const std::string& flag) {
+  namespace fs = std::filesystem;
+  if (pattern.find("{snapshot}") == std::string::npos)
+    throw InputError(flag + "=" + pattern + ": expected a file pattern containing {snapshot}");
+  // The cell only: the snapshots file is what this writes.
+  Dataset d;
+  d.cell = ReadCellOnly(dataset_dir);
+  if (!d.cell.robot.present)
+    throw InputError(dataset_dir + "/cell.yaml", 0, "robot",
+                     "missing field (the robot section declares how the pose files are written)");
+  // A relative pattern is relative to the dataset directory, as cell.yaml's image pattern is; where nothing
+  // matches there but something does from the current directory, that is used, and said.
+  ImportedPoses out;
+  std::string used = pattern;
+  if (fs::path(pattern).is_relative()) {
+    const std::string in_dataset = (fs::path(dataset_dir) / pattern).string();
+    if (!Matches(in_dataset).empty() || Matches(pattern).empty())
+      used = in_dataset;
+    else
+      out.note = flag + "=" + pattern + " matches nothing in " + dataset_dir +
+                 "; the files relative to the current directory are used";
+  }
+  const std::map<int, std::string> files = FilesById(used);
+  if (files.empty()) {
+    const size_t at = used.find("{snapshot}");
+    throw InputError(flag + "=" + pattern + ": no file matches (looked for " + used.substr(0, at) + "*" +
+                     used.substr(at + 10) + ")");
+  }
+  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}});
+  out.snapshots_file = (fs::path(dataset_dir) / "snapshots.csv").string();
+  WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d));
+  out.poses = files.size();
+  out.first_snapshot = files.begin()->first;
+  out.last_snapshot = files.rbegin()->first;
+  return out;
+}
+
+}  // namespace cellcal

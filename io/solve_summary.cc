@@ -1,0 +1,103 @@
+// The summary of `cellcal solve --json` (io/solve_summary.h).
+#include "io/solve_summary.h"
+
+namespace cellcal {
+namespace {
+
+nlohmann::json VerdictJson(const Verdict& verdict) {
+  nlohmann::json j = {{"rating", RatingName(verdict.rating)},
+                      {"suspect", verdict.suspect},
+                      {"reasons", nlohmann::json::array()}};
+  for (const VerdictReason& v : verdict.reasons)
+    j["reasons"].push_back({{"severity", v.severity == Rating::kGood ? "note" : RatingName(v.severity)},
+                            {"finding", v.finding},
+                            {"advice", v.advice}});
+  return j;
+}
+
+nlohmann::json ReprojectionJson(const SolveResult& r) {
+  auto stats = [](const ResidualStats& s) {
+    return nlohmann::json{{"points", s.points}, {"rms_px", s.rms_px}};
+  };
+  nlohmann::json j = {{"overall", stats(r.overall)},
+                      {"per_camera", nlohmann::json::object()},
+                      {"per_target", nlohmann::json::object()}};
+  for (const auto& [name, s] : r.per_camera) j["per_camera"][name] = stats(s);
+  for (const auto& [name, s] : r.per_target) j["per_target"][name] = stats(s);
+  return j;
+}
+
+nlohmann::json NoiseJson(const SolveResult& r) {
+  nlohmann::json j = {{"mode", r.options.noise == SolveOptions::Noise::kEstimate ? "estimated" : "declared"},
+                      {"groups", nlohmann::json::array()}};
+  for (const NoiseGroupEstimate& g : r.noise_estimates)
+    j["groups"].push_back({{"name", g.name},
+                           {"unit", g.unit.empty() ? "x" : g.unit},
+                           {"declared", g.declared},
+                           {"estimated", g.estimated},
+                           {"used", g.used},
+                           {"agrees_with_declared", g.agrees_with_declared},
+                           {"sigma_of_estimate", g.estimated_sigma},
+                           {"redundancy", g.redundancy},
+                           {"estimable", g.estimable}});
+  return j;
+}
+
+nlohmann::json DroppedJson(const SolveResult& r) {
+  nlohmann::json j = {{"points", r.dropped_observations.size()},
+                      {"fraction", r.dropped_fraction},
+                      {"snapshots", r.dropped_snapshots},
+                      {"images", nlohmann::json::array()}};
+  for (const auto& [snapshot, camera] : r.dropped_images)
+    j["images"].push_back({{"snapshot", snapshot}, {"camera", camera}});
+  return j;
+}
+
+nlohmann::json UncertaintyJson(const CovarianceReport* cov) {
+  nlohmann::json j = nlohmann::json::array();
+  if (!cov) return j;
+  for (const BlockCovariance& b : cov->blocks) {
+    if (b.per_snapshot) continue;
+    const Eigen::Vector3d t = b.sigma_translation_mm(), q = b.sigma_rotation_deg();
+    j.push_back({{"frame", b.name},
+                 {"sigma_translation_mm", {t.x(), t.y(), t.z()}},
+                 {"sigma_rotation_deg", {q.x(), q.y(), q.z()}}});
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json SolveSummaryJson(const CellSolution& s,
+                                const std::string& dataset,
+                                const std::string& result_file) {
+  const SolveResult& r = s.result;
+  nlohmann::json j;
+  j["dataset"] = dataset;
+  j["result"] = result_file;
+  j["verdict"] = VerdictJson(s.verdict);
+  j["solver"] = {{"seconds", r.seconds},
+                 {"rounds", r.rounds},
+                 {"iterations", r.iterations},
+                 {"residuals", r.num_residuals},
+                 {"parameters", r.num_parameters},
+                 {"linear_solver", r.linear_solver},
+                 {"sigma0", r.sigma0},
+                 {"termination", r.termination}};
+  j["reprojection_rms_px"] = ReprojectionJson(r);
+  j["noise"] = NoiseJson(r);
+  j["dropped"] = DroppedJson(r);
+  j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr);
+  if (const auto& cv = s.cross_validation; cv && cv->applicable())
+    j["cross_validation"] = {{"folds", cv->folds},
+                             {"points", cv->points},
+                             {"rms_px", cv->rms_px},
+                             {"rms_mm", cv->rms_mm},
+                             {"calibration_factor", cv->calibration_factor}};
+  j["timing_s"] = nlohmann::json::array();
+  for (const auto& [phase, seconds] : r.phase_seconds)
+    j["timing_s"].push_back({{"phase", phase}, {"seconds", seconds}});
+  return j;
+}
+
+}  // namespace cellcal

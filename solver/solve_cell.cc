@@ -1,0 +1,41 @@
+// A cell's calibration as `cellcal solve` makes it (solver/solve_cell.h).
+#include "solver/solve_cell.h"
+
+#include "problems/errors.h"
+#include "solver/covariance_scaling.h"
+
+namespace cellcal {
+namespace {
+
+// The covariance at the solution, inflated as asked and attached to the result's frames; rank deficiency
+// is refused with what is not determined.
+CovarianceReport Covariance(const CellSolveOptions& opt, double inflation, SolveResult* r) {
+  CovarianceReport cov = ComputeCovariance(*r, opt.covariance_options);
+  if (!cov.observable) {
+    std::vector<std::string> reasons = {"the problem is rank deficient (nothing written):"};
+    reasons.insert(reasons.end(), cov.unobservable.begin(), cov.unobservable.end());
+    throw UnsolvableError(reasons);
+  }
+  InflateCovariance(inflation, &cov);
+  AttachFrameCovariances(cov, r);
+  return cov;
+}
+
+}  // namespace
+
+CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSolveOptions& opt) {
+  CellSolution s;
+  s.result = SolveBundleAdjustment(problem, opt.solve);
+  if (!s.result.usable) throw NotUsableError("the solver found no usable solution: " + s.result.termination);
+  if (opt.cross_validation) s.cross_validation = CrossValidate(s.result, *opt.cross_validation);
+  const CrossValidationResult* cv = s.cross_validation ? &*s.cross_validation : nullptr;
+  s.covariance_inflation = CovarianceInflation(cv, opt.inflate_covariance);
+  if (opt.covariance) {
+    s.covariance = Covariance(opt, s.covariance_inflation, &s.result);
+    s.points = PropagateToPoints(*problem, s.result.poses, *s.covariance, opt.points_in_object);
+  }
+  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv);
+  return s;
+}
+
+}  // namespace cellcal

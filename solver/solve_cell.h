@@ -1,0 +1,43 @@
+// A cell's calibration as `cellcal solve` makes it: the joint bundle adjustment, then (as asked) the held-out
+// cross-validation, the covariance of every estimated frame (inflated by the cross-validation's calibration
+// factor when asked), its propagation to points, and the verdict on the whole. One call, so that every
+// caller gets the stages in the same order on the same problem.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "solver/bundle_adjustment.h"
+#include "solver/covariance.h"
+#include "solver/cross_validation.h"
+#include "solver/verdict.h"
+
+namespace cellcal {
+
+struct CellSolveOptions {
+  SolveOptions solve;
+  bool covariance = true;  // compute the covariance and propagate it to points
+  CovarianceOptions covariance_options;
+  std::optional<CrossValidationOptions> cross_validation;  // none: not run
+  // Scale the covariance by the square of the cross-validation's calibration factor when it is above 1
+  // (solver/covariance_scaling.h); needs `cross_validation`.
+  bool inflate_covariance = false;
+  std::vector<Eigen::Vector3d> points_in_object;  // metres, in each object's frame: reported in world
+};
+
+struct CellSolution {
+  SolveResult result;  // its frames carry their covariance when it was computed
+  std::optional<CovarianceReport> covariance;
+  std::vector<PointUncertainty> points;  // with the covariance
+  std::optional<CrossValidationResult> cross_validation;
+  double covariance_inflation = 1.0;  // the factor the sigmas were scaled by
+  Verdict verdict;
+};
+
+// Throws UnsolvableError (as posed, or rank deficient at the solution: nothing to report), NotUsableError
+// (the solver found no usable solution) and InputError (options).
+CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSolveOptions& options);
+
+}  // namespace cellcal
