@@ -123,33 +123,27 @@ void Add(TargetDetection* d, int id, const cv::Point2f& p) {
 }
 
 // Markers, marker grids and ChArUco boards of one dictionary.
-void DetectDictionary(const cv::Mat& image,
-                      const CameraIntrinsics* intrinsics,
-                      const std::string& dict_name,
-                      const std::vector<TargetGeometry>& targets,
-                      std::map<int, TargetDetection>* found,
-                      std::vector<LayoutEvidence>* layouts,
-                      int* unconfigured,
-                      std::vector<std::pair<std::string, int>>* unconfigured_ids) {
-  auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
+// The markers of one dictionary in the image, white-on-black prints too, corners refined with a window scaled
+// to each marker and then by the marker's edges.
+void FindMarkers(const cv::Mat& image,
+                 const CameraIntrinsics* intrinsics,
+                 const cv::Ptr<cv::aruco::Dictionary>& dict,
+                 std::vector<std::vector<cv::Point2f>>* corners,
+                 std::vector<int>* ids) {
   auto params = cv::aruco::DetectorParameters::create();
   params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // refined below, with a window per marker
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  cv::aruco::detectMarkers(image, dict, corners, ids, params);
+  cv::aruco::detectMarkers(image, dict, *corners, *ids, params);
   // White-on-black prints: the markers of the inverted image that the image itself did not show. (OpenCV's
   // own detectInvertedMarker reads the white squares around ChArUco markers as inverted copies of them, and
   // the duplicates cost 40 % of a board's corners.)
-  {
-    std::vector<std::vector<cv::Point2f>> inverted_corners;
-    std::vector<int> inverted_ids;
-    cv::aruco::detectMarkers(255 - image, dict, inverted_corners, inverted_ids, params);
-    const std::set<int> seen(ids.begin(), ids.end());
-    for (size_t i = 0; i < inverted_ids.size(); ++i)
-      if (!seen.count(inverted_ids[i]))
-        ids.push_back(inverted_ids[i]), corners.push_back(inverted_corners[i]);
-  }
-  for (std::vector<cv::Point2f>& c : corners) {
+  std::vector<std::vector<cv::Point2f>> inverted_corners;
+  std::vector<int> inverted_ids;
+  cv::aruco::detectMarkers(255 - image, dict, inverted_corners, inverted_ids, params);
+  const std::set<int> seen(ids->begin(), ids->end());
+  for (size_t i = 0; i < inverted_ids.size(); ++i)
+    if (!seen.count(inverted_ids[i]))
+      ids->push_back(inverted_ids[i]), corners->push_back(inverted_corners[i]);
+  for (std::vector<cv::Point2f>& c : *corners) {
     // OpenCV 4.6's SUBPIX window is fixed in pixels and spills past a bit cell on small markers: scale it.
     const double side = 0.25 * (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2]) + cv::norm(c[2] - c[3]) +
                                 cv::norm(c[3] - c[0]));
@@ -159,6 +153,75 @@ void DetectDictionary(const cv::Mat& image,
     // The gradient refiner pulls convex corners toward the dark side; the edges are not biased.
     RefineMarkerCornersByEdges(image, dict->markerSize + 2, intrinsics, &c);
   }
+}
+
+// A board's layout against its swap, from the markers alone (a swapped ChArUco layout spoils the
+// interpolated corners, the markers keep their ids): none with fewer than 4 of its markers.
+std::optional<LayoutEvidence> BoardLayoutEvidence(const TargetGeometry& g,
+                                                  int target,
+                                                  const std::vector<std::vector<cv::Point2f>>& corners,
+                                                  const std::vector<int>& ids,
+                                                  const std::map<int, int>& id_count,
+                                                  const cv::Ptr<cv::aruco::Dictionary>& dict) {
+  std::vector<std::vector<cv::Point2f>> mine;
+  std::vector<int> index;
+  const int n = static_cast<int>(g.MarkerIds().size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const int m = ids[i] - g.marker_id;
+    if (m >= 0 && m < n && id_count.at(ids[i]) == 1) mine.push_back(corners[i]), index.push_back(m);
+  }
+  if (mine.size() < 4) return std::nullopt;
+  LayoutEvidence e;
+  e.target = target;
+  e.markers = static_cast<int>(mine.size());
+  e.declared_px = HomographyRms(mine, index, *BoardOf(g, g.cols, g.rows, dict));
+  e.swapped_px = HomographyRms(mine, index, *BoardOf(g, g.rows, g.cols, dict));
+  return e;
+}
+
+// A ChArUco board's corners interpolated from its markers found once each (marking them used); none below 6.
+void AddCharucoCorners(const cv::Mat& image,
+                       const TargetGeometry& g,
+                       const std::vector<std::vector<cv::Point2f>>& corners,
+                       const std::vector<int>& ids,
+                       const std::map<int, int>& id_count,
+                       const cv::Ptr<cv::aruco::Dictionary>& dict,
+                       std::vector<bool>* used,
+                       TargetDetection* d) {
+  std::vector<std::vector<cv::Point2f>> mine;
+  std::vector<int> mine_ids;
+  const int n = static_cast<int>(g.MarkerIds().size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const int m = ids[i] - g.marker_id;
+    if (m < 0 || m >= n || id_count.at(ids[i]) > 1) continue;
+    (*used)[i] = true;
+    mine.push_back(corners[i]), mine_ids.push_back(m);
+  }
+  if (mine.empty()) return;
+  auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m),
+                                               static_cast<float>(g.marker_side_m), dict);
+  std::vector<cv::Point2f> cc;
+  std::vector<int> cids;
+  cv::aruco::interpolateCornersCharuco(mine, mine_ids, image, board, cc, cids);
+  if (cids.size() < 6) return;  // too few corners to interpolate a board pose
+  std::vector<std::pair<int, cv::Point2f>> sorted;
+  for (size_t i = 0; i < cids.size(); ++i) sorted.emplace_back(cids[i], cc[i]);
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [id, p] : sorted) Add(d, id, p);
+}
+
+void DetectDictionary(const cv::Mat& image,
+                      const CameraIntrinsics* intrinsics,
+                      const std::string& dict_name,
+                      const std::vector<TargetGeometry>& targets,
+                      std::map<int, TargetDetection>* found,
+                      std::vector<LayoutEvidence>* layouts,
+                      int* unconfigured,
+                      std::vector<std::pair<std::string, int>>* unconfigured_ids) {
+  auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  FindMarkers(image, intrinsics, dict, &corners, &ids);
   // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
   std::map<int, int> id_count;
   for (int id : ids) ++id_count[id];
@@ -168,25 +231,9 @@ void DetectDictionary(const cv::Mat& image,
     if (g.dictionary != dict_name) continue;
     TargetDetection d;
     d.target = static_cast<int>(t);
-    // A board's layout against its swap, from the markers alone (a swapped ChArUco layout spoils the
-    // interpolated corners, the markers keep their ids).
-    if ((g.kind == TargetKind::kCharuco || g.kind == TargetKind::kArucoGrid) && g.cols != g.rows) {
-      std::vector<std::vector<cv::Point2f>> mine;
-      std::vector<int> index;
-      const int n = static_cast<int>(g.MarkerIds().size());
-      for (size_t i = 0; i < ids.size(); ++i) {
-        const int m = ids[i] - g.marker_id;
-        if (m >= 0 && m < n && id_count[ids[i]] == 1) mine.push_back(corners[i]), index.push_back(m);
-      }
-      if (mine.size() >= 4) {
-        LayoutEvidence e;
-        e.target = static_cast<int>(t);
-        e.markers = static_cast<int>(mine.size());
-        e.declared_px = HomographyRms(mine, index, *BoardOf(g, g.cols, g.rows, dict));
-        e.swapped_px = HomographyRms(mine, index, *BoardOf(g, g.rows, g.cols, dict));
-        layouts->push_back(e);
-      }
-    }
+    if ((g.kind == TargetKind::kCharuco || g.kind == TargetKind::kArucoGrid) && g.cols != g.rows)
+      if (const auto e = BoardLayoutEvidence(g, d.target, corners, ids, id_count, dict))
+        layouts->push_back(*e);
     if (g.kind == TargetKind::kMarker || g.kind == TargetKind::kArucoGrid) {
       const int n = g.kind == TargetKind::kMarker ? 1 : g.cols * g.rows;
       std::vector<std::pair<int, size_t>> mine;  // marker index in the target -> detection
@@ -200,26 +247,7 @@ void DetectDictionary(const cv::Mat& image,
       for (const auto& [m, i] : mine)
         for (int c = 0; c < 4; ++c) Add(&d, 4 * m + c, corners[i][c]);
     } else if (g.kind == TargetKind::kCharuco) {
-      std::vector<std::vector<cv::Point2f>> mine;
-      std::vector<int> mine_ids;
-      const int n = static_cast<int>(g.MarkerIds().size());
-      for (size_t i = 0; i < ids.size(); ++i) {
-        const int m = ids[i] - g.marker_id;
-        if (m < 0 || m >= n || id_count[ids[i]] > 1) continue;
-        used[i] = true;
-        mine.push_back(corners[i]), mine_ids.push_back(m);
-      }
-      if (mine.empty()) continue;
-      auto board = cv::aruco::CharucoBoard::create(g.cols, g.rows, static_cast<float>(g.square_m),
-                                                   static_cast<float>(g.marker_side_m), dict);
-      std::vector<cv::Point2f> cc;
-      std::vector<int> cids;
-      cv::aruco::interpolateCornersCharuco(mine, mine_ids, image, board, cc, cids);
-      if (cids.size() < 6) continue;  // too few corners to interpolate a board pose
-      std::vector<std::pair<int, cv::Point2f>> sorted;
-      for (size_t i = 0; i < cids.size(); ++i) sorted.emplace_back(cids[i], cc[i]);
-      std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (const auto& [id, p] : sorted) Add(&d, id, p);
+      AddCharucoCorners(image, g, corners, ids, id_count, dict, &used, &d);
     }
     if (!d.ids.empty()) (*found)[d.target] = d;
   }

@@ -5,8 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "io/dataset_io.h"
 #include "test_util.h"
@@ -436,6 +438,84 @@ TEST(Cli, EveryCommandsHelpShowsOnlyItsOwnFlags) {
       EXPECT_EQ(line.find("(simulate, render)"), std::string::npos) << line;
     }
     EXPECT_EQ(in_usage, listed);
+  }
+}
+
+// One flag of a command's --help: its name, its type, and whether it is required.
+struct HelpFlag {
+  std::string name, type;
+  bool required = false;
+};
+
+std::vector<HelpFlag> HelpFlags(const std::string& help) {
+  std::vector<HelpFlag> out;
+  std::stringstream body(help.substr(help.find("\nflags:\n") + 8));
+  for (std::string line; std::getline(body, line);) {
+    if (line.rfind("  --", 0) != 0) continue;
+    const size_t open = line.find(" ("), close = line.find_first_of(",)", open);
+    out.push_back({line.substr(4, open - 4), line.substr(open + 2, close - open - 2),
+                   line.find(", required)") != std::string::npos});
+  }
+  return out;
+}
+
+// Whether the usage line writes the flag as required: --NAME without a bracket before it.
+bool WrittenRequired(const std::string& usage, const std::string& name) {
+  for (size_t at = usage.find("--" + name); at != std::string::npos; at = usage.find("--" + name, at + 2)) {
+    const size_t end = at + 2 + name.size();
+    const bool whole =
+        end == usage.size() || !(std::isalnum(static_cast<unsigned char>(usage[end])) || usage[end] == '_');
+    if (whole && (at == 0 || usage[at - 1] != '[')) return true;
+  }
+  return false;
+}
+
+// The parser accepts exactly the flags a command's --help lists: all of them at once (each with a value of
+// its type, before --help so that nothing runs), and none of another command's. A flag the help calls
+// required is written without brackets in the usage, and the command refuses to run without it.
+TEST(Cli, EveryCommandAcceptsExactlyTheFlagsItsHelpLists) {
+  const test::RunResult main_help = test::RunCellcal("--help");
+  std::map<std::string, std::vector<HelpFlag>> flags;
+  std::map<std::string, std::string> usage;
+  std::stringstream ss(main_help.out.substr(main_help.out.find("commands:\n") + 10));
+  for (std::string line; std::getline(ss, line) && line.rfind("  ", 0) == 0;) {
+    const std::string c = line.substr(2, line.find(' ', 2) - 2);
+    const test::RunResult h = test::RunCellcal(c + " --help");
+    ASSERT_EQ(h.exit_code, 0) << c;
+    flags[c] = HelpFlags(h.out);
+    const size_t at = h.out.find("usage: ") + 7;
+    usage[c] = h.out.substr(at, h.out.find("\n       cellcal", at) - at);  // the first usage line
+    usage[c] = usage[c].substr(0, usage[c].find("\n\nflags:"));
+  }
+  ASSERT_GE(flags.size(), 13u);
+  std::set<std::string> every;
+  for (const auto& [c, list] : flags)
+    for (const HelpFlag& f : list) every.insert(f.name);
+  for (const auto& [c, list] : flags) {
+    SCOPED_TRACE(c);
+    std::string args;
+    std::set<std::string> own;
+    for (const HelpFlag& f : list) {
+      own.insert(f.name);
+      args += " --" + f.name + "=" + (f.type == "bool" ? "true" : f.type == "string" ? "x" : "1");
+      EXPECT_EQ(WrittenRequired(usage[c], f.name), f.required) << f.name << " in " << usage[c];
+    }
+    const test::RunResult all = test::RunCellcal(c + args + " --help");
+    EXPECT_EQ(all.exit_code, 0) << all.err;
+    for (const std::string& other : every)
+      if (!own.count(other)) {
+        const test::RunResult foreign = test::RunCellcal(c + " --" + other + "=1");
+        EXPECT_EQ(foreign.exit_code, 2) << other;
+        EXPECT_NE(foreign.err.find("unknown flag --" + other), std::string::npos) << foreign.err;
+        break;  // one foreign flag per command is enough to show the list is enforced
+      }
+    for (const HelpFlag& f : list)
+      if (f.required) {
+        const test::RunResult missing = test::RunCellcal(c);
+        EXPECT_EQ(missing.exit_code, 2);
+        EXPECT_NE(missing.err.find("--" + f.name + ": missing"), std::string::npos) << missing.err;
+        break;  // the first required flag is the one named
+      }
   }
 }
 
