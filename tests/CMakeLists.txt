@@ -47,6 +47,8 @@ cellcal_test(validation_test)
 cellcal_test(reliability_test)
 cellcal_test(export_test opencv_core)
 cellcal_test(report_test)
+cellcal_test(track_test)
+cellcal_test(solve_cell_test)
 # URDF exports read back by urdfdom, where it is installed (setup.sh installs liburdfdom-dev).
 find_package(urdfdom QUIET)
 if(urdfdom_FOUND)
