@@ -84,6 +84,7 @@ CellSolveOptions OptionsFromFlags() {
   s.max_iterations = FLAGS_max_iterations;
   s.threads = ThreadsFromFlag();
   s.progress = !FLAGS_quiet;
+  s.progress_line = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   if (const std::string e = s.Check(); !e.empty()) throw InputError("solve: " + e);
   opt.covariance = FLAGS_covariance;
