@@ -23,10 +23,12 @@ namespace cellcal {
 class NormalEquations {
  public:
   // Evaluates the problem (residuals and Jacobian, robust losses applied as the built problem has them).
+  // `threads`: 0 for every core.
   NormalEquations(const CellProblem& problem,
                   BuiltProblem* built,
-                  ParameterValues* values,
-                  double eigen_threshold);
+                  ParameterTable* values,
+                  double eigen_threshold,
+                  int threads = 0);
 
   bool observable() const { return unobservable_.empty(); }
   // What is not determined, and why, in words.
@@ -67,6 +69,9 @@ class NormalEquations {
     std::vector<int> touched;
   };
   void Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks);
+  // J^T J of `blocks` (each snapshot's blocks in one part only): the static part into `static_part`, C_g and
+  // B_g of their snapshots in place.
+  void AccumulatePart(const std::vector<size_t>& blocks, Eigen::MatrixXd* static_part);
   // Residuals and Jacobian (in the tangent spaces, columns in `order`) by evaluating each block's cost
   // function on all cores, straight into the row-compressed matrix; false (nothing done) when a block has a
   // robust loss.
@@ -76,6 +81,7 @@ class NormalEquations {
   void Eliminate(double eigen_threshold);
   void Invert(const CellProblem& problem, double eigen_threshold);
 
+  int threads_ = 0;
   std::vector<CovarianceBlock> statics_;
   std::vector<std::vector<CovarianceBlock>> groups_;
   int ns_ = 0;

@@ -29,6 +29,8 @@ cellcal_test(residuals_test Ceres::ceres GTest::gmock)
 cellcal_test(reprojection_cost_test Ceres::ceres)
 cellcal_test(solver_test)
 cellcal_test(covariance_test Ceres::ceres)
+cellcal_test(residual_family_test Ceres::ceres)
+cellcal_test(variance_components_test)
 cellcal_test(triangulation_test cellcal_detect opencv_calib3d opencv_core opencv_imgcodecs opencv_videoio)
 
 # The Monte Carlo acceptance study takes minutes: label it "slow" (ctest -L slow), out of the default run.
@@ -48,6 +50,8 @@ cellcal_test(validation_test)
 cellcal_test(reliability_test)
 cellcal_test(export_test opencv_core)
 cellcal_test(report_test)
+cellcal_test(track_test)
+cellcal_test(solve_cell_test)
 # URDF exports read back by urdfdom, where it is installed (setup.sh installs liburdfdom-dev).
 find_package(urdfdom QUIET)
 if(urdfdom_FOUND)
