@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "detect/ball.h"
-#include "solver/track.h"
+#include "solver/localise/track.h"
 
 namespace cellcal {
 

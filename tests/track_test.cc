@@ -2,7 +2,7 @@
 // camera's frames and every other camera's ball is interpolated between its two frames around each instant on
 // its own clock; sequences that never overlap in time are refused; a camera's clock offset is estimated back
 // from the ball's views; the noise factor of the triangulated points.
-#include "solver/track.h"
+#include "solver/localise/track.h"
 
 #include <gtest/gtest.h>
 

@@ -13,7 +13,7 @@
 #include "io/localisation_io.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
-#include "solver/track.h"
+#include "solver/localise/track.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

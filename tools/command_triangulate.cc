@@ -8,7 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/localisation_io.h"
 #include "problems/errors.h"
-#include "solver/track.h"
+#include "solver/localise/track.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 

@@ -2,6 +2,6 @@
 # covariance, the trajectory smoother, the cameras' clock offsets, and the ball-tracking scenario with its Monte
 # Carlo study. It uses the cell model and the projection of problems/, not the bundle-adjustment engine; the
 # link to cellcal_solver is for ChiSquareQuantile (solver/noise.h) alone.
-add_library(cellcal_localise triangulation.cc trajectory_smoother.cc time_offset.cc ball_tracking.cc ../track.cc)
+add_library(cellcal_localise triangulation.cc trajectory_smoother.cc time_offset.cc ball_tracking.cc track.cc)
 target_include_directories(cellcal_localise PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cellcal_localise PUBLIC cellcal_problems PRIVATE cellcal_solver)

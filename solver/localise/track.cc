@@ -1,5 +1,5 @@
-// A ball followed by fixed calibrated cameras (solver/track.h).
-#include "solver/track.h"
+// A ball followed by fixed calibrated cameras (solver/localise/track.h).
+#include "solver/localise/track.h"
 
 #include <algorithm>
 #include <charconv>
