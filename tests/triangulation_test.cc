@@ -16,11 +16,11 @@
 #include "detect/ball.h"
 #include "io/localisation_io.h"
 #include "problems/errors.h"
+#include "problems/parallel.h"
 #include "problems/random.h"
 #include "solver/localise/ball_tracking.h"
 #include "solver/localise/time_offset.h"
 #include "solver/localise/trajectory_smoother.h"
-#include "solver/parallel.h"
 #include "test_util.h"
 
 namespace cellcal {
@@ -263,7 +263,7 @@ TEST(BallTracking, RenderedFramesGiveATrajectoryNearTheSimulatedPixelOne) {
     for (CalibratedCamera& c : known.cameras) c.covariance.setZero();
     std::vector<Detection> rendered = sim.detections;
     std::vector<Eigen::Vector2d> error(rendered.size(), Eigen::Vector2d::Constant(1e9));
-    ForEachOnAllCores(rendered.size(), [&](size_t i) {
+    ParallelFor(rendered.size(), 0, [&](size_t i) {
       const CalibratedCamera& cam = sim.truth.cameras[rendered[i].camera];
       const Eigen::Vector3d centre = sim.trajectory[rendered[i].frame].position_m;
       const cv::Mat image = RenderBallFrame(cam.intrinsics, cam.mount_from_camera, centre,
