@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "solver/problem_builder.h"
 #include "solver/solve_once.h"
 #include "solver/solve_stages.h"
 

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "solver/normal_equations.h"
+#include "solver/problem_builder.h"
 
 namespace cellcal {
 namespace {

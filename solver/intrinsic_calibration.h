@@ -11,8 +11,6 @@
 #include "problems/camera_model.h"
 #include "problems/cell_problem.h"
 #include "problems/targets.h"
-// IntrinsicsStart, declared here before it had a file of its own (bundle_adjustment.cc still includes this).
-#include "solver/intrinsics_start.h"
 
 namespace cellcal {
 

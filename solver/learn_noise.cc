@@ -1,15 +1,17 @@
-// The noise learned from the data within a solve (see solve_stages.h): variance-component steps with
+// The noise learned from the data within a solve (see learn_noise.h): variance-component steps with
 // re-solves between them until the estimates settle; groups whose estimate falls to zero held at their
 // declared value; then the groups the data confirm held and the others estimated again.
+#include "solver/learn_noise.h"
+
 #include <glog/logging.h>
 
 #include <algorithm>
 #include <map>
 #include <memory>
 
+#include "solver/families/families.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
-#include "solver/solve_stages.h"
 #include "solver/variance_components.h"
 
 namespace cellcal {

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <stdexcept>
 
 namespace cellcal {
 
@@ -77,19 +76,18 @@ std::vector<long> MeasureFrameNoise(const CellProblem& cp,
   return dof;
 }
 
-double ChiSquareQuantile(double p, double k) {
-  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
-  double z;
-  if (std::abs(p - 0.025) < 1e-12)
-    z = -1.959963984540054;
-  else if (std::abs(p - 0.975) < 1e-12)
-    z = 1.959963984540054;
-  else if (std::abs(p - 0.5) < 1e-12)
-    z = 0.0;
-  else
-    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
-  const double a = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
+double ViewForeshortening(const CellProblem& cp,
+                          const TargetView& v,
+                          const std::vector<Pose>& poses,
+                          const NoiseModel& noise) {
+  if (!noise.obliquity) return 1.0;
+  const auto normal = cp.cell().targets[v.target].geometry.FrontNormal();
+  if (!normal) return 1.0;
+  const Pose camera_from_target =
+      WorldFrom(v.camera_chain, poses).Inverse() * WorldFrom(v.target_chain, poses);
+  const Eigen::Vector3d centre = camera_from_target * cp.PointInTarget(v.first);
+  if (!(centre.norm() > 0)) return 1.0;
+  return noise.Foreshortening(-(camera_from_target.rotation * *normal).dot(centre.normalized()));
 }
 
 }  // namespace cellcal

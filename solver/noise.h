@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "problems/cell_problem.h"
+#include "problems/statistics.h"
 
 namespace cellcal {
 
@@ -94,15 +95,18 @@ struct NoiseGroupEstimate {
 
 constexpr double kMinObliquityCosine = 0.2;  // 78 degrees: beyond it a point counts as seen at 78 degrees
 
-// Quantile of the chi-square distribution with k degrees of freedom, for p = 0.025, 0.5 or 0.975
-// (Wilson-Hilferty: within 1 % for k >= 10, a few % down to k = 3).
-double ChiSquareQuantile(double p, double k);
-
 // A group with less redundancy keeps its declared value.
 constexpr double kMinRedundancy = 3.0;
 // ... except that a robot or CAD group with at least this much whose residuals are still significantly too
 // large is loosened (variance_components.cc): a group declared far too precise has almost no redundancy.
 constexpr double kMinRedundancyToLoosen = 0.05;
+
+// How foreshortened a view's target is under `poses`: 1 / cos^2 of the view angle (1 without the obliquity
+// model).
+double ViewForeshortening(const CellProblem& problem,
+                          const TargetView& view,
+                          const std::vector<Pose>& poses,
+                          const NoiseModel& noise);
 
 // The per-frame part of every camera's noise from the scatter of its repeated detections of static corners
 // (pooled sample variance, observations marked in `dropped` left out). Returns the degrees of freedom per

@@ -1,26 +1,11 @@
-// The table of unknowns (see parameter_table.h): registration, lookup, and the frames' pose blocks.
+// The table of unknowns (see parameter_table.h): registration and lookup.
 #include "solver/parameter_table.h"
 
 #include <stdexcept>
 
 #include "problems/pose_block.h"
-#include "solver/residual_family.h"
 
 namespace cellcal {
-namespace {
-
-const std::vector<std::string> kPoseRows = {"rx", "ry", "rz", "tx", "ty", "tz"};
-
-// A pose block's tangent as reported, [rotation rad; translation m] in the parent frame: Ceres' quaternion
-// tangent is half the rotation vector.
-Eigen::MatrixXd PoseReportedFromTangent(const PoseFreedom& freedom) {
-  const std::vector<int> axes = freedom.Axes();
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(6, static_cast<int>(axes.size()));
-  for (size_t j = 0; j < axes.size(); ++j) m(axes[j], static_cast<int>(j)) = axes[j] < 3 ? 2.0 : 1.0;
-  return m;
-}
-
-}  // namespace
 
 int ParameterTable::Add(ParameterBlock block, const std::vector<double>& values) {
   if (static_cast<int>(values.size()) != block.ambient)
@@ -92,35 +77,6 @@ PoseFreedom FrameFreedom(const CellProblem& problem, FrameId id) {
   if (f.kind == FrameKind::kTarget && problem.cell().targets[f.target].prior == OffsetPrior::kPrior)
     return FreedomFromCovariance(problem.cell().targets[f.target].PriorCovariance());
   return PoseFreedom();
-}
-
-ParameterTable RegisterUnknowns(const CellProblem& cp,
-                                const SolveOptions& options,
-                                const std::vector<Pose>& poses,
-                                const std::vector<CameraIntrinsics>& intrinsics,
-                                const ParameterTable* previous) {
-  ParameterTable table;
-  for (int i = 0; i < cp.num_frames(); ++i) {
-    const FrameInfo& f = cp.frame(FrameId(i));
-    const PoseFreedom freedom = FrameFreedom(cp, FrameId(i));
-    ParameterBlock b;
-    b.kind = kPoseKind;
-    b.owner = i;
-    b.label = f.name;
-    b.ambient = kPoseBlockSize;
-    b.snapshot = f.per_snapshot() ? f.snapshot : -1;
-    b.constant = freedom.None();
-    if (!b.constant) b.new_manifold = [freedom] { return NewPoseManifold(freedom); };
-    b.row_names = kPoseRows;
-    b.reported_from_tangent = [freedom](const double*, const ceres::Manifold*) {
-      return PoseReportedFromTangent(freedom);
-    };
-    const PoseBlock values = ToBlock(poses[i]);
-    table.Add(std::move(b), std::vector<double>(values.begin(), values.end()));
-  }
-  for (const auto& family : Families(options)) family->RegisterUnknowns(cp, options, intrinsics, &table);
-  if (previous) table.CopyValuesFrom(*previous);
-  return table;
 }
 
 }  // namespace cellcal

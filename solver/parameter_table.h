@@ -21,7 +21,6 @@
 #include "problems/cell_problem.h"
 #include "problems/manifolds.h"
 #include "problems/residuals.h"
-#include "solver/solve_options.h"
 
 namespace cellcal {
 
@@ -91,14 +90,5 @@ CameraIntrinsics FromIntrinsicsBlock(const double* block, CameraIntrinsics in);
 // Which components of a frame's pose the problem estimates: none for a constant frame; the robot's and the
 // CAD prior's exactly known components are held.
 PoseFreedom FrameFreedom(const CellProblem& problem, FrameId frame);
-
-// The unknowns of a solve of `problem` under `options`: every frame's pose at `poses` (a pose per frame),
-// then what each residual family registers, starting from `intrinsics` (per camera) and the family's own
-// start. Values of blocks `previous` holds are taken from it.
-ParameterTable RegisterUnknowns(const CellProblem& problem,
-                                const SolveOptions& options,
-                                const std::vector<Pose>& poses,
-                                const std::vector<CameraIntrinsics>& intrinsics,
-                                const ParameterTable* previous = nullptr);
 
 }  // namespace cellcal

@@ -1,58 +1,28 @@
-// Implementation of BuildProblem (see problem_builder.h) and of the context through which the residual
-// families add their blocks.
+// Implementation of BuildProblem and RegisterUnknowns (see problem_builder.h): the table's blocks in a new
+// Ceres problem, then every family's residual blocks.
 #include "solver/problem_builder.h"
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include "problems/pose_block.h"
+#include "solver/families/families.h"
+
 namespace cellcal {
+namespace {
 
-BlockRows BlockRows::Uniform(int count, int group, double variance) {
-  BlockRows rows;
-  rows.group.assign(count, group);
-  rows.variance.assign(count, variance);
-  rows.oblique.assign(count, 0.0);
-  return rows;
+const std::vector<std::string> kPoseRows = {"rx", "ry", "rz", "tx", "ty", "tz"};
+
+// A pose block's tangent as reported, [rotation rad; translation m] in the parent frame: Ceres' quaternion
+// tangent is half the rotation vector.
+Eigen::MatrixXd PoseReportedFromTangent(const PoseFreedom& freedom) {
+  const std::vector<int> axes = freedom.Axes();
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(6, static_cast<int>(axes.size()));
+  for (size_t j = 0; j < axes.size(); ++j) m(axes[j], static_cast<int>(j)) = axes[j] < 3 ? 2.0 : 1.0;
+  return m;
 }
 
-BuildContext::BuildContext(const CellProblem& cp,
-                           const SolveOptions& opt,
-                           const NoiseModel& n,
-                           ParameterTable* table,
-                           const std::vector<char>& d,
-                           BuildPurpose p,
-                           BuiltProblem* built)
-    : problem(cp), options(opt), noise(n), values(*table), dropped(d), purpose(p), built_(built) {}
-
-void BuildContext::AddResidualBlock(ceres::CostFunction* cost,
-                                    ceres::LossFunction* loss,
-                                    const std::vector<int>& blocks,
-                                    BlockRows rows) {
-  std::vector<double*> params;
-  int per_snapshot = 0;
-  for (int b : blocks) {
-    params.push_back(values.data(b));
-    built_->in_problem[b] = !values.block(b).constant;
-    per_snapshot += values.block(b).snapshot >= 0 && !values.block(b).constant;
-  }
-  built_->shared_elimination = built_->shared_elimination || per_snapshot > 1;
-  built_->blocks.push_back(built_->problem->AddResidualBlock(cost, loss, params));
-  built_->rows.push_back(std::move(rows));
-}
-
-double ViewForeshortening(const CellProblem& cp,
-                          const TargetView& v,
-                          const std::vector<Pose>& poses,
-                          const NoiseModel& noise) {
-  if (!noise.obliquity) return 1.0;
-  const auto normal = cp.cell().targets[v.target].geometry.FrontNormal();
-  if (!normal) return 1.0;
-  const Pose camera_from_target =
-      WorldFrom(v.camera_chain, poses).Inverse() * WorldFrom(v.target_chain, poses);
-  const Eigen::Vector3d centre = camera_from_target * cp.PointInTarget(v.first);
-  if (!(centre.norm() > 0)) return 1.0;
-  return noise.Foreshortening(-(camera_from_target.rotation * *normal).dot(centre.normalized()));
-}
+}  // namespace
 
 BuiltProblem BuildProblem(const CellProblem& cp,
                           const SolveOptions& opt,
@@ -80,6 +50,35 @@ BuiltProblem BuildProblem(const CellProblem& cp,
   BuildContext context(cp, opt, noise, values, dropped, purpose, &built);
   for (const auto& family : Families(opt)) family->AddResiduals(&context);
   return built;
+}
+
+ParameterTable RegisterUnknowns(const CellProblem& cp,
+                                const SolveOptions& options,
+                                const std::vector<Pose>& poses,
+                                const std::vector<CameraIntrinsics>& intrinsics,
+                                const ParameterTable* previous) {
+  ParameterTable table;
+  for (int i = 0; i < cp.num_frames(); ++i) {
+    const FrameInfo& f = cp.frame(FrameId(i));
+    const PoseFreedom freedom = FrameFreedom(cp, FrameId(i));
+    ParameterBlock b;
+    b.kind = kPoseKind;
+    b.owner = i;
+    b.label = f.name;
+    b.ambient = kPoseBlockSize;
+    b.snapshot = f.per_snapshot() ? f.snapshot : -1;
+    b.constant = freedom.None();
+    if (!b.constant) b.new_manifold = [freedom] { return NewPoseManifold(freedom); };
+    b.row_names = kPoseRows;
+    b.reported_from_tangent = [freedom](const double*, const ceres::Manifold*) {
+      return PoseReportedFromTangent(freedom);
+    };
+    const PoseBlock values = ToBlock(poses[i]);
+    table.Add(std::move(b), std::vector<double>(values.begin(), values.end()));
+  }
+  for (const auto& family : Families(options)) family->RegisterUnknowns(cp, options, intrinsics, &table);
+  if (previous) table.CopyValuesFrom(*previous);
+  return table;
 }
 
 }  // namespace cellcal

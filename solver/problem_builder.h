@@ -15,13 +15,6 @@
 
 namespace cellcal {
 
-// How foreshortened a view's target is under `poses`: 1 / cos^2 of the view angle (1 without the obliquity
-// model).
-double ViewForeshortening(const CellProblem& problem,
-                          const TargetView& view,
-                          const std::vector<Pose>& poses,
-                          const NoiseModel& noise);
-
 // `values` must outlive the problem (it points into them). `dropped` marks observations left out.
 BuiltProblem BuildProblem(const CellProblem& problem,
                           const SolveOptions& options,
@@ -29,5 +22,14 @@ BuiltProblem BuildProblem(const CellProblem& problem,
                           ParameterTable* values,
                           const std::vector<char>& dropped,
                           BuildPurpose purpose = BuildPurpose::kAnalysis);
+
+// The unknowns of a solve of `problem` under `options`: every frame's pose at `poses` (a pose per frame),
+// then what each residual family registers, starting from `intrinsics` (per camera) and the family's own
+// start. Values of blocks `previous` holds are taken from it.
+ParameterTable RegisterUnknowns(const CellProblem& problem,
+                                const SolveOptions& options,
+                                const std::vector<Pose>& poses,
+                                const std::vector<CameraIntrinsics>& intrinsics,
+                                const ParameterTable* previous = nullptr);
 
 }  // namespace cellcal

@@ -99,11 +99,4 @@ class ResidualFamily {
   virtual void AddResiduals(BuildContext* context) const = 0;
 };
 
-// The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
-// pose prior, marker placement prior), then `options.families`.
-std::vector<std::shared_ptr<const ResidualFamily>> Families(const SolveOptions& options);
-
-// The noise groups every family registers, in the order of the families.
-NoiseGroups RegisterNoiseGroups(const CellProblem& problem, const SolveOptions& options);
-
 }  // namespace cellcal

@@ -3,7 +3,7 @@
 // poses).
 #pragma once
 
-#include "solver/bundle_adjustment.h"
+#include "solver/solve_result.h"
 
 namespace cellcal {
 

@@ -1,6 +1,8 @@
-// The robust start of a solve (see solve_stages.h): the outlier set at a solution, the cameras' robust pixel
+// The robust start of a solve (see robust_start.h): the outlier set at a solution, the cameras' robust pixel
 // scales, a second opinion on every free camera, misplaced cameras placed again, and declared camera noise
 // that the pixels contradict restarted from their robust scale.
+#include "solver/robust_start.h"
+
 #include <glog/logging.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 
 #include "problems/pose_block.h"
 #include "solver/problem_builder.h"
-#include "solver/solve_stages.h"
 
 namespace cellcal {
 namespace {
@@ -64,7 +65,7 @@ bool SecondOpinionOn(SolveState* s, const NoiseModel& noise, const std::vector<P
   std::vector<std::optional<Pose>> given(poses.begin(), poses.end());
   const std::vector<FrameId> again = PlacedAgain(cp, ms, c);
   for (FrameId f : again) given[f.index()].reset();
-  const Initialization init = InitializeFrom(cp, ms, given, InitOptions());
+  const Initialization init = InitializeFrom(cp, ms, given, s->InitOptionsOfSolve());
   if (!init.undetermined.empty() || !init.poses[camera.index()]) return false;
   const Pose& now = poses[camera.index()];
   const Pose& other = *init.poses[camera.index()];
@@ -118,8 +119,9 @@ bool SecondOpinionOnCameras(SolveState* s, const NoiseModel& noise) {
   const CellProblem& cp = s->problem;
   // The images' PnP of the initialisation when it measured these observations, else measured again.
   const bool none_dropped = std::find(s->dropped.begin(), s->dropped.end(), 1) == s->dropped.end();
-  const std::vector<PnpMeasurement> ms =
-      none_dropped && !s->measured.empty() ? s->measured : MeasureImages(cp, s->dropped, InitOptions());
+  const std::vector<PnpMeasurement> ms = none_dropped && !s->measured.empty()
+                                             ? s->measured
+                                             : MeasureImages(cp, s->dropped, s->InitOptionsOfSolve());
   bool replaced = false;
   for (int pass = 0; pass < 2; ++pass) {
     bool improved = false;
@@ -146,7 +148,7 @@ bool ReplaceMisplacedCameras(SolveState* s) {
     misplaced.push_back(c);
   }
   if (misplaced.empty()) return false;
-  const InitOptions init_options;
+  const InitOptions init_options = s->InitOptionsOfSolve();
   const Initialization init = InitializeFrom(cp, MeasureImages(cp, {}, init_options), given, init_options);
   bool moved = false;
   for (int c : misplaced) {

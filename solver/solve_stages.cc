@@ -7,65 +7,19 @@
 #include "problems/errors.h"
 #include "solver/conventions.h"
 #include "solver/gauge.h"
-#include "solver/intrinsic_calibration.h"
+#include "solver/intrinsics_start.h"
+#include "solver/learn_noise.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
 #include "solver/result_statistics.h"
+#include "solver/robust_start.h"
 
 namespace cellcal {
 
-SolveState::SolveState(std::shared_ptr<const CellProblem> p,
-                       const SolveOptions& opt,
-                       const std::vector<Pose>* s)
-    : problem_ptr(std::move(p)),
-      problem(*problem_ptr),
-      options(opt),
-      start(s),
-      estimate(opt.noise == SolveOptions::Noise::kEstimate),
-      reject(opt.outlier_sigma > 0),
-      plain(opt),
-      robust(opt),
-      dropped(problem.num_observations(), 0),
-      start_time_(std::chrono::steady_clock::now()),
-      last_mark_(start_time_) {
-  robust.loss = SolveOptions::Loss::kCauchy;
-  robust.loss_scale = opt.robust_start.cauchy_scale_sigmas;
-  robust.loss_scale_unit = SolveOptions::LossScaleUnit::kSigmas;
-  robust.function_tolerance = std::max(opt.function_tolerance, opt.robust_start.tolerance);
-  robust.parameter_tolerance = std::max(opt.parameter_tolerance, opt.robust_start.tolerance);
-  result.problem = problem_ptr;
-  result.options = opt;
-  result.usable = true;  // until a solve says otherwise
-}
+namespace {
 
-void SolveState::Mark(const std::string& name) {
-  result.phase_seconds.emplace_back(name, SecondsSince(last_mark_));
-  last_mark_ = std::chrono::steady_clock::now();
-}
-
-void SolveState::Record(const Round& r, int number, const char* kind, const char* before) {
-  const double other = SecondsSince(last_mark_) - r.build_seconds - r.solve_seconds;
-  if (other > 1e-3) result.phase_seconds.emplace_back(before, other);
-  const std::string name = "round " + std::to_string(number) + " (" + kind + ")";
-  result.phase_seconds.emplace_back(name + " build", r.build_seconds);
-  result.phase_seconds.emplace_back(name + " solve", r.solve_seconds);
-  last_mark_ = std::chrono::steady_clock::now();
-  if (number == 0) result.initial_cost = r.summary.initial_cost;
-  result.final_cost = r.summary.final_cost;
-  result.iterations += static_cast<int>(r.summary.iterations.size());
-  result.termination = r.summary.message;
-  result.usable = r.summary.IsSolutionUsable();
-  result.num_residuals = r.residuals;
-  result.num_parameters = r.parameters;
-  result.linear_solver = r.linear_solver;
-  result.rounds = number + 1;
-}
-
-void SolveState::Solve(const SolveOptions& o, const NoiseModel& n, const char* kind, const char* before) {
-  Record(SolveOnce(problem, o, n, &values, dropped, round), round, kind, before);
-  ++round;
-}
-
+// What the (kept) data do not determine at the current values, in the words of the observability analysis
+// (`when` prefixed); empty when they determine every frame.
 std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
   const CellProblem& cp = s->problem;
   SolveOptions plain = s->options;
@@ -82,13 +36,17 @@ std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
   return reasons;
 }
 
+}  // namespace
+
 void CheckSolvable(SolveState* s) {
   if (const std::string e = s->options.Check(); !e.empty()) throw InputError("solve options: " + e);
   if (auto problems = GaugeProblems(s->problem); !problems.empty()) throw UnsolvableError(problems);
   if (s->options.check_conventions && !s->start) {
     std::vector<std::string> findings;
     Initialization init;
-    for (const ConventionFinding& f : CheckConventions(s->problem, {}, &init))
+    ConventionCheckOptions check;
+    check.init = s->InitOptionsOfSolve();
+    for (const ConventionFinding& f : CheckConventions(s->problem, check, &init))
       findings.push_back("cell.yaml: " + f.field + ": " + f.message);
     if (!findings.empty()) throw InputErrors(findings);
     if (!init.poses.empty()) s->checked = std::move(init);
@@ -109,7 +67,8 @@ std::vector<Pose> InitialPoses(SolveState* s) {
     started = CellProblem::Make(std::move(d));
   }
   const bool same = started == s->problem_ptr;
-  Initialization init = same && s->checked ? std::move(*s->checked) : Initialize(*started, s->dropped);
+  Initialization init =
+      same && s->checked ? std::move(*s->checked) : Initialize(*started, s->dropped, s->InitOptionsOfSolve());
   s->Mark("initialization");
   // Measured with the declared intrinsics: reusable where those are the problem's.
   if (same) s->measured = std::move(init.measurements);

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "solver/bundle_adjustment.h"
 #include "solver/initialize.h"
 #include "solver/solve_once.h"
+#include "solver/solve_result.h"
 
 namespace cellcal {
 
@@ -50,6 +50,8 @@ struct SolveState {
   // One solve from the current values under `noise`, recorded as the next round.
   void Solve(const SolveOptions& options, const NoiseModel& noise, const char* kind, const char* before);
   bool usable() const { return result.usable; }
+  // The initialisation's options on the solve's threads.
+  InitOptions InitOptionsOfSolve() const;
   double Elapsed() const { return SecondsSince(start_time_); }  // seconds since the solve began
 
  private:

@@ -1,4 +1,5 @@
-// The built-in residual families of the joint problem (residual_family.h), one file each.
+// The built-in residual families of the joint problem (residual_family.h), one file each, and the list of a
+// solve's families.
 #pragma once
 
 #include <memory>
@@ -16,5 +17,12 @@ std::shared_ptr<const ResidualFamily> ReprojectionFamily();
 std::shared_ptr<const ResidualFamily> RobotPosePriorFamily();
 // The CAD offset of every target placed with a tolerance.
 std::shared_ptr<const ResidualFamily> MarkerPlacementPriorFamily();
+
+// The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
+// pose prior, marker placement prior), then `options.families`.
+std::vector<std::shared_ptr<const ResidualFamily>> Families(const SolveOptions& options);
+
+// The noise groups every family registers, in the order of the families.
+NoiseGroups RegisterNoiseGroups(const CellProblem& problem, const SolveOptions& options);
 
 }  // namespace cellcal

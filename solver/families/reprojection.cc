@@ -11,7 +11,6 @@
 
 #include "problems/reprojection_cost.h"
 #include "solver/families/families.h"
-#include "solver/problem_builder.h"
 
 namespace cellcal {
 namespace {

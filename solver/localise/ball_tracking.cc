@@ -6,7 +6,7 @@
 #include "problems/errors.h"
 #include "problems/parallel.h"
 #include "problems/random.h"
-#include "solver/noise.h"
+#include "problems/statistics.h"
 
 namespace cellcal {
 namespace {

@@ -1,0 +1,24 @@
+// Implementation of the quantiles (see statistics.h).
+#include "problems/statistics.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cellcal {
+
+double ChiSquareQuantile(double p, double k) {
+  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
+  double z;
+  if (std::abs(p - 0.025) < 1e-12)
+    z = -1.959963984540054;
+  else if (std::abs(p - 0.975) < 1e-12)
+    z = 1.959963984540054;
+  else if (std::abs(p - 0.5) < 1e-12)
+    z = 0.0;
+  else
+    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
+  const double a = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
+}
+
+}  // namespace cellcal
