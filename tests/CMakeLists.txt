@@ -17,6 +17,7 @@ endfunction()
 
 cellcal_test(geometry_test)
 cellcal_test(parallel_test)
+cellcal_test(layering_test)
 cellcal_test(solver_threads_test)
 cellcal_test(camera_model_test opencv_calib3d opencv_core Ceres::ceres)
 cellcal_test(targets_test opencv_aruco opencv_calib3d opencv_core)
