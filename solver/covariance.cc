@@ -74,17 +74,11 @@ std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
   return Eigen::MatrixXd(G * Ck * G.transpose());
 }
 
-// Where every static block's reported rows start (report->parameters, frame_offset, intrinsics_offset);
-// returns the number of reported rows.
-int LayOutStatics(const CellProblem& cp,
-                  const std::vector<CovarianceBlock>& statics,
-                  CovarianceReport* report) {
+// Where every static block's reported rows start (report->parameters, in the order of `statics`); returns
+// the number of reported rows.
+int LayOutStatics(const std::vector<CovarianceBlock>& statics, CovarianceReport* report) {
   int rows = 0;
-  report->frame_offset.assign(cp.num_frames(), -1);
-  report->intrinsics_offset.assign(cp.num_cameras(), -1);
   for (const CovarianceBlock& b : statics) {
-    if (b.pose) report->frame_offset[b.frame.index()] = rows;
-    if (b.camera >= 0) report->intrinsics_offset[b.camera] = rows;
     report->parameters.push_back({b.kind, b.owner, b.label, b.row_names, rows, Eigen::MatrixXd()});
     rows += static_cast<int>(b.to_report.rows());
   }
@@ -118,7 +112,7 @@ void ReportStatics(const CellProblem& cp,
                    const Eigen::MatrixXd& sigma,
                    const Eigen::MatrixXd& considered,
                    CovarianceReport* report) {
-  const int rows = LayOutStatics(cp, statics, report);
+  const int rows = LayOutStatics(statics, report);
   report->static_covariance = InReported(statics, *report, rows, sigma);
   for (ParameterCovariance& p : report->parameters) {
     const int n = static_cast<int>(p.row_names.size());
@@ -126,10 +120,11 @@ void ReportStatics(const CellProblem& cp,
   }
   const Eigen::MatrixXd from_intrinsics =
       considered.size() ? InReported(statics, *report, rows, considered) : Eigen::MatrixXd();
-  for (const CovarianceBlock& b : statics) {
+  for (size_t k = 0; k < statics.size(); ++k) {
+    const CovarianceBlock& b = statics[k];
     if (!b.pose) continue;
     const FrameInfo& f = cp.frame(b.frame);
-    const int o = report->frame_offset[b.frame.index()];
+    const int o = report->parameters[k].offset;
     BlockCovariance block{b.frame, f.name, f.kind, false, report->static_covariance.block<6, 6>(o, o)};
     if (from_intrinsics.size()) block.from_intrinsics = from_intrinsics.block<6, 6>(o, o);
     report->blocks.push_back(block);

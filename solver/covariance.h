@@ -80,11 +80,8 @@ struct CovarianceReport {
   std::vector<StrongCorrelation> strong;  // |rho| > 0.95 between parameters of different blocks
   double seconds = 0;
   // Joint covariance of the static blocks (for propagation), 6 rows per pose ([rotation rad, translation m])
-  // and 18 per refined intrinsics block; where each frame's and each camera's rows start (-1: not a static
-  // block).
+  // and 18 per refined intrinsics block; where an unknown's rows start: its ParameterCovariance's offset.
   Eigen::MatrixXd static_covariance;
-  std::vector<int> frame_offset;                // per frame of the problem
-  std::vector<int> intrinsics_offset;           // per camera
   std::vector<ParameterCovariance> parameters;  // every static unknown, in column order
   const BlockCovariance* Find(FrameId frame) const;
   const BlockCovariance* Find(const std::string& name) const;

@@ -144,7 +144,7 @@ void PrintSolve(const SolveResult& r) {
 
 void PrintIntrinsics(const SolveResult& r, const CovarianceReport& cov) {
   for (size_t c = 0; c < r.intrinsics.size(); ++c)
-    if (cov.intrinsics_offset.size() > c && cov.intrinsics_offset[c] >= 0) {
+    if (cov.Find(kIntrinsicsKind, static_cast<int>(c))) {
       const Matrix18d k = cov.Intrinsics(static_cast<int>(c));
       const CameraIntrinsics& in = r.intrinsics[c];
       std::printf(
