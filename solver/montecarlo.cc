@@ -7,7 +7,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "problems/errors.h"
@@ -44,11 +49,10 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
-  TrialResult out;
-  const uint64_t seed = opt.seed + static_cast<uint64_t>(i);
-  const Simulation sim = Simulate(opt.scenario, seed, opt.overrides);
-  std::shared_ptr<const CellProblem> problem;
+// The replica's problem as observed, with the declared noise the options give; null when it cannot be made.
+std::shared_ptr<const CellProblem> TrialProblem(const MonteCarloOptions& opt,
+                                                const Simulation& sim,
+                                                uint64_t seed) {
   try {
     Dataset d = opt.observe ? opt.observe(sim, seed) : sim.dataset;
     for (Camera& c : d.cell.cameras)
@@ -56,15 +60,111 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
     if (opt.declared_robot_noise_mm) d.cell.robot.noise_translation_m = *opt.declared_robot_noise_mm * 1e-3;
     if (opt.declared_robot_noise_deg)
       d.cell.robot.noise_rotation_rad = DegToRad(*opt.declared_robot_noise_deg);
-    problem = CellProblem::Make(std::move(d));
+    return CellProblem::Make(std::move(d));
   } catch (const std::exception&) {
-    return out;
+    return nullptr;
   }
+}
+
+SolveOptions TrialSolveOptions(const MonteCarloOptions& opt) {
   SolveOptions sopt;
   sopt.threads = 1;
   sopt.noise = opt.noise;
   sopt.check_conventions = false;  // simulated in memory: the conventions are right by construction
   sopt.refine_intrinsics = opt.refine_intrinsics;
+  return sopt;
+}
+
+// Each static pose's NEES, error, predicted and bounded variance, by frame kind.
+void AddPoses(const CovarianceReport& cov,
+              const CovarianceReport& crlb,
+              const std::vector<Pose>& truth,
+              const SolveResult& r,
+              std::map<std::string, Accumulator>* kinds) {
+  for (const BlockCovariance& b : cov.blocks) {
+    const BlockCovariance* bound = crlb.Find(b.frame);
+    const auto nees = Nees(TangentError(truth[b.frame.index()], r.poses[b.frame.index()]), b.covariance);
+    if (!bound || !nees) continue;
+    const Vector6d e = TangentError(truth[b.frame.index()], r.poses[b.frame.index()]);
+    Accumulator& a = (*kinds)[FrameKindName(b.kind)];
+    a.n += 1;
+    a.dof += 6;
+    a.nees += *nees;
+    a.err_r2 += e.head<3>().squaredNorm();
+    a.err_t2 += e.tail<3>().squaredNorm();
+    a.pred_r2 += b.covariance.diagonal().head<3>().sum();
+    a.pred_t2 += b.covariance.diagonal().tail<3>().sum();
+    a.crlb_r2 += bound->covariance.diagonal().head<3>().sum();
+    a.crlb_t2 += bound->covariance.diagonal().tail<3>().sum();
+    a.err_t.push_back(e.tail<3>().norm());
+    a.err_r.push_back(e.head<3>().norm());
+  }
+}
+
+// A camera's intrinsics NEES over the entries the solve moved (held ones have zero variance), with its
+// degrees of freedom; none when no entry moved.
+std::optional<std::pair<double, int>> IntrinsicsNees(const Matrix18d& k,
+                                                     const CameraIntrinsics& estimate,
+                                                     const CameraIntrinsics& truth) {
+  const IntrinsicsBlock estimated = ToIntrinsicsBlock(estimate), truth_block = ToIntrinsicsBlock(truth);
+  Eigen::Matrix<double, 18, 1> e;
+  for (int i = 0; i < 18; ++i) e[i] = estimated[i] - truth_block[i];
+  std::vector<int> free;
+  for (int i = 0; i < 18; ++i)
+    if (k(i, i) > 0) free.push_back(i);
+  if (free.empty()) return std::nullopt;
+  Eigen::MatrixXd kf(free.size(), free.size());
+  Eigen::VectorXd ef(free.size());
+  for (size_t i = 0; i < free.size(); ++i) {
+    ef[i] = e[free[i]];
+    for (size_t j = 0; j < free.size(); ++j) kf(i, j) = k(free[i], free[j]);
+  }
+  // A tied aspect ratio makes fx and fy one parameter: the NEES over the independent directions.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(kf);
+  const double top = es.eigenvalues().maxCoeff();
+  double nees = 0;
+  int dof = 0;
+  for (int i = 0; i < es.eigenvalues().size(); ++i)
+    if (es.eigenvalues()[i] > 1e-12 * top) {
+      const double p = es.eigenvectors().col(i).dot(ef);
+      nees += p * p / es.eigenvalues()[i], ++dof;
+    }
+  return std::make_pair(nees, dof);
+}
+
+// The averaging baseline on the replica: its errors against the truth, by kind; false when it fails.
+bool CompareBaseline(const MonteCarloOptions& opt,
+                     const CellProblem& problem,
+                     const Simulation& sim,
+                     std::map<std::string, BaselineAccumulator>* baseline) {
+  try {
+    BaselineOptions bo;
+    bo.method = opt.baseline_method;
+    const BaselineResult b = RunBaseline(problem, bo);
+    auto add = [&](const std::string& kind, const Pose& truth_pose, const Pose& est) {
+      const Vector6d e = TangentError(truth_pose, est);
+      (*baseline)[kind].err_t.push_back(e.tail<3>().norm());
+      (*baseline)[kind].err_r.push_back(e.head<3>().norm());
+    };
+    for (const Frame& f : b.frames.frames)
+      if (const Frame* t = sim.truth.frames.Find(f.name))
+        add(FrameKindName(f.kind), t->parent_from_frame, f.parent_from_frame);
+    for (const auto& [name, pose] : b.global_objects)
+      if (const Frame* t = sim.truth.frames.Find(name)) add("object_global", t->parent_from_frame, pose);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
+// Replica i: simulated, solved, its covariance against its errors and the Cramer-Rao bound at the truth.
+TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
+  TrialResult out;
+  const uint64_t seed = opt.seed + static_cast<uint64_t>(i);
+  const Simulation sim = Simulate(opt.scenario, seed, opt.overrides);
+  const std::shared_ptr<const CellProblem> problem = TrialProblem(opt, sim, seed);
+  if (!problem) return out;
+  const SolveOptions sopt = TrialSolveOptions(opt);
   SolveResult r;
   try {
     r = SolveBundleAdjustment(problem, sopt);
@@ -83,78 +183,82 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
   const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise);
   if (!cov.observable || !crlb.observable) return out;
-  for (const BlockCovariance& b : cov.blocks) {
-    const BlockCovariance* bound = crlb.Find(b.frame);
-    const auto nees = Nees(TangentError(truth[b.frame.index()], r.poses[b.frame.index()]), b.covariance);
-    if (!bound || !nees) continue;
-    const Vector6d e = TangentError(truth[b.frame.index()], r.poses[b.frame.index()]);
-    Accumulator& a = out.kinds[FrameKindName(b.kind)];
-    a.n += 1;
-    a.dof += 6;
-    a.nees += *nees;
-    a.err_r2 += e.head<3>().squaredNorm();
-    a.err_t2 += e.tail<3>().squaredNorm();
-    a.pred_r2 += b.covariance.diagonal().head<3>().sum();
-    a.pred_t2 += b.covariance.diagonal().tail<3>().sum();
-    a.crlb_r2 += bound->covariance.diagonal().head<3>().sum();
-    a.crlb_t2 += bound->covariance.diagonal().tail<3>().sum();
-    a.err_t.push_back(e.tail<3>().norm());
-    a.err_r.push_back(e.head<3>().norm());
-  }
+  AddPoses(cov, crlb, truth, r, &out.kinds);
   if (opt.refine_intrinsics)
     for (int c = 0; c < problem->num_cameras(); ++c) {
-      // NEES over the entries the solve moved (held ones have zero variance).
-      const Matrix18d k = cov.Intrinsics(c);
-      const IntrinsicsBlock estimated = ToIntrinsicsBlock(r.intrinsics[c]),
-                            truth_block = ToIntrinsicsBlock(sim.intrinsics[c]);
-      Eigen::Matrix<double, 18, 1> e;
-      for (int i = 0; i < 18; ++i) e[i] = estimated[i] - truth_block[i];
-      std::vector<int> free;
-      for (int i = 0; i < 18; ++i)
-        if (k(i, i) > 0) free.push_back(i);
-      if (free.empty()) continue;
-      Eigen::MatrixXd kf(free.size(), free.size());
-      Eigen::VectorXd ef(free.size());
-      for (size_t i = 0; i < free.size(); ++i) {
-        ef[i] = e[free[i]];
-        for (size_t j = 0; j < free.size(); ++j) kf(i, j) = k(free[i], free[j]);
-      }
-      // A tied aspect ratio makes fx and fy one parameter: the NEES over the independent directions.
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(kf);
-      const double top = es.eigenvalues().maxCoeff();
-      double nees = 0;
-      int dof = 0;
-      for (int i = 0; i < es.eigenvalues().size(); ++i)
-        if (es.eigenvalues()[i] > 1e-12 * top) {
-          const double p = es.eigenvectors().col(i).dot(ef);
-          nees += p * p / es.eigenvalues()[i], ++dof;
-        }
+      const auto nees = IntrinsicsNees(cov.Intrinsics(c), r.intrinsics[c], sim.intrinsics[c]);
+      if (!nees) continue;
       Accumulator& a = out.kinds["intrinsics"];
       a.n += 1;
-      a.dof += dof;
-      a.nees += nees;
+      a.dof += nees->second;
+      a.nees += nees->first;
     }
   out.ok = true;
-  if (opt.baseline) {
-    try {
-      BaselineOptions bo;
-      bo.method = opt.baseline_method;
-      const BaselineResult b = RunBaseline(*problem, bo);
-      auto add = [&](const std::string& kind, const Pose& truth_pose, const Pose& est) {
-        const Vector6d e = TangentError(truth_pose, est);
-        out.baseline[kind].err_t.push_back(e.tail<3>().norm());
-        out.baseline[kind].err_r.push_back(e.head<3>().norm());
-      };
-      for (const Frame& f : b.frames.frames)
-        if (const Frame* t = sim.truth.frames.Find(f.name))
-          add(FrameKindName(f.kind), t->parent_from_frame, f.parent_from_frame);
-      for (const auto& [name, pose] : b.global_objects)
-        if (const Frame* t = sim.truth.frames.Find(name)) add("object_global", t->parent_from_frame, pose);
-    } catch (const std::exception&) {
-      out.baseline_ok = false;
-    }
-  }
+  if (opt.baseline) out.baseline_ok = CompareBaseline(opt, *problem, sim, &out.baseline);
   return out;
+}
+
+// One solved trial added to the totals (in trial order: the sums do not depend on the thread schedule).
+void AddTrial(const TrialResult& t,
+              MonteCarloResult* res,
+              std::map<std::string, Accumulator>* total,
+              std::map<std::string, BaselineAccumulator>* base) {
+  if (!t.baseline_ok) ++res->baseline_failed;
+  res->observations += t.observations, res->dropped += t.dropped;
+  for (const NoiseGroupEstimate& g : t.noise) {
+    NoiseStatistics& n = res->noise[g.name];
+    n.unit = g.unit, n.declared = g.declared;
+    ++n.trials;
+    if (!g.estimable) continue;
+    ++n.estimable;
+    n.mean_estimated += g.estimated, n.rms_spread += g.estimated * g.estimated;
+    n.mean_redundancy += g.redundancy;
+  }
+  for (const auto& [k, b] : t.baseline) {
+    BaselineAccumulator& to = (*base)[k];
+    to.err_t.insert(to.err_t.end(), b.err_t.begin(), b.err_t.end());
+    to.err_r.insert(to.err_r.end(), b.err_r.begin(), b.err_r.end());
+  }
+  for (const auto& [k, a] : t.kinds) {
+    Accumulator& s = (*total)[k];
+    s.n += a.n, s.dof += a.dof, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2,
+        s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
+    s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
+    s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
+    s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
+  }
+}
+
+// A kind's consistency and efficiency figures from its sums.
+KindStatistics Statistics(const Accumulator& s) {
+  KindStatistics ks;
+  ks.samples = s.n;
+  const double dof = s.dof;
+  ks.dof = dof;
+  ks.anees_per_dof = s.nees / dof;
+  ks.anees_low = ChiSquareQuantile(0.025, dof) / dof;
+  ks.anees_high = ChiSquareQuantile(0.975, dof) / dof;
+  ks.rmse_translation_mm = std::sqrt(s.err_t2 / s.n) * 1e3;
+  ks.predicted_translation_mm = std::sqrt(s.pred_t2 / s.n) * 1e3;
+  ks.crlb_translation_mm = std::sqrt(s.crlb_t2 / s.n) * 1e3;
+  ks.rmse_rotation_deg = RadToDeg(std::sqrt(s.err_r2 / s.n));
+  ks.predicted_rotation_deg = RadToDeg(std::sqrt(s.pred_r2 / s.n));
+  ks.crlb_rotation_deg = RadToDeg(std::sqrt(s.crlb_r2 / s.n));
+  ks.median_translation_mm = Median(s.err_t) * 1e3;
+  ks.median_rotation_deg = RadToDeg(Median(s.err_r));
+  return ks;
+}
+
+// The baseline's errors of a kind into its statistics.
+void AddBaselineStatistics(const BaselineAccumulator& b, KindStatistics* ks) {
+  ks->baseline_samples = static_cast<long>(b.err_t.size());
+  double t2 = 0, r2 = 0;
+  for (double v : b.err_t) t2 += v * v;
+  for (double v : b.err_r) r2 += v * v;
+  ks->baseline_rmse_translation_mm = std::sqrt(t2 / b.err_t.size()) * 1e3;
+  ks->baseline_rmse_rotation_deg = RadToDeg(std::sqrt(r2 / b.err_r.size()));
+  ks->baseline_median_translation_mm = Median(b.err_t) * 1e3;
+  ks->baseline_median_rotation_deg = RadToDeg(Median(b.err_r));
 }
 
 }  // namespace
@@ -172,69 +276,19 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   res.trials = opt.trials;
   std::map<std::string, Accumulator> total;
   std::map<std::string, BaselineAccumulator> base;
-  for (const TrialResult& t : trials) {  // in trial order: the sums do not depend on the thread schedule
-    if (!t.ok) {
+  for (const TrialResult& t : trials) {
+    if (t.ok)
+      AddTrial(t, &res, &total, &base);
+    else
       ++res.failed;
-      continue;
-    }
-    if (!t.baseline_ok) ++res.baseline_failed;
-    res.observations += t.observations, res.dropped += t.dropped;
-    for (const NoiseGroupEstimate& g : t.noise) {
-      NoiseStatistics& n = res.noise[g.name];
-      n.unit = g.unit, n.declared = g.declared;
-      ++n.trials;
-      if (!g.estimable) continue;
-      ++n.estimable;
-      n.mean_estimated += g.estimated, n.rms_spread += g.estimated * g.estimated;
-      n.mean_redundancy += g.redundancy;
-    }
-    for (const auto& [k, b] : t.baseline) {
-      base[k].err_t.insert(base[k].err_t.end(), b.err_t.begin(), b.err_t.end());
-      base[k].err_r.insert(base[k].err_r.end(), b.err_r.begin(), b.err_r.end());
-    }
-    for (const auto& [k, a] : t.kinds) {
-      Accumulator& s = total[k];
-      s.n += a.n, s.dof += a.dof, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2,
-          s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
-      s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
-      s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
-      s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
-    }
   }
   for (auto& [name, n] : res.noise) {
     if (n.estimable == 0) continue;
     n.mean_estimated /= n.estimable, n.mean_redundancy /= n.estimable;
     n.rms_spread = std::sqrt(std::max(0.0, n.rms_spread / n.estimable - n.mean_estimated * n.mean_estimated));
   }
-  for (const auto& [k, s] : total) {
-    KindStatistics ks;
-    ks.samples = s.n;
-    const double dof = s.dof;
-    ks.dof = dof;
-    ks.anees_per_dof = s.nees / dof;
-    ks.anees_low = ChiSquareQuantile(0.025, dof) / dof;
-    ks.anees_high = ChiSquareQuantile(0.975, dof) / dof;
-    ks.rmse_translation_mm = std::sqrt(s.err_t2 / s.n) * 1e3;
-    ks.predicted_translation_mm = std::sqrt(s.pred_t2 / s.n) * 1e3;
-    ks.crlb_translation_mm = std::sqrt(s.crlb_t2 / s.n) * 1e3;
-    ks.rmse_rotation_deg = RadToDeg(std::sqrt(s.err_r2 / s.n));
-    ks.predicted_rotation_deg = RadToDeg(std::sqrt(s.pred_r2 / s.n));
-    ks.crlb_rotation_deg = RadToDeg(std::sqrt(s.crlb_r2 / s.n));
-    ks.median_translation_mm = Median(s.err_t) * 1e3;
-    ks.median_rotation_deg = RadToDeg(Median(s.err_r));
-    res.kinds[k] = ks;
-  }
-  for (const auto& [k, b] : base) {
-    KindStatistics& ks = res.kinds[k];
-    ks.baseline_samples = static_cast<long>(b.err_t.size());
-    double t2 = 0, r2 = 0;
-    for (double v : b.err_t) t2 += v * v;
-    for (double v : b.err_r) r2 += v * v;
-    ks.baseline_rmse_translation_mm = std::sqrt(t2 / b.err_t.size()) * 1e3;
-    ks.baseline_rmse_rotation_deg = RadToDeg(std::sqrt(r2 / b.err_r.size()));
-    ks.baseline_median_translation_mm = Median(b.err_t) * 1e3;
-    ks.baseline_median_rotation_deg = RadToDeg(Median(b.err_r));
-  }
+  for (const auto& [k, s] : total) res.kinds[k] = Statistics(s);
+  for (const auto& [k, b] : base) AddBaselineStatistics(b, &res.kinds[k]);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
