@@ -150,6 +150,110 @@ Fit Refine(const std::vector<TriangulationView>& views,
   return fit;
 }
 
+// One view: the ray from the camera centre through its pixel.
+void SetRay(const TriangulationView& v, int i, TriangulatedPoint* out) {
+  out->status = TriangulatedPoint::Status::kRay;
+  out->used = {i};
+  out->position_m = v.world_from_camera.translation;
+  const auto xy = UnprojectPixel(*v.intrinsics, v.uv_px);
+  if (!xy) {
+    out->status = TriangulatedPoint::Status::kFailed;
+    out->message = "the pixel of camera " + v.camera + " is outside what its distortion model reaches";
+    return;
+  }
+  out->direction = (v.world_from_camera.rotation * Eigen::Vector3d((*xy)[0], (*xy)[1], 1.0)).normalized();
+}
+
+// Leaves out each view of `use` in turn and returns the one whose absence fits best (-1: no subset fits).
+int LeastFittingView(const std::vector<TriangulationView>& views,
+                     const std::vector<int>& use,
+                     const TriangulationOptions& opt) {
+  double best = std::numeric_limits<double>::infinity();
+  int worst = -1;
+  for (size_t k = 0; k < use.size(); ++k) {
+    std::vector<int> sub = use;
+    sub.erase(sub.begin() + k);
+    const auto s = LinearEstimate(views, sub);
+    if (!s) continue;
+    const Fit f = Refine(views, sub, *s, opt);
+    if (!f.ok) continue;
+    double chi2 = 0;
+    for (size_t j = 0; j < sub.size(); ++j) {
+      const Eigen::Vector2d r = f.views[j].uv - views[sub[j]].uv_px;
+      chi2 += r.dot(f.weights[j] * r);
+    }
+    if (chi2 < best) best = chi2, worst = use[k];
+  }
+  return worst;
+}
+
+// The used views' errors against a fit.
+struct FitErrors {
+  double worst_error = -1, chi2 = 0, sum_sq_px = 0;  // sigmas^2, sigmas^2, px^2
+  int worst = -1;                                    // the view of worst_error
+};
+
+// Every view's error against `fit`, in sigmas, into out->view_error_sigmas: the used ones in their weights,
+// the gated ones in pixels plus cameras (infinity where they do not project).
+FitErrors ViewErrors(const std::vector<TriangulationView>& views,
+                     const std::vector<int>& use,
+                     const Fit& fit,
+                     TriangulatedPoint* out) {
+  std::fill(out->view_error_sigmas.begin(), out->view_error_sigmas.end(),
+            std::numeric_limits<double>::quiet_NaN());
+  FitErrors e;
+  for (size_t j = 0; j < use.size(); ++j) {
+    const Eigen::Vector2d r = fit.views[j].uv - views[use[j]].uv_px;
+    const double e2 = r.dot(fit.weights[j] * r);
+    out->view_error_sigmas[use[j]] = std::sqrt(e2);
+    e.chi2 += e2;
+    e.sum_sq_px += r.squaredNorm();
+    if (e2 > e.worst_error) e.worst_error = e2, e.worst = use[j];
+  }
+  for (int i : out->gated) {
+    if (const auto l = Linearise(views[i], fit.x)) {
+      Eigen::Matrix2d c = l->pixel_covariance + l->camera_covariance;
+      const Eigen::Vector2d r = l->uv - views[i].uv_px;
+      out->view_error_sigmas[i] = std::sqrt(r.dot(c.inverse() * r));
+    } else {
+      out->view_error_sigmas[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  return e;
+}
+
+// The point of an accepted fit with its covariance; inconsistent when its two views disagree beyond the gate.
+void SetPoint(const std::vector<TriangulationView>& views,
+              const std::vector<int>& use,
+              const Fit& fit,
+              const FitErrors& e,
+              double gate2,
+              TriangulatedPoint* out) {
+  out->used = use;
+  out->position_m = fit.x;
+  out->iterations = fit.iterations;
+  out->rms_px = std::sqrt(e.sum_sq_px / (2.0 * use.size()));
+  // Cov = H^-1 = sum_v A_v C_v A_v^T with A_v = H^-1 J_v^T W_v, C_v = pixels + cameras (+ their weights'
+  // mismatch when the cameras are not in the weights).
+  const Eigen::Matrix3d h_inv = fit.information.inverse();
+  out->covariance_pixels_m2.setZero();
+  out->covariance_cameras_m2.setZero();
+  for (size_t j = 0; j < use.size(); ++j) {
+    const Eigen::Matrix<double, 3, 2> a = h_inv * fit.views[j].d_point.transpose() * fit.weights[j];
+    out->covariance_pixels_m2 += a * fit.views[j].pixel_covariance * a.transpose();
+    out->covariance_cameras_m2 += a * fit.views[j].camera_covariance * a.transpose();
+  }
+  out->covariance_m2 = out->covariance_pixels_m2 + out->covariance_cameras_m2;
+  // Two views that disagree: nothing tells which one is wrong.
+  if (use.size() == 2 && e.chi2 > gate2) {
+    out->status = TriangulatedPoint::Status::kInconsistent;
+    out->message = "cameras " + views[use[0]].camera + " and " + views[use[1]].camera + " disagree by " +
+                   std::to_string(std::sqrt(e.chi2)) + " sigmas and no third view tells which is wrong";
+  } else {
+    out->status = TriangulatedPoint::Status::kPoint;
+  }
+}
+
 }  // namespace
 
 const char* StatusName(TriangulatedPoint::Status status) {
@@ -172,50 +276,21 @@ TriangulatedPoint TriangulatePoint(const std::vector<TriangulationView>& views,
   out.view_error_sigmas.assign(views.size(), std::numeric_limits<double>::quiet_NaN());
   std::vector<int> use(views.size());
   for (size_t i = 0; i < views.size(); ++i) use[i] = static_cast<int>(i);
-  auto ray = [&](int i) {
-    const TriangulationView& v = views[i];
-    out.status = TriangulatedPoint::Status::kRay;
-    out.used = {i};
-    out.position_m = v.world_from_camera.translation;
-    const auto xy = UnprojectPixel(*v.intrinsics, v.uv_px);
-    if (!xy) {
-      out.status = TriangulatedPoint::Status::kFailed;
-      out.message = "the pixel of camera " + v.camera + " is outside what its distortion model reaches";
-      return out;
-    }
-    out.direction = (v.world_from_camera.rotation * Eigen::Vector3d((*xy)[0], (*xy)[1], 1.0)).normalized();
+  if (views.size() == 1) {
+    SetRay(views[0], 0, &out);
     return out;
-  };
-  if (views.size() == 1) return ray(0);
+  }
   while (true) {
     const auto start = LinearEstimate(views, use);
     Fit fit;
     if (start) fit = Refine(views, use, *start, opt);
     if (!fit.ok) {
-      // A linear estimate behind a camera gives no projection there; the view-by-view fit below tells which.
-      if (use.size() >= 3) {
-        // Try leaving out each view in turn; keep the subset that fits best.
-        double best = std::numeric_limits<double>::infinity();
-        int worst = -1;
-        for (size_t k = 0; k < use.size(); ++k) {
-          std::vector<int> sub = use;
-          sub.erase(sub.begin() + k);
-          const auto s = LinearEstimate(views, sub);
-          if (!s) continue;
-          const Fit f = Refine(views, sub, *s, opt);
-          if (!f.ok) continue;
-          double chi2 = 0;
-          for (size_t j = 0; j < sub.size(); ++j) {
-            const Eigen::Vector2d r = f.views[j].uv - views[sub[j]].uv_px;
-            chi2 += r.dot(f.weights[j] * r);
-          }
-          if (chi2 < best) best = chi2, worst = use[k];
-        }
-        if (worst >= 0) {
-          out.gated.push_back(worst);
-          use.erase(std::find(use.begin(), use.end(), worst));
-          continue;
-        }
+      // A linear estimate behind a camera gives no projection there; the view-by-view fit tells which.
+      const int worst = use.size() >= 3 ? LeastFittingView(views, use, opt) : -1;
+      if (worst >= 0) {
+        out.gated.push_back(worst);
+        use.erase(std::find(use.begin(), use.end(), worst));
+        continue;
       }
       out.status = TriangulatedPoint::Status::kFailed;
       out.used = use;
@@ -223,57 +298,14 @@ TriangulatedPoint TriangulatePoint(const std::vector<TriangulationView>& views,
           "no point in front of every camera fits these views (parallel rays or a point behind a camera)";
       return out;
     }
-    // Every view's error against this fit, in sigmas.
-    std::fill(out.view_error_sigmas.begin(), out.view_error_sigmas.end(),
-              std::numeric_limits<double>::quiet_NaN());
-    double worst_error = -1, chi2 = 0, sum_sq_px = 0;
-    int worst = -1;
-    for (size_t j = 0; j < use.size(); ++j) {
-      const Eigen::Vector2d r = fit.views[j].uv - views[use[j]].uv_px;
-      const double e2 = r.dot(fit.weights[j] * r);
-      out.view_error_sigmas[use[j]] = std::sqrt(e2);
-      chi2 += e2;
-      sum_sq_px += r.squaredNorm();
-      if (e2 > worst_error) worst_error = e2, worst = use[j];
-    }
-    for (int i : out.gated) {
-      if (const auto l = Linearise(views[i], fit.x)) {
-        Eigen::Matrix2d c = l->pixel_covariance + l->camera_covariance;
-        const Eigen::Vector2d r = l->uv - views[i].uv_px;
-        out.view_error_sigmas[i] = std::sqrt(r.dot(c.inverse() * r));
-      } else {
-        out.view_error_sigmas[i] = std::numeric_limits<double>::infinity();
-      }
-    }
+    const FitErrors e = ViewErrors(views, use, fit, &out);
     const double gate2 = opt.gate_sigmas * opt.gate_sigmas;
-    if (use.size() >= 3 && worst_error > gate2) {
-      out.gated.push_back(worst);
-      use.erase(std::find(use.begin(), use.end(), worst));
+    if (use.size() >= 3 && e.worst_error > gate2) {
+      out.gated.push_back(e.worst);
+      use.erase(std::find(use.begin(), use.end(), e.worst));
       continue;
     }
-    out.used = use;
-    out.position_m = fit.x;
-    out.iterations = fit.iterations;
-    out.rms_px = std::sqrt(sum_sq_px / (2.0 * use.size()));
-    // Cov = H^-1 = sum_v A_v C_v A_v^T with A_v = H^-1 J_v^T W_v, C_v = pixels + cameras (+ their weights'
-    // mismatch when the cameras are not in the weights).
-    const Eigen::Matrix3d h_inv = fit.information.inverse();
-    out.covariance_pixels_m2.setZero();
-    out.covariance_cameras_m2.setZero();
-    for (size_t j = 0; j < use.size(); ++j) {
-      const Eigen::Matrix<double, 3, 2> a = h_inv * fit.views[j].d_point.transpose() * fit.weights[j];
-      out.covariance_pixels_m2 += a * fit.views[j].pixel_covariance * a.transpose();
-      out.covariance_cameras_m2 += a * fit.views[j].camera_covariance * a.transpose();
-    }
-    out.covariance_m2 = out.covariance_pixels_m2 + out.covariance_cameras_m2;
-    // Two views that disagree: nothing tells which one is wrong.
-    if (use.size() == 2 && chi2 > gate2) {
-      out.status = TriangulatedPoint::Status::kInconsistent;
-      out.message = "cameras " + views[use[0]].camera + " and " + views[use[1]].camera + " disagree by " +
-                    std::to_string(std::sqrt(chi2)) + " sigmas and no third view tells which is wrong";
-    } else {
-      out.status = TriangulatedPoint::Status::kPoint;
-    }
+    SetPoint(views, use, fit, e, gate2, &out);
     return out;
   }
 }
