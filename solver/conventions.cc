@@ -161,31 +161,42 @@ std::string Describe(const Robot& r) {
   return s;
 }
 
-std::vector<ConventionFinding> CheckRobot(const CellProblem& full,
-                                          const ConventionCheckOptions& opt,
-                                          Initialization* declared_init) {
-  const Robot& declared = full.cell().robot;
-  if (!declared.present) return {};
-  const auto sub = CellProblem::Make(Subsample(full.dataset(), opt.max_snapshots));
-  const CellProblem& cp = *sub;
-  // The numbers the controller wrote: as read from snapshots.csv, or written again from the poses of a
-  // dataset made in memory.
-  std::vector<std::vector<double>> values(cp.num_snapshots());
-  std::vector<int> flange(cp.num_snapshots(), -1);
+// The numbers the controller wrote, per snapshot with a flange pose: as read from snapshots.csv, or written
+// again from the poses of a dataset made in memory; `flange` gets each snapshot's flange frame (-1: none).
+// False when no snapshot has one.
+bool ReportedNumbers(const CellProblem& cp,
+                     const Robot& declared,
+                     std::vector<std::vector<double>>* values,
+                     std::vector<int>* flange) {
+  values->assign(cp.num_snapshots(), {});
+  flange->assign(cp.num_snapshots(), -1);
   for (int k = 0; k < cp.num_snapshots(); ++k) {
     const Snapshot& s = cp.dataset().snapshots[k];
     const auto f = cp.FlangeFrame(k);
     if (!f || !s.measured_world_from_flange) continue;
-    flange[k] = f->index();
-    values[k] = s.reported_values.empty() ? ReportedValuesFromPose(declared, *s.measured_world_from_flange)
-                                          : s.reported_values;
+    (*flange)[k] = f->index();
+    (*values)[k] = s.reported_values.empty() ? ReportedValuesFromPose(declared, *s.measured_world_from_flange)
+                                             : s.reported_values;
   }
-  if (std::all_of(flange.begin(), flange.end(), [](int f) { return f < 0; })) return {};
-  std::vector<std::optional<Pose>> base(cp.num_frames());
-  for (int i = 0; i < cp.num_frames(); ++i) base[i] = cp.frame(FrameId(i)).given;
-  const std::vector<PnpMeasurement> ms = MeasureImages(cp, {}, opt.init);
-  auto fit = [&](const Robot& reading, const InitOptions& init, bool alternative,
-                 Initialization* kept = nullptr) {
+  return !std::all_of(flange->begin(), flange->end(), [](int f) { return f < 0; });
+}
+
+// A reading of the robot's numbers scored by how well the initialisation from its flange poses explains the
+// pixels.
+struct ReadingFit {
+  const CellProblem& cp;
+  const ConventionCheckOptions& opt;
+  std::vector<std::vector<double>> values;  // see ReportedNumbers
+  std::vector<int> flange;
+  std::vector<std::optional<Pose>> base;  // every frame's given pose
+  std::vector<PnpMeasurement> ms;
+
+  // The median error (px); infinite where the numbers are no pose under `reading` or, for an alternative,
+  // where its flanges do not rotate about two axes.
+  double operator()(const Robot& reading,
+                    const InitOptions& init,
+                    bool alternative,
+                    Initialization* kept = nullptr) const {
     std::vector<std::optional<Pose>> given = base;
     std::vector<Pose> flanges;
     for (int k = 0; k < cp.num_snapshots(); ++k) {
@@ -198,45 +209,50 @@ std::vector<ConventionFinding> CheckRobot(const CellProblem& full,
     }
     if (alternative && !RotatesAboutTwoAxes(flanges, opt.min_rotation_spread_deg)) return kInf;
     return InitialFit(cp, ms, given, init, kept);
-  };
-  // Without a subsample the declared reading's initialisation is the solve's own (the same PnP, the same
-  // flange poses, the same options).
-  const bool whole = full.num_snapshots() <= opt.max_snapshots;
-  Initialization init;
-  const double declared_fit = fit(declared, opt.init, false, whole && declared_init ? &init : nullptr);
-  if (whole && declared_init) {
-    init.measurements = ms;
-    *declared_init = std::move(init);
   }
-  if (declared_fit <= opt.min_declared_error_px) return {};
+};
+
+// The best of the other readings: its index in `readings` (0: none) and every reading's fit.
+struct BestReading {
+  size_t pick = 0;
+  double best_fit = kInf;
+  std::vector<double> fits;
+};
+
+// The other readings, those that change fewer settings first (a single slip is the common mistake): stops
+// at the first number of changes whose best reading fits as a right one does. Among the readings that fit
+// about as well as the best, picks the one with fewest changes, then the first.
+BestReading BestAlternative(const ReadingFit& fit,
+                            const Robot& declared,
+                            const std::vector<Robot>& readings) {
   // A right reading agrees at RANSAC's first try (all snapshots) or soon after; a wrong one never does, so
   // the alternatives need few trials.
-  InitOptions quick = opt.init;
-  quick.hand_eye_trials = std::min(quick.hand_eye_trials, opt.alternative_hand_eye_trials);
-  quick.hand_eye_trials_few = std::min(quick.hand_eye_trials_few, opt.alternative_hand_eye_trials);
-  // The other readings, those that change fewer settings first (a single slip is the common mistake): stop
-  // at the first number of changes whose best reading fits as a right one does.
-  const std::vector<Robot> readings = Readings(declared);
+  InitOptions quick = fit.opt.init;
+  quick.hand_eye_trials = std::min(quick.hand_eye_trials, fit.opt.alternative_hand_eye_trials);
+  quick.hand_eye_trials_few = std::min(quick.hand_eye_trials_few, fit.opt.alternative_hand_eye_trials);
   std::vector<size_t> changes(readings.size());
   size_t most = 0;
   for (size_t i = 0; i < readings.size(); ++i)
     most = std::max(most, changes[i] = Differences(declared, readings[i]).size());
-  double best_fit = kInf;
-  size_t pick = 0;
-  std::vector<double> fits(readings.size(), kInf);
-  for (size_t n = 1; n <= most && !(best_fit <= opt.min_declared_error_px); ++n) {
+  BestReading best;
+  best.fits.assign(readings.size(), kInf);
+  for (size_t n = 1; n <= most && !(best.best_fit <= fit.opt.min_declared_error_px); ++n) {
     for (size_t i = 1; i < readings.size(); ++i)
-      if (changes[i] == n) best_fit = std::min(best_fit, fits[i] = fit(readings[i], quick, true));
+      if (changes[i] == n)
+        best.best_fit = std::min(best.best_fit, best.fits[i] = fit(readings[i], quick, true));
   }
-  // Among the readings that fit about as well as the best, the one with fewest changes, then the first.
   for (size_t i = 1; i < readings.size(); ++i)
-    if (fits[i] <= 1.5 * best_fit && (pick == 0 || changes[i] < changes[pick])) pick = i;
-  double max_sigma_px = 0;
-  for (const Camera& c : cp.cell().cameras) max_sigma_px = std::max(max_sigma_px, c.pixel_noise_px);
-  if (pick == 0 || !(best_fit * opt.min_improvement < declared_fit) ||
-      !(best_fit <= std::max(opt.max_alternative_error_px, 10.0 * max_sigma_px)))
-    return {};
-  const auto diff = Differences(declared, readings[pick]);
+    if (best.fits[i] <= 1.5 * best.best_fit && (best.pick == 0 || changes[i] < changes[best.pick]))
+      best.pick = i;
+  return best;
+}
+
+// The finding that the robot's poses are read with `reading`, not as declared.
+ConventionFinding RobotFinding(const Robot& declared,
+                               const Robot& reading,
+                               double declared_fit,
+                               double reading_fit) {
+  const auto diff = Differences(declared, reading);
   std::string set;
   for (const auto& [k, v] : diff) set += (set.empty() ? "" : ", ") + k + ": " + v;
   ConventionFinding f;
@@ -248,9 +264,41 @@ std::vector<ConventionFinding> CheckRobot(const CellProblem& full,
           ? "the initialisation explains the pixels to a median of " + FormatPx(declared_fit)
           : std::string("the initialisation cannot locate the frames that most of the pixels need");
   f.message = what + ": read as declared (" + Describe(declared) + ") " + as_declared + "; read with " + set +
-              " it explains them to a median of " + FormatPx(fits[pick]) + ". Set robot.poses {" + set +
+              " it explains them to a median of " + FormatPx(reading_fit) + ". Set robot.poses {" + set +
               "} in cell.yaml";
-  return {f};
+  return f;
+}
+
+std::vector<ConventionFinding> CheckRobot(const CellProblem& full,
+                                          const ConventionCheckOptions& opt,
+                                          Initialization* declared_init) {
+  const Robot& declared = full.cell().robot;
+  if (!declared.present) return {};
+  const auto sub = CellProblem::Make(Subsample(full.dataset(), opt.max_snapshots));
+  const CellProblem& cp = *sub;
+  ReadingFit fit{cp, opt, {}, {}, {}, {}};
+  if (!ReportedNumbers(cp, declared, &fit.values, &fit.flange)) return {};
+  fit.base.resize(cp.num_frames());
+  for (int i = 0; i < cp.num_frames(); ++i) fit.base[i] = cp.frame(FrameId(i)).given;
+  fit.ms = MeasureImages(cp, {}, opt.init);
+  // Without a subsample the declared reading's initialisation is the solve's own (the same PnP, the same
+  // flange poses, the same options).
+  const bool whole = full.num_snapshots() <= opt.max_snapshots;
+  Initialization init;
+  const double declared_fit = fit(declared, opt.init, false, whole && declared_init ? &init : nullptr);
+  if (whole && declared_init) {
+    init.measurements = fit.ms;
+    *declared_init = std::move(init);
+  }
+  if (declared_fit <= opt.min_declared_error_px) return {};
+  const std::vector<Robot> readings = Readings(declared);
+  const BestReading best = BestAlternative(fit, declared, readings);
+  double max_sigma_px = 0;
+  for (const Camera& c : cp.cell().cameras) max_sigma_px = std::max(max_sigma_px, c.pixel_noise_px);
+  if (best.pick == 0 || !(best.best_fit * opt.min_improvement < declared_fit) ||
+      !(best.best_fit <= std::max(opt.max_alternative_error_px, 10.0 * max_sigma_px)))
+    return {};
+  return {RobotFinding(declared, readings[best.pick], declared_fit, best.fits[best.pick])};
 }
 
 }  // namespace
