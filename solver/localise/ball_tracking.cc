@@ -2,6 +2,8 @@
 #include "solver/localise/ball_tracking.h"
 
 #include <cmath>
+#include <map>
+#include <vector>
 
 #include "problems/errors.h"
 #include "problems/parallel.h"
@@ -130,85 +132,107 @@ std::optional<Eigen::Vector3d> PairwiseRayIntersection(const std::vector<Triangu
   return Eigen::Vector3d(sum / pairs);
 }
 
+namespace {
+
+// One trial's sums of the localisation against the truth (and of the pairwise-ray baseline).
+struct Sums {
+  long points = 0, rays = 0, failed = 0;
+  double err2 = 0, crb = 0, predicted = 0, nees = 0, baseline_err2 = 0;
+  long baseline_points = 0;
+};
+
+// One frame's ball triangulated from its detections under `cal`, against the truth and its bound, into `s`.
+void AddFrame(const BallTrackingSimulation& sim,
+              const TruePoint& truth,
+              const std::vector<const Detection*>& detections,
+              const Calibration& cal,
+              const LocalisationOptions& lo,
+              bool with_cameras,
+              Sums* s) {
+  const std::vector<TriangulationView> views = ViewsOf(cal, detections, lo);
+  TriangulationOptions to;
+  to.weight_by_calibration = with_cameras;
+  const TriangulatedPoint p = TriangulatePoint(views, to);
+  if (p.status == TriangulatedPoint::Status::kRay) {
+    ++s->rays;
+    return;
+  }
+  if (p.status != TriangulatedPoint::Status::kPoint) {
+    ++s->failed;
+    return;
+  }
+  // The bound at the truth: the true cameras, with the calibration's covariance when it is uncertain.
+  std::vector<TriangulationView> true_views = ViewsOf(sim.truth, detections, lo);
+  if (!with_cameras)
+    for (TriangulationView& v : true_views) v.pose_covariance.setZero();
+  const Eigen::Matrix3d bound = TriangulationBound(true_views, truth.position_m, with_cameras);
+  const Eigen::Vector3d e = p.position_m - truth.position_m;
+  ++s->points;
+  s->err2 += e.squaredNorm();
+  s->crb += bound.trace();
+  s->predicted += p.covariance_m2.trace();
+  s->nees += e.dot(p.covariance_m2.inverse() * e);
+  if (const auto b = PairwiseRayIntersection(views)) {
+    s->baseline_err2 += (*b - truth.position_m).squaredNorm();
+    ++s->baseline_points;
+  }
+}
+
+// Every frame of one simulated throw, with the true cameras known exactly or with the calibration and its
+// covariance (`with_cameras`).
+Sums LocaliseTrial(const BallTrackingSimulation& sim, bool with_cameras) {
+  Calibration cal = with_cameras ? sim.calibration : sim.truth;
+  if (!with_cameras)
+    for (CalibratedCamera& c : cal.cameras) c.covariance.setZero(), c.has_covariance = false;
+  LocalisationOptions lo;
+  lo.camera_uncertainty = with_cameras;
+  Sums s;
+  std::map<long, std::vector<const Detection*>> by_frame;
+  for (const Detection& d : sim.detections) by_frame[d.frame].push_back(&d);
+  for (const TruePoint& truth : sim.trajectory) {
+    const auto g = by_frame.find(truth.frame);
+    if (g != by_frame.end()) AddFrame(sim, truth, g->second, cal, lo, with_cameras, &s);
+  }
+  return s;
+}
+
+// The trials' sums as statistics. With the calibration's error common to every point of a trial
+// (`common_error`), the trials are the independent samples of the NEES; with known cameras every point is.
+LocalisationStatistics Reduce(const std::vector<Sums>& per_trial, bool common_error) {
+  Sums t;
+  for (const Sums& s : per_trial) {
+    t.points += s.points, t.rays += s.rays, t.failed += s.failed;
+    t.err2 += s.err2, t.crb += s.crb, t.predicted += s.predicted, t.nees += s.nees;
+    t.baseline_err2 += s.baseline_err2, t.baseline_points += s.baseline_points;
+  }
+  LocalisationStatistics st;
+  st.points = t.points, st.rays = t.rays, st.failed = t.failed;
+  if (t.points == 0) return st;
+  st.rmse_mm = 1e3 * std::sqrt(t.err2 / t.points);
+  st.crb_mm = 1e3 * std::sqrt(t.crb / t.points);
+  st.predicted_mm = 1e3 * std::sqrt(t.predicted / t.points);
+  st.anees_per_dof = t.nees / (3.0 * t.points);
+  st.anees_dof = 3.0 * (common_error ? per_trial.size() : t.points);
+  st.anees_low = ChiSquareQuantile(0.025, st.anees_dof) / st.anees_dof;
+  st.anees_high = ChiSquareQuantile(0.975, st.anees_dof) / st.anees_dof;
+  if (t.baseline_points > 0) st.baseline_rmse_mm = 1e3 * std::sqrt(t.baseline_err2 / t.baseline_points);
+  return st;
+}
+
+}  // namespace
+
 BallTrackingMonteCarlo RunBallTrackingMonteCarlo(const BallTrackingOptions& opt, int trials, uint64_t seed) {
   if (trials < 1) throw InputError("--trials=" + std::to_string(trials) + ": expected at least 1");
-  struct Sums {
-    long points = 0, rays = 0, failed = 0;
-    double err2 = 0, crb = 0, predicted = 0, nees = 0, baseline_err2 = 0;
-    long baseline_points = 0;
-  };
   std::vector<Sums> known(trials), uncertain(trials);
   ParallelFor(static_cast<size_t>(trials), opt.threads, [&](size_t i) {
     const BallTrackingSimulation sim = SimulateBallTracking(seed + i, opt);
-    for (int mode = 0; mode < 2; ++mode) {
-      const bool with_cameras = mode == 1;
-      Calibration cal = with_cameras ? sim.calibration : sim.truth;
-      if (!with_cameras)
-        for (CalibratedCamera& c : cal.cameras) c.covariance.setZero(), c.has_covariance = false;
-      LocalisationOptions lo;
-      lo.camera_uncertainty = with_cameras;
-      Sums& s = with_cameras ? uncertain[i] : known[i];
-      std::map<long, std::vector<const Detection*>> by_frame;
-      for (const Detection& d : sim.detections) by_frame[d.frame].push_back(&d);
-      for (const TruePoint& truth : sim.trajectory) {
-        const auto g = by_frame.find(truth.frame);
-        if (g == by_frame.end()) continue;
-        const std::vector<TriangulationView> views = ViewsOf(cal, g->second, lo);
-        TriangulationOptions to;
-        to.weight_by_calibration = with_cameras;
-        const TriangulatedPoint p = TriangulatePoint(views, to);
-        if (p.status == TriangulatedPoint::Status::kRay) {
-          ++s.rays;
-          continue;
-        }
-        if (p.status != TriangulatedPoint::Status::kPoint) {
-          ++s.failed;
-          continue;
-        }
-        // The bound at the truth: the true cameras, with the calibration's covariance when it is uncertain.
-        std::vector<TriangulationView> true_views = ViewsOf(sim.truth, g->second, lo);
-        if (!with_cameras)
-          for (TriangulationView& v : true_views) v.pose_covariance.setZero();
-        const Eigen::Matrix3d bound = TriangulationBound(true_views, truth.position_m, with_cameras);
-        const Eigen::Vector3d e = p.position_m - truth.position_m;
-        ++s.points;
-        s.err2 += e.squaredNorm();
-        s.crb += bound.trace();
-        s.predicted += p.covariance_m2.trace();
-        s.nees += e.dot(p.covariance_m2.inverse() * e);
-        if (const auto b = PairwiseRayIntersection(views)) {
-          s.baseline_err2 += (*b - truth.position_m).squaredNorm();
-          ++s.baseline_points;
-        }
-      }
-    }
+    known[i] = LocaliseTrial(sim, false);
+    uncertain[i] = LocaliseTrial(sim, true);
   });
-  auto reduce = [&](const std::vector<Sums>& per_trial, bool common_error) {
-    Sums t;
-    for (const Sums& s : per_trial) {
-      t.points += s.points, t.rays += s.rays, t.failed += s.failed;
-      t.err2 += s.err2, t.crb += s.crb, t.predicted += s.predicted, t.nees += s.nees;
-      t.baseline_err2 += s.baseline_err2, t.baseline_points += s.baseline_points;
-    }
-    LocalisationStatistics st;
-    st.points = t.points, st.rays = t.rays, st.failed = t.failed;
-    if (t.points == 0) return st;
-    st.rmse_mm = 1e3 * std::sqrt(t.err2 / t.points);
-    st.crb_mm = 1e3 * std::sqrt(t.crb / t.points);
-    st.predicted_mm = 1e3 * std::sqrt(t.predicted / t.points);
-    st.anees_per_dof = t.nees / (3.0 * t.points);
-    // With the calibration's error common to every point of a trial, the trials are the independent
-    // samples; with known cameras every point is.
-    st.anees_dof = 3.0 * (common_error ? per_trial.size() : t.points);
-    st.anees_low = ChiSquareQuantile(0.025, st.anees_dof) / st.anees_dof;
-    st.anees_high = ChiSquareQuantile(0.975, st.anees_dof) / st.anees_dof;
-    if (t.baseline_points > 0) st.baseline_rmse_mm = 1e3 * std::sqrt(t.baseline_err2 / t.baseline_points);
-    return st;
-  };
   BallTrackingMonteCarlo mc;
   mc.trials = trials;
-  mc.known_cameras = reduce(known, false);
-  mc.uncertain_cameras = reduce(uncertain, true);
+  mc.known_cameras = Reduce(known, false);
+  mc.uncertain_cameras = Reduce(uncertain, true);
   return mc;
 }
 
