@@ -273,6 +273,21 @@ FoldSums PredictFold(const SolveResult& fold,
   return ReportSnapshots(by_snapshot, per_snapshot, lock);
 }
 
+// Folds round-robin over the snapshots in their order; in each, its snapshots' views except static scenes
+// (their points counted in `static_scene_points`).
+std::vector<std::vector<int>> HeldViews(const CellProblem& cp, int folds, long* static_scene_points) {
+  std::vector<std::vector<int>> held(folds);
+  for (int v = 0; v < static_cast<int>(cp.views().size()); ++v) {
+    const TargetView& view = cp.views()[v];
+    if (view.scene >= 0) {
+      *static_scene_points += view.size();
+      continue;
+    }
+    held[cp.images()[view.image].snapshot % folds].push_back(v);
+  }
+  return held;
+}
+
 }  // namespace
 
 CrossValidationResult CrossValidate(const SolveResult& solution, const CrossValidationOptions& opt) {
@@ -285,16 +300,7 @@ CrossValidationResult CrossValidate(const SolveResult& solution, const CrossVali
   CrossValidationResult out;
   out.folds = std::min(n, opt.folds > 0 ? opt.folds : kMaxDefaultFolds);
   if (out.folds < 2) return out;
-  // Folds round-robin over the snapshots in their order; in each, its snapshots' views except static scenes.
-  std::vector<std::vector<int>> held(out.folds);
-  for (int v = 0; v < static_cast<int>(cp.views().size()); ++v) {
-    const TargetView& view = cp.views()[v];
-    if (view.scene >= 0) {
-      out.static_scene_points += view.size();
-      continue;
-    }
-    held[cp.images()[view.image].snapshot % out.folds].push_back(v);
-  }
+  const std::vector<std::vector<int>> held = HeldViews(cp, out.folds, &out.static_scene_points);
   out.snapshots.resize(n);
   for (int k = 0; k < n; ++k)
     out.snapshots[k].snapshot_id = cp.dataset().snapshots[k].id, out.snapshots[k].fold = k % out.folds;
