@@ -34,6 +34,8 @@ cellcal_test(residual_family_test Ceres::ceres)
 cellcal_test(variance_components_test)
 cellcal_test(closed_form_test)
 cellcal_test(initialize_test)
+cellcal_test(noise_test)
+cellcal_test(gauge_test)
 cellcal_test(triangulation_test cellcal_detect opencv_calib3d opencv_core opencv_imgcodecs opencv_videoio)
 
 # The Monte Carlo acceptance study takes minutes: label it "slow" (ctest -L slow), out of the default run.
