@@ -36,7 +36,12 @@ cellcal_test(closed_form_test)
 cellcal_test(initialize_test)
 cellcal_test(noise_test)
 cellcal_test(gauge_test)
-cellcal_test(triangulation_test cellcal_detect opencv_calib3d opencv_core opencv_imgcodecs opencv_videoio)
+cellcal_test(triangulation_test opencv_calib3d opencv_core)
+cellcal_test(ball_tracking_test cellcal_detect)
+cellcal_test(time_offset_test)
+cellcal_test(localisation_io_test)
+cellcal_test(track_command_test opencv_core opencv_imgcodecs opencv_videoio)
+cellcal_test(triangulate_command_test)
 
 # The Monte Carlo acceptance study takes minutes: label it "slow" (ctest -L slow), out of the default run.
 add_executable(montecarlo_test montecarlo_test.cc)
