@@ -1,0 +1,69 @@
+// `cellcal import-poses`: robot poses from one file per snapshot, in each form controllers and tools write,
+// read to the same pose; a bad number and a quaternion that is not a unit one refused naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "io/dataset_io.h"
+#include "test_util.h"
+
+namespace cellcal {
+namespace {
+
+using test::RunCellcal;
+using test::TempDir;
+
+// Robot poses from one file per snapshot, in each form controllers and tools write.
+TEST(ImportPoses, EveryFileFormReadsToTheSamePose) {
+  TempDir tmp;
+  test::WriteFile(
+      tmp / "cell.yaml",
+      "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, "
+      "rotation: rotation_vector_rad}\n"
+      "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+      "     intrinsics: {width_px: 640, height_px: 480, fx_px: 600, fy_px: 600, cx_px: 320, cy_px: 240}}\n"
+      "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n");
+  // The pose: 90 deg about z, translation (100, 200, 300) mm.
+  test::WriteFile(tmp / "p_1.yaml",
+                  "rows: 6\ncols: 1\ndata:\n  - [100]\n  - [200]\n  - [300]\n  - [0]\n  - [0]\n  - "
+                  "[1.5707963267948966]\n");
+  test::WriteFile(tmp / "p_2.csv", "100, 200, 300, 0, 0, 1.5707963267948966\n");
+  test::WriteFile(tmp / "p_3.txt", "# a 4x4 transform, mm\n0 -1 0 100\n1 0 0 200\n0 0 1 300\n0 0 0 1\n");
+  test::WriteFile(tmp / "p_4.csv",
+                  "100 200 300 0.7071067811865476 0 0 0.7071067811865476\n");  // 7 values: translation +
+                                                                               // quaternion w,x,y,z
+  // Flat key-value files as ROS tools and industrial_calibration write them (units as cell.yaml declares).
+  test::WriteFile(tmp / "p_5.yaml",
+                  "x: 100\ny: 200\nz: 300\nqx: 0\nqy: 0\nqz: 0.7071067811865476\nqw: 0.7071067811865476\n");
+  test::WriteFile(tmp / "p_6.yaml",
+                  "position: {x: 100, y: 200, z: 300}\norientation: {x: 0, y: 0, z: 0.7071067811865476, w: "
+                  "0.7071067811865476}\n");
+  test::WriteFile(
+      tmp / "p_7.txt",
+      "x = 100\ny = 200\nz = 300\nqx = 0\nqy = 0\nqz = 0.7071067811865476\nqw = 0.7071067811865476\n");
+  // A relative pattern is relative to the dataset directory.
+  const auto r = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=p_{snapshot}.*'");
+  // The pattern's extension is a glob here; each file is read by its own extension.
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n");
+  const Dataset d = ReadDataset(tmp.path());
+  ASSERT_EQ(d.snapshots.size(), 7u);
+  const Pose expected(QuaternionFromRotationVector({0, 0, kPi / 2}), Eigen::Vector3d(0.1, 0.2, 0.3));
+  for (const Snapshot& s : d.snapshots)
+    test::ExpectPoseNear(*s.measured_world_from_flange, expected, 1e-9, "snapshot " + std::to_string(s.id));
+  test::WriteFile(tmp / "p_8.csv", "100, 200, x\n");
+  const auto bad =
+      RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=" + (tmp / "p_{snapshot}") + ".*'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("p_8.csv:1"), std::string::npos) << bad.err;
+  std::filesystem::remove(tmp / "p_8.csv");
+  test::WriteFile(tmp / "p_9.yaml", "x: 100\ny: 200\nz: 300\nqx: 0\nqy: 0\nqz: 0.7\nqw: 0.7\n");
+  const auto norm = RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=p_{snapshot}.*'");
+  EXPECT_EQ(norm.exit_code, 2);
+  EXPECT_NE(norm.err.find("p_9.yaml"), std::string::npos) << norm.err;
+  EXPECT_NE(norm.err.find("expected a unit quaternion"), std::string::npos) << norm.err;
+}
+
+}  // namespace
+}  // namespace cellcal
