@@ -68,8 +68,8 @@ sanitizer_build() {  # DIR SANITIZERS OPTIMIZATION [cmake flags...]
 ASAN_TESTS=(geometry_test camera_model_test targets_test residuals_test reprojection_cost_test intrinsics_io_test simulator_test
   dataset_io_test malformed_dataset_test covariance_test reliability_test)
 ALL_TESTS=("${ASAN_TESTS[@]}" cli_test bundled_datasets_test solve_commands_test import_poses_test validation_test
-  conventions_test detect_test detection_test intrinsics_test baseline_test regression_test guards_test solver_test
-  montecarlo_test)
+  conventions_test detect_test detection_test intrinsics_test intrinsics_command_test intrinsics_through_solve_test
+  rendered_boards_test coverage_test baseline_test regression_test guards_test solver_test montecarlo_test)
 asan() {  # asan TEST...
   sanitizer_build build-asan address,undefined -O2 -DCELLCAL_FUZZ=ON
   local fuzzers=(fuzz_cell_yaml fuzz_snapshots_csv fuzz_observations_csv fuzz_pose_file fuzz_intrinsics_file
