@@ -129,9 +129,11 @@ demo() {
 case "${1:-}" in
   demo) install_missing; build; demo ;;
   test)
-    install_missing; check_format; build
-    ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
-    asan "${ASAN_TESTS[@]}"; tsan ;;
+    # Each phase's wall time, so that CI's budget (25 minutes on 2 cores) can be kept.
+    phase() { local t=$SECONDS; "$@"; echo "setup: $1 took $((SECONDS - t)) s"; }
+    phase install_missing; phase check_format; phase build
+    phase ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
+    phase asan "${ASAN_TESTS[@]}"; phase tsan ;;
   sanitize) install_missing; asan "${ALL_TESTS[@]}"; tsan ;;
   build) install_missing; build ;;
   *) echo "usage: ./setup.sh demo|test|build|sanitize" >&2; exit 2 ;;
