@@ -1,4 +1,6 @@
-// The inverse of the one projection function (see camera_model.h).
+// The projection's derivatives and its inverse (see camera_model.h): ProjectPointWithJacobians
+// differentiates DistortionTerms by hand for the analytic cost, UnprojectPixel inverts ProjectPoint by
+// Newton.
 #include "problems/camera_model.h"
 
 #include <ceres/jet.h>
@@ -6,6 +8,17 @@
 #include <Eigen/LU>
 
 namespace cellcal {
+
+// By a 4-dimensional jet: the tilt is short and seldom used.
+void TiltPointWithJacobian(
+    double xd, double yd, double tau_x, double tau_y, double* out, Eigen::Matrix<double, 2, 4>* d) {
+  using J = ceres::Jet<double, 4>;
+  J x(xd, 0), y(yd, 1);
+  TiltPoint(J(tau_x, 2), J(tau_y, 3), &x, &y);
+  out[0] = x.a, out[1] = y.a;
+  d->row(0) = x.v.transpose();
+  d->row(1) = y.v.transpose();
+}
 
 std::optional<Eigen::Vector2d> UnprojectPixel(const CameraIntrinsics& in,
                                               const Eigen::Vector2d& uv,

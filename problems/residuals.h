@@ -25,10 +25,6 @@
 
 namespace cellcal {
 
-// The intrinsics parameter block when intrinsics are refined: [fx, fy, cx, cy] (px) then the 14 distortion
-// coefficients of cv::projectPoints; those beyond the camera's model are held at 0 by the manifold.
-constexpr int kIntrinsicsBlockSize = 18;
-
 // The sizes of a cost function's parameter blocks, as a type.
 template <int... kSizes>
 struct BlockSizes {};
