@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "problems/camera_model.h"
+#include "problems/pose_jacobians.h"
 
 namespace cellcal {
 
@@ -37,6 +38,17 @@ class ReprojectionCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
+  // Point p behind the camera: its residuals and Jacobian rows 0.
+  void ZeroPoint(int p, double* residuals_of_p, double** jacobians) const;
+  // Point p's Jacobian rows in every requested block: the loss model times the whitened derivatives.
+  template <int kRows>
+  void WriteJacobians(int p,
+                      const Eigen::Matrix<double, kRows, 2>& model,
+                      const Eigen::Matrix<double, 2, 7>& d_pose,
+                      const PoseJacobian* chain,
+                      const Eigen::Matrix<double, 2, kIntrinsicsBlockSize>* d_intrinsics,
+                      double** jacobians) const;
+
   int camera_blocks_, target_blocks_;
   bool refine_intrinsics_;
   double focal_center_[4];
