@@ -149,6 +149,10 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
     for (const auto& s : cov->strong)
       o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
+    o << "  learned_noise:" << (cov->learned_noise.empty() ? " []" : "") << "\n";
+    for (const LearnedNoiseWidening& w : cov->learned_noise)
+      o << "    - {group: " << Quote(w.group) << ", dof: " << FormatDouble(w.dof)
+        << ", factor: " << FormatDouble(w.factor) << "}\n";
     o << "  intrinsics_considered: " << (cov->intrinsics_considered ? "true" : "false") << "\n";
     if (cov->intrinsics_considered) {
       o << "  from_intrinsics:\n";

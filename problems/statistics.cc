@@ -1,6 +1,7 @@
 // Implementation of the quantiles (see statistics.h).
 #include "problems/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,12 +14,18 @@ double ChiSquareQuantile(double p, double k) {
     z = -1.959963984540054;
   else if (std::abs(p - 0.975) < 1e-12)
     z = 1.959963984540054;
+  else if (std::abs(p - 0.001) < 1e-12)
+    z = -3.090232306167813;
+  else if (std::abs(p - 0.999) < 1e-12)
+    z = 3.090232306167813;
   else if (std::abs(p - 0.5) < 1e-12)
     z = 0.0;
   else
-    throw std::invalid_argument("ChiSquareQuantile: only p = 0.025, 0.5, 0.975 are supported");
+    throw std::invalid_argument("ChiSquareQuantile: only p = 0.001, 0.025, 0.5, 0.975, 0.999 are supported");
   const double a = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
+  // Wilson-Hilferty: below a few degrees of freedom the far lower tail's cube root turns negative; the
+  // quantile is then 0.
+  return k * std::pow(std::max(0.0, 1.0 - a + z * std::sqrt(a)), 3);
 }
 
 }  // namespace cellcal

@@ -15,6 +15,8 @@
 #include <map>
 #include <thread>
 
+#include "solver/families/families.h"
+#include "solver/noise_groups.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
 
@@ -224,6 +226,63 @@ CovarianceReport Compute(const CellProblem& cp,
   return report;
 }
 
+// The degrees of freedom of a learned group's estimate (as ConfirmsDeclared counts them), and whether the
+// solve used it rather than the declared value.
+double EstimateDof(const NoiseGroupEstimate& e) {
+  double nu = e.redundancy;
+  if (e.estimated_sigma > 0)
+    nu = std::min(nu, 0.5 * (e.estimated / e.estimated_sigma) * (e.estimated / e.estimated_sigma));
+  return nu;
+}
+bool UsesEstimate(const NoiseGroupEstimate& e) {
+  return e.declared > 0 && std::abs(e.used - e.declared) > 1e-9 * e.declared;
+}
+
+// out += k (to - from), block by block (reports of one problem list the same blocks in the same order).
+void AddScaledDifference(const CovarianceReport& from,
+                         const CovarianceReport& to,
+                         double k,
+                         CovarianceReport* out) {
+  CHECK_EQ(from.blocks.size(), to.blocks.size());
+  CHECK_EQ(from.parameters.size(), to.parameters.size());
+  out->static_covariance += k * (to.static_covariance - from.static_covariance);
+  for (size_t i = 0; i < out->parameters.size(); ++i)
+    out->parameters[i].covariance += k * (to.parameters[i].covariance - from.parameters[i].covariance);
+  for (size_t i = 0; i < out->blocks.size(); ++i)
+    out->blocks[i].covariance += k * (to.blocks[i].covariance - from.blocks[i].covariance);
+}
+
+// The learned noise's own uncertainty (CovarianceOptions::learned_noise_uncertainty): with weights from an
+// estimated variance s^2 the estimate's true covariance is sum_g (sigma_g^2 / s_g^2) D_g, D_g = Sigma A_g
+// Sigma the part group g's rows contribute (d Sigma / d log s_g^2), and sigma_g^2 / s_g^2 averages nu / (nu -
+// 2). Only the factor groups: a camera's pixels are learned from thousands of residuals (factor 1 + 1e-3 or
+// less).
+void WidenForLearnedNoise(const SolveResult& r,
+                          ParameterTable* values,
+                          const CovarianceOptions& copt,
+                          double variance_factor,
+                          CovarianceReport* report) {
+  constexpr double kStep = 0.01;  // relative change of the group's variance for the finite difference
+  const NoiseGroups groups = RegisterNoiseGroups(*r.problem, r.options);
+  const NoiseModel declared = NoiseModel::Declared(r.problem->cell());
+  const CovarianceReport at_solution = *report;
+  for (const NoiseGroupEstimate& e : r.noise_estimates) {
+    if (e.group < 0 || e.group >= groups.size() || !UsesEstimate(e)) continue;
+    const NoiseGroup& group = groups[e.group];
+    if (group.model != NoiseGroup::Model::kFactor) continue;
+    const double nu = EstimateDof(e);
+    const double factor = nu > 2 ? std::min(nu / (nu - 2), kMaxLearnedNoiseFactor) : kMaxLearnedNoiseFactor;
+    if (factor < 1.001) continue;
+    NoiseModel perturbed = r.noise;
+    group.apply(group.factor(r.noise, declared) * (1 + kStep), declared, &perturbed);
+    const CovarianceReport moved =
+        Compute(*r.problem, r.options, perturbed, values, r.dropped, copt, variance_factor);
+    if (!moved.observable) continue;
+    AddScaledDifference(at_solution, moved, (factor - 1) / std::log1p(kStep), report);
+    report->learned_noise.push_back({e.name, nu, factor});
+  }
+}
+
 }  // namespace
 
 Eigen::Vector3d BlockCovariance::sigma_rotation_deg() const {
@@ -293,7 +352,10 @@ CovarianceReport ComputeCovariance(const SolveResult& r, const CovarianceOptions
   CHECK(r.problem) << "a solve result without its problem";
   ParameterTable values = RegisterUnknowns(*r.problem, r.options, r.poses, r.intrinsics, &r.parameters);
   const double factor = copt.noise_known ? 1.0 : r.sigma0 * r.sigma0;
-  return Compute(*r.problem, r.options, r.noise, &values, r.dropped, copt, factor);
+  CovarianceReport report = Compute(*r.problem, r.options, r.noise, &values, r.dropped, copt, factor);
+  if (copt.learned_noise_uncertainty && report.observable)
+    WidenForLearnedNoise(r, &values, copt, factor, &report);
+  return report;
 }
 
 CovarianceReport CovarianceAtPoses(const CellProblem& cp,

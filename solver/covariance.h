@@ -56,6 +56,21 @@ struct CovarianceOptions {
   // carried into the static blocks, C = A^-1 (s0^2) + G C_k G^T with G = A^-1 B the sensitivity of the
   // estimate to the fixed intrinsics ("consider" covariance). Per-snapshot blocks do not get it.
   bool consider_intrinsics = true;
+  // A noise group's variance learned from the data (its estimate used, not the declared value) is itself
+  // uncertain: with nu degrees of freedom the true variance is on average nu / (nu - 2) times the estimate.
+  // The part of the covariance that comes from each such group (d Sigma / d log variance, by finite
+  // difference) is widened by that factor (at most kMaxLearnedNoiseFactor), so that an estimate learned from
+  // few residuals (a handful of markers' CAD placement, a few robot poses) is not used as if known.
+  bool learned_noise_uncertainty = true;
+};
+
+constexpr double kMaxLearnedNoiseFactor = 3.0;
+
+// One learned noise group whose own uncertainty widened the covariance.
+struct LearnedNoiseWidening {
+  std::string group;  // the noise group's name
+  double dof = 0;     // the estimate's degrees of freedom
+  double factor = 1;  // on that group's part of the covariance: nu / (nu - 2), capped
 };
 
 using Matrix18d = Eigen::Matrix<double, 18, 18>;
@@ -78,6 +93,7 @@ struct CovarianceReport {
   bool intrinsics_considered = false;     // the fixed intrinsics' covariance is in the static blocks
   std::vector<BlockCovariance> blocks;    // static blocks first, then per-snapshot ones
   std::vector<StrongCorrelation> strong;  // |rho| > 0.95 between parameters of different blocks
+  std::vector<LearnedNoiseWidening> learned_noise;  // the groups whose part was widened
   double seconds = 0;
   // Joint covariance of the static blocks (for propagation), 6 rows per pose ([rotation rad, translation m])
   // and 18 per refined intrinsics block; where each frame's and each camera's rows start (-1: not a static

@@ -253,7 +253,10 @@ bool ConfirmsDeclared(const NoiseGroupEstimate& e) {
   // below one degree of freedom the chi-square interval is no longer a fair test.
   if (e.estimated_sigma > 0 && std::abs(e.estimated - e.declared) <= 2.0 * e.estimated_sigma) return true;
   nu = std::max(nu, 1.0);
-  return factor >= ChiSquareQuantile(0.025, nu) / nu && factor <= ChiSquareQuantile(0.975, nu) / nu;
+  // Lopsided: an estimate below the declared value replaces it only beyond the 99.9 % bound, one above it
+  // beyond 97.5 %. Tightening on a chance-low estimate makes the covariance overconfident (a handful of CAD
+  // residuals drawn low put the objects' NEES at 3-5), loosening on a chance-high one only makes it cautious.
+  return factor >= ChiSquareQuantile(0.001, nu) / nu && factor <= ChiSquareQuantile(0.975, nu) / nu;
 }
 
 }  // namespace cellcal

@@ -43,11 +43,11 @@ VarianceStep EstimateVarianceComponents(const BuiltProblem& built,
                                         NoiseModel* noise);
 
 // Whether the data confirm a group's declared value: its estimate has no significant oblique part and its
-// variance factor on the declared value lies inside the two-sided 95 % interval chi-square(nu) / nu that the
-// declared value would give, nu the estimate's degrees of freedom (its redundancy, less what it trades with
-// other groups), or it lies within two of its own sigmas of the declared value (an estimate too uncertain to
-// refute it). Such a group keeps its declared value: replacing it by a noisy estimate would only make the
-// covariance less honest.
+// variance factor on the declared value lies between the 0.1 % and the 97.5 % quantiles of chi-square(nu) /
+// nu that the declared value would give (lopsided: tightening on a chance-low estimate is the harmful error),
+// nu the estimate's degrees of freedom (its redundancy, less what it trades with other groups), or it lies
+// within two of its own sigmas of the declared value (an estimate too uncertain to refute it). Such a group
+// keeps its declared value: replacing it by a noisy estimate would only make the covariance less honest.
 bool ConfirmsDeclared(const NoiseGroupEstimate& estimate);
 
 }  // namespace cellcal

@@ -12,7 +12,10 @@ function(cellcal_test name)
     CELLCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CELLCAL_SHARED_DIR="${CELLCAL_SHARED_DIR}")
   add_dependencies(${name} cellcal)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Suites named Slow* are studies of minutes: label "slow", out of the default run.
+  gtest_discover_tests(${name} TEST_FILTER "-Slow*" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "Slow*" TEST_PREFIX "slow." PROPERTIES LABELS slow TIMEOUT 3600
+    DISCOVERY_TIMEOUT 60)
 endfunction()
 
 cellcal_test(geometry_test)

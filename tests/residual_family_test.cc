@@ -183,5 +183,69 @@ TEST(ResidualFamily, AFamilysOwnUnknownGetsItsEstimateCovarianceAndNoiseGroupThr
   EXPECT_NEAR(sigma_estimates / kTrials, kTrueSigmaM * 1e3, 0.25 * kTrueSigmaM * 1e3);
 }
 
+// A tape read only a few times: its noise, learned from a handful of readings, is itself uncertain. The part
+// of the covariance that the tape's rows give is widened by nu / (nu - 2) (covariance.h).
+struct FewReadings {
+  double scale = 0, variance = 0, narrow_variance = 0;
+  LearnedNoiseWidening widening;
+  bool widened = false;
+};
+
+FewReadings SolveWithFewReadings(int seed, int readings) {
+  constexpr double kTrueSigmaM = 3 * kDeclaredTapeSigmaM;
+  const Simulation sim = Simulate("paper_cell", seed, {});
+  Rng rng(900 + seed);
+  std::vector<TapeReading> tape = ReadTape(sim, 1.003, kTrueSigmaM, &rng);
+  tape.resize(readings);
+  SolveOptions options;
+  options.threads = 1;
+  options.families.push_back(std::make_shared<TapeFamily>(tape));
+  const SolveResult r = SolveBundleAdjustment(sim.dataset, options);
+  EXPECT_TRUE(r.usable) << r.termination;
+  FewReadings out;
+  out.scale = r.parameters.data(*r.parameters.Find(kTapeScaleKind, 0))[0];
+  const CovarianceReport wide = ComputeCovariance(r, CovarianceOptions());
+  CovarianceOptions narrow;
+  narrow.learned_noise_uncertainty = false;
+  out.variance = wide.Find(kTapeScaleKind, 0)->covariance(0, 0);
+  out.narrow_variance = ComputeCovariance(r, narrow).Find(kTapeScaleKind, 0)->covariance(0, 0);
+  for (const LearnedNoiseWidening& w : wide.learned_noise)
+    if (w.group == kTapeGroup) out.widening = w, out.widened = true;
+  return out;
+}
+
+TEST(LearnedNoise, AFewReadingsWidenTheirPartOfTheCovarianceByNuOverNuMinusTwo) {
+  const FewReadings f = SolveWithFewReadings(7, 10);
+  ASSERT_TRUE(f.widened) << "the tape's noise, three times the declared one, was not learned and used";
+  EXPECT_GT(f.widening.dof, 2.0);
+  EXPECT_LT(f.widening.dof, 10.0);  // no more than its readings less the scale
+  EXPECT_NEAR(f.widening.factor, std::min(f.widening.dof / (f.widening.dof - 2), kMaxLearnedNoiseFactor),
+              1e-9);
+  // The scale's variance comes mostly from the tape's readings (the rest from the markers' separations seen
+  // in the images): it grows by most of the factor, never by more.
+  const double ratio = f.variance / f.narrow_variance;
+  EXPECT_GT(ratio, 1 + 0.75 * (f.widening.factor - 1));
+  EXPECT_LT(ratio, f.widening.factor * 1.001);
+}
+
+// Over replicas the widened sigma is honest where the narrow one is not (docs/uncertainty.md §1.2).
+TEST(SlowLearnedNoise, TheWidenedSigmaOfAFewReadingsIsHonestOverReplicas) {
+  constexpr int kTrials = 100;
+  double nees = 0, narrow_nees = 0;
+  int widened = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const FewReadings f = SolveWithFewReadings(300 + trial, 10);
+    const double e2 = (f.scale - 1.003) * (f.scale - 1.003);
+    nees += e2 / f.variance;
+    narrow_nees += e2 / f.narrow_variance;
+    widened += f.widened;
+  }
+  std::printf("tape of 10 readings over %d replicas (%d widened): mean NEES %.3f widened, %.3f narrow\n",
+              kTrials, widened, nees / kTrials, narrow_nees / kTrials);
+  // 99 % band of chi-square(100) / 100.
+  EXPECT_GT(nees / kTrials, 0.70);
+  EXPECT_LT(nees / kTrials, 1.36);
+}
+
 }  // namespace
 }  // namespace cellcal

@@ -167,6 +167,9 @@ void PrintUncertainty(const CellSolution& s) {
                   100 * b.intrinsics_share_translation(), 100 * b.intrinsics_share_rotation());
     std::printf("\n");
   }
+  for (const LearnedNoiseWidening& w : cov.learned_noise)
+    std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
+                w.group.c_str(), w.dof, w.factor);
   if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
