@@ -72,6 +72,37 @@ void NoiseReasons(const SolveResult& r, Verdict* v) {
   }
 }
 
+// A camera whose residuals, against its declared noise, are many times what the best camera's are: its model
+// (intrinsics, lens model, clock, rolling shutter) does not fit. The learned noise absorbs the misfit (in its
+// base or its oblique part) and treats an error shared by the corners of a view as independent per corner, so
+// the sigmas do not cover it. Measured on the residuals themselves, whatever part of the noise took them.
+void CameraMisfitReasons(const SolveResult& r, Verdict* v) {
+  constexpr long kMinPoints = 20;
+  std::map<std::string, double> ratio;  // RMS over the declared noise, per camera
+  for (const Camera& c : r.problem->cell().cameras) {
+    const auto s = r.per_camera.find(c.name);
+    if (s != r.per_camera.end() && s->second.points >= kMinPoints && c.pixel_noise_px > 0)
+      ratio[c.name] = s->second.rms_px / c.pixel_noise_px;
+  }
+  if (ratio.size() < 2) return;
+  const auto best = std::min_element(ratio.begin(), ratio.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  for (const auto& [name, k] : ratio) {
+    if (k <= kNoiseRatioNoted || k <= kCameraMisfitFactor * best->second) continue;
+    v->reasons.push_back(
+        {Rating::kNotTrustworthy,
+         "camera " + name +
+             Format(": residuals %.1fx its declared noise (RMS %.3g px) against %.1fx for ", k,
+                    r.per_camera.at(name).rms_px, best->second) +
+             best->first +
+             ": the model does not fit this camera, and the error its views share is counted as independent "
+             "noise (the sigmas do not cover it)",
+         "calibrate its intrinsics again (cellcal intrinsics, or --refine_intrinsics), check its lens model "
+         "and that it is triggered with the others (a clock offset or rolling shutter with a moving board); "
+         "or leave it out"});
+  }
+}
+
 void DropReasons(const SolveResult& r, Verdict* v) {
   if (r.dropped_fraction > kDroppedFractionSuspect) {
     v->suspect = true;
@@ -265,6 +296,7 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
 Verdict AssessSolution(const SolveResult& r, const CovarianceReport* cov, const CrossValidationResult* cv) {
   Verdict v;
   NoiseReasons(r, &v);
+  CameraMisfitReasons(r, &v);
   CoverageReasons(r, &v);
   SynchronyReasons(r, &v);
   DropReasons(r, &v);

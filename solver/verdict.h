@@ -39,6 +39,9 @@ Verdict AssessSolution(const SolveResult& solution,
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise
 constexpr double kDroppedFractionSuspect = 0.10;  // of the points
+// A camera's residual RMS against its declared noise, over the best camera's: beyond it (and beyond
+// kNoiseRatioNoted), not trustworthy.
+constexpr double kCameraMisfitFactor = 5.0;
 constexpr double kCalibrationFactorCaution = 1.5;
 constexpr double kCalibrationFactorUntrustworthy = 3.0;
 constexpr double kWeakDirectionRatio = 10.0;  // largest / smallest translation sigma of a frame

@@ -43,6 +43,10 @@ DEFINE_bool(
     false,
     "scale the reported covariance by the square of the cross-validation's calibration factor when it "
     "is above 1 (implies --cross_validate)");
+DEFINE_bool(
+    strict,
+    false,
+    "for scripts: a result whose verdict is \"not trustworthy\" is refused (exit 4, nothing written)");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -170,6 +174,9 @@ void PrintUncertainty(const CellSolution& s) {
   for (const LearnedNoiseWidening& w : cov.learned_noise)
     std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
                 w.group.c_str(), w.dof, w.factor);
+  for (const LearnedNoiseWidening& w : cov.learned_noise)
+    std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
+                w.group.c_str(), w.dof, w.factor);
   if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
@@ -221,6 +228,13 @@ int Run() {
   const CellSolution s = SolveCell(problem, opt);
   for (const auto& [phase, seconds] : s.result.phase_seconds)
     VLOG(1) << "time: " << phase << " " << seconds << " s";
+  if (FLAGS_strict && s.verdict.rating == Rating::kNotTrustworthy) {
+    std::fprintf(stderr, "error: --strict: the verdict is \"not trustworthy\"; nothing written\n");
+    for (const VerdictReason& r : s.verdict.reasons)
+      if (r.severity == Rating::kNotTrustworthy)
+        std::fprintf(stderr, "  - %s\n      -> %s\n", r.finding.c_str(), r.advice.c_str());
+    return kExitNotUsable;
+  }
   ResultExtras extras;
   extras.covariance = s.covariance ? &*s.covariance : nullptr;
   extras.points = s.covariance ? &s.points : nullptr;
@@ -252,7 +266,7 @@ Command SolveCommand() {
            Flag("noise_known"), Flag("covariance"), Flag("point_in_object", "=X,Y,Z"),
            Flag("cross_validate", "[=K]").Alone("0"), Flag("inflate_covariance"), QuietFlag(),
            JsonFlag("print the summary as JSON instead of text (the result file is written as always)"),
-           Flag("report", "=FILE.html")},
+           Flag("report", "=FILE.html"), Flag("strict")},
           Run};
 }
 
