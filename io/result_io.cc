@@ -141,6 +141,18 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   for (const auto& d : r.dropped_observations)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
+  if (extras.drops && extras.drops->weighed) {
+    const DropInfluence& d = *extras.drops;
+    o << "drop_influence:\n  all_shift_sigmas: " << FormatDouble(d.all_shift_sigmas)
+      << "\n  all_moved: " << Quote(d.all_moved) << "\n  sets_not_weighed: " << d.sets_not_weighed
+      << "\n  sets:" << (d.sets.empty() ? " []" : "") << "\n";
+    for (const DroppedSet& s : d.sets)
+      o << "    - {snapshot: " << s.snapshot_id << ", camera: " << s.camera << ", points: " << s.points
+        << ", shift_sigmas: " << FormatDouble(s.shift_sigmas) << ", moved: " << Quote(s.moved)
+        << ", misfit: " << (s.misfit ? "true" : "false")
+        << ", whole_image: " << (s.whole_image ? "true" : "false")
+        << ", at_edge: " << (s.at_edge ? "true" : "false") << "}\n";
+  }
   if (cov) {
     o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
       << (cov->variance_factor == 1.0 ? "the noise model" : "a-posteriori variance factor s0^2")

@@ -20,6 +20,7 @@ struct ResultExtras {
   const CrossValidationResult* cross_validation = nullptr;
   double covariance_inflation = 1.0;  // the factor the covariance was scaled by (--inflate_covariance)
   const Verdict* verdict = nullptr;
+  const DropInfluence* drops = nullptr;  // the weight of what was dropped (written when weighed)
 };
 
 // The frames of `result` carry their covariance when set.

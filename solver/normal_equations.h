@@ -46,6 +46,10 @@ class NormalEquations {
   // Unscaled covariance of snapshot g's blocks in their tangent spaces, given the static one.
   Eigen::MatrixXd GroupCovariance(int g) const;
 
+  // The static columns' Gauss-Newton step -(J^T J)^-1 g for a gradient `g` over every column (static, then
+  // per snapshot as jacobian()), the per-snapshot blocks re-estimated along (unscaled; requires
+  // observable()).
+  Eigen::VectorXd StaticStep(const Eigen::VectorXd& gradient) const;
   // Per residual row, in the order of built->blocks: the whitened residual and its redundancy number.
   const std::vector<double>& residuals() const { return residuals_; }
   std::vector<double> Redundancy() const;

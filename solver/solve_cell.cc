@@ -34,7 +34,12 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
     s.covariance = Covariance(opt, s.covariance_inflation, &s.result);
     s.points = PropagateToPoints(*problem, s.result.poses, *s.covariance, opt.points_in_object);
   }
-  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv);
+  if (opt.drop_influence) {
+    DropInfluenceOptions drops = *opt.drop_influence;
+    drops.threads = opt.solve.threads;
+    s.drops = WeighDrops(s.result, drops);
+  }
+  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops);
   return s;
 }
 

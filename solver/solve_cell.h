@@ -12,6 +12,7 @@
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
+#include "solver/drop_influence.h"
 #include "solver/verdict.h"
 
 namespace cellcal {
@@ -25,6 +26,8 @@ struct CellSolveOptions {
   // (solver/covariance_scaling.h); needs `cross_validation`.
   bool inflate_covariance = false;
   std::vector<Eigen::Vector3d> points_in_object;  // metres, in each object's frame: reported in world
+  // Weigh what was dropped as outliers (solver/drop_influence.h); none: not weighed.
+  std::optional<DropInfluenceOptions> drop_influence = DropInfluenceOptions();
 };
 
 struct CellSolution {
@@ -33,6 +36,7 @@ struct CellSolution {
   std::vector<PointUncertainty> points;  // with the covariance
   std::optional<CrossValidationResult> cross_validation;
   double covariance_inflation = 1.0;  // the factor the sigmas were scaled by
+  DropInfluence drops;                // the weight of what was dropped (not weighed: drops.weighed false)
   Verdict verdict;
 };
 

@@ -131,6 +131,36 @@ void DropReasons(const SolveResult& r, Verdict* v) {
                           "look at them (detect --annotate): a wrong id, a reflection, motion blur"});
 }
 
+// Dropped sets that would move an estimate by more than a sigma: the model misfits there.
+void MisfitReasons(const DropInfluence& drops, Verdict* v) {
+  constexpr int kNamed = 5;
+  int named = 0;
+  for (const DroppedSet& d : drops.sets) {
+    if (!d.misfit || named++ >= kNamed) continue;
+    const std::string cure =
+        d.whole_image ? "look at the image (blur, a wrong robot pose, a wrong id) and leave it "
+                        "out if it is bad"
+        : d.at_edge   ? "the lens model does not fit the image's edge: a richer distortion "
+                        "model (--refine_intrinsics with more coefficients) or a mask of the "
+                        "edge"
+                      : "look at that region of the image (a reflection, a bent or dirty "
+                        "marker) and mask it";
+    v->reasons.push_back(
+        {Rating::kUseWithCaution,
+         std::to_string(d.points) + " dropped point(s) in image " + d.camera + "@" +
+             std::to_string(d.snapshot_id) + " pull " + d.moved +
+             Format(" by %.1f sigma: the model does not fit there (not an outlier)", d.shift_sigmas),
+         cure});
+  }
+  const int more = drops.misfits() - kNamed;
+  if (more > 0)
+    v->reasons.push_back({Rating::kUseWithCaution,
+                          std::to_string(more) +
+                              " more image(s) whose dropped points move an estimate by more "
+                              "than a sigma (result: drop_influence)",
+                          ""});
+}
+
 void CrossValidationReasons(const CrossValidationResult* cv, Verdict* v) {
   if (!cv) {
     v->reasons.push_back({Rating::kGood, "the sigmas were not tested on held-out snapshots",
@@ -293,8 +323,12 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
   }
 }
 
-Verdict AssessSolution(const SolveResult& r, const CovarianceReport* cov, const CrossValidationResult* cv) {
+Verdict AssessSolution(const SolveResult& r,
+                       const CovarianceReport* cov,
+                       const CrossValidationResult* cv,
+                       const DropInfluence* drops) {
   Verdict v;
+  if (drops) MisfitReasons(*drops, &v);
   NoiseReasons(r, &v);
   CameraMisfitReasons(r, &v);
   CoverageReasons(r, &v);

@@ -12,6 +12,7 @@
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
+#include "solver/drop_influence.h"
 
 namespace cellcal {
 
@@ -31,10 +32,11 @@ struct Verdict {
   std::vector<VerdictReason> reasons;
 };
 
-// `covariance` and `cross_validation` may be null (not computed, not run).
+// `covariance`, `cross_validation` and `drops` may be null (not computed, not run).
 Verdict AssessSolution(const SolveResult& solution,
                        const CovarianceReport* covariance,
-                       const CrossValidationResult* cross_validation);
+                       const CrossValidationResult* cross_validation,
+                       const DropInfluence* drops = nullptr);
 
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise

@@ -241,6 +241,7 @@ int Run() {
   extras.cross_validation = s.cross_validation ? &*s.cross_validation : nullptr;
   extras.covariance_inflation = s.covariance_inflation;
   extras.verdict = &s.verdict;
+  extras.drops = &s.drops;
   WriteFileAtomically(FLAGS_out, ResultYamlText(s.result, FLAGS_dataset, extras));
   if (!FLAGS_report.empty()) WriteFileAtomically(FLAGS_report, ReportHtml(FLAGS_dataset, FLAGS_out));
   if (FLAGS_json) {
