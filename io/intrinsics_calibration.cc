@@ -93,14 +93,23 @@ IntrinsicsCalibration CalibrateFromViews(const CalibrationImages& images,
       " (" + std::to_string(c.views.size()) + " of " + std::to_string(images.tried) + " images usable)");
   if (drop_outliers && !c.result.outlier_images.empty()) {
     const std::vector<std::string>& outliers = c.result.outlier_images;
+    constexpr size_t kMinViewsLeft = 5;
     std::vector<CalibrationView> kept;
+    std::vector<std::string> dropped;
     for (const CalibrationView& v : c.views)
       if (std::find(outliers.begin(), outliers.end(), v.name) == outliers.end())
         kept.push_back(v);
       else
-        c.dropped.push_back(v.name);
-    c.result = Calibrate(kept, target, images, opt, "cannot calibrate without the outlier images: ", "");
-    c.views = kept;
+        dropped.push_back(v.name);
+    if (kept.size() < kMinViewsLeft || 2 * kept.size() < c.views.size()) {
+      c.kept_note = "the " + std::to_string(dropped.size()) + " outlier image(s) were kept: only " +
+                    std::to_string(kept.size()) + " of " + std::to_string(c.views.size()) +
+                    " images would be left without them";
+    } else {
+      c.result = Calibrate(kept, target, images, opt, "cannot calibrate without the outlier images: ", "");
+      c.views = kept;
+      c.dropped = dropped;
+    }
   }
   std::vector<Eigen::Vector2d> pixels;
   for (const CalibrationView& v : c.views) pixels.insert(pixels.end(), v.pixels.begin(), v.pixels.end());
@@ -154,6 +163,7 @@ nlohmann::json IntrinsicsJson(const IntrinsicsCalibration& c, const CalibrationI
   j["outlier_images"] = r.outlier_images;
   j["failed_images"] = images.failed;
   j["dropped_images"] = c.dropped;
+  if (!c.kept_note.empty()) j["outliers_kept"] = c.kept_note;
   const ImageCoverage& cov = c.coverage;
   j["coverage"] = {{"cells_seen", cov.cells_seen}, {"cells", cov.cells}, {"min_radius", cov.min_radius},
                    {"max_radius", cov.max_radius}, {"poor", cov.Poor()}, {"finding", cov.Describe()}};

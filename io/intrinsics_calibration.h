@@ -34,10 +34,12 @@ struct IntrinsicsCalibration {
   IntrinsicsResult result;
   std::vector<CalibrationView> views;  // those calibrated from
   std::vector<std::string> dropped;    // outlier images left out (drop_outliers)
+  std::string kept_note;               // why outlier images were kept after all (too few left without them)
   ImageCoverage coverage;              // where the corners were: the distortion is known there only
 };
 
-// Calibrates from the views; with `drop_outliers`, again without the images whose RMS stands out. Throws
+// Calibrates from the views; with `drop_outliers`, again without the images whose RMS stands out (unless
+// fewer than kMinViewsLeft, or fewer than half, would be left: then they are kept, saying why). Throws
 // UnsolvableError naming `source` (where the images came from) and how many images were usable.
 IntrinsicsCalibration CalibrateFromViews(const CalibrationImages& images,
                                          const TargetGeometry& target,

@@ -24,8 +24,9 @@ DEFINE_bool(fix_aspect_ratio, false, "hold fx / fy (OpenCV CALIB_FIX_ASPECT_RATI
 DEFINE_bool(fix_principal_point, false, "hold cx, cy at the image centre");
 DEFINE_bool(zero_tangent, false, "hold the tangential distortion p1, p2 at 0");
 DEFINE_bool(drop_outliers,
-            false,
-            "drop the images that stand out (RMS beyond 3x the median) and calibrate again");
+            true,
+            "leave out the images that stand out (RMS beyond 3x the median) and calibrate again; "
+            "--nodrop_outliers keeps them");
 DEFINE_int32(frame_step, 1, "of a video among the images, use every N-th frame");
 
 namespace cellcal {
@@ -55,9 +56,12 @@ void PrintResult(const IntrinsicsCalibration& c, const CalibrationImages& images
   for (double d : r.intrinsics.distortion) std::printf(" %.6f", d);
   std::printf("\n");
   for (const auto& [name, rms] : r.per_image_rms_px) std::printf("  %-60s %.4f px\n", name.c_str(), rms);
+  for (const auto& o : c.dropped)
+    std::printf("  left out as an outlier (RMS beyond 3x the median; --nodrop_outliers keeps it): %s\n",
+                o.c_str());
   for (const auto& o : r.outlier_images)
-    std::printf("  outlier image (RMS beyond 3x the median): %s\n", o.c_str());
-  for (const auto& o : c.dropped) std::printf("  dropped (--drop_outliers): %s\n", o.c_str());
+    std::printf("  outlier image (RMS beyond 3x the median), still used: %s\n", o.c_str());
+  if (!c.kept_note.empty()) std::printf("  note: %s\n", c.kept_note.c_str());
   std::printf(
       "  coverage: corners in %d of %d image cells, radius %.2f to %.2f of the image corners' distance\n",
       c.coverage.cells_seen, c.coverage.cells, c.coverage.min_radius, c.coverage.max_radius);
