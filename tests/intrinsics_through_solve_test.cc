@@ -42,14 +42,15 @@ void WriteViewsDataset(const std::string& dir,
 }
 
 // OpenCV's sample views give the same intrinsics through `cellcal intrinsics` and through detect + solve
-// --refine_intrinsics started from nominal values (the same problem: declared noise, no corner dropped), to
+// --refine_intrinsics started from nominal values (the same problem: declared noise, no corner or image
+// dropped), to
 // 0.05 px, with the same sigmas.
 void ExpectSameThroughSolve(const std::string& glob,
                             const std::string& spec,
                             const std::string& target_yaml) {
   test::TempDir tmp;
-  const auto calib = test::RunCellcal("intrinsics '--images=" + glob + "' --target=" + spec +
-                                      " --json --out=" + (tmp / "c.yml"));
+  const auto calib = test::RunCellcal("intrinsics --nodrop_outliers '--images=" + glob +
+                                      "' --target=" + spec + " --json --out=" + (tmp / "c.yml"));
   ASSERT_EQ(calib.exit_code, 0) << calib.err;
   const auto j = nlohmann::json::parse(calib.out);
   WriteViewsDataset(tmp / "ds", ListImages(glob, "--images"), target_yaml);
