@@ -45,6 +45,7 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "dropped_snapshots",
                                                 "dropped_images",
                                                 "dropped",
+                                                "drop_influence",
                                                 "uncertainty",
                                                 "points",
                                                 "baseline",
