@@ -12,6 +12,7 @@
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
+#include "solver/drop_influence.h"
 
 namespace cellcal {
 
@@ -31,14 +32,18 @@ struct Verdict {
   std::vector<VerdictReason> reasons;
 };
 
-// `covariance` and `cross_validation` may be null (not computed, not run).
+// `covariance`, `cross_validation` and `drops` may be null (not computed, not run).
 Verdict AssessSolution(const SolveResult& solution,
                        const CovarianceReport* covariance,
-                       const CrossValidationResult* cross_validation);
+                       const CrossValidationResult* cross_validation,
+                       const DropInfluence* drops = nullptr);
 
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise
 constexpr double kDroppedFractionSuspect = 0.10;  // of the points
+// A camera's residual RMS against its declared noise, over the best camera's: beyond it (and beyond
+// kNoiseRatioNoted), not trustworthy.
+constexpr double kCameraMisfitFactor = 5.0;
 constexpr double kCalibrationFactorCaution = 1.5;
 constexpr double kCalibrationFactorUntrustworthy = 3.0;
 constexpr double kWeakDirectionRatio = 10.0;  // largest / smallest translation sigma of a frame

@@ -16,11 +16,14 @@ function(cellcal_test name)
     CELLCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CELLCAL_SHARED_DIR="${CELLCAL_SHARED_DIR}")
   add_dependencies(${name} cellcal)
+  # Suites named Slow* are studies of minutes: label "slow", out of the default run.
   if(arg_LABELS)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${arg_LABELS}")
+    gtest_discover_tests(${name} TEST_FILTER "-Slow*" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${arg_LABELS}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "-Slow*" DISCOVERY_TIMEOUT 60)
   endif()
+  gtest_discover_tests(${name} TEST_FILTER "Slow*" TEST_PREFIX "slow." PROPERTIES LABELS slow TIMEOUT 3600
+    DISCOVERY_TIMEOUT 60)
 endfunction()
 
 cellcal_test(geometry_test LABELS unit)
@@ -77,6 +80,8 @@ cellcal_test(export_test opencv_core)
 cellcal_test(report_test)
 cellcal_test(track_test)
 cellcal_test(solve_cell_test LABELS unit)
+cellcal_test(camera_misfit_test)
+cellcal_test(drop_influence_test)
 # URDF exports read back by urdfdom, where it is installed (setup.sh installs liburdfdom-dev).
 find_package(urdfdom QUIET)
 if(urdfdom_FOUND)
