@@ -71,7 +71,8 @@ TEST_F(SolveCellTest, FramesCarryTheReportedCovarianceAndInflationScalesIt) {
   EXPECT_EQ(plain.covariance_inflation, 1.0);
   const double f = CovarianceInflation(&*plain.cross_validation, true);
   EXPECT_GT(f, 1.5);
-  EXPECT_EQ(inflated.covariance_inflation, f);
+  // Two solves on all cores: the same to rounding, not to the bit (Ceres sums in the threads' order).
+  EXPECT_NEAR(inflated.covariance_inflation, f, 1e-9 * f);
   int carried = 0;
   for (int i = 0; i < problem->num_frames(); ++i) {
     const BlockCovariance* p = plain.covariance->Find(FrameId(i));
