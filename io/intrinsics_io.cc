@@ -30,13 +30,20 @@ void CheckIntrinsics(const CameraIntrinsics& in, const std::string& file) {
 }
 
 // OpenCV 4.6's YAML reader loops for ever on a line indented less than the first key (found by the fuzzer:
-// " c: 3" then "d---"). OpenCV writes its keys at column 0, so such a layout is refused before it reads.
-void CheckOpenCvYamlIndentation(const std::string& text, const std::string& name) {
+// " c: 3" then "d---"), and on a document marker with more on its line followed by a line of four dashes
+// ("---x: 2" then "----"). OpenCV writes its keys at column 0 and "---" alone on its line, so such layouts
+// are refused before it reads.
+void CheckOpenCvYamlLayout(const std::string& text, const std::string& name) {
   std::istringstream in(text);
   std::string line;
   int number = 0, first_indent = -1, first_line = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (line.rfind("---", 0) == 0 && line.find_last_not_of(" \t\r") != 2)
+      throw InputError(
+          name, number, "",
+          "a document marker with more on its line: OpenCV FileStorage YAML has \"---\" alone on "
+          "its line");
     const size_t start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos || line[start] == '#' || line[start] == '%' || line.rfind("---", 0) == 0 ||
         line.rfind("...", 0) == 0)
@@ -59,7 +66,7 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
   {
     std::ifstream f(path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (text.rfind("%YAML", 0) == 0) CheckOpenCvYamlIndentation(text, name);
+    if (text.rfind("%YAML", 0) == 0) CheckOpenCvYamlLayout(text, name);
   }
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);

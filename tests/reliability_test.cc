@@ -299,6 +299,16 @@ TEST(Hostile, WhatTheFuzzersFoundIsRefusedCleanly) {
               std::string::npos)
         << e.what();
   }
+  // A document marker with more on its line, then four dashes, made it loop for ever too.
+  test::WriteFile(k, "%YAML:1.0\n--- x: 2\n----\n");
+  try {
+    ReadIntrinsicsFile(k, IntrinsicsFormat::kAuto, "k.yml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.yml:2: a document marker with more on its line"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
