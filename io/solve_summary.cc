@@ -43,13 +43,33 @@ nlohmann::json NoiseJson(const SolveResult& r) {
   return j;
 }
 
-nlohmann::json DroppedJson(const SolveResult& r) {
+nlohmann::json DroppedJson(const SolveResult& r, const DropInfluence& drops) {
   nlohmann::json j = {{"points", r.dropped_observations.size()},
                       {"fraction", r.dropped_fraction},
                       {"snapshots", r.dropped_snapshots},
                       {"images", nlohmann::json::array()}};
   for (const auto& [snapshot, camera] : r.dropped_images)
     j["images"].push_back({{"snapshot", snapshot}, {"camera", camera}});
+  if (drops.weighed) {
+    j["influence"] = {{"all_shift_sigmas", drops.all_shift_sigmas},
+                      {"all_moved", drops.all_moved},
+                      {"sets", nlohmann::json::array()}};
+    for (const DroppedSet& d : drops.sets)
+      j["influence"]["sets"].push_back({{"snapshot", d.snapshot_id},
+                                        {"camera", d.camera},
+                                        {"points", d.points},
+                                        {"shift_sigmas", d.shift_sigmas},
+                                        {"moved", d.moved},
+                                        {"misfit", d.misfit}});
+  }
+  return j;
+}
+
+nlohmann::json LearnedNoiseJson(const CovarianceReport* cov) {
+  nlohmann::json j = nlohmann::json::array();
+  if (cov)
+    for (const LearnedNoiseWidening& w : cov->learned_noise)
+      j.push_back({{"group", w.group}, {"dof", w.dof}, {"factor", w.factor}});
   return j;
 }
 
@@ -86,8 +106,9 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
                  {"termination", r.termination}};
   j["reprojection_rms_px"] = ReprojectionJson(r);
   j["noise"] = NoiseJson(r);
-  j["dropped"] = DroppedJson(r);
+  j["dropped"] = DroppedJson(r, s.drops);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr);
+  j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())
     j["cross_validation"] = {{"folds", cv->folds},
                              {"points", cv->points},

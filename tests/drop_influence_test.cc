@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "io/solve_summary.h"
 #include "problems/simulation/simulator.h"
 #include "solver/solve_cell.h"
 
@@ -90,6 +91,19 @@ TEST(DropInfluence, ACoherentMisfitIsNamedAndAGrossPointIsNot) {
                   r.finding.find("image arm@" + std::to_string(p.misfit_snapshot_id)) != std::string::npos &&
                   r.finding.find("the model does not fit there") != std::string::npos);
   EXPECT_TRUE(named);
+  // And the JSON summary carries the same weights.
+  const nlohmann::json j = SolveSummaryJson(s, "dataset", "result.yaml");
+  ASSERT_TRUE(j["dropped"].contains("influence"));
+  bool in_json = false;
+  for (const auto& set : j["dropped"]["influence"]["sets"])
+    if (set["snapshot"].get<int>() == p.misfit_snapshot_id) {
+      in_json = true;
+      EXPECT_TRUE(set["misfit"].get<bool>());
+      EXPECT_DOUBLE_EQ(set["shift_sigmas"].get<double>(), misfit->shift_sigmas);
+      EXPECT_EQ(set["moved"].get<std::string>(), misfit->moved);
+    }
+  EXPECT_TRUE(in_json);
+  EXPECT_TRUE(j["learned_noise"].is_array());
 }
 
 TEST(DropInfluence, NothingDroppedNothingWeighed) {
