@@ -59,6 +59,82 @@ void CheckOpenCvYamlLayout(const std::string& text, const std::string& name) {
   }
 }
 
+// One matrix of an OpenCV file, read on its own so that a malformed one is named (OpenCV's own message is an
+// assertion). The shape is checked before OpenCV allocates it: rows and cols as written are trusted by its
+// reader. Leaves `m` empty when the key is absent.
+void ReadOpenCvMatrix(const cv::FileStorage& fs, const std::string& name, const char* key, cv::Mat* m) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return;
+  const std::string expected =
+      "expected an OpenCV matrix (!!opencv-matrix with rows, cols, dt and rows x cols numbers in data)";
+  if (!node.isMap()) throw InputError(name, 0, key, expected);
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(rows) > 64 ||
+      static_cast<int>(cols) < 1 || static_cast<int>(cols) > 64)
+    throw InputError(name, 0, key, expected + ", rows and cols integers in [1, 64]");
+  if (!data.isSeq() || data.size() != static_cast<size_t>(static_cast<int>(rows) * static_cast<int>(cols)))
+    throw InputError(name, 0, key, expected);
+  try {
+    node >> *m;
+  } catch (const cv::Exception&) {
+    throw InputError(name, 0, key, expected);
+  }
+}
+
+// camera_matrix (3x3, no skew) and distortion_coefficients into `in`.
+void ReadOpenCvCamera(const cv::FileStorage& fs, const std::string& name, CameraIntrinsics* in) {
+  cv::Mat k, d;
+  ReadOpenCvMatrix(fs, name, "camera_matrix", &k);
+  ReadOpenCvMatrix(fs, name, "distortion_coefficients", &d);
+  if (k.empty()) throw InputError(name, 0, "camera_matrix", "missing field (expected a 3x3 matrix)");
+  if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
+  k.convertTo(k, CV_64F);
+  in->fx_px = k.at<double>(0, 0), in->fy_px = k.at<double>(1, 1), in->cx_px = k.at<double>(0, 2),
+  in->cy_px = k.at<double>(1, 2);
+  if (k.at<double>(0, 1) != 0)
+    throw InputError(name, 0, "camera_matrix", "non-zero skew is not supported (OpenCV's model has none)");
+  if (!d.empty()) {
+    d.convertTo(d, CV_64F);
+    d = d.reshape(1, 1);
+    for (int i = 0; i < d.cols; ++i) in->distortion.push_back(d.at<double>(0, i));
+  }
+}
+
+// image_width and image_height (pixels) into `in`.
+void ReadOpenCvImageSize(const cv::FileStorage& fs, const std::string& name, CameraIntrinsics* in) {
+  const cv::FileNode w = fs["image_width"], h = fs["image_height"];
+  if (w.empty() || h.empty())
+    throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
+  if (!w.isInt() || !h.isInt())
+    throw InputError(name, 0, w.isInt() ? "image_height" : "image_width",
+                     "expected the image size in pixels (an integer)");
+  in->width_px = static_cast<int>(w);
+  in->height_px = static_cast<int>(h);
+}
+
+// The covariance cellcal intrinsics writes, over [fx, fy, cx, cy, the distortion coefficients]; none when
+// absent.
+std::optional<Eigen::MatrixXd> ReadOpenCvCovariance(const cv::FileStorage& fs,
+                                                    const std::string& name,
+                                                    int distortion_coefficients) {
+  if (fs["intrinsics_covariance"].empty()) return std::nullopt;
+  cv::Mat c;
+  ReadOpenCvMatrix(fs, name, "intrinsics_covariance", &c);
+  const int n = 4 + distortion_coefficients;
+  if (c.rows != n || c.cols != n)
+    throw InputError(name, 0, "intrinsics_covariance",
+                     "expected a " + std::to_string(n) + "x" + std::to_string(n) +
+                         " matrix over fx, fy, cx, cy and the distortion coefficients, got " +
+                         std::to_string(c.rows) + "x" + std::to_string(c.cols));
+  c.convertTo(c, CV_64F);
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m(i, j) = c.at<double>(i, j);
+  if (!IsCovariance(m))
+    throw InputError(name, 0, "intrinsics_covariance", "expected a symmetric positive semi-definite matrix");
+  return m;
+}
+
 CameraIntrinsics ReadOpenCv(const std::string& path,
                             const std::string& name,
                             std::optional<Eigen::MatrixXd>* covariance) {
@@ -71,73 +147,10 @@ CameraIntrinsics ReadOpenCv(const std::string& path,
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError(name, 0, "", "cannot open as OpenCV FileStorage");
-    // Each matrix read on its own, so that a malformed one is named (OpenCV's own message is an assertion).
-    // The shape is checked before OpenCV allocates it: rows and cols as written are trusted by its reader.
-    auto read_matrix = [&](const char* key, cv::Mat* m) {
-      const cv::FileNode node = fs[key];
-      if (node.empty()) return;
-      const std::string expected =
-          "expected an OpenCV matrix (!!opencv-matrix with rows, cols, dt and rows x cols numbers in data)";
-      if (!node.isMap()) throw InputError(name, 0, key, expected);
-      const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
-      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(rows) > 64 ||
-          static_cast<int>(cols) < 1 || static_cast<int>(cols) > 64)
-        throw InputError(name, 0, key, expected + ", rows and cols integers in [1, 64]");
-      if (!data.isSeq() ||
-          data.size() != static_cast<size_t>(static_cast<int>(rows) * static_cast<int>(cols)))
-        throw InputError(name, 0, key, expected);
-      try {
-        node >> *m;
-      } catch (const cv::Exception&) {
-        throw InputError(
-            name, 0, key,
-            "expected an OpenCV matrix (!!opencv-matrix with rows, cols, dt and rows x cols numbers "
-            "in data)");
-      }
-    };
-    cv::Mat k, d;
-    read_matrix("camera_matrix", &k);
-    read_matrix("distortion_coefficients", &d);
-    if (k.empty()) throw InputError(name, 0, "camera_matrix", "missing field (expected a 3x3 matrix)");
-    if (k.rows != 3 || k.cols != 3) throw InputError(name, 0, "camera_matrix", "expected a 3x3 matrix");
-    k.convertTo(k, CV_64F);
-    in.fx_px = k.at<double>(0, 0), in.fy_px = k.at<double>(1, 1), in.cx_px = k.at<double>(0, 2),
-    in.cy_px = k.at<double>(1, 2);
-    if (k.at<double>(0, 1) != 0)
-      throw InputError(name, 0, "camera_matrix", "non-zero skew is not supported (OpenCV's model has none)");
-    if (!d.empty()) {
-      d.convertTo(d, CV_64F);
-      d = d.reshape(1, 1);
-      for (int i = 0; i < d.cols; ++i) in.distortion.push_back(d.at<double>(0, i));
-    }
-    const cv::FileNode w = fs["image_width"], h = fs["image_height"];
-    if (w.empty() || h.empty())
-      throw InputError(name, 0, "image_width", "missing field (expected the image size in pixels)");
-    if (!w.isInt() || !h.isInt())
-      throw InputError(name, 0, w.isInt() ? "image_height" : "image_width",
-                       "expected the image size in pixels (an integer)");
-    in.width_px = static_cast<int>(w);
-    in.height_px = static_cast<int>(h);
-    // The covariance cellcal intrinsics writes, over [fx, fy, cx, cy, distortion coefficients].
-    const cv::FileNode cn = fs["intrinsics_covariance"];
-    if (covariance && !cn.empty()) {
-      cv::Mat c;
-      read_matrix("intrinsics_covariance", &c);
-      const int n = 4 + static_cast<int>(in.distortion.size());
-      if (c.rows != n || c.cols != n)
-        throw InputError(name, 0, "intrinsics_covariance",
-                         "expected a " + std::to_string(n) + "x" + std::to_string(n) +
-                             " matrix over fx, fy, cx, cy and the distortion coefficients, got " +
-                             std::to_string(c.rows) + "x" + std::to_string(c.cols));
-      c.convertTo(c, CV_64F);
-      Eigen::MatrixXd m(n, n);
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) m(i, j) = c.at<double>(i, j);
-      if (!IsCovariance(m))
-        throw InputError(name, 0, "intrinsics_covariance",
-                         "expected a symmetric positive semi-definite matrix");
-      *covariance = m;
-    }
+    ReadOpenCvCamera(fs, name, &in);
+    ReadOpenCvImageSize(fs, name, &in);
+    if (covariance)
+      if (auto c = ReadOpenCvCovariance(fs, name, static_cast<int>(in.distortion.size()))) *covariance = *c;
   } catch (const InputError&) {
     throw;
   } catch (const cv::Exception& e) {

@@ -25,6 +25,44 @@ std::string Quote(const std::string& s) {
     out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
 }
+// The drop_influence section (solver/drop_influence.h).
+void WriteDropInfluence(const DropInfluence& d, std::ostringstream& o) {
+  o << "drop_influence:\n  all_shift_sigmas: " << FormatDouble(d.all_shift_sigmas)
+    << "\n  all_moved: " << Quote(d.all_moved) << "\n  sets_not_weighed: " << d.sets_not_weighed
+    << "\n  sets:" << (d.sets.empty() ? " []" : "") << "\n";
+  for (const DroppedSet& s : d.sets)
+    o << "    - {snapshot: " << s.snapshot_id << ", camera: " << s.camera << ", points: " << s.points
+      << ", shift_sigmas: " << FormatDouble(s.shift_sigmas) << ", moved: " << Quote(s.moved)
+      << ", misfit: " << (s.misfit ? "true" : "false")
+      << ", whole_image: " << (s.whole_image ? "true" : "false")
+      << ", at_edge: " << (s.at_edge ? "true" : "false") << "}\n";
+}
+
+// The uncertainty section: how the covariance was scaled and widened, the strong correlations, the part of
+// the fixed intrinsics.
+void WriteUncertainty(const CovarianceReport* cov, const ResultExtras& extras, std::ostringstream& o) {
+  o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
+    << (cov->variance_factor == 1.0 ? "the noise model" : "a-posteriori variance factor s0^2")
+    << "\n  inflated_by_cross_validation: " << FormatDouble(extras.covariance_inflation)
+    << "\n  seconds: " << FormatDouble(cov->seconds)
+    << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
+  for (const auto& s : cov->strong)
+    o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
+  o << "  learned_noise:" << (cov->learned_noise.empty() ? " []" : "") << "\n";
+  for (const LearnedNoiseWidening& w : cov->learned_noise)
+    o << "    - {group: " << Quote(w.group) << ", dof: " << FormatDouble(w.dof)
+      << ", factor: " << FormatDouble(w.factor) << "}\n";
+  o << "  intrinsics_considered: " << (cov->intrinsics_considered ? "true" : "false") << "\n";
+  if (cov->intrinsics_considered) {
+    o << "  from_intrinsics:\n";
+    for (const BlockCovariance& b : cov->blocks)
+      if (!b.per_snapshot)
+        o << "    - {frame: " << b.name
+          << ", translation_share: " << FormatDouble(b.intrinsics_share_translation())
+          << ", rotation_share: " << FormatDouble(b.intrinsics_share_rotation()) << "}\n";
+  }
+}
+
 }  // namespace
 
 std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const ResultExtras& extras) {
@@ -141,40 +179,8 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   for (const auto& d : r.dropped_observations)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
-  if (extras.drops && extras.drops->weighed) {
-    const DropInfluence& d = *extras.drops;
-    o << "drop_influence:\n  all_shift_sigmas: " << FormatDouble(d.all_shift_sigmas)
-      << "\n  all_moved: " << Quote(d.all_moved) << "\n  sets_not_weighed: " << d.sets_not_weighed
-      << "\n  sets:" << (d.sets.empty() ? " []" : "") << "\n";
-    for (const DroppedSet& s : d.sets)
-      o << "    - {snapshot: " << s.snapshot_id << ", camera: " << s.camera << ", points: " << s.points
-        << ", shift_sigmas: " << FormatDouble(s.shift_sigmas) << ", moved: " << Quote(s.moved)
-        << ", misfit: " << (s.misfit ? "true" : "false")
-        << ", whole_image: " << (s.whole_image ? "true" : "false")
-        << ", at_edge: " << (s.at_edge ? "true" : "false") << "}\n";
-  }
-  if (cov) {
-    o << "uncertainty:\n  variance_factor: " << FormatDouble(cov->variance_factor) << "\n  scaled_by: "
-      << (cov->variance_factor == 1.0 ? "the noise model" : "a-posteriori variance factor s0^2")
-      << "\n  inflated_by_cross_validation: " << FormatDouble(extras.covariance_inflation)
-      << "\n  seconds: " << FormatDouble(cov->seconds)
-      << "\n  strong_correlations:" << (cov->strong.empty() ? " []" : "") << "\n";
-    for (const auto& s : cov->strong)
-      o << "    - {a: " << s.a << ", b: " << s.b << ", rho: " << FormatDouble(s.rho) << "}\n";
-    o << "  learned_noise:" << (cov->learned_noise.empty() ? " []" : "") << "\n";
-    for (const LearnedNoiseWidening& w : cov->learned_noise)
-      o << "    - {group: " << Quote(w.group) << ", dof: " << FormatDouble(w.dof)
-        << ", factor: " << FormatDouble(w.factor) << "}\n";
-    o << "  intrinsics_considered: " << (cov->intrinsics_considered ? "true" : "false") << "\n";
-    if (cov->intrinsics_considered) {
-      o << "  from_intrinsics:\n";
-      for (const BlockCovariance& b : cov->blocks)
-        if (!b.per_snapshot)
-          o << "    - {frame: " << b.name
-            << ", translation_share: " << FormatDouble(b.intrinsics_share_translation())
-            << ", rotation_share: " << FormatDouble(b.intrinsics_share_rotation()) << "}\n";
-    }
-  }
+  if (extras.drops && extras.drops->weighed) WriteDropInfluence(*extras.drops, o);
+  if (cov) WriteUncertainty(cov, extras, o);
   if (points) {
     o << "points:" << (points->empty() ? " []" : "") << "\n";
     for (const auto& p : *points) {
