@@ -81,6 +81,26 @@ double RobustModel(const ceres::LossFunction* loss, const Vec2& e, Eigen::Matrix
 
 }  // namespace
 
+// camera_from_target <- camera_from_target * centre * effect * centre^-1: the effect (the block after the
+// chain's) moves the target about its points' centroid, in the target's axes; the chain's Jacobians are
+// carried through it (chain null: values only).
+void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
+                                       double* camera_from_target,
+                                       PoseJacobian* chain) const {
+  const int effect = camera_blocks_ + target_blocks_;
+  const double centre[7] = {1, 0, 0, 0, centroid_.x(), centroid_.y(), centroid_.z()};
+  const double uncentre[7] = {1, 0, 0, 0, -centroid_.x(), -centroid_.y(), -centroid_.z()};
+  double centred[7], moved[7];
+  PoseJacobian d_centred, d_moved_centred, d_moved_effect, d_out, unused;
+  ComposePosesWithJacobians(camera_from_target, centre, centred, &d_centred, &unused);
+  ComposePosesWithJacobians(centred, parameters[effect], moved, &d_moved_centred, &d_moved_effect);
+  ComposePosesWithJacobians(moved, uncentre, camera_from_target, &d_out, &unused);
+  if (!chain) return;
+  const PoseJacobian d_chain = d_out * d_moved_centred * d_centred;
+  for (int b = 0; b < effect; ++b) chain[b] = (d_chain * chain[b]).eval();
+  chain[effect] = d_out * d_moved_effect;
+}
+
 ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    int target_blocks,
                                    bool refine_intrinsics,
@@ -88,9 +108,11 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    const std::vector<double>& sigmas_px,
                                    std::vector<Eigen::Vector3d> points_in_target,
                                    std::vector<Eigen::Vector2d> observed_px,
-                                   std::shared_ptr<const ceres::LossFunction> loss)
+                                   std::shared_ptr<const ceres::LossFunction> loss,
+                                   bool view_effect)
     : camera_blocks_(camera_blocks),
       target_blocks_(target_blocks),
+      pose_blocks_(camera_blocks + target_blocks + (view_effect ? 1 : 0)),
       refine_intrinsics_(refine_intrinsics),
       num_distortion_(static_cast<int>(intrinsics.distortion.size())),
       points_(std::move(points_in_target)),
@@ -104,19 +126,23 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
   const Eigen::Vector4d fc = intrinsics.FocalAndCenter();
   for (int i = 0; i < 4; ++i) focal_center_[i] = fc[i];
   for (int i = 0; i < num_distortion_; ++i) distortion_[i] = intrinsics.distortion[i];
+  centroid_.setZero();
+  for (const Eigen::Vector3d& p : points_) centroid_ += p / static_cast<double>(points_.size());
   for (double s : sigmas_px) inv_sigma_.push_back(1.0 / s);
   set_num_residuals((loss_ ? 3 : 2) * static_cast<int>(points_.size()));
-  for (int i = 0; i < camera_blocks + target_blocks; ++i) mutable_parameter_block_sizes()->push_back(7);
+  for (int i = 0; i < pose_blocks_; ++i) mutable_parameter_block_sizes()->push_back(7);
   if (refine_intrinsics) mutable_parameter_block_sizes()->push_back(kIntrinsicsBlockSize);
 }
 
 bool ReprojectionCost::Evaluate(double const* const* parameters,
                                 double* residuals,
                                 double** jacobians) const {
-  const int num_pose_blocks = camera_blocks_ + target_blocks_;
+  const int num_pose_blocks = pose_blocks_;
   double camera_from_target[7];
-  PoseJacobian chain[4];
+  PoseJacobian chain[5];
   ComposeChain(parameters, camera_blocks_, target_blocks_, camera_from_target, jacobians ? chain : nullptr);
+  if (num_pose_blocks > camera_blocks_ + target_blocks_)
+    ApplyViewEffect(parameters, camera_from_target, jacobians ? chain : nullptr);
   const double* fc = refine_intrinsics_ ? parameters[num_pose_blocks] : focal_center_;
   const double* dist = refine_intrinsics_ ? parameters[num_pose_blocks] + 4 : distortion_;
   const bool want_intrinsics = jacobians && refine_intrinsics_ && jacobians[num_pose_blocks];
@@ -158,7 +184,7 @@ void ReprojectionCost::ZeroPoint(int p, double* r, double** jacobians) const {
   const int rows_per_point = loss_ ? 3 : 2;
   std::fill(r, r + rows_per_point, 0.0);
   if (!jacobians) return;
-  const int num_pose_blocks = camera_blocks_ + target_blocks_;
+  const int num_pose_blocks = pose_blocks_;
   for (int b = 0; b < num_pose_blocks + (refine_intrinsics_ ? 1 : 0); ++b) {
     if (!jacobians[b]) continue;
     const int size = b < num_pose_blocks ? 7 : kIntrinsicsBlockSize;
@@ -174,15 +200,14 @@ void ReprojectionCost::WriteJacobians(int p,
                                       const Eigen::Matrix<double, 2, kIntrinsicsBlockSize>* d_intrinsics,
                                       double** jacobians) const {
   const Eigen::Matrix<double, kRows, 7> d_r = model * d_pose;
-  for (int b = 0; b < camera_blocks_ + target_blocks_; ++b) {
+  for (int b = 0; b < pose_blocks_; ++b) {
     if (!jacobians[b]) continue;
     Eigen::Map<Eigen::Matrix<double, kRows, 7, Eigen::RowMajor>>(jacobians[b] + 7 * kRows * p) =
         d_r * chain[b];
   }
   if (d_intrinsics) {
     Eigen::Map<Eigen::Matrix<double, kRows, kIntrinsicsBlockSize, Eigen::RowMajor>>(
-        jacobians[camera_blocks_ + target_blocks_] + kIntrinsicsBlockSize * kRows * p) =
-        model * *d_intrinsics;
+        jacobians[pose_blocks_] + kIntrinsicsBlockSize * kRows * p) = model * *d_intrinsics;
   }
 }
 

@@ -25,7 +25,9 @@ class ReprojectionCost final : public ceres::CostFunction {
   // Parameter blocks in the order of ReprojectionResidual: the camera side (`camera_blocks` pose blocks,
   // world_from_camera or world_from_mount, mount_from_camera), the target side (`target_blocks`), then the
   // 18-value intrinsics block when `refine_intrinsics`. `sigmas_px`: the 1-sigma of each point (px).
-  // `loss`: per-point robust loss on the whitened squared error (none when null).
+  // `loss`: per-point robust loss on the whitened squared error (none when null). `view_effect`: one more
+  // pose block after the target side, a perturbation of the target's pose as this view sees it, about the
+  // centroid of its points and in the target's axes (the view's own error, SolveOptions::view_effect).
   ReprojectionCost(int camera_blocks,
                    int target_blocks,
                    bool refine_intrinsics,
@@ -33,11 +35,15 @@ class ReprojectionCost final : public ceres::CostFunction {
                    const std::vector<double>& sigmas_px,
                    std::vector<Eigen::Vector3d> points_in_target,
                    std::vector<Eigen::Vector2d> observed_px,
-                   std::shared_ptr<const ceres::LossFunction> loss = nullptr);
+                   std::shared_ptr<const ceres::LossFunction> loss = nullptr,
+                   bool view_effect = false);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
+  void ApplyViewEffect(const double* const* parameters,
+                       double* camera_from_target,
+                       PoseJacobian* chain) const;
   // Point p behind the camera: its residuals and Jacobian rows 0.
   void ZeroPoint(int p, double* residuals_of_p, double** jacobians) const;
   // Point p's Jacobian rows in every requested block: the loss model times the whitened derivatives.
@@ -50,12 +56,14 @@ class ReprojectionCost final : public ceres::CostFunction {
                       double** jacobians) const;
 
   int camera_blocks_, target_blocks_;
+  int pose_blocks_;  // camera side, target side and the view's effect
   bool refine_intrinsics_;
   double focal_center_[4];
   double distortion_[14] = {};
   int num_distortion_;
   std::vector<double> inv_sigma_;
   std::vector<Eigen::Vector3d> points_;
+  Eigen::Vector3d centroid_;  // of points_, where a view effect turns the target
   std::vector<Eigen::Vector2d> observed_;
   std::shared_ptr<const ceres::LossFunction> loss_;
 };

@@ -25,6 +25,7 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
   CheckObservability(&state);
   RobustPass(&state);
   SettleNoiseAndOutliers(&state);
+  ModelSharedErrors(&state);
   Finish(&state);
   return std::move(state.result);
 }

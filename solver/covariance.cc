@@ -133,7 +133,7 @@ void ReportStatics(const CellProblem& cp,
   }
 }
 
-// The per-snapshot blocks (flange and board poses) given the static ones.
+// The per-snapshot poses (flange and board) given the static blocks.
 void ReportPerSnapshot(const CellProblem& cp,
                        const NormalEquations& normal,
                        double variance_factor,
@@ -142,6 +142,7 @@ void ReportPerSnapshot(const CellProblem& cp,
     const Eigen::MatrixXd cov = variance_factor * normal.GroupCovariance(static_cast<int>(g));
     if (cov.size() == 0) continue;
     for (const CovarianceBlock& b : normal.groups()[g]) {
+      if (!b.pose) continue;  // a view's own effect: a nuisance of its snapshot
       const FrameInfo& f = cp.frame(b.frame);
       const Matrix6d c =
           b.to_report * cov.block(b.column, b.column, b.tangent, b.tangent) * b.to_report.transpose();

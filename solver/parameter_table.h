@@ -28,6 +28,7 @@ namespace cellcal {
 using ParameterKind = std::string;
 inline const ParameterKind kPoseKind = "pose";              // a frame's pose, owner: its FrameId index
 inline const ParameterKind kIntrinsicsKind = "intrinsics";  // a camera's refined intrinsics, owner: camera
+inline const ParameterKind kViewEffectKind = "view_effect";  // a view's own pose error, owner: its view
 
 // One registered unknown.
 struct ParameterBlock {

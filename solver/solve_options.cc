@@ -54,6 +54,11 @@ std::string SolveOptions::Check() const {
   if (!Positive(eigen_threshold) || eigen_threshold >= 1) return "eigen_threshold must be in (0, 1)";
   for (const auto& family : families)
     if (!family) return "families must not hold an empty entry";
+  for (const ViewEffectCamera& v : view_effects)
+    if (v.camera < 0 || !Positive(v.rotation_rad) || !Positive(v.translation_m))
+      return "view_effects entries need a camera index >= 0 and positive start sigmas";
+  if (!view_effects.empty() && formulation == Formulation::kReference)
+    return "view_effects are not part of the reference formulation";
   if (std::string e = variance.Check(); !e.empty()) return e;
   return robust_start.Check();
 }

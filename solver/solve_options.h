@@ -99,6 +99,21 @@ struct SolveOptions {
   double eigen_threshold = 1e-9;
   VarianceOptions variance;
   RobustStartOptions robust_start;
+  // Errors shared by all corners of a view (a camera that saw a moving target at another moment, a rolling
+  // shutter, a wrong intrinsic): kAuto models them, with the noise learned, for the cameras whose residual
+  // structure shows them (residual_structure.h) as a per-view random effect, a perturbation of the target's
+  // pose as the view sees it whose variance is learned as two more noise groups per camera; kOn models them
+  // for every camera with such views; kOff never.
+  enum class ViewEffect { kAuto, kOn, kOff };
+  ViewEffect view_effect = ViewEffect::kAuto;
+  // The cameras whose views carry the effect, with the 1-sigma its noise groups start from (rad, m): set by
+  // the solve (kAuto, kOn); a caller may set them for a solve of its own.
+  struct ViewEffectCamera {
+    int camera = -1;
+    double rotation_rad = 1e-3;
+    double translation_m = 1e-3;
+  };
+  std::vector<ViewEffectCamera> view_effects;
   // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
   // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
   // (residual_family.h).

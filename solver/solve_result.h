@@ -12,6 +12,7 @@
 #include "problems/cell_problem.h"
 #include "solver/noise.h"
 #include "solver/parameter_table.h"
+#include "solver/residual_structure.h"
 #include "solver/solve_options.h"
 
 namespace cellcal {
@@ -65,6 +66,9 @@ struct SolveResult {
   NoiseModel noise;
   std::vector<NoiseGroupEstimate> noise_estimates;
   int variance_iterations = 0;
+  // The errors shared within views, per camera with views of a moving target seen by other cameras too, as
+  // measured before they were modelled (`modelled`: by a per-view effect, options.view_effects).
+  std::vector<CameraResidualStructure> residual_structure;
 
   // The same, labelled for output.
   FrameSet frames;

@@ -11,6 +11,7 @@
 #include "solver/learn_noise.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
+#include "solver/residual_structure.h"
 #include "solver/result_statistics.h"
 #include "solver/robust_start.h"
 
@@ -200,6 +201,73 @@ void SettleNoiseAndOutliers(SolveState* s) {
     if (!NextOutlierSet(s)) break;
   }
   s->Mark("variance components, outliers");
+}
+
+namespace {
+
+std::vector<CameraResidualStructure> MeasureStructure(const SolveState& s) {
+  return MeasureResidualStructure(s.problem, s.values.Poses(), s.values.Intrinsics(s.start_intrinsics),
+                                  s.noise, s.dropped);
+}
+
+// The cameras to model next: every camera with tested views (kOn, at once), or the one whose shared error is
+// the largest of those still significant (kAuto: one at a time, since a camera's shared error reaches the
+// board poses and through them the other cameras' residuals, which it no longer does once modelled).
+std::vector<CameraResidualStructure*> NextToModel(SolveOptions::ViewEffect mode,
+                                                  std::vector<CameraResidualStructure>* structure) {
+  std::vector<CameraResidualStructure*> out;
+  for (CameraResidualStructure& c : *structure) {
+    if (c.modelled) continue;
+    if (mode == SolveOptions::ViewEffect::kOn) {
+      out.push_back(&c);
+    } else if (c.significant && (out.empty() || c.ratio > out.front()->ratio)) {
+      out = {&c};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// Errors shared by the corners of a view, counted as independent per corner, make every sigma too small:
+// where the residual structure shows them, the views get an effect of their own, its variance learned with
+// the rest of the noise. A caller's own view_effects are taken as given. The result reports each modelled
+// camera's structure as found before it was modelled, the others' at the end.
+void ModelSharedErrors(SolveState* s) {
+  const SolveOptions::ViewEffect mode = s->options.view_effect;
+  if (!s->usable() || s->options.formulation == SolveOptions::Formulation::kReference) return;
+  std::vector<CameraResidualStructure> structure = MeasureStructure(*s);
+  s->Mark("residual structure");
+  const bool learn = s->estimate && mode != SolveOptions::ViewEffect::kOff && s->options.view_effects.empty();
+  std::vector<CameraResidualStructure> modelled;
+  for (std::vector<CameraResidualStructure*> next; learn && s->usable();) {
+    next = NextToModel(mode, &structure);
+    if (next.empty()) break;
+    std::vector<SolveOptions::ViewEffectCamera> effects = s->options.view_effects;
+    for (CameraResidualStructure* c : next) {
+      c->modelled = true;
+      modelled.push_back(*c);
+      // The fits' spread starts the groups (it holds the noise's share too; the variance components take
+      // that out).
+      effects.push_back(
+          {c->camera, std::max(c->rotation_rms_rad, 1e-6), std::max(c->translation_rms_m, 1e-6)});
+    }
+    for (SolveOptions* o : {&s->options, &s->plain, &s->robust, &s->result.options})
+      o->view_effects = effects;
+    s->values = RegisterUnknowns(s->problem, s->options, s->values.Poses(), s->start_intrinsics, &s->values);
+    s->Solve(s->plain, s->noise, "plain, view effects", "residual structure");
+    if (s->usable()) LearnNoise(s);
+    s->Mark("view effects");
+    if (mode == SolveOptions::ViewEffect::kOn) break;
+    structure = MeasureStructure(*s);
+    for (const CameraResidualStructure& m : modelled)
+      for (CameraResidualStructure& c : structure)
+        if (c.camera == m.camera) c.modelled = true;
+  }
+  for (CameraResidualStructure& c : structure)
+    for (const CameraResidualStructure& m : modelled)
+      if (c.camera == m.camera) c = m;
+  s->result.residual_structure = std::move(structure);
 }
 
 void Finish(SolveState* s) {

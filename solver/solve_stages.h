@@ -8,6 +8,9 @@
 //                       cameras' noise restarted from their robust scale), and the first outlier set
 //   SettleNoiseAndOutliers  plain solves, the noise learned (LearnNoise) and the outlier set chosen again,
 //                       until the outlier set stops changing
+//   ModelSharedErrors   the residual structure measured; with the noise learned, the cameras whose views
+//                       share errors get a per-view effect (SolveOptions::view_effect) and the noise is
+//                       learned again with it
 //   Finish              observability of the answer, the result's statistics, the drop gate
 #pragma once
 
@@ -20,6 +23,7 @@ void Start(SolveState* state);
 void CheckObservability(SolveState* state);
 void RobustPass(SolveState* state);
 void SettleNoiseAndOutliers(SolveState* state);
+void ModelSharedErrors(SolveState* state);
 void Finish(SolveState* state);
 
 }  // namespace cellcal

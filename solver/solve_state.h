@@ -22,7 +22,7 @@ struct SolveState {
 
   std::shared_ptr<const CellProblem> problem_ptr;
   const CellProblem& problem;
-  const SolveOptions& options;
+  SolveOptions options;            // a copy: the solve adds what it learns to model (view_effects)
   const std::vector<Pose>* start;  // the given start, or null for the automatic initialisation
   const bool estimate;             // the noise is learned from the data
   const bool reject;               // outliers are rejected

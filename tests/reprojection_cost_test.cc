@@ -159,6 +159,53 @@ INSTANTIATE_TEST_SUITE_P(CamerasTargetsIntrinsicsDistortion,
                                             ::testing::Bool(),
                                             ::testing::Values(0, 4, 5, 8, 12, 14)));
 
+// A view's own effect, one more pose block after the chain: its value is the chain's with the effect
+// composed about the points' centroid in the target frame (the reference with world_from_target * centre *
+// effect * centre^-1), and its Jacobians in every block match central differences.
+TEST(ViewEffect, IsComposedInTheCameraFrameWithExactJacobians) {
+  for (const int kc : {1, 2}) {
+    Case c = MakeCase(kc, 1, true, 5, 40 + kc, 1.0);
+    const CameraIntrinsics in = Camera(5);
+    const Pose effect(QuaternionFromRotationVector({0.004, -0.003, 0.002}),
+                      Eigen::Vector3d(0.002, 0.001, -0.003));
+    const PoseBlock e = ToBlock(effect);
+    Case with = c;
+    with.blocks.insert(with.blocks.begin() + kc + 1, std::vector<double>(e.begin(), e.end()));
+    const ReprojectionCost analytic(kc, 1, true, in, c.sigmas, c.points, c.pixels, nullptr, true);
+    ASSERT_EQ(analytic.parameter_block_sizes().size(), with.blocks.size());
+    const Evaluated a = EvaluateCost(analytic, with);
+    // The reference: world_from_target' = world_from_target * centre * effect * centre^-1.
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : c.points) centroid += p / static_cast<double>(c.points.size());
+    const Pose centre(Eigen::Quaterniond::Identity(), centroid);
+    const std::vector<double>& t0 = c.blocks[kc];
+    const Pose world_from_target(Eigen::Quaterniond(t0[0], t0[1], t0[2], t0[3]),
+                                 Eigen::Vector3d(t0[4], t0[5], t0[6]));
+    Case moved = c;
+    const PoseBlock t = ToBlock(world_from_target * centre * effect * centre.Inverse());
+    moved.blocks[kc].assign(t.begin(), t.end());
+    const ReprojectionCost plain(kc, 1, true, in, c.sigmas, c.points, c.pixels);
+    const Evaluated p = EvaluateCost(plain, moved);
+    for (size_t i = 0; i < p.residuals.size(); ++i) EXPECT_NEAR(a.residuals[i], p.residuals[i], 1e-8) << i;
+    // Central differences in every ambient value of every block.
+    for (size_t b = 0; b < with.blocks.size(); ++b)
+      for (size_t j = 0; j < with.blocks[b].size(); ++j) {
+        const double h = 1e-6 * std::max(1.0, std::abs(with.blocks[b][j]));
+        Case up = with, down = with;
+        up.blocks[b][j] += h, down.blocks[b][j] -= h;
+        std::vector<double> ru(analytic.num_residuals()), rd(analytic.num_residuals());
+        ASSERT_TRUE(analytic.Evaluate(Pointers(up).data(), ru.data(), nullptr));
+        ASSERT_TRUE(analytic.Evaluate(Pointers(down).data(), rd.data(), nullptr));
+        for (int r = 0; r < analytic.num_residuals(); ++r) {
+          const double numeric = (ru[r] - rd[r]) / (2 * h);
+          EXPECT_NEAR(a.jacobians[b][r * with.blocks[b].size() + j], numeric,
+                      1e-4 * std::max(1.0, std::abs(numeric)))
+              << "block " << b << " value " << j << " row " << r;
+        }
+      }
+  }
+}
+
 // Robust: three rows per point, the cost the per-point loss's, its gradient exact (against central
 // differences of that cost) and its model J^T J Ceres' for a loss on each point: sum of rho'(s_i) J_i^T J_i
 // with J_i the plain residual's Jacobian (itself checked against automatic differentiation above).

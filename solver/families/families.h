@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "solver/residual_family.h"
 
@@ -17,6 +18,12 @@ std::shared_ptr<const ResidualFamily> ReprojectionFamily();
 std::shared_ptr<const ResidualFamily> RobotPosePriorFamily();
 // The CAD offset of every target placed with a tolerance.
 std::shared_ptr<const ResidualFamily> MarkerPlacementPriorFamily();
+
+// The per-view effect of the cameras in SolveOptions::view_effects (none without them), its two noise groups
+// per camera named by the functions below.
+std::shared_ptr<const ResidualFamily> ViewEffectFamily();
+std::string ViewRotationGroupName(const Cell& cell, int camera);
+std::string ViewTranslationGroupName(const Cell& cell, int camera);
 
 // The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
 // pose prior, marker placement prior), then `options.families`.

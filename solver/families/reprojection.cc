@@ -3,11 +3,12 @@
 // camera's intrinsics when refined). A static scene seen in several views (a fixed camera, a static target)
 // enters once, as one residual per corner on the mean of its detections with the variance of that mean
 // (MODEL.md: repeated views count once). Its rows belong to the camera's pixel group, or its static-scene
-// group.
+// group. A view with its own error modelled (the view-effect family) has that block after its chain's.
 #include <ceres/ceres.h>
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include "problems/reprojection_cost.h"
 #include "solver/families/families.h"
@@ -113,6 +114,9 @@ class Reprojection : public ResidualFamily {
     if (!cancels && !v.target_chain.mount.IsWorld())
       blocks.push_back(ctx->values.PoseIndex(v.target_chain.mount));
     blocks.push_back(ctx->values.PoseIndex(v.target_chain.frame));
+    // The view's own error, where it is modelled (a view of its own, never a static scene).
+    const auto effect = views.size() == 1 ? ctx->values.Find(kViewEffectKind, views.front()) : std::nullopt;
+    if (effect) blocks.push_back(*effect);
     if (opt.refine_intrinsics) blocks.push_back(*ctx->values.Find(kIntrinsicsKind, camera));
     const int camera_blocks = (cancels || v.camera_chain.mount.IsWorld()) ? 1 : 2;
     const int target_blocks = (cancels || v.target_chain.mount.IsWorld()) ? 1 : 2;
@@ -137,7 +141,7 @@ class Reprojection : public ResidualFamily {
         return CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, intrinsics, sigmas,
                                       std::move(points), std::move(pixels));
       return new ReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, intrinsics, sigmas,
-                                  std::move(points), std::move(pixels), std::move(loss));
+                                  std::move(points), std::move(pixels), std::move(loss), effect.has_value());
     };
     if (opt.loss == SolveOptions::Loss::kNone && !reference) {
       ctx->AddResidualBlock(cost_of(vp.sigmas, vp.points, vp.pixels, nullptr), nullptr, blocks,
