@@ -1,5 +1,6 @@
 // The scenarios of the simulator (see simulator.h): paper_cell, eye_in_hand, eye_to_hand, multi_camera,
-// multi_object and large_cell, each a builder that lays out the cell and the true poses of its frames.
+// multi_camera_unsync, multi_camera_rolling, multi_object and large_cell, each a builder that lays out the
+// cell and the true poses of its frames (for the moving wand, its trajectory and the cameras' timing errors).
 #include <glog/logging.h>
 
 #include <cmath>
@@ -222,31 +223,47 @@ Scene BuildEyeToHand(Rng* rng, const Settings& st) {
   return s;
 }
 
-Scene BuildMultiCamera(Rng* rng, const Settings& st) {
-  Scene s;
-  s.cell.sessions = {"session_0"};
-  s.cell.boards = {"wand"};
+// The rig of the multi_camera scenarios: four cameras on a 1.8 m circle around `centre` (room frame), world =
+// cam_0, and the wand board. Returns room_from_camera.
+std::vector<Pose> AddFourCameraRig(Scene* s, const Settings& st, const Eigen::Vector3d& centre) {
+  s->cell.sessions = {"session_0"};
+  s->cell.boards = {"wand"};
   const CameraIntrinsics in = MakeIntrinsics(1280, 800, 900, 900, 640, 400, {-0.05, 0.02, 0, 0, 0});
-  const Eigen::Vector3d centre(0, 0, 0.9);
   std::vector<Pose> room_from_camera;
   for (int i = 0; i < 4; ++i) {
     const double a = DegToRad(45 + 90 * i + (i == 2 ? 8 : 0));
     const Eigen::Vector3d p(1.8 * std::cos(a), 1.8 * std::sin(a), 1.5 + 0.1 * i);
     room_from_camera.push_back(LookAt(p, centre, Eigen::Vector3d::UnitZ()));
   }
-  // world = camera 0.
   const Pose world_from_room = room_from_camera[0].Inverse();
   for (int i = 0; i < 4; ++i)
-    AddCamera(&s, st, "cam_" + std::to_string(i), MountKind::kWorld, in, 0.5,
+    AddCamera(s, st, "cam_" + std::to_string(i), MountKind::kWorld, in, 0.5,
               world_from_room * room_from_camera[i], 0.3, 4.0);
-  s.cell.cameras[0].fixed = true;
-  s.cell.cameras[0].mount_from_camera = Pose::Identity();
+  s->cell.cameras[0].fixed = true;
+  s->cell.cameras[0].mount_from_camera = Pose::Identity();
   TargetGeometry g;
   g.kind = TargetKind::kCharuco;
   g.cols = 6, g.rows = 8, g.square_m = 0.04, g.marker_side_m = 0.03, g.dictionary = "DICT_4X4_50";
-  AddTarget(&s, "wand_board", g, Mount{MountKind::kBoard, "wand"}, OffsetPrior::kFixed, Pose::Identity(),
+  AddTarget(s, "wand_board", g, Mount{MountKind::kBoard, "wand"}, OffsetPrior::kFixed, Pose::Identity(),
             Pose::Identity());
-  const Eigen::Vector3d board_centre(0.12, 0.16, 0);
+  return room_from_camera;
+}
+
+const Eigen::Vector3d kRigCentre(0, 0, 0.9);
+const Eigen::Vector3d kWandBoardCentre(0.12, 0.16, 0);
+
+// Whether at least 2 of the rig's cameras see the wand at `shot`.
+bool TwoCamerasSee(const Scene& s, const Scene::Shot& shot) {
+  int cams = 0;
+  for (int c = 0; c < 4; ++c) cams += CountVisible(s, c, shot, [](const Target&) { return true; });
+  return cams >= 2;
+}
+
+Scene BuildMultiCamera(Rng* rng, const Settings& st) {
+  Scene s;
+  const Eigen::Vector3d& centre = kRigCentre;
+  const std::vector<Pose> room_from_camera = AddFourCameraRig(&s, st, centre);
+  const Pose world_from_room = room_from_camera[0].Inverse();  // world = camera 0
   AddShots(&s, st.snapshots, "multi-camera", [&](int k, int) -> std::optional<Scene::Shot> {
     const double dz = rng->Uniform(-0.3, 0.3), dy = rng->Uniform(-0.4, 0.4), dx = rng->Uniform(-0.4, 0.4);
     const Eigen::Vector3d p = centre + Eigen::Vector3d(dx, dy, dz);
@@ -256,17 +273,102 @@ Scene BuildMultiCamera(Rng* rng, const Settings& st) {
     const Eigen::Vector3d n = RandomInCone(rng, mid, DegToRad(25));
     const Pose room_from_board =
         LookAt(p, p - n, Eigen::Vector3d::UnitZ(), DegToRad(rng->Uniform(-180, 180))) *
-        Pose(Eigen::Quaterniond::Identity(), -board_centre);
+        Pose(Eigen::Quaterniond::Identity(), -kWandBoardCentre);
     Scene::Shot shot;
     shot.id = k;
     shot.world_from_board = {world_from_room * room_from_board};
-    int cams = 0;
-    for (int c = 0; c < 4; ++c) cams += CountVisible(s, c, shot, [](const Target&) { return true; });
-    if (cams >= 2) return shot;
+    if (TwoCamerasSee(s, shot)) return shot;
     return std::nullopt;
   });
   return s;
 }
+
+// The wand of the moving-board scenarios waved through the rig (room frame), smooth in time: its centre a sum
+// of two sinusoids per axis around the rig centre; its face turned between two neighbouring cameras, moving
+// on to the next pair every kPairPeriodS (quickly through the camera between them, where only one sees it);
+// a wobble of the face and an oscillating roll on top. Random phases; about 0.3 m/s and 0.5 rad/s.
+struct WandPath {
+  static constexpr double kPairPeriodS = 4.0;
+  std::vector<Eigen::Vector3d> cameras;  // positions
+  Eigen::Vector3d phase_slow, phase_fast;
+  double pair_start = 0, pair_sign = 1, phase_azimuth = 0, phase_elevation = 0, roll = 0, phase_roll = 0;
+
+  Eigen::Vector3d Centre(double t) const {
+    const Eigen::Vector3d amplitude_m(0.3, 0.3, 0.2);
+    Eigen::Vector3d wave;
+    for (int a = 0; a < 3; ++a)
+      wave[a] = 0.6 * std::sin(0.9 * t + phase_slow[a]) + 0.4 * std::sin(1.7 * t + phase_fast[a]);
+    return kRigCentre + amplitude_m.cwiseProduct(wave);
+  }
+  // Half-way between the directions from p to cameras j and j + 1.
+  Eigen::Vector3d PairMid(const Eigen::Vector3d& p, long j) const {
+    const auto& a = cameras[((j % 4) + 4) % 4];
+    const auto& b = cameras[(((j + 1) % 4) + 4) % 4];
+    return ((a - p).normalized() + (b - p).normalized()).normalized();
+  }
+  Pose RoomFromBoard(double t) const {
+    const Eigen::Vector3d p = Centre(t);
+    // Pair schedule: dwell at a pair's mid (zero rate), turn to the next one by a smooth step.
+    const double sched = pair_start + pair_sign * t / kPairPeriodS, f = sched - std::floor(sched);
+    const long j = static_cast<long>(std::floor(sched));
+    const double w = f - std::sin(2 * kPi * f) / (2 * kPi);
+    Eigen::Vector3d n = ((1 - w) * PairMid(p, j) + w * PairMid(p, j + 1)).normalized();
+    const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(n).normalized();
+    n = Eigen::AngleAxisd(DegToRad(10) * std::sin(1.3 * t + phase_azimuth), Eigen::Vector3d::UnitZ()) *
+        (Eigen::AngleAxisd(DegToRad(8) * std::sin(1.1 * t + phase_elevation), across) * n);
+    return LookAt(p, p - n, Eigen::Vector3d::UnitZ(), roll + 0.5 * std::sin(0.8 * t + phase_roll)) *
+           Pose(Eigen::Quaterniond::Identity(), -kWandBoardCentre);
+  }
+};
+
+WandPath RandomWandPath(Rng* rng, const std::vector<Pose>& room_from_camera) {
+  WandPath w;
+  for (const Pose& c : room_from_camera) w.cameras.push_back(c.translation);
+  // One draw per statement: the order of draws is the dataset.
+  for (int a = 0; a < 3; ++a) w.phase_slow[a] = rng->Uniform(0, 2 * kPi);
+  for (int a = 0; a < 3; ++a) w.phase_fast[a] = rng->Uniform(0, 2 * kPi);
+  w.pair_start = rng->Uniform(0, 4);
+  w.pair_sign = rng->Uniform() < 0.5 ? -1 : 1;
+  w.phase_azimuth = rng->Uniform(0, 2 * kPi);
+  w.phase_elevation = rng->Uniform(0, 2 * kPi);
+  w.roll = rng->Uniform(-kPi, kPi);
+  w.phase_roll = rng->Uniform(0, 2 * kPi);
+  return w;
+}
+
+// The moving wand recorded at 5 Hz: frame n at n * 0.2 s (camera 0's clock) becomes snapshot id n when at
+// least 2 cameras see it, until there are st.snapshots; the others are dropped, as a recording would be.
+Scene BuildMovingWand(Rng* rng, const Settings& st, std::vector<double> clock_offset_s, double line_time_s) {
+  Scene s;
+  const std::vector<Pose> room_from_camera = AddFourCameraRig(&s, st, kRigCentre);
+  const Pose world_from_room = room_from_camera[0].Inverse();
+  const WandPath path = RandomWandPath(rng, room_from_camera);
+  s.world_from_board_at = [world_from_room, path](double t_s) {
+    return std::vector<Pose>{world_from_room * path.RoomFromBoard(t_s)};
+  };
+  s.frame_interval_s = 0.2;
+  s.clock_offset_s = std::move(clock_offset_s);
+  s.line_time_s = line_time_s;
+  for (int n = 0, misses = 0; static_cast<int>(s.shots.size()) < st.snapshots; ++n) {
+    Scene::Shot shot;
+    shot.id = n;
+    shot.time_s = n * s.frame_interval_s;
+    shot.world_from_board = s.world_from_board_at(shot.time_s);
+    if (TwoCamerasSee(s, shot))
+      s.shots.push_back(shot), misses = 0;
+    else if (++misses == 2000)
+      LOG(FATAL) << "simulator: the moving wand left the rig's view";
+  }
+  return s;
+}
+
+// Unsynchronised cameras: cam_1..cam_3 expose 10, 25 and 40 ms after cam_0 (global shutters).
+Scene BuildMultiCameraUnsync(Rng* rng, const Settings& st) {
+  return BuildMovingWand(rng, st, {0.0, 0.010, 0.025, 0.040}, 0);
+}
+
+// Rolling shutters, cameras in sync: row v exposed 30 us * v after row 0 (800 rows: 24 ms readout).
+Scene BuildMultiCameraRolling(Rng* rng, const Settings& st) { return BuildMovingWand(rng, st, {}, 30e-6); }
 
 Scene BuildLargeCell(Rng* rng, const Settings& st) {
   Scene s;
@@ -314,9 +416,14 @@ Scene BuildLargeCell(Rng* rng, const Settings& st) {
 
 const std::vector<ScenarioDef>& Scenarios() {
   static const std::vector<ScenarioDef> defs = {
-      {"paper_cell", 30, BuildPaperCell},     {"eye_in_hand", 20, BuildEyeInHand},
-      {"eye_to_hand", 20, BuildEyeToHand},    {"multi_camera", 50, BuildMultiCamera},
-      {"multi_object", 30, BuildMultiObject}, {"large_cell", 2000, BuildLargeCell},
+      {"paper_cell", 30, BuildPaperCell},
+      {"eye_in_hand", 20, BuildEyeInHand},
+      {"eye_to_hand", 20, BuildEyeToHand},
+      {"multi_camera", 50, BuildMultiCamera},
+      {"multi_camera_unsync", 50, BuildMultiCameraUnsync},
+      {"multi_camera_rolling", 50, BuildMultiCameraRolling},
+      {"multi_object", 30, BuildMultiObject},
+      {"large_cell", 2000, BuildLargeCell},
   };
   return defs;
 }

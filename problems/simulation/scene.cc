@@ -1,5 +1,5 @@
 // The simulator's scene helpers (see scene.h): camera and target set-up with their truth, box faces, random
-// directions and the visibility rules.
+// directions, the visibility rules, and where a moving board is when a camera exposes it.
 #include "problems/simulation/scene.h"
 
 #include <glog/logging.h>
@@ -150,13 +150,39 @@ Eigen::Vector3d RandomInCone(Rng* rng, const Eigen::Vector3d& axis, double max_a
   return (cos_t * a + sin_t * (std::cos(phi) * b + std::sin(phi) * c)).normalized();
 }
 
-// Points of target t seen by a camera with pose world_from_camera, the target at world_from_target. Returns
-// (point id, noise-free pixel) of the points a detector would report.
+namespace {
+
+// Rolling shutter: the target's pose in the camera when the row where point p appears is exposed, by
+// fixed-point iteration from its pose at row 0 (start). Each step shrinks the row's error by pixel speed
+// times line time (about 1e-2), so a few steps reach 1e-6 px.
+Pose AtOwnRow(const CameraIntrinsics& in,
+              const Pose& camera_from_world,
+              const PoseAtRow& world_from_target_at_row,
+              const Eigen::Vector3d& p,
+              const Pose& start) {
+  Pose camera_from_target = start;
+  double row = 0;
+  for (int step = 0; step < 10; ++step) {
+    Eigen::Vector2d uv;
+    if (!Project(in, camera_from_target * p, &uv)) break;  // behind the camera: not seen at any row
+    const bool settled = std::abs(uv.y() - row) < 1e-6;
+    row = uv.y();
+    camera_from_target = camera_from_world * world_from_target_at_row(row);
+    if (settled) break;
+  }
+  return camera_from_target;
+}
+
+}  // namespace
+
+// Points of target t seen by a camera with pose world_from_camera, the target at world_from_target (with
+// `rolling`: at row 0). Returns (point id, noise-free pixel) of the points a detector would report.
 std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam,
                                                            const std::pair<double, double>& range,
                                                            const Pose& world_from_camera,
                                                            const Target& target,
-                                                           const Pose& world_from_target) {
+                                                           const Pose& world_from_target,
+                                                           const PoseAtRow& rolling) {
   std::vector<std::pair<int, Eigen::Vector2d>> out;
   const Pose camera_from_target = world_from_camera.Inverse() * world_from_target;
   const auto normal = target.geometry.FrontNormal();
@@ -164,11 +190,15 @@ std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam,
   const auto& in = cam.intrinsics;
   std::vector<bool> ok;
   const auto points = target.geometry.Points();
+  Pose at_row;
   for (const TargetPoint& p : points) {
-    const Eigen::Vector3d pc = camera_from_target * p.position_m;
+    if (rolling)
+      at_row = AtOwnRow(in, world_from_camera.Inverse(), rolling, p.position_m, camera_from_target);
+    const Pose& pose = rolling ? at_row : camera_from_target;
+    const Eigen::Vector3d pc = pose * p.position_m;
     bool seen = pc.z() > 0 && pc.norm() >= range.first && pc.norm() <= range.second;
     if (seen && normal) {
-      const Eigen::Vector3d n = camera_from_target.rotation * *normal;
+      const Eigen::Vector3d n = pose.rotation * *normal;
       seen = n.dot(-pc.normalized()) > cos_max;
     }
     Eigen::Vector2d uv;
@@ -221,21 +251,36 @@ Pose WorldFromMount(const Scene& s, const Mount& m, const Scene::Shot& shot) {
   return Pose::Identity();
 }
 
+std::vector<std::pair<int, Eigen::Vector2d>> SeenPoints(const Scene& s,
+                                                        int camera,
+                                                        const Scene::Shot& shot,
+                                                        int target) {
+  const Camera& c = s.cell.cameras[camera];
+  const Target& tg = s.cell.targets[target];
+  const Pose wc = WorldFromMount(s, c.mount, shot) * s.mount_from_camera[camera];
+  const Pose& mount_from_target = s.mount_from_target[target];
+  if (!s.world_from_board_at || tg.mount.kind != MountKind::kBoard)
+    return VisiblePoints(c, s.range_m[camera], wc, tg, WorldFromMount(s, tg.mount, shot) * mount_from_target);
+  // A moving board: where it is on this camera's clock (and, with a rolling shutter, at each point's row).
+  const double start_s = shot.time_s + (s.clock_offset_s.empty() ? 0.0 : s.clock_offset_s[camera]);
+  const auto world_from_target_at = [&](double t_s) {
+    Scene::Shot at = shot;
+    at.world_from_board = s.world_from_board_at(t_s);
+    return WorldFromMount(s, tg.mount, at) * mount_from_target;
+  };
+  PoseAtRow rolling;
+  if (s.line_time_s > 0)
+    rolling = [&](double row_px) { return world_from_target_at(start_s + row_px * s.line_time_s); };
+  return VisiblePoints(c, s.range_m[camera], wc, tg, world_from_target_at(start_s), rolling);
+}
+
 int CountVisible(const Scene& s,
                  int camera,
                  const Scene::Shot& shot,
                  const std::function<bool(const Target&)>& which) {
-  const Camera& c = s.cell.cameras[camera];
-  const Pose wc = WorldFromMount(s, c.mount, shot) * s.mount_from_camera[camera];
   int n = 0;
-  for (size_t t = 0; t < s.cell.targets.size(); ++t) {
-    const Target& tg = s.cell.targets[t];
-    if (!which(tg)) continue;
-    if (!VisiblePoints(c, s.range_m[camera], wc, tg,
-                       WorldFromMount(s, tg.mount, shot) * s.mount_from_target[t])
-             .empty())
-      ++n;
-  }
+  for (size_t t = 0; t < s.cell.targets.size(); ++t)
+    if (which(s.cell.targets[t]) && !SeenPoints(s, camera, shot, static_cast<int>(t)).empty()) ++n;
   return n;
 }
 

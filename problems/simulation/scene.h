@@ -1,7 +1,7 @@
 // The simulator's scene (internal to the simulation library): what a scenario builder decides (the cell as
-// declared, the true poses of every frame, the snapshots), and the helpers the builders and the observation
-// model share: cameras and targets added with their truth, box faces, random directions, and which points a
-// camera sees.
+// declared, the true poses of every frame, the snapshots, and for a moving board its trajectory, the cameras'
+// clock offsets and rolling shutter), and the helpers the builders and the observation model share: cameras
+// and targets added with their truth, box faces, random directions, and which points a camera sees.
 #pragma once
 
 #include <functional>
@@ -27,9 +27,19 @@ struct Scene {
     int session = 0;
     Pose world_from_flange;              // true (robot scenarios)
     std::vector<Pose> world_from_board;  // true, per board
+    double time_s = 0;                   // moving boards: when the shot is taken, on camera 0's clock
   };
   std::vector<Shot> shots;
   std::vector<double> pixel_noise_px;  // simulated, per camera
+  // Moving boards (multi_camera_unsync, multi_camera_rolling): the true pose of every board at time t_s; a
+  // shot's world_from_board is this at its time_s. Empty: the boards stand still while a shot is exposed.
+  std::function<std::vector<Pose>(double t_s)> world_from_board_at;
+  // Moving boards: shot id n is the recording's frame n, taken at n * frame_interval_s.
+  double frame_interval_s = 0;
+  // Model errors the engine does not model, used with world_from_board_at: camera c exposes a shot at time_s
+  // + clock_offset_s[c] (empty: all 0), and with a rolling shutter image row v at line_time_s * v later.
+  std::vector<double> clock_offset_s;
+  double line_time_s = 0;
 };
 
 struct Settings {
@@ -103,17 +113,28 @@ void AddObjectMarkers(Scene* s,
 // Unit vector within `max_angle_rad` of `axis`, uniform on the spherical cap.
 Eigen::Vector3d RandomInCone(Rng* rng, const Eigen::Vector3d& axis, double max_angle_rad);
 
+// The target's pose in the world when image row `row_px` is exposed (a rolling shutter).
+using PoseAtRow = std::function<Pose(double row_px)>;
+
 // Points of a target seen by a camera with pose world_from_camera, the target at world_from_target: (point
-// id, noise-free pixel) of the points a detector would report.
+// id, noise-free pixel) of the points a detector would report. With `rolling`, each point is where the
+// target is when the point's own row is exposed (world_from_target: at row 0).
 std::vector<std::pair<int, Eigen::Vector2d>> VisiblePoints(const Camera& cam,
                                                            const std::pair<double, double>& range,
                                                            const Pose& world_from_camera,
                                                            const Target& target,
-                                                           const Pose& world_from_target);
+                                                           const Pose& world_from_target,
+                                                           const PoseAtRow& rolling = nullptr);
 
 // The true pose of a mount at a shot (the identity for the world): the scene's side of the mount chain, used
 // while the scene is being built, before the dataset it becomes exists.
 Pose WorldFromMount(const Scene& s, const Mount& m, const Scene::Shot& shot);
+// The points of target `target` that camera `camera` reports at `shot` (VisiblePoints with the scene's
+// poses; a moving board where it is when this camera exposes each point).
+std::vector<std::pair<int, Eigen::Vector2d>> SeenPoints(const Scene& s,
+                                                        int camera,
+                                                        const Scene::Shot& shot,
+                                                        int target);
 // How many targets selected by `which` camera `camera` sees at `shot`.
 int CountVisible(const Scene& s,
                  int camera,

@@ -39,16 +39,13 @@ void Observe(const Scene& s, Rng* rng, double outlier_fraction, Dataset* d, Trut
     const Scene::Shot& shot = s.shots[k];
     for (size_t c = 0; c < cell.cameras.size(); ++c) {
       const Camera& cam = cell.cameras[c];
-      const Pose world_from_camera = simulation::WorldFromMount(s, cam.mount, shot) * s.mount_from_camera[c];
       // Visible targets of this image first, so that a swapped id goes to a marker not in the image.
       std::vector<std::vector<std::pair<int, Eigen::Vector2d>>> seen(cell.targets.size());
       for (size_t t = 0; t < cell.targets.size(); ++t) {
         const Target& tg = cell.targets[t];
         const bool static_scene = cam.mount.kind == MountKind::kWorld && tg.mount.IsStatic();
         if (static_scene && first_shot_of_session[shot.session] != static_cast<int>(k)) continue;
-        seen[t] =
-            simulation::VisiblePoints(cam, s.range_m[c], world_from_camera, tg,
-                                      simulation::WorldFromMount(s, tg.mount, shot) * s.mount_from_target[t]);
+        seen[t] = simulation::SeenPoints(s, static_cast<int>(c), shot, static_cast<int>(t));
       }
       const double sigma = s.pixel_noise_px[c];
       const int w = cam.intrinsics.width_px, h = cam.intrinsics.height_px;
@@ -111,6 +108,16 @@ std::string Num(double v) {
   std::ostringstream o;
   o << v;
   return o.str();
+}
+
+// The model errors of a moving-board scene, which the engine does not model (0: absent), and its frame rate.
+void MotionProvenance(const Scene& s, Truth* truth) {
+  if (!s.world_from_board_at) return;
+  for (size_t c = 0; c < s.cell.cameras.size(); ++c)
+    truth->provenance["clock_offset_ms/" + s.cell.cameras[c].name] =
+        Num(s.clock_offset_s.empty() ? 0.0 : s.clock_offset_s[c] * 1e3);
+  truth->provenance["line_time_us"] = Num(s.line_time_s * 1e6);
+  truth->provenance["frame_interval_s"] = Num(s.frame_interval_s);
 }
 
 }  // namespace
@@ -223,6 +230,8 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   truth.provenance["marker_noise_mm"] = Num(st.marker_noise_mm);
   truth.provenance["marker_noise_deg"] = Num(st.marker_noise_deg);
   truth.provenance["outliers"] = Num(st.outliers);
+  MotionProvenance(s, &truth);
+  sim.world_from_board_at = s.world_from_board_at;
   return sim;
 }
 

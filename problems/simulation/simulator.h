@@ -1,9 +1,11 @@
 // The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand, eye_to_hand,
-// multi_camera, multi_object, large_cell), decides which points each camera sees, and adds pixel, robot and
-// marker-placement noise and outliers. Pure data in, data out; writing to disk is io/'s job.
+// multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object, large_cell), decides which points
+// each camera sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out;
+// writing to disk is io/'s job.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +33,10 @@ struct Simulation {
   Truth truth;
   // Every camera's true intrinsics (the dataset declares them off the truth with intrinsics_sigma_px).
   std::vector<CameraIntrinsics> intrinsics;
+  // Moving-board scenarios (multi_camera_unsync, multi_camera_rolling): the true pose of every board (in
+  // cell.boards' order) at time t_s on camera 0's clock; snapshot id n is at n * frame_interval_s (in
+  // truth.provenance). Empty for the others, whose boards stand still while a snapshot is exposed.
+  std::function<std::vector<Pose>(double t_s)> world_from_board_at;
 };
 
 const std::vector<std::string>& ScenarioNames();
