@@ -1,7 +1,8 @@
 // The simulator against ground truth: every observation reprojects under truth within its camera's noise (and
 // to 1e-5 px when noise-free), obeys the visibility rules (checked here independently), a fixed camera sees a
 // static target once per session, the injected outliers are where truth.yaml says, noise has the declared
-// size, and the same seed gives the same bytes.
+// size, and the same seed gives the same bytes. The moving-wand scenarios, whose pixels are off the truth on
+// purpose, are checked against their trajectory: each camera on its own clock, each row at its own time.
 #include "problems/simulation/simulator.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 
 #include "io/dataset_io.h"
 #include "problems/cell_problem.h"
@@ -264,6 +266,154 @@ TEST(Simulator, MultiObjectMovesOneObjectBetweenSessions) {
     moved += (a.translation - b.translation).norm() > 0.01;
   }
   EXPECT_EQ(moved, 1);
+}
+
+// The moving wand (multi_camera_unsync, multi_camera_rolling): not in kSmallScenarios, whose checks assume
+// the pixels are the truth's projection.
+
+double ProvenanceNumber(const Truth& t, const std::string& key) { return std::stod(t.provenance.at(key)); }
+
+// The time of snapshot `index`: its id is its frame of the recording.
+double SnapshotTime(const Simulation& sim, int index) {
+  return sim.dataset.snapshots[index].id * ProvenanceNumber(sim.truth, "frame_interval_s");
+}
+
+// The pixel of observation o with the wand at world_from_board, through the true camera.
+Eigen::Vector2d WithBoardAt(const Simulation& sim, const Observation& o, const Pose& world_from_board) {
+  const Cell& cell = sim.dataset.cell;
+  const Pose world_from_camera =
+      sim.truth.frames.Find(CameraFrameName(cell.cameras[o.camera].name))->parent_from_frame;
+  const Target& t = cell.targets[o.target];
+  const Pose board_from_target = sim.truth.frames.Find(TargetFrameName(t.name))->parent_from_frame;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const TargetPoint& tp : t.geometry.Points())
+    if (tp.id == o.point) p = tp.position_m;
+  Eigen::Vector2d uv(NAN, NAN);
+  Project(sim.intrinsics[o.camera], world_from_camera.Inverse() * world_from_board * board_from_target * p,
+          &uv);
+  return uv;
+}
+
+TEST(MovingWand, TheTruthBoardIsTheTrajectoryOnCameraZerosClock) {
+  for (const std::string scenario : {"multi_camera_unsync", "multi_camera_rolling"}) {
+    const Simulation sim = Simulate(scenario, 4, {});
+    ASSERT_TRUE(sim.world_from_board_at) << scenario;
+    EXPECT_EQ(sim.truth.provenance.at("frame_interval_s"), "0.2");
+    ASSERT_EQ(sim.dataset.snapshots.size(), 50u);
+    for (size_t k = 0; k < sim.dataset.snapshots.size(); ++k) {
+      const int id = sim.dataset.snapshots[k].id;
+      if (k > 0) {
+        EXPECT_GT(id, sim.dataset.snapshots[k - 1].id);
+      }
+      const Pose truth = sim.truth.frames.Find(BoardFrameName("wand", id))->parent_from_frame;
+      const Vector6d e = LogPose(truth.Inverse() * sim.world_from_board_at(SnapshotTime(sim, k))[0]);
+      EXPECT_LT(e.norm(), 1e-12) << scenario << " snapshot " << id;
+    }
+  }
+  EXPECT_FALSE(Simulate("multi_camera", 4, {}).world_from_board_at);
+}
+
+TEST(MovingWand, UnsyncCamerasSeeTheBoardOnTheirOwnClock) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0.0;
+  const Simulation sim = Simulate("multi_camera_unsync", 4, ov);
+  const std::vector<double> offset_ms = {0, 10, 25, 40};
+  for (int c = 0; c < 4; ++c)
+    EXPECT_EQ(ProvenanceNumber(sim.truth, "clock_offset_ms/cam_" + std::to_string(c)), offset_ms[c]);
+  EXPECT_EQ(sim.truth.provenance.at("line_time_us"), "0");
+  const auto errors = TruthErrors(sim);  // against the board at the snapshot's time
+  std::vector<double> sum_error(4, 0), sum_predicted(4, 0), count(4, 0);
+  for (size_t i = 0; i < errors.size(); ++i) {
+    const Observation& o = sim.dataset.observations[i];
+    const double t = SnapshotTime(sim, o.snapshot), dt = offset_ms[o.camera] * 1e-3;
+    // Exact on the camera's clock (pixels are written to 1e-6 px).
+    const Eigen::Vector2d uv = WithBoardAt(sim, o, sim.world_from_board_at(t + dt)[0]);
+    EXPECT_LT((uv - Eigen::Vector2d(o.u_px, o.v_px)).cwiseAbs().maxCoeff(), 1e-6) << "observation " << i;
+    // Off the truth by the pixel velocity times the offset, to second order.
+    const Eigen::Vector2d velocity = (WithBoardAt(sim, o, sim.world_from_board_at(t + 1e-3)[0]) -
+                                      WithBoardAt(sim, o, sim.world_from_board_at(t - 1e-3)[0])) /
+                                     2e-3;
+    sum_error[o.camera] += errors[i].norm();
+    sum_predicted[o.camera] += (velocity * dt).norm();
+    ++count[o.camera];
+  }
+  for (int c = 0; c < 4; ++c) ASSERT_GT(count[c], 100) << "cam_" << c;
+  EXPECT_LT(sum_error[0] / count[0], 1e-6);
+  EXPECT_GT(sum_error[3] / count[3], 0.5);
+  for (int c = 1; c < 4; ++c) EXPECT_NEAR(sum_error[c] / sum_predicted[c], 1.0, 0.03) << "cam_" << c;
+}
+
+TEST(MovingWand, RollingShutterExposesEachRowInTurn) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0.0;
+  const Simulation sim = Simulate("multi_camera_rolling", 4, ov);
+  EXPECT_EQ(sim.truth.provenance.at("line_time_us"), "30");
+  const double line_time_s = ProvenanceNumber(sim.truth, "line_time_us") * 1e-6;
+  for (int c = 0; c < 4; ++c)
+    EXPECT_EQ(sim.truth.provenance.at("clock_offset_ms/cam_" + std::to_string(c)), "0");
+  const auto errors = TruthErrors(sim);  // against the board at the snapshot's time, row 0's
+  double sum_error = 0, sum_predicted = 0, upper = 0, lower = 0, n_upper = 0, n_lower = 0;
+  for (size_t i = 0; i < errors.size(); ++i) {
+    const Observation& o = sim.dataset.observations[i];
+    const double t = SnapshotTime(sim, o.snapshot), dt = o.v_px * line_time_s;
+    // The corner is where the board is when its own row is exposed.
+    const Eigen::Vector2d uv = WithBoardAt(sim, o, sim.world_from_board_at(t + dt)[0]);
+    EXPECT_LT((uv - Eigen::Vector2d(o.u_px, o.v_px)).cwiseAbs().maxCoeff(), 1e-6) << "observation " << i;
+    // Off the in-sync projection by the pixel velocity times the time since row 0.
+    const Eigen::Vector2d velocity = (WithBoardAt(sim, o, sim.world_from_board_at(t + 1e-3)[0]) -
+                                      WithBoardAt(sim, o, sim.world_from_board_at(t - 1e-3)[0])) /
+                                     2e-3;
+    sum_error += errors[i].norm();
+    sum_predicted += (velocity * dt).norm();
+    if (o.v_px < 350) upper += errors[i].norm() / velocity.norm(), ++n_upper;
+    if (o.v_px > 450) lower += errors[i].norm() / velocity.norm(), ++n_lower;
+  }
+  EXPECT_NEAR(sum_error / sum_predicted, 1.0, 0.03);
+  // Per unit of pixel speed, the error is the exposure delay: larger the lower the row.
+  ASSERT_GT(n_upper, 100);
+  ASSERT_GT(n_lower, 100);
+  EXPECT_LT(upper / n_upper, 350 * line_time_s);
+  EXPECT_GT(lower / n_lower, 450 * line_time_s);
+}
+
+TEST(MovingWand, MovesAtHandSpeedSeenByTwoCamerasAtLeast) {
+  for (uint64_t seed : {1, 2, 3}) {
+    const Simulation sim = Simulate("multi_camera_unsync", seed, {});
+    const Dataset& d = sim.dataset;
+    EXPECT_EQ(CellYamlText(d), CellYamlText(Simulate("multi_camera", seed, {}).dataset)) << "the same rig";
+    const TargetGeometry& g = d.cell.targets[0].geometry;
+    const Eigen::Vector3d centre(g.cols * g.square_m / 2, g.rows * g.square_m / 2, 0);
+    const double end_s = SnapshotTime(sim, static_cast<int>(d.snapshots.size()) - 1), dt = 0.01;
+    double speed = 0, rate = 0;
+    int steps = 0;
+    for (double t = 0; t + dt <= end_s; t += dt, ++steps) {
+      const Pose a = sim.world_from_board_at(t)[0], b = sim.world_from_board_at(t + dt)[0];
+      speed += (b * centre - a * centre).norm() / dt;
+      rate += LogPose(a.Inverse() * b).head<3>().norm() / dt;
+    }
+    EXPECT_GT(speed / steps, 0.2) << "seed " << seed;
+    EXPECT_LT(speed / steps, 0.5) << "seed " << seed;
+    EXPECT_GT(rate / steps, 0.3) << "seed " << seed;
+    EXPECT_LT(rate / steps, 1.0) << "seed " << seed;
+    std::map<int, std::set<int>> cameras_of;
+    std::vector<std::set<int>> snapshots_of(4);
+    for (const Observation& o : d.observations)
+      cameras_of[o.snapshot].insert(o.camera), snapshots_of[o.camera].insert(o.snapshot);
+    ASSERT_EQ(cameras_of.size(), d.snapshots.size());
+    for (const auto& [k, cams] : cameras_of) EXPECT_GE(cams.size(), 2u) << "seed " << seed;
+    for (int c = 0; c < 4; ++c) EXPECT_GE(snapshots_of[c].size(), 8u) << "cam_" << c << " seed " << seed;
+  }
+}
+
+TEST(MovingWand, SameSeedSameBytes) {
+  for (const std::string scenario : {"multi_camera_unsync", "multi_camera_rolling"}) {
+    const Simulation a = Simulate(scenario, 11, {}), b = Simulate(scenario, 11, {}),
+                     c = Simulate(scenario, 12, {});
+    EXPECT_EQ(ObservationsCsvText(a.dataset), ObservationsCsvText(b.dataset));
+    EXPECT_EQ(SnapshotsCsvText(a.dataset), SnapshotsCsvText(b.dataset));
+    EXPECT_EQ(TruthYamlText(a.truth), TruthYamlText(b.truth));
+    EXPECT_NE(ObservationsCsvText(a.dataset), ObservationsCsvText(c.dataset));
+  }
 }
 
 }  // namespace
