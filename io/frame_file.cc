@@ -46,6 +46,8 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "dropped_images",
                                                 "dropped",
                                                 "drop_influence",
+                                                "residual_structure",
+                                                "unknowns",
                                                 "uncertainty",
                                                 "points",
                                                 "baseline",

@@ -63,6 +63,46 @@ void WriteUncertainty(const CovarianceReport* cov, const ResultExtras& extras, s
   }
 }
 
+// The unknowns residual families add beyond the frames and the intrinsics (a kind of their own: a view's own
+// effect, a family's parameter).
+void WriteUnknowns(const SolveResult& r, const CovarianceReport* cov, std::ostringstream& o) {
+  bool any_unknown = false;
+  for (const ParameterBlock& b : r.parameters.blocks()) {
+    if (b.kind == kPoseKind || b.kind == kIntrinsicsKind) continue;
+    if (!any_unknown) o << "unknowns:\n";
+    any_unknown = true;
+    const auto index = r.parameters.Find(b.kind, b.owner);
+    o << "  - {label: " << Quote(b.label) << ", kind: " << Quote(b.kind) << ", owner: " << b.owner
+      << ", values: [";
+    const std::vector<double> values = r.parameters.Values(*index);
+    for (size_t i = 0; i < values.size(); ++i) o << (i ? ", " : "") << FormatDouble(values[i]);
+    o << "]";
+    if (const ParameterCovariance* c = cov ? cov->Find(b.kind, b.owner) : nullptr) {
+      o << ", rows: [";
+      for (size_t i = 0; i < c->row_names.size(); ++i) o << (i ? ", " : "") << c->row_names[i];
+      o << "], sigma: [";
+      for (int i = 0; i < c->covariance.rows(); ++i)
+        o << (i ? ", " : "") << FormatDouble(std::sqrt(std::max(0.0, c->covariance(i, i))));
+      o << "]";
+    }
+    o << "}\n";
+  }
+}
+
+// The residual_structure section (solver/residual_structure.h).
+void WriteResidualStructure(const SolveResult& r, std::ostringstream& o) {
+  o << "residual_structure:" << (r.residual_structure.empty() ? " []" : "") << "\n";
+  for (const CameraResidualStructure& c : r.residual_structure)
+    o << "  - {camera: " << Quote(r.problem->cell().cameras[c.camera].name) << ", views: " << c.views
+      << ", ratio: " << FormatDouble(c.ratio) << ", threshold_ratio: " << FormatDouble(c.threshold / c.dof)
+      << ", shared_rms_px: " << FormatDouble(c.shared_rms_px)
+      << ", rotation_rms_deg: " << FormatDouble(RadToDeg(c.rotation_rms_rad))
+      << ", translation_rms_mm: " << FormatDouble(c.translation_rms_m * 1e3) << ", temporal_correlation: "
+      << (std::isfinite(c.temporal_correlation) ? FormatDouble(c.temporal_correlation) : std::string("null"))
+      << ", significant: " << (c.significant ? "true" : "false")
+      << ", modelled: " << (c.modelled ? "true" : "false") << "}\n";
+}
+
 }  // namespace
 
 std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const ResultExtras& extras) {
@@ -116,28 +156,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
     }
     o << "}\n";
   }
-  // The unknowns residual families add beyond the frames and the intrinsics (a kind of their own).
-  bool any_unknown = false;
-  for (const ParameterBlock& b : r.parameters.blocks()) {
-    if (b.kind == kPoseKind || b.kind == kIntrinsicsKind) continue;
-    if (!any_unknown) o << "unknowns:\n";
-    any_unknown = true;
-    const auto index = r.parameters.Find(b.kind, b.owner);
-    o << "  - {label: " << Quote(b.label) << ", kind: " << Quote(b.kind) << ", owner: " << b.owner
-      << ", values: [";
-    const std::vector<double> values = r.parameters.Values(*index);
-    for (size_t i = 0; i < values.size(); ++i) o << (i ? ", " : "") << FormatDouble(values[i]);
-    o << "]";
-    if (const ParameterCovariance* c = cov ? cov->Find(b.kind, b.owner) : nullptr) {
-      o << ", rows: [";
-      for (size_t i = 0; i < c->row_names.size(); ++i) o << (i ? ", " : "") << c->row_names[i];
-      o << "], sigma: [";
-      for (int i = 0; i < c->covariance.rows(); ++i)
-        o << (i ? ", " : "") << FormatDouble(std::sqrt(std::max(0.0, c->covariance(i, i))));
-      o << "]";
-    }
-    o << "}\n";
-  }
+  WriteUnknowns(r, cov, o);
   o << "coverage:\n";
   const std::vector<ImageCoverage> coverage = MeasureCoverage(*r.problem, r.intrinsics, r.dropped);
   for (size_t c = 0; c < coverage.size(); ++c)
@@ -180,6 +199,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
   if (extras.drops && extras.drops->weighed) WriteDropInfluence(*extras.drops, o);
+  WriteResidualStructure(r, o);
   if (cov) WriteUncertainty(cov, extras, o);
   if (points) {
     o << "points:" << (points->empty() ? " []" : "") << "\n";

@@ -73,6 +73,25 @@ nlohmann::json LearnedNoiseJson(const CovarianceReport* cov) {
   return j;
 }
 
+nlohmann::json ResidualStructureJson(const SolveResult& r) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const CameraResidualStructure& c : r.residual_structure) {
+    nlohmann::json e = {{"camera", r.problem->cell().cameras[c.camera].name},
+                        {"views", c.views},
+                        {"ratio", c.ratio},
+                        {"threshold_ratio", c.threshold / c.dof},
+                        {"shared_rms_px", c.shared_rms_px},
+                        {"rotation_rms_deg", RadToDeg(c.rotation_rms_rad)},
+                        {"translation_rms_mm", c.translation_rms_m * 1e3},
+                        {"significant", c.significant},
+                        {"modelled", c.modelled}};
+    e["temporal_correlation"] = std::isfinite(c.temporal_correlation) ? nlohmann::json(c.temporal_correlation)
+                                                                      : nlohmann::json(nullptr);
+    j.push_back(e);
+  }
+  return j;
+}
+
 nlohmann::json UncertaintyJson(const CovarianceReport* cov) {
   nlohmann::json j = nlohmann::json::array();
   if (!cov) return j;
@@ -107,6 +126,7 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["reprojection_rms_px"] = ReprojectionJson(r);
   j["noise"] = NoiseJson(r);
   j["dropped"] = DroppedJson(r, s.drops);
+  j["residual_structure"] = ResidualStructureJson(r);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr);
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())

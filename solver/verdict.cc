@@ -11,6 +11,7 @@
 
 #include "solver/closed_form.h"
 #include "solver/coverage.h"
+#include "solver/families/families.h"
 
 namespace cellcal {
 namespace {
@@ -323,6 +324,45 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
   }
 }
 
+// Errors shared within views (residual_structure.h). Modelled, a view's shared error counts once; one that
+// follows the motion from snapshot to snapshot is systematic (a clock offset, a rolling shutter), which a
+// random per-view effect only approximates; not modelled, the sigmas count it once per corner.
+void ResidualStructureReasons(const SolveResult& r, Verdict* v) {
+  if (!r.problem) return;
+  const Cell& cell = r.problem->cell();
+  for (const CameraResidualStructure& c : r.residual_structure) {
+    if (!c.significant && !c.modelled) continue;
+    std::string finding = c.Describe(cell.cameras[c.camera].name);
+    const bool follows_motion = std::isfinite(c.temporal_correlation) && c.temporal_correlation > 0.5;
+    if (!c.modelled) {
+      v->reasons.push_back(
+          {Rating::kUseWithCaution,
+           finding + "; counted as independent per corner, they make its sigmas too small",
+           "solve with the noise estimated and --view_effect=auto (the default) to model them"});
+      continue;
+    }
+    for (const SolveOptions::ViewEffectCamera& e : r.options.view_effects)
+      if (e.camera == c.camera) {
+        char text[200];
+        std::snprintf(
+            text, sizeof(text),
+            "; modelled as a per-view effect of %.3f deg / %.2f mm per axis (learned), so each view's "
+            "shared error counts once in the sigmas",
+            RadToDeg(e.rotation_rad * std::sqrt(r.noise.Factor(ViewRotationGroupName(cell, c.camera)))),
+            1e3 * e.translation_m * std::sqrt(r.noise.Factor(ViewTranslationGroupName(cell, c.camera))));
+        finding += text;
+      }
+    if (follows_motion)
+      v->reasons.push_back(
+          {Rating::kUseWithCaution, finding,
+           "errors that follow the motion are systematic, which a random per-view effect only "
+           "approximates: trigger the cameras together, or hold the target still for each "
+           "snapshot"});
+    else
+      v->reasons.push_back({Rating::kGood, finding, ""});
+  }
+}
+
 Verdict AssessSolution(const SolveResult& r,
                        const CovarianceReport* cov,
                        const CrossValidationResult* cv,
@@ -333,6 +373,7 @@ Verdict AssessSolution(const SolveResult& r,
   CameraMisfitReasons(r, &v);
   CoverageReasons(r, &v);
   SynchronyReasons(r, &v);
+  ResidualStructureReasons(r, &v);
   DropReasons(r, &v);
   CrossValidationReasons(cv, &v);
   if (cov && cov->observable) GeometryReasons(r, *cov, &v);

@@ -47,6 +47,11 @@ DEFINE_bool(
     strict,
     false,
     "for scripts: a result whose verdict is \"not trustworthy\" is refused (exit 4, nothing written)");
+DEFINE_string(view_effect,
+              "auto",
+              "errors shared by all corners of a view (a camera that saw a moving board at another moment, a "
+              "rolling shutter): auto models them as a per-view effect for the cameras whose residuals show "
+              "them (with the noise estimated), on for every camera with such views, off never");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -77,6 +82,13 @@ SolveOptions::Loss LossFromFlag() {
   throw InputError("--loss=" + FLAGS_loss + ": expected none, huber or cauchy");
 }
 
+SolveOptions::ViewEffect ViewEffectFromFlag() {
+  if (FLAGS_view_effect == "auto") return SolveOptions::ViewEffect::kAuto;
+  if (FLAGS_view_effect == "on") return SolveOptions::ViewEffect::kOn;
+  if (FLAGS_view_effect == "off") return SolveOptions::ViewEffect::kOff;
+  throw InputError("--view_effect=" + FLAGS_view_effect + ": expected auto, on or off");
+}
+
 CellSolveOptions OptionsFromFlags() {
   CellSolveOptions opt;
   SolveOptions& s = opt.solve;
@@ -90,6 +102,7 @@ CellSolveOptions OptionsFromFlags() {
   s.progress = !FLAGS_quiet;
   s.progress_line = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   s.refine_intrinsics = FLAGS_refine_intrinsics;
+  s.view_effect = ViewEffectFromFlag();
   if (const std::string e = s.Check(); !e.empty()) throw InputError("solve: " + e);
   opt.covariance = FLAGS_covariance;
   opt.covariance_options.noise_known = FLAGS_noise_known;
@@ -123,6 +136,21 @@ void PrintNoise(const SolveResult& r) {
   }
 }
 
+void PrintResidualStructure(const SolveResult& r) {
+  if (r.residual_structure.empty()) return;
+  std::printf(
+      "\nerrors shared within views of a moving target (the part a pose shift per view fits; 1x = "
+      "independent noise):");
+  for (const CameraResidualStructure& c : r.residual_structure) {
+    std::printf("\n  camera/%-24s %4d views %6.2fx %7.3f px RMS, next-snapshot correlation %5.2f: %s",
+                r.problem->cell().cameras[c.camera].name.c_str(), c.views, c.ratio, c.shared_rms_px,
+                c.temporal_correlation,
+                c.modelled      ? "modelled as a per-view effect"
+                : c.significant ? "beyond noise, not modelled"
+                                : "within noise");
+  }
+}
+
 void PrintSolve(const SolveResult& r) {
   int cameras = 0, hand_eye = 0, targets = 0, objects = 0;
   for (const Frame& f : r.frames.frames) {
@@ -143,6 +171,7 @@ void PrintSolve(const SolveResult& r) {
   for (const auto& [name, s] : r.per_camera) std::printf(", %s %.3f px", name.c_str(), s.rms_px);
   std::printf("\na-posteriori sigma0 %.3f (1 = residuals as large as the noise model)", r.sigma0);
   if (!r.noise_estimates.empty()) PrintNoise(r);
+  PrintResidualStructure(r);
   std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
 }
 
@@ -171,9 +200,6 @@ void PrintUncertainty(const CellSolution& s) {
                   100 * b.intrinsics_share_translation(), 100 * b.intrinsics_share_rotation());
     std::printf("\n");
   }
-  for (const LearnedNoiseWidening& w : cov.learned_noise)
-    std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
-                w.group.c_str(), w.dof, w.factor);
   for (const LearnedNoiseWidening& w : cov.learned_noise)
     std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
                 w.group.c_str(), w.dof, w.factor);
@@ -263,9 +289,10 @@ Command SolveCommand() {
           "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
           {DatasetFlag(), OutFlag("=FILE", "the result file to write (YAML, docs/format.md §7)"), NoiseFlag(),
            Flag("loss", "=none|huber|cauchy"), Flag("loss_scale_px", "=PX"), Flag("outlier_sigma", "=K"),
-           Flag("max_iterations", "=N"), ThreadsFlag("threads (0 = all cores)"), RefineIntrinsicsFlag(),
-           Flag("noise_known"), Flag("covariance"), Flag("point_in_object", "=X,Y,Z"),
-           Flag("cross_validate", "[=K]").Alone("0"), Flag("inflate_covariance"), QuietFlag(),
+           Flag("max_iterations", "=N"), Flag("view_effect", "=auto|on|off"),
+           ThreadsFlag("threads (0 = all cores)"), RefineIntrinsicsFlag(), Flag("noise_known"),
+           Flag("covariance"), Flag("point_in_object", "=X,Y,Z"), Flag("cross_validate", "[=K]").Alone("0"),
+           Flag("inflate_covariance"), QuietFlag(),
            JsonFlag("print the summary as JSON instead of text (the result file is written as always)"),
            Flag("report", "=FILE.html"), Flag("strict")},
           Run};
