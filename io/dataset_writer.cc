@@ -121,13 +121,17 @@ std::string SnapshotsCsvText(const Dataset& d) {
            (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? " intrinsic" : " extrinsic");
     s += " (cell.yaml robot.poses)\n";
   }
-  const auto header = SnapshotHeader(r);
+  auto header = SnapshotHeader(r);
+  const bool timed =
+      std::all_of(d.snapshots.begin(), d.snapshots.end(), [](const Snapshot& k) { return k.time_s; });
+  if (timed && !d.snapshots.empty()) header.push_back("time_s");
   for (size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
   s += "\n";
   for (const Snapshot& snap : d.snapshots) {
     s += std::to_string(snap.id) + "," + d.cell.sessions[snap.session];
     if (r.present)
       for (double v : ReportedValuesFromPose(r, *snap.measured_world_from_flange)) s += "," + FormatDouble(v);
+    if (timed) s += "," + FormatDouble(*snap.time_s);
     s += "\n";
   }
   return s;

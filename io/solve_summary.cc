@@ -1,6 +1,10 @@
 // The summary of `cellcal solve --json` (io/solve_summary.h).
 #include "io/solve_summary.h"
 
+#include <cmath>
+
+#include "solver/clock_offsets.h"
+
 namespace cellcal {
 namespace {
 
@@ -92,6 +96,17 @@ nlohmann::json ResidualStructureJson(const SolveResult& r) {
   return j;
 }
 
+nlohmann::json ClockOffsetsJson(const SolveResult& r, const CovarianceReport* cov) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const ClockOffsetEstimate& e : ClockOffsetEstimates(*r.problem, r.parameters, cov))
+    j.push_back({{"camera", r.problem->cell().cameras[e.camera].name},
+                 {"reference", r.problem->cell().cameras[e.reference].name},
+                 {"offset", e.offset},
+                 {"sigma", std::isfinite(e.sigma) ? nlohmann::json(e.sigma) : nlohmann::json(nullptr)},
+                 {"unit", e.by_index ? "snapshot interval" : "s"}});
+  return j;
+}
+
 nlohmann::json UncertaintyJson(const CovarianceReport* cov) {
   nlohmann::json j = nlohmann::json::array();
   if (!cov) return j;
@@ -127,6 +142,7 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["noise"] = NoiseJson(r);
   j["dropped"] = DroppedJson(r, s.drops);
   j["residual_structure"] = ResidualStructureJson(r);
+  j["clock_offsets"] = ClockOffsetsJson(r, s.covariance ? &*s.covariance : nullptr);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr);
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())

@@ -38,9 +38,28 @@ std::vector<std::string> SnapshotHeader(const Robot& robot) {
   return h;
 }
 
+namespace {
+
+// Whether the file's header is `header` with the optional time_s column after it.
+bool HasTimeColumn(const CsvFile& file, const std::vector<std::string>& header) {
+  std::string want;
+  for (const auto& h : header) want += (want.empty() ? "" : ",") + h;
+  std::istringstream in(file.text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    return line == want + ",time_s";
+  }
+  return false;
+}
+
+}  // namespace
+
 std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
   const CsvFile file = LoadText(path);
-  const auto header = SnapshotHeader(cell.robot);
+  auto header = SnapshotHeader(cell.robot);
+  const bool timed = HasTimeColumn(file, header);
+  if (timed) header.push_back("time_s");
   ErrorCollector errors;
   std::vector<Snapshot> snaps;
   std::unordered_set<int> ids;
@@ -59,8 +78,14 @@ std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
     if (s.session < 0)
       fail(1,
            "unknown session '" + std::string(f[1]) + "' (cell.yaml sessions: " + Join(cell.sessions) + ")");
+    if (timed) {
+      const auto t = ParseDouble(f.back());
+      if (!t || !std::isfinite(*t))
+        fail(f.size() - 1, "expected the snapshot's time in seconds, got '" + std::string(f.back()) + "'");
+      s.time_s = *t;
+    }
     if (cell.robot.present) {
-      for (size_t i = 2; i < f.size(); ++i) {
+      for (size_t i = 2; i < f.size() - (timed ? 1 : 0); ++i) {
         const auto d = ParseDouble(f[i]);
         if (!d || !std::isfinite(*d)) fail(i, "expected a finite number, got '" + std::string(f[i]) + "'");
         s.reported_values.push_back(*d);

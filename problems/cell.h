@@ -139,6 +139,9 @@ struct Snapshot {
   // The numbers snapshots.csv holds for it (tx, ty, tz, r1..), so that they can be read again under another
   // convention; empty for a dataset made in memory.
   std::vector<double> reported_values;
+  // When it was taken, s (snapshots.csv's optional time_s column): the clock a moving board's motion is
+  // interpolated on to estimate the cameras' clock offsets.
+  std::optional<double> time_s;
 };
 
 struct Observation {

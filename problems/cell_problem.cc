@@ -318,13 +318,15 @@ std::vector<CameraIntrinsics> DeclaredIntrinsics(const Cell& cell) {
 
 std::vector<Eigen::Vector2d> ReprojectionErrors(const CellProblem& problem,
                                                 const std::vector<Pose>& poses,
-                                                const std::vector<CameraIntrinsics>& intrinsics) {
+                                                const std::vector<CameraIntrinsics>& intrinsics,
+                                                const std::vector<Pose>* view_corrections) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<Eigen::Vector2d> out(problem.num_observations(), Eigen::Vector2d(nan, nan));
-  for (const TargetView& v : problem.views()) {
+  for (size_t k = 0; k < problem.views().size(); ++k) {
+    const TargetView& v = problem.views()[k];
     const Image& image = problem.images()[v.image];
-    const Pose camera_from_target =
-        WorldFrom(v.camera_chain, poses).Inverse() * WorldFrom(v.target_chain, poses);
+    Pose camera_from_target = WorldFrom(v.camera_chain, poses).Inverse() * WorldFrom(v.target_chain, poses);
+    if (view_corrections) camera_from_target = camera_from_target * (*view_corrections)[k];
     for (int i = v.first; i < v.end; ++i) {
       const Observation& o = problem.observations()[i];
       Eigen::Vector2d uv;
@@ -333,6 +335,12 @@ std::vector<Eigen::Vector2d> ReprojectionErrors(const CellProblem& problem,
     }
   }
   return out;
+}
+
+Eigen::Vector3d ViewCentre(const CellProblem& problem, const TargetView& view) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = view.first; i < view.end; ++i) sum += problem.PointInTarget(i);
+  return view.size() > 0 ? Eigen::Vector3d(sum / view.size()) : sum;
 }
 
 std::vector<Eigen::Vector2d> ReprojectionErrors(const CellProblem& problem, const std::vector<Pose>& poses) {

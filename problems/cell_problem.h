@@ -167,10 +167,14 @@ class CellProblem {
 };
 
 // observed - predicted pixels (px) of every observation under frame poses and per-camera intrinsics; NaN
-// where the point projects behind its camera.
+// where the point projects behind its camera. `view_corrections` (per view, when given): a pose each view's
+// camera_from_target is multiplied by on the target side (a clock offset's motion, a view's own effect).
 std::vector<Eigen::Vector2d> ReprojectionErrors(const CellProblem& problem,
                                                 const std::vector<Pose>& poses,
-                                                const std::vector<CameraIntrinsics>& intrinsics);
+                                                const std::vector<CameraIntrinsics>& intrinsics,
+                                                const std::vector<Pose>* view_corrections = nullptr);
+// The centroid of a view's points in its target frame (every point of the view, kept or not).
+Eigen::Vector3d ViewCentre(const CellProblem& problem, const TargetView& view);
 // The same under the dataset's declared intrinsics.
 std::vector<Eigen::Vector2d> ReprojectionErrors(const CellProblem& problem, const std::vector<Pose>& poses);
 // Every camera's declared intrinsics, by camera index.

@@ -81,13 +81,13 @@ double RobustModel(const ceres::LossFunction* loss, const Vec2& e, Eigen::Matrix
 
 }  // namespace
 
-// camera_from_target <- camera_from_target * centre * effect * centre^-1: the effect (the block after the
-// chain's) moves the target about its points' centroid, in the target's axes; the chain's Jacobians are
+// camera_from_target <- camera_from_target * centre * effect * centre^-1: the effect (its block) moves the
+// target about the view's centre, in the target's axes; the chain's Jacobians are
 // carried through it (chain null: values only).
 void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
                                        double* camera_from_target,
                                        PoseJacobian* chain) const {
-  const int effect = camera_blocks_ + target_blocks_;
+  const int effect = effect_block_;
   const double centre[7] = {1, 0, 0, 0, centroid_.x(), centroid_.y(), centroid_.z()};
   const double uncentre[7] = {1, 0, 0, 0, -centroid_.x(), -centroid_.y(), -centroid_.z()};
   double centred[7], moved[7];
@@ -101,6 +101,36 @@ void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
   chain[effect] = d_out * d_moved_effect;
 }
 
+// camera_from_target <- camera_from_target * Exp(dt * twist): the target where it was dt (the clock block, s)
+// later along its motion, Exp(v) = (rotation by v[0..2], translation v[3..5]) to first order in dt. The clock
+// block's Jacobian is kept in column 0 of its chain entry.
+void ReprojectionCost::ApplyClock(const double* const* parameters,
+                                  double* camera_from_target,
+                                  PoseJacobian* chain) const {
+  const double dt = parameters[clock_block_][0];
+  const Vec3 w = clock_twist_.head<3>(), v = clock_twist_.tail<3>();
+  const double speed = w.norm(), half = 0.5 * dt * speed;
+  double moved[7], out[7];
+  Eigen::Matrix<double, 7, 1> d_moved;  // d moved / d dt
+  moved[0] = std::cos(half);
+  d_moved[0] = -0.5 * speed * std::sin(half);
+  for (int i = 0; i < 3; ++i) {
+    // sin(half) w / |w| and its derivative, at rest (|w| = 0) their limits.
+    const double axis_sin = speed > 1e-12 ? std::sin(half) / speed : 0.5 * dt;
+    moved[1 + i] = axis_sin * w[i];
+    d_moved[1 + i] = 0.5 * std::cos(half) * w[i];
+    moved[4 + i] = dt * v[i];
+    d_moved[4 + i] = v[i];
+  }
+  PoseJacobian d_chain, d_clock;
+  ComposePosesWithJacobians(camera_from_target, moved, out, &d_chain, &d_clock);
+  std::copy(out, out + 7, camera_from_target);
+  if (!chain) return;
+  for (int b = 0; b < clock_block_; ++b) chain[b] = (d_chain * chain[b]).eval();
+  chain[clock_block_].setZero();
+  chain[clock_block_].col(0) = d_clock * d_moved;
+}
+
 ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    int target_blocks,
                                    bool refine_intrinsics,
@@ -109,10 +139,13 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    std::vector<Eigen::Vector3d> points_in_target,
                                    std::vector<Eigen::Vector2d> observed_px,
                                    std::shared_ptr<const ceres::LossFunction> loss,
-                                   bool view_effect)
+                                   const Eigen::Vector3d* effect_centre,
+                                   const Eigen::Matrix<double, 6, 1>* clock_twist)
     : camera_blocks_(camera_blocks),
       target_blocks_(target_blocks),
-      pose_blocks_(camera_blocks + target_blocks + (view_effect ? 1 : 0)),
+      clock_block_(clock_twist ? camera_blocks + target_blocks : -1),
+      effect_block_(effect_centre ? camera_blocks + target_blocks + (clock_twist ? 1 : 0) : -1),
+      pose_blocks_(camera_blocks + target_blocks + (effect_centre ? 1 : 0) + (clock_twist ? 1 : 0)),
       refine_intrinsics_(refine_intrinsics),
       num_distortion_(static_cast<int>(intrinsics.distortion.size())),
       points_(std::move(points_in_target)),
@@ -126,11 +159,12 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
   const Eigen::Vector4d fc = intrinsics.FocalAndCenter();
   for (int i = 0; i < 4; ++i) focal_center_[i] = fc[i];
   for (int i = 0; i < num_distortion_; ++i) distortion_[i] = intrinsics.distortion[i];
-  centroid_.setZero();
-  for (const Eigen::Vector3d& p : points_) centroid_ += p / static_cast<double>(points_.size());
+  if (clock_twist) clock_twist_ = *clock_twist;
+  if (effect_centre) centroid_ = *effect_centre;
   for (double s : sigmas_px) inv_sigma_.push_back(1.0 / s);
   set_num_residuals((loss_ ? 3 : 2) * static_cast<int>(points_.size()));
-  for (int i = 0; i < pose_blocks_; ++i) mutable_parameter_block_sizes()->push_back(7);
+  for (int i = 0; i < pose_blocks_; ++i)
+    mutable_parameter_block_sizes()->push_back(i == clock_block_ ? 1 : 7);
   if (refine_intrinsics) mutable_parameter_block_sizes()->push_back(kIntrinsicsBlockSize);
 }
 
@@ -139,10 +173,10 @@ bool ReprojectionCost::Evaluate(double const* const* parameters,
                                 double** jacobians) const {
   const int num_pose_blocks = pose_blocks_;
   double camera_from_target[7];
-  PoseJacobian chain[5];
+  PoseJacobian chain[6];
   ComposeChain(parameters, camera_blocks_, target_blocks_, camera_from_target, jacobians ? chain : nullptr);
-  if (num_pose_blocks > camera_blocks_ + target_blocks_)
-    ApplyViewEffect(parameters, camera_from_target, jacobians ? chain : nullptr);
+  if (clock_block_ >= 0) ApplyClock(parameters, camera_from_target, jacobians ? chain : nullptr);
+  if (effect_block_ >= 0) ApplyViewEffect(parameters, camera_from_target, jacobians ? chain : nullptr);
   const double* fc = refine_intrinsics_ ? parameters[num_pose_blocks] : focal_center_;
   const double* dist = refine_intrinsics_ ? parameters[num_pose_blocks] + 4 : distortion_;
   const bool want_intrinsics = jacobians && refine_intrinsics_ && jacobians[num_pose_blocks];
@@ -187,7 +221,7 @@ void ReprojectionCost::ZeroPoint(int p, double* r, double** jacobians) const {
   const int num_pose_blocks = pose_blocks_;
   for (int b = 0; b < num_pose_blocks + (refine_intrinsics_ ? 1 : 0); ++b) {
     if (!jacobians[b]) continue;
-    const int size = b < num_pose_blocks ? 7 : kIntrinsicsBlockSize;
+    const int size = b == clock_block_ ? 1 : b < num_pose_blocks ? 7 : kIntrinsicsBlockSize;
     std::fill(jacobians[b] + rows_per_point * p * size, jacobians[b] + rows_per_point * (p + 1) * size, 0.0);
   }
 }
@@ -202,6 +236,10 @@ void ReprojectionCost::WriteJacobians(int p,
   const Eigen::Matrix<double, kRows, 7> d_r = model * d_pose;
   for (int b = 0; b < pose_blocks_; ++b) {
     if (!jacobians[b]) continue;
+    if (b == clock_block_) {
+      Eigen::Map<Eigen::Matrix<double, kRows, 1>>(jacobians[b] + kRows * p) = d_r * chain[b].col(0);
+      continue;
+    }
     Eigen::Map<Eigen::Matrix<double, kRows, 7, Eigen::RowMajor>>(jacobians[b] + 7 * kRows * p) =
         d_r * chain[b];
   }

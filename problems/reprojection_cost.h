@@ -25,9 +25,13 @@ class ReprojectionCost final : public ceres::CostFunction {
   // Parameter blocks in the order of ReprojectionResidual: the camera side (`camera_blocks` pose blocks,
   // world_from_camera or world_from_mount, mount_from_camera), the target side (`target_blocks`), then the
   // 18-value intrinsics block when `refine_intrinsics`. `sigmas_px`: the 1-sigma of each point (px).
-  // `loss`: per-point robust loss on the whitened squared error (none when null). `view_effect`: one more
-  // pose block after the target side, a perturbation of the target's pose as this view sees it, about the
-  // centroid of its points and in the target's axes (the view's own error, SolveOptions::view_effect).
+  // `loss`: per-point robust loss on the whitened squared error (none when null). `effect_centre`: one more
+  // pose block after the target side, a perturbation of the target's pose as this view sees it, about this
+  // point (target frame; the centroid of the view's points) and in the target's axes (the view's own error,
+  // SolveOptions::view_effect).
+  // `clock_twist`: the target's motion (rotation rad/s, translation m/s, in the target frame); one more
+  // 1-value block before the view's effect, the camera's clock offset dt (s): the camera saw the target
+  // where its motion took it dt later.
   ReprojectionCost(int camera_blocks,
                    int target_blocks,
                    bool refine_intrinsics,
@@ -36,11 +40,13 @@ class ReprojectionCost final : public ceres::CostFunction {
                    std::vector<Eigen::Vector3d> points_in_target,
                    std::vector<Eigen::Vector2d> observed_px,
                    std::shared_ptr<const ceres::LossFunction> loss = nullptr,
-                   bool view_effect = false);
+                   const Eigen::Vector3d* effect_centre = nullptr,
+                   const Eigen::Matrix<double, 6, 1>* clock_twist = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
+  void ApplyClock(const double* const* parameters, double* camera_from_target, PoseJacobian* chain) const;
   void ApplyViewEffect(const double* const* parameters,
                        double* camera_from_target,
                        PoseJacobian* chain) const;
@@ -56,14 +62,16 @@ class ReprojectionCost final : public ceres::CostFunction {
                       double** jacobians) const;
 
   int camera_blocks_, target_blocks_;
-  int pose_blocks_;  // camera side, target side and the view's effect
+  int clock_block_, effect_block_;  // their parameter index, or -1
+  int pose_blocks_;                 // camera side, target side, the clock and the view's effect
+  Eigen::Matrix<double, 6, 1> clock_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
   bool refine_intrinsics_;
   double focal_center_[4];
   double distortion_[14] = {};
   int num_distortion_;
   std::vector<double> inv_sigma_;
   std::vector<Eigen::Vector3d> points_;
-  Eigen::Vector3d centroid_;  // of points_, where a view effect turns the target
+  Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();  // where a view effect turns the target
   std::vector<Eigen::Vector2d> observed_;
   std::shared_ptr<const ceres::LossFunction> loss_;
 };

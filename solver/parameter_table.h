@@ -26,9 +26,10 @@ namespace cellcal {
 
 // What kind of unknown a block is: the built-in kinds below, or a residual family's own.
 using ParameterKind = std::string;
-inline const ParameterKind kPoseKind = "pose";              // a frame's pose, owner: its FrameId index
-inline const ParameterKind kIntrinsicsKind = "intrinsics";  // a camera's refined intrinsics, owner: camera
-inline const ParameterKind kViewEffectKind = "view_effect";  // a view's own pose error, owner: its view
+inline const ParameterKind kPoseKind = "pose";                 // a frame's pose, owner: its FrameId index
+inline const ParameterKind kIntrinsicsKind = "intrinsics";     // a camera's refined intrinsics, owner: camera
+inline const ParameterKind kViewEffectKind = "view_effect";    // a view's own pose error, owner: its view
+inline const ParameterKind kClockOffsetKind = "clock_offset";  // a camera's clock offset (s), owner: camera
 
 // One registered unknown.
 struct ParameterBlock {

@@ -12,6 +12,7 @@
 
 #include "problems/pose_jacobians.h"
 #include "problems/statistics.h"
+#include "solver/model_residuals.h"
 
 namespace cellcal {
 namespace {
@@ -32,22 +33,19 @@ struct ViewFit {
 ViewFit FitView(const CellProblem& cp,
                 const TargetView& view,
                 const std::vector<Pose>& poses,
+                const Pose& correction,
                 const CameraIntrinsics& in,
                 double sigma_px,
                 const std::vector<char>& dropped) {
   const Pose camera_from_target =
-      WorldFrom(view.camera_chain, poses).Inverse() * WorldFrom(view.target_chain, poses);
+      WorldFrom(view.camera_chain, poses).Inverse() * WorldFrom(view.target_chain, poses) * correction;
   const Eigen::Vector4d fc = in.FocalAndCenter();
   Matrix6 info = Matrix6::Zero();
   Vector6 score = Vector6::Zero();
   ViewFit fit;
-  // The perturbation turns the target about its kept points' centroid, in the target's axes, as the
-  // view-effect family's does.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  int kept = 0;
-  for (int i = view.first; i < view.end; ++i)
-    if (!dropped[i]) centroid += cp.PointInTarget(i), ++kept;
-  if (kept > 0) centroid /= kept;
+  // The perturbation turns the target about the view's centre, in the target's axes, as the view-effect
+  // family's does.
+  const Eigen::Vector3d centroid = ViewCentre(cp, view);
   const Eigen::Matrix3d rotation = camera_from_target.rotation.toRotationMatrix();
   std::vector<Eigen::Matrix<double, 2, 6>> rows;
   for (int i = view.first; i < view.end; ++i) {
@@ -118,7 +116,7 @@ std::vector<int> SharedErrorViews(const CellProblem& cp) {
 }
 
 std::vector<CameraResidualStructure> MeasureResidualStructure(const CellProblem& cp,
-                                                              const std::vector<Pose>& poses,
+                                                              const ParameterTable& values,
                                                               const std::vector<CameraIntrinsics>& intrinsics,
                                                               const NoiseModel& noise,
                                                               const std::vector<char>& dropped) {
@@ -127,12 +125,13 @@ std::vector<CameraResidualStructure> MeasureResidualStructure(const CellProblem&
   std::vector<double> shift2(n, 0.0), points(n, 0.0);
   std::vector<Vector6> delta2(n, Vector6::Zero()), noise2(n, Vector6::Zero());
   std::vector<std::map<int, Vector6>> by_snapshot(n);
+  const std::vector<Pose> poses = values.Poses(), corrections = ViewCorrections(cp, values);
   for (int v : SharedErrorViews(cp)) {
     const TargetView& view = cp.views()[v];
     const Image& image = cp.images()[view.image];
     const int c = image.camera;
     const double sigma = std::sqrt(noise.cameras[c].ViewVariance(ViewForeshortening(cp, view, poses, noise)));
-    const ViewFit fit = FitView(cp, view, poses, intrinsics[c], sigma, dropped);
+    const ViewFit fit = FitView(cp, view, poses, corrections[v], intrinsics[c], sigma, dropped);
     if (!fit.ok) continue;
     CameraResidualStructure& s = sums[c];
     ++s.views;

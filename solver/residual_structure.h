@@ -13,6 +13,7 @@
 
 #include "problems/cell_problem.h"
 #include "solver/noise.h"
+#include "solver/parameter_table.h"
 
 namespace cellcal {
 
@@ -46,10 +47,10 @@ struct CameraResidualStructure {
 // views then carry 1 / ratio of the information independent noise would credit them with.
 constexpr double kSharedErrorRatio = 1.2;
 
-// Per camera with at least 5 tested views, under the solution's poses, intrinsics and noise (observations
-// marked in `dropped` left out).
+// Per camera with at least 5 tested views, under the solution's values (the whole model: model_residuals.h),
+// intrinsics and noise (observations marked in `dropped` left out).
 std::vector<CameraResidualStructure> MeasureResidualStructure(const CellProblem& problem,
-                                                              const std::vector<Pose>& poses,
+                                                              const ParameterTable& values,
                                                               const std::vector<CameraIntrinsics>& intrinsics,
                                                               const NoiseModel& noise,
                                                               const std::vector<char>& dropped);

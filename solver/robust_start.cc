@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "problems/pose_block.h"
+#include "solver/model_residuals.h"
 #include "solver/problem_builder.h"
 
 namespace cellcal {
@@ -19,8 +20,7 @@ namespace {
 std::vector<double> RobustScales(const CellProblem& cp,
                                  const ParameterTable& values,
                                  const std::vector<char>& dropped) {
-  const auto errors =
-      ReprojectionErrors(cp, values.Poses(), values.Intrinsics(DeclaredIntrinsics(cp.cell())));
+  const auto errors = ModelReprojectionErrors(cp, values, values.Intrinsics(DeclaredIntrinsics(cp.cell())));
   std::vector<std::vector<double>> squared(cp.num_cameras());
   for (int i = 0; i < cp.num_observations(); ++i)
     if (!dropped[i] && std::isfinite(errors[i].x()))
@@ -97,7 +97,7 @@ std::vector<char> Outliers(const CellProblem& cp,
                            const NoiseModel& noise,
                            double k) {
   const std::vector<Pose> poses = values.Poses();
-  const auto errors = ReprojectionErrors(cp, poses, values.Intrinsics(DeclaredIntrinsics(cp.cell())));
+  const auto errors = ModelReprojectionErrors(cp, values, values.Intrinsics(DeclaredIntrinsics(cp.cell())));
   std::vector<char> out(cp.num_observations(), 0);
   for (const TargetView& v : cp.views()) {
     // One detection of a static scene errs by its persistent and its per-frame part; a view of its own by

@@ -114,6 +114,11 @@ struct SolveOptions {
     double translation_m = 1e-3;
   };
   std::vector<ViewEffectCamera> view_effects;
+  // The cameras' clock offsets (clock_offsets.h), from a board seen moving by several cameras: kAuto where
+  // the snapshots carry times (snapshots.csv time_s), kOn also by the snapshot ids where they do not
+  // (offsets in id steps), kOff never.
+  enum class ClockOffsets { kAuto, kOn, kOff };
+  ClockOffsets clock_offsets = ClockOffsets::kAuto;
   // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
   // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
   // (residual_family.h).

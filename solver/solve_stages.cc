@@ -206,8 +206,8 @@ void SettleNoiseAndOutliers(SolveState* s) {
 namespace {
 
 std::vector<CameraResidualStructure> MeasureStructure(const SolveState& s) {
-  return MeasureResidualStructure(s.problem, s.values.Poses(), s.values.Intrinsics(s.start_intrinsics),
-                                  s.noise, s.dropped);
+  return MeasureResidualStructure(s.problem, s.values, s.values.Intrinsics(s.start_intrinsics), s.noise,
+                                  s.dropped);
 }
 
 // The cameras to model next: every camera with tested views (kOn, at once), or the one whose shared error is

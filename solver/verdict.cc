@@ -9,9 +9,11 @@
 #include <map>
 #include <set>
 
+#include "solver/clock_offsets.h"
 #include "solver/closed_form.h"
 #include "solver/coverage.h"
 #include "solver/families/families.h"
+#include "solver/model_residuals.h"
 
 namespace cellcal {
 namespace {
@@ -287,7 +289,7 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
   for (const TargetView& view : cp.views())
     if (cp.cell().targets[view.target].mount.kind == MountKind::kBoard)
       ++cameras_on_board[{cp.images()[view.image].snapshot, view.target}];
-  const std::vector<Eigen::Vector2d> errors = ReprojectionErrors(cp, r.poses, r.intrinsics);
+  const std::vector<Eigen::Vector2d> errors = ModelReprojectionErrors(cp, r.parameters, r.intrinsics);
   std::vector<double> statistic(cp.num_cameras(), 0.0), shift(cp.num_cameras(), 0.0);
   std::vector<int> views(cp.num_cameras(), 0);
   for (const TargetView& view : cp.views()) {
@@ -363,6 +365,31 @@ void ResidualStructureReasons(const SolveResult& r, Verdict* v) {
   }
 }
 
+// Clock offsets estimated from the board's motion (clock_offsets.h): one beyond 3 of its sigmas is named;
+// beyond a quarter of the snapshot interval, the motion it is interpolated over is far from a straight line.
+void ClockOffsetReasons(const SolveResult& r, const CovarianceReport* cov, Verdict* v) {
+  if (!r.problem) return;
+  const auto& cameras = r.problem->cell().cameras;
+  for (const ClockOffsetEstimate& e : ClockOffsetEstimates(*r.problem, r.parameters, cov)) {
+    if (!(std::abs(e.offset) > 3 * e.sigma)) continue;
+    const double scale = e.by_index ? 1.0 : 1e3;
+    char finding[300];
+    std::snprintf(
+        finding, sizeof(finding),
+        "camera %s saw the moving board %.3g +- %.2g %s %s camera %s: its clock offset is estimated "
+        "from the board's motion between snapshots and modelled",
+        cameras[e.camera].name.c_str(), scale * std::abs(e.offset), scale * e.sigma,
+        e.by_index ? "snapshot intervals" : "ms", e.offset > 0 ? "after" : "before",
+        cameras[e.reference].name.c_str());
+    const bool far = e.interval > 0 && std::abs(e.offset) > 0.25 * e.interval;
+    v->reasons.push_back({far ? Rating::kUseWithCaution : Rating::kGood, finding,
+                          far ? "the offset is over a quarter of the interval between snapshots, where the "
+                                "motion is taken as uniform: trigger the cameras together, or take snapshots "
+                                "closer in time"
+                              : ""});
+  }
+}
+
 Verdict AssessSolution(const SolveResult& r,
                        const CovarianceReport* cov,
                        const CrossValidationResult* cv,
@@ -374,6 +401,7 @@ Verdict AssessSolution(const SolveResult& r,
   CoverageReasons(r, &v);
   SynchronyReasons(r, &v);
   ResidualStructureReasons(r, &v);
+  ClockOffsetReasons(r, cov, &v);
   DropReasons(r, &v);
   CrossValidationReasons(cv, &v);
   if (cov && cov->observable) GeometryReasons(r, *cov, &v);

@@ -14,6 +14,7 @@
 #include "io/solve_summary.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
+#include "solver/clock_offsets.h"
 #include "solver/solve_cell.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -52,6 +53,11 @@ DEFINE_string(view_effect,
               "errors shared by all corners of a view (a camera that saw a moving board at another moment, a "
               "rolling shutter): auto models them as a per-view effect for the cameras whose residuals show "
               "them (with the noise estimated), on for every camera with such views, off never");
+DEFINE_string(
+    clock_offsets,
+    "auto",
+    "each camera's clock offset from a board seen moving by several cameras: auto where snapshots.csv "
+    "has time_s, on also by the snapshot ids (offsets in snapshot intervals), off never");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -89,6 +95,13 @@ SolveOptions::ViewEffect ViewEffectFromFlag() {
   throw InputError("--view_effect=" + FLAGS_view_effect + ": expected auto, on or off");
 }
 
+SolveOptions::ClockOffsets ClockOffsetsFromFlag() {
+  if (FLAGS_clock_offsets == "auto") return SolveOptions::ClockOffsets::kAuto;
+  if (FLAGS_clock_offsets == "on") return SolveOptions::ClockOffsets::kOn;
+  if (FLAGS_clock_offsets == "off") return SolveOptions::ClockOffsets::kOff;
+  throw InputError("--clock_offsets=" + FLAGS_clock_offsets + ": expected auto, on or off");
+}
+
 CellSolveOptions OptionsFromFlags() {
   CellSolveOptions opt;
   SolveOptions& s = opt.solve;
@@ -103,6 +116,7 @@ CellSolveOptions OptionsFromFlags() {
   s.progress_line = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   s.view_effect = ViewEffectFromFlag();
+  s.clock_offsets = ClockOffsetsFromFlag();
   if (const std::string e = s.Check(); !e.empty()) throw InputError("solve: " + e);
   opt.covariance = FLAGS_covariance;
   opt.covariance_options.noise_known = FLAGS_noise_known;
@@ -187,6 +201,19 @@ void PrintIntrinsics(const SolveResult& r, const CovarianceReport& cov) {
     }
 }
 
+void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
+  const std::vector<ClockOffsetEstimate> offsets = ClockOffsetEstimates(*r.problem, r.parameters, &cov);
+  if (offsets.empty()) return;
+  const auto& cameras = r.problem->cell().cameras;
+  std::printf("  clock offsets (from the board's motion between snapshots; + = later than camera/%s):\n",
+              cameras[offsets.front().reference].name.c_str());
+  for (const ClockOffsetEstimate& e : offsets) {
+    const double scale = e.by_index ? 1.0 : 1e3;
+    std::printf("    camera/%-20s %+9.3f +- %.3f %s\n", cameras[e.camera].name.c_str(), scale * e.offset,
+                scale * e.sigma, e.by_index ? "snapshot intervals" : "ms");
+  }
+}
+
 void PrintUncertainty(const CellSolution& s) {
   const CovarianceReport& cov = *s.covariance;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",
@@ -204,6 +231,7 @@ void PrintUncertainty(const CellSolution& s) {
     std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
                 w.group.c_str(), w.dof, w.factor);
   if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
+  PrintClockOffsets(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
       const Eigen::Vector3d sd = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
@@ -287,14 +315,26 @@ int Run() {
 Command SolveCommand() {
   return {"solve",
           "joint bundle adjustment of a dataset, from no initial guess; writes the result file",
-          {DatasetFlag(), OutFlag("=FILE", "the result file to write (YAML, docs/format.md §7)"), NoiseFlag(),
-           Flag("loss", "=none|huber|cauchy"), Flag("loss_scale_px", "=PX"), Flag("outlier_sigma", "=K"),
-           Flag("max_iterations", "=N"), Flag("view_effect", "=auto|on|off"),
-           ThreadsFlag("threads (0 = all cores)"), RefineIntrinsicsFlag(), Flag("noise_known"),
-           Flag("covariance"), Flag("point_in_object", "=X,Y,Z"), Flag("cross_validate", "[=K]").Alone("0"),
-           Flag("inflate_covariance"), QuietFlag(),
+          {DatasetFlag(),
+           OutFlag("=FILE", "the result file to write (YAML, docs/format.md §7)"),
+           NoiseFlag(),
+           Flag("loss", "=none|huber|cauchy"),
+           Flag("loss_scale_px", "=PX"),
+           Flag("outlier_sigma", "=K"),
+           Flag("max_iterations", "=N"),
+           Flag("view_effect", "=auto|on|off"),
+           Flag("clock_offsets", "=auto|on|off"),
+           ThreadsFlag("threads (0 = all cores)"),
+           RefineIntrinsicsFlag(),
+           Flag("noise_known"),
+           Flag("covariance"),
+           Flag("point_in_object", "=X,Y,Z"),
+           Flag("cross_validate", "[=K]").Alone("0"),
+           Flag("inflate_covariance"),
+           QuietFlag(),
            JsonFlag("print the summary as JSON instead of text (the result file is written as always)"),
-           Flag("report", "=FILE.html"), Flag("strict")},
+           Flag("report", "=FILE.html"),
+           Flag("strict")},
           Run};
 }
 

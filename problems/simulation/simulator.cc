@@ -171,6 +171,7 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
     Snapshot snap;
     snap.id = shot.id;
     snap.session = shot.session;
+    if (s.frame_interval_s > 0) snap.time_s = shot.time_s;  // a recording: every frame has its time
     if (s.cell.robot.present) {
       Vector6d e;
       e.head<3>() = robot_rng.Normal3(DegToRad(st.robot_noise_deg));

@@ -25,6 +25,9 @@ std::shared_ptr<const ResidualFamily> ViewEffectFamily();
 std::string ViewRotationGroupName(const Cell& cell, int camera);
 std::string ViewTranslationGroupName(const Cell& cell, int camera);
 
+// The cameras' clock offsets (clock_offsets.h): their unknowns; the reprojection family uses them.
+std::shared_ptr<const ResidualFamily> ClockOffsetFamily();
+
 // The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
 // pose prior, marker placement prior), then `options.families`.
 std::vector<std::shared_ptr<const ResidualFamily>> Families(const SolveOptions& options);

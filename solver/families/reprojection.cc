@@ -3,7 +3,8 @@
 // camera's intrinsics when refined). A static scene seen in several views (a fixed camera, a static target)
 // enters once, as one residual per corner on the mean of its detections with the variance of that mean
 // (MODEL.md: repeated views count once). Its rows belong to the camera's pixel group, or its static-scene
-// group. A view with its own error modelled (the view-effect family) has that block after its chain's.
+// group. A view of a moving board by a camera with a clock offset has that block after its chain's, then a
+// view with its own error modelled (the view-effect family) that block.
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <optional>
 
 #include "problems/reprojection_cost.h"
+#include "solver/clock_offsets.h"
 #include "solver/families/families.h"
 
 namespace cellcal {
@@ -90,13 +92,18 @@ class Reprojection : public ResidualFamily {
   }
 
   void AddResiduals(BuildContext* ctx) const override {
-    const std::vector<Pose> poses = ctx->noise.obliquity ? ctx->values.Poses() : std::vector<Pose>();
-    for (const std::vector<int>& views : BlocksOfViews(ctx->problem)) AddView(ctx, views, poses);
+    const std::optional<ClockModel> clock = ClockModelOf(ctx->problem, ctx->options);
+    const std::vector<Pose> poses = ctx->noise.obliquity || clock ? ctx->values.Poses() : std::vector<Pose>();
+    for (const std::vector<int>& views : BlocksOfViews(ctx->problem))
+      AddView(ctx, views, poses, clock ? &*clock : nullptr);
   }
 
  private:
   // The block (or, under a robust loss that needs it, the blocks) of one view or static scene.
-  void AddView(BuildContext* ctx, const std::vector<int>& views, const std::vector<Pose>& poses) const {
+  void AddView(BuildContext* ctx,
+               const std::vector<int>& views,
+               const std::vector<Pose>& poses,
+               const ClockModel* clock) const {
     const CellProblem& cp = ctx->problem;
     const SolveOptions& opt = ctx->options;
     const TargetView& v = cp.views()[views.front()];
@@ -114,9 +121,15 @@ class Reprojection : public ResidualFamily {
     if (!cancels && !v.target_chain.mount.IsWorld())
       blocks.push_back(ctx->values.PoseIndex(v.target_chain.mount));
     blocks.push_back(ctx->values.PoseIndex(v.target_chain.frame));
+    // The camera's clock offset, where the view's target moves and its motion is known at the snapshot.
+    const auto clock_block =
+        clock && clock->view[views.front()] ? ctx->values.Find(kClockOffsetKind, camera) : std::nullopt;
+    const auto twist = clock_block ? TargetTwist(cp, *clock, poses, views.front()) : std::nullopt;
+    if (twist) blocks.push_back(*clock_block);
     // The view's own error, where it is modelled (a view of its own, never a static scene).
     const auto effect = views.size() == 1 ? ctx->values.Find(kViewEffectKind, views.front()) : std::nullopt;
     if (effect) blocks.push_back(*effect);
+    const Eigen::Vector3d centre = ViewCentre(cp, v);
     if (opt.refine_intrinsics) blocks.push_back(*ctx->values.Find(kIntrinsicsKind, camera));
     const int camera_blocks = (cancels || v.camera_chain.mount.IsWorld()) ? 1 : 2;
     const int target_blocks = (cancels || v.target_chain.mount.IsWorld()) ? 1 : 2;
@@ -141,7 +154,8 @@ class Reprojection : public ResidualFamily {
         return CreateReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, intrinsics, sigmas,
                                       std::move(points), std::move(pixels));
       return new ReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, intrinsics, sigmas,
-                                  std::move(points), std::move(pixels), std::move(loss), effect.has_value());
+                                  std::move(points), std::move(pixels), std::move(loss),
+                                  effect ? &centre : nullptr, twist ? &*twist : nullptr);
     };
     if (opt.loss == SolveOptions::Loss::kNone && !reference) {
       ctx->AddResidualBlock(cost_of(vp.sigmas, vp.points, vp.pixels, nullptr), nullptr, blocks,
