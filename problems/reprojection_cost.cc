@@ -79,6 +79,27 @@ double RobustModel(const ceres::LossFunction* loss, const Vec2& e, Eigen::Matrix
   return f;
 }
 
+// The pose block of Exp(r) (rotation by r[0..2], translation r[3..5]) and its derivative along dr.
+void ExpBlock(const Eigen::Matrix<double, 6, 1>& r,
+              const Eigen::Matrix<double, 6, 1>& dr,
+              double* block,
+              Eigen::Matrix<double, 7, 1>* d_block) {
+  const Vec3 w = r.head<3>(), dw = dr.head<3>();
+  const double theta = w.norm();
+  double s = 0.5, ds = 0;  // sin(theta / 2) / theta and its derivative in theta (limits at 0)
+  if (theta > 1e-8) {
+    s = std::sin(0.5 * theta) / theta;
+    ds = (0.5 * theta * std::cos(0.5 * theta) - std::sin(0.5 * theta)) / (theta * theta);
+  }
+  block[0] = std::cos(0.5 * theta);
+  (*d_block)[0] = theta > 1e-8 ? -0.5 * std::sin(0.5 * theta) * w.dot(dw) / theta : 0.0;
+  const Vec3 dv = s * dw + (theta > 1e-8 ? ds * w.dot(dw) / theta : 0.0) * w;
+  for (int i = 0; i < 3; ++i) {
+    block[1 + i] = s * w[i], (*d_block)[1 + i] = dv[i];
+    block[4 + i] = r[3 + i], (*d_block)[4 + i] = dr[3 + i];
+  }
+}
+
 }  // namespace
 
 // camera_from_target <- camera_from_target * centre * effect * centre^-1: the effect (its block) moves the
@@ -101,27 +122,16 @@ void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
   chain[effect] = d_out * d_moved_effect;
 }
 
-// camera_from_target <- camera_from_target * Exp(dt * twist): the target where it was dt (the clock block, s)
-// later along its motion, Exp(v) = (rotation by v[0..2], translation v[3..5]) to first order in dt. The clock
-// block's Jacobian is kept in column 0 of its chain entry.
+// camera_from_target <- camera_from_target * Exp(dt twist + dt^2 / 2 rate): the target where it was dt (the
+// clock block, s) later along its motion. The clock block's Jacobian is kept in column 0 of its chain entry.
 void ReprojectionCost::ApplyClock(const double* const* parameters,
                                   double* camera_from_target,
                                   PoseJacobian* chain) const {
   const double dt = parameters[clock_block_][0];
-  const Vec3 w = clock_twist_.head<3>(), v = clock_twist_.tail<3>();
-  const double speed = w.norm(), half = 0.5 * dt * speed;
   double moved[7], out[7];
-  Eigen::Matrix<double, 7, 1> d_moved;  // d moved / d dt
-  moved[0] = std::cos(half);
-  d_moved[0] = -0.5 * speed * std::sin(half);
-  for (int i = 0; i < 3; ++i) {
-    // sin(half) w / |w| and its derivative, at rest (|w| = 0) their limits.
-    const double axis_sin = speed > 1e-12 ? std::sin(half) / speed : 0.5 * dt;
-    moved[1 + i] = axis_sin * w[i];
-    d_moved[1 + i] = 0.5 * std::cos(half) * w[i];
-    moved[4 + i] = dt * v[i];
-    d_moved[4 + i] = v[i];
-  }
+  Eigen::Matrix<double, 7, 1> d_moved;
+  ExpBlock(dt * clock_motion_.twist + 0.5 * dt * dt * clock_motion_.rate,
+           clock_motion_.twist + dt * clock_motion_.rate, moved, &d_moved);
   PoseJacobian d_chain, d_clock;
   ComposePosesWithJacobians(camera_from_target, moved, out, &d_chain, &d_clock);
   std::copy(out, out + 7, camera_from_target);
@@ -140,12 +150,12 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    std::vector<Eigen::Vector2d> observed_px,
                                    std::shared_ptr<const ceres::LossFunction> loss,
                                    const Eigen::Vector3d* effect_centre,
-                                   const Eigen::Matrix<double, 6, 1>* clock_twist)
+                                   const TargetMotion* clock_motion)
     : camera_blocks_(camera_blocks),
       target_blocks_(target_blocks),
-      clock_block_(clock_twist ? camera_blocks + target_blocks : -1),
-      effect_block_(effect_centre ? camera_blocks + target_blocks + (clock_twist ? 1 : 0) : -1),
-      pose_blocks_(camera_blocks + target_blocks + (effect_centre ? 1 : 0) + (clock_twist ? 1 : 0)),
+      clock_block_(clock_motion ? camera_blocks + target_blocks : -1),
+      effect_block_(effect_centre ? camera_blocks + target_blocks + (clock_motion ? 1 : 0) : -1),
+      pose_blocks_(camera_blocks + target_blocks + (effect_centre ? 1 : 0) + (clock_motion ? 1 : 0)),
       refine_intrinsics_(refine_intrinsics),
       num_distortion_(static_cast<int>(intrinsics.distortion.size())),
       points_(std::move(points_in_target)),
@@ -159,7 +169,7 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
   const Eigen::Vector4d fc = intrinsics.FocalAndCenter();
   for (int i = 0; i < 4; ++i) focal_center_[i] = fc[i];
   for (int i = 0; i < num_distortion_; ++i) distortion_[i] = intrinsics.distortion[i];
-  if (clock_twist) clock_twist_ = *clock_twist;
+  if (clock_motion) clock_motion_ = *clock_motion;
   if (effect_centre) centroid_ = *effect_centre;
   for (double s : sigmas_px) inv_sigma_.push_back(1.0 / s);
   set_num_residuals((loss_ ? 3 : 2) * static_cast<int>(points_.size()));

@@ -20,6 +20,13 @@
 
 namespace cellcal {
 
+// A target's motion at a snapshot, in its own frame: where it is dt later is Exp(dt twist + dt^2 / 2 rate),
+// Exp(v) the rotation by v[0..2] and the translation v[3..5] (rad, m; per second, or per snapshot step).
+struct TargetMotion {
+  Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> rate = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
 class ReprojectionCost final : public ceres::CostFunction {
  public:
   // Parameter blocks in the order of ReprojectionResidual: the camera side (`camera_blocks` pose blocks,
@@ -29,9 +36,8 @@ class ReprojectionCost final : public ceres::CostFunction {
   // pose block after the target side, a perturbation of the target's pose as this view sees it, about this
   // point (target frame; the centroid of the view's points) and in the target's axes (the view's own error,
   // SolveOptions::view_effect).
-  // `clock_twist`: the target's motion (rotation rad/s, translation m/s, in the target frame); one more
-  // 1-value block before the view's effect, the camera's clock offset dt (s): the camera saw the target
-  // where its motion took it dt later.
+  // `clock_motion`: the target's motion; one more 1-value block before the view's effect, the camera's clock
+  // offset dt (s): the camera saw the target where its motion took it dt later.
   ReprojectionCost(int camera_blocks,
                    int target_blocks,
                    bool refine_intrinsics,
@@ -41,7 +47,7 @@ class ReprojectionCost final : public ceres::CostFunction {
                    std::vector<Eigen::Vector2d> observed_px,
                    std::shared_ptr<const ceres::LossFunction> loss = nullptr,
                    const Eigen::Vector3d* effect_centre = nullptr,
-                   const Eigen::Matrix<double, 6, 1>* clock_twist = nullptr);
+                   const TargetMotion* clock_motion = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -64,7 +70,7 @@ class ReprojectionCost final : public ceres::CostFunction {
   int camera_blocks_, target_blocks_;
   int clock_block_, effect_block_;  // their parameter index, or -1
   int pose_blocks_;                 // camera side, target side, the clock and the view's effect
-  Eigen::Matrix<double, 6, 1> clock_twist_ = Eigen::Matrix<double, 6, 1>::Zero();
+  TargetMotion clock_motion_;
   bool refine_intrinsics_;
   double focal_center_[4];
   double distortion_[14] = {};

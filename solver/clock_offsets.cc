@@ -2,8 +2,10 @@
 // boards' snapshots in time order, and a target's twist from its neighbours.
 #include "solver/clock_offsets.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <set>
 
@@ -45,37 +47,53 @@ std::optional<ClockModel> ClockModelOf(const CellProblem& cp, const SolveOptions
   return m;
 }
 
-std::optional<Eigen::Matrix<double, 6, 1>> TargetTwist(const CellProblem& cp,
-                                                       const ClockModel& m,
-                                                       const std::vector<Pose>& poses,
-                                                       int v) {
+std::optional<TargetMotion> TargetTwist(const CellProblem& cp,
+                                        const ClockModel& m,
+                                        const std::vector<Pose>& poses,
+                                        int v) {
   const TargetView& view = cp.views()[v];
   const int k = cp.images()[view.image].snapshot;
   const int board = cp.MountIndex(cp.cell().targets[view.target].mount);
   if (board < 0) return std::nullopt;
   const std::vector<int>& order = m.board_snapshots[board];
   const auto at = std::find(order.begin(), order.end(), k);
-  if (at == order.end()) return std::nullopt;
+  if (at == order.end() || order.size() < 2) return std::nullopt;
   // The board's usual interval: the median gap of its sequence.
   std::vector<double> gaps;
   for (size_t i = 1; i < order.size(); ++i) gaps.push_back(m.time_s[order[i]] - m.time_s[order[i - 1]]);
-  if (gaps.empty()) return std::nullopt;
   std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
   const double usual = gaps[gaps.size() / 2];
-  const Pose here = WorldFrom(view.target_chain, poses);
-  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
-  int n = 0;
-  auto add = [&](std::vector<int>::const_iterator other) {
-    const double gap = m.time_s[*other] - m.time_s[k];
-    if (!(std::abs(gap) > 0) || std::abs(gap) > 2.5 * usual) return;
-    const Pose there = WorldFrom(cp.TargetChain(view.target, *other), poses);
-    sum += LogPose(here.Inverse() * there) / gap;
-    ++n;
+  if (!(usual > 0)) return std::nullopt;
+  // Up to two neighbours on each side, each within 2.5 usual intervals of the last: the polynomial through
+  // them and the view's own pose (the origin of the target frame at its snapshot) gives the twist and its
+  // rate (a finite difference of two neighbours alone is 2 % slow for a board turning 0.34 rad per interval).
+  const Pose here_inverse = WorldFrom(view.target_chain, poses).Inverse();
+  std::vector<double> tau = {0.0};
+  std::vector<Vector6d> y = {Vector6d::Zero()};
+  auto take = [&](auto begin, auto end, int step) {
+    double last = 0;
+    for (auto it = begin; it != end && std::abs(it - begin) < 2; it += step) {
+      const double t = (m.time_s[*it] - m.time_s[k]) / usual;
+      if (!(std::abs(t - last) > 0) || std::abs(t - last) > 2.5) break;
+      tau.push_back(t),
+          y.push_back(LogPose(here_inverse * WorldFrom(cp.TargetChain(view.target, *it), poses)));
+      last = t;
+    }
   };
-  if (at != order.begin()) add(std::prev(at));
-  if (std::next(at) != order.end()) add(std::next(at));
-  if (n == 0) return std::nullopt;
-  return Eigen::Matrix<double, 6, 1>(sum / n);
+  if (at != order.begin()) take(std::make_reverse_iterator(at), order.rend(), 1);
+  take(std::next(at), order.end(), 1);
+  const int n = static_cast<int>(tau.size());
+  if (n < 2) return std::nullopt;
+  Eigen::MatrixXd vandermonde(n, n), values(n, 6);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) vandermonde(r, c) = std::pow(tau[r], c);
+    values.row(r) = y[r].transpose();
+  }
+  const Eigen::MatrixXd coefficients = vandermonde.colPivHouseholderQr().solve(values);
+  TargetMotion out;
+  out.twist = coefficients.row(1).transpose() / usual;
+  if (n >= 3) out.rate = 2.0 * coefficients.row(2).transpose() / (usual * usual);
+  return out;
 }
 
 std::vector<ClockOffsetEstimate> ClockOffsetEstimates(const CellProblem& cp,

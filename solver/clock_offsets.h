@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "problems/cell_problem.h"
+#include "problems/reprojection_cost.h"
 #include "solver/parameter_table.h"
 #include "solver/solve_options.h"
 
@@ -31,13 +32,13 @@ struct ClockModel {
 // two cameras at once, or (kAuto) the snapshots carry no times.
 std::optional<ClockModel> ClockModelOf(const CellProblem& problem, const SolveOptions& options);
 
-// The body twist of view `view`'s target at its snapshot (rotation rad, translation m, per second or id
-// step, in the target frame) from the board poses at the neighbouring snapshots in time (the mean of the
-// backward and forward differences where both are within 2.5 intervals); none without a near neighbour.
-std::optional<Eigen::Matrix<double, 6, 1>> TargetTwist(const CellProblem& problem,
-                                                       const ClockModel& model,
-                                                       const std::vector<Pose>& poses,
-                                                       int view);
+// The motion of view `view`'s target at its snapshot from the board poses at up to two neighbouring
+// snapshots on each side in time (each within 2.5 of the board's usual intervals of the last): the
+// derivatives of the polynomial through them; none without a near neighbour.
+std::optional<TargetMotion> TargetTwist(const CellProblem& problem,
+                                        const ClockModel& model,
+                                        const std::vector<Pose>& poses,
+                                        int view);
 
 // A camera's estimated offset (s, or snapshot id steps when paired by index) with its 1-sigma (NaN without a
 // covariance): positive when it saw the board later than the reference camera.

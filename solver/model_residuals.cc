@@ -34,8 +34,10 @@ std::vector<Pose> ViewCorrections(const CellProblem& cp, const ParameterTable& v
     const TargetView& view = cp.views()[v];
     if (clock && clock->view[v])
       if (const auto block = values.Find(kClockOffsetKind, cp.images()[view.image].camera))
-        if (const auto twist = TargetTwist(cp, *clock, poses, static_cast<int>(v)))
-          out[v] = ExpPose(values.data(*block)[0] * *twist);
+        if (const auto motion = TargetTwist(cp, *clock, poses, static_cast<int>(v))) {
+          const double dt = values.data(*block)[0];
+          out[v] = ExpPose(dt * motion->twist + 0.5 * dt * dt * motion->rate);
+        }
     if (const auto block = values.Find(kViewEffectKind, static_cast<int>(v))) {
       const Pose centre(Eigen::Quaterniond::Identity(), ViewCentre(cp, view));
       out[v] = out[v] * centre * PoseOfBlock(values.data(*block)) * centre.Inverse();

@@ -213,8 +213,9 @@ TEST(ClockOffset, MovesTheTargetAlongItsTwistWithExactJacobians) {
   for (const bool effect : {false, true}) {
     const Case c = MakeCase(1, 1, true, 5, 60 + effect, 1.0);
     const CameraIntrinsics in = Camera(5);
-    Eigen::Matrix<double, 6, 1> twist;
-    twist << 0.4, -0.7, 0.2, 0.3, 0.1, -0.25;  // rad/s, m/s
+    TargetMotion twist;
+    twist.twist << 0.4, -0.7, 0.2, 0.3, 0.1, -0.25;  // rad/s, m/s
+    twist.rate << -0.3, 0.5, 0.8, 0.2, -0.4, 0.1;    // rad/s^2, m/s^2
     const double dt = 0.03;
     Case with = c;
     with.blocks.insert(with.blocks.begin() + 2, std::vector<double>{dt});
@@ -232,7 +233,7 @@ TEST(ClockOffset, MovesTheTargetAlongItsTwistWithExactJacobians) {
     const Pose world_from_target(Eigen::Quaterniond(t0[0], t0[1], t0[2], t0[3]),
                                  Eigen::Vector3d(t0[4], t0[5], t0[6]));
     Case moved = c;
-    const PoseBlock t = ToBlock(world_from_target * ExpPose(dt * twist));
+    const PoseBlock t = ToBlock(world_from_target * ExpPose(dt * twist.twist + 0.5 * dt * dt * twist.rate));
     moved.blocks[1].assign(t.begin(), t.end());
     const ReprojectionCost plain(1, 1, true, in, c.sigmas, c.points, c.pixels);
     const Evaluated p = EvaluateCost(plain, moved);
