@@ -103,6 +103,9 @@ nlohmann::json ClockOffsetsJson(const SolveResult& r, const CovarianceReport* co
                  {"reference", r.problem->cell().cameras[e.reference].name},
                  {"offset", e.offset},
                  {"sigma", std::isfinite(e.sigma) ? nlohmann::json(e.sigma) : nlohmann::json(nullptr)},
+                 {"line_time", e.line_time},
+                 {"line_time_sigma", std::isfinite(e.line_time_sigma) ? nlohmann::json(e.line_time_sigma)
+                                                                      : nlohmann::json(nullptr)},
                  {"unit", e.by_index ? "snapshot interval" : "s"}});
   return j;
 }

@@ -108,7 +108,7 @@ void ExpBlock(const Eigen::Matrix<double, 6, 1>& r,
 void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
                                        double* camera_from_target,
                                        PoseJacobian* chain) const {
-  const int effect = effect_block_;
+  const int effect = effect_block_, chain_blocks = camera_blocks_ + target_blocks_;
   const double centre[7] = {1, 0, 0, 0, centroid_.x(), centroid_.y(), centroid_.z()};
   const double uncentre[7] = {1, 0, 0, 0, -centroid_.x(), -centroid_.y(), -centroid_.z()};
   double centred[7], moved[7];
@@ -118,27 +118,27 @@ void ReprojectionCost::ApplyViewEffect(const double* const* parameters,
   ComposePosesWithJacobians(moved, uncentre, camera_from_target, &d_out, &unused);
   if (!chain) return;
   const PoseJacobian d_chain = d_out * d_moved_centred * d_centred;
-  for (int b = 0; b < effect; ++b) chain[b] = (d_chain * chain[b]).eval();
+  for (int b = 0; b < chain_blocks; ++b) chain[b] = (d_chain * chain[b]).eval();
   chain[effect] = d_out * d_moved_effect;
 }
 
-// camera_from_target <- camera_from_target * Exp(dt twist + dt^2 / 2 rate): the target where it was dt (the
-// clock block, s) later along its motion. The clock block's Jacobian is kept in column 0 of its chain entry.
-void ReprojectionCost::ApplyClock(const double* const* parameters,
-                                  double* camera_from_target,
-                                  PoseJacobian* chain) const {
-  const double dt = parameters[clock_block_][0];
+// pose <- pose * Exp(t twist + t^2 / 2 rate): the target where it was t (s) later along its motion, with the
+// chain's Jacobians carried through it (every block but the clock's) and the clock block's columns [d / d dt,
+// d / d line time] = [1, row] d / d t in the clock block's entry (chain null: values only).
+void ReprojectionCost::MoveAlongMotion(double t, double row, double* pose, PoseJacobian* chain) const {
   double moved[7], out[7];
   Eigen::Matrix<double, 7, 1> d_moved;
-  ExpBlock(dt * clock_motion_.twist + 0.5 * dt * dt * clock_motion_.rate,
-           clock_motion_.twist + dt * clock_motion_.rate, moved, &d_moved);
-  PoseJacobian d_chain, d_clock;
-  ComposePosesWithJacobians(camera_from_target, moved, out, &d_chain, &d_clock);
-  std::copy(out, out + 7, camera_from_target);
+  ExpBlock(t * clock_motion_.twist + 0.5 * t * t * clock_motion_.rate,
+           clock_motion_.twist + t * clock_motion_.rate, moved, &d_moved);
+  PoseJacobian d_pose, d_clock;
+  ComposePosesWithJacobians(pose, moved, out, &d_pose, &d_clock);
+  std::copy(out, out + 7, pose);
   if (!chain) return;
-  for (int b = 0; b < clock_block_; ++b) chain[b] = (d_chain * chain[b]).eval();
+  for (int b = 0; b < pose_blocks_; ++b)
+    if (b != clock_block_) chain[b] = (d_pose * chain[b]).eval();
   chain[clock_block_].setZero();
   chain[clock_block_].col(0) = d_clock * d_moved;
+  chain[clock_block_].col(1) = row * chain[clock_block_].col(0);
 }
 
 ReprojectionCost::ReprojectionCost(int camera_blocks,
@@ -150,12 +150,14 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
                                    std::vector<Eigen::Vector2d> observed_px,
                                    std::shared_ptr<const ceres::LossFunction> loss,
                                    const Eigen::Vector3d* effect_centre,
-                                   const TargetMotion* clock_motion)
+                                   const TargetMotion* clock_motion,
+                                   bool rolling_shutter)
     : camera_blocks_(camera_blocks),
       target_blocks_(target_blocks),
       clock_block_(clock_motion ? camera_blocks + target_blocks : -1),
       effect_block_(effect_centre ? camera_blocks + target_blocks + (clock_motion ? 1 : 0) : -1),
       pose_blocks_(camera_blocks + target_blocks + (effect_centre ? 1 : 0) + (clock_motion ? 1 : 0)),
+      rolling_shutter_(clock_motion && rolling_shutter),
       refine_intrinsics_(refine_intrinsics),
       num_distortion_(static_cast<int>(intrinsics.distortion.size())),
       points_(std::move(points_in_target)),
@@ -170,11 +172,12 @@ ReprojectionCost::ReprojectionCost(int camera_blocks,
   for (int i = 0; i < 4; ++i) focal_center_[i] = fc[i];
   for (int i = 0; i < num_distortion_; ++i) distortion_[i] = intrinsics.distortion[i];
   if (clock_motion) clock_motion_ = *clock_motion;
+  middle_row_ = 0.5 * intrinsics.height_px;
   if (effect_centre) centroid_ = *effect_centre;
   for (double s : sigmas_px) inv_sigma_.push_back(1.0 / s);
   set_num_residuals((loss_ ? 3 : 2) * static_cast<int>(points_.size()));
   for (int i = 0; i < pose_blocks_; ++i)
-    mutable_parameter_block_sizes()->push_back(i == clock_block_ ? 1 : 7);
+    mutable_parameter_block_sizes()->push_back(i == clock_block_ ? 2 : 7);
   if (refine_intrinsics) mutable_parameter_block_sizes()->push_back(kIntrinsicsBlockSize);
 }
 
@@ -185,16 +188,33 @@ bool ReprojectionCost::Evaluate(double const* const* parameters,
   double camera_from_target[7];
   PoseJacobian chain[6];
   ComposeChain(parameters, camera_blocks_, target_blocks_, camera_from_target, jacobians ? chain : nullptr);
-  if (clock_block_ >= 0) ApplyClock(parameters, camera_from_target, jacobians ? chain : nullptr);
   if (effect_block_ >= 0) ApplyViewEffect(parameters, camera_from_target, jacobians ? chain : nullptr);
+  const double dt = clock_block_ >= 0 ? parameters[clock_block_][0] : 0.0,
+               line_time = clock_block_ >= 0 ? parameters[clock_block_][1] : 0.0;
+  // The view's clock: one time for the whole view, or with a rolling shutter one per point (its row's).
+  if (clock_block_ >= 0 && !rolling_shutter_)
+    MoveAlongMotion(dt, 0.0, camera_from_target, jacobians ? chain : nullptr);
   const double* fc = refine_intrinsics_ ? parameters[num_pose_blocks] : focal_center_;
   const double* dist = refine_intrinsics_ ? parameters[num_pose_blocks] + 4 : distortion_;
   const bool want_intrinsics = jacobians && refine_intrinsics_ && jacobians[num_pose_blocks];
-  const Eigen::Matrix3d rotation = RotationMatrixOfBlock(camera_from_target);
-  const Vec3 translation(camera_from_target[4], camera_from_target[5], camera_from_target[6]);
+  Eigen::Matrix3d rotation = RotationMatrixOfBlock(camera_from_target);
+  Vec3 translation(camera_from_target[4], camera_from_target[5], camera_from_target[6]);
   const int rows_per_point = loss_ ? 3 : 2;
+  double point_pose[7];
+  PoseJacobian point_chain[6];
   for (int p = 0; p < static_cast<int>(points_.size()); ++p) {
     double* r = residuals + rows_per_point * p;
+    const double* pose = camera_from_target;
+    const PoseJacobian* pose_chain = chain;
+    if (rolling_shutter_) {
+      std::copy(camera_from_target, camera_from_target + 7, point_pose);
+      if (jacobians) std::copy(chain, chain + pose_blocks_, point_chain);
+      const double row = observed_[p].y() - middle_row_;
+      MoveAlongMotion(dt + line_time * row, row, point_pose, jacobians ? point_chain : nullptr);
+      pose = point_pose, pose_chain = point_chain;
+      rotation = RotationMatrixOfBlock(point_pose);
+      translation = Vec3(point_pose[4], point_pose[5], point_pose[6]);
+    }
     Vec2 uv;
     Eigen::Matrix<double, 2, 3> d_point;
     Eigen::Matrix<double, 2, kIntrinsicsBlockSize> d_intrinsics;
@@ -212,12 +232,12 @@ bool ReprojectionCost::Evaluate(double const* const* parameters,
     if (!jacobians) continue;
     // The whitened pixels' derivatives in camera_from_target's 7 values and in the intrinsics block.
     const Eigen::Matrix<double, 2, 7> d_pose =
-        ThroughTransformPoint<2>(inv_sigma_[p] * d_point, camera_from_target, points_[p]);
+        ThroughTransformPoint<2>(inv_sigma_[p] * d_point, pose, points_[p]);
     if (want_intrinsics) d_intrinsics *= inv_sigma_[p];
     if (loss_) {
-      WriteJacobians<3>(p, model, d_pose, chain, want_intrinsics ? &d_intrinsics : nullptr, jacobians);
+      WriteJacobians<3>(p, model, d_pose, pose_chain, want_intrinsics ? &d_intrinsics : nullptr, jacobians);
     } else {
-      WriteJacobians<2>(p, model.topRows<2>(), d_pose, chain, want_intrinsics ? &d_intrinsics : nullptr,
+      WriteJacobians<2>(p, model.topRows<2>(), d_pose, pose_chain, want_intrinsics ? &d_intrinsics : nullptr,
                         jacobians);
     }
   }
@@ -231,7 +251,7 @@ void ReprojectionCost::ZeroPoint(int p, double* r, double** jacobians) const {
   const int num_pose_blocks = pose_blocks_;
   for (int b = 0; b < num_pose_blocks + (refine_intrinsics_ ? 1 : 0); ++b) {
     if (!jacobians[b]) continue;
-    const int size = b == clock_block_ ? 1 : b < num_pose_blocks ? 7 : kIntrinsicsBlockSize;
+    const int size = b == clock_block_ ? 2 : b < num_pose_blocks ? 7 : kIntrinsicsBlockSize;
     std::fill(jacobians[b] + rows_per_point * p * size, jacobians[b] + rows_per_point * (p + 1) * size, 0.0);
   }
 }
@@ -247,7 +267,8 @@ void ReprojectionCost::WriteJacobians(int p,
   for (int b = 0; b < pose_blocks_; ++b) {
     if (!jacobians[b]) continue;
     if (b == clock_block_) {
-      Eigen::Map<Eigen::Matrix<double, kRows, 1>>(jacobians[b] + kRows * p) = d_r * chain[b].col(0);
+      Eigen::Map<Eigen::Matrix<double, kRows, 2, Eigen::RowMajor>>(jacobians[b] + 2 * kRows * p) =
+          d_r * chain[b].leftCols<2>();
       continue;
     }
     Eigen::Map<Eigen::Matrix<double, kRows, 7, Eigen::RowMajor>>(jacobians[b] + 7 * kRows * p) =

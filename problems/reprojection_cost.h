@@ -36,8 +36,10 @@ class ReprojectionCost final : public ceres::CostFunction {
   // pose block after the target side, a perturbation of the target's pose as this view sees it, about this
   // point (target frame; the centroid of the view's points) and in the target's axes (the view's own error,
   // SolveOptions::view_effect).
-  // `clock_motion`: the target's motion; one more 1-value block before the view's effect, the camera's clock
-  // offset dt (s): the camera saw the target where its motion took it dt later.
+  // `clock_motion`: the target's motion; one more 2-value block before the view's effect, the camera's clock
+  // offset dt (s) and its line time (s per image row): the camera saw the target where its motion took it dt
+  // later (the whole view), or with `rolling_shutter` dt + line time * (row - height / 2) later (each point
+  // at its observed row: dt is the middle row's; without it the line time has no effect). The view's effect is composed first, then the motion.
   ReprojectionCost(int camera_blocks,
                    int target_blocks,
                    bool refine_intrinsics,
@@ -47,12 +49,13 @@ class ReprojectionCost final : public ceres::CostFunction {
                    std::vector<Eigen::Vector2d> observed_px,
                    std::shared_ptr<const ceres::LossFunction> loss = nullptr,
                    const Eigen::Vector3d* effect_centre = nullptr,
-                   const TargetMotion* clock_motion = nullptr);
+                   const TargetMotion* clock_motion = nullptr,
+                   bool rolling_shutter = false);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  void ApplyClock(const double* const* parameters, double* camera_from_target, PoseJacobian* chain) const;
+  void MoveAlongMotion(double t, double row, double* pose, PoseJacobian* chain) const;
   void ApplyViewEffect(const double* const* parameters,
                        double* camera_from_target,
                        PoseJacobian* chain) const;
@@ -70,6 +73,8 @@ class ReprojectionCost final : public ceres::CostFunction {
   int camera_blocks_, target_blocks_;
   int clock_block_, effect_block_;  // their parameter index, or -1
   int pose_blocks_;                 // camera side, target side, the clock and the view's effect
+  bool rolling_shutter_;
+  double middle_row_ = 0;  // px: the row whose time is the view's dt
   TargetMotion clock_motion_;
   bool refine_intrinsics_;
   double focal_center_[4];

@@ -109,15 +109,20 @@ std::vector<ClockOffsetEstimate> ClockOffsetEstimates(const CellProblem& cp,
     for (size_t i = 1; i < order.size(); ++i)
       gaps.push_back(model->time_s[order[i]] - model->time_s[order[i - 1]]);
   std::sort(gaps.begin(), gaps.end());
-  for (int c : model->cameras) {
+  std::vector<int> cameras = {model->reference};
+  cameras.insert(cameras.end(), model->cameras.begin(), model->cameras.end());
+  for (int c : cameras) {
     const auto block = values.Find(kClockOffsetKind, c);
     if (!block) continue;
     ClockOffsetEstimate e;
     e.camera = c, e.reference = model->reference, e.by_index = model->by_index;
     e.offset = values.data(*block)[0];
-    e.sigma = std::numeric_limits<double>::quiet_NaN();
-    if (const ParameterCovariance* p = cov ? cov->Find(kClockOffsetKind, c) : nullptr)
+    e.line_time = values.data(*block)[1];
+    e.sigma = e.line_time_sigma = std::numeric_limits<double>::quiet_NaN();
+    if (const ParameterCovariance* p = cov ? cov->Find(kClockOffsetKind, c) : nullptr) {
       e.sigma = std::sqrt(std::max(0.0, p->covariance(0, 0)));
+      e.line_time_sigma = std::sqrt(std::max(0.0, p->covariance(1, 1)));
+    }
     e.interval = gaps.empty() ? 0.0 : gaps[gaps.size() / 2];
     out.push_back(e);
   }

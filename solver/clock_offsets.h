@@ -40,11 +40,13 @@ std::optional<TargetMotion> TargetTwist(const CellProblem& problem,
                                         const std::vector<Pose>& poses,
                                         int view);
 
-// A camera's estimated offset (s, or snapshot id steps when paired by index) with its 1-sigma (NaN without a
-// covariance): positive when it saw the board later than the reference camera.
+// A camera's estimated offset and line time (s, or snapshot id steps when paired by index) with their
+// 1-sigma (NaN without a covariance): positive when it saw the board later than the reference camera; the
+// reference camera is listed first when its line time is modelled.
 struct ClockOffsetEstimate {
   int camera = -1, reference = -1;
-  double offset = 0, sigma = 0;
+  double offset = 0, sigma = 0;               // the reference camera's: 0, sigma 0
+  double line_time = 0, line_time_sigma = 0;  // per image row (0, sigma NaN or 0: not modelled)
   bool by_index = false;
   double interval = 0;  // the boards' median interval between snapshots, in the same unit
 };

@@ -16,8 +16,12 @@ namespace cellcal {
 std::vector<Pose> ViewCorrections(const CellProblem& problem, const ParameterTable& values);
 
 // observed - predicted pixels (px) of every observation under the table's values and these intrinsics.
+// Without `view_effects`, the views' own random effects are left out: the errors of the model's systematic
+// part (chains and clocks), what the residual statistics and the verdict's misfit checks report; outlier
+// rejection keeps them in.
 std::vector<Eigen::Vector2d> ModelReprojectionErrors(const CellProblem& problem,
                                                      const ParameterTable& values,
-                                                     const std::vector<CameraIntrinsics>& intrinsics);
+                                                     const std::vector<CameraIntrinsics>& intrinsics,
+                                                     bool view_effects = true);
 
 }  // namespace cellcal

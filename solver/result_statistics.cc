@@ -18,7 +18,7 @@ void Finish(ResidualStats* s) { s->rms_px = s->points ? std::sqrt(s->rms_px / (2
 void Describe(const CellProblem& cp, SolveResult* r) {
   const Cell& cell = cp.cell();
   r->frames = cp.ToFrameSet(r->poses);
-  const auto errors = ModelReprojectionErrors(cp, r->parameters, r->intrinsics);
+  const auto errors = ModelReprojectionErrors(cp, r->parameters, r->intrinsics, false);
   for (int i = 0; i < cp.num_observations(); ++i) {
     const Observation& o = cp.observations()[i];
     const int id = cp.dataset().snapshots[o.snapshot].id;

@@ -119,6 +119,10 @@ struct SolveOptions {
   // (offsets in id steps), kOff never.
   enum class ClockOffsets { kAuto, kOn, kOff };
   ClockOffsets clock_offsets = ClockOffsets::kAuto;
+  // With the clock offsets, each camera's rolling shutter too: a line time (s per image row), every point
+  // of a view seen at its own row's time (kAuto), or every view at one time (kOff).
+  enum class RollingShutter { kAuto, kOff };
+  RollingShutter rolling_shutter = RollingShutter::kAuto;
   // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
   // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
   // (residual_family.h).

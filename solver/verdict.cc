@@ -92,14 +92,22 @@ void CameraMisfitReasons(const SolveResult& r, Verdict* v) {
                                      [](const auto& a, const auto& b) { return a.second < b.second; });
   for (const auto& [name, k] : ratio) {
     if (k <= kNoiseRatioNoted || k <= kCameraMisfitFactor * best->second) continue;
+    // Its views' shared error modelled as a per-view effect: the sigmas count it once per view.
+    const int camera = r.problem->cell().CameraIndex(name);
+    const bool modelled =
+        std::any_of(r.options.view_effects.begin(), r.options.view_effects.end(),
+                    [&](const SolveOptions::ViewEffectCamera& e) { return e.camera == camera; });
     v->reasons.push_back(
-        {Rating::kNotTrustworthy,
+        {modelled ? Rating::kUseWithCaution : Rating::kNotTrustworthy,
          "camera " + name +
              Format(": residuals %.1fx its declared noise (RMS %.3g px) against %.1fx for ", k,
                     r.per_camera.at(name).rms_px, best->second) +
-             best->first +
-             ": the model does not fit this camera, and the error its views share is counted as independent "
-             "noise (the sigmas do not cover it)",
+             best->first + ": the model does not fit this camera" +
+             (modelled
+                  ? "; the error its views share is modelled as a per-view effect, which the sigmas count, "
+                    "but a random effect only approximates a systematic error"
+                  : ", and the error its views share is counted as independent noise (the sigmas do not "
+                    "cover it)"),
          "calibrate its intrinsics again (cellcal intrinsics, or --refine_intrinsics), check its lens model "
          "and that it is triggered with the others (a clock offset or rolling shutter with a moving board); "
          "or leave it out"});
@@ -289,7 +297,7 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
   for (const TargetView& view : cp.views())
     if (cp.cell().targets[view.target].mount.kind == MountKind::kBoard)
       ++cameras_on_board[{cp.images()[view.image].snapshot, view.target}];
-  const std::vector<Eigen::Vector2d> errors = ModelReprojectionErrors(cp, r.parameters, r.intrinsics);
+  const std::vector<Eigen::Vector2d> errors = ModelReprojectionErrors(cp, r.parameters, r.intrinsics, false);
   std::vector<double> statistic(cp.num_cameras(), 0.0), shift(cp.num_cameras(), 0.0);
   std::vector<int> views(cp.num_cameras(), 0);
   for (const TargetView& view : cp.views()) {
@@ -371,7 +379,19 @@ void ClockOffsetReasons(const SolveResult& r, const CovarianceReport* cov, Verdi
   if (!r.problem) return;
   const auto& cameras = r.problem->cell().cameras;
   for (const ClockOffsetEstimate& e : ClockOffsetEstimates(*r.problem, r.parameters, cov)) {
-    if (!(std::abs(e.offset) > 3 * e.sigma)) continue;
+    if (std::abs(e.line_time) > 3 * e.line_time_sigma) {
+      char finding[300];
+      const double rows = cameras[e.camera].intrinsics.height_px;
+      std::snprintf(
+          finding, sizeof(finding),
+          "camera %s has a rolling shutter: its rows are exposed %.3g +- %.2g %s apart (%.3g %s over "
+          "its %.0f rows); estimated from the moving board and modelled",
+          cameras[e.camera].name.c_str(), (e.by_index ? 1.0 : 1e6) * e.line_time,
+          (e.by_index ? 1.0 : 1e6) * e.line_time_sigma, e.by_index ? "snapshot intervals" : "us",
+          (e.by_index ? 1.0 : 1e3) * e.line_time * rows, e.by_index ? "snapshot intervals" : "ms", rows);
+      v->reasons.push_back({Rating::kGood, finding, ""});
+    }
+    if (e.camera == e.reference || !(std::abs(e.offset) > 3 * e.sigma)) continue;
     const double scale = e.by_index ? 1.0 : 1e3;
     char finding[300];
     std::snprintf(

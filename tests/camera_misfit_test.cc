@@ -34,9 +34,10 @@ Dataset WithShiftedViews(int camera, double shift_px) {
   return d;
 }
 
-TEST(CameraMisfit, ACameraWhoseViewsShareAnErrorIsNotTrustworthy) {
+TEST(CameraMisfit, ACameraWhoseViewsShareAnErrorIsNotTrustworthyUnlessModelled) {
   SolveOptions options;
   options.threads = 1;
+  options.view_effect = SolveOptions::ViewEffect::kOff;
   const SolveResult r = SolveBundleAdjustment(WithShiftedViews(2, 1.5), options);
   ASSERT_TRUE(r.usable) << r.termination;
   const Verdict v = AssessSolution(r, nullptr, nullptr);
@@ -46,6 +47,17 @@ TEST(CameraMisfit, ACameraWhoseViewsShareAnErrorIsNotTrustworthy) {
     named = named || (reason.severity == Rating::kNotTrustworthy &&
                       reason.finding.find("camera cam_2:") != std::string::npos);
   EXPECT_TRUE(named) << "the misfit camera is not named";
+  // Modelled as a per-view effect (the default), the sigmas count the shared error: a caution, still named.
+  options.view_effect = SolveOptions::ViewEffect::kAuto;
+  const SolveResult modelled = SolveBundleAdjustment(WithShiftedViews(2, 1.5), options);
+  ASSERT_TRUE(modelled.usable);
+  const Verdict m = AssessSolution(modelled, nullptr, nullptr);
+  EXPECT_EQ(m.rating, Rating::kUseWithCaution);
+  named = false;
+  for (const VerdictReason& reason : m.reasons)
+    named = named || (reason.finding.find("camera cam_2:") != std::string::npos &&
+                      reason.finding.find("per-view effect") != std::string::npos);
+  EXPECT_TRUE(named) << "the modelled camera is not named";
 }
 
 TEST(CameraMisfit, TheSameRigWithoutTheSharedErrorIsNot) {
@@ -59,15 +71,15 @@ TEST(CameraMisfit, TheSameRigWithoutTheSharedErrorIsNot) {
 TEST(CameraMisfit, StrictRefusesANotTrustworthyResultAndWritesNothing) {
   test::TempDir tmp;
   WriteDataset(tmp / "rig", WithShiftedViews(2, 1.5), nullptr);
-  const auto strict = test::RunCellcal("solve --quiet --strict --dataset=" + (tmp / "rig") +
+  const auto strict = test::RunCellcal("solve --quiet --strict --view_effect=off --dataset=" + (tmp / "rig") +
                                        " --out=" + (tmp / "strict.yaml"));
   EXPECT_EQ(strict.exit_code, 4) << strict.err;
   EXPECT_NE(strict.err.find("not trustworthy"), std::string::npos) << strict.err;
   EXPECT_NE(strict.err.find("cam_2"), std::string::npos) << strict.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "strict.yaml"));
   // Without --strict the result is written, with its verdict.
-  const auto plain =
-      test::RunCellcal("solve --quiet --dataset=" + (tmp / "rig") + " --out=" + (tmp / "plain.yaml"));
+  const auto plain = test::RunCellcal("solve --quiet --view_effect=off --dataset=" + (tmp / "rig") +
+                                      " --out=" + (tmp / "plain.yaml"));
   EXPECT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_NE(test::ReadFile(tmp / "plain.yaml").find("not trustworthy"), std::string::npos);
 }

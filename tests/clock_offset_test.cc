@@ -13,6 +13,7 @@
 #include "solver/clock_offsets.h"
 #include "solver/covariance.h"
 #include "solver/montecarlo.h"
+#include "solver/verdict.h"
 #include "test_util.h"
 
 namespace cellcal {
@@ -36,9 +37,11 @@ TEST(ClockOffsets, RecoveredWithinTwoSigmasFromTheBoardsMotion) {
     ASSERT_TRUE(r.usable);
     const CovarianceReport cov = ComputeCovariance(r, {});
     const std::vector<ClockOffsetEstimate> offsets = ClockOffsetEstimates(*cp, r.parameters, &cov);
-    ASSERT_EQ(offsets.size(), 3u) << "seed " << seed;
+    ASSERT_EQ(offsets.size(), 4u) << "seed " << seed << ": the reference (its line time) and three offsets";
     for (const ClockOffsetEstimate& e : offsets) {
       EXPECT_EQ(e.reference, 0);
+      EXPECT_NEAR(e.line_time, 0.0, 3 * e.line_time_sigma) << "no rolling shutter";
+      if (e.camera == e.reference) continue;
       EXPECT_FALSE(e.by_index);
       ASSERT_TRUE(std::isfinite(e.sigma));
       EXPECT_LT(e.sigma, 0.005) << "a few ms: the board moves 0.2-0.5 m/s";
@@ -115,12 +118,16 @@ TEST(ClockOffsets, SolveReportsThemInTextAndJson) {
       test::RunCellcal("solve --quiet --json --dataset=" + (tmp / "rig") + " --out=" + (tmp / "r.yaml"));
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  ASSERT_EQ(j["clock_offsets"].size(), 3u);
+  // The reference camera first (its line time alone), then the others.
+  ASSERT_EQ(j["clock_offsets"].size(), 4u);
+  EXPECT_EQ(j["clock_offsets"][0]["camera"], "cam_0");
   for (const auto& e : j["clock_offsets"]) {
     EXPECT_EQ(e["unit"], "s");
     EXPECT_EQ(e["reference"], "cam_0");
     const int c = e["camera"].get<std::string>().back() - '0';
-    EXPECT_NEAR(e["offset"].get<double>(), kTrueOffsetS[c], 3 * e["sigma"].get<double>());
+    EXPECT_NEAR(e["offset"].get<double>(), kTrueOffsetS[c], 3 * e["sigma"].get<double>() + 1e-12);
+    EXPECT_NEAR(e["line_time"].get<double>(), 0.0, 3 * e["line_time_sigma"].get<double>())
+        << "no rolling shutter";
   }
   EXPECT_TRUE(j.contains("residual_structure"));
   const auto off = test::RunCellcal("solve --quiet --json --clock_offsets=off --dataset=" + (tmp / "rig") +
@@ -136,9 +143,35 @@ TEST(ClockOffsets, SolveReportsThemInTextAndJson) {
   EXPECT_NE(wrong.err.find("--clock_offsets=maybe"), std::string::npos) << wrong.err;
 }
 
-TEST(SlowClockOffsets, HundredTrialsOfTheUnsynchronisedRigMatchTheCovariance) {
+// A rolling shutter of 30 us per row (multi_camera_rolling, cameras in sync): every camera's line time
+// recovered within 2 of its sigmas, and named by the verdict.
+TEST(RollingShutter, TheLineTimeIsRecoveredAndNamed) {
+  const Simulation sim = Simulate("multi_camera_rolling", 1, {});
+  const auto cp = CellProblem::Make(sim.dataset);
+  const SolveResult r = SolveBundleAdjustment(cp, Options(SolveOptions::ClockOffsets::kAuto));
+  ASSERT_TRUE(r.usable);
+  const CovarianceReport cov = ComputeCovariance(r, {});
+  const std::vector<ClockOffsetEstimate> offsets = ClockOffsetEstimates(*cp, r.parameters, &cov);
+  ASSERT_EQ(offsets.size(), 4u);
+  for (const ClockOffsetEstimate& e : offsets) {
+    EXPECT_NEAR(e.line_time, 30e-6, 2 * e.line_time_sigma) << "camera " << e.camera;
+    if (e.camera != e.reference) {
+      EXPECT_NEAR(e.offset, 0.0, 2 * e.sigma) << "camera " << e.camera;
+    }
+  }
+  const Verdict v = AssessSolution(r, &cov, nullptr);
+  int named = 0;
+  for (const VerdictReason& reason : v.reasons)
+    named += reason.finding.find("rolling shutter") != std::string::npos;
+  EXPECT_GE(named, 3);
+}
+
+// 100 trials each of the unsynchronised and the rolling-shutter rig: the cameras' ANEES in its 99 % band.
+class SlowClockStudy : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SlowClockStudy, HundredTrialsMatchTheCovariance) {
   MonteCarloOptions opt;
-  opt.scenario = "multi_camera_unsync";
+  opt.scenario = GetParam();
   opt.trials = 100;
   const MonteCarloResult r = RunMonteCarlo(opt);
   EXPECT_EQ(r.failed, 0);
@@ -148,6 +181,10 @@ TEST(SlowClockOffsets, HundredTrialsOfTheUnsynchronisedRigMatchTheCovariance) {
   EXPECT_GT(s.anees_per_dof, 1 - 1.33 * (1 - s.anees_low));
   EXPECT_LT(s.anees_per_dof, 1 + 1.33 * (s.anees_high - 1));
 }
+
+INSTANTIATE_TEST_SUITE_P(Slow,
+                         SlowClockStudy,
+                         ::testing::Values("multi_camera_unsync", "multi_camera_rolling"));
 
 }  // namespace
 }  // namespace cellcal

@@ -206,54 +206,62 @@ TEST(ViewEffect, IsComposedInTheCameraFrameWithExactJacobians) {
   }
 }
 
-// A camera's clock offset, a 1-value block after the chain (and before a view's effect): its value is the
-// chain's with the target moved along its twist by dt, world_from_target * Exp(dt twist), and its Jacobians
-// in every block match central differences.
-TEST(ClockOffset, MovesTheTargetAlongItsTwistWithExactJacobians) {
-  for (const bool effect : {false, true}) {
-    const Case c = MakeCase(1, 1, true, 5, 60 + effect, 1.0);
-    const CameraIntrinsics in = Camera(5);
-    TargetMotion twist;
-    twist.twist << 0.4, -0.7, 0.2, 0.3, 0.1, -0.25;  // rad/s, m/s
-    twist.rate << -0.3, 0.5, 0.8, 0.2, -0.4, 0.1;    // rad/s^2, m/s^2
-    const double dt = 0.03;
-    Case with = c;
-    with.blocks.insert(with.blocks.begin() + 2, std::vector<double>{dt});
-    if (effect) {
-      const PoseBlock e = ToBlock(Pose::Identity());
-      with.blocks.insert(with.blocks.begin() + 3, std::vector<double>(e.begin(), e.end()));
-    }
-    const Eigen::Vector3d centre(0.01, -0.02, 0.0);
-    const ReprojectionCost analytic(1, 1, true, in, c.sigmas, c.points, c.pixels, nullptr,
-                                    effect ? &centre : nullptr, &twist);
-    ASSERT_EQ(analytic.parameter_block_sizes().size(), with.blocks.size());
-    EXPECT_EQ(analytic.parameter_block_sizes()[2], 1);
-    const Evaluated a = EvaluateCost(analytic, with);
-    const std::vector<double>& t0 = c.blocks[1];
-    const Pose world_from_target(Eigen::Quaterniond(t0[0], t0[1], t0[2], t0[3]),
-                                 Eigen::Vector3d(t0[4], t0[5], t0[6]));
-    Case moved = c;
-    const PoseBlock t = ToBlock(world_from_target * ExpPose(dt * twist.twist + 0.5 * dt * dt * twist.rate));
-    moved.blocks[1].assign(t.begin(), t.end());
-    const ReprojectionCost plain(1, 1, true, in, c.sigmas, c.points, c.pixels);
-    const Evaluated p = EvaluateCost(plain, moved);
-    for (size_t i = 0; i < p.residuals.size(); ++i) EXPECT_NEAR(a.residuals[i], p.residuals[i], 1e-8) << i;
-    for (size_t b = 0; b < with.blocks.size(); ++b)
-      for (size_t j = 0; j < with.blocks[b].size(); ++j) {
-        const double h = 1e-6 * std::max(1.0, std::abs(with.blocks[b][j]));
-        Case up = with, down = with;
-        up.blocks[b][j] += h, down.blocks[b][j] -= h;
-        std::vector<double> ru(analytic.num_residuals()), rd(analytic.num_residuals());
-        ASSERT_TRUE(analytic.Evaluate(Pointers(up).data(), ru.data(), nullptr));
-        ASSERT_TRUE(analytic.Evaluate(Pointers(down).data(), rd.data(), nullptr));
-        for (int r = 0; r < analytic.num_residuals(); ++r) {
-          const double numeric = (ru[r] - rd[r]) / (2 * h);
-          EXPECT_NEAR(a.jacobians[b][r * with.blocks[b].size() + j], numeric,
-                      1e-4 * std::max(1.0, std::abs(numeric)))
-              << "block " << b << " value " << j << " row " << r;
-        }
+// A camera's clock, a 2-value block (offset dt, line time) after the chain (and before a view's effect): its
+// value is the chain's with the target moved along its motion by t, world_from_target * Exp(t twist + t^2 / 2
+// rate), t = dt for the whole view, or dt + line time * the point's observed row with a rolling shutter; its
+// Jacobians in every block match central differences.
+TEST(ClockOffset, MovesTheTargetAlongItsMotionWithExactJacobians) {
+  for (const bool effect : {false, true})
+    for (const bool rolling : {false, true}) {
+      const Case c = MakeCase(1, 1, true, 5, 60 + effect + 2 * rolling, 1.0);
+      const CameraIntrinsics in = Camera(5);
+      TargetMotion motion;
+      motion.twist << 0.4, -0.7, 0.2, 0.3, 0.1, -0.25;  // rad/s, m/s
+      motion.rate << -0.3, 0.5, 0.8, 0.2, -0.4, 0.1;    // rad/s^2, m/s^2
+      const double dt = 0.03, line_time = 4e-5;
+      Case with = c;
+      with.blocks.insert(with.blocks.begin() + 2, std::vector<double>{dt, line_time});
+      if (effect) {
+        const PoseBlock e = ToBlock(Pose::Identity());
+        with.blocks.insert(with.blocks.begin() + 3, std::vector<double>(e.begin(), e.end()));
       }
-  }
+      const Eigen::Vector3d centre(0.01, -0.02, 0.0);
+      const ReprojectionCost analytic(1, 1, true, in, c.sigmas, c.points, c.pixels, nullptr,
+                                      effect ? &centre : nullptr, &motion, rolling);
+      ASSERT_EQ(analytic.parameter_block_sizes().size(), with.blocks.size());
+      EXPECT_EQ(analytic.parameter_block_sizes()[2], 2);
+      const Evaluated a = EvaluateCost(analytic, with);
+      const std::vector<double>& t0 = c.blocks[1];
+      const Pose world_from_target(Eigen::Quaterniond(t0[0], t0[1], t0[2], t0[3]),
+                                   Eigen::Vector3d(t0[4], t0[5], t0[6]));
+      for (size_t k = 0; k < c.points.size(); ++k) {
+        const double t = dt + (rolling ? line_time * (c.pixels[k].y() - 0.5 * in.height_px) : 0.0);
+        Case moved = c;
+        const PoseBlock b =
+            ToBlock(world_from_target * ExpPose(t * motion.twist + 0.5 * t * t * motion.rate));
+        moved.blocks[1].assign(b.begin(), b.end());
+        const ReprojectionCost plain(1, 1, true, in, {c.sigmas[k]}, {c.points[k]}, {c.pixels[k]});
+        std::vector<double> r(2);
+        ASSERT_TRUE(plain.Evaluate(Pointers(moved).data(), r.data(), nullptr));
+        EXPECT_NEAR(a.residuals[2 * k], r[0], 1e-8) << k;
+        EXPECT_NEAR(a.residuals[2 * k + 1], r[1], 1e-8) << k;
+      }
+      for (size_t b = 0; b < with.blocks.size(); ++b)
+        for (size_t j = 0; j < with.blocks[b].size(); ++j) {
+          const double h = (b == 2 && j == 1 ? 1e-9 : 1e-6) * std::max(1.0, std::abs(with.blocks[b][j]));
+          Case up = with, down = with;
+          up.blocks[b][j] += h, down.blocks[b][j] -= h;
+          std::vector<double> ru(analytic.num_residuals()), rd(analytic.num_residuals());
+          ASSERT_TRUE(analytic.Evaluate(Pointers(up).data(), ru.data(), nullptr));
+          ASSERT_TRUE(analytic.Evaluate(Pointers(down).data(), rd.data(), nullptr));
+          for (int r = 0; r < analytic.num_residuals(); ++r) {
+            const double numeric = (ru[r] - rd[r]) / (2 * h);
+            EXPECT_NEAR(a.jacobians[b][r * with.blocks[b].size() + j], numeric,
+                        1e-4 * std::max(1.0, std::abs(numeric)))
+                << "block " << b << " value " << j << " row " << r << (rolling ? " rolling" : "");
+          }
+        }
+    }
 }
 
 // Robust: three rows per point, the cost the per-point loss's, its gradient exact (against central

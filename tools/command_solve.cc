@@ -58,6 +58,10 @@ DEFINE_string(
     "auto",
     "each camera's clock offset from a board seen moving by several cameras: auto where snapshots.csv "
     "has time_s, on also by the snapshot ids (offsets in snapshot intervals), off never");
+DEFINE_string(rolling_shutter,
+              "auto",
+              "with the clock offsets: auto also estimates each camera's line time (a rolling shutter: every "
+              "point seen at its row's time), off takes every view at one time");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -117,6 +121,10 @@ CellSolveOptions OptionsFromFlags() {
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   s.view_effect = ViewEffectFromFlag();
   s.clock_offsets = ClockOffsetsFromFlag();
+  if (FLAGS_rolling_shutter != "auto" && FLAGS_rolling_shutter != "off")
+    throw InputError("--rolling_shutter=" + FLAGS_rolling_shutter + ": expected auto or off");
+  s.rolling_shutter = FLAGS_rolling_shutter == "off" ? SolveOptions::RollingShutter::kOff
+                                                     : SolveOptions::RollingShutter::kAuto;
   if (const std::string e = s.Check(); !e.empty()) throw InputError("solve: " + e);
   opt.covariance = FLAGS_covariance;
   opt.covariance_options.noise_known = FLAGS_noise_known;
@@ -209,8 +217,13 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
               cameras[offsets.front().reference].name.c_str());
   for (const ClockOffsetEstimate& e : offsets) {
     const double scale = e.by_index ? 1.0 : 1e3;
-    std::printf("    camera/%-20s %+9.3f +- %.3f %s\n", cameras[e.camera].name.c_str(), scale * e.offset,
-                scale * e.sigma, e.by_index ? "snapshot intervals" : "ms");
+    const char* unit = e.by_index ? "snapshot intervals" : "ms";
+    std::printf("    camera/%-20s %+9.3f +- %.3f %s", cameras[e.camera].name.c_str(), scale * e.offset,
+                scale * e.sigma, unit);
+    if (e.line_time_sigma > 0)
+      std::printf(", line time %+.3f +- %.3f %s per 1000 rows", 1e3 * scale * e.line_time,
+                  1e3 * scale * e.line_time_sigma, unit);
+    std::printf("\n");
   }
 }
 
@@ -324,6 +337,7 @@ Command SolveCommand() {
            Flag("max_iterations", "=N"),
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
+           Flag("rolling_shutter", "=auto|off"),
            ThreadsFlag("threads (0 = all cores)"),
            RefineIntrinsicsFlag(),
            Flag("noise_known"),

@@ -155,7 +155,8 @@ class Reprojection : public ResidualFamily {
                                       std::move(points), std::move(pixels));
       return new ReprojectionCost(camera_blocks, target_blocks, opt.refine_intrinsics, intrinsics, sigmas,
                                   std::move(points), std::move(pixels), std::move(loss),
-                                  effect ? &centre : nullptr, twist ? &*twist : nullptr);
+                                  effect ? &centre : nullptr, twist ? &*twist : nullptr,
+                                  opt.rolling_shutter != SolveOptions::RollingShutter::kOff);
     };
     if (opt.loss == SolveOptions::Loss::kNone && !reference) {
       ctx->AddResidualBlock(cost_of(vp.sigmas, vp.points, vp.pixels, nullptr), nullptr, blocks,
