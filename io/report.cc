@@ -22,6 +22,8 @@
 #include "io/text_format.h"
 #include "problems/cell_problem.h"
 #include "problems/errors.h"
+#include "problems/pose_block.h"
+#include "solver/model_residuals.h"
 
 namespace cellcal {
 namespace {
@@ -206,6 +208,28 @@ document.body.setAttribute('data-rendered',String(charts.length)+' charts, 3-D v
 </script></body></html>
 )HTML";
 
+// The frames' poses and the result's clock offsets (its `unknowns`) as a parameter table: the residuals the
+// report draws are those of the solve's systematic model, as its own statistics are.
+ParameterTable WithClocks(const CellProblem& problem,
+                          const std::vector<Pose>& poses,
+                          const YAML::Node& result) {
+  ParameterTable table;
+  for (int i = 0; i < problem.num_frames(); ++i) {
+    ParameterBlock b;
+    b.kind = kPoseKind, b.owner = i, b.ambient = kPoseBlockSize;
+    const PoseBlock values = ToBlock(poses[i]);
+    table.Add(std::move(b), std::vector<double>(values.begin(), values.end()));
+  }
+  if (result["unknowns"])
+    for (const YAML::Node& u : result["unknowns"])
+      if (u["kind"] && u["kind"].as<std::string>() == kClockOffsetKind && u["values"].size() == 2) {
+        ParameterBlock b;
+        b.kind = kClockOffsetKind, b.owner = u["owner"].as<int>(), b.ambient = 2;
+        table.Add(std::move(b), {u["values"][0].as<double>(), u["values"][1].as<double>()});
+      }
+  return table;
+}
+
 }  // namespace
 
 ReportLibraries FindReportLibraries() {
@@ -252,7 +276,8 @@ std::string ReportHtml(const std::string& dataset_dir, const std::string& result
     for (const YAML::Node& d : result["dropped"])
       dropped.insert({d["snapshot"].as<int>(), d["camera"].as<std::string>(), d["target"].as<std::string>(),
                       d["point"].as<int>()});
-  const std::vector<Eigen::Vector2d> errors = ReprojectionErrors(*problem, poses, intrinsics);
+  const std::vector<Eigen::Vector2d> errors =
+      ModelReprojectionErrors(*problem, WithClocks(*problem, poses, result), intrinsics, false);
   nlohmann::json data;
   data["result_path"] = result_path;
   data["dataset"] = dataset_dir;
