@@ -4,6 +4,7 @@
 #include "solver/residual_structure.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -165,6 +166,54 @@ std::vector<CameraResidualStructure> MeasureResidualStructure(const CellProblem&
     out.push_back(s);
   }
   return out;
+}
+
+std::optional<SystematicViewEffects> TestViewEffects(const CellProblem& cp,
+                                                     const ParameterTable& values,
+                                                     int camera) {
+  const std::vector<Pose> poses = values.Poses();
+  std::vector<Eigen::Vector3d> where, shift;
+  for (int v : SharedErrorViews(cp)) {
+    const TargetView& view = cp.views()[v];
+    if (cp.images()[view.image].camera != camera) continue;
+    const auto block = values.Find(kViewEffectKind, v);
+    if (!block) continue;
+    const Pose camera_from_target =
+        WorldFrom(view.camera_chain, poses).Inverse() * WorldFrom(view.target_chain, poses);
+    const double* e = values.data(*block);
+    where.push_back(camera_from_target * ViewCentre(cp, view));
+    shift.push_back(camera_from_target.rotation * Eigen::Vector3d(e[4], e[5], e[6]));
+  }
+  const int n = static_cast<int>(where.size());
+  if (n < 10) return std::nullopt;
+  // Each component of the shift on [1, x, y, z] of the centre, against the mean alone.
+  Eigen::MatrixXd design(n, 4);
+  Eigen::MatrixXd y(n, 3);
+  for (int i = 0; i < n; ++i) {
+    design.row(i) << 1.0, where[i].transpose();
+    y.row(i) = shift[i].transpose();
+  }
+  const Eigen::MatrixXd coefficients = design.colPivHouseholderQr().solve(y);
+  const double rss1 = (y - design * coefficients).squaredNorm();
+  const double rss0 = (y.rowwise() - y.colwise().mean()).squaredNorm();
+  SystematicViewEffects out;
+  out.camera = camera, out.views = n;
+  const double dof = 3.0 * n - 12.0;
+  out.f_statistic = rss1 > 0 ? ((rss0 - rss1) / 9.0) / (rss1 / dof) : 0.0;
+  out.depth_slope = coefficients(3, 2);
+  out.systematic = out.f_statistic > kSystematicF;
+  return out;
+}
+
+std::string SystematicViewEffects::Describe(const std::string& camera_name) const {
+  char text[400];
+  std::snprintf(
+      text, sizeof(text),
+      "camera %s: its views' shared errors are systematic, not random: they grow with where the target "
+      "is in its view (F = %.0f over %d views; along the depth %+.2f %% of the distance, about a focal "
+      "length off by as much): its intrinsics or lens model do not fit",
+      camera_name.c_str(), f_statistic, views, 100.0 * depth_slope);
+  return text;
 }
 
 std::string CameraResidualStructure::Describe(const std::string& camera_name) const {

@@ -8,6 +8,7 @@
 // make the reported sigmas too small. The solve models them (SolveOptions::view_effect) from this test.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,23 @@ std::vector<CameraResidualStructure> MeasureResidualStructure(const CellProblem&
                                                               const std::vector<CameraIntrinsics>& intrinsics,
                                                               const NoiseModel& noise,
                                                               const std::vector<char>& dropped);
+
+// Whether a camera's modelled view effects (SolveOptions::view_effects) are systematic rather than random:
+// the shift of each view's centre by its effect, in the camera frame, regressed on where that centre is (a
+// focal length off moves every view along its depth in proportion to the depth, a principal point off
+// sideways); F is the regression's F statistic against a mean alone, over `views` views.
+struct SystematicViewEffects {
+  int camera = -1;
+  int views = 0;
+  double f_statistic = 0;
+  double depth_slope = 0;   // d (depth shift) / d depth: about the focal length's relative error
+  bool systematic = false;  // F beyond kSystematicF with at least 10 views
+  std::string Describe(const std::string& camera_name) const;
+};
+constexpr double kSystematicF = 4.0;  // F(9, 3n - 12) exceeds 3.7 with probability 0.001 from n = 20 views
+
+std::optional<SystematicViewEffects> TestViewEffects(const CellProblem& problem,
+                                                     const ParameterTable& values,
+                                                     int camera);
 
 }  // namespace cellcal

@@ -334,6 +334,30 @@ void SynchronyReasons(const SolveResult& r, Verdict* v) {
   }
 }
 
+// A camera's modelled view effects that grow with where the target is (residual_structure.h): a wrong
+// intrinsic, which a random effect does not cover; unless the camera's declared intrinsics uncertainty (which
+// the covariance carries) reaches that far: a focal length off by the depth slope within 3 of its sigmas.
+void SystematicEffectReasons(const SolveResult& r, int camera, Verdict* v) {
+  const auto systematic = TestViewEffects(*r.problem, r.parameters, camera);
+  if (!systematic || !systematic->systematic) return;
+  const Camera& cam = r.problem->cell().cameras[camera];
+  const auto covariance = IntrinsicsCovariance(cam);
+  const double focal_sigma = covariance ? std::sqrt((*covariance)(0, 0)) / cam.intrinsics.fx_px : 0.0;
+  const bool covered = !r.intrinsics_refined && std::abs(systematic->depth_slope) <= 3 * focal_sigma;
+  std::string finding = systematic->Describe(cam.name);
+  if (covered)
+    finding +=
+        Format("; within 3 sigmas of its declared focal length (%.2f %%), whose uncertainty the sigmas carry",
+               100 * focal_sigma);
+  else
+    finding += ", and the sigmas do not cover that";
+  v->reasons.push_back(
+      {covered ? Rating::kGood : Rating::kNotTrustworthy, finding,
+       covered ? ""
+               : "calibrate its intrinsics again (cellcal intrinsics, on views that fill the image) "
+                 "or refine them in the solve (--refine_intrinsics)"});
+}
+
 // Errors shared within views (residual_structure.h). Modelled, a view's shared error counts once; one that
 // follows the motion from snapshot to snapshot is systematic (a clock offset, a rolling shutter), which a
 // random per-view effect only approximates; not modelled, the sigmas count it once per corner.
@@ -341,6 +365,7 @@ void ResidualStructureReasons(const SolveResult& r, Verdict* v) {
   if (!r.problem) return;
   const Cell& cell = r.problem->cell();
   for (const CameraResidualStructure& c : r.residual_structure) {
+    if (c.modelled) SystematicEffectReasons(r, c.camera, v);
     if (!c.significant && !c.modelled) continue;
     std::string finding = c.Describe(cell.cameras[c.camera].name);
     const bool follows_motion = std::isfinite(c.temporal_correlation) && c.temporal_correlation > 0.5;

@@ -14,6 +14,7 @@
 #include "solver/covariance.h"
 #include "solver/families/families.h"
 #include "solver/residual_structure.h"
+#include "solver/verdict.h"
 
 namespace cellcal {
 namespace {
@@ -103,6 +104,35 @@ TEST(ResidualStructure, FindsTheCameraWhoseViewsShareAnErrorAndModelsIt) {
   EXPECT_NEAR(rotation, 1e-3, 0.3e-3);
   EXPECT_NEAR(translation, 1e-3, 0.3e-3);
   EXPECT_NEAR(r.noise.cameras[kCamera].image_px, 0.1, 0.02);
+}
+
+// Random per-view effects are not called systematic; one camera's focal length 2 % off, declared exact, is
+// (its views' effects grow with their depth) and the verdict says "not trustworthy".
+TEST(ResidualStructure, RandomEffectsAreNotSystematicAWrongFocalLengthIs) {
+  int systematic = 0;
+  for (uint64_t seed = 5; seed < 11; ++seed) {
+    const Simulation sim = PerturbedRig(seed, 1e-3, 1e-3);
+    const auto cp = CellProblem::Make(sim.dataset);
+    const SolveResult r = SolveBundleAdjustment(cp, Options(SolveOptions::ViewEffect::kAuto));
+    ASSERT_TRUE(r.usable);
+    const auto test = TestViewEffects(*cp, r.parameters, kCamera);
+    ASSERT_TRUE(test) << "seed " << seed;
+    systematic += test->systematic;
+  }
+  EXPECT_LE(systematic, 1) << "of 6 rigs with random view effects";
+  SimulationOverrides overrides;
+  overrides.pixel_noise_px = 0.1;
+  Simulation sim = Simulate("multi_camera", 3, overrides);
+  sim.dataset.cell.cameras[kCamera].intrinsics.fx_px *= 1.02;
+  sim.dataset.cell.cameras[kCamera].intrinsics.fy_px *= 1.02;
+  const auto cp = CellProblem::Make(sim.dataset);
+  const SolveResult r = SolveBundleAdjustment(cp, Options(SolveOptions::ViewEffect::kAuto));
+  ASSERT_TRUE(r.usable);
+  const auto test = TestViewEffects(*cp, r.parameters, kCamera);
+  ASSERT_TRUE(test);
+  EXPECT_TRUE(test->systematic) << test->Describe("cam");
+  EXPECT_GT(test->depth_slope, 0.01);  // the focal length 2 % long: every view looks 2 % further away
+  EXPECT_EQ(AssessSolution(r, nullptr, nullptr).rating, Rating::kNotTrustworthy);
 }
 
 // NEES of camera kCamera's pose over trials, with and without the effect modelled.
