@@ -159,6 +159,29 @@ INSTANTIATE_TEST_SUITE_P(CamerasTargetsIntrinsicsDistortion,
                                             ::testing::Bool(),
                                             ::testing::Values(0, 4, 5, 8, 12, 14)));
 
+// The cost's Jacobians at `c` (evaluated in `a`) against central differences in every ambient value of every
+// block; `fine` (block, value) gets a step 1000 times smaller.
+void ExpectCentralDifferences(const ceres::CostFunction& cost,
+                              const Case& c,
+                              const Evaluated& a,
+                              std::pair<size_t, size_t> fine) {
+  for (size_t b = 0; b < c.blocks.size(); ++b)
+    for (size_t j = 0; j < c.blocks[b].size(); ++j) {
+      const double h = (std::make_pair(b, j) == fine ? 1e-9 : 1e-6) * std::max(1.0, std::abs(c.blocks[b][j]));
+      Case up = c, down = c;
+      up.blocks[b][j] += h, down.blocks[b][j] -= h;
+      std::vector<double> ru(cost.num_residuals()), rd(cost.num_residuals());
+      ASSERT_TRUE(cost.Evaluate(Pointers(up).data(), ru.data(), nullptr));
+      ASSERT_TRUE(cost.Evaluate(Pointers(down).data(), rd.data(), nullptr));
+      for (int r = 0; r < cost.num_residuals(); ++r) {
+        const double numeric = (ru[r] - rd[r]) / (2 * h);
+        EXPECT_NEAR(a.jacobians[b][r * c.blocks[b].size() + j], numeric,
+                    1e-4 * std::max(1.0, std::abs(numeric)))
+            << "block " << b << " value " << j << " row " << r;
+      }
+    }
+}
+
 // A view's own effect, one more pose block after the chain: its value is the chain's with the effect
 // composed about the points' centroid in the target frame (the reference with world_from_target * centre *
 // effect * centre^-1), and its Jacobians in every block match central differences.
@@ -187,22 +210,7 @@ TEST(ViewEffect, IsComposedInTheCameraFrameWithExactJacobians) {
     const ReprojectionCost plain(kc, 1, true, in, c.sigmas, c.points, c.pixels);
     const Evaluated p = EvaluateCost(plain, moved);
     for (size_t i = 0; i < p.residuals.size(); ++i) EXPECT_NEAR(a.residuals[i], p.residuals[i], 1e-8) << i;
-    // Central differences in every ambient value of every block.
-    for (size_t b = 0; b < with.blocks.size(); ++b)
-      for (size_t j = 0; j < with.blocks[b].size(); ++j) {
-        const double h = 1e-6 * std::max(1.0, std::abs(with.blocks[b][j]));
-        Case up = with, down = with;
-        up.blocks[b][j] += h, down.blocks[b][j] -= h;
-        std::vector<double> ru(analytic.num_residuals()), rd(analytic.num_residuals());
-        ASSERT_TRUE(analytic.Evaluate(Pointers(up).data(), ru.data(), nullptr));
-        ASSERT_TRUE(analytic.Evaluate(Pointers(down).data(), rd.data(), nullptr));
-        for (int r = 0; r < analytic.num_residuals(); ++r) {
-          const double numeric = (ru[r] - rd[r]) / (2 * h);
-          EXPECT_NEAR(a.jacobians[b][r * with.blocks[b].size() + j], numeric,
-                      1e-4 * std::max(1.0, std::abs(numeric)))
-              << "block " << b << " value " << j << " row " << r;
-        }
-      }
+    ExpectCentralDifferences(analytic, with, a, {});
   }
 }
 
@@ -246,21 +254,7 @@ TEST(ClockOffset, MovesTheTargetAlongItsMotionWithExactJacobians) {
         EXPECT_NEAR(a.residuals[2 * k], r[0], 1e-8) << k;
         EXPECT_NEAR(a.residuals[2 * k + 1], r[1], 1e-8) << k;
       }
-      for (size_t b = 0; b < with.blocks.size(); ++b)
-        for (size_t j = 0; j < with.blocks[b].size(); ++j) {
-          const double h = (b == 2 && j == 1 ? 1e-9 : 1e-6) * std::max(1.0, std::abs(with.blocks[b][j]));
-          Case up = with, down = with;
-          up.blocks[b][j] += h, down.blocks[b][j] -= h;
-          std::vector<double> ru(analytic.num_residuals()), rd(analytic.num_residuals());
-          ASSERT_TRUE(analytic.Evaluate(Pointers(up).data(), ru.data(), nullptr));
-          ASSERT_TRUE(analytic.Evaluate(Pointers(down).data(), rd.data(), nullptr));
-          for (int r = 0; r < analytic.num_residuals(); ++r) {
-            const double numeric = (ru[r] - rd[r]) / (2 * h);
-            EXPECT_NEAR(a.jacobians[b][r * with.blocks[b].size() + j], numeric,
-                        1e-4 * std::max(1.0, std::abs(numeric)))
-                << "block " << b << " value " << j << " row " << r << (rolling ? " rolling" : "");
-          }
-        }
+      ExpectCentralDifferences(analytic, with, a, {2, 1});  // the line time: rows of hundreds of px
     }
 }
 
