@@ -230,6 +230,179 @@ ParameterTable WithClocks(const CellProblem& problem,
   return table;
 }
 
+// The result's intrinsics and pixel noise of every camera of the dataset, in its order.
+void ResultCameras(const Cell& cell,
+                   const Calibration& cal,
+                   const std::string& result_path,
+                   std::vector<CameraIntrinsics>* intrinsics,
+                   std::vector<double>* sigma) {
+  for (const Camera& c : cell.cameras) {
+    const int k = cal.Find(c.name);
+    if (k < 0) throw InputError(result_path + ": frames: no camera/" + c.name + " (the dataset has it)");
+    intrinsics->push_back(cal.cameras[k].intrinsics);
+    sigma->push_back(cal.cameras[k].pixel_noise_px > 0 ? cal.cameras[k].pixel_noise_px : c.pixel_noise_px);
+  }
+}
+
+// The result's dropped observations: snapshot id, camera, target, point.
+using DroppedKeys = std::set<std::tuple<int, std::string, std::string, int>>;
+DroppedKeys DroppedFrom(const YAML::Node& result) {
+  DroppedKeys dropped;
+  if (result["dropped"])
+    for (const YAML::Node& d : result["dropped"])
+      dropped.insert({d["snapshot"].as<int>(), d["camera"].as<std::string>(), d["target"].as<std::string>(),
+                      d["point"].as<int>()});
+  return dropped;
+}
+
+// Per camera its model and, for every observation, the pixel, the residual and whether the solve kept it.
+nlohmann::json CamerasJson(const Dataset& dataset,
+                           const std::vector<CameraIntrinsics>& intrinsics,
+                           const std::vector<double>& sigma,
+                           const std::vector<Eigen::Vector2d>& errors,
+                           const DroppedKeys& dropped) {
+  const Cell& cell = dataset.cell;
+  nlohmann::json cameras = nlohmann::json::array();
+  for (size_t c = 0; c < cell.cameras.size(); ++c)
+    cameras.push_back({{"name", cell.cameras[c].name},
+                       {"width", intrinsics[c].width_px},
+                       {"height", intrinsics[c].height_px},
+                       {"fx", intrinsics[c].fx_px},
+                       {"fy", intrinsics[c].fy_px},
+                       {"sigma_px", sigma[c]},
+                       {"u", nlohmann::json::array()},
+                       {"v", nlohmann::json::array()},
+                       {"du", nlohmann::json::array()},
+                       {"dv", nlohmann::json::array()},
+                       {"kept", nlohmann::json::array()}});
+  for (size_t i = 0; i < dataset.observations.size(); ++i) {
+    const Observation& o = dataset.observations[i];
+    auto& c = cameras[o.camera];
+    const bool finite = std::isfinite(errors[i].x());
+    c["u"].push_back(o.u_px), c["v"].push_back(o.v_px);
+    // observed - predicted, drawn from the prediction to the observation; NaN (behind) as null.
+    c["du"].push_back(finite ? nlohmann::json(errors[i].x()) : nlohmann::json(nullptr));
+    c["dv"].push_back(finite ? nlohmann::json(errors[i].y()) : nlohmann::json(nullptr));
+    c["kept"].push_back(!dropped.count({dataset.snapshots[o.snapshot].id, cell.cameras[o.camera].name,
+                                        cell.targets[o.target].name, o.point}));
+  }
+  return cameras;
+}
+
+// The box the scene's positions span, at least 0.4 m wide.
+struct Bounds {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-0.2), hi = Eigen::Vector3d::Constant(0.2);
+  void Grow(const Eigen::Vector3d& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); }
+};
+
+// The scene's frames: fixed cameras, objects, and up to 300 flanges, each with the arm camera on it.
+void AddSceneFrames(const Cell& cell, const FrameSet& frames, nlohmann::json& scene, Bounds& bounds) {
+  const Frame* hand_eye = nullptr;
+  int arm_camera = -1;
+  for (const Frame& f : frames.frames) {
+    if (f.kind == FrameKind::kCamera) {
+      const int c = cell.CameraIndex(f.name.substr(7));
+      scene["fixed_cameras"].push_back({{"camera", c}, {"pose", PoseJson(f.parent_from_frame)}});
+      bounds.Grow(f.parent_from_frame.translation);
+    } else if (f.kind == FrameKind::kHandEye) {
+      hand_eye = &f, arm_camera = cell.CameraIndex(f.name.substr(7));
+    } else if (f.kind == FrameKind::kObject) {
+      scene["objects"].push_back(PoseJson(f.parent_from_frame));
+      bounds.Grow(f.parent_from_frame.translation);
+    }
+  }
+  int flanges = 0;
+  for (const Frame& f : frames.frames)
+    if (f.kind == FrameKind::kFlange && flanges++ < 300) {
+      scene["flanges"].push_back(PoseJson(f.parent_from_frame));
+      bounds.Grow(f.parent_from_frame.translation);
+      if (hand_eye && arm_camera >= 0)
+        scene["arm_cameras"].push_back(
+            {{"camera", arm_camera}, {"pose", PoseJson(f.parent_from_frame * hand_eye->parent_from_frame)}});
+    }
+}
+
+// Markers from the result's corner points; ellipsoids of every point with a covariance, scaled so that the
+// largest is a few centimetres across.
+void AddScenePoints(const YAML::Node& result, nlohmann::json& scene, Bounds& bounds) {
+  std::map<std::string, std::vector<std::array<double, 3>>> corners;
+  double largest_axis_m = 0;
+  std::vector<nlohmann::json> ellipsoids;
+  if (result["points"])
+    for (const YAML::Node& p : result["points"]) {
+      const std::string name = p["name"].as<std::string>();
+      const auto x = p["position_m"].as<std::vector<double>>();
+      // A marker's corners are its points 0..3 (target/NAME@SESSION:point K).
+      const size_t colon = name.rfind(":point ");
+      if (colon != std::string::npos && name.rfind("target/", 0) == 0)
+        corners[name.substr(0, colon)].push_back({x[0], x[1], x[2]});
+      if (!p["covariance_mm2"]) continue;
+      const auto c = p["covariance_mm2"].as<std::vector<double>>();
+      Eigen::Matrix3d m;
+      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = c[i] * 1e-6;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+      const Eigen::Vector3d semi = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt() * 2.796;  // 95 %, 3 dof
+      const Eigen::Matrix3d a = eig.eigenvectors();
+      largest_axis_m = std::max(largest_axis_m, semi.maxCoeff());
+      ellipsoids.push_back(
+          {{"center", x},
+           {"semi_m", {semi[0], semi[1], semi[2]}},
+           {"axes", {a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), a(2, 0), a(2, 1), a(2, 2)}}});
+      bounds.Grow(Eigen::Vector3d(x[0], x[1], x[2]));
+    }
+  for (const auto& [marker, q] : corners)
+    if (q.size() == 4) scene["markers"].push_back(q);
+  scene["ellipsoids"] = ellipsoids;
+  scene["ellipsoid_scale"] = largest_axis_m > 0 ? std::max(1.0, 0.03 / largest_axis_m) : 1.0;
+}
+
+// The scene: every frame's world pose from the result, its points and the box they span.
+nlohmann::json SceneJson(const Cell& cell, const Truth& truth, const YAML::Node& result) {
+  nlohmann::json scene;
+  for (const char* key : {"fixed_cameras", "arm_cameras", "flanges", "objects", "markers", "ellipsoids"})
+    scene[key] = nlohmann::json::array();
+  Bounds b;
+  AddSceneFrames(cell, truth.frames, scene, b);
+  AddScenePoints(result, scene, b);
+  scene["bounds"] = {b.lo.x(), b.lo.y(), b.lo.z(), b.hi.x(), b.hi.y(), b.hi.z()};
+  return scene;
+}
+
+// 1-sigma per axis of every frame with a covariance, flanges and boards left out.
+nlohmann::json FramesJson(const FrameSet& frames) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Frame& f : frames.frames) {
+    if (f.kind == FrameKind::kFlange || f.kind == FrameKind::kBoard || !f.covariance) continue;
+    nlohmann::json e = {{"name", f.name}};
+    Eigen::Vector3d sr, st;
+    for (int i = 0; i < 3; ++i)
+      sr[i] = std::sqrt(std::max(0.0, (*f.covariance)(i, i))) * 180.0 / kPi,
+      st[i] = 1e3 * std::sqrt(std::max(0.0, (*f.covariance)(3 + i, 3 + i)));
+    e["sigma_rotation_deg"] = {sr[0], sr[1], sr[2]};
+    e["sigma_translation_mm"] = {st[0], st[1], st[2]};
+    out.push_back(e);
+  }
+  return out;
+}
+
+// The page: the template's markers in order, each replaced once (the inlined texts are never searched).
+std::string FillPage(const nlohmann::json& data, const ReportLibraries& libs) {
+  const std::string tpl = kPage;
+  std::string page;
+  size_t from = 0;
+  for (const auto& [key, text] :
+       {std::make_pair(std::string("@DATA@"),
+                       data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)),
+        std::make_pair(std::string("@CHART@"), ReadAll(libs.chart_js)),
+        std::make_pair(std::string("@THREE@"), ReadAll(libs.three_js)),
+        std::make_pair(std::string("@ORBIT@"), ReadAll(libs.orbit_controls_js))}) {
+    const size_t at = tpl.find(key, from);
+    page += tpl.substr(from, at - from) + Inline(text);
+    from = at + key.size();
+  }
+  return page + tpl.substr(from);
+}
+
 }  // namespace
 
 ReportLibraries FindReportLibraries() {
@@ -261,144 +434,21 @@ std::string ReportHtml(const std::string& dataset_dir, const std::string& result
     throw InputError(result_path + ": frames: not a result of the dataset " + dataset_dir + ": " + e.what());
   }
   const Calibration cal = ReadCalibration(result_path);
-  const Cell& cell = dataset.cell;
   std::vector<CameraIntrinsics> intrinsics;
   std::vector<double> sigma;
-  for (const Camera& c : cell.cameras) {
-    const int k = cal.Find(c.name);
-    if (k < 0) throw InputError(result_path + ": frames: no camera/" + c.name + " (the dataset has it)");
-    intrinsics.push_back(cal.cameras[k].intrinsics);
-    sigma.push_back(cal.cameras[k].pixel_noise_px > 0 ? cal.cameras[k].pixel_noise_px : c.pixel_noise_px);
-  }
+  ResultCameras(dataset.cell, cal, result_path, &intrinsics, &sigma);
   const YAML::Node result = YAML::LoadFile(result_path);
-  std::set<std::tuple<int, std::string, std::string, int>> dropped;
-  if (result["dropped"])
-    for (const YAML::Node& d : result["dropped"])
-      dropped.insert({d["snapshot"].as<int>(), d["camera"].as<std::string>(), d["target"].as<std::string>(),
-                      d["point"].as<int>()});
+  const DroppedKeys dropped = DroppedFrom(result);
   const std::vector<Eigen::Vector2d> errors =
       ModelReprojectionErrors(*problem, WithClocks(*problem, poses, result), intrinsics, false);
   nlohmann::json data;
   data["result_path"] = result_path;
   data["dataset"] = dataset_dir;
   data["result"] = ToJson(result);
-  data["cameras"] = nlohmann::json::array();
-  for (size_t c = 0; c < cell.cameras.size(); ++c)
-    data["cameras"].push_back({{"name", cell.cameras[c].name},
-                               {"width", intrinsics[c].width_px},
-                               {"height", intrinsics[c].height_px},
-                               {"fx", intrinsics[c].fx_px},
-                               {"fy", intrinsics[c].fy_px},
-                               {"sigma_px", sigma[c]},
-                               {"u", nlohmann::json::array()},
-                               {"v", nlohmann::json::array()},
-                               {"du", nlohmann::json::array()},
-                               {"dv", nlohmann::json::array()},
-                               {"kept", nlohmann::json::array()}});
-  for (size_t i = 0; i < dataset.observations.size(); ++i) {
-    const Observation& o = dataset.observations[i];
-    auto& c = data["cameras"][o.camera];
-    const bool finite = std::isfinite(errors[i].x());
-    c["u"].push_back(o.u_px), c["v"].push_back(o.v_px);
-    // observed - predicted, drawn from the prediction to the observation; NaN (behind) as null.
-    c["du"].push_back(finite ? nlohmann::json(errors[i].x()) : nlohmann::json(nullptr));
-    c["dv"].push_back(finite ? nlohmann::json(errors[i].y()) : nlohmann::json(nullptr));
-    c["kept"].push_back(!dropped.count({dataset.snapshots[o.snapshot].id, cell.cameras[o.camera].name,
-                                        cell.targets[o.target].name, o.point}));
-  }
-  // The scene: every frame's world pose from the result.
-  nlohmann::json scene;
-  scene["fixed_cameras"] = nlohmann::json::array();
-  scene["arm_cameras"] = nlohmann::json::array();
-  scene["flanges"] = nlohmann::json::array();
-  scene["objects"] = nlohmann::json::array();
-  scene["markers"] = nlohmann::json::array();
-  scene["ellipsoids"] = nlohmann::json::array();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(-0.2), hi = Eigen::Vector3d::Constant(0.2);
-  auto grow = [&](const Eigen::Vector3d& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); };
-  const Frame* hand_eye = nullptr;
-  int arm_camera = -1;
-  for (const Frame& f : truth.frames.frames) {
-    if (f.kind == FrameKind::kCamera) {
-      const int c = cell.CameraIndex(f.name.substr(7));
-      scene["fixed_cameras"].push_back({{"camera", c}, {"pose", PoseJson(f.parent_from_frame)}});
-      grow(f.parent_from_frame.translation);
-    } else if (f.kind == FrameKind::kHandEye) {
-      hand_eye = &f, arm_camera = cell.CameraIndex(f.name.substr(7));
-    } else if (f.kind == FrameKind::kObject) {
-      scene["objects"].push_back(PoseJson(f.parent_from_frame));
-      grow(f.parent_from_frame.translation);
-    }
-  }
-  int flanges = 0;
-  for (const Frame& f : truth.frames.frames)
-    if (f.kind == FrameKind::kFlange && flanges++ < 300) {
-      scene["flanges"].push_back(PoseJson(f.parent_from_frame));
-      grow(f.parent_from_frame.translation);
-      if (hand_eye && arm_camera >= 0)
-        scene["arm_cameras"].push_back(
-            {{"camera", arm_camera}, {"pose", PoseJson(f.parent_from_frame * hand_eye->parent_from_frame)}});
-    }
-  // Markers from the result's corner points; ellipsoids of every point with a covariance.
-  std::map<std::string, std::vector<std::array<double, 3>>> corners;
-  double largest_axis_m = 0;
-  std::vector<nlohmann::json> ellipsoids;
-  if (result["points"])
-    for (const YAML::Node& p : result["points"]) {
-      const std::string name = p["name"].as<std::string>();
-      const auto x = p["position_m"].as<std::vector<double>>();
-      // A marker's corners are its points 0..3 (target/NAME@SESSION:point K).
-      const size_t colon = name.rfind(":point ");
-      if (colon != std::string::npos && name.rfind("target/", 0) == 0)
-        corners[name.substr(0, colon)].push_back({x[0], x[1], x[2]});
-      if (!p["covariance_mm2"]) continue;
-      const auto c = p["covariance_mm2"].as<std::vector<double>>();
-      Eigen::Matrix3d m;
-      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = c[i] * 1e-6;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
-      const Eigen::Vector3d semi = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt() * 2.796;  // 95 %, 3 dof
-      const Eigen::Matrix3d a = eig.eigenvectors();
-      largest_axis_m = std::max(largest_axis_m, semi.maxCoeff());
-      ellipsoids.push_back(
-          {{"center", x},
-           {"semi_m", {semi[0], semi[1], semi[2]}},
-           {"axes", {a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), a(2, 0), a(2, 1), a(2, 2)}}});
-      grow(Eigen::Vector3d(x[0], x[1], x[2]));
-    }
-  for (const auto& [marker, q] : corners)
-    if (q.size() == 4) scene["markers"].push_back(q);
-  scene["ellipsoids"] = ellipsoids;
-  // Scaled so that the largest ellipsoid is a few centimetres across.
-  scene["ellipsoid_scale"] = largest_axis_m > 0 ? std::max(1.0, 0.03 / largest_axis_m) : 1.0;
-  scene["bounds"] = {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()};
-  data["scene"] = scene;
-  data["frames"] = nlohmann::json::array();
-  for (const Frame& f : truth.frames.frames) {
-    if (f.kind == FrameKind::kFlange || f.kind == FrameKind::kBoard || !f.covariance) continue;
-    nlohmann::json e = {{"name", f.name}};
-    Eigen::Vector3d sr, st;
-    for (int i = 0; i < 3; ++i)
-      sr[i] = std::sqrt(std::max(0.0, (*f.covariance)(i, i))) * 180.0 / kPi,
-      st[i] = 1e3 * std::sqrt(std::max(0.0, (*f.covariance)(3 + i, 3 + i)));
-    e["sigma_rotation_deg"] = {sr[0], sr[1], sr[2]};
-    e["sigma_translation_mm"] = {st[0], st[1], st[2]};
-    data["frames"].push_back(e);
-  }
-  // The template's markers in order, each replaced once (the inlined texts are never searched).
-  const std::string tpl = kPage;
-  std::string page;
-  size_t from = 0;
-  for (const auto& [key, text] :
-       {std::make_pair(std::string("@DATA@"),
-                       data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)),
-        std::make_pair(std::string("@CHART@"), ReadAll(libs.chart_js)),
-        std::make_pair(std::string("@THREE@"), ReadAll(libs.three_js)),
-        std::make_pair(std::string("@ORBIT@"), ReadAll(libs.orbit_controls_js))}) {
-    const size_t at = tpl.find(key, from);
-    page += tpl.substr(from, at - from) + Inline(text);
-    from = at + key.size();
-  }
-  return page + tpl.substr(from);
+  data["cameras"] = CamerasJson(dataset, intrinsics, sigma, errors, dropped);
+  data["scene"] = SceneJson(dataset.cell, truth, result);
+  data["frames"] = FramesJson(truth.frames);
+  return FillPage(data, libs);
 }
 
 }  // namespace cellcal
