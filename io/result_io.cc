@@ -103,17 +103,8 @@ void WriteResidualStructure(const SolveResult& r, std::ostringstream& o) {
       << ", modelled: " << (c.modelled ? "true" : "false") << "}\n";
 }
 
-}  // namespace
-
-std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const ResultExtras& extras) {
-  const CovarianceReport* cov = extras.covariance;
-  const std::vector<PointUncertainty>* points = extras.points;
-  Truth t;
-  t.frames = r.frames;
-  t.provenance["dataset"] = dataset_dir;
-  std::string text = TruthYamlText(t, "result");
-  // TruthYamlText ends with the (empty) outliers list; the solver's report follows.
-  std::ostringstream o;
+// The solver section: how the solve went.
+void WriteSolver(const SolveResult& r, std::ostringstream& o) {
   o << "solver:\n"
     << "  usable: " << (r.usable ? "true" : "false") << "\n"
     << "  termination: " << Quote(r.termination) << "\n"
@@ -126,6 +117,34 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
     << "  sigma0: " << FormatDouble(r.sigma0) << "\n"
     << "  parameters: " << r.num_parameters << "\n"
     << "  linear_solver: " << r.linear_solver << "\n";
+}
+
+// 1-sigma of every intrinsics entry of camera c: estimated when refined, else the declared uncertainty
+// (carried into the extrinsics, uncertainty.from_intrinsics); nothing when there is neither.
+void WriteIntrinsicsSigma(const SolveResult& r,
+                          const CovarianceReport* cov,
+                          size_t c,
+                          std::ostringstream& o) {
+  const int n = 4 + static_cast<int>(r.intrinsics[c].distortion.size());
+  Eigen::VectorXd sigma;
+  const char* source = nullptr;
+  if (r.intrinsics_refined && cov && cov->Find(kIntrinsicsKind, static_cast<int>(c))) {
+    sigma = cov->Intrinsics(static_cast<int>(c)).diagonal().head(n).cwiseMax(0.0).cwiseSqrt();
+    source = "estimated";
+  } else if (const auto declared = IntrinsicsCovariance(r.problem->cell().cameras[c])) {
+    sigma = declared->diagonal().cwiseMax(0.0).cwiseSqrt();
+    source = "declared";
+  }
+  if (!source) return;
+  o << ", sigma: {source: " << source << ", fx_px: " << FormatDouble(sigma[0])
+    << ", fy_px: " << FormatDouble(sigma[1]) << ", cx_px: " << FormatDouble(sigma[2])
+    << ", cy_px: " << FormatDouble(sigma[3]) << ", distortion: [";
+  for (int i = 4; i < n; ++i) o << (i > 4 ? ", " : "") << FormatDouble(sigma[i]);
+  o << "]}";
+}
+
+// The intrinsics section: every camera's intrinsics as the solve used them, with their sigma.
+void WriteIntrinsics(const SolveResult& r, const CovarianceReport* cov, std::ostringstream& o) {
   o << "intrinsics:\n  refined: " << (r.intrinsics_refined ? "true" : "false") << "\n  cameras:\n";
   for (size_t c = 0; c < r.intrinsics.size(); ++c) {
     const std::string& name = r.problem->cell().cameras[c].name;
@@ -135,40 +154,33 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px) << ", distortion: [";
     for (size_t i = 0; i < in.distortion.size(); ++i) o << (i ? ", " : "") << FormatDouble(in.distortion[i]);
     o << "]";
-    // 1-sigma of every entry: estimated when refined, else the declared uncertainty (carried into the
-    // extrinsics, uncertainty.from_intrinsics).
-    const int n = 4 + static_cast<int>(in.distortion.size());
-    Eigen::VectorXd sigma;
-    const char* source = nullptr;
-    if (r.intrinsics_refined && cov && cov->Find(kIntrinsicsKind, static_cast<int>(c))) {
-      sigma = cov->Intrinsics(static_cast<int>(c)).diagonal().head(n).cwiseMax(0.0).cwiseSqrt();
-      source = "estimated";
-    } else if (const auto declared = IntrinsicsCovariance(r.problem->cell().cameras[c])) {
-      sigma = declared->diagonal().cwiseMax(0.0).cwiseSqrt();
-      source = "declared";
-    }
-    if (source) {
-      o << ", sigma: {source: " << source << ", fx_px: " << FormatDouble(sigma[0])
-        << ", fy_px: " << FormatDouble(sigma[1]) << ", cx_px: " << FormatDouble(sigma[2])
-        << ", cy_px: " << FormatDouble(sigma[3]) << ", distortion: [";
-      for (int i = 4; i < n; ++i) o << (i > 4 ? ", " : "") << FormatDouble(sigma[i]);
-      o << "]}";
-    }
+    WriteIntrinsicsSigma(r, cov, c, o);
     o << "}\n";
   }
-  WriteUnknowns(r, cov, o);
+}
+
+// The coverage section: how much of each image the kept points cover.
+void WriteCoverage(const SolveResult& r, std::ostringstream& o) {
   o << "coverage:\n";
   const std::vector<ImageCoverage> coverage = MeasureCoverage(*r.problem, r.intrinsics, r.dropped);
   for (size_t c = 0; c < coverage.size(); ++c)
     o << "  " << r.problem->cell().cameras[c].name << ": {cells_seen: " << coverage[c].cells_seen
       << ", cells: " << coverage[c].cells << ", min_radius: " << FormatDouble(coverage[c].min_radius)
       << ", max_radius: " << FormatDouble(coverage[c].max_radius) << "}\n";
+}
+
+// The reprojection_rms_px section: overall, per camera, per target, per snapshot.
+void WriteReprojectionRms(const SolveResult& r, std::ostringstream& o) {
   o << "reprojection_rms_px:\n  overall: " << Stats(r.overall) << "\n  per_camera:\n";
   for (const auto& [k, s] : r.per_camera) o << "    " << k << ": " << Stats(s) << "\n";
   o << "  per_target:\n";
   for (const auto& [k, s] : r.per_target) o << "    " << k << ": " << Stats(s) << "\n";
   o << "  per_snapshot:\n";
   for (const auto& [k, s] : r.per_snapshot) o << "    " << k << ": " << Stats(s) << "\n";
+}
+
+// The noise section: every noise group, declared against estimated.
+void WriteNoise(const SolveResult& r, std::ostringstream& o) {
   o << "noise:\n  mode: " << (r.options.noise == SolveOptions::Noise::kEstimate ? "estimated" : "declared")
     << "\n  variance_iterations: " << r.variance_iterations
     << "\n  groups:" << (r.noise_estimates.empty() ? " []" : "") << "\n";
@@ -184,6 +196,10 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
       o << ", oblique_px: " << FormatDouble(g.oblique_px) << ", frame_px: " << FormatDouble(g.frame_px);
     o << "}\n";
   }
+}
+
+// The robot corrections and what the solve dropped: snapshots, images, observations.
+void WriteCorrectionsAndDrops(const SolveResult& r, std::ostringstream& o) {
   o << "robot_corrections:" << (r.robot_corrections.empty() ? " []" : "") << "\n";
   for (const auto& c : r.robot_corrections)
     o << "  - {snapshot: " << c.snapshot_id << ", translation_mm: " << FormatDouble(c.translation_mm)
@@ -198,43 +214,70 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   for (const auto& d : r.dropped_observations)
     o << "  - {snapshot: " << d.snapshot_id << ", camera: " << d.camera << ", target: " << d.target
       << ", point: " << d.point << ", error_px: " << FormatDouble(d.error_px) << "}\n";
+}
+
+// The points section: every point's position, sigma, 95 % ellipsoid and covariance.
+void WritePoints(const std::vector<PointUncertainty>& points, std::ostringstream& o) {
+  o << "points:" << (points.empty() ? " []" : "") << "\n";
+  for (const auto& p : points) {
+    const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
+    o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", "
+      << FormatDouble(p.position_m.y()) << ", " << FormatDouble(p.position_m.z()) << "], sigma_mm: ["
+      << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
+      << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", "
+      << FormatDouble(e.z()) << "], covariance_mm2: [";
+    for (int i = 0; i < 9; ++i) o << (i ? ", " : "") << FormatDouble(p.covariance(i / 3, i % 3) * 1e6);
+    o << "]}\n";
+  }
+}
+
+// The cross_validation section: the held-out residuals, overall and per snapshot.
+void WriteCrossValidation(const CrossValidationResult& cv, std::ostringstream& o) {
+  o << "cross_validation:\n  folds: " << cv.folds << "\n  points: " << cv.points
+    << "\n  unpredictable_points: " << cv.unpredictable
+    << "\n  static_scene_points: " << cv.static_scene_points << "\n  failed_folds: " << cv.failed_folds
+    << "\n  calibration_factor: " << FormatDouble(cv.calibration_factor)
+    << "\n  rms_px: " << FormatDouble(cv.rms_px) << "\n  rms_mm: " << FormatDouble(cv.rms_mm)
+    << "\n  snapshots:" << (cv.snapshots.empty() ? " []" : "") << "\n";
+  for (const HeldOutSnapshot& h : cv.snapshots)
+    o << "    - {snapshot: " << h.snapshot_id << ", fold: " << h.fold << ", points: " << h.points
+      << ", rms_px: " << FormatDouble(h.rms_px) << ", rms_mm: " << FormatDouble(h.rms_mm)
+      << ", calibration_factor: " << FormatDouble(h.calibration_factor) << "}\n";
+}
+
+// The verdict section: the rating and its reasons.
+void WriteVerdict(const Verdict& v, std::ostringstream& o) {
+  o << "verdict:\n  rating: " << Quote(RatingName(v.rating))
+    << "\n  suspect: " << (v.suspect ? "true" : "false") << "\n  reasons:" << (v.reasons.empty() ? " []" : "")
+    << "\n";
+  for (const VerdictReason& reason : v.reasons)
+    o << "    - {severity: " << Quote(reason.severity == Rating::kGood ? "note" : RatingName(reason.severity))
+      << ", finding: " << Quote(reason.finding) << ", advice: " << Quote(reason.advice) << "}\n";
+}
+
+}  // namespace
+
+std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir, const ResultExtras& extras) {
+  const CovarianceReport* cov = extras.covariance;
+  Truth t;
+  t.frames = r.frames;
+  t.provenance["dataset"] = dataset_dir;
+  std::string text = TruthYamlText(t, "result");
+  // TruthYamlText ends with the (empty) outliers list; the solver's report follows.
+  std::ostringstream o;
+  WriteSolver(r, o);
+  WriteIntrinsics(r, cov, o);
+  WriteUnknowns(r, cov, o);
+  WriteCoverage(r, o);
+  WriteReprojectionRms(r, o);
+  WriteNoise(r, o);
+  WriteCorrectionsAndDrops(r, o);
   if (extras.drops && extras.drops->weighed) WriteDropInfluence(*extras.drops, o);
   WriteResidualStructure(r, o);
   if (cov) WriteUncertainty(cov, extras, o);
-  if (points) {
-    o << "points:" << (points->empty() ? " []" : "") << "\n";
-    for (const auto& p : *points) {
-      const Eigen::Vector3d s = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();
-      o << "  - {name: " << Quote(p.name) << ", position_m: [" << FormatDouble(p.position_m.x()) << ", "
-        << FormatDouble(p.position_m.y()) << ", " << FormatDouble(p.position_m.z()) << "], sigma_mm: ["
-        << FormatDouble(s.x()) << ", " << FormatDouble(s.y()) << ", " << FormatDouble(s.z())
-        << "], ellipsoid95_semi_axes_mm: [" << FormatDouble(e.x()) << ", " << FormatDouble(e.y()) << ", "
-        << FormatDouble(e.z()) << "], covariance_mm2: [";
-      for (int i = 0; i < 9; ++i) o << (i ? ", " : "") << FormatDouble(p.covariance(i / 3, i % 3) * 1e6);
-      o << "]}\n";
-    }
-  }
-  if (const CrossValidationResult* cv = extras.cross_validation) {
-    o << "cross_validation:\n  folds: " << cv->folds << "\n  points: " << cv->points
-      << "\n  unpredictable_points: " << cv->unpredictable
-      << "\n  static_scene_points: " << cv->static_scene_points << "\n  failed_folds: " << cv->failed_folds
-      << "\n  calibration_factor: " << FormatDouble(cv->calibration_factor)
-      << "\n  rms_px: " << FormatDouble(cv->rms_px) << "\n  rms_mm: " << FormatDouble(cv->rms_mm)
-      << "\n  snapshots:" << (cv->snapshots.empty() ? " []" : "") << "\n";
-    for (const HeldOutSnapshot& h : cv->snapshots)
-      o << "    - {snapshot: " << h.snapshot_id << ", fold: " << h.fold << ", points: " << h.points
-        << ", rms_px: " << FormatDouble(h.rms_px) << ", rms_mm: " << FormatDouble(h.rms_mm)
-        << ", calibration_factor: " << FormatDouble(h.calibration_factor) << "}\n";
-  }
-  if (const Verdict* v = extras.verdict) {
-    o << "verdict:\n  rating: " << Quote(RatingName(v->rating))
-      << "\n  suspect: " << (v->suspect ? "true" : "false")
-      << "\n  reasons:" << (v->reasons.empty() ? " []" : "") << "\n";
-    for (const VerdictReason& reason : v->reasons)
-      o << "    - {severity: "
-        << Quote(reason.severity == Rating::kGood ? "note" : RatingName(reason.severity))
-        << ", finding: " << Quote(reason.finding) << ", advice: " << Quote(reason.advice) << "}\n";
-  }
+  if (extras.points) WritePoints(*extras.points, o);
+  if (const CrossValidationResult* cv = extras.cross_validation) WriteCrossValidation(*cv, o);
+  if (const Verdict* v = extras.verdict) WriteVerdict(*v, o);
   return text + o.str();
 }
 
