@@ -131,7 +131,10 @@ const std::vector<std::string>& ScenarioNames() {
   return names;
 }
 
-Simulation Simulate(const std::string& scenario, uint64_t seed, const SimulationOverrides& ov) {
+namespace {
+
+// The scenario of that name; throws InputError naming the scenarios there are.
+const ScenarioDef& FindScenario(const std::string& scenario) {
   const ScenarioDef* def = nullptr;
   for (const auto& d : Scenarios())
     if (d.name == scenario) def = &d;
@@ -140,6 +143,11 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
     for (const auto& n : ScenarioNames()) names += (names.empty() ? "" : ", ") + n;
     throw InputError("--scenario=" + scenario + ": unknown scenario (expected one of " + names + ")");
   }
+  return *def;
+}
+
+// Throws InputError for an override out of its range, in the order of the flags.
+void CheckOverrides(const SimulationOverrides& ov) {
   CheckOverride(ov.pixel_noise_px, "pixel_noise", 0, 100);
   CheckOverride(ov.robot_noise_mm, "robot_noise_mm", 0, 100);
   CheckOverride(ov.robot_noise_deg, "robot_noise_deg", 0, 10);
@@ -149,7 +157,10 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   CheckOverride(ov.intrinsics_sigma_px, "intrinsics_sigma_px", 0, 100);
   if (ov.snapshots && (*ov.snapshots < 1 || *ov.snapshots > 100000))
     throw InputError("--snapshots=" + std::to_string(*ov.snapshots) + ": expected an integer in [1, 100000]");
+}
 
+// The scene's settings: the overrides, else the defaults.
+Settings SettingsFrom(const SimulationOverrides& ov, const ScenarioDef& def) {
   Settings st;
   st.pixel_noise_px = ov.pixel_noise_px;
   st.robot_noise_mm = ov.robot_noise_mm.value_or(0.1);
@@ -157,15 +168,12 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   st.marker_noise_mm = ov.marker_noise_mm.value_or(0.5);
   st.marker_noise_deg = ov.marker_noise_deg.value_or(0.3);
   st.outliers = ov.outliers.value_or(0.0);
-  st.snapshots = ov.snapshots.value_or(def->default_snapshots);
+  st.snapshots = ov.snapshots.value_or(def.default_snapshots);
+  return st;
+}
 
-  Rng rng(seed);
-  Scene s = def->build(&rng, st);
-  Simulation sim;
-  Dataset& d = sim.dataset;
-  Truth& truth = sim.truth;
-  d.cell = s.cell;
-  // Robot measurements: the truth perturbed by the repeatability, in the flange frame.
+// The snapshots with the robot's measurements: the truth perturbed by the repeatability, in the flange frame.
+void AddSnapshots(const Scene& s, const Settings& st, uint64_t seed, Dataset* d) {
   Rng robot_rng(seed * 0x9e3779b97f4a7c15ULL + 17);
   for (const Scene::Shot& shot : s.shots) {
     Snapshot snap;
@@ -178,9 +186,12 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
       e.tail<3>() = robot_rng.Normal3(st.robot_noise_mm * 1e-3);
       snap.measured_world_from_flange = shot.world_from_flange * ExpPose(e);
     }
-    d.snapshots.push_back(snap);
+    d->snapshots.push_back(snap);
   }
-  // Truth frames: every frame the cell and its snapshots define, labelled as results label them.
+}
+
+// Truth frames: every frame the cell and its snapshots define, labelled as results label them.
+FrameSet TrueFrames(const Scene& s, const Dataset& d) {
   const CellProblem frames(d, CellProblem::Frames::kAll);
   std::vector<Pose> true_poses;
   for (const FrameInfo& f : frames.frames()) {
@@ -203,34 +214,58 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
         break;
     }
   }
-  truth.frames = frames.ToFrameSet(true_poses);
+  return frames.ToFrameSet(true_poses);
+}
+
+// Declared intrinsics off the truth (after the pixels, which the true ones made; a stream of their own so
+// that every other draw stays as it was).
+void DeclareIntrinsics(const SimulationOverrides& ov, uint64_t seed, Simulation* sim) {
+  for (const Camera& cam : sim->dataset.cell.cameras) sim->intrinsics.push_back(cam.intrinsics);
+  if (!(ov.intrinsics_sigma_px && *ov.intrinsics_sigma_px > 0)) return;
+  const double sigma = *ov.intrinsics_sigma_px, sigma_distortion = 1e-3;
+  Rng intrinsics_rng(seed * 0x9e3779b97f4a7c15ULL + 29);
+  for (Camera& cam : sim->dataset.cell.cameras) {
+    CameraIntrinsics& in = cam.intrinsics;
+    in.fx_px += sigma * intrinsics_rng.Normal(), in.fy_px += sigma * intrinsics_rng.Normal();
+    in.cx_px += sigma * intrinsics_rng.Normal(), in.cy_px += sigma * intrinsics_rng.Normal();
+    for (double& k : in.distortion) k += sigma_distortion * intrinsics_rng.Normal();
+    cam.intrinsics_sigma =
+        Camera::IntrinsicsSigma{sigma, sigma, std::vector<double>(in.distortion.size(), sigma_distortion)};
+  }
+  sim->truth.provenance["intrinsics_sigma_px"] = Num(sigma);
+}
+
+// The run's scenario, seed and settings in the truth's provenance.
+void SettingsProvenance(const std::string& scenario, uint64_t seed, const Settings& st, Truth* truth) {
+  truth->provenance["scenario"] = scenario;
+  truth->provenance["seed"] = std::to_string(seed);
+  truth->provenance["snapshots"] = std::to_string(st.snapshots);
+  truth->provenance["robot_noise_mm"] = Num(st.robot_noise_mm);
+  truth->provenance["robot_noise_deg"] = Num(st.robot_noise_deg);
+  truth->provenance["marker_noise_mm"] = Num(st.marker_noise_mm);
+  truth->provenance["marker_noise_deg"] = Num(st.marker_noise_deg);
+  truth->provenance["outliers"] = Num(st.outliers);
+}
+
+}  // namespace
+
+Simulation Simulate(const std::string& scenario, uint64_t seed, const SimulationOverrides& ov) {
+  const ScenarioDef& def = FindScenario(scenario);
+  CheckOverrides(ov);
+  const Settings st = SettingsFrom(ov, def);
+  Rng rng(seed);
+  Scene s = def.build(&rng, st);
+  Simulation sim;
+  Dataset& d = sim.dataset;
+  Truth& truth = sim.truth;
+  d.cell = s.cell;
+  AddSnapshots(s, st, seed, &d);
+  truth.frames = TrueFrames(s, d);
   for (size_t c = 0; c < s.cell.cameras.size(); ++c)
     truth.pixel_noise_px[s.cell.cameras[c].name] = s.pixel_noise_px[c];
   Observe(s, &rng, st.outliers, &d, &truth);
-  // Declared intrinsics off the truth (after the pixels, which the true ones made; a stream of their own so
-  // that every other draw stays as it was).
-  for (const Camera& cam : d.cell.cameras) sim.intrinsics.push_back(cam.intrinsics);
-  if (ov.intrinsics_sigma_px && *ov.intrinsics_sigma_px > 0) {
-    const double sigma = *ov.intrinsics_sigma_px, sigma_distortion = 1e-3;
-    Rng intrinsics_rng(seed * 0x9e3779b97f4a7c15ULL + 29);
-    for (Camera& cam : d.cell.cameras) {
-      CameraIntrinsics& in = cam.intrinsics;
-      in.fx_px += sigma * intrinsics_rng.Normal(), in.fy_px += sigma * intrinsics_rng.Normal();
-      in.cx_px += sigma * intrinsics_rng.Normal(), in.cy_px += sigma * intrinsics_rng.Normal();
-      for (double& k : in.distortion) k += sigma_distortion * intrinsics_rng.Normal();
-      cam.intrinsics_sigma =
-          Camera::IntrinsicsSigma{sigma, sigma, std::vector<double>(in.distortion.size(), sigma_distortion)};
-    }
-    truth.provenance["intrinsics_sigma_px"] = Num(sigma);
-  }
-  truth.provenance["scenario"] = scenario;
-  truth.provenance["seed"] = std::to_string(seed);
-  truth.provenance["snapshots"] = std::to_string(st.snapshots);
-  truth.provenance["robot_noise_mm"] = Num(st.robot_noise_mm);
-  truth.provenance["robot_noise_deg"] = Num(st.robot_noise_deg);
-  truth.provenance["marker_noise_mm"] = Num(st.marker_noise_mm);
-  truth.provenance["marker_noise_deg"] = Num(st.marker_noise_deg);
-  truth.provenance["outliers"] = Num(st.outliers);
+  DeclareIntrinsics(ov, seed, &sim);
+  SettingsProvenance(scenario, seed, st, &truth);
   MotionProvenance(s, &truth);
   sim.world_from_board_at = s.world_from_board_at;
   return sim;
