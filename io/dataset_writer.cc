@@ -13,98 +13,115 @@
 
 namespace cellcal {
 
+namespace {
+
+// A list of names in flow style: `key: [a, b]`.
+void WriteList(const char* key, const std::vector<std::string>& v, std::ostringstream& o) {
+  o << key << ": [";
+  for (size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+  o << "]\n";
+}
+
+// The robot section: its repeatability and how its poses are written.
+void WriteRobot(const Robot& r, std::ostringstream& o) {
+  o << "robot:\n  noise: {translation_mm: " << FormatDouble(r.noise_translation_m * 1e3)
+    << ", rotation_deg: " << FormatDouble(RadToDeg(r.noise_rotation_rad)) << "}\n";
+  o << "  poses: {length_unit: " << (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm")
+    << ", rotation: " << RotationTypeName(r.pose_rotation.type);
+  if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
+    o << ", euler_sequence: " << r.pose_rotation.euler_sequence << ", euler_frame: "
+      << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
+  if (r.pose_direction == PoseDirection::kFlangeFromWorld) o << ", direction: flange_from_world";
+  o << "}\n";
+}
+
+// One entry of the cameras list.
+void WriteCamera(const Camera& cam, std::ostringstream& o) {
+  const auto& in = cam.intrinsics;
+  o << "  - name: " << cam.name << "\n    mount: " << cam.mount.ToString() << "\n";
+  o << "    intrinsics: {width_px: " << in.width_px << ", height_px: " << in.height_px
+    << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
+    << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
+    << ", distortion: " << Vec(in.distortion.data(), static_cast<int>(in.distortion.size())) << "}\n";
+  o << "    pixel_noise_px: " << FormatDouble(cam.pixel_noise_px) << "\n";
+  if (cam.intrinsics_sigma)
+    o << "    intrinsics_sigma: {focal_px: " << FormatDouble(cam.intrinsics_sigma->focal_px)
+      << ", center_px: " << FormatDouble(cam.intrinsics_sigma->center_px) << ", distortion: "
+      << Vec(cam.intrinsics_sigma->distortion.data(),
+             static_cast<int>(cam.intrinsics_sigma->distortion.size()))
+      << "}\n";
+  if (cam.intrinsics_covariance && !cam.intrinsics_sigma) {
+    const Eigen::MatrixXd& m = *cam.intrinsics_covariance;
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+    o << "    intrinsics_covariance: " << Vec(row_major.data(), static_cast<int>(m.size())) << "\n";
+  }
+  if (cam.mount_from_camera) o << "    extrinsics: " << PoseYaml(*cam.mount_from_camera) << "\n";
+  if (cam.fixed) o << "    fixed: true\n";
+}
+
+// The keys of a target's geometry, by its kind.
+void WriteGeometry(const TargetGeometry& g, std::ostringstream& o) {
+  switch (g.kind) {
+    case TargetKind::kMarker:
+      o << "    dictionary: " << g.dictionary << "\n    id: " << g.marker_id << "\n    "
+        << LengthKey("side", g.marker_side_m) << "\n";
+      break;
+    case TargetKind::kArucoGrid:
+      o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
+        << "\n    markers_x: " << g.cols << "\n    markers_y: " << g.rows << "\n    "
+        << LengthKey("side", g.marker_side_m) << "\n    " << LengthKey("separation", g.separation_m) << "\n";
+      break;
+    case TargetKind::kChessboard:
+      o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    " << LengthKey("square", g.square_m)
+        << "\n";
+      break;
+    case TargetKind::kCharuco:
+      o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
+        << "\n    squares_x: " << g.cols << "\n    squares_y: " << g.rows << "\n    "
+        << LengthKey("square", g.square_m) << "\n    " << LengthKey("marker_side", g.marker_side_m) << "\n";
+      break;
+    case TargetKind::kCircleGrid:
+    case TargetKind::kAsymmetricCircleGrid:
+      o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    " << LengthKey("spacing", g.square_m)
+        << "\n";
+      if (g.origin_dot) o << "    origin_dot: true\n";
+      break;
+    case TargetKind::kPoints:
+      o << "    points:\n";
+      for (const auto& p : g.points)
+        o << "      - {id: " << p.id << ", position_m: " << Vec(p.position_m.data(), 3) << "}\n";
+      break;
+  }
+}
+
+// One entry of the targets list.
+void WriteTarget(const Target& t, std::ostringstream& o) {
+  o << "  - name: " << t.name << "\n    kind: " << TargetKindName(t.geometry.kind)
+    << "\n    mount: " << t.mount.ToString() << "\n";
+  WriteGeometry(t.geometry, o);
+  if (t.mount_from_target) o << "    offset: " << PoseYaml(*t.mount_from_target) << "\n";
+  if (t.prior == OffsetPrior::kFixed) o << "    offset_prior: fixed\n";
+  if (t.prior == OffsetPrior::kPrior)
+    o << "    offset_prior: {translation_mm: " << FormatDouble(t.prior_sigma_translation_m * 1e3)
+      << ", rotation_deg: " << FormatDouble(RadToDeg(t.prior_sigma_rotation_rad)) << "}\n";
+}
+
+}  // namespace
+
 std::string CellYamlText(const Dataset& d) {
   const Cell& c = d.cell;
   std::ostringstream o;
   o << "# cellcal cell description (docs/format.md). Poses are parent_from_child: translation in metres (or\n"
        "# translation_mm), rotation as declared by its key. Noise values are 1-sigma per axis.\n";
   o << "format: " << kFormatVersion << "\n";
-  auto list = [&](const char* key, const std::vector<std::string>& v) {
-    o << key << ": [";
-    for (size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
-    o << "]\n";
-  };
-  list("sessions", c.sessions);
-  if (!c.objects.empty()) list("objects", c.objects);
-  if (!c.boards.empty()) list("boards", c.boards);
-  if (c.robot.present) {
-    const auto& r = c.robot;
-    o << "robot:\n  noise: {translation_mm: " << FormatDouble(r.noise_translation_m * 1e3)
-      << ", rotation_deg: " << FormatDouble(RadToDeg(r.noise_rotation_rad)) << "}\n";
-    o << "  poses: {length_unit: " << (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm")
-      << ", rotation: " << RotationTypeName(r.pose_rotation.type);
-    if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
-      o << ", euler_sequence: " << r.pose_rotation.euler_sequence << ", euler_frame: "
-        << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
-    if (r.pose_direction == PoseDirection::kFlangeFromWorld) o << ", direction: flange_from_world";
-    o << "}\n";
-  }
+  WriteList("sessions", c.sessions, o);
+  if (!c.objects.empty()) WriteList("objects", c.objects, o);
+  if (!c.boards.empty()) WriteList("boards", c.boards, o);
+  if (c.robot.present) WriteRobot(c.robot, o);
   o << "cameras:\n";
-  for (const Camera& cam : c.cameras) {
-    const auto& in = cam.intrinsics;
-    o << "  - name: " << cam.name << "\n    mount: " << cam.mount.ToString() << "\n";
-    o << "    intrinsics: {width_px: " << in.width_px << ", height_px: " << in.height_px
-      << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
-      << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
-      << ", distortion: " << Vec(in.distortion.data(), static_cast<int>(in.distortion.size())) << "}\n";
-    o << "    pixel_noise_px: " << FormatDouble(cam.pixel_noise_px) << "\n";
-    if (cam.intrinsics_sigma)
-      o << "    intrinsics_sigma: {focal_px: " << FormatDouble(cam.intrinsics_sigma->focal_px)
-        << ", center_px: " << FormatDouble(cam.intrinsics_sigma->center_px) << ", distortion: "
-        << Vec(cam.intrinsics_sigma->distortion.data(),
-               static_cast<int>(cam.intrinsics_sigma->distortion.size()))
-        << "}\n";
-    if (cam.intrinsics_covariance && !cam.intrinsics_sigma) {
-      const Eigen::MatrixXd& m = *cam.intrinsics_covariance;
-      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
-      o << "    intrinsics_covariance: " << Vec(row_major.data(), static_cast<int>(m.size())) << "\n";
-    }
-    if (cam.mount_from_camera) o << "    extrinsics: " << PoseYaml(*cam.mount_from_camera) << "\n";
-    if (cam.fixed) o << "    fixed: true\n";
-  }
+  for (const Camera& cam : c.cameras) WriteCamera(cam, o);
   o << "targets:\n";
-  for (const Target& t : c.targets) {
-    const TargetGeometry& g = t.geometry;
-    o << "  - name: " << t.name << "\n    kind: " << TargetKindName(g.kind)
-      << "\n    mount: " << t.mount.ToString() << "\n";
-    switch (g.kind) {
-      case TargetKind::kMarker:
-        o << "    dictionary: " << g.dictionary << "\n    id: " << g.marker_id << "\n    "
-          << LengthKey("side", g.marker_side_m) << "\n";
-        break;
-      case TargetKind::kArucoGrid:
-        o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
-          << "\n    markers_x: " << g.cols << "\n    markers_y: " << g.rows << "\n    "
-          << LengthKey("side", g.marker_side_m) << "\n    " << LengthKey("separation", g.separation_m)
-          << "\n";
-        break;
-      case TargetKind::kChessboard:
-        o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    " << LengthKey("square", g.square_m)
-          << "\n";
-        break;
-      case TargetKind::kCharuco:
-        o << "    dictionary: " << g.dictionary << "\n    first_id: " << g.marker_id
-          << "\n    squares_x: " << g.cols << "\n    squares_y: " << g.rows << "\n    "
-          << LengthKey("square", g.square_m) << "\n    " << LengthKey("marker_side", g.marker_side_m) << "\n";
-        break;
-      case TargetKind::kCircleGrid:
-      case TargetKind::kAsymmetricCircleGrid:
-        o << "    cols: " << g.cols << "\n    rows: " << g.rows << "\n    "
-          << LengthKey("spacing", g.square_m) << "\n";
-        if (g.origin_dot) o << "    origin_dot: true\n";
-        break;
-      case TargetKind::kPoints:
-        o << "    points:\n";
-        for (const auto& p : g.points)
-          o << "      - {id: " << p.id << ", position_m: " << Vec(p.position_m.data(), 3) << "}\n";
-        break;
-    }
-    if (t.mount_from_target) o << "    offset: " << PoseYaml(*t.mount_from_target) << "\n";
-    if (t.prior == OffsetPrior::kFixed) o << "    offset_prior: fixed\n";
-    if (t.prior == OffsetPrior::kPrior)
-      o << "    offset_prior: {translation_mm: " << FormatDouble(t.prior_sigma_translation_m * 1e3)
-        << ", rotation_deg: " << FormatDouble(RadToDeg(t.prior_sigma_rotation_rad)) << "}\n";
-  }
+  for (const Target& t : c.targets) WriteTarget(t, o);
   o << "files: {snapshots: snapshots.csv, observations: observations.csv}\n";
   return o.str();
 }
