@@ -105,91 +105,145 @@ std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
   return snaps;
 }
 
+namespace {
+
+// Hash of an observation's key (snapshot, camera, target, point), for the duplicate check.
+struct KeyHash {
+  size_t operator()(const std::array<int, 4>& k) const {
+    size_t h = 0;
+    for (int v : k) h = h * 1000003u ^ std::hash<int>()(v);
+    return h;
+  }
+};
+
+// The dataset's snapshots, cameras, targets and target points by the ids and names rows use.
+struct ObservationIndex {
+  std::unordered_map<int, int> snapshot;
+  std::unordered_map<std::string, int> camera, target;
+  std::vector<std::unordered_set<int>> point_ids;  // per target
+};
+
+// Builds the index rows are resolved by.
+ObservationIndex IndexDataset(const Dataset& d) {
+  ObservationIndex x;
+  for (size_t i = 0; i < d.snapshots.size(); ++i) x.snapshot[d.snapshots[i].id] = static_cast<int>(i);
+  for (size_t i = 0; i < d.cell.cameras.size(); ++i) x.camera[d.cell.cameras[i].name] = static_cast<int>(i);
+  for (size_t i = 0; i < d.cell.targets.size(); ++i) x.target[d.cell.targets[i].name] = static_cast<int>(i);
+  x.point_ids.resize(d.cell.targets.size());
+  for (size_t t = 0; t < d.cell.targets.size(); ++t)
+    for (const auto& p : d.cell.targets[t].geometry.Points()) x.point_ids[t].insert(p.id);
+  return x;
+}
+
+// Throws the error of one column of one row (file, line, column name, message).
+struct RowError {
+  const std::string& file;
+  int line;
+  const std::vector<std::string>& header;
+  [[noreturn]] void operator()(size_t col, const std::string& m) const {
+    throw InputError(file, line, "column " + header[col], m);
+  }
+};
+
+// The last name resolved in a column: observations come grouped by image (only once a name was resolved: an
+// empty field must not match the empty initial name).
+struct LastName {
+  std::string name;
+  int index = -1;
+};
+
+// The snapshot index of a row's snapshot id.
+int ResolveSnapshot(std::string_view field, const ObservationIndex& x, const RowError& fail) {
+  const auto id = ParseInt(field);
+  if (!id || *id < 0 || *id > kMaxId)
+    fail(0, "expected a snapshot id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
+                std::string(field) + "'");
+  auto si = x.snapshot.find(static_cast<int>(*id));
+  if (si == x.snapshot.end())
+    fail(0, "unknown snapshot " + std::to_string(*id) + " (not in the snapshots file)");
+  return si->second;
+}
+
+// The camera index of a row's camera name.
+int ResolveCamera(std::string_view field,
+                  const ObservationIndex& x,
+                  const Dataset& d,
+                  LastName* last,
+                  const RowError& fail) {
+  if (last->index >= 0 && field == last->name) return last->index;
+  auto it = x.camera.find(std::string(field));
+  if (it == x.camera.end()) {
+    std::vector<std::string> names;
+    for (const auto& c : d.cell.cameras) names.push_back(c.name);
+    fail(1, "unknown camera '" + std::string(field) + "' (cell.yaml cameras: " + Join(names) + ")");
+  }
+  last->index = it->second;
+  last->name = std::string(field);
+  return last->index;
+}
+
+// The target index of a row's target name.
+int ResolveTarget(std::string_view field, const ObservationIndex& x, LastName* last, const RowError& fail) {
+  if (last->index >= 0 && field == last->name) return last->index;
+  auto it = x.target.find(std::string(field));
+  if (it == x.target.end()) fail(2, "unknown target '" + std::string(field) + "' (not in cell.yaml targets)");
+  last->index = it->second;
+  last->name = std::string(field);
+  return last->index;
+}
+
+// A row's point id, checked against its target's points.
+int ResolvePoint(
+    std::string_view field, int target, const ObservationIndex& x, const Dataset& d, const RowError& fail) {
+  const auto p = ParseInt(field);
+  if (!p || *p < 0 || *p > kMaxId)
+    fail(3, "expected a point id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
+                std::string(field) + "'");
+  if (!x.point_ids[target].count(static_cast<int>(*p)))
+    fail(3, "target '" + d.cell.targets[target].name + "' has no point " + std::to_string(*p) + " (it has " +
+                std::to_string(x.point_ids[target].size()) + " points)");
+  return static_cast<int>(*p);
+}
+
+// A row's pixel (fields 4 and 5), finite and inside the image of its camera.
+void ReadPixel(const std::vector<std::string_view>& f,
+               const Camera& cam,
+               Observation* o,
+               const RowError& fail) {
+  const auto u = ParseDouble(f[4]), v = ParseDouble(f[5]);
+  const CameraIntrinsics& in = cam.intrinsics;
+  if (!u || !std::isfinite(*u))
+    fail(4, "expected a finite pixel coordinate, got '" + std::string(f[4]) + "'");
+  if (!v || !std::isfinite(*v))
+    fail(5, "expected a finite pixel coordinate, got '" + std::string(f[5]) + "'");
+  if (*u < -0.5 || *u > in.width_px - 0.5)
+    fail(4, "pixel " + std::string(f[4]) + " is outside the image of camera '" + cam.name +
+                "' (expected -0.5 <= u <= " + std::to_string(in.width_px) + " - 0.5)");
+  if (*v < -0.5 || *v > in.height_px - 0.5)
+    fail(5, "pixel " + std::string(f[5]) + " is outside the image of camera '" + cam.name +
+                "' (expected -0.5 <= v <= " + std::to_string(in.height_px) + " - 0.5)");
+  o->u_px = *u;
+  o->v_px = *v;
+}
+
+}  // namespace
+
 std::vector<Observation> ReadObservations(const std::string& path, const Dataset& d) {
   const CsvFile file = LoadText(path);
   const std::vector<std::string> header = {"snapshot", "camera", "target", "point", "u_px", "v_px"};
   ErrorCollector errors;
   std::vector<Observation> obs;
-  std::unordered_map<int, int> snapshot_index;
-  for (size_t i = 0; i < d.snapshots.size(); ++i) snapshot_index[d.snapshots[i].id] = static_cast<int>(i);
-  std::unordered_map<std::string, int> camera_index, target_index;
-  for (size_t i = 0; i < d.cell.cameras.size(); ++i)
-    camera_index[d.cell.cameras[i].name] = static_cast<int>(i);
-  for (size_t i = 0; i < d.cell.targets.size(); ++i)
-    target_index[d.cell.targets[i].name] = static_cast<int>(i);
-  std::vector<std::unordered_set<int>> point_ids(d.cell.targets.size());
-  for (size_t t = 0; t < d.cell.targets.size(); ++t)
-    for (const auto& p : d.cell.targets[t].geometry.Points()) point_ids[t].insert(p.id);
-  struct KeyHash {
-    size_t operator()(const std::array<int, 4>& k) const {
-      size_t h = 0;
-      for (int v : k) h = h * 1000003u ^ std::hash<int>()(v);
-      return h;
-    }
-  };
+  const ObservationIndex index = IndexDataset(d);
   std::unordered_set<std::array<int, 4>, KeyHash> seen;
-  // Fast path for repeated names: observations come grouped by image (only once a name was resolved: an
-  // empty field must not match the empty initial name).
-  std::string last_cam, last_tgt;
-  int last_c = -1, last_t = -1;
+  LastName last_camera, last_target;
   ForEachRow(file, header, &errors, [&](int line, const std::vector<std::string_view>& f) {
-    auto fail = [&](size_t col, const std::string& m) {
-      throw InputError(file.name, line, "column " + header[col], m);
-    };
+    const RowError fail{file.name, line, header};
     Observation o;
-    const auto id = ParseInt(f[0]);
-    if (!id || *id < 0 || *id > kMaxId)
-      fail(0, "expected a snapshot id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
-                  std::string(f[0]) + "'");
-    auto si = snapshot_index.find(static_cast<int>(*id));
-    if (si == snapshot_index.end())
-      fail(0, "unknown snapshot " + std::to_string(*id) + " (not in the snapshots file)");
-    o.snapshot = si->second;
-    if (last_c >= 0 && f[1] == last_cam)
-      o.camera = last_c;
-    else {
-      auto it = camera_index.find(std::string(f[1]));
-      if (it == camera_index.end()) {
-        std::vector<std::string> names;
-        for (const auto& c : d.cell.cameras) names.push_back(c.name);
-        fail(1, "unknown camera '" + std::string(f[1]) + "' (cell.yaml cameras: " + Join(names) + ")");
-      }
-      o.camera = last_c = it->second;
-      last_cam = std::string(f[1]);
-    }
-    if (last_t >= 0 && f[2] == last_tgt)
-      o.target = last_t;
-    else {
-      auto it = target_index.find(std::string(f[2]));
-      if (it == target_index.end())
-        fail(2, "unknown target '" + std::string(f[2]) + "' (not in cell.yaml targets)");
-      o.target = last_t = it->second;
-      last_tgt = std::string(f[2]);
-    }
-    const auto p = ParseInt(f[3]);
-    if (!p || *p < 0 || *p > kMaxId)
-      fail(3, "expected a point id (integer in [0, " + std::to_string(kMaxId) + "]), got '" +
-                  std::string(f[3]) + "'");
-    if (!point_ids[o.target].count(static_cast<int>(*p)))
-      fail(3, "target '" + d.cell.targets[o.target].name + "' has no point " + std::to_string(*p) +
-                  " (it has " + std::to_string(point_ids[o.target].size()) + " points)");
-    o.point = static_cast<int>(*p);
-    const auto u = ParseDouble(f[4]), v = ParseDouble(f[5]);
-    const CameraIntrinsics& in = d.cell.cameras[o.camera].intrinsics;
-    if (!u || !std::isfinite(*u))
-      fail(4, "expected a finite pixel coordinate, got '" + std::string(f[4]) + "'");
-    if (!v || !std::isfinite(*v))
-      fail(5, "expected a finite pixel coordinate, got '" + std::string(f[5]) + "'");
-    if (*u < -0.5 || *u > in.width_px - 0.5)
-      fail(4, "pixel " + std::string(f[4]) + " is outside the image of camera '" +
-                  d.cell.cameras[o.camera].name + "' (expected -0.5 <= u <= " + std::to_string(in.width_px) +
-                  " - 0.5)");
-    if (*v < -0.5 || *v > in.height_px - 0.5)
-      fail(5, "pixel " + std::string(f[5]) + " is outside the image of camera '" +
-                  d.cell.cameras[o.camera].name + "' (expected -0.5 <= v <= " + std::to_string(in.height_px) +
-                  " - 0.5)");
-    o.u_px = *u;
-    o.v_px = *v;
+    o.snapshot = ResolveSnapshot(f[0], index, fail);
+    o.camera = ResolveCamera(f[1], index, d, &last_camera, fail);
+    o.target = ResolveTarget(f[2], index, &last_target, fail);
+    o.point = ResolvePoint(f[3], o.target, index, d, fail);
+    ReadPixel(f, d.cell.cameras[o.camera], &o, fail);
     if (!seen.insert({o.snapshot, o.camera, o.target, o.point}).second)
       fail(3, "duplicate observation of this point in this image");
     obs.push_back(o);
