@@ -21,6 +21,88 @@ int IndexOfName(const std::vector<std::string>& names, const std::string& name) 
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
+// Which mounted frames the observations need (all of them when `all`).
+struct FramesSeen {
+  std::vector<bool> target;               // per target
+  std::vector<std::vector<bool>> object;  // [object][session]
+  std::vector<std::vector<bool>> board;   // [board][snapshot]
+};
+
+// The frames the problem's observations need; `problem` has its dataset, not yet its frames.
+FramesSeen FindFramesSeen(const CellProblem& problem, bool all) {
+  const Dataset& d = problem.dataset();
+  const Cell& cell = d.cell;
+  FramesSeen seen{
+      std::vector<bool>(cell.targets.size(), all),
+      std::vector<std::vector<bool>>(cell.objects.size(), std::vector<bool>(cell.sessions.size(), all)),
+      std::vector<std::vector<bool>>(cell.boards.size(), std::vector<bool>(d.snapshots.size(), all))};
+  for (const Observation& o : d.observations) {
+    seen.target[o.target] = true;
+    const int session = d.snapshots[o.snapshot].session;
+    for (const Mount* m : {&cell.cameras[o.camera].mount, &cell.targets[o.target].mount}) {
+      const int index = problem.MountIndex(*m);
+      if (m->kind == MountKind::kObject) seen.object[index][session] = true;
+      if (m->kind == MountKind::kBoard) seen.board[index][o.snapshot] = true;
+    }
+  }
+  return seen;
+}
+
+// The frame of camera c: its extrinsics, or its hand-eye transform on the flange.
+FrameInfo CameraFrameInfo(const Camera& cam, int c) {
+  FrameInfo f;
+  f.kind = cam.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera;
+  f.name = CameraFrameName(cam.name);
+  f.parent = cam.mount;
+  f.camera = c;
+  f.constant = cam.fixed;
+  f.given = cam.mount_from_camera;
+  return f;
+}
+
+// The frame of target t: its offset on its mount.
+FrameInfo TargetFrameInfo(const Target& tg, int t) {
+  FrameInfo f;
+  f.kind = FrameKind::kTarget;
+  f.name = TargetFrameName(tg.name);
+  f.parent = tg.mount;
+  f.target = t;
+  f.constant = tg.prior == OffsetPrior::kFixed;
+  f.given = tg.mount_from_target;
+  return f;
+}
+
+// The frame of object o in session s.
+FrameInfo ObjectFrameInfo(const Cell& cell, int o, int s) {
+  FrameInfo f;
+  f.kind = FrameKind::kObject;
+  f.name = ObjectFrameName(cell.objects[o], cell.sessions[s]);
+  f.object = o;
+  f.session = s;
+  return f;
+}
+
+// The flange frame of snapshot k, at the robot's measurement.
+FrameInfo FlangeFrameInfo(const Snapshot& s, int k, bool exact_robot) {
+  FrameInfo f;
+  f.kind = FrameKind::kFlange;
+  f.name = FlangeFrameName(s.id);
+  f.snapshot = k;
+  f.constant = exact_robot;
+  f.given = s.measured_world_from_flange;
+  return f;
+}
+
+// The frame of board b at snapshot k.
+FrameInfo BoardFrameInfo(const Cell& cell, int b, const Snapshot& s, int k) {
+  FrameInfo f;
+  f.kind = FrameKind::kBoard;
+  f.name = BoardFrameName(cell.boards[b], s.id);
+  f.board = b;
+  f.snapshot = k;
+  return f;
+}
+
 }  // namespace
 
 Pose WorldFrom(const MountChain& chain, const std::vector<Pose>& poses) {
@@ -42,82 +124,28 @@ CellProblem::CellProblem(Dataset dataset, Frames which) : dataset_(std::move(dat
   }
   for (const Target& t : cell.targets) target_mount_index_.push_back(MountIndex(t.mount));
   for (const Camera& c : cell.cameras) camera_mount_index_.push_back(MountIndex(c.mount));
-  // Which mounted frames the observations need.
-  std::vector<bool> target_seen(cell.targets.size(), which == Frames::kAll);
-  std::vector<std::vector<bool>> object_seen(cell.objects.size(),
-                                             std::vector<bool>(cell.sessions.size(), which == Frames::kAll));
-  std::vector<std::vector<bool>> board_seen(cell.boards.size(),
-                                            std::vector<bool>(num_snapshots, which == Frames::kAll));
-  for (const Observation& o : dataset_.observations) {
-    target_seen[o.target] = true;
-    const int session = dataset_.snapshots[o.snapshot].session;
-    for (const Mount* m : {&cell.cameras[o.camera].mount, &cell.targets[o.target].mount}) {
-      const int index = MountIndex(*m);
-      if (m->kind == MountKind::kObject) object_seen[index][session] = true;
-      if (m->kind == MountKind::kBoard) board_seen[index][o.snapshot] = true;
-    }
-  }
+  const FramesSeen seen = FindFramesSeen(*this, which == Frames::kAll);
   // The frame table: cameras, targets, objects per session, then per snapshot its flange and its boards.
-  for (size_t c = 0; c < cell.cameras.size(); ++c) {
-    const Camera& cam = cell.cameras[c];
-    FrameInfo f;
-    f.kind = cam.mount.kind == MountKind::kFlange ? FrameKind::kHandEye : FrameKind::kCamera;
-    f.name = CameraFrameName(cam.name);
-    f.parent = cam.mount;
-    f.camera = static_cast<int>(c);
-    f.constant = cam.fixed;
-    f.given = cam.mount_from_camera;
-    camera_frame_.push_back(AddFrame(f).index());
-  }
-  for (size_t t = 0; t < cell.targets.size(); ++t) {
-    const Target& tg = cell.targets[t];
-    if (!target_seen[t]) {
-      target_frame_.push_back(-1);
-      continue;
-    }
-    FrameInfo f;
-    f.kind = FrameKind::kTarget;
-    f.name = TargetFrameName(tg.name);
-    f.parent = tg.mount;
-    f.target = static_cast<int>(t);
-    f.constant = tg.prior == OffsetPrior::kFixed;
-    f.given = tg.mount_from_target;
-    target_frame_.push_back(AddFrame(f).index());
-  }
+  for (size_t c = 0; c < cell.cameras.size(); ++c)
+    camera_frame_.push_back(AddFrame(CameraFrameInfo(cell.cameras[c], static_cast<int>(c))).index());
+  for (size_t t = 0; t < cell.targets.size(); ++t)
+    target_frame_.push_back(
+        seen.target[t] ? AddFrame(TargetFrameInfo(cell.targets[t], static_cast<int>(t))).index() : -1);
   object_frame_.assign(cell.objects.size(), std::vector<int>(cell.sessions.size(), -1));
   for (size_t o = 0; o < cell.objects.size(); ++o)
-    for (size_t s = 0; s < cell.sessions.size(); ++s) {
-      if (!object_seen[o][s]) continue;
-      FrameInfo f;
-      f.kind = FrameKind::kObject;
-      f.name = ObjectFrameName(cell.objects[o], cell.sessions[s]);
-      f.object = static_cast<int>(o);
-      f.session = static_cast<int>(s);
-      object_frame_[o][s] = AddFrame(f).index();
-    }
+    for (size_t s = 0; s < cell.sessions.size(); ++s)
+      if (seen.object[o][s])
+        object_frame_[o][s] =
+            AddFrame(ObjectFrameInfo(cell, static_cast<int>(o), static_cast<int>(s))).index();
   flange_frame_.assign(num_snapshots, -1);
   board_frame_.assign(cell.boards.size(), std::vector<int>(num_snapshots, -1));
   const bool exact_robot = cell.robot.IsExact();
   for (int k = 0; k < num_snapshots; ++k) {
     const Snapshot& s = dataset_.snapshots[k];
-    if (cell.robot.present) {
-      FrameInfo f;
-      f.kind = FrameKind::kFlange;
-      f.name = FlangeFrameName(s.id);
-      f.snapshot = k;
-      f.constant = exact_robot;
-      f.given = s.measured_world_from_flange;
-      flange_frame_[k] = AddFrame(f).index();
-    }
-    for (size_t b = 0; b < cell.boards.size(); ++b) {
-      if (!board_seen[b][k]) continue;
-      FrameInfo f;
-      f.kind = FrameKind::kBoard;
-      f.name = BoardFrameName(cell.boards[b], s.id);
-      f.board = static_cast<int>(b);
-      f.snapshot = k;
-      board_frame_[b][k] = AddFrame(f).index();
-    }
+    if (cell.robot.present) flange_frame_[k] = AddFrame(FlangeFrameInfo(s, k, exact_robot)).index();
+    for (size_t b = 0; b < cell.boards.size(); ++b)
+      if (seen.board[b][k])
+        board_frame_[b][k] = AddFrame(BoardFrameInfo(cell, static_cast<int>(b), s, k)).index();
   }
   // Target points by slot, ids ascending.
   for (const Target& t : cell.targets) target_points_.push_back(t.geometry.Points());
