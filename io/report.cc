@@ -445,7 +445,8 @@ std::string ReportHtml(const std::string& dataset_dir, const std::string& result
   data["result_path"] = result_path;
   data["dataset"] = dataset_dir;
   data["result"] = ToJson(result);
-  data["cameras"] = CamerasJson(dataset, intrinsics, sigma, errors, dropped);
+  // The problem's observations, in the order of `errors` (it sorts them by image).
+  data["cameras"] = CamerasJson(problem->dataset(), intrinsics, sigma, errors, dropped);
   data["scene"] = SceneJson(dataset.cell, truth, result);
   data["frames"] = FramesJson(truth.frames);
   return FillPage(data, libs);

@@ -4,9 +4,12 @@
 // (report_screenshot.png in the test's working directory). Bad input is refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "test_util.h"
 
@@ -75,6 +78,56 @@ TEST(Report, RefusesAResultOfAnotherDataset) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("r.yaml: frames: not a result of the dataset"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.html"));
+}
+
+// The report's data: the JSON it embeds.
+nlohmann::json ReportData(const std::string& html_path) {
+  const std::string html = test::ReadFile(html_path);
+  const std::string open = "id=\"data\">";
+  const size_t from = html.find(open) + open.size(), to = html.find("</script>", from);
+  return nlohmann::json::parse(html.substr(from, to - from));
+}
+
+// Each camera's (u, v, du, dv) of every observation, sorted.
+std::vector<std::vector<double>> Residuals(const nlohmann::json& camera) {
+  std::vector<std::vector<double>> out;
+  for (size_t i = 0; i < camera["u"].size(); ++i)
+    out.push_back({camera["u"][i].get<double>(), camera["v"][i].get<double>(), camera["du"][i].get<double>(),
+                   camera["dv"][i].get<double>()});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// observations.csv in any row order: every pixel keeps its own residual.
+TEST(Report, PairsEveryPixelWithItsResidualWhateverTheRowOrder) {
+  test::TempDir tmp;
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=eye_in_hand --seed=2 --out=" + (tmp / "eih")).exit_code, 0);
+  ASSERT_EQ(test::RunCellcal("solve --quiet --dataset=" + (tmp / "eih") + " --out=" + (tmp / "r.yaml") +
+                             " --report=" + (tmp / "a.html"))
+                .exit_code,
+            0);
+  // The rows reversed (the header first).
+  std::istringstream in(test::ReadFile(tmp / "eih/observations.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> rows;
+  while (std::getline(in, line))
+    if (!line.empty()) rows.push_back(line);
+  std::string reversed = header + "\n";
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it) reversed += *it + "\n";
+  test::WriteFile(tmp / "eih/observations.csv", reversed);
+  const auto r = test::RunCellcal("report --dataset=" + (tmp / "eih") + " --result=" + (tmp / "r.yaml") +
+                                  " --out=" + (tmp / "b.html"));
+  if (r.exit_code != 0 && r.err.find("librar") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json a = ReportData(tmp / "a.html"), b = ReportData(tmp / "b.html");
+  ASSERT_EQ(a["cameras"].size(), b["cameras"].size());
+  for (size_t c = 0; c < a["cameras"].size(); ++c) {
+    const auto ra = Residuals(a["cameras"][c]), rb = Residuals(b["cameras"][c]);
+    ASSERT_EQ(ra.size(), rb.size());
+    for (size_t i = 0; i < ra.size(); ++i)
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(ra[i][k], rb[i][k], 1e-9) << "camera " << c << " point " << i;
+  }
 }
 
 }  // namespace
