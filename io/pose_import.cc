@@ -82,7 +82,8 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
     throw InputError(flag + "=" + pattern + ": no file matches (looked for " + used.substr(0, at) + "*" +
                      used.substr(at + 10) + ")");
   }
-  for (const auto& [id, path] : files) d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt});
+  for (const auto& [id, path] : files)
+    d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt});
   out.snapshots_file = (fs::path(dataset_dir) / "snapshots.csv").string();
   WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d));
   out.poses = files.size();

@@ -39,7 +39,8 @@ class ReprojectionCost final : public ceres::CostFunction {
   // `clock_motion`: the target's motion; one more 2-value block before the view's effect, the camera's clock
   // offset dt (s) and its line time (s per image row): the camera saw the target where its motion took it dt
   // later (the whole view), or with `rolling_shutter` dt + line time * (row - height / 2) later (each point
-  // at its observed row: dt is the middle row's; without it the line time has no effect). The view's effect is composed first, then the motion.
+  // at its observed row: dt is the middle row's; without it the line time has no effect). The view's effect
+  // is composed first, then the motion.
   ReprojectionCost(int camera_blocks,
                    int target_blocks,
                    bool refine_intrinsics,
