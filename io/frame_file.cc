@@ -47,6 +47,7 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "dropped",
                                                 "drop_influence",
                                                 "residual_structure",
+                                                "model_check",
                                                 "unknowns",
                                                 "uncertainty",
                                                 "points",

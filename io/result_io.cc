@@ -38,6 +38,25 @@ void WriteDropInfluence(const DropInfluence& d, std::ostringstream& o) {
       << ", at_edge: " << (s.at_edge ? "true" : "false") << "}\n";
 }
 
+// The model_check section (solver/model_check.h): per camera the test, and the shift of every frame.
+void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
+  auto vec = [](const Eigen::Vector3d& v) {
+    return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
+  };
+  o << "model_check:\n  intrinsics:" << (m.intrinsics.empty() ? " []" : "") << "\n";
+  for (const IntrinsicsCandidate& c : m.intrinsics) {
+    o << "    - camera: " << c.camera << "\n      dof: " << c.dof
+      << "\n      statistic: " << FormatDouble(c.statistic)
+      << "\n      threshold: " << FormatDouble(c.threshold)
+      << "\n      rejected: " << (c.rejected ? "true" : "false")
+      << "\n      intrinsics_shift: " << Quote(c.intrinsics_shift)
+      << "\n      frames:" << (c.frames.empty() ? " []" : "") << "\n";
+    for (const FrameShift& f : c.frames)
+      o << "        - {frame: " << f.frame << ", translation_mm: " << vec(f.translation_mm)
+        << ", rotation_deg: " << vec(f.rotation_deg) << ", sigmas: " << FormatDouble(f.sigmas) << "}\n";
+  }
+}
+
 // The uncertainty section: how the covariance was scaled and widened, the strong correlations, the part of
 // the fixed intrinsics.
 void WriteUncertainty(const CovarianceReport* cov, const ResultExtras& extras, std::ostringstream& o) {
@@ -273,6 +292,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   WriteNoise(r, o);
   WriteCorrectionsAndDrops(r, o);
   if (extras.drops && extras.drops->weighed) WriteDropInfluence(*extras.drops, o);
+  if (extras.model_check && extras.model_check->run) WriteModelCheck(*extras.model_check, o);
   WriteResidualStructure(r, o);
   if (cov) WriteUncertainty(cov, extras, o);
   if (extras.points) WritePoints(*extras.points, o);

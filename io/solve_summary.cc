@@ -110,15 +110,39 @@ nlohmann::json ClockOffsetsJson(const SolveResult& r, const CovarianceReport* co
   return j;
 }
 
-nlohmann::json UncertaintyJson(const CovarianceReport* cov) {
+nlohmann::json UncertaintyJson(const CovarianceReport* cov, const ModelCheck& check) {
   nlohmann::json j = nlohmann::json::array();
   if (!cov) return j;
   for (const BlockCovariance& b : cov->blocks) {
     if (b.per_snapshot) continue;
     const Eigen::Vector3d t = b.sigma_translation_mm(), q = b.sigma_rotation_deg();
+    const FrameShift m = check.ModelTerm(b.name);
     j.push_back({{"frame", b.name},
                  {"sigma_translation_mm", {t.x(), t.y(), t.z()}},
-                 {"sigma_rotation_deg", {q.x(), q.y(), q.z()}}});
+                 {"sigma_rotation_deg", {q.x(), q.y(), q.z()}},
+                 {"model_translation_mm", {m.translation_mm.x(), m.translation_mm.y(), m.translation_mm.z()}},
+                 {"model_rotation_deg", {m.rotation_deg.x(), m.rotation_deg.y(), m.rotation_deg.z()}}});
+  }
+  return j;
+}
+
+nlohmann::json ModelCheckJson(const ModelCheck& m) {
+  nlohmann::json j = {{"run", m.run}, {"note", m.note}, {"intrinsics", nlohmann::json::array()}};
+  for (const IntrinsicsCandidate& c : m.intrinsics) {
+    nlohmann::json e = {{"camera", c.camera},       {"dof", c.dof},
+                        {"statistic", c.statistic}, {"threshold", c.threshold},
+                        {"rejected", c.rejected},   {"intrinsics_shift", c.intrinsics_shift},
+                        {"largest_shift", nullptr}};
+    if (!c.frames.empty()) {
+      const FrameShift& f = c.frames.front();
+      e["largest_shift"] = {
+          {"frame", f.frame},
+          {"translation_mm", {f.translation_mm.x(), f.translation_mm.y(), f.translation_mm.z()}},
+          {"rotation_deg", {f.rotation_deg.x(), f.rotation_deg.y(), f.rotation_deg.z()}},
+          {"sigmas", f.sigmas},
+          {"axis", f.axis}};
+    }
+    j["intrinsics"].push_back(e);
   }
   return j;
 }
@@ -146,7 +170,8 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["dropped"] = DroppedJson(r, s.drops);
   j["residual_structure"] = ResidualStructureJson(r);
   j["clock_offsets"] = ClockOffsetsJson(r, s.covariance ? &*s.covariance : nullptr);
-  j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr);
+  j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr, s.model_check);
+  j["model_check"] = ModelCheckJson(s.model_check);
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())
     j["cross_validation"] = {{"folds", cv->folds},

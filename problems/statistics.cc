@@ -7,21 +7,19 @@
 
 namespace cellcal {
 
+double NormalQuantile(double p) {
+  if (!(p > 0 && p < 1)) throw std::invalid_argument("NormalQuantile: p must be in (0, 1)");
+  // Bisection on the normal tail, 0.5 erfc(-z / sqrt 2), to 1e-12 over |z| < 40.
+  double lo = -40, hi = 40;
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double ChiSquareQuantile(double p, double k) {
-  // Inverse normal by Acklam's rational approximation is overkill here: the two quantiles used are tabulated.
-  double z;
-  if (std::abs(p - 0.025) < 1e-12)
-    z = -1.959963984540054;
-  else if (std::abs(p - 0.975) < 1e-12)
-    z = 1.959963984540054;
-  else if (std::abs(p - 0.001) < 1e-12)
-    z = -3.090232306167813;
-  else if (std::abs(p - 0.999) < 1e-12)
-    z = 3.090232306167813;
-  else if (std::abs(p - 0.5) < 1e-12)
-    z = 0.0;
-  else
-    throw std::invalid_argument("ChiSquareQuantile: only p = 0.001, 0.025, 0.5, 0.975, 0.999 are supported");
+  const double z = NormalQuantile(p);
   const double a = 2.0 / (9.0 * k);
   // Wilson-Hilferty: below a few degrees of freedom the far lower tail's cube root turns negative; the
   // quantile is then 0.

@@ -25,6 +25,17 @@ namespace {
 
 constexpr double kStrongCorrelation = 0.95;
 
+}  // namespace
+
+Eigen::MatrixXd TangentCovariance(const CovarianceBlock& b, const Eigen::MatrixXd& ambient) {
+  const int n = static_cast<int>(ambient.rows());
+  const Eigen::MatrixXd P = b.to_report.topRows(n);  // d ambient / d tangent
+  const Eigen::MatrixXd pinv = (P.transpose() * P).ldlt().solve(P.transpose());
+  return pinv * ambient * pinv.transpose();
+}
+
+namespace {
+
 // The covariance that intrinsics held fixed but uncertain add to the static blocks (tangent, over the
 // columns of `fixed`): G C_k G^T with G = A^-1 B, A^-1 the fixed problem's static covariance and B the
 // information between the static poses and the intrinsics, both after the per-snapshot blocks are
@@ -56,11 +67,7 @@ std::optional<Eigen::MatrixXd> IntrinsicsPart(const CellProblem& cp,
   int nk = 0;
   for (const CovarianceBlock& b : with.statics()) {
     if (b.pose || !covariance[b.camera] || b.tangent == 0) continue;
-    const Eigen::MatrixXd& ambient = *covariance[b.camera];
-    const int n = static_cast<int>(ambient.rows());
-    const Eigen::MatrixXd P = b.to_report.topRows(n);  // d ambient / d tangent
-    const Eigen::MatrixXd pinv = (P.transpose() * P).ldlt().solve(P.transpose());
-    columns.emplace_back(b.column, pinv * ambient * pinv.transpose());
+    columns.emplace_back(b.column, TangentCovariance(b, *covariance[b.camera]));
     nk += b.tangent;
   }
   if (nk == 0) return std::nullopt;

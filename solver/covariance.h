@@ -15,6 +15,7 @@
 
 #include "problems/cell_problem.h"
 #include "solver/bundle_adjustment.h"
+#include "solver/observability.h"
 
 namespace cellcal {
 
@@ -106,6 +107,10 @@ struct CovarianceReport {
   // The refined intrinsics' covariance of a camera (zero where held); all zero when they were not refined.
   Matrix18d Intrinsics(int camera) const;
 };
+
+// A covariance over the first rows a block reports (an intrinsics block: [fx, fy, cx, cy, distortion]) in
+// the block's tangent space.
+Eigen::MatrixXd TangentCovariance(const CovarianceBlock& block, const Eigen::MatrixXd& ambient);
 
 // Covariance at a solution, against the problem and with the options it was solved with.
 CovarianceReport ComputeCovariance(const SolveResult& result, const CovarianceOptions& options);

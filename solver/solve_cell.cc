@@ -39,7 +39,12 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
     drops.threads = opt.solve.threads;
     s.drops = WeighDrops(s.result, drops);
   }
-  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops);
+  if (opt.model_check && s.covariance) {
+    ModelCheckOptions check = *opt.model_check;
+    check.threads = opt.solve.threads;
+    s.model_check = CheckModel(s.result, *s.covariance, check);
+  }
+  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops, &s.model_check);
   return s;
 }
 

@@ -1,6 +1,7 @@
 // A cell's calibration as `cellcal solve` makes it: the joint bundle adjustment, then (as asked) the held-out
 // cross-validation, the covariance of every estimated frame (inflated by the cross-validation's calibration
-// factor when asked), its propagation to points, and the verdict on the whole. One call, so that every
+// factor when asked), its propagation to points, the weight of what was dropped, the check of the held
+// intrinsics against refining them, and the verdict on the whole. One call, so that every
 // caller gets the stages in the same order on the same problem.
 #pragma once
 
@@ -13,6 +14,7 @@
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
 #include "solver/drop_influence.h"
+#include "solver/model_check.h"
 #include "solver/verdict.h"
 
 namespace cellcal {
@@ -28,6 +30,9 @@ struct CellSolveOptions {
   std::vector<Eigen::Vector3d> points_in_object;  // metres, in each object's frame: reported in world
   // Weigh what was dropped as outliers (solver/drop_influence.h); none: not weighed.
   std::optional<DropInfluenceOptions> drop_influence = DropInfluenceOptions();
+  // Check the held intrinsics against refining them (solver/model_check.h); none: not checked. Needs
+  // `covariance`.
+  std::optional<ModelCheckOptions> model_check = ModelCheckOptions();
 };
 
 struct CellSolution {
@@ -37,6 +42,7 @@ struct CellSolution {
   std::optional<CrossValidationResult> cross_validation;
   double covariance_inflation = 1.0;  // the factor the sigmas were scaled by
   DropInfluence drops;                // the weight of what was dropped (not weighed: drops.weighed false)
+  ModelCheck model_check;             // not run: model_check.run false, with its note
   Verdict verdict;
 };
 

@@ -79,6 +79,9 @@ struct SolveOptions {
   // With refine_intrinsics: entries of the 18-value intrinsics block held at their value (0-3: fx, fy, cx,
   // cy; 4+i: distortion coefficient i), and fx / fy held at its initial ratio.
   std::vector<int> held_intrinsics;
+  // With refine_intrinsics: the declared intrinsics' uncertainty as their prior (false: the data alone, as
+  // the model check weighs them).
+  bool intrinsics_prior = true;
   bool fix_aspect_ratio = false;
   int max_iterations = 200;
   int threads = 0;  // 0 = all cores

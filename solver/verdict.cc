@@ -172,6 +172,34 @@ void MisfitReasons(const DropInfluence& drops, Verdict* v) {
                           ""});
 }
 
+// A camera whose held intrinsics the data reject, and how far refining them would move the answer.
+void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
+  if (!check) return;
+  if (!check->run && check->note.find("snapshots") != std::string::npos)
+    v->reasons.push_back({Rating::kGood, "the held intrinsics were " + check->note.substr(4), ""});
+  for (const IntrinsicsCandidate& c : check->intrinsics) {
+    if (!c.rejected || c.frames.empty()) continue;
+    const FrameShift& f = c.frames.front();
+    const bool far = f.sigmas > kModelShiftSigmas;
+    const std::string finding =
+        "camera " + c.camera +
+        Format("'s held intrinsics do not fit its pixels (chi-square %.0f", c.statistic) +
+        Format(" against %.1f on %.0f directions): refining them (", c.threshold, c.dof) +
+        c.intrinsics_shift + ") moves " + f.frame +
+        Format(" by %.3g mm / %.3g deg, %.1f sigma (", f.translation_mm.norm(), f.rotation_deg.norm(),
+               f.sigmas) +
+        f.axis + ")" +
+        (far ? ": the answer depends on a model the data reject"
+             : ", within its reported uncertainty; carried as a model term");
+    v->reasons.push_back(
+        {far ? Rating::kNotTrustworthy : Rating::kGood, finding,
+         far ? "calibrate " + c.camera +
+                   "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
+                   "refine them here (--refine_intrinsics)"
+             : ""});
+  }
+}
+
 void CrossValidationReasons(const CrossValidationResult* cv, Verdict* v) {
   if (!cv) {
     v->reasons.push_back({Rating::kGood, "the sigmas were not tested on held-out snapshots",
@@ -438,9 +466,11 @@ void ClockOffsetReasons(const SolveResult& r, const CovarianceReport* cov, Verdi
 Verdict AssessSolution(const SolveResult& r,
                        const CovarianceReport* cov,
                        const CrossValidationResult* cv,
-                       const DropInfluence* drops) {
+                       const DropInfluence* drops,
+                       const ModelCheck* model_check) {
   Verdict v;
   if (drops) MisfitReasons(*drops, &v);
+  ModelCheckReasons(model_check, &v);
   NoiseReasons(r, &v);
   CameraMisfitReasons(r, &v);
   CoverageReasons(r, &v);

@@ -13,6 +13,7 @@
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
 #include "solver/drop_influence.h"
+#include "solver/model_check.h"
 
 namespace cellcal {
 
@@ -32,11 +33,12 @@ struct Verdict {
   std::vector<VerdictReason> reasons;
 };
 
-// `covariance`, `cross_validation` and `drops` may be null (not computed, not run).
+// `covariance`, `cross_validation`, `drops` and `model_check` may be null (not computed, not run).
 Verdict AssessSolution(const SolveResult& solution,
                        const CovarianceReport* covariance,
                        const CrossValidationResult* cross_validation,
-                       const DropInfluence* drops = nullptr);
+                       const DropInfluence* drops = nullptr,
+                       const ModelCheck* model_check = nullptr);
 
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise

@@ -83,6 +83,7 @@ cellcal_test(solve_cell_test LABELS unit)
 cellcal_test(camera_misfit_test)
 cellcal_test(view_effect_test)
 cellcal_test(clock_offset_test)
+cellcal_test(model_check_test)
 cellcal_test(drop_influence_test)
 # URDF exports read back by urdfdom, where it is installed (setup.sh installs liburdfdom-dev).
 find_package(urdfdom QUIET)

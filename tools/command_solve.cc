@@ -53,6 +53,11 @@ DEFINE_string(view_effect,
               "errors shared by all corners of a view (a camera that saw a moving board at another moment, a "
               "rolling shutter): auto models them as a per-view effect for the cameras whose residuals show "
               "them (with the noise estimated), on for every camera with such views, off never");
+DEFINE_string(model_check,
+              "auto",
+              "check the held intrinsics against refining them, camera by camera (a score test and the shift "
+              "it would cause; a rejected camera's shift is a model term of the uncertainty): auto up to 500 "
+              "snapshots, on always, off never");
 DEFINE_string(
     clock_offsets,
     "auto",
@@ -134,6 +139,10 @@ CellSolveOptions OptionsFromFlags() {
     opt.cross_validation->threads = s.threads;
   }
   opt.inflate_covariance = FLAGS_inflate_covariance;
+  if (FLAGS_model_check != "auto" && FLAGS_model_check != "on" && FLAGS_model_check != "off")
+    throw InputError("--model_check=" + FLAGS_model_check + ": expected auto, on or off");
+  if (FLAGS_model_check == "off") opt.model_check.reset();
+  if (opt.model_check) opt.model_check->always = FLAGS_model_check == "on";
   opt.points_in_object = PointsInObject();
   return opt;
 }
@@ -227,6 +236,24 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
   }
 }
 
+void PrintModelCheck(const ModelCheck& m) {
+  if (!m.run) {
+    if (m.note.find("snapshots") != std::string::npos) std::printf("  held intrinsics %s\n", m.note.c_str());
+    return;
+  }
+  std::printf(
+      "  held intrinsics against refining them (score test at 99.9 %%; the largest shift it causes):\n");
+  for (const IntrinsicsCandidate& c : m.intrinsics) {
+    std::printf("    %-20s chi-square %8.3g against %6.3g on %d directions: %s", c.camera.c_str(),
+                c.statistic, c.threshold, c.dof, c.rejected ? "rejected" : "fits");
+    if (c.rejected && !c.frames.empty())
+      std::printf(", %s %.3g mm / %.3g deg (%.1f sigma)", c.frames.front().frame.c_str(),
+                  c.frames.front().translation_mm.norm(), c.frames.front().rotation_deg.norm(),
+                  c.frames.front().sigmas);
+    std::printf("\n");
+  }
+}
+
 void PrintUncertainty(const CellSolution& s) {
   const CovarianceReport& cov = *s.covariance;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",
@@ -235,6 +262,8 @@ void PrintUncertainty(const CellSolution& s) {
     if (b.per_snapshot || b.kind == FrameKind::kTarget) continue;
     std::printf("  %-28s %8.3f mm %8.4f deg", b.name.c_str(), b.sigma_translation_mm().maxCoeff(),
                 b.sigma_rotation_deg().maxCoeff());
+    if (const FrameShift m = s.model_check.ModelTerm(b.name); m.sigmas > 0)
+      std::printf("   + model term %.3f mm %.4f deg", m.translation_mm.maxCoeff(), m.rotation_deg.maxCoeff());
     if (cov.intrinsics_considered)
       std::printf("   (from the intrinsics: %.0f %% of the translation variance, %.0f %% of the rotation's)",
                   100 * b.intrinsics_share_translation(), 100 * b.intrinsics_share_rotation());
@@ -244,6 +273,7 @@ void PrintUncertainty(const CellSolution& s) {
     std::printf("  (%s learned from %.0f degrees of freedom: its part of the covariance x %.2f)\n",
                 w.group.c_str(), w.dof, w.factor);
   if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
+  PrintModelCheck(s.model_check);
   PrintClockOffsets(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
@@ -309,6 +339,7 @@ int Run() {
   extras.covariance_inflation = s.covariance_inflation;
   extras.verdict = &s.verdict;
   extras.drops = &s.drops;
+  extras.model_check = &s.model_check;
   WriteFileAtomically(FLAGS_out, ResultYamlText(s.result, FLAGS_dataset, extras));
   if (!FLAGS_report.empty()) WriteFileAtomically(FLAGS_report, ReportHtml(FLAGS_dataset, FLAGS_out));
   if (FLAGS_json) {
@@ -337,6 +368,7 @@ Command SolveCommand() {
            Flag("max_iterations", "=N"),
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
+           Flag("model_check", "=auto|on|off"),
            Flag("rolling_shutter", "=auto|off"),
            ThreadsFlag("threads (0 = all cores)"),
            RefineIntrinsicsFlag(),

@@ -42,7 +42,7 @@ class Intrinsics : public ResidualFamily {
   }
 
   void AddResiduals(BuildContext* ctx) const override {
-    if (!ctx->options.refine_intrinsics) return;
+    if (!ctx->options.refine_intrinsics || !ctx->options.intrinsics_prior) return;
     for (int c = 0; c < ctx->problem.num_cameras(); ++c) {
       const Camera& camera = ctx->problem.cell().cameras[c];
       const auto covariance = IntrinsicsCovariance(camera);

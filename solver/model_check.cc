@@ -1,0 +1,300 @@
+// Implementation of the model check (see model_check.h).
+#include "solver/model_check.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "problems/statistics.h"
+#include "solver/normal_equations.h"
+#include "solver/problem_builder.h"
+
+namespace cellcal {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRelativeEigen = 1e-9;  // directions of the test the data do not determine
+
+// The pseudo-inverse of a symmetric positive semi-definite matrix over the directions its unit-diagonal
+// scaling determines, and their number.
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& v, int* rank) {
+  const Eigen::VectorXd d = v.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d.asDiagonal() * v * d.asDiagonal());
+  const Eigen::VectorXd& l = es.eigenvalues();
+  const double lmax = std::max(l.maxCoeff(), 1e-300);
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(l.size());
+  *rank = 0;
+  for (int i = 0; i < l.size(); ++i)
+    if (l[i] > kRelativeEigen * lmax) inverse[i] = 1.0 / l[i], ++*rank;
+  return d.asDiagonal() * es.eigenvectors() * inverse.asDiagonal() * es.eigenvectors().transpose() *
+         d.asDiagonal();
+}
+
+// "fx -17.6 px, fy -17.5 px, cx +0.3 px, cy -0.2 px, k1 +0.0012": the pixel entries and the distortion
+// coefficient that moves most.
+std::string DescribeIntrinsicsShift(const CovarianceBlock& b, const Eigen::VectorXd& shift) {
+  std::string out;
+  char part[64];
+  for (int i = 0; i < 4 && i < shift.size(); ++i) {
+    if (shift[i] == 0) continue;
+    std::snprintf(part, sizeof(part), "%s%s %+.1f px", out.empty() ? "" : ", ", b.RowName(i).c_str(),
+                  shift[i]);
+    out += part;
+  }
+  int largest = -1;
+  for (int i = 4; i < shift.size(); ++i)
+    if (shift[i] != 0 && (largest < 0 || std::abs(shift[i]) > std::abs(shift[largest]))) largest = i;
+  if (largest >= 0) {
+    std::snprintf(part, sizeof(part), "%s%s %+.2g", out.empty() ? "" : ", ", b.RowName(largest).c_str(),
+                  shift[largest]);
+    out += part;
+  }
+  return out;
+}
+
+// The shift `step` (tangent, static columns) makes in every static pose, against its reported sigma.
+std::vector<FrameShift> FrameShifts(const std::vector<CovarianceBlock>& statics,
+                                    const Eigen::VectorXd& step,
+                                    const CovarianceReport& covariance) {
+  std::vector<FrameShift> out;
+  for (const CovarianceBlock& b : statics) {
+    if (!b.pose) continue;
+    const BlockCovariance* reported = covariance.Find(b.frame);
+    if (!reported) continue;
+    const Eigen::VectorXd d = b.to_report * step.segment(b.column, b.tangent);
+    FrameShift f;
+    f.frame = reported->name;
+    f.rotation_deg = d.head<3>() * kRadToDeg;
+    f.translation_mm = d.tail<3>() * 1e3;
+    for (int i = 0; i < 6; ++i) {
+      const double var = reported->covariance(i, i);
+      if (!(var > 0)) continue;
+      const double k = std::abs(d[i]) / std::sqrt(var);
+      if (k > f.sigmas) f.sigmas = k, f.axis = b.RowName(i);
+    }
+    out.push_back(f);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const FrameShift& a, const FrameShift& b) { return a.sigmas > b.sigmas; });
+  return out;
+}
+
+// The information of the intrinsics-refined problem at the solution, its static columns split into the
+// solution's own (X) and one camera's intrinsics at a time.
+class Refined {
+ public:
+  Refined(const SolveResult& r, int threads) : problem_(*r.problem) {
+    SolveOptions o = r.options;
+    o.refine_intrinsics = true;
+    o.intrinsics_prior = false;  // the data alone; the declared uncertainty enters the test below
+    o.held_intrinsics.clear();
+    o.threads = threads;
+    values_ = RegisterUnknowns(problem_, o, r.poses, r.intrinsics, &r.parameters);
+    built_ = BuildProblem(problem_, o, r.noise, &values_, r.dropped);
+    normal_.emplace(problem_, &built_, &values_, o.eigen_threshold, threads);
+    const int ns = normal_->static_columns();
+    for (const CovarianceBlock& b : normal_->statics())
+      if (b.kind != kIntrinsicsKind)
+        for (int k = 0; k < b.tangent; ++k) x_.push_back(b.column + k);
+    // The gradient of the cost (whitened residuals) over the static columns; the solution's own columns
+    // have none at convergence.
+    const ceres::CRSMatrix& J = normal_->jacobian();
+    const std::vector<double>& e = normal_->residuals();
+    gradient_ = Eigen::VectorXd::Zero(ns);
+    for (int row = 0; row < J.num_rows; ++row)
+      for (int k = J.rows[row]; k < J.rows[row + 1]; ++k)
+        if (J.cols[k] < ns) gradient_[J.cols[k]] += J.values[k] * e[row];
+    Factor();
+  }
+  bool ok() const { return sxx_.info() == Eigen::Success && !x_.empty(); }
+  const std::vector<CovarianceBlock>& statics() const { return normal_->statics(); }
+
+  // Refining a camera's focal length, then with the principal point, then every coefficient of its model:
+  // the nested test that rejects most clearly (each at the level 0.001 / 3), else the widest; with the
+  // tangent columns (absolute) it frees.
+  std::pair<IntrinsicsCandidate, std::vector<int>> Test(const CovarianceBlock& b,
+                                                        const CovarianceReport& covariance) const {
+    std::pair<IntrinsicsCandidate, std::vector<int>> best;
+    double best_ratio = -1;
+    const std::vector<std::vector<int>> subsets = {{0, 1}, {0, 1, 2, 3}, {}};
+    for (const std::vector<int>& entries : subsets) {
+      const std::vector<int> columns = TangentColumns(b, entries);
+      if (columns.empty()) continue;
+      IntrinsicsCandidate c = TestColumns(b, columns, covariance);
+      c.threshold = c.dof > 0 ? ChiSquareQuantile(1.0 - 0.001 / subsets.size(), c.dof) : 0.0;
+      c.rejected = c.dof > 0 && c.statistic > c.threshold;
+      const double ratio = c.threshold > 0 ? c.statistic / c.threshold : 0.0;
+      // The widest is kept unless a narrower one rejects more clearly.
+      if ((c.rejected && ratio > best_ratio) || (!best.first.rejected && !c.rejected)) {
+        best.first = c, best_ratio = ratio;
+        best.second.clear();
+        for (int t : columns) best.second.push_back(b.column + t);
+      }
+    }
+    return best;
+  }
+
+  // Columns freed from now on (a camera whose intrinsics were rejected): the next tests are conditional on
+  // them.
+  void Free(const std::vector<int>& columns) {
+    x_.insert(x_.end(), columns.begin(), columns.end());
+    Factor();
+  }
+
+ private:
+  void Factor() {
+    const Eigen::MatrixXd& S = normal_->StaticInformation();
+    Eigen::MatrixXd sxx(x_.size(), x_.size());
+    for (size_t i = 0; i < x_.size(); ++i)
+      for (size_t j = 0; j < x_.size(); ++j) sxx(i, j) = S(x_[i], x_[j]);
+    sxx_.compute(sxx);
+    gx_.resize(x_.size());
+    for (size_t i = 0; i < x_.size(); ++i) gx_[i] = gradient_[x_[i]];
+  }
+
+  // The block's tangent columns that move only `entries` of what it reports (all of them when empty).
+  static std::vector<int> TangentColumns(const CovarianceBlock& b, const std::vector<int>& entries) {
+    std::vector<int> out;
+    for (int t = 0; t < b.tangent; ++t) {
+      bool inside = true;
+      for (int row = 0; row < b.to_report.rows(); ++row)
+        if (b.to_report(row, t) != 0 && !entries.empty() &&
+            std::find(entries.begin(), entries.end(), row) == entries.end())
+          inside = false;
+      if (inside) out.push_back(t);
+    }
+    return out;
+  }
+
+  // The score test of freeing `columns` (of the block's tangent), the camera's other entries held.
+  IntrinsicsCandidate TestColumns(const CovarianceBlock& b,
+                                  const std::vector<int>& columns,
+                                  const CovarianceReport& covariance) const {
+    const Eigen::MatrixXd& S = normal_->StaticInformation();
+    const int m = static_cast<int>(columns.size());
+    Eigen::MatrixXd B(x_.size(), m), Skk(m, m);
+    Eigen::VectorXd g(m);
+    for (int j = 0; j < m; ++j) {
+      const int col = b.column + columns[j];
+      for (size_t i = 0; i < x_.size(); ++i) B(i, j) = S(x_[i], col);
+      for (int i = 0; i < m; ++i) Skk(i, j) = S(b.column + columns[i], col);
+      g[j] = gradient_[col];
+    }
+    const Eigen::MatrixXd Y = sxx_.solve(B);  // d x / d k, the poses re-estimated along
+    g -= Y.transpose() * gx_;                 // (the freed columns' gradient is not zero)
+    // The data's information on the intrinsics with the poses and snapshots re-estimated.
+    const Eigen::MatrixXd M = Skk - B.transpose() * Y;
+    const Camera& camera = problem_.cell().cameras[b.camera];
+    const auto declared = IntrinsicsCovariance(camera);
+    IntrinsicsCandidate c;
+    c.camera = camera.name;
+    Eigen::VectorXd dk;
+    Eigen::MatrixXd V = M;  // the gradient's covariance if the held intrinsics are right
+    if (declared) {
+      // Held at a declared value with covariance Ck: the gradient also carries that value's error, and
+      // refining under the prior moves them by -(M + Ck^-1)^-1 g.
+      const Eigen::MatrixXd full = TangentCovariance(b, *declared);
+      Eigen::MatrixXd Ck(m, m);
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) Ck(i, j) = full(columns[i], columns[j]);
+      V = M + M * Ck * M;
+      dk = -(Eigen::MatrixXd::Identity(m, m) + Ck * M).partialPivLu().solve(Ck * g);
+    }
+    const Eigen::MatrixXd Vinv = PseudoInverse(V, &c.dof);
+    if (!declared) dk = -PseudoInverse(M, &c.dof) * g;
+    c.statistic = g.dot(Vinv * g);
+    Eigen::VectorXd tangent = Eigen::VectorXd::Zero(b.tangent);
+    for (int j = 0; j < m; ++j) tangent[columns[j]] = dk[j];
+    c.intrinsics_shift = DescribeIntrinsicsShift(b, b.to_report * tangent);
+    const Eigen::VectorXd dx = -Y * dk;
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(normal_->static_columns());
+    for (size_t i = 0; i < x_.size(); ++i) step[x_[i]] = dx[i];
+    c.frames = FrameShifts(normal_->statics(), step, covariance);
+    return c;
+  }
+
+  const CellProblem& problem_;
+  ParameterTable values_;
+  BuiltProblem built_;
+  std::optional<NormalEquations> normal_;
+  std::vector<int> x_;  // the solution's own static columns, then those freed
+  Eigen::LDLT<Eigen::MatrixXd> sxx_;
+  Eigen::VectorXd gradient_, gx_;  // over the static columns; over x_
+};
+
+}  // namespace
+
+FrameShift ModelCheck::ModelTerm(const std::string& frame) const {
+  FrameShift out;
+  out.frame = frame;
+  out.rotation_deg.setZero();
+  out.translation_mm.setZero();
+  for (const IntrinsicsCandidate& c : intrinsics) {
+    if (!c.rejected) continue;
+    for (const FrameShift& f : c.frames) {
+      if (f.frame != frame) continue;
+      out.rotation_deg = out.rotation_deg.cwiseMax(f.rotation_deg.cwiseAbs());
+      out.translation_mm = out.translation_mm.cwiseMax(f.translation_mm.cwiseAbs());
+      if (f.sigmas > out.sigmas) out.sigmas = f.sigmas, out.axis = f.axis;
+    }
+  }
+  return out;
+}
+
+ModelCheck CheckModel(const SolveResult& r,
+                      const CovarianceReport& covariance,
+                      const ModelCheckOptions& opt) {
+  ModelCheck out;
+  if (!r.problem || !r.usable || !covariance.observable) {
+    out.note = "not checked: no solution with a covariance";
+    return out;
+  }
+  if (r.options.refine_intrinsics) {
+    out.note = "not checked: the intrinsics were refined";
+    return out;
+  }
+  if (r.options.formulation == SolveOptions::Formulation::kReference) {
+    out.note = "not checked: the reference formulation";
+    return out;
+  }
+  const int snapshots = r.problem->num_snapshots();
+  if (!opt.always && snapshots > opt.max_snapshots) {
+    out.note = "not checked: " + std::to_string(snapshots) + " snapshots (more than " +
+               std::to_string(opt.max_snapshots) + "; --model_check=on checks them)";
+    return out;
+  }
+  Refined refined(r, opt.threads);
+  if (!refined.ok()) {
+    out.note = "not checked: the solution's information is singular";
+    return out;
+  }
+  out.run = true;
+  // The most clearly rejected camera first, the others tested again with its intrinsics free: one
+  // camera's wrong intrinsics bend the shared boards and through them every other camera's fit.
+  std::vector<const CovarianceBlock*> open;
+  for (const CovarianceBlock& b : refined.statics())
+    if (b.kind == kIntrinsicsKind && b.tangent > 0) open.push_back(&b);
+  while (!open.empty()) {
+    std::vector<std::pair<IntrinsicsCandidate, std::vector<int>>> tests;
+    for (const CovarianceBlock* b : open) tests.push_back(refined.Test(*b, covariance));
+    size_t worst = tests.size();
+    for (size_t i = 0; i < tests.size(); ++i)
+      if (tests[i].first.rejected &&
+          (worst == tests.size() || tests[i].first.statistic / tests[i].first.threshold >
+                                        tests[worst].first.statistic / tests[worst].first.threshold))
+        worst = i;
+    if (worst == tests.size()) {
+      for (auto& t : tests) out.intrinsics.push_back(std::move(t.first));
+      break;
+    }
+    out.intrinsics.push_back(tests[worst].first);
+    refined.Free(tests[worst].second);
+    open.erase(open.begin() + worst);
+  }
+  return out;
+}
+
+}  // namespace cellcal

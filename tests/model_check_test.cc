@@ -1,0 +1,147 @@
+// The held intrinsics checked against refining them (solver/model_check.h). A four-camera rig filming a
+// moving board with one camera's focal length declared 2 % off and exact: the camera's pose absorbs it, the
+// residuals look like noise, the residual-structure test sees nothing, and the answer is tens of sigma off.
+// The model check must reject that camera and only it, say "not trustworthy", and its shift must point back
+// towards the truth; with the right intrinsics, or wrong ones declared with a sigma that covers the error,
+// it must not reject. The slow study counts both over 100 seeds each.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "problems/simulation/simulator.h"
+#include "solver/solve_cell.h"
+#include "test_util.h"
+
+namespace cellcal {
+namespace {
+
+constexpr int kCamera = 2;
+constexpr double kFocalError = 1.02;
+
+// The multi-camera rig, camera kCamera's declared focal length `factor` times the true one (the pixels are
+// made with the truth), with a declared 1-sigma of `sigma_px` on fx, fy, cx, cy (none: exact).
+Simulation Rig(uint64_t seed, double factor, std::optional<double> sigma_px = std::nullopt) {
+  Simulation sim = Simulate("multi_camera", seed, SimulationOverrides());
+  Camera& c = sim.dataset.cell.cameras[kCamera];
+  c.intrinsics.fx_px *= factor;
+  c.intrinsics.fy_px *= factor;
+  if (sigma_px) {
+    c.intrinsics_sigma = Camera::IntrinsicsSigma();
+    c.intrinsics_sigma->focal_px = *sigma_px;
+    c.intrinsics_sigma->center_px = *sigma_px;
+    c.intrinsics_sigma->distortion.assign(c.intrinsics.distortion.size(), 1e-3);
+  }
+  return sim;
+}
+
+CellSolution Solve(const Simulation& sim) {
+  CellSolveOptions o;
+  o.solve.threads = 1;
+  return SolveCell(CellProblem::Make(sim.dataset), o);
+}
+
+const IntrinsicsCandidate* Candidate(const ModelCheck& m, const std::string& camera) {
+  for (const IntrinsicsCandidate& c : m.intrinsics)
+    if (c.camera == camera) return &c;
+  return nullptr;
+}
+
+int Rejected(const ModelCheck& m) {
+  int n = 0;
+  for (const IntrinsicsCandidate& c : m.intrinsics) n += c.rejected;
+  return n;
+}
+
+TEST(ModelCheck, WrongFocalLengthDeclaredExactIsNotTrustworthy) {
+  const Simulation sim = Rig(3, kFocalError);
+  const CellSolution s = Solve(sim);
+  ASSERT_TRUE(s.model_check.run) << s.model_check.note;
+  const std::string name = sim.dataset.cell.cameras[kCamera].name;
+  const IntrinsicsCandidate* c = Candidate(s.model_check, name);
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->rejected) << c->statistic << " vs " << c->threshold;
+  EXPECT_EQ(Rejected(s.model_check), 1) << "one camera's focal length, one rejection";
+  EXPECT_EQ(s.verdict.rating, Rating::kNotTrustworthy);
+  bool named = false;
+  for (const VerdictReason& r : s.verdict.reasons)
+    named = named || (r.severity == Rating::kNotTrustworthy &&
+                      r.finding.find("camera " + name + "'s held intrinsics") == 0);
+  EXPECT_TRUE(named);
+  // The shift points back towards the truth: the camera's translation error at least halved.
+  const std::string frame = "camera/" + name;
+  const Frame* truth = sim.truth.frames.Find(frame);
+  const Frame* estimate = s.result.frames.Find(frame);
+  ASSERT_TRUE(truth && estimate);
+  ASSERT_FALSE(c->frames.empty());
+  ASSERT_EQ(c->frames.front().frame, frame);
+  const Eigen::Vector3d error =
+      estimate->parent_from_frame.translation - truth->parent_from_frame.translation;
+  const Eigen::Vector3d corrected = error + c->frames.front().translation_mm * 1e-3;
+  EXPECT_GT(error.norm(), 0.01) << "the wrong focal length moves the camera by centimetres";
+  EXPECT_LT(corrected.norm(), 0.5 * error.norm());
+  // The model term carries it, far beyond the noise term.
+  const FrameShift term = s.model_check.ModelTerm(frame);
+  EXPECT_GT(term.translation_mm.maxCoeff(), 10.0);
+  EXPECT_GT(term.sigmas, kModelShiftSigmas);
+}
+
+TEST(ModelCheck, RightIntrinsicsAreNotRejected) {
+  for (uint64_t seed : {1, 2}) {
+    const CellSolution s = Solve(Rig(seed, 1.0));
+    ASSERT_TRUE(s.model_check.run) << s.model_check.note;
+    EXPECT_EQ(s.model_check.intrinsics.size(), 4u);
+    EXPECT_EQ(Rejected(s.model_check), 0) << "seed " << seed;
+    EXPECT_EQ(s.model_check.ModelTerm("camera/cam_1").sigmas, 0.0);
+  }
+}
+
+// Declared 2 % off with a sigma that covers it (18 px off, 15 px declared): the declared uncertainty is
+// already in the covariance, and the test weighs the gradient against it.
+TEST(ModelCheck, ErrorWithinTheDeclaredSigmaIsNotRejected) {
+  const CellSolution s = Solve(Rig(3, kFocalError, 15.0));
+  ASSERT_TRUE(s.model_check.run) << s.model_check.note;
+  EXPECT_EQ(Rejected(s.model_check), 0);
+  // The same error declared with 1 px is rejected.
+  const CellSolution tight = Solve(Rig(3, kFocalError, 1.0));
+  const IntrinsicsCandidate* c = Candidate(tight.model_check, "cam_2");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->rejected);
+}
+
+TEST(ModelCheck, NotRunWhenRefinedOrTooLarge) {
+  const Simulation sim = Rig(1, 1.0);
+  CellSolveOptions o;
+  o.solve.threads = 1;
+  o.model_check->max_snapshots = 10;
+  const CellSolution large = SolveCell(CellProblem::Make(sim.dataset), o);
+  EXPECT_FALSE(large.model_check.run);
+  EXPECT_NE(large.model_check.note.find("snapshots"), std::string::npos) << large.model_check.note;
+  o.model_check->always = true;
+  EXPECT_TRUE(SolveCell(CellProblem::Make(sim.dataset), o).model_check.run);
+}
+
+TEST(ModelCheck, FlagIsChecked) {
+  const test::RunResult r = test::RunCellcal("solve --dataset=x --out=/tmp/x.yaml --model_check=maybe");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model_check=maybe"), std::string::npos) << r.err;
+}
+
+// 100 seeds each way: the 2 % focal error declared exact reaches "not trustworthy" in at least 95 of them,
+// the right intrinsics are rejected in at most 2 (the level is 0.1 % per camera and test).
+TEST(SlowModelCheck, DetectionAndFalseAlarms) {
+  int caught = 0, false_alarms = 0;
+  const int trials = 100;
+  for (int seed = 1; seed <= trials; ++seed) {
+    caught += Solve(Rig(seed, kFocalError)).verdict.rating == Rating::kNotTrustworthy;
+    false_alarms += Rejected(Solve(Rig(seed, 1.0)).model_check) > 0;
+  }
+  RecordProperty("caught", caught);
+  RecordProperty("false_alarms", false_alarms);
+  std::printf("caught %d / %d, false alarms %d / %d\n", caught, trials, false_alarms, trials);
+  EXPECT_GE(caught, 95);
+  EXPECT_LE(false_alarms, 2);
+}
+
+}  // namespace
+}  // namespace cellcal
