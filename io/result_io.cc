@@ -43,9 +43,10 @@ void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
   auto vec = [](const Eigen::Vector3d& v) {
     return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
   };
-  o << "model_check:\n  intrinsics:" << (m.intrinsics.empty() ? " []" : "") << "\n";
+  o << "model_check:\n  intrinsics_refined: " << (m.intrinsics_refined ? "true" : "false")
+    << "\n  intrinsics:" << (m.intrinsics.empty() ? " []" : "") << "\n";
   for (const IntrinsicsCandidate& c : m.intrinsics) {
-    o << "    - camera: " << c.camera << "\n      dof: " << c.dof
+    o << "    - camera: " << c.camera << "\n      model: " << Quote(c.model) << "\n      dof: " << c.dof
       << "\n      statistic: " << FormatDouble(c.statistic)
       << "\n      threshold: " << FormatDouble(c.threshold)
       << "\n      rejected: " << (c.rejected ? "true" : "false")

@@ -127,11 +127,18 @@ nlohmann::json UncertaintyJson(const CovarianceReport* cov, const ModelCheck& ch
 }
 
 nlohmann::json ModelCheckJson(const ModelCheck& m) {
-  nlohmann::json j = {{"run", m.run}, {"note", m.note}, {"intrinsics", nlohmann::json::array()}};
+  nlohmann::json j = {{"run", m.run},
+                      {"note", m.note},
+                      {"intrinsics_refined", m.intrinsics_refined},
+                      {"intrinsics", nlohmann::json::array()}};
   for (const IntrinsicsCandidate& c : m.intrinsics) {
-    nlohmann::json e = {{"camera", c.camera},       {"dof", c.dof},
-                        {"statistic", c.statistic}, {"threshold", c.threshold},
-                        {"rejected", c.rejected},   {"intrinsics_shift", c.intrinsics_shift},
+    nlohmann::json e = {{"camera", c.camera},
+                        {"model", c.model},
+                        {"dof", c.dof},
+                        {"statistic", c.statistic},
+                        {"threshold", c.threshold},
+                        {"rejected", c.rejected},
+                        {"intrinsics_shift", c.intrinsics_shift},
                         {"largest_shift", nullptr}};
     if (!c.frames.empty()) {
       const FrameShift& f = c.frames.front();

@@ -82,23 +82,58 @@ std::vector<FrameShift> FrameShifts(const std::vector<CovarianceBlock>& statics,
   return out;
 }
 
-// The information of the intrinsics-refined problem at the solution, its static columns split into the
-// solution's own (X) and one camera's intrinsics at a time.
+constexpr int kRational = 8;  // k1, k2, p1, p2, k3 and the rational terms k4, k5, k6
+const std::vector<int> kRationalEntries = {9, 10, 11};  // k4-k6 in the 18-entry intrinsics block
+
+// The dataset with every camera of fewer than 8 distortion coefficients extended to the rational model, the
+// new coefficients 0 and declared exactly 0 (the model as solved is the null hypothesis).
+Dataset WithRationalTerms(const Dataset& d) {
+  Dataset out = d;
+  for (Camera& c : out.cell.cameras) {
+    const int n = static_cast<int>(c.intrinsics.distortion.size());
+    if (n >= kRational) continue;
+    c.intrinsics.distortion.resize(kRational, 0.0);
+    if (c.intrinsics_sigma) c.intrinsics_sigma->distortion.resize(kRational, 0.0);
+    if (c.intrinsics_covariance) {
+      Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(4 + kRational, 4 + kRational);
+      padded.topLeftCorner(4 + n, 4 + n) = *c.intrinsics_covariance;
+      c.intrinsics_covariance = padded;
+    }
+  }
+  return out;
+}
+
+// The information of the intrinsics-refined problem at the solution (every lens model extended to the
+// rational one), its static columns split into the solution's own (X) and the tested ones: with the
+// intrinsics held, a camera's intrinsics at a time; with them refined, a camera's rational terms.
 class Refined {
  public:
-  Refined(const SolveResult& r, int threads) : problem_(*r.problem) {
+  Refined(const SolveResult& r, int threads) : refined_base_(r.options.refine_intrinsics) {
+    problem_ = r.problem;
+    try {
+      problem_ = CellProblem::Make(WithRationalTerms(r.problem->dataset()));
+    } catch (const std::exception&) {
+      // Kept as solved: only the models' own coefficients are tested.
+    }
+    for (const Camera& c : r.problem->cell().cameras)
+      base_distortion_.push_back(static_cast<int>(c.intrinsics.distortion.size()));
     SolveOptions o = r.options;
     o.refine_intrinsics = true;
-    o.intrinsics_prior = false;  // the data alone; the declared uncertainty enters the test below
-    o.held_intrinsics.clear();
+    // Held intrinsics: the data alone (the declared uncertainty enters the test); refined ones: as solved.
+    o.intrinsics_prior = refined_base_;
+    if (!refined_base_) o.held_intrinsics.clear();
+    o.held_intrinsics.erase(std::remove_if(o.held_intrinsics.begin(), o.held_intrinsics.end(),
+                                           [](int h) { return h >= 9 && h <= 11; }),
+                            o.held_intrinsics.end());
     o.threads = threads;
-    values_ = RegisterUnknowns(problem_, o, r.poses, r.intrinsics, &r.parameters);
-    built_ = BuildProblem(problem_, o, r.noise, &values_, r.dropped);
-    normal_.emplace(problem_, &built_, &values_, o.eigen_threshold, threads);
+    values_ = RegisterUnknowns(*problem_, o, r.poses, r.intrinsics, &r.parameters);
+    built_ = BuildProblem(*problem_, o, r.noise, &values_, r.dropped);
+    normal_.emplace(*problem_, &built_, &values_, o.eigen_threshold, threads);
     const int ns = normal_->static_columns();
     for (const CovarianceBlock& b : normal_->statics())
-      if (b.kind != kIntrinsicsKind)
-        for (int k = 0; k < b.tangent; ++k) x_.push_back(b.column + k);
+      for (int k = 0; k < b.tangent; ++k)
+        if (b.kind != kIntrinsicsKind || (refined_base_ && !Moves(b, k, NewEntries(b.camera))))
+          x_.push_back(b.column + k);
     // The gradient of the cost (whitened residuals) over the static columns; the solution's own columns
     // have none at convergence.
     const ceres::CRSMatrix& J = normal_->jacobian();
@@ -110,20 +145,38 @@ class Refined {
     Factor();
   }
   bool ok() const { return sxx_.info() == Eigen::Success && !x_.empty(); }
+  // A block with something to test: held intrinsics, or refined ones without the rational terms.
+  bool Testable(const CovarianceBlock& b) const {
+    return b.kind == kIntrinsicsKind && b.tangent > 0 && (!refined_base_ || !NewEntries(b.camera).empty());
+  }
   const std::vector<CovarianceBlock>& statics() const { return normal_->statics(); }
 
-  // Refining a camera's focal length, then with the principal point, then every coefficient of its model:
-  // the nested test that rejects most clearly (each at the level 0.001 / 3), else the widest; with the
-  // tangent columns (absolute) it frees.
+  // With the intrinsics held: refining a camera's focal length, then with the principal point, then every
+  // coefficient of its model, then with the rational terms; with them refined, the rational terms. The
+  // nested test that rejects most clearly (each at the level 0.001 / their number), else the widest; with
+  // the tangent columns (absolute) it frees.
   std::pair<IntrinsicsCandidate, std::vector<int>> Test(const CovarianceBlock& b,
                                                         const CovarianceReport& covariance) const {
+    std::vector<int> own;
+    for (int i = 0; i < 4 + base_distortion_[b.camera]; ++i) own.push_back(i);
+    std::vector<std::pair<std::string, std::vector<int>>> subsets;
+    if (refined_base_) {
+      if (!NewEntries(b.camera).empty()) subsets = {{"the rational terms k4-k6", NewEntries(b.camera)}};
+    } else {
+      subsets = {{"focal length", {0, 1}}, {"focal length and principal point", {0, 1, 2, 3}}};
+      subsets.push_back({"intrinsics", own});
+      if (!NewEntries(b.camera).empty()) subsets.push_back({"intrinsics and the rational terms k4-k6", {}});
+    }
     std::pair<IntrinsicsCandidate, std::vector<int>> best;
     double best_ratio = -1;
-    const std::vector<std::vector<int>> subsets = {{0, 1}, {0, 1, 2, 3}, {}};
-    for (const std::vector<int>& entries : subsets) {
-      const std::vector<int> columns = TangentColumns(b, entries);
+    for (const auto& [model, entries] : subsets) {
+      std::vector<int> columns;
+      for (int t = 0; t < b.tangent; ++t)
+        if (Within(b, t, entries)) columns.push_back(t);
       if (columns.empty()) continue;
       IntrinsicsCandidate c = TestColumns(b, columns, covariance);
+      c.model = model;
+      c.rational = model.find("rational") != std::string::npos;
       c.threshold = c.dof > 0 ? ChiSquareQuantile(1.0 - 0.001 / subsets.size(), c.dof) : 0.0;
       c.rejected = c.dof > 0 && c.statistic > c.threshold;
       const double ratio = c.threshold > 0 ? c.statistic / c.threshold : 0.0;
@@ -155,17 +208,26 @@ class Refined {
     for (size_t i = 0; i < x_.size(); ++i) gx_[i] = gradient_[x_[i]];
   }
 
-  // The block's tangent columns that move only `entries` of what it reports (all of them when empty).
-  static std::vector<int> TangentColumns(const CovarianceBlock& b, const std::vector<int>& entries) {
+  // Whether tangent column t of block b moves only `entries` of what it reports (any, when empty), or any of
+  // them.
+  static bool Within(const CovarianceBlock& b, int t, const std::vector<int>& entries) {
+    for (int row = 0; row < b.to_report.rows(); ++row)
+      if (b.to_report(row, t) != 0 && !entries.empty() &&
+          std::find(entries.begin(), entries.end(), row) == entries.end())
+        return false;
+    return true;
+  }
+  static bool Moves(const CovarianceBlock& b, int t, const std::vector<int>& entries) {
+    for (int row : entries)
+      if (row < b.to_report.rows() && b.to_report(row, t) != 0) return true;
+    return false;
+  }
+  // The entries the extension to the rational model added to a camera (none when it had them).
+  std::vector<int> NewEntries(int camera) const {
+    const int had = base_distortion_[camera];
+    const int has = static_cast<int>(problem_->cell().cameras[camera].intrinsics.distortion.size());
     std::vector<int> out;
-    for (int t = 0; t < b.tangent; ++t) {
-      bool inside = true;
-      for (int row = 0; row < b.to_report.rows(); ++row)
-        if (b.to_report(row, t) != 0 && !entries.empty() &&
-            std::find(entries.begin(), entries.end(), row) == entries.end())
-          inside = false;
-      if (inside) out.push_back(t);
-    }
+    for (int i = had; i < has; ++i) out.push_back(4 + i);
     return out;
   }
 
@@ -187,24 +249,27 @@ class Refined {
     g -= Y.transpose() * gx_;                 // (the freed columns' gradient is not zero)
     // The data's information on the intrinsics with the poses and snapshots re-estimated.
     const Eigen::MatrixXd M = Skk - B.transpose() * Y;
-    const Camera& camera = problem_.cell().cameras[b.camera];
+    const Camera& camera = problem_->cell().cameras[b.camera];
     const auto declared = IntrinsicsCovariance(camera);
     IntrinsicsCandidate c;
     c.camera = camera.name;
-    Eigen::VectorXd dk;
     Eigen::MatrixXd V = M;  // the gradient's covariance if the held intrinsics are right
+    Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(m, m);  // the declared value's information
     if (declared) {
       // Held at a declared value with covariance Ck: the gradient also carries that value's error, and
-      // refining under the prior moves them by -(M + Ck^-1)^-1 g.
+      // refining under the prior moves them by -(M + Ck^+)^+ g (a direction declared exactly, like a
+      // rational term the model did not have, is free).
       const Eigen::MatrixXd full = TangentCovariance(b, *declared);
       Eigen::MatrixXd Ck(m, m);
       for (int i = 0; i < m; ++i)
         for (int j = 0; j < m; ++j) Ck(i, j) = full(columns[i], columns[j]);
       V = M + M * Ck * M;
-      dk = -(Eigen::MatrixXd::Identity(m, m) + Ck * M).partialPivLu().solve(Ck * g);
+      int rank = 0;
+      if (!refined_base_) prior = PseudoInverse(Ck, &rank);
     }
     const Eigen::MatrixXd Vinv = PseudoInverse(V, &c.dof);
-    if (!declared) dk = -PseudoInverse(M, &c.dof) * g;
+    int rank = 0;
+    const Eigen::VectorXd dk = -PseudoInverse(M + prior, &rank) * g;
     c.statistic = g.dot(Vinv * g);
     Eigen::VectorXd tangent = Eigen::VectorXd::Zero(b.tangent);
     for (int j = 0; j < m; ++j) tangent[columns[j]] = dk[j];
@@ -216,7 +281,9 @@ class Refined {
     return c;
   }
 
-  const CellProblem& problem_;
+  const bool refined_base_;
+  std::shared_ptr<const CellProblem> problem_;  // the solution's, its lens models extended
+  std::vector<int> base_distortion_;            // per camera: the coefficients as solved
   ParameterTable values_;
   BuiltProblem built_;
   std::optional<NormalEquations> normal_;
@@ -252,10 +319,6 @@ ModelCheck CheckModel(const SolveResult& r,
     out.note = "not checked: no solution with a covariance";
     return out;
   }
-  if (r.options.refine_intrinsics) {
-    out.note = "not checked: the intrinsics were refined";
-    return out;
-  }
   if (r.options.formulation == SolveOptions::Formulation::kReference) {
     out.note = "not checked: the reference formulation";
     return out;
@@ -272,11 +335,12 @@ ModelCheck CheckModel(const SolveResult& r,
     return out;
   }
   out.run = true;
+  out.intrinsics_refined = r.options.refine_intrinsics;
   // The most clearly rejected camera first, the others tested again with its intrinsics free: one
   // camera's wrong intrinsics bend the shared boards and through them every other camera's fit.
   std::vector<const CovarianceBlock*> open;
   for (const CovarianceBlock& b : refined.statics())
-    if (b.kind == kIntrinsicsKind && b.tangent > 0) open.push_back(&b);
+    if (refined.Testable(b)) open.push_back(&b);
   while (!open.empty()) {
     std::vector<std::pair<IntrinsicsCandidate, std::vector<int>>> tests;
     for (const CovarianceBlock* b : open) tests.push_back(refined.Test(*b, covariance));

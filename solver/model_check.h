@@ -1,6 +1,8 @@
-// The model checked against the alternative that matters most for a cell solved with its intrinsics held:
-// the same cell with one camera's intrinsics refined. A wrong focal length that a camera's pose absorbs
-// leaves residuals that look like noise, and only this comparison sees it. For each camera, at the solution,
+// The model checked against the alternative that matters most: for a cell solved with its intrinsics held,
+// the same cell with one camera's intrinsics refined (its own model, then with the rational terms k4-k6 of
+// an 8-coefficient lens); solved with them refined, the rational terms. A wrong focal length that a camera's
+// pose absorbs leaves residuals that look like noise, and only this comparison sees it. For each camera, at
+// the solution,
 // the score test of refining its intrinsics (the gradient of the cost in its intrinsics, with the poses and
 // the per-snapshot blocks re-estimated along, against what the pixel noise and the declared intrinsics'
 // uncertainty give it: chi-square with as many degrees of freedom as the data determine), and the shift that
@@ -34,9 +36,11 @@ struct FrameShift {
   std::string axis;                              // which: "tz", "rx", ...
 };
 
-// Refining one camera's intrinsics.
+// Refining one camera's intrinsics (held), or adding the rational terms (refined).
 struct IntrinsicsCandidate {
   std::string camera;
+  std::string model;               // what is refined: "focal length", ..., "the rational terms k4-k6"
+  bool rational = false;           // the rational terms are among it
   int dof = 0;                     // intrinsics directions the data determine
   double statistic = 0;            // the score test's chi-square
   double threshold = 0;            // its 99.9 % quantile (per camera)
@@ -48,7 +52,8 @@ struct IntrinsicsCandidate {
 
 struct ModelCheck {
   bool run = false;
-  std::string note;  // why not run, or empty
+  std::string note;                 // why not run, or empty
+  bool intrinsics_refined = false;  // the solution refined them: only the rational terms are tested
   std::vector<IntrinsicsCandidate> intrinsics;
   // A frame's model term: the largest shift over the rejected candidates, per axis (zero where none).
   FrameShift ModelTerm(const std::string& frame) const;

@@ -181,22 +181,26 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
     if (!c.rejected || c.frames.empty()) continue;
     const FrameShift& f = c.frames.front();
     const bool far = f.sigmas > kModelShiftSigmas;
+    const std::string what = check->intrinsics_refined ? "'s lens model" : "'s held intrinsics";
     const std::string finding =
-        "camera " + c.camera +
-        Format("'s held intrinsics do not fit its pixels (chi-square %.0f", c.statistic) +
-        Format(" against %.1f on %.0f directions): refining them (", c.threshold, c.dof) +
-        c.intrinsics_shift + ") moves " + f.frame +
+        "camera " + c.camera + what +
+        Format(" do not fit its pixels (chi-square %.0f against %.1f on %.0f directions of ", c.statistic,
+               c.threshold, c.dof) +
+        c.model + "): refining them (" + c.intrinsics_shift + ") moves " + f.frame +
         Format(" by %.3g mm / %.3g deg, %.1f sigma (", f.translation_mm.norm(), f.rotation_deg.norm(),
                f.sigmas) +
         f.axis + ")" +
         (far ? ": the answer depends on a model the data reject"
              : ", within its reported uncertainty; carried as a model term");
-    v->reasons.push_back(
-        {far ? Rating::kNotTrustworthy : Rating::kGood, finding,
-         far ? "calibrate " + c.camera +
-                   "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
-                   "refine them here (--refine_intrinsics)"
-             : ""});
+    const std::string cure =
+        c.rational
+            ? "use the rational lens model for " + c.camera +
+                  ": calibrate it with 8 distortion coefficients (cellcal intrinsics --distortion=8) or "
+                  "declare k4-k6 in its intrinsics, and solve again"
+            : "calibrate " + c.camera +
+                  "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
+                  "refine them here (--refine_intrinsics)";
+    v->reasons.push_back({far ? Rating::kNotTrustworthy : Rating::kGood, finding, far ? cure : ""});
   }
 }
 

@@ -3,7 +3,8 @@
 // residuals look like noise, the residual-structure test sees nothing, and the answer is tens of sigma off.
 // The model check must reject that camera and only it, say "not trustworthy", and its shift must point back
 // towards the truth; with the right intrinsics, or wrong ones declared with a sigma that covers the error,
-// it must not reject. The slow study counts both over 100 seeds each.
+// it must not reject. A lens with the rational terms k4-k6: held at its 5 coefficients, rejected; refined,
+// absorbed. The slow study counts the focal case both ways over 100 seeds each.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,6 +33,32 @@ Simulation Rig(uint64_t seed, double factor, std::optional<double> sigma_px = st
     c.intrinsics_sigma->center_px = *sigma_px;
     c.intrinsics_sigma->distortion.assign(c.intrinsics.distortion.size(), 1e-3);
   }
+  return sim;
+}
+
+// The rig whose camera kCamera's true lens has the rational terms k4-k6 as well: every pixel of its views
+// moved from the declared (5-coefficient) lens's projection to the 8-coefficient one's.
+Simulation RationalLens(uint64_t seed, double k4, double k5, double k6) {
+  Simulation sim = Simulate("multi_camera", seed, SimulationOverrides());
+  const auto cp = CellProblem::Make(sim.dataset);
+  const std::vector<Pose> truth = cp->PosesFrom(sim.truth.frames);
+  const CameraIntrinsics& declared = sim.intrinsics[kCamera];
+  CameraIntrinsics lens = declared;
+  lens.distortion.resize(8, 0.0);
+  lens.distortion[5] = k4, lens.distortion[6] = k5, lens.distortion[7] = k6;
+  for (const TargetView& view : cp->views()) {
+    if (cp->images()[view.image].camera != kCamera) continue;
+    const Pose camera_from_target =
+        WorldFrom(view.camera_chain, truth).Inverse() * WorldFrom(view.target_chain, truth);
+    for (int i = view.first; i < view.end; ++i) {
+      Eigen::Vector2d five, eight;
+      const Eigen::Vector3d p = camera_from_target * cp->PointInTarget(i);
+      if (!Project(declared, p, &five) || !Project(lens, p, &eight)) continue;
+      sim.dataset.observations[i].u_px += eight.x() - five.x();
+      sim.dataset.observations[i].v_px += eight.y() - five.y();
+    }
+  }
+  sim.intrinsics[kCamera] = lens;
   return sim;
 }
 
@@ -107,6 +134,34 @@ TEST(ModelCheck, ErrorWithinTheDeclaredSigmaIsNotRejected) {
   const IntrinsicsCandidate* c = Candidate(tight.model_check, "cam_2");
   ASSERT_NE(c, nullptr);
   EXPECT_TRUE(c->rejected);
+}
+
+// A lens with the rational terms (k4 0.2: 1.5 px RMS misfit) held at its 5-coefficient part: rejected, and
+// the verdict names the camera. Solved with --refine_intrinsics, its 5 coefficients absorb the rational
+// terms here (the residuals at the noise), the test of k4-k6 must not reject, and the camera's error must be
+// within its reported sigma.
+TEST(ModelCheck, RationalLens) {
+  const Simulation sim = RationalLens(3, 0.2, 0.0, 0.0);
+  const CellSolution held = Solve(sim);
+  const IntrinsicsCandidate* c = Candidate(held.model_check, "cam_2");
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->rejected);
+  EXPECT_EQ(held.verdict.rating, Rating::kNotTrustworthy);
+  CellSolveOptions o;
+  o.solve.threads = 1;
+  o.solve.refine_intrinsics = true;
+  const CellSolution refined = SolveCell(CellProblem::Make(sim.dataset), o);
+  ASSERT_TRUE(refined.model_check.run) << refined.model_check.note;
+  EXPECT_TRUE(refined.model_check.intrinsics_refined);
+  EXPECT_EQ(Rejected(refined.model_check), 0);
+  for (const IntrinsicsCandidate& k : refined.model_check.intrinsics) EXPECT_TRUE(k.rational) << k.model;
+  EXPECT_LT(refined.result.per_camera.at("cam_2").rms_px, 0.55);
+  const Frame* truth = sim.truth.frames.Find("camera/cam_2");
+  const Frame* estimate = refined.result.frames.Find("camera/cam_2");
+  ASSERT_TRUE(truth && estimate && estimate->covariance);
+  const Eigen::Vector3d e = estimate->parent_from_frame.translation - truth->parent_from_frame.translation;
+  const Eigen::Matrix3d C = estimate->covariance->bottomRightCorner<3, 3>();
+  EXPECT_LT(e.dot(C.ldlt().solve(e)), 16.27) << "chi-square(3) at 99.9 %";
 }
 
 TEST(ModelCheck, NotRunWhenRefinedOrTooLarge) {
