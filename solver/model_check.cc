@@ -160,12 +160,16 @@ class Refined {
     std::vector<int> own;
     for (int i = 0; i < 4 + base_distortion_[b.camera]; ++i) own.push_back(i);
     std::vector<std::pair<std::string, std::vector<int>>> subsets;
+    const int had = base_distortion_[b.camera];
+    const std::string added = had >= 5   ? "the rational terms k4-k6"
+                              : had == 4 ? "k3 and the rational terms k4-k6"
+                                         : "the distortion k1-k6";
     if (refined_base_) {
-      if (!NewEntries(b.camera).empty()) subsets = {{"the rational terms k4-k6", NewEntries(b.camera)}};
+      if (!NewEntries(b.camera).empty()) subsets = {{added, NewEntries(b.camera)}};
     } else {
       subsets = {{"focal length", {0, 1}}, {"focal length and principal point", {0, 1, 2, 3}}};
       subsets.push_back({"intrinsics", own});
-      if (!NewEntries(b.camera).empty()) subsets.push_back({"intrinsics and the rational terms k4-k6", {}});
+      if (!NewEntries(b.camera).empty()) subsets.push_back({"intrinsics and " + added, {}});
     }
     std::pair<IntrinsicsCandidate, std::vector<int>> best;
     double best_ratio = -1;
@@ -176,7 +180,8 @@ class Refined {
       if (columns.empty()) continue;
       IntrinsicsCandidate c = TestColumns(b, columns, covariance);
       c.model = model;
-      c.rational = model.find("rational") != std::string::npos;
+      c.rational = model.find(added) != std::string::npos;
+      c.declared_coefficients = had;
       c.threshold = c.dof > 0 ? ChiSquareQuantile(1.0 - 0.001 / subsets.size(), c.dof) : 0.0;
       c.rejected = c.dof > 0 && c.statistic > c.threshold;
       const double ratio = c.threshold > 0 ? c.statistic / c.threshold : 0.0;

@@ -40,7 +40,8 @@ struct FrameShift {
 struct IntrinsicsCandidate {
   std::string camera;
   std::string model;               // what is refined: "focal length", ..., "the rational terms k4-k6"
-  bool rational = false;           // the rational terms are among it
+  bool rational = false;           // coefficients the camera's model lacks are among it (up to k6)
+  int declared_coefficients = 0;   // of the camera's distortion model as solved
   int dof = 0;                     // intrinsics directions the data determine
   double statistic = 0;            // the score test's chi-square
   double threshold = 0;            // its 99.9 % quantile (per camera)

@@ -193,13 +193,19 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
         (far ? ": the answer depends on a model the data reject"
              : ", within its reported uncertainty; carried as a model term");
     const std::string cure =
-        c.rational
+        !c.rational
+            ? "calibrate " + c.camera +
+                  "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
+                  "refine them here (--refine_intrinsics)"
+        : c.declared_coefficients >= 5
             ? "use the rational lens model for " + c.camera +
                   ": calibrate it with 8 distortion coefficients (cellcal intrinsics --distortion=8) or "
-                  "declare k4-k6 in its intrinsics, and solve again"
-            : "calibrate " + c.camera +
-                  "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
-                  "refine them here (--refine_intrinsics)";
+                  "declare "
+                  "k4-k6 in its intrinsics, and solve again"
+            : "model " + c.camera +
+                  "'s lens distortion: calibrate it with cellcal intrinsics (5 coefficients by default, "
+                  "--distortion=8 for the rational model) or declare the coefficients and refine them here "
+                  "(--refine_intrinsics), and solve again";
     v->reasons.push_back({far ? Rating::kNotTrustworthy : Rating::kGood, finding, far ? cure : ""});
   }
 }
