@@ -143,6 +143,11 @@ void WriteIntrinsicsFile(const std::string& path, const IntrinsicsCalibration& c
       for (int j = 0; j < full.cols; ++j) full.at<double>(i, j) = r.full_covariance(i, j);
     fs << "intrinsics_covariance" << full;
     fs << "nframes" << static_cast<int>(c.views.size());
+    // The images this calibration flags and still used: a solve that reads the file says so.
+    fs << "flagged_images_used"
+       << "[";
+    for (const std::string& name : r.outlier_images) fs << name;
+    fs << "]";
     fs << "coverage_cells_seen" << c.coverage.cells_seen << "coverage_cells" << c.coverage.cells;
     fs << "coverage_max_radius" << c.coverage.max_radius;
     fs.release();

@@ -191,6 +191,21 @@ CameraIntrinsics ReadRos(const std::string& path, const std::string& name) {
 
 }  // namespace
 
+std::vector<std::string> ReadFlaggedImages(const std::string& path) {
+  std::vector<std::string> out;
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) return out;
+    const cv::FileNode n = fs["flagged_images_used"];
+    if (n.isSeq())
+      for (const cv::FileNode& e : n)
+        if (e.isString()) out.push_back(static_cast<std::string>(e));
+  } catch (const std::exception&) {
+    // Not an OpenCV file (a ROS camera_info, read on its own terms): no record.
+  }
+  return out;
+}
+
 CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,
                                     const std::string& name,

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "problems/camera_model.h"
 
@@ -20,6 +21,10 @@ CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,
                                     const std::string& display_name,
                                     std::optional<Eigen::MatrixXd>* covariance = nullptr);
+
+// The images that the calibration which wrote an OpenCV intrinsics file flagged as outliers and still used
+// (`flagged_images_used`, which cellcal intrinsics writes); empty for any other file.
+std::vector<std::string> ReadFlaggedImages(const std::string& path);
 
 // A ROS camera_info YAML (plumb_bob for up to 5 coefficients, rational_polynomial for 8); none when the
 // distortion has coefficients ROS cannot hold (thin prism, tilt: nonzero beyond the 8th).

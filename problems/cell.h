@@ -45,6 +45,11 @@ struct Camera {
   // The intrinsics' full covariance over [fx, fy, cx, cy (px), distortion coefficients], from the
   // intrinsics file (cellcal intrinsics writes it); intrinsics_sigma, when given, takes its place.
   std::optional<Eigen::MatrixXd> intrinsics_covariance;
+  // The intrinsics file they were read from (empty: given in cell.yaml), and the images its calibration
+  // flagged as outliers and still used (cellcal intrinsics --nodrop_outliers, or too few images to leave
+  // them out).
+  std::string intrinsics_file;
+  std::vector<std::string> intrinsics_flagged_images;
   std::optional<Pose> mount_from_camera;  // an initial guess, or the value when `fixed`
   bool fixed = false;                     // e.g. camera 0 defining `world` in a rig without a robot
 };

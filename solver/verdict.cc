@@ -172,6 +172,27 @@ void MisfitReasons(const DropInfluence& drops, Verdict* v) {
                           ""});
 }
 
+// Held intrinsics whose own calibration flagged images it still used.
+void IntrinsicsProvenanceReasons(const SolveResult& r, Verdict* v) {
+  if (!r.problem || r.options.refine_intrinsics) return;
+  for (const Camera& c : r.problem->cell().cameras) {
+    if (c.intrinsics_flagged_images.empty()) continue;
+    std::string names;
+    for (size_t i = 0; i < c.intrinsics_flagged_images.size() && i < 3; ++i)
+      names += (i ? ", " : "") + c.intrinsics_flagged_images[i];
+    if (c.intrinsics_flagged_images.size() > 3) names += ", ...";
+    v->reasons.push_back({Rating::kUseWithCaution,
+                          "camera " + c.name + "'s intrinsics (" + c.intrinsics_file +
+                              ") come from a calibration that used " +
+                              std::to_string(c.intrinsics_flagged_images.size()) +
+                              " image(s) it flagged as outliers itself (" + names + ")",
+                          "calibrate " + c.name +
+                              " again without them (cellcal intrinsics leaves flagged images out by default; "
+                              "add images if too "
+                              "few were left), or refine its intrinsics here (--refine_intrinsics)"});
+  }
+}
+
 // A camera whose held intrinsics the data reject, and how far refining them would move the answer.
 void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
   if (!check) return;
@@ -481,6 +502,7 @@ Verdict AssessSolution(const SolveResult& r,
   Verdict v;
   if (drops) MisfitReasons(*drops, &v);
   ModelCheckReasons(model_check, &v);
+  IntrinsicsProvenanceReasons(r, &v);
   NoiseReasons(r, &v);
   CameraMisfitReasons(r, &v);
   CoverageReasons(r, &v);

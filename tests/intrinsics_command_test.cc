@@ -1,10 +1,12 @@
 // `cellcal intrinsics` on OpenCV's sample chessboard views (read in place from ../shared when present): the
 // OpenCV and ROS files it writes read back alike, and by default it recalibrates without the image it names
-// as an outlier (--nodrop_outliers keeps it, as OpenCV's calibrateCamera does).
+// as an outlier (--nodrop_outliers keeps it, as OpenCV's calibrateCamera does, and the file records it as
+// used: a solve that reads such a file says so in its verdict).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/intrinsics_io.h"
 #include "test_util.h"
@@ -31,6 +33,9 @@ TEST(Command, WritesOpenCvAndRosFilesThatReadBack) {
   EXPECT_EQ(ros_file.distortion.size(), 5u);
   EXPECT_NE(r.out.find("outlier image (RMS beyond 3x the median), still used"), std::string::npos)
       << "per-image RMS report expected";
+  const std::vector<std::string> flagged = ReadFlaggedImages(out);
+  ASSERT_EQ(flagged.size(), 1u);
+  EXPECT_NE(flagged[0].find("left02.jpg"), std::string::npos) << flagged[0];
 }
 
 TEST(Command, ByDefaultTheOutlierImageIsLeftOutSayingSo) {
@@ -45,6 +50,40 @@ TEST(Command, ByDefaultTheOutlierImageIsLeftOutSayingSo) {
   EXPECT_NE(r.out.find("left out as an outlier"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("left02.jpg"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("still used"), std::string::npos) << r.out;
+  EXPECT_TRUE(ReadFlaggedImages(tmp / "c.yml").empty());
+}
+
+// A camera whose intrinsics file records images its calibration flagged and used: the solve's verdict names
+// it (a caution), and without the record it does not.
+TEST(Command, SolveNamesIntrinsicsThatUsedFlaggedImages) {
+  test::TempDir tmp;
+  const std::string d = tmp / "rig";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=multi_camera --seed=1 --out=" + d).exit_code, 0);
+  const std::string line =
+      "intrinsics: {width_px: 1280, height_px: 800, fx_px: 900, fy_px: 900, cx_px: 640, cy_px: 400, "
+      "distortion: [-0.05, 0.02, 0, 0, 0]}\n    pixel_noise_px: 0.5\n  - name: cam_2";
+  auto write = [&](const std::string& flagged) {
+    test::WriteFile(d + "/cam_1.yml",
+                    "%YAML:1.0\n---\nimage_width: 1280\nimage_height: 800\n"
+                    "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+                    "  data: [900., 0., 640., 0., 900., 400., 0., 0., 1.]\n"
+                    "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: 5\n"
+                    "  dt: d\n  data: [-0.05, 0.02, 0., 0., 0.]\n" +
+                        flagged);
+  };
+  ASSERT_TRUE(test::EditFile(d + "/cell.yaml", line,
+                             "intrinsics_file: {path: cam_1.yml}\n    pixel_noise_px: 0.5\n  - name: cam_2"))
+      << "the scenario's cam_1 entry changed";
+  write("flagged_images_used: [ \"img_07.png\", \"img_11.png\" ]\n");
+  const auto flagged = test::RunCellcal("solve --json --dataset=" + d + " --out=" + (tmp / "r.yaml"));
+  ASSERT_EQ(flagged.exit_code, 0) << flagged.err;
+  EXPECT_NE(flagged.out.find("cam_1's intrinsics"), std::string::npos) << flagged.out;
+  EXPECT_NE(flagged.out.find("used 2 image(s) it flagged as outliers itself (img_07.png, img_11.png)"),
+            std::string::npos);
+  write("");
+  const auto clean = test::RunCellcal("solve --json --dataset=" + d + " --out=" + (tmp / "r.yaml"));
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  EXPECT_EQ(clean.out.find("flagged as outliers itself"), std::string::npos);
 }
 
 TEST(Command, DropOutliersRecalibratesWithoutThem) {
