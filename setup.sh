@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config clang-format clang libclang-rt-14-dev
+PACKAGES=(build-essential cmake ninja-build pkg-config ccache clang-format clang libclang-rt-14-dev
   libeigen3-dev libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
@@ -46,8 +46,15 @@ check_format() {
   rm -f /tmp/cellcal-format.$$
 }
 
+# Compiles go through ccache: a second clone on the same machine (CI's fresh checkout) reuses what the first
+# compiled. Paths are taken relative to the checkout and the build directory is not hashed, so clones at
+# different places share the cache; a file whose command line names the checkout (the tests' paths to the
+# binary and the data) compiles again.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+launcher() { command -v ccache >/dev/null && echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache" || true; }
+
 build() {
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(launcher) >/dev/null
   cmake --build build -j"$(nproc)"
 }
 
@@ -58,7 +65,7 @@ sanitizer_build() {  # DIR SANITIZERS OPTIMIZATION [cmake flags...]
   local dir=$1 sanitizers=$2 opt=$3
   shift 3
   CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="$opt -DNDEBUG -gline-tables-only" \
-    -DCELLCAL_SANITIZE="$sanitizers" "$@" >/dev/null
+    -DCELLCAL_SANITIZE="$sanitizers" $(launcher) "$@" >/dev/null
 }
 
 # Test binaries under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails): in CI those of the

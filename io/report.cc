@@ -102,6 +102,7 @@ th{background:#f3f3f3} td.l,th.l{text-align:left}
 <div class="charts"><div class="chart" style="width:1140px"><canvas id="corrections"></canvas></div></div>
 <h2>Dropped observations</h2><div id="dropped"></div>
 <h2>Uncertainty</h2><div class="small">1-sigma per axis of the parent frame (scaled as the result says).</div><div id="uncertainty"></div>
+<h2>Model checks</h2><div class="small">Where the model may be wrong rather than the data noisy: errors the corners of a view share (per camera, in units of what independent pixel noise gives; beyond the threshold the views share an error), and each camera's held intrinsics tested against refining them (a rejected camera's shift of the frames is their model term, in the Uncertainty table).</div><div id="model"></div>
 <h2>Observability</h2><div class="small">Directions the data determine poorly (from the verdict's analysis of the covariance: a frame much less certain along one direction than across it, or not determined at all).</div><div id="observability"></div>
 <h2>Strong correlations</h2><div id="correlations"></div>
 <h2>The cell in 3-D</h2><div class="small">World axes at the robot base (x red, y green, z blue); fixed cameras as frusta, the arm camera at every snapshot (thin), the flange poses as small axes, objects as axes, markers as squares; 95 % ellipsoids of the points scaled up (the factor in the caption). Drag to turn, scroll to zoom.</div>
@@ -168,8 +169,15 @@ else document.getElementById('corrections').parentNode.innerHTML='<div class="sm
 const byImage={};(R.dropped||[]).forEach(d=>{const key='snapshot '+d.snapshot+', camera '+d.camera;(byImage[key]=byImage[key]||[]).push(d);});
 document.getElementById('dropped').innerHTML=Object.keys(byImage).length?table(['image','points','targets','largest error (px)'],Object.keys(byImage).map(k=>[k,byImage[k].length,
   [...new Set(byImage[k].map(d=>d.target))].join(' '),f(Math.max(...byImage[k].map(d=>d.error_px)),2)])):'<div class="small">None.</div>';
-document.getElementById('uncertainty').innerHTML=table(['frame','sigma rotation (deg)','sigma translation (mm)'],D.frames.filter(x=>x.sigma_rotation_deg).map(x=>[x.name,
-  x.sigma_rotation_deg.map(a=>f(a,4)).join(', '),x.sigma_translation_mm.map(a=>f(a,3)).join(', ')]));
+const mc=((R.model_check||{}).intrinsics)||[], term={};
+mc.filter(c=>c.rejected).forEach(c=>(c.frames||[]).forEach(x=>{const t=term[x.frame]||[0,0,0];term[x.frame]=t.map((a,i)=>Math.max(a,Math.abs(x.translation_mm[i])));}));
+document.getElementById('uncertainty').innerHTML=table(['frame','sigma rotation (deg)','sigma translation (mm)','model term, translation (mm)'],D.frames.filter(x=>x.sigma_rotation_deg).map(x=>[x.name,
+  x.sigma_rotation_deg.map(a=>f(a,4)).join(', '),x.sigma_translation_mm.map(a=>f(a,3)).join(', '),term[x.name]?term[x.name].map(a=>f(a,3)).join(', '):'-']));
+const rs=R.residual_structure||[];
+document.getElementById('model').innerHTML=
+  (rs.length?table(['camera','views','shared error (1 = noise)','threshold','shared RMS (px)','next-snapshot correlation','modelled as a per-view effect'],rs.map(c=>[c.camera,c.views,f(c.ratio,2),f(c.threshold_ratio,2),f(c.shared_rms_px,3),c.temporal_correlation===null?'-':f(c.temporal_correlation,2),c.modelled?'yes':'no'])):'<div class="small">No camera with views of a moving target that other cameras see too.</div>')+
+  (mc.length?table(['camera','refined in the test','chi-square','threshold (99.9 %)','held intrinsics','largest shift'],mc.map(c=>[c.camera,c.model,f(c.statistic,1),f(c.threshold,1),c.rejected?'rejected':'fit',
+    c.rejected&&(c.frames||[]).length?c.frames[0].frame+': '+f(Math.hypot(...c.frames[0].translation_mm),2)+' mm, '+f(c.frames[0].sigmas,1)+' sigma':'-'])):'<div class="small">The held intrinsics were not checked.</div>');
 const weak=(v.reasons||[]).filter(r=>/certain|observ|determin|rank/i.test(r.finding));
 document.getElementById('observability').innerHTML=weak.length?table(['severity','finding','what to do'],weak.map(r=>[r.severity,r.finding,r.advice||''])):'<div class="small">Every frame is determined about equally well in every direction.</div>';
 const sc=((R.uncertainty||{}).strong_correlations)||[];
