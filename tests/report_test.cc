@@ -66,6 +66,37 @@ TEST(Report, PaperCellRendersInHeadlessChromium) {
   EXPECT_GT(std::filesystem::file_size(png), 100000u);
 }
 
+// A rig whose cam_2 focal length is declared 2 % long and exact: the Model checks section names cam_2's
+// held intrinsics as rejected and the Uncertainty table carries its model term.
+TEST(Report, ModelChecksShowTheRejectedCamera) {
+  test::TempDir tmp;
+  const std::string d = tmp / "rig", html = tmp / "report.html";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=multi_camera --seed=3 --out=" + d).exit_code, 0);
+  const std::string cam_2 =
+      "  - name: cam_2\n    mount: world\n    intrinsics: {width_px: 1280, height_px: 800, "
+      "fx_px: 900, fy_px: 900";
+  ASSERT_TRUE(test::EditFile(d + "/cell.yaml", cam_2,
+                             "  - name: cam_2\n    mount: world\n    intrinsics: {width_px: 1280, height_px: "
+                             "800, fx_px: 918, fy_px: 918"));
+  const test::RunResult solve =
+      test::RunCellcal("solve --quiet --dataset=" + d + " --out=" + (tmp / "r.yaml") + " --report=" + html);
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  if (!std::filesystem::exists(kChromium))
+    GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
+  const std::string dom_file = tmp / "dom.html";
+  ASSERT_EQ(std::system((Chromium("--dump-dom file://" + html) + " > " + dom_file).c_str()), 0);
+  const std::string dom = test::ReadFile(dom_file);
+  EXPECT_EQ(dom.find("data-errors="), std::string::npos) << dom.substr(dom.find("data-errors="), 400);
+  const size_t model = dom.find("id=\"model\"");
+  ASSERT_NE(model, std::string::npos);
+  const size_t rejected = dom.find(">rejected<", model);
+  ASSERT_NE(rejected, std::string::npos) << "no rejected camera in the Model checks section";
+  EXPECT_NE(dom.rfind(">cam_2<", rejected), std::string::npos);
+  EXPECT_NE(dom.find("camera/cam_2: ", rejected), std::string::npos) << "the largest shift is cam_2's own";
+  EXPECT_NE(dom.find("model term, translation (mm)"), std::string::npos);
+  EXPECT_NE(dom.find("id=\"rating\">not trustworthy"), std::string::npos);
+}
+
 TEST(Report, RefusesAResultOfAnotherDataset) {
   test::TempDir tmp;
   ASSERT_EQ(test::RunCellcal("simulate --scenario=eye_in_hand --out=" + (tmp / "eih")).exit_code, 0);
