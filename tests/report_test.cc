@@ -25,6 +25,12 @@ std::string Chromium(const std::string& args) {
          args + " 2>/dev/null";
 }
 
+// The report's DOM after its scripts ran (empty when Chromium failed).
+std::string RenderedDom(const std::string& html, const std::string& dom_file) {
+  if (std::system((Chromium("--dump-dom file://" + html) + " > " + dom_file).c_str()) != 0) return "";
+  return test::ReadFile(dom_file);
+}
+
 TEST(Report, PaperCellRendersInHeadlessChromium) {
   test::TempDir tmp;
   const std::string html = tmp / "report.html";
@@ -39,9 +45,7 @@ TEST(Report, PaperCellRendersInHeadlessChromium) {
   EXPECT_EQ(page.find("https://cdn"), std::string::npos);
   if (!std::filesystem::exists(kChromium))
     GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
-  const std::string dom_file = tmp / "dom.html";
-  ASSERT_EQ(std::system((Chromium("--dump-dom file://" + html) + " > " + dom_file).c_str()), 0);
-  const std::string dom = test::ReadFile(dom_file);
+  const std::string dom = RenderedDom(html, tmp / "dom.html");
   EXPECT_EQ(dom.find("data-errors="), std::string::npos) << dom.substr(dom.find("data-errors="), 400);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-rendered=\"([0-9]+) charts, 3-D view\"")))
@@ -83,9 +87,7 @@ TEST(Report, ModelChecksShowTheRejectedCamera) {
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   if (!std::filesystem::exists(kChromium))
     GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
-  const std::string dom_file = tmp / "dom.html";
-  ASSERT_EQ(std::system((Chromium("--dump-dom file://" + html) + " > " + dom_file).c_str()), 0);
-  const std::string dom = test::ReadFile(dom_file);
+  const std::string dom = RenderedDom(html, tmp / "dom.html");
   EXPECT_EQ(dom.find("data-errors="), std::string::npos) << dom.substr(dom.find("data-errors="), 400);
   const size_t model = dom.find("id=\"model\"");
   ASSERT_NE(model, std::string::npos);
