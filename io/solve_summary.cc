@@ -185,7 +185,22 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
                              {"points", cv->points},
                              {"rms_px", cv->rms_px},
                              {"rms_mm", cv->rms_mm},
-                             {"calibration_factor", cv->calibration_factor}};
+                             {"calibration_factor", cv->calibration_factor},
+                             {"log_score", cv->log_score},
+                             {"alternatives", nlohmann::json::array()}};
+  if (const auto& cv = s.cross_validation; cv && cv->applicable() && s.noise_choice) {
+    const HeldOutCandidate& c = *s.noise_choice;
+    j["cross_validation"]["alternatives"].push_back(
+        {{"model", c.model},
+         {"points", c.cross_validation.points},
+         {"rms_px", c.cross_validation.rms_px},
+         {"calibration_factor", c.cross_validation.calibration_factor},
+         {"log_score", c.cross_validation.log_score},
+         {"largest_shift_sigmas", c.largest_shift.sigmas},
+         {"moved", c.largest_shift.frame.empty() ? "" : c.largest_shift.frame + "." + c.largest_shift.axis},
+         {"predicts_better", c.predicts_better},
+         {"predicts_as_well", c.predicts_as_well}});
+  }
   j["timing_s"] = nlohmann::json::array();
   for (const auto& [phase, seconds] : r.phase_seconds)
     j["timing_s"].push_back({{"phase", phase}, {"seconds", seconds}});

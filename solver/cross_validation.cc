@@ -26,6 +26,7 @@ struct Involved {
 struct FoldSums {
   long points = 0, unpredictable = 0;
   double z2 = 0, e2_px = 0, e2_mm = 0;
+  double log_det = 0;  // sum of log det S (S in px^2)
 };
 
 Pose Perturbed(const Pose& p, const Vector6d& d) {
@@ -204,6 +205,7 @@ void ScoreObservation(const ViewPrediction& p, int i, FoldSums* s) {
   }
   s->points += 1;
   s->z2 += e.dot(ldlt.solve(e));
+  s->log_det += std::log(ldlt.vectorD().prod());
   s->e2_px += e.squaredNorm();
   const Eigen::Vector2d mm(e.x() * depth / p.intrinsics.fx_px, e.y() * depth / p.intrinsics.fy_px);
   s->e2_mm += mm.squaredNorm() * 1e6;
@@ -248,7 +250,7 @@ FoldSums ReportSnapshots(const std::map<int, FoldSums>& by_snapshot,
       h.calibration_factor = std::sqrt(s.z2 / (2.0 * s.points));
     }
     sums.points += s.points, sums.unpredictable += s.unpredictable;
-    sums.z2 += s.z2, sums.e2_px += s.e2_px, sums.e2_mm += s.e2_mm;
+    sums.z2 += s.z2, sums.e2_px += s.e2_px, sums.e2_mm += s.e2_mm, sums.log_det += s.log_det;
   }
   return sums;
 }
@@ -329,14 +331,15 @@ CrossValidationResult CrossValidate(const SolveResult& solution, const CrossVali
       failed[f] = 1;  // a fold that cannot be re-solved is counted, not fatal
     }
   });
-  double z2 = 0, e2_px = 0, e2_mm = 0;
+  double z2 = 0, e2_px = 0, e2_mm = 0, log_det = 0;
   for (int f = 0; f < out.folds; ++f) {
     out.failed_folds += failed[f];
     out.points += sums[f].points, out.unpredictable += sums[f].unpredictable;
-    z2 += sums[f].z2, e2_px += sums[f].e2_px, e2_mm += sums[f].e2_mm;
+    z2 += sums[f].z2, e2_px += sums[f].e2_px, e2_mm += sums[f].e2_mm, log_det += sums[f].log_det;
   }
   if (out.points > 0) {
     out.calibration_factor = std::sqrt(z2 / (2.0 * out.points));
+    out.log_score = (0.5 * (z2 + log_det) + out.points * std::log(2.0 * M_PI)) / out.points;
     out.rms_px = std::sqrt(e2_px / (2.0 * out.points));
     out.rms_mm = std::sqrt(e2_mm / (2.0 * out.points));
   }

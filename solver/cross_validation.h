@@ -40,6 +40,11 @@ struct CrossValidationResult {
   int failed_folds = 0;          // folds whose re-solve failed or whose covariance is not defined
   double calibration_factor = 0;
   double rms_px = 0, rms_mm = 0;
+  // The mean over points of the negative log of the predicted density at the observed pixel (nats per point,
+  // each point's two axes under its predicted 2x2 covariance, points taken one at a time): a proper score of
+  // the prediction, lower is better. It rewards small errors and honest sigmas alike, so it can compare
+  // models whose answers and sigmas both differ (solver/held_out_choice.h).
+  double log_score = 0;
   std::vector<HeldOutSnapshot> snapshots;  // snapshot order
   bool applicable() const { return points > 0; }
 };

@@ -34,8 +34,11 @@ Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& v, int* rank) {
 }
 
 // "fx -17.6 px, fy -17.5 px, cx +0.3 px, cy -0.2 px, k1 +0.0012": the pixel entries and the distortion
-// coefficient that moves most.
-std::string DescribeIntrinsicsShift(const CovarianceBlock& b, const Eigen::VectorXd& shift) {
+// coefficient that moves most in its own sigma (`sigma`, ambient), where that is beyond 3 (a poorly
+// determined coefficient's shift says nothing).
+std::string DescribeIntrinsicsShift(const CovarianceBlock& b,
+                                    const Eigen::VectorXd& shift,
+                                    const Eigen::VectorXd& sigma) {
   std::string out;
   char part[64];
   for (int i = 0; i < 4 && i < shift.size(); ++i) {
@@ -45,8 +48,10 @@ std::string DescribeIntrinsicsShift(const CovarianceBlock& b, const Eigen::Vecto
     out += part;
   }
   int largest = -1;
+  double most = 3.0;
   for (int i = 4; i < shift.size(); ++i)
-    if (shift[i] != 0 && (largest < 0 || std::abs(shift[i]) > std::abs(shift[largest]))) largest = i;
+    if (shift[i] != 0 && sigma[i] > 0 && std::abs(shift[i]) / sigma[i] > most)
+      largest = i, most = std::abs(shift[i]) / sigma[i];
   if (largest >= 0) {
     std::snprintf(part, sizeof(part), "%s%s %+.2g", out.empty() ? "" : ", ", b.RowName(largest).c_str(),
                   shift[largest]);
@@ -274,11 +279,14 @@ class Refined {
     }
     const Eigen::MatrixXd Vinv = PseudoInverse(V, &c.dof);
     int rank = 0;
-    const Eigen::VectorXd dk = -PseudoInverse(M + prior, &rank) * g;
+    const Eigen::MatrixXd refined = PseudoInverse(M + prior, &rank);  // the refined intrinsics' covariance
+    const Eigen::VectorXd dk = -refined * g;
     c.statistic = g.dot(Vinv * g);
     Eigen::VectorXd tangent = Eigen::VectorXd::Zero(b.tangent);
-    for (int j = 0; j < m; ++j) tangent[columns[j]] = dk[j];
-    c.intrinsics_shift = DescribeIntrinsicsShift(b, b.to_report * tangent);
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(b.to_report.rows(), m);  // d ambient / d tested columns
+    for (int j = 0; j < m; ++j) tangent[columns[j]] = dk[j], P.col(j) = b.to_report.col(columns[j]);
+    const Eigen::VectorXd sigma = (P * refined * P.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+    c.intrinsics_shift = DescribeIntrinsicsShift(b, b.to_report * tangent, sigma);
     const Eigen::VectorXd dx = -Y * dk;
     Eigen::VectorXd step = Eigen::VectorXd::Zero(normal_->static_columns());
     for (size_t i = 0; i < x_.size(); ++i) step[x_[i]] = dx[i];

@@ -44,7 +44,10 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
     check.threads = opt.solve.threads;
     s.model_check = CheckModel(s.result, *s.covariance, check);
   }
-  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops, &s.model_check);
+  if (cv && opt.compare_noise_models && s.covariance)
+    s.noise_choice = CompareNoiseModels(s.result, *cv, *opt.cross_validation);
+  s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops, &s.model_check,
+                             s.noise_choice ? &*s.noise_choice : nullptr);
   return s;
 }
 

@@ -14,6 +14,7 @@
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
 #include "solver/drop_influence.h"
+#include "solver/held_out_choice.h"
 #include "solver/model_check.h"
 #include "solver/verdict.h"
 
@@ -33,6 +34,9 @@ struct CellSolveOptions {
   // Check the held intrinsics against refining them (solver/model_check.h); none: not checked. Needs
   // `covariance`.
   std::optional<ModelCheckOptions> model_check = ModelCheckOptions();
+  // With `cross_validation` and the noise learned: the noise as declared solved and cross-validated too
+  // (solver/held_out_choice.h).
+  bool compare_noise_models = true;
 };
 
 struct CellSolution {
@@ -43,6 +47,7 @@ struct CellSolution {
   double covariance_inflation = 1.0;  // the factor the sigmas were scaled by
   DropInfluence drops;                // the weight of what was dropped (not weighed: drops.weighed false)
   ModelCheck model_check;             // not run: model_check.run false, with its note
+  std::optional<HeldOutCandidate> noise_choice;  // the noise as declared, judged by held-out prediction
   Verdict verdict;
 };
 

@@ -231,6 +231,40 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
   }
 }
 
+// The noise as declared against the noise learned, by held-out prediction, and how far the answer moves.
+void NoiseChoiceReasons(const CrossValidationResult* cv, const HeldOutCandidate* c, Verdict* v) {
+  if (!cv || !c) return;
+  const FrameShift& f = c->largest_shift;
+  const bool far = f.sigmas > kModelShiftSigmas;
+  const std::string numbers =
+      Format(
+          "held-out prediction with the noise as declared: log score %.3f nats per point against %.3f with "
+          "it learned (lower is better; prediction error %.3g px against ",
+          c->cross_validation.log_score, cv->log_score, c->cross_validation.rms_px) +
+      Format("%.3g px, calibration factor %.2f against ", cv->rms_px,
+             c->cross_validation.calibration_factor) +
+      Format("%.2f)", cv->calibration_factor) +
+      (f.frame.empty() ? std::string()
+                       : "; the two answers differ by " +
+                             Format("%.3g mm / %.3g deg, %.1f sigma (", f.translation_mm.norm(),
+                                    f.rotation_deg.norm(), f.sigmas) +
+                             f.frame + "." + f.axis + ")");
+  if (c->predicts_better)
+    v->reasons.push_back({far ? Rating::kNotTrustworthy : Rating::kUseWithCaution,
+                          numbers + ": the declared noise predicts snapshots the solve did not see better",
+                          "solve with --noise=declared, or find what the learned noise absorbs (the robot's "
+                          "kinematics, a camera's intrinsics)"});
+  else if (c->predicts_as_well)
+    v->reasons.push_back({far ? Rating::kNotTrustworthy : Rating::kGood,
+                          numbers + (far ? ": both predict about as well, and the answer depends on which"
+                                         : ": both predict about as well"),
+                          far ? "the data cannot tell the noise models apart here: add snapshots that vary "
+                                "what the weak frame depends on, or declare the noise you know"
+                              : ""});
+  else
+    v->reasons.push_back({Rating::kGood, numbers + ": held-out prediction confirms the learned noise", ""});
+}
+
 void CrossValidationReasons(const CrossValidationResult* cv, Verdict* v) {
   if (!cv) {
     v->reasons.push_back({Rating::kGood, "the sigmas were not tested on held-out snapshots",
@@ -498,7 +532,8 @@ Verdict AssessSolution(const SolveResult& r,
                        const CovarianceReport* cov,
                        const CrossValidationResult* cv,
                        const DropInfluence* drops,
-                       const ModelCheck* model_check) {
+                       const ModelCheck* model_check,
+                       const HeldOutCandidate* noise_choice) {
   Verdict v;
   if (drops) MisfitReasons(*drops, &v);
   ModelCheckReasons(model_check, &v);
@@ -511,6 +546,7 @@ Verdict AssessSolution(const SolveResult& r,
   ClockOffsetReasons(r, cov, &v);
   DropReasons(r, &v);
   CrossValidationReasons(cv, &v);
+  NoiseChoiceReasons(cv, noise_choice, &v);
   if (cov && cov->observable) GeometryReasons(r, *cov, &v);
   for (const VerdictReason& reason : v.reasons) v.rating = std::max(v.rating, reason.severity);
   // Most severe first, in the order found.

@@ -13,6 +13,7 @@
 #include "solver/covariance.h"
 #include "solver/cross_validation.h"
 #include "solver/drop_influence.h"
+#include "solver/held_out_choice.h"
 #include "solver/model_check.h"
 
 namespace cellcal {
@@ -33,12 +34,14 @@ struct Verdict {
   std::vector<VerdictReason> reasons;
 };
 
-// `covariance`, `cross_validation`, `drops` and `model_check` may be null (not computed, not run).
+// `covariance`, `cross_validation`, `drops`, `model_check` and `noise_choice` may be null (not computed, not
+// run).
 Verdict AssessSolution(const SolveResult& solution,
                        const CovarianceReport* covariance,
                        const CrossValidationResult* cross_validation,
                        const DropInfluence* drops = nullptr,
-                       const ModelCheck* model_check = nullptr);
+                       const ModelCheck* model_check = nullptr,
+                       const HeldOutCandidate* noise_choice = nullptr);
 
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise

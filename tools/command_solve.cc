@@ -349,6 +349,15 @@ int Run() {
   PrintSolve(s.result);
   if (s.covariance) PrintUncertainty(s);
   if (s.cross_validation) PrintCrossValidation(*s.cross_validation, s.covariance_inflation);
+  if (const auto& c = s.noise_choice)
+    std::printf(
+        "  %s: log score %.3f against %.3f nats per point (lower predicts better), prediction error %.3f px, "
+        "calibration factor %.2f; its answer %.1f sigma from this one%s\n",
+        c->model.c_str(), c->cross_validation.log_score, s.cross_validation->log_score,
+        c->cross_validation.rms_px, c->cross_validation.calibration_factor, c->largest_shift.sigmas,
+        c->largest_shift.frame.empty()
+            ? ""
+            : (" (" + c->largest_shift.frame + "." + c->largest_shift.axis + ")").c_str());
   PrintVerdict(s.verdict);
   std::printf("result written to %s\n", FLAGS_out.c_str());
   return kExitOk;
