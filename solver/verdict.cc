@@ -197,7 +197,7 @@ void IntrinsicsProvenanceReasons(const SolveResult& r, Verdict* v) {
 void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
   if (!check) return;
   if (!check->run && check->note.find("snapshots") != std::string::npos)
-    v->reasons.push_back({Rating::kGood, "the held intrinsics were " + check->note.substr(4), ""});
+    v->reasons.push_back({Rating::kGood, "the held intrinsics were " + check->note, ""});
   for (const IntrinsicsCandidate& c : check->intrinsics) {
     if (!c.rejected || c.frames.empty()) continue;
     const FrameShift& f = c.frames.front();

@@ -164,7 +164,7 @@ TEST(ModelCheck, RationalLens) {
   EXPECT_LT(e.dot(C.ldlt().solve(e)), 16.27) << "chi-square(3) at 99.9 %";
 }
 
-TEST(ModelCheck, NotRunWhenRefinedOrTooLarge) {
+TEST(ModelCheck, NotRunBeyondMaxSnapshotsSayingSo) {
   const Simulation sim = Rig(1, 1.0);
   CellSolveOptions o;
   o.solve.threads = 1;
@@ -172,6 +172,10 @@ TEST(ModelCheck, NotRunWhenRefinedOrTooLarge) {
   const CellSolution large = SolveCell(CellProblem::Make(sim.dataset), o);
   EXPECT_FALSE(large.model_check.run);
   EXPECT_NE(large.model_check.note.find("snapshots"), std::string::npos) << large.model_check.note;
+  bool said = false;
+  for (const VerdictReason& r : large.verdict.reasons)
+    said = said || r.finding.find("the held intrinsics were not checked: ") == 0;
+  EXPECT_TRUE(said) << "the verdict notes that the check did not run";
   o.model_check->always = true;
   EXPECT_TRUE(SolveCell(CellProblem::Make(sim.dataset), o).model_check.run);
 }
