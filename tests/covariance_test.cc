@@ -121,6 +121,46 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
               r.sigma0 * r.sigma0, 1e-9);
 }
 
+// Sigmas of a hand-eye's rotation (first) and translation along its principal axes, smallest first, and the
+// axes (columns), in the flange frame.
+struct Principal {
+  Eigen::Vector3d sigma[2];
+  Eigen::Matrix3d axes[2];
+};
+Principal HandEyePrincipal(const std::string& scenario) {
+  const SolveResult r = SolveBundleAdjustment(Simulate(scenario, 1, {}).dataset, Quiet());
+  const CovarianceReport rep = ComputeCovariance(r, CovarianceOptions());
+  EXPECT_TRUE(rep.observable) << scenario;
+  const BlockCovariance* he = rep.Find("camera/arm");
+  EXPECT_NE(he, nullptr) << scenario;
+  Principal p;
+  for (int b = 0; b < 2; ++b) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(he->covariance.block<3, 3>(3 * b, 3 * b));
+    p.sigma[b] = es.eigenvalues().cwiseSqrt();
+    p.axes[b] = es.eigenvectors();
+  }
+  return p;
+}
+
+// eye_in_hand_planar (the flange tilted about axes within 3 deg of one plane, its x-y plane, never rolled
+// about its z): the hand-eye translation is weak in that plane, more than twice as uncertain as along its
+// normal, where eye_in_hand (rolled by up to 90 deg) keeps it within 2 times; in both the weakest rotation is
+// the roll about the flange z (the optical axis), which trades with the board's yaw. Seed 1: planar 0.18,
+// 0.22 mm in the plane against 0.077 mm along z (ratio 2.4); eye_in_hand 0.107, 0.120 against 0.071 mm (1.5).
+TEST(Covariance, PlanarRotationsLeaveTheHandEyeTranslationWeakInTheirPlane) {
+  const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  const double within = std::cos(DegToRad(15));
+  const Principal planar = HandEyePrincipal("eye_in_hand_planar");
+  EXPECT_GT(std::abs(planar.axes[1].col(0).dot(normal)), within) << "smallest translation sigma not along z";
+  EXPECT_GT(planar.sigma[1](1) / planar.sigma[1](0), 2.0);
+  EXPECT_GT(std::abs(planar.axes[0].col(2).dot(normal)), within) << "largest rotation sigma not about z";
+  EXPECT_GT(planar.sigma[0](2) / planar.sigma[0](1), 2.0);
+  const Principal rolled = HandEyePrincipal("eye_in_hand");
+  EXPECT_LT(rolled.sigma[1](1) / rolled.sigma[1](0), 2.0);
+  EXPECT_GT(planar.sigma[1](2), 1.5 * rolled.sigma[1](2))
+      << "the planar set's in-plane translation is weaker";
+}
+
 TEST(Propagation, ObjectPointMatchesDirectLinearisation) {
   const Simulation sim = Simulate("paper_cell", 3, {});
   const SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());

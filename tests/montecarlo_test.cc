@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "detect/rendered.h"
+#include "problems/statistics.h"
 
 namespace cellcal {
 namespace {
@@ -57,6 +58,28 @@ TEST_P(Acceptance, TwoHundredTrialsMatchTheCovarianceAndTheBound) {
 INSTANTIATE_TEST_SUITE_P(Slow,
                          Acceptance,
                          ::testing::Values("paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera"));
+
+// eye_in_hand_planar (the flange tilted about axes within 3 deg of one plane, issue 23), 100 trials with the
+// noise learned: every kind's ANEES inside its 99 % band (chi-square on 6 x 100 dof), and the hand-eye's RMSE
+// within 8 % of the bound. Measured (seed 1): hand_eye 1.130, target 1.079, band [0.858, 1.155].
+TEST(SlowPlanar, HundredTrialsWithTheNoiseLearnedAreInTheir99PercentBand) {
+  MonteCarloOptions opt;
+  opt.scenario = "eye_in_hand_planar";
+  opt.trials = 100;
+  opt.noise = SolveOptions::Noise::kEstimate;
+  const MonteCarloResult r = RunMonteCarlo(opt);
+  EXPECT_EQ(r.failed, 0);
+  ASSERT_TRUE(r.kinds.count("hand_eye"));
+  ASSERT_TRUE(r.kinds.count("target"));
+  for (const auto& [kind, s] : r.kinds) {
+    EXPECT_EQ(s.samples, 100) << kind;
+    EXPECT_GE(s.anees_per_dof, ChiSquareQuantile(0.005, s.dof) / s.dof) << kind;
+    EXPECT_LE(s.anees_per_dof, ChiSquareQuantile(0.995, s.dof) / s.dof) << kind;
+  }
+  const KindStatistics& he = r.kinds.at("hand_eye");
+  EXPECT_LE(he.rmse_translation_mm / he.crlb_translation_mm, 1.08);
+  EXPECT_LE(he.rmse_rotation_deg / he.crlb_rotation_deg, 1.08);
+}
 
 // A cell that declares a noise ten times too small or too large: the estimated noise must come back to the
 // simulated one, nothing may be dropped for it, and the covariance must stay consistent.

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
 #include <set>
@@ -19,8 +20,8 @@
 namespace cellcal {
 namespace {
 
-const std::vector<std::string> kSmallScenarios = {"paper_cell", "eye_in_hand", "eye_to_hand", "multi_camera",
-                                                  "multi_object"};
+const std::vector<std::string> kSmallScenarios = {"paper_cell",  "eye_in_hand",  "eye_in_hand_planar",
+                                                  "eye_to_hand", "multi_camera", "multi_object"};
 
 // observed - predicted of each observation of the dataset (in its own order) under truth; NaN behind the
 // camera.
@@ -254,6 +255,41 @@ TEST(Simulator, BadOverridesAndScenariosAreRefused) {
   ov.snapshots = 0;
   EXPECT_THROW(Simulate("paper_cell", 1, ov), InputError);
   EXPECT_THROW(Simulate("no_such_cell", 1, {}), InputError);
+}
+
+// eye_in_hand_planar: every snapshot's rotation from snapshot 0 (the central pose) is a tilt of 10-35 deg
+// about an axis within 3 deg of snapshot 0's flange x-y plane, the axes spread over that plane (not one
+// axis), and the whole board is seen in every snapshot; true and measured robot poses alike.
+TEST(Simulator, EyeInHandPlanarTiltsAboutAxesInOnePlane) {
+  const Simulation sim = Simulate("eye_in_hand_planar", 1, {});
+  const Dataset& d = sim.dataset;
+  ASSERT_EQ(d.snapshots.size(), 30u);
+  std::map<int, int> points_per_snapshot;
+  for (const Observation& o : d.observations) ++points_per_snapshot[o.snapshot];
+  for (size_t k = 0; k < d.snapshots.size(); ++k) EXPECT_EQ(points_per_snapshot[k], 54) << "snapshot " << k;
+  for (const bool measured : {false, true}) {
+    const auto flange = [&](const Snapshot& s) {
+      return measured ? *s.measured_world_from_flange
+                      : sim.truth.frames.Find(FlangeFrameName(s.id))->parent_from_frame;
+    };
+    const Eigen::Quaterniond first = flange(d.snapshots[0]).rotation;
+    Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+    double worst_deg = 0;
+    for (size_t k = 1; k < d.snapshots.size(); ++k) {
+      const Eigen::AngleAxisd relative(first.inverse() * flange(d.snapshots[k]).rotation);
+      const Eigen::Vector3d axis = relative.axis();  // in snapshot 0's flange frame
+      EXPECT_GT(RadToDeg(relative.angle()), 9.9) << "snapshot " << k;
+      EXPECT_LT(RadToDeg(relative.angle()), 35.1) << "snapshot " << k;
+      worst_deg = std::max(worst_deg, RadToDeg(std::asin(std::abs(axis.z()))));
+      spread += axis.head<2>() * axis.head<2>().transpose() / (d.snapshots.size() - 1.0);
+    }
+    // The measured poses carry 0.01 deg of robot noise on a tilt of at least 10 deg: the axis moves by
+    // well under 0.1 deg.
+    EXPECT_LT(worst_deg, measured ? 3.1 : 3.0 + 1e-9) << (measured ? "measured" : "true");
+    EXPECT_GT(worst_deg, 1.0) << "the out-of-plane spread is there";
+    // Both in-plane directions are used (uniform azimuth: eigenvalues near 0.5 each).
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread).eigenvalues()(0), 0.25);
+  }
 }
 
 TEST(Simulator, MultiObjectMovesOneObjectBetweenSessions) {

@@ -16,8 +16,8 @@ DEFINE_string(out, "", "the file or directory to write");
 DEFINE_bool(json, false, "print JSON for scripts instead of text");
 DEFINE_string(scenario,
               "paper_cell",
-              "scenario: paper_cell, eye_in_hand, eye_to_hand, multi_camera, multi_camera_unsync, "
-              "multi_camera_rolling, multi_object, large_cell, ball_tracking");
+              "scenario: paper_cell, eye_in_hand, eye_in_hand_planar, eye_to_hand, multi_camera, "
+              "multi_camera_unsync, multi_camera_rolling, multi_object, large_cell, ball_tracking");
 DEFINE_uint64(seed, 1, "random seed; the same seed gives the same bytes");
 DEFINE_int32(threads, 0, "threads (0 = all cores)");
 DEFINE_bool(quiet, false, "no progress line on stderr");

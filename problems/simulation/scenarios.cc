@@ -1,6 +1,7 @@
-// The scenarios of the simulator (see simulator.h): paper_cell, eye_in_hand, eye_to_hand, multi_camera,
-// multi_camera_unsync, multi_camera_rolling, multi_object and large_cell, each a builder that lays out the
-// cell and the true poses of its frames (for the moving wand, its trajectory and the cameras' timing errors).
+// The scenarios of the simulator (see simulator.h): paper_cell, eye_in_hand, eye_in_hand_planar, eye_to_hand,
+// multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object and large_cell, each a builder that
+// lays out the cell and the true poses of its frames (for the moving wand, its trajectory and the cameras'
+// timing errors).
 #include <glog/logging.h>
 
 #include <cmath>
@@ -183,6 +184,64 @@ Scene BuildEyeInHand(Rng* rng, const Settings& st) {
     shot.id = k;
     shot.world_from_flange =
         LookAt(pos, at, Eigen::Vector3d::UnitX(), DegToRad(rng->Uniform(-90, 90))) * camera_from_flange;
+    if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1) return shot;
+    return std::nullopt;
+  });
+  return s;
+}
+
+// The eye_in_hand cell with its snapshots' rotations in one plane: snapshot 0 is a central pose (the camera
+// 0.45 m above the board centre, looking straight down); every other snapshot tilts the flange from it by
+// 10-35 deg about an axis in the flange's x-y plane, within kPlanarSpreadDeg of it (no roll about the flange
+// z beyond that), pivoting about a point near the board centre at 0.35-0.6 m. The hand-eye is then weakly
+// determined where the missing rotations would have pinned it.
+constexpr double kPlanarSpreadDeg = 3.0;
+
+Scene BuildEyeInHandPlanar(Rng* rng, const Settings& st) {
+  Scene s;
+  s.cell.sessions = {"session_0"};
+  SetRobot(&s, st, LengthUnit::kMetre,
+           RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
+  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
+  TargetGeometry g;
+  g.kind = TargetKind::kChessboard;
+  g.cols = 9, g.rows = 6, g.square_m = 0.03;
+  const Pose world_from_board = Translate(0.75, -0.1, 0.0) * RotZ(15) * RotX(180);
+  AddTarget(&s, "chessboard", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt,
+            world_from_board);
+  const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
+  const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
+  // The board's long side along the image x.
+  const Eigen::Vector3d board_x = world_from_board.rotation * Eigen::Vector3d::UnitX();
+  const Pose central =
+      LookAt(centre + Eigen::Vector3d(0, 0, 0.45), centre, board_x.cross(Eigen::Vector3d::UnitZ()), 0.0) *
+      camera_from_flange;
+  AddShots(&s, st.snapshots, "planar eye-in-hand", [&](int k, int) -> std::optional<Scene::Shot> {
+    Scene::Shot shot;
+    shot.id = k;
+    if (k == 0) {
+      shot.world_from_flange = central;
+    } else {
+      // One draw per statement: the order of draws is the dataset.
+      const double azimuth = rng->Uniform(0, 2 * kPi);
+      const double elevation = DegToRad(rng->Uniform(-kPlanarSpreadDeg, kPlanarSpreadDeg));
+      const double tilt = DegToRad(rng->Uniform(10, 35));
+      const double distance = rng->Uniform(0.35, 0.6);
+      const double dx = rng->Uniform(-0.03, 0.03), dy = rng->Uniform(-0.03, 0.03);
+      const Eigen::Vector3d axis_in_flange(std::cos(elevation) * std::cos(azimuth),
+                                           std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const Eigen::Matrix3d tilt_in_flange = Eigen::AngleAxisd(tilt, axis_in_flange).toRotationMatrix();
+      // Rotated about the flange's own axis (right), then placed so the camera stays pointed near the board
+      // centre at the drawn distance.
+      const Eigen::Matrix3d r = central.rotation.toRotationMatrix() * tilt_in_flange;
+      const Pose flange(Eigen::Quaterniond(r), Eigen::Vector3d::Zero());
+      const Pose camera = flange * s.mount_from_camera[arm];
+      const Eigen::Vector3d at = centre + Eigen::Vector3d(dx, dy, 0);
+      const Eigen::Vector3d view = camera.rotation * Eigen::Vector3d::UnitZ();
+      if (view.z() > -0.5) return std::nullopt;  // not looking down at the table
+      const Eigen::Vector3d camera_position = at - distance * view;
+      shot.world_from_flange = Pose(camera.rotation, camera_position) * camera_from_flange;
+    }
     if (CountVisible(s, arm, shot, [](const Target&) { return true; }) == 1) return shot;
     return std::nullopt;
   });
@@ -418,6 +477,7 @@ const std::vector<ScenarioDef>& Scenarios() {
   static const std::vector<ScenarioDef> defs = {
       {"paper_cell", 30, BuildPaperCell},
       {"eye_in_hand", 20, BuildEyeInHand},
+      {"eye_in_hand_planar", 30, BuildEyeInHandPlanar},
       {"eye_to_hand", 20, BuildEyeToHand},
       {"multi_camera", 50, BuildMultiCamera},
       {"multi_camera_unsync", 50, BuildMultiCameraUnsync},

@@ -1,7 +1,7 @@
-// The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand, eye_to_hand,
-// multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object, large_cell), decides which points
-// each camera sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out;
-// writing to disk is io/'s job.
+// The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand,
+// eye_in_hand_planar, eye_to_hand, multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object,
+// large_cell), decides which points each camera sees, and adds pixel, robot and marker-placement noise and
+// outliers. Pure data in, data out; writing to disk is io/'s job.
 #pragma once
 
 #include <cstdint>
