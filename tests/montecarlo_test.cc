@@ -1,7 +1,8 @@
 // The Monte Carlo study: short runs in the default test set (the statistics are sane, the chi-square interval
 // is right, a noise declared ten times wrong is learned back), and the long studies labelled "slow" (run with
 // `ctest -L slow`; their numbers are in docs/uncertainty.md): the 200-trial acceptance study on four
-// scenarios, the image path (rendered images, detected), and the wrongly declared noise on the paper's cell.
+// scenarios, 100 trials of eye_in_hand_planar with the noise learned, the image path (rendered images,
+// detected), and the wrongly declared noise on the paper's cell.
 #include "solver/montecarlo.h"
 
 #include <gtest/gtest.h>
