@@ -53,11 +53,13 @@ class SolveCellTest : public ::testing::Test {
   static CellSolveOptions Options(bool inflate) {
     CellSolveOptions opt;
     opt.solve.progress = false;
+    opt.solve.threads = 1;  // two solves that must agree to rounding: Ceres sums in the threads' order
     opt.solve.noise = SolveOptions::Noise::kDeclared;
     opt.solve.outlier_sigma = 0;  // the small declared noise would make every point an outlier
     opt.covariance_options.noise_known = true;
     opt.cross_validation = CrossValidationOptions();
     opt.cross_validation->folds = 3;
+    opt.cross_validation->threads = 1;
     opt.inflate_covariance = inflate;
     return opt;
   }
@@ -71,7 +73,7 @@ TEST_F(SolveCellTest, FramesCarryTheReportedCovarianceAndInflationScalesIt) {
   EXPECT_EQ(plain.covariance_inflation, 1.0);
   const double f = CovarianceInflation(&*plain.cross_validation, true);
   EXPECT_GT(f, 1.5);
-  // Two solves on all cores: the same to rounding, not to the bit (Ceres sums in the threads' order).
+  // Two solves on one thread each: the same to rounding.
   EXPECT_NEAR(inflated.covariance_inflation, f, 1e-9 * f);
   int carried = 0;
   for (int i = 0; i < problem->num_frames(); ++i) {
