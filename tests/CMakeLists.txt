@@ -85,6 +85,7 @@ cellcal_test(view_effect_test)
 cellcal_test(clock_offset_test)
 cellcal_test(model_check_test)
 cellcal_test(held_out_choice_test)
+cellcal_test(view_choice_test LABELS unit)
 cellcal_test(drop_influence_test)
 # URDF exports read back by urdfdom, where it is installed (setup.sh installs liburdfdom-dev).
 find_package(urdfdom QUIET)

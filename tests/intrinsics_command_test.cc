@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,24 @@ TEST(Command, ByDefaultTheOutlierImageIsLeftOutSayingSo) {
   EXPECT_NE(r.out.find("left02.jpg"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("still used"), std::string::npos) << r.out;
   EXPECT_TRUE(ReadFlaggedImages(tmp / "c.yml").empty());
+}
+
+TEST(Command, MaxViewsKeepsTheChosenViewsSayingSo) {
+  const auto bad = test::RunCellcal(
+      "intrinsics --images=x --target=chessboard:9x6:0.025 --out=/tmp/x.yml "
+      "--max_views=-1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--max_views=-1"), std::string::npos) << bad.err;
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
+  test::TempDir tmp;
+  const auto r = test::RunCellcal(
+      "intrinsics --json --max_views=6 '--images=" + kReal +
+      "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --out=" + (tmp / "c.yml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("kept 6 of 13 views"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["per_image_rms_px"].size(), 6u);
 }
 
 // A camera whose intrinsics file records images its calibration flagged and used: the solve's verdict names

@@ -1,6 +1,7 @@
 // `cellcal intrinsics --images=DIR_OR_GLOB --target=SPEC --out=FILE`: detects the target in every image,
 // calibrates (Zhang's start, bundle adjustment refinement with covariance), names the images that failed or
 // stand out, and writes an OpenCV FileStorage YAML and a ROS camera_info YAML (io/intrinsics_calibration.h).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "io/intrinsics_io.h"
 #include "io/target_spec.h"
 #include "problems/errors.h"
+#include "solver/view_choice.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -28,6 +30,11 @@ DEFINE_bool(drop_outliers,
             "leave out the images that stand out (RMS beyond 3x the median) and calibrate again; "
             "--nodrop_outliers keeps them");
 DEFINE_int32(frame_step, 1, "of a video among the images, use every N-th frame");
+DEFINE_int32(
+    max_views,
+    60,
+    "with more views of the target than this (a video's frames), keep this many chosen for coverage of "
+    "the image and diversity of the target's pose; 0 keeps every view");
 
 namespace cellcal {
 namespace {
@@ -73,12 +80,27 @@ void PrintResult(const IntrinsicsCalibration& c, const CalibrationImages& images
 
 int Run() {
   const TargetGeometry target = ParseTargetSpec(FLAGS_target, "--target");
+  if (FLAGS_max_views < 0)
+    throw InputError("--max_views=" + std::to_string(FLAGS_max_views) + ": expected 0 (every view) or more");
   CheckOutputFile(FLAGS_out, "--out");
   if (!FLAGS_ros_out.empty()) CheckOutputFile(FLAGS_ros_out, "--ros_out");
   const std::vector<std::string> paths = ListImages(FLAGS_images, "--images", FLAGS_frame_step);
   const IntrinsicsOptions opt = OptionsFromFlags();
-  const CalibrationImages images = FindCalibrationViews(paths, target, "--target", FLAGS_target);
+  CalibrationImages images = FindCalibrationViews(paths, target, "--target", FLAGS_target);
   for (const auto& f : images.failed) std::cerr << "skipped " << f << "\n";
+  if (FLAGS_max_views > 0 && static_cast<int>(images.views.size()) > FLAGS_max_views) {
+    std::vector<int> chosen =
+        ChooseViews(images.views, target, images.width_px, images.height_px, FLAGS_max_views);
+    std::sort(chosen.begin(), chosen.end());
+    std::vector<CalibrationView> kept;
+    for (int i : chosen) kept.push_back(images.views[i]);
+    std::fprintf(
+        stderr,
+        "note: kept %zu of %zu views, chosen for coverage of the image and diversity of the target's "
+        "pose (--max_views=0 keeps every view)\n",
+        kept.size(), images.views.size());
+    images.views = std::move(kept);
+  }
   const IntrinsicsCalibration c = CalibrateFromViews(images, target, opt, FLAGS_drop_outliers, FLAGS_images);
   WriteIntrinsicsFile(FLAGS_out, c, images.width_px, images.height_px);
   const std::string ros =
@@ -110,7 +132,8 @@ Command IntrinsicsCommand() {
        Flag("target", "=SPEC").Required(),
        OutFlag("=FILE", "the intrinsics file to write (OpenCV FileStorage YAML)"), Flag("ros_out", "=FILE"),
        Flag("distortion", "=N"), Flag("fix_aspect_ratio"), Flag("fix_principal_point"), Flag("zero_tangent"),
-       Flag("drop_outliers"), Flag("frame_step", "=N"), JsonFlag("print the result as JSON instead of text")},
+       Flag("drop_outliers"), Flag("frame_step", "=N"), Flag("max_views", "=N"),
+       JsonFlag("print the result as JSON instead of text")},
       Run};
 }
 
