@@ -336,6 +336,14 @@ ModelCheck CheckModel(const SolveResult& r,
     out.note = "not checked: the reference formulation";
     return out;
   }
+  for (int c = 0; c < r.problem->num_cameras(); ++c)
+    if (r.parameters.Find(kClockOffsetKind, c)) {
+      // The board's motion between snapshots enters those residuals as a twist fixed per build, so the
+      // gradient is not that of the solved cost: on multi_camera_unsync the reference camera's exact
+      // intrinsics were rejected in 5 of 6 seeds.
+      out.note = "not checked: the cameras' clock offsets are modelled (solver.md §7.9)";
+      return out;
+    }
   const int snapshots = r.problem->num_snapshots();
   if (!opt.always && snapshots > opt.max_snapshots) {
     out.note = "not checked: " + std::to_string(snapshots) + " snapshots (more than " +

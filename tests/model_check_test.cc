@@ -180,6 +180,19 @@ TEST(ModelCheck, NotRunBeyondMaxSnapshotsSayingSo) {
   EXPECT_TRUE(SolveCell(CellProblem::Make(sim.dataset), o).model_check.run);
 }
 
+// Where the cameras' clock offsets are modelled, the board's motion enters the residuals as a twist fixed per
+// build and the score test does not hold (the reference camera's exact intrinsics were rejected in 5 of 6
+// seeds of multi_camera_unsync): not run, saying so.
+TEST(ModelCheck, NotRunWhereClockOffsetsAreModelled) {
+  CellSolveOptions o;
+  o.solve.threads = 1;
+  const CellSolution s =
+      SolveCell(CellProblem::Make(Simulate("multi_camera_unsync", 1, SimulationOverrides()).dataset), o);
+  EXPECT_FALSE(s.model_check.run);
+  EXPECT_NE(s.model_check.note.find("clock offsets"), std::string::npos) << s.model_check.note;
+  EXPECT_NE(s.verdict.rating, Rating::kNotTrustworthy);
+}
+
 TEST(ModelCheck, FlagIsChecked) {
   const test::RunResult r = test::RunCellcal("solve --dataset=x --out=/tmp/x.yaml --model_check=maybe");
   EXPECT_EQ(r.exit_code, 2);

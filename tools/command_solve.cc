@@ -238,7 +238,7 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
 
 void PrintModelCheck(const ModelCheck& m) {
   if (!m.run) {
-    if (m.note.find("snapshots") != std::string::npos) std::printf("  held intrinsics %s\n", m.note.c_str());
+    if (!m.note.empty()) std::printf("  held intrinsics %s\n", m.note.c_str());
     return;
   }
   std::printf(
