@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "problems/statistics.h"
+#include "solver/families/families.h"
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
 
@@ -115,6 +116,8 @@ class Refined {
  public:
   Refined(const SolveResult& r, int threads) : refined_base_(r.options.refine_intrinsics) {
     problem_ = r.problem;
+    for (int c = 0; c < r.problem->num_cameras(); ++c)
+      refined_.push_back(RefinesIntrinsics(*r.problem, r.options, c));
     try {
       problem_ = CellProblem::Make(WithRationalTerms(r.problem->dataset()));
     } catch (const std::exception&) {
@@ -124,7 +127,9 @@ class Refined {
       base_distortion_.push_back(static_cast<int>(c.intrinsics.distortion.size()));
     SolveOptions o = r.options;
     o.refine_intrinsics = true;
-    // Held intrinsics: the data alone (the declared uncertainty enters the test); refined ones: as solved.
+    o.refined_cameras.clear();
+    // Held intrinsics: the data alone (the declared uncertainty enters the test); refined ones: as solved
+    // (a camera held beside refined ones has no declared uncertainty, which would have refined it too).
     o.intrinsics_prior = refined_base_;
     if (!refined_base_) o.held_intrinsics.clear();
     o.held_intrinsics.erase(std::remove_if(o.held_intrinsics.begin(), o.held_intrinsics.end(),
@@ -137,7 +142,7 @@ class Refined {
     const int ns = normal_->static_columns();
     for (const CovarianceBlock& b : normal_->statics())
       for (int k = 0; k < b.tangent; ++k)
-        if (b.kind != kIntrinsicsKind || (refined_base_ && !Moves(b, k, NewEntries(b.camera))))
+        if (b.kind != kIntrinsicsKind || (refined_[b.camera] && !Moves(b, k, NewEntries(b.camera))))
           x_.push_back(b.column + k);
     // The gradient of the cost (whitened residuals) over the static columns; the solution's own columns
     // have none at convergence.
@@ -152,7 +157,8 @@ class Refined {
   bool ok() const { return sxx_.info() == Eigen::Success && !x_.empty(); }
   // A block with something to test: held intrinsics, or refined ones without the rational terms.
   bool Testable(const CovarianceBlock& b) const {
-    return b.kind == kIntrinsicsKind && b.tangent > 0 && (!refined_base_ || !NewEntries(b.camera).empty());
+    return b.kind == kIntrinsicsKind && b.tangent > 0 &&
+           (!refined_[b.camera] || !NewEntries(b.camera).empty());
   }
   const std::vector<CovarianceBlock>& statics() const { return normal_->statics(); }
 
@@ -169,7 +175,7 @@ class Refined {
     const std::string added = had >= 5   ? "the rational terms k4-k6"
                               : had == 4 ? "k3 and the rational terms k4-k6"
                                          : "the distortion k1-k6";
-    if (refined_base_) {
+    if (refined_[b.camera]) {
       if (!NewEntries(b.camera).empty()) subsets = {{added, NewEntries(b.camera)}};
     } else {
       subsets = {{"focal length", {0, 1}}, {"focal length and principal point", {0, 1, 2, 3}}};
@@ -187,6 +193,7 @@ class Refined {
       c.model = model;
       c.rational = model.find(added) != std::string::npos;
       c.declared_coefficients = had;
+      c.refined = refined_[b.camera];
       c.threshold = c.dof > 0 ? ChiSquareQuantile(1.0 - 0.001 / subsets.size(), c.dof) : 0.0;
       c.rejected = c.dof > 0 && c.statistic > c.threshold;
       const double ratio = c.threshold > 0 ? c.statistic / c.threshold : 0.0;
@@ -275,7 +282,7 @@ class Refined {
         for (int j = 0; j < m; ++j) Ck(i, j) = full(columns[i], columns[j]);
       V = M + M * Ck * M;
       int rank = 0;
-      if (!refined_base_) prior = PseudoInverse(Ck, &rank);
+      if (!refined_[b.camera]) prior = PseudoInverse(Ck, &rank);
     }
     const Eigen::MatrixXd Vinv = PseudoInverse(V, &c.dof);
     int rank = 0;
@@ -295,6 +302,7 @@ class Refined {
   }
 
   const bool refined_base_;
+  std::vector<char> refined_;                   // per camera: refined by the solution
   std::shared_ptr<const CellProblem> problem_;  // the solution's, its lens models extended
   std::vector<int> base_distortion_;            // per camera: the coefficients as solved
   ParameterTable values_;

@@ -42,6 +42,7 @@ struct IntrinsicsCandidate {
   std::string model;               // what is refined: "focal length", ..., "the rational terms k4-k6"
   bool rational = false;           // coefficients the camera's model lacks are among it (up to k6)
   int declared_coefficients = 0;   // of the camera's distortion model as solved
+  bool refined = false;            // the solution refined this camera's intrinsics
   int dof = 0;                     // intrinsics directions the data determine
   double statistic = 0;            // the score test's chi-square
   double threshold = 0;            // its 99.9 % quantile (per camera)
@@ -54,7 +55,7 @@ struct IntrinsicsCandidate {
 struct ModelCheck {
   bool run = false;
   std::string note;                 // why not run, or empty
-  bool intrinsics_refined = false;  // the solution refined them: only the rational terms are tested
+  bool intrinsics_refined = false;  // the solution refined some: theirs are tested for the rational terms
   std::vector<IntrinsicsCandidate> intrinsics;
   // A frame's model term: the largest shift over the rejected candidates, per axis (zero where none).
   FrameShift ModelTerm(const std::string& frame) const;

@@ -49,6 +49,8 @@ std::string SolveOptions::Check() const {
     return "max_dropped_fraction must be in (0, 1]";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 0) return "threads must be >= 0 (0 = all cores)";
+  for (int c : refined_cameras)
+    if (c < 0) return "refined_cameras entries must be camera indices (>= 0)";
   for (int h : held_intrinsics)
     if (h < 0 || h >= 18) return "held_intrinsics entries must be in 0..17";
   if (!Positive(eigen_threshold) || eigen_threshold >= 1) return "eigen_threshold must be in (0, 1)";

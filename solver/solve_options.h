@@ -79,6 +79,10 @@ struct SolveOptions {
   // With refine_intrinsics: entries of the 18-value intrinsics block held at their value (0-3: fx, fy, cx,
   // cy; 4+i: distortion coefficient i), and fx / fy held at its initial ratio.
   std::vector<int> held_intrinsics;
+  // With refine_intrinsics: the cameras refined (indices; empty: every camera). The others keep their
+  // intrinsics as declared, except that one declared with an uncertainty is refined under it (which carries
+  // that uncertainty into the answer, as the covariance of held intrinsics does).
+  std::vector<int> refined_cameras;
   // With refine_intrinsics: the declared intrinsics' uncertainty as their prior (false: the data alone, as
   // the model check weighs them).
   bool intrinsics_prior = true;

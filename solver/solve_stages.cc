@@ -6,6 +6,7 @@
 
 #include "problems/errors.h"
 #include "solver/conventions.h"
+#include "solver/families/families.h"
 #include "solver/gauge.h"
 #include "solver/intrinsics_start.h"
 #include "solver/learn_noise.h"
@@ -41,6 +42,10 @@ std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
 
 void CheckSolvable(SolveState* s) {
   if (const std::string e = s->options.Check(); !e.empty()) throw InputError("solve options: " + e);
+  for (int c : s->options.refined_cameras)
+    if (c >= s->problem.num_cameras())
+      throw InputError("solve options: refined_cameras: no camera " + std::to_string(c) + " (the cell has " +
+                       std::to_string(s->problem.num_cameras()) + ")");
   if (auto problems = GaugeProblems(s->problem); !problems.empty()) throw UnsolvableError(problems);
   if (s->options.check_conventions && !s->start) {
     std::vector<std::string> findings;
@@ -92,8 +97,11 @@ void Start(SolveState* s) {
   }
   // Refined intrinsics start where the views put them, not where nominal values far off would.
   s->start_intrinsics = DeclaredIntrinsics(cp.cell());
-  if (s->options.refine_intrinsics && !s->start)
+  if (s->options.refine_intrinsics && !s->start) {
     s->start_intrinsics = IntrinsicsStart(cp, &s->result.initialization_log);
+    for (int c = 0; c < cp.num_cameras(); ++c)
+      if (!RefinesIntrinsics(cp, s->options, c)) s->start_intrinsics[c] = cp.cell().cameras[c].intrinsics;
+  }
   if (!s->start) poses = InitialPoses(s);
   s->values = RegisterUnknowns(cp, s->options, poses, s->start_intrinsics);
   s->declared = NoiseModel::Declared(cp.cell());

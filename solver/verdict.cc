@@ -203,7 +203,7 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
     if (!c.rejected || c.frames.empty()) continue;
     const FrameShift& f = c.frames.front();
     const bool far = f.sigmas > kModelShiftSigmas;
-    const std::string what = check->intrinsics_refined ? "'s lens model" : "'s held intrinsics";
+    const std::string what = c.refined ? "'s lens model" : "'s held intrinsics";
     const std::string finding =
         "camera " + c.camera + what +
         Format(" do not fit its pixels (chi-square %.0f against %.1f on %.0f directions of ", c.statistic,
@@ -218,7 +218,8 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
         !c.rational
             ? "calibrate " + c.camera +
                   "'s intrinsics again (cellcal intrinsics, on images that cover the field of view) or "
-                  "refine them here (--refine_intrinsics)"
+                  "refine them here (--refine_intrinsics_of=" +
+                  c.camera + ")"
         : c.declared_coefficients >= 5
             ? "use the rational lens model for " + c.camera +
                   ": calibrate it with 8 distortion coefficients (cellcal intrinsics --distortion=8) or "
@@ -373,7 +374,7 @@ void CoverageReasons(const SolveResult& r, Verdict* v) {
   if (!r.intrinsics_refined || !r.problem) return;
   const std::vector<ImageCoverage> coverage = MeasureCoverage(*r.problem, r.intrinsics, r.dropped);
   for (size_t c = 0; c < coverage.size(); ++c)
-    if (coverage[c].Poor())
+    if (coverage[c].Poor() && RefinesIntrinsics(*r.problem, r.options, static_cast<int>(c)))
       v->reasons.push_back({Rating::kUseWithCaution,
                             "camera " + r.problem->cell().cameras[c].name + ": " + coverage[c].Describe(),
                             "add views that put the target into the image's corners and edges, or calibrate "

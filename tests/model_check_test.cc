@@ -8,9 +8,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "problems/simulation/simulator.h"
+#include "solver/parameter_table.h"
 #include "solver/solve_cell.h"
 #include "test_util.h"
 
@@ -193,10 +195,47 @@ TEST(ModelCheck, NotRunWhereClockOffsetsAreModelled) {
   EXPECT_NE(s.verdict.rating, Rating::kNotTrustworthy);
 }
 
+// The cure the verdict names: refining the rejected camera alone. Its pose comes back within its sigma, the
+// other cameras keep their declared intrinsics, and nothing is rejected any more.
+TEST(ModelCheck, RefiningTheRejectedCameraAlone) {
+  const Simulation sim = Rig(3, kFocalError);
+  CellSolveOptions o;
+  o.solve.threads = 1;
+  o.solve.refine_intrinsics = true;
+  o.solve.refined_cameras = {kCamera};
+  const CellSolution s = SolveCell(CellProblem::Make(sim.dataset), o);
+  for (int c = 0; c < 4; ++c) {
+    if (c == kCamera) continue;
+    EXPECT_EQ(s.result.intrinsics[c].fx_px, sim.dataset.cell.cameras[c].intrinsics.fx_px) << "camera " << c;
+    EXPECT_EQ(s.covariance->Find(kIntrinsicsKind, c), nullptr) << "camera " << c << " is not an unknown";
+  }
+  EXPECT_NE(s.covariance->Find(kIntrinsicsKind, kCamera), nullptr);
+  EXPECT_NEAR(s.result.intrinsics[kCamera].fx_px, 900.0, 3 * 3.5) << "the true focal length";
+  EXPECT_EQ(Rejected(s.model_check), 0);
+  EXPECT_NE(s.verdict.rating, Rating::kNotTrustworthy);
+  const std::string frame = "camera/" + sim.dataset.cell.cameras[kCamera].name;
+  const Frame* truth = sim.truth.frames.Find(frame);
+  const Frame* estimate = s.result.frames.Find(frame);
+  ASSERT_TRUE(truth && estimate && estimate->covariance);
+  const Eigen::Vector3d e = estimate->parent_from_frame.translation - truth->parent_from_frame.translation;
+  const Eigen::Matrix3d C = estimate->covariance->bottomRightCorner<3, 3>();
+  EXPECT_LT(e.dot(C.ldlt().solve(e)), 16.27) << "chi-square(3) at 99.9 %";
+}
+
 TEST(ModelCheck, FlagIsChecked) {
   const test::RunResult r = test::RunCellcal("solve --dataset=x --out=/tmp/x.yaml --model_check=maybe");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--model_check=maybe"), std::string::npos) << r.err;
+  test::TempDir tmp;
+  const std::string d = tmp / "rig";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=multi_camera --seed=1 --out=" + d).exit_code, 0);
+  const test::RunResult cam = test::RunCellcal("solve --dataset=" + d + " --out=" + (tmp / "r.yaml") +
+                                               " --refine_intrinsics_of=cam_9");
+  EXPECT_EQ(cam.exit_code, 2);
+  EXPECT_NE(cam.err.find("no camera 'cam_9' in cell.yaml (its cameras: cam_0, cam_1, cam_2, cam_3)"),
+            std::string::npos)
+      << cam.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "r.yaml"));
 }
 
 // 100 seeds each way: the 2 % focal error declared exact reaches "not trustworthy" in at least 95 of them,

@@ -53,6 +53,11 @@ DEFINE_string(view_effect,
               "errors shared by all corners of a view (a camera that saw a moving board at another moment, a "
               "rolling shutter): auto models them as a per-view effect for the cameras whose residuals show "
               "them (with the noise estimated), on for every camera with such views, off never");
+DEFINE_string(
+    refine_intrinsics_of,
+    "",
+    "refine the intrinsics of these cameras only (names, comma-separated; implies --refine_intrinsics); "
+    "the others keep theirs, except one declared with an uncertainty, refined under it");
 DEFINE_string(model_check,
               "auto",
               "check the held intrinsics against refining them, camera by camera (a score test and the shift "
@@ -145,6 +150,29 @@ CellSolveOptions OptionsFromFlags() {
   if (opt.model_check) opt.model_check->always = FLAGS_model_check == "on";
   opt.points_in_object = PointsInObject();
   return opt;
+}
+
+// The cameras of --refine_intrinsics_of, by index; InputError naming the flag for one the cell lacks.
+std::vector<int> RefinedCameras(const Cell& cell) {
+  std::vector<int> out;
+  if (FLAGS_refine_intrinsics_of.empty()) return out;
+  std::string names;
+  for (const Camera& c : cell.cameras) names += (names.empty() ? "" : ", ") + c.name;
+  size_t from = 0;
+  while (from <= FLAGS_refine_intrinsics_of.size()) {
+    const size_t comma = FLAGS_refine_intrinsics_of.find(',', from);
+    const std::string name = FLAGS_refine_intrinsics_of.substr(from, comma - from);
+    int index = -1;
+    for (size_t i = 0; i < cell.cameras.size(); ++i)
+      if (cell.cameras[i].name == name) index = static_cast<int>(i);
+    if (index < 0)
+      throw InputError("--refine_intrinsics_of=" + FLAGS_refine_intrinsics_of + ": no camera '" + name +
+                       "' in cell.yaml (its cameras: " + names + ")");
+    out.push_back(index);
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return out;
 }
 
 void PrintNoise(const SolveResult& r) {
@@ -316,9 +344,11 @@ void PrintVerdict(const Verdict& v) {
 int Run() {
   CheckOutputFile(FLAGS_out, "--out");
   if (!FLAGS_report.empty()) CheckOutputFile(FLAGS_report, "--report"), FindReportLibraries();
-  const CellSolveOptions opt = OptionsFromFlags();
+  CellSolveOptions opt = OptionsFromFlags();
   std::vector<int> unobserved;
   const auto problem = CellProblem::Make(WithoutUnobservedSnapshots(ReadDataset(FLAGS_dataset), &unobserved));
+  opt.solve.refined_cameras = RefinedCameras(problem->cell());
+  if (!opt.solve.refined_cameras.empty()) opt.solve.refine_intrinsics = true;
   if (!unobserved.empty() && !FLAGS_quiet)
     std::fprintf(stderr, "note: %zu snapshot(s) that no camera observes left out (first: %d)\n",
                  unobserved.size(), unobserved.front());
@@ -378,6 +408,7 @@ Command SolveCommand() {
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
            Flag("model_check", "=auto|on|off"),
+           Flag("refine_intrinsics_of", "=CAMERA[,CAMERA]"),
            Flag("rolling_shutter", "=auto|off"),
            ThreadsFlag("threads (0 = all cores)"),
            RefineIntrinsicsFlag(),

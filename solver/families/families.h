@@ -12,6 +12,8 @@ namespace cellcal {
 // The refined intrinsics (when SolveOptions::refine_intrinsics) and their prior from each camera's
 // intrinsics_sigma or intrinsics file covariance.
 std::shared_ptr<const ResidualFamily> IntrinsicsFamily();
+// Whether the solve refines camera c's intrinsics (SolveOptions::refine_intrinsics, refined_cameras).
+bool RefinesIntrinsics(const CellProblem& problem, const SolveOptions& options, int camera);
 // Every detected target point in every image (MODEL.md: one residual type for every camera and target).
 std::shared_ptr<const ResidualFamily> ReprojectionFamily();
 // The controller's reported flange pose of every snapshot, a measurement with the robot's noise.

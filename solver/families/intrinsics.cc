@@ -3,6 +3,8 @@
 // the prior of its declared uncertainty.
 #include <ceres/ceres.h>
 
+#include <algorithm>
+
 #include "problems/residuals.h"
 #include "solver/families/families.h"
 
@@ -36,7 +38,9 @@ class Intrinsics : public ResidualFamily {
       const double ratio = in.fx_px / in.fy_px;
       b.new_manifold = [held, tie, ratio] { return new IntrinsicsManifold(held, tie, ratio); };
       b.row_names = kIntrinsicsRows;
-      const IntrinsicsBlock values = ToIntrinsicsBlock(start[c]);
+      // A camera not refined keeps its block, held (the reprojection cost reads its intrinsics from it).
+      b.constant = !RefinesIntrinsics(cp, opt, c);
+      const IntrinsicsBlock values = ToIntrinsicsBlock(b.constant ? in : start[c]);
       table->Add(std::move(b), std::vector<double>(values.begin(), values.end()));
     }
   }
@@ -46,7 +50,7 @@ class Intrinsics : public ResidualFamily {
     for (int c = 0; c < ctx->problem.num_cameras(); ++c) {
       const Camera& camera = ctx->problem.cell().cameras[c];
       const auto covariance = IntrinsicsCovariance(camera);
-      if (!covariance) continue;
+      if (!covariance || !RefinesIntrinsics(ctx->problem, ctx->options, c)) continue;
       ceres::CostFunction* cost = IntrinsicsPriorResidual::Create(camera.intrinsics, *covariance);
       // Not a noise group of the cell: the prior's covariance is taken as given.
       ctx->AddResidualBlock(cost, nullptr, {*ctx->values.Find(kIntrinsicsKind, c)},
@@ -56,6 +60,13 @@ class Intrinsics : public ResidualFamily {
 };
 
 }  // namespace
+
+bool RefinesIntrinsics(const CellProblem& cp, const SolveOptions& opt, int camera) {
+  if (!opt.refine_intrinsics) return false;
+  const std::vector<int>& only = opt.refined_cameras;
+  return only.empty() || std::find(only.begin(), only.end(), camera) != only.end() ||
+         IntrinsicsCovariance(cp.cell().cameras[camera]).has_value();
+}
 
 std::shared_ptr<const ResidualFamily> IntrinsicsFamily() { return std::make_shared<Intrinsics>(); }
 
