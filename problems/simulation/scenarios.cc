@@ -158,20 +158,37 @@ Scene BuildMultiObject(Rng* rng, const Settings& st) {
   return s;
 }
 
-Scene BuildEyeInHand(Rng* rng, const Settings& st) {
-  Scene s;
+// The eye-in-hand cell without its snapshots: the arm camera (its index `arm`) and a 9x6 chessboard lying on
+// the table, its seen side (-z) up, its centre `centre` in world.
+struct EyeInHandCell {
+  Scene scene;
+  int arm = 0;
+  Pose world_from_board;
+  Eigen::Vector3d centre;
+};
+
+EyeInHandCell MakeEyeInHandCell(const Settings& st) {
+  EyeInHandCell c;
+  Scene& s = c.scene;
   s.cell.sessions = {"session_0"};
   SetRobot(&s, st, LengthUnit::kMetre,
            RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
-  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
+  c.arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
   TargetGeometry g;
   g.kind = TargetKind::kChessboard;
   g.cols = 9, g.rows = 6, g.square_m = 0.03;
-  // Lying on the table, its seen side (-z) up.
-  const Pose world_from_board = Translate(0.75, -0.1, 0.0) * RotZ(15) * RotX(180);
+  c.world_from_board = Translate(0.75, -0.1, 0.0) * RotZ(15) * RotX(180);
   AddTarget(&s, "chessboard", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt,
-            world_from_board);
-  const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
+            c.world_from_board);
+  c.centre = c.world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
+  return c;
+}
+
+Scene BuildEyeInHand(Rng* rng, const Settings& st) {
+  EyeInHandCell cell = MakeEyeInHandCell(st);
+  Scene& s = cell.scene;
+  const int arm = cell.arm;
+  const Eigen::Vector3d centre = cell.centre;
   const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
   AddShots(&s, st.snapshots, "eye-in-hand", [&](int k, int) -> std::optional<Scene::Shot> {
     // One draw per statement: the order of draws is the dataset, and within one expression it would be the
@@ -198,18 +215,11 @@ Scene BuildEyeInHand(Rng* rng, const Settings& st) {
 constexpr double kPlanarSpreadDeg = 3.0;
 
 Scene BuildEyeInHandPlanar(Rng* rng, const Settings& st) {
-  Scene s;
-  s.cell.sessions = {"session_0"};
-  SetRobot(&s, st, LengthUnit::kMetre,
-           RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
-  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
-  TargetGeometry g;
-  g.kind = TargetKind::kChessboard;
-  g.cols = 9, g.rows = 6, g.square_m = 0.03;
-  const Pose world_from_board = Translate(0.75, -0.1, 0.0) * RotZ(15) * RotX(180);
-  AddTarget(&s, "chessboard", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt,
-            world_from_board);
-  const Eigen::Vector3d centre = world_from_board * Eigen::Vector3d(0.12, 0.075, 0);
+  EyeInHandCell cell = MakeEyeInHandCell(st);
+  Scene& s = cell.scene;
+  const int arm = cell.arm;
+  const Pose world_from_board = cell.world_from_board;
+  const Eigen::Vector3d centre = cell.centre;
   const Pose camera_from_flange = s.mount_from_camera[arm].Inverse();
   // The board's long side along the image x.
   const Eigen::Vector3d board_x = world_from_board.rotation * Eigen::Vector3d::UnitX();
