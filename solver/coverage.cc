@@ -24,6 +24,13 @@ std::string ImageCoverage::Describe() const {
   return buf;
 }
 
+int CoverageCell(const Eigen::Vector2d& p, int width_px, int height_px) {
+  if (!p.allFinite() || p.x() < 0 || p.y() < 0 || p.x() >= width_px || p.y() >= height_px) return -1;
+  const int x = std::min(kCoverageCellsX - 1, static_cast<int>(p.x() * kCoverageCellsX / width_px));
+  const int y = std::min(kCoverageCellsY - 1, static_cast<int>(p.y() * kCoverageCellsY / height_px));
+  return y * kCoverageCellsX + x;
+}
+
 ImageCoverage MeasureCoverage(const std::vector<Eigen::Vector2d>& pixels, const CameraIntrinsics& in) {
   ImageCoverage c;
   if (in.width_px <= 0 || in.height_px <= 0) return c;
@@ -36,10 +43,9 @@ ImageCoverage MeasureCoverage(const std::vector<Eigen::Vector2d>& pixels, const 
     farthest = std::max(farthest, (corner - centre).norm());
   c.min_radius = pixels.empty() ? 0.0 : 1e300;
   for (const Eigen::Vector2d& p : pixels) {
-    if (!p.allFinite() || p.x() < 0 || p.y() < 0 || p.x() >= in.width_px || p.y() >= in.height_px) continue;
-    const int x = std::min(kCoverageCellsX - 1, static_cast<int>(p.x() * kCoverageCellsX / in.width_px));
-    const int y = std::min(kCoverageCellsY - 1, static_cast<int>(p.y() * kCoverageCellsY / in.height_px));
-    seen[y * kCoverageCellsX + x] = 1;
+    const int cell = CoverageCell(p, in.width_px, in.height_px);
+    if (cell < 0) continue;
+    seen[cell] = 1;
     const double r = (p - centre).norm() / farthest;
     c.min_radius = std::min(c.min_radius, r), c.max_radius = std::max(c.max_radius, r);
     ++c.points;

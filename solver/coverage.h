@@ -33,6 +33,9 @@ struct ImageCoverage {
 
 ImageCoverage MeasureCoverage(const std::vector<Eigen::Vector2d>& pixels, const CameraIntrinsics& intrinsics);
 
+// The grid cell (row-major, kCoverageCellsX per row) a pixel falls in; -1 outside the image.
+int CoverageCell(const Eigen::Vector2d& pixel, int width_px, int height_px);
+
 // Per camera, over its observations not marked in `dropped` (may be empty).
 std::vector<ImageCoverage> MeasureCoverage(const CellProblem& problem,
                                            const std::vector<CameraIntrinsics>& intrinsics,

@@ -9,9 +9,6 @@
 namespace cellcal {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-const char* kAxes[] = {"rx", "ry", "rz", "tx", "ty", "tz"};
-
 // The largest per-axis shift of a static frame (not a snapshot's flange or board) from `from` to `to`, in
 // `from`'s sigmas (parent frame: rotation Log(R_to R_from^T), translation t_to - t_from).
 FrameShift LargestShift(const FrameSet& from, const FrameSet& to) {
@@ -25,15 +22,8 @@ FrameShift LargestShift(const FrameSet& from, const FrameSet& to) {
     d.head<3>() =
         RotationVectorFromQuaternion(b->parent_from_frame.rotation * a.parent_from_frame.rotation.inverse());
     d.tail<3>() = b->parent_from_frame.translation - a.parent_from_frame.translation;
-    for (int i = 0; i < 6; ++i) {
-      const double var = (*a.covariance)(i, i);
-      if (!(var > 0)) continue;
-      const double k = std::abs(d[i]) / std::sqrt(var);
-      if (k <= out.sigmas) continue;
-      out.sigmas = k, out.axis = kAxes[i], out.frame = a.name;
-      out.rotation_deg = d.head<3>() * kRadToDeg;
-      out.translation_mm = d.tail<3>() * 1e3;
-    }
+    const FrameShift f = ShiftInSigmas(a.name, d, *a.covariance);
+    if (f.sigmas > out.sigmas) out = f;
   }
   return out;
 }

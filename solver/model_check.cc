@@ -16,7 +16,6 @@
 namespace cellcal {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kRelativeEigen = 1e-9;  // directions of the test the data do not determine
 
 // The pseudo-inverse of a symmetric positive semi-definite matrix over the directions its unit-diagonal
@@ -70,18 +69,8 @@ std::vector<FrameShift> FrameShifts(const std::vector<CovarianceBlock>& statics,
     if (!b.pose) continue;
     const BlockCovariance* reported = covariance.Find(b.frame);
     if (!reported) continue;
-    const Eigen::VectorXd d = b.to_report * step.segment(b.column, b.tangent);
-    FrameShift f;
-    f.frame = reported->name;
-    f.rotation_deg = d.head<3>() * kRadToDeg;
-    f.translation_mm = d.tail<3>() * 1e3;
-    for (int i = 0; i < 6; ++i) {
-      const double var = reported->covariance(i, i);
-      if (!(var > 0)) continue;
-      const double k = std::abs(d[i]) / std::sqrt(var);
-      if (k > f.sigmas) f.sigmas = k, f.axis = b.RowName(i);
-    }
-    out.push_back(f);
+    const Vector6d d = b.to_report * step.segment(b.column, b.tangent);
+    out.push_back(ShiftInSigmas(reported->name, d, reported->covariance));
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const FrameShift& a, const FrameShift& b) { return a.sigmas > b.sigmas; });
@@ -315,6 +304,21 @@ class Refined {
 
 }  // namespace
 
+FrameShift ShiftInSigmas(const std::string& frame, const Vector6d& d, const Matrix6d& covariance) {
+  static const char* kAxes[] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+  FrameShift f;
+  f.frame = frame;
+  f.rotation_deg = d.head<3>() * RadToDeg(1.0);
+  f.translation_mm = d.tail<3>() * 1e3;
+  for (int i = 0; i < 6; ++i) {
+    const double var = covariance(i, i);
+    if (!(var > 0)) continue;
+    const double k = std::abs(d[i]) / std::sqrt(var);
+    if (k > f.sigmas) f.sigmas = k, f.axis = kAxes[i];
+  }
+  return f;
+}
+
 FrameShift ModelCheck::ModelTerm(const std::string& frame) const {
   FrameShift out;
   out.frame = frame;
@@ -350,12 +354,14 @@ ModelCheck CheckModel(const SolveResult& r,
       // gradient is not that of the solved cost: on multi_camera_unsync the reference camera's exact
       // intrinsics were rejected in 5 of 6 seeds.
       out.note = "not checked: the cameras' clock offsets are modelled (solver.md §7.9)";
+      out.note_for_user = true;
       return out;
     }
   const int snapshots = r.problem->num_snapshots();
   if (!opt.always && snapshots > opt.max_snapshots) {
     out.note = "not checked: " + std::to_string(snapshots) + " snapshots (more than " +
                std::to_string(opt.max_snapshots) + "; --model_check=on checks them)";
+    out.note_for_user = true;
     return out;
   }
   Refined refined(r, opt.threads);

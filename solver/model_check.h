@@ -55,11 +55,17 @@ struct IntrinsicsCandidate {
 struct ModelCheck {
   bool run = false;
   std::string note;                 // why not run, or empty
+  bool note_for_user = false;       // not run for a reason the summary and the verdict name (size, clocks)
   bool intrinsics_refined = false;  // the solution refined some: theirs are tested for the rational terms
   std::vector<IntrinsicsCandidate> intrinsics;
   // A frame's model term: the largest shift over the rejected candidates, per axis (zero where none).
   FrameShift ModelTerm(const std::string& frame) const;
 };
+
+// A frame's shift `d` ([rotation rad, translation m], parent frame) in its covariance's per-axis sigmas.
+FrameShift ShiftInSigmas(const std::string& frame,
+                         const Eigen::Matrix<double, 6, 1>& d,
+                         const Eigen::Matrix<double, 6, 6>& covariance);
 
 // A shift beyond this many of the reported sigmas, from a rejected model, makes the result not trustworthy.
 constexpr double kModelShiftSigmas = 3.0;

@@ -196,8 +196,7 @@ void IntrinsicsProvenanceReasons(const SolveResult& r, Verdict* v) {
 // A camera whose held intrinsics the data reject, and how far refining them would move the answer.
 void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
   if (!check) return;
-  if (!check->run && (check->note.find("snapshots") != std::string::npos ||
-                      check->note.find("clock offsets") != std::string::npos))
+  if (!check->run && check->note_for_user)
     v->reasons.push_back({Rating::kGood, "the held intrinsics were " + check->note, ""});
   for (const IntrinsicsCandidate& c : check->intrinsics) {
     if (!c.rejected || c.frames.empty()) continue;

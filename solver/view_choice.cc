@@ -56,11 +56,8 @@ Signature PoseSignature(const CalibrationView& v,
 
 std::vector<char> Cells(const CalibrationView& v, int width_px, int height_px) {
   std::vector<char> seen(kCoverageCellsX * kCoverageCellsY, 0);
-  for (const Eigen::Vector2d& p : v.pixels) {
-    const int x = std::clamp(static_cast<int>(p.x() * kCoverageCellsX / width_px), 0, kCoverageCellsX - 1);
-    const int y = std::clamp(static_cast<int>(p.y() * kCoverageCellsY / height_px), 0, kCoverageCellsY - 1);
-    seen[y * kCoverageCellsX + x] = 1;
-  }
+  for (const Eigen::Vector2d& p : v.pixels)
+    if (const int cell = CoverageCell(p, width_px, height_px); cell >= 0) seen[cell] = 1;
   return seen;
 }
 

@@ -266,7 +266,7 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
 
 void PrintModelCheck(const ModelCheck& m) {
   if (!m.run) {
-    if (!m.note.empty()) std::printf("  held intrinsics %s\n", m.note.c_str());
+    if (m.note_for_user) std::printf("  held intrinsics %s\n", m.note.c_str());
     return;
   }
   std::printf(
