@@ -2,11 +2,13 @@
 #include "io/atomic_file.h"
 
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 #include "problems/errors.h"
 
@@ -16,14 +18,33 @@ namespace {
 
 std::string TemporaryName(const std::string& path) { return path + ".partial-" + std::to_string(::getpid()); }
 
+// The mode a file written at `path` gets: that of the regular file it replaces, else what a plain open would
+// give a new file (0666 under the process's umask), as the user's tools expect.
+mode_t OutputMode(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return st.st_mode & 07777;
+  // umask can only be read by setting it: once, under a lock, so that no other writer sees it changed.
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  return 0666 & ~mask;
+}
+
 // A new, unique file next to `path` (mkstemps): no two writers, and no leftover of a killed one, collide.
+// mkstemps makes it 0600; it gets the mode the output should have before anything is written to it.
 std::string UniqueTemporary(const std::string& path, const std::string& extension) {
   const fs::path p(path);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::string name = (dir / ("." + p.filename().string() + ".partial-XXXXXX" + extension)).string();
   const int fd = ::mkstemps(name.data(), static_cast<int>(extension.size()));
   if (fd < 0) throw InputError(path, 0, "", "cannot create a temporary file in " + dir.string());
+  const bool moded = ::fchmod(fd, OutputMode(path)) == 0;
   ::close(fd);
+  if (!moded) {
+    std::remove(name.c_str());
+    throw InputError(path, 0, "", "cannot set the mode of a temporary file in " + dir.string());
+  }
   return name;
 }
 

@@ -3,6 +3,7 @@
 // 2 for unknown commands, foreign flags and bad overrides, and nothing written when simulate refuses its
 // input.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -169,6 +170,33 @@ TEST(Cli, SolveJsonSummaryMatchesTheResultFile) {
   bool hand_eye = false;
   for (const auto& u : j["uncertainty"]) hand_eye |= u["frame"].get<std::string>() == "camera/arm";
   EXPECT_TRUE(hand_eye);
+}
+
+// Output files get the user's umask (a result handed to a colleague or a ROS node must be readable by them),
+// and a file replaced keeps its mode (issue 24: every output was 0600).
+TEST(Cli, OutputFilesTakeTheUmaskAndTheModeOfTheFileTheyReplace) {
+  test::TempDir tmp;
+  auto mode = [](const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 ? static_cast<int>(st.st_mode & 07777) : -1;
+  };
+  const std::string solve =
+      "solve --quiet --dataset=" + std::string(CELLCAL_SOURCE_DIR) + "/datasets/paper_cell --out=";
+  const mode_t before = ::umask(022);
+  ASSERT_EQ(test::RunCellcal(solve + (tmp / "result.yaml")).exit_code, 0);
+  EXPECT_EQ(mode(tmp / "result.yaml"), 0644);
+  ASSERT_EQ(::chmod((tmp / "result.yaml").c_str(), 0640), 0);
+  ASSERT_EQ(test::RunCellcal(solve + (tmp / "result.yaml")).exit_code, 0);
+  EXPECT_EQ(mode(tmp / "result.yaml"), 0640) << "the replaced file's mode is kept";
+  ASSERT_EQ(test::RunCellcal("export --result=" + (tmp / "result.yaml") +
+                             " --format=urdf --out=" + (tmp / "cell.urdf"))
+                .exit_code,
+            0);
+  EXPECT_EQ(mode(tmp / "cell.urdf"), 0644);
+  ::umask(077);
+  ASSERT_EQ(test::RunCellcal(solve + (tmp / "private.yaml")).exit_code, 0);
+  EXPECT_EQ(mode(tmp / "private.yaml"), 0600);
+  ::umask(before);
 }
 
 }  // namespace
