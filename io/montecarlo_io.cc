@@ -72,6 +72,11 @@ nlohmann::json MonteCarloJson(const MonteCarloResult& r, bool baseline) {
                         {"mean_redundancy", n.mean_redundancy}};
   j["kinds"] = nlohmann::json::object();
   for (const auto& [k, s] : r.kinds) j["kinds"][k] = KindJson(s);
+  if (!r.verdicts.empty()) {
+    j["verdicts"] = r.verdicts;
+    j["kinds_trusted"] = nlohmann::json::object();
+    for (const auto& [k, s] : r.kinds_trusted) j["kinds_trusted"][k] = KindJson(s);
+  }
   if (baseline) {
     j["baseline_failed"] = r.baseline_failed;
     for (const auto& [k, s] : r.kinds)

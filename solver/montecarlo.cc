@@ -19,6 +19,7 @@
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
 #include "solver/problem_builder.h"
+#include "solver/solve_cell.h"
 
 namespace cellcal {
 namespace {
@@ -41,6 +42,7 @@ struct TrialResult {
   bool baseline_ok = true;
   std::map<std::string, Accumulator> kinds;
   std::map<std::string, BaselineAccumulator> baseline;
+  std::optional<Rating> rating;  // with MonteCarloOptions::verdicts
 };
 
 double Median(std::vector<double> v) {
@@ -167,7 +169,15 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   const SolveOptions sopt = TrialSolveOptions(opt);
   SolveResult r;
   try {
-    r = SolveBundleAdjustment(problem, sopt);
+    if (opt.verdicts) {
+      CellSolveOptions co;
+      co.solve = sopt;
+      CellSolution cs = SolveCell(problem, co);
+      out.rating = cs.verdict.rating;
+      r = std::move(cs.result);
+    } else {
+      r = SolveBundleAdjustment(problem, sopt);
+    }
   } catch (const std::exception&) {
     return out;
   }
@@ -199,9 +209,21 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
 }
 
 // One solved trial added to the totals (in trial order: the sums do not depend on the thread schedule).
+void AddKinds(const std::map<std::string, Accumulator>& kinds, std::map<std::string, Accumulator>* total) {
+  for (const auto& [k, a] : kinds) {
+    Accumulator& s = (*total)[k];
+    s.n += a.n, s.dof += a.dof, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2,
+        s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
+    s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
+    s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
+    s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
+  }
+}
+
 void AddTrial(const TrialResult& t,
               MonteCarloResult* res,
               std::map<std::string, Accumulator>* total,
+              std::map<std::string, Accumulator>* trusted,
               std::map<std::string, BaselineAccumulator>* base) {
   if (!t.baseline_ok) ++res->baseline_failed;
   res->observations += t.observations, res->dropped += t.dropped;
@@ -219,13 +241,10 @@ void AddTrial(const TrialResult& t,
     to.err_t.insert(to.err_t.end(), b.err_t.begin(), b.err_t.end());
     to.err_r.insert(to.err_r.end(), b.err_r.begin(), b.err_r.end());
   }
-  for (const auto& [k, a] : t.kinds) {
-    Accumulator& s = (*total)[k];
-    s.n += a.n, s.dof += a.dof, s.nees += a.nees, s.err_t2 += a.err_t2, s.err_r2 += a.err_r2,
-        s.pred_t2 += a.pred_t2, s.pred_r2 += a.pred_r2;
-    s.crlb_t2 += a.crlb_t2, s.crlb_r2 += a.crlb_r2;
-    s.err_t.insert(s.err_t.end(), a.err_t.begin(), a.err_t.end());
-    s.err_r.insert(s.err_r.end(), a.err_r.begin(), a.err_r.end());
+  AddKinds(t.kinds, total);
+  if (t.rating) {
+    ++res->verdicts[RatingName(*t.rating)];
+    if (*t.rating != Rating::kNotTrustworthy) AddKinds(t.kinds, trusted);
   }
 }
 
@@ -274,11 +293,11 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   MonteCarloResult res;
   res.scenario = opt.scenario;
   res.trials = opt.trials;
-  std::map<std::string, Accumulator> total;
+  std::map<std::string, Accumulator> total, trusted;
   std::map<std::string, BaselineAccumulator> base;
   for (const TrialResult& t : trials) {
     if (t.ok)
-      AddTrial(t, &res, &total, &base);
+      AddTrial(t, &res, &total, &trusted, &base);
     else
       ++res.failed;
   }
@@ -288,6 +307,7 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
     n.rms_spread = std::sqrt(std::max(0.0, n.rms_spread / n.estimable - n.mean_estimated * n.mean_estimated));
   }
   for (const auto& [k, s] : total) res.kinds[k] = Statistics(s);
+  for (const auto& [k, s] : trusted) res.kinds_trusted[k] = Statistics(s);
   for (const auto& [k, b] : base) AddBaselineStatistics(b, &res.kinds[k]);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

@@ -41,6 +41,9 @@ struct MonteCarloOptions {
   bool refine_intrinsics = false;
   // Fixed but uncertain intrinsics (overrides.intrinsics_sigma_px) carried into the covariance.
   bool consider_intrinsics = true;
+  // Every replica solved as `cellcal solve` solves it (the model check, the weight of what was dropped and
+  // the verdict), its rating counted; the kinds also over the replicas not rated "not trustworthy".
+  bool verdicts = false;
 };
 
 // One noise group over the trials: what was declared, and the mean and spread of what was estimated.
@@ -75,6 +78,10 @@ struct MonteCarloResult {
   std::map<std::string, KindStatistics> kinds;   // "camera", "hand_eye", "object", "target"
   std::map<std::string, NoiseStatistics> noise;  // by noise group name ("camera/arm pixels", ...)
   long observations = 0, dropped = 0;            // over the solved trials
+  // With `verdicts`: the solved trials per rating ("good", "use with caution", "not trustworthy"), and the
+  // kinds over the trials that were not rated "not trustworthy" (those a user would have used).
+  std::map<std::string, int> verdicts;
+  std::map<std::string, KindStatistics> kinds_trusted;
 };
 
 // Throws InputError for a bad scenario or option.

@@ -1,8 +1,8 @@
 // The Monte Carlo study: short runs in the default test set (the statistics are sane, the chi-square interval
 // is right, a noise declared ten times wrong is learned back), and the long studies labelled "slow" (run with
 // `ctest -L slow`; their numbers are in docs/uncertainty.md): the 200-trial acceptance study on four
-// scenarios, 100 trials of eye_in_hand_planar with the noise learned, the image path (rendered images,
-// detected), and the wrongly declared noise on the paper's cell.
+// scenarios, 100 trials of eye_in_hand_planar with the noise learned, the model-error scenarios' verdicts,
+// the image path (rendered images, detected), and the wrongly declared noise on the paper's cell.
 #include "solver/montecarlo.h"
 
 #include <gtest/gtest.h>
@@ -37,6 +37,53 @@ TEST(MonteCarlo, ShortRunIsConsistent) {
     EXPECT_NEAR(s.rmse_translation_mm / s.crlb_translation_mm, 1.0, 0.35) << kind;
   }
 }
+
+// With verdicts: every replica of a wrong lens declared exact rated "not trustworthy" (none left to use), and
+// the right rig's replicas rated otherwise, their frames counted among those a user would keep.
+TEST(MonteCarlo, VerdictsAreCountedAndTheTrustedKindsKept) {
+  MonteCarloOptions opt;
+  opt.scenario = "multi_camera_focal";
+  opt.trials = 4;
+  opt.noise = SolveOptions::Noise::kEstimate;
+  opt.verdicts = true;
+  const MonteCarloResult wrong = RunMonteCarlo(opt);
+  EXPECT_EQ(wrong.failed, 0);
+  EXPECT_EQ(wrong.verdicts.count("not trustworthy") ? wrong.verdicts.at("not trustworthy") : 0, 4);
+  EXPECT_TRUE(wrong.kinds_trusted.empty());
+  EXPECT_GT(wrong.kinds.at("camera").anees_per_dof, 20) << "the frames themselves are far off";
+  opt.scenario = "multi_camera";
+  const MonteCarloResult right = RunMonteCarlo(opt);
+  EXPECT_EQ(right.verdicts.count("not trustworthy"), 0u);
+  int rated = 0;
+  for (const auto& [rating, n] : right.verdicts) rated += n;
+  EXPECT_EQ(rated, 4);
+  ASSERT_TRUE(right.kinds_trusted.count("camera"));
+  EXPECT_EQ(right.kinds_trusted.at("camera").samples, 12);  // 3 free cameras x 4 trials
+  opt.verdicts = false;
+  EXPECT_TRUE(RunMonteCarlo(opt).verdicts.empty());
+}
+
+// The model-error scenarios (issue 23), 100 trials each with the noise learned, as `cellcal solve` solves
+// them: a focal length 2 % off or a lens with the rational term k4, declared exact, reaches "not
+// trustworthy" in at least 95 of them. Measured (seed 1): see docs/uncertainty.md section 5.3.
+class SlowModelErrors : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SlowModelErrors, HundredTrialsReachNotTrustworthy) {
+  MonteCarloOptions opt;
+  opt.scenario = GetParam();
+  opt.trials = 100;
+  opt.noise = SolveOptions::Noise::kEstimate;
+  opt.verdicts = true;
+  const MonteCarloResult r = RunMonteCarlo(opt);
+  EXPECT_EQ(r.failed, 0);
+  const int caught = r.verdicts.count("not trustworthy") ? r.verdicts.at("not trustworthy") : 0;
+  std::printf("%s: not trustworthy in %d of %d\n", GetParam().c_str(), caught, r.trials);
+  EXPECT_GE(caught, 95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Slow,
+                         SlowModelErrors,
+                         ::testing::Values("multi_camera_focal", "multi_camera_rational"));
 
 class Acceptance : public ::testing::TestWithParam<std::string> {};
 

@@ -23,9 +23,9 @@ namespace {
 const std::vector<std::string> kSmallScenarios = {"paper_cell",  "eye_in_hand",  "eye_in_hand_planar",
                                                   "eye_to_hand", "multi_camera", "multi_object"};
 
-// observed - predicted of each observation of the dataset (in its own order) under truth; NaN behind the
-// camera.
-std::vector<Eigen::Vector2d> TruthErrors(const Simulation& sim) {
+// observed - predicted of each observation of the dataset (in its own order) under truth, through the true
+// lens (`declared_lens`: through the lens cell.yaml declares); NaN behind the camera.
+std::vector<Eigen::Vector2d> TruthErrors(const Simulation& sim, bool declared_lens = false) {
   const CellProblem problem(sim.dataset, CellProblem::Frames::kAll);
   const std::vector<Pose> truth = problem.PosesFrom(sim.truth.frames);
   std::vector<Eigen::Vector2d> out;
@@ -36,7 +36,9 @@ std::vector<Eigen::Vector2d> TruthErrors(const Simulation& sim) {
     for (const TargetPoint& tp : problem.TargetPoints(o.target))
       if (tp.id == o.point) p = tp.position_m;
     Eigen::Vector2d uv;
-    if (Project(sim.dataset.cell.cameras[o.camera].intrinsics, camera_from_target * p, &uv))
+    const CameraIntrinsics& lens =
+        declared_lens ? sim.dataset.cell.cameras[o.camera].intrinsics : sim.intrinsics[o.camera];
+    if (Project(lens, camera_from_target * p, &uv))
       out.emplace_back(o.u_px - uv.x(), o.v_px - uv.y());
     else
       out.emplace_back(NAN, NAN);
@@ -147,6 +149,61 @@ TEST_P(EveryScenario, SameSeedSameBytesOtherSeedOtherBytes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, EveryScenario, ::testing::ValuesIn(kSmallScenarios));
+
+// multi_camera_focal and multi_camera_rational: cam_2's pixels are made with its true lens (exact under the
+// truth through it, more than a pixel off through the declared one), every other camera's declared lens is
+// its true one, and the truth says what is wrong.
+class WrongLens : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WrongLens, PixelsAreMadeWithTheTrueLensNotTheDeclaredOne) {
+  SimulationOverrides ov;
+  ov.pixel_noise_px = 0.0;
+  const Simulation sim = Simulate(GetParam(), 4, ov);
+  EXPECT_FALSE(sim.truth.provenance.at("model_error").empty());
+  const std::vector<Eigen::Vector2d> through_true = TruthErrors(sim),
+                                     through_declared = TruthErrors(sim, true);
+  std::map<int, double> sum_sq;
+  std::map<int, int> n;
+  for (size_t i = 0; i < through_true.size(); ++i) {
+    ASSERT_LT(through_true[i].cwiseAbs().maxCoeff(), 1e-5) << "observation " << i;
+    const int c = sim.dataset.observations[i].camera;
+    sum_sq[c] += through_declared[i].squaredNorm(), ++n[c];
+  }
+  for (const auto& [c, s] : sum_sq) {
+    const double rms = std::sqrt(s / n[c]);
+    if (c == 2)
+      EXPECT_GT(rms, 1.0) << "cam_2";
+    else
+      EXPECT_LT(rms, 1e-5) << "camera " << c;
+  }
+  // The rest is multi_camera's: the other cameras' lenses, declared and true.
+  const Simulation rig = Simulate("multi_camera", 4, ov);
+  auto same = [](const CameraIntrinsics& a, const CameraIntrinsics& b) {
+    return a.fx_px == b.fx_px && a.fy_px == b.fy_px && a.cx_px == b.cx_px && a.cy_px == b.cy_px &&
+           a.distortion == b.distortion;
+  };
+  for (int c = 0; c < 4; ++c) {
+    const CameraIntrinsics& declared = sim.dataset.cell.cameras[c].intrinsics;
+    if (c == 2) continue;
+    EXPECT_TRUE(same(declared, rig.intrinsics[c])) << "camera " << c;
+    EXPECT_TRUE(same(sim.intrinsics[c], rig.intrinsics[c])) << "camera " << c;
+  }
+  const CameraIntrinsics &declared = sim.dataset.cell.cameras[2].intrinsics, &truth = sim.intrinsics[2];
+  if (GetParam() == "multi_camera_focal") {
+    EXPECT_TRUE(same(truth, rig.intrinsics[2]));
+    EXPECT_DOUBLE_EQ(declared.fx_px, 1.02 * truth.fx_px);
+    EXPECT_DOUBLE_EQ(declared.fy_px, 1.02 * truth.fy_px);
+  } else {
+    EXPECT_TRUE(same(declared, rig.intrinsics[2]));
+    ASSERT_EQ(truth.distortion.size(), 8u);
+    EXPECT_EQ(truth.distortion[5], 0.2);
+  }
+  EXPECT_FALSE(sim.dataset.cell.cameras[2].intrinsics_sigma) << "declared exact";
+}
+
+INSTANTIATE_TEST_SUITE_P(Simulator,
+                         WrongLens,
+                         ::testing::Values("multi_camera_focal", "multi_camera_rational"));
 
 TEST(Simulator, RobotAndMarkerNoiseHaveTheDeclaredSize) {
   SimulationOverrides ov;

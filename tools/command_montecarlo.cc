@@ -27,6 +27,12 @@ DEFINE_bool(consider_intrinsics,
             "carry the uncertainty of fixed intrinsics into the covariance (--noconsider_intrinsics: treat "
             "them as exact)");
 DEFINE_bool(baseline, false, "also run the averaging baseline on each replica and compare");
+DEFINE_bool(
+    verdicts,
+    false,
+    "solve every replica as `cellcal solve` does (the model check, the weight of what was dropped, the "
+    "verdict), count the ratings, and give the kinds also over the replicas not rated \"not "
+    "trustworthy\"");
 DEFINE_bool(from_images,
             false,
             "render every replica's images and detect the targets in them (the image path), instead of using "
@@ -58,6 +64,7 @@ MonteCarloOptions OptionsFromFlags() {
   opt.consider_intrinsics = FLAGS_consider_intrinsics;
   opt.refine_intrinsics = FLAGS_refine_intrinsics;
   opt.noise = NoiseFromFlag();
+  opt.verdicts = FLAGS_verdicts;
   if (FLAGS_from_images) {
     // Rendered and detected: the detector's errors, not the simulated ones, so the noise must be learned.
     if (!FlagGiven("noise")) opt.noise = SolveOptions::Noise::kEstimate;
@@ -98,16 +105,31 @@ void PrintBaseline(const MonteCarloResult& r) {
   }
 }
 
-void PrintTable(const MonteCarloResult& r, bool baseline) {
-  std::printf("%s: %d trials (%d failed), %.1f s\n", r.scenario.c_str(), r.trials, r.failed, r.seconds);
+void PrintKinds(const std::map<std::string, KindStatistics>& kinds) {
   std::printf("%-9s %8s %8s %17s %9s %9s %9s %10s %10s %10s\n", "kind", "samples", "ANEES/dof",
               "95% interval", "RMSE mm", "pred mm", "CRLB mm", "RMSE deg", "pred deg", "CRLB deg");
-  for (const auto& [k, s] : r.kinds)
+  for (const auto& [k, s] : kinds)
     if (s.samples > 0)
       std::printf("%-9s %8ld %8.3f   [%6.3f, %6.3f] %9.4f %9.4f %9.4f %10.5f %10.5f %10.5f\n", k.c_str(),
                   s.samples, s.anees_per_dof, s.anees_low, s.anees_high, s.rmse_translation_mm,
                   s.predicted_translation_mm, s.crlb_translation_mm, s.rmse_rotation_deg,
                   s.predicted_rotation_deg, s.crlb_rotation_deg);
+}
+
+void PrintVerdicts(const MonteCarloResult& r) {
+  std::printf("\nverdicts:");
+  for (const auto& [rating, n] : r.verdicts) std::printf("  %s %d", rating.c_str(), n);
+  std::printf("\nover the trials not rated \"not trustworthy\":\n");
+  if (r.kinds_trusted.empty())
+    std::printf("  none\n");
+  else
+    PrintKinds(r.kinds_trusted);
+}
+
+void PrintTable(const MonteCarloResult& r, bool baseline) {
+  std::printf("%s: %d trials (%d failed), %.1f s\n", r.scenario.c_str(), r.trials, r.failed, r.seconds);
+  PrintKinds(r.kinds);
+  if (!r.verdicts.empty()) PrintVerdicts(r);
   std::printf("\n%ld of %ld observations dropped as outliers\n", r.dropped, r.observations);
   if (!r.noise.empty()) PrintNoise(r);
   if (baseline) PrintBaseline(r);
@@ -116,7 +138,7 @@ void PrintTable(const MonteCarloResult& r, bool baseline) {
 int Run() {
   RefuseFlagsOfOtherScenario({"robot_noise_mm", "robot_noise_deg", "snapshots", "declare_pixel_noise",
                               "declare_robot_noise_mm", "declare_robot_noise_deg", "baseline", "from_images",
-                              "noise", "intrinsics_sigma_px", "refine_intrinsics"});
+                              "noise", "intrinsics_sigma_px", "refine_intrinsics", "verdicts"});
   if (FLAGS_scenario == "ball_tracking") return RunMonteCarloBallTracking(FLAGS_trials);
   const MonteCarloOptions opt = OptionsFromFlags();
   const MonteCarloResult r = RunMonteCarlo(opt);
@@ -141,7 +163,7 @@ Command MonteCarloCommand() {
       {Flag("declare_pixel_noise", "=PX").Placeholder(), Flag("declare_robot_noise_mm", "=MM").Placeholder(),
        Flag("declare_robot_noise_deg", "=DEG").Placeholder(),
        ThreadsFlag("replicas solved in parallel (0 = all cores)"), QuietFlag(), Flag("from_images"),
-       NoiseFlag(), Flag("consider_intrinsics"), RefineIntrinsicsFlag()},
+       NoiseFlag(), Flag("consider_intrinsics"), RefineIntrinsicsFlag(), Flag("verdicts")},
       BallTrackingFlags(),
   });
   return {"montecarlo",

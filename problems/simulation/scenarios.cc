@@ -1,7 +1,7 @@
 // The scenarios of the simulator (see simulator.h): paper_cell, eye_in_hand, eye_in_hand_planar, eye_to_hand,
-// multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object and large_cell, each a builder that
-// lays out the cell and the true poses of its frames (for the moving wand, its trajectory and the cameras'
-// timing errors).
+// multi_camera, multi_camera_focal, multi_camera_rational, multi_camera_unsync, multi_camera_rolling,
+// multi_object and large_cell, each a builder that lays out the cell and the true poses of its frames (for
+// the moving wand, its trajectory and the cameras' timing errors; for a wrong declared lens, the true one).
 #include <glog/logging.h>
 
 #include <cmath>
@@ -405,6 +405,32 @@ WandPath RandomWandPath(Rng* rng, const std::vector<Pose>& room_from_camera) {
   return w;
 }
 
+// The multi-camera rig with cam_2's declared lens wrong and declared exact: a model error that the camera's
+// pose absorbs (the residuals stay at the noise). The pixels are made with the true lens.
+constexpr int kWrongLensCamera = 2;
+
+// cam_2's focal lengths declared 2 % long (918 px for 900 px).
+Scene BuildMultiCameraFocal(Rng* rng, const Settings& st) {
+  Scene s = BuildMultiCamera(rng, st);
+  CameraIntrinsics& declared = s.cell.cameras[kWrongLensCamera].intrinsics;
+  s.true_lens[kWrongLensCamera] = declared;
+  declared.fx_px *= 1.02, declared.fy_px *= 1.02;
+  s.model_error = "cam_2 focal lengths declared 2 % long and exact";
+  return s;
+}
+
+// cam_2's true lens has the rational term k4 = 0.2 (the 8-coefficient model; 1.5 px RMS from its
+// 5-coefficient part over the views), declared with those 5 coefficients.
+Scene BuildMultiCameraRational(Rng* rng, const Settings& st) {
+  Scene s = BuildMultiCamera(rng, st);
+  CameraIntrinsics lens = s.cell.cameras[kWrongLensCamera].intrinsics;
+  lens.distortion.resize(8, 0.0);
+  lens.distortion[5] = 0.2;
+  s.true_lens[kWrongLensCamera] = lens;
+  s.model_error = "cam_2 lens has k4 = 0.2 (8 coefficients), declared with 5";
+  return s;
+}
+
 // The moving wand recorded at 5 Hz: frame n at n * 0.2 s (camera 0's clock) becomes snapshot id n when at
 // least 2 cameras see it, until there are st.snapshots; the others are dropped, as a recording would be.
 Scene BuildMovingWand(Rng* rng, const Settings& st, std::vector<double> clock_offset_s, double line_time_s) {
@@ -490,6 +516,8 @@ const std::vector<ScenarioDef>& Scenarios() {
       {"eye_in_hand_planar", 30, BuildEyeInHandPlanar},
       {"eye_to_hand", 20, BuildEyeToHand},
       {"multi_camera", 50, BuildMultiCamera},
+      {"multi_camera_focal", 50, BuildMultiCameraFocal},
+      {"multi_camera_rational", 50, BuildMultiCameraRational},
       {"multi_camera_unsync", 50, BuildMultiCameraUnsync},
       {"multi_camera_rolling", 50, BuildMultiCameraRolling},
       {"multi_object", 30, BuildMultiObject},

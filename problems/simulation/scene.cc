@@ -255,7 +255,14 @@ std::vector<std::pair<int, Eigen::Vector2d>> SeenPoints(const Scene& s,
                                                         int camera,
                                                         const Scene::Shot& shot,
                                                         int target) {
-  const Camera& c = s.cell.cameras[camera];
+  const Camera* declared = &s.cell.cameras[camera];
+  Camera with_true_lens;
+  if (const auto lens = s.true_lens.find(camera); lens != s.true_lens.end()) {
+    with_true_lens = *declared;
+    with_true_lens.intrinsics = lens->second;
+    declared = &with_true_lens;
+  }
+  const Camera& c = *declared;
   const Target& tg = s.cell.targets[target];
   const Pose wc = WorldFromMount(s, c.mount, shot) * s.mount_from_camera[camera];
   const Pose& mount_from_target = s.mount_from_target[target];

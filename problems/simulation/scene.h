@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -40,6 +41,11 @@ struct Scene {
   // + clock_offset_s[c] (empty: all 0), and with a rolling shutter image row v at line_time_s * v later.
   std::vector<double> clock_offset_s;
   double line_time_s = 0;
+  // A declared lens that is not the true one (multi_camera_focal, multi_camera_rational): camera c's pixels
+  // are made with true_lens[c], while cell.yaml declares cell.cameras[c].intrinsics as exact. Empty: every
+  // camera's declared lens is the truth.
+  std::map<int, CameraIntrinsics> true_lens;
+  std::string model_error;  // what is wrong in such a scene, for the truth's provenance
 };
 
 struct Settings {

@@ -219,8 +219,11 @@ FrameSet TrueFrames(const Scene& s, const Dataset& d) {
 
 // Declared intrinsics off the truth (after the pixels, which the true ones made; a stream of their own so
 // that every other draw stays as it was).
-void DeclareIntrinsics(const SimulationOverrides& ov, uint64_t seed, Simulation* sim) {
-  for (const Camera& cam : sim->dataset.cell.cameras) sim->intrinsics.push_back(cam.intrinsics);
+void DeclareIntrinsics(const SimulationOverrides& ov, uint64_t seed, const Scene& s, Simulation* sim) {
+  for (size_t c = 0; c < s.cell.cameras.size(); ++c) {
+    const auto lens = s.true_lens.find(static_cast<int>(c));
+    sim->intrinsics.push_back(lens != s.true_lens.end() ? lens->second : s.cell.cameras[c].intrinsics);
+  }
   if (!(ov.intrinsics_sigma_px && *ov.intrinsics_sigma_px > 0)) return;
   const double sigma = *ov.intrinsics_sigma_px, sigma_distortion = 1e-3;
   Rng intrinsics_rng(seed * 0x9e3779b97f4a7c15ULL + 29);
@@ -264,7 +267,8 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   for (size_t c = 0; c < s.cell.cameras.size(); ++c)
     truth.pixel_noise_px[s.cell.cameras[c].name] = s.pixel_noise_px[c];
   Observe(s, &rng, st.outliers, &d, &truth);
-  DeclareIntrinsics(ov, seed, &sim);
+  DeclareIntrinsics(ov, seed, s, &sim);
+  if (!s.model_error.empty()) truth.provenance["model_error"] = s.model_error;
   SettingsProvenance(scenario, seed, st, &truth);
   MotionProvenance(s, &truth);
   sim.world_from_board_at = s.world_from_board_at;

@@ -1,7 +1,8 @@
 // The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand,
-// eye_in_hand_planar, eye_to_hand, multi_camera, multi_camera_unsync, multi_camera_rolling, multi_object,
-// large_cell), decides which points each camera sees, and adds pixel, robot and marker-placement noise and
-// outliers. Pure data in, data out; writing to disk is io/'s job.
+// eye_in_hand_planar, eye_to_hand, multi_camera, multi_camera_focal, multi_camera_rational,
+// multi_camera_unsync, multi_camera_rolling, multi_object, large_cell), decides which points each camera
+// sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out; writing to
+// disk is io/'s job.
 #pragma once
 
 #include <cstdint>
@@ -31,7 +32,8 @@ struct SimulationOverrides {
 struct Simulation {
   Dataset dataset;
   Truth truth;
-  // Every camera's true intrinsics (the dataset declares them off the truth with intrinsics_sigma_px).
+  // Every camera's true intrinsics (the dataset declares them off the truth with intrinsics_sigma_px, and
+  // multi_camera_focal and multi_camera_rational declare cam_2's lens wrong).
   std::vector<CameraIntrinsics> intrinsics;
   // Moving-board scenarios (multi_camera_unsync, multi_camera_rolling): the true pose of every board (in
   // cell.boards' order) at time t_s on camera 0's clock; snapshot id n is at n * frame_interval_s (in
