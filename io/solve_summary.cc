@@ -126,6 +126,64 @@ nlohmann::json UncertaintyJson(const CovarianceReport* cov, const ModelCheck& ch
   return j;
 }
 
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// Every calibrated frame's value (translation in m, rotation as a quaternion w, x, y, z and as a rotation
+// vector in degrees, parent_from_frame: docs/conventions.md) and its 1-sigma per axis of the parent frame
+// (null without a covariance).
+nlohmann::json FramesJson(const SolveResult& r) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Frame* f : CalibratedFrames(r)) {
+    const Pose& p = f->parent_from_frame;
+    const Eigen::Quaterniond& q = p.rotation;
+    nlohmann::json e = {{"frame", f->name},
+                        {"kind", FrameKindName(f->kind)},
+                        {"parent", f->parent},
+                        {"translation_m", Vector(p.translation)},
+                        {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                        {"rotation_vector_deg", Vector((180.0 / kPi) * RotationVectorFromQuaternion(q))},
+                        {"sigma_translation_mm", nullptr},
+                        {"sigma_rotation_deg", nullptr}};
+    if (f->covariance) {
+      const Vector6d sd = f->covariance->diagonal().cwiseMax(0).cwiseSqrt();
+      e["sigma_translation_mm"] = Vector(1e3 * sd.tail<3>());
+      e["sigma_rotation_deg"] = Vector((180.0 / kPi) * sd.head<3>());
+    }
+    j.push_back(e);
+  }
+  return j;
+}
+
+// The refined intrinsics with their 1-sigma (null without a covariance), px; the distortion unitless.
+nlohmann::json IntrinsicsJson(const SolveResult& r, const CovarianceReport* cov) {
+  nlohmann::json j = nlohmann::json::array();
+  if (!r.intrinsics_refined) return j;
+  for (size_t c = 0; c < r.intrinsics.size(); ++c) {
+    // With a covariance, the cameras it has intrinsics for are the refined ones (--refine_intrinsics_of).
+    if (cov && !cov->Find(kIntrinsicsKind, static_cast<int>(c))) continue;
+    const CameraIntrinsics& in = r.intrinsics[c];
+    nlohmann::json e = {{"camera", r.problem->cell().cameras[c].name},
+                        {"fx_px", in.fx_px},
+                        {"fy_px", in.fy_px},
+                        {"cx_px", in.cx_px},
+                        {"cy_px", in.cy_px},
+                        {"distortion", in.distortion},
+                        {"sigma", nullptr}};
+    if (cov) {
+      const Matrix18d k = cov->Intrinsics(static_cast<int>(c));
+      std::vector<double> sd_distortion;
+      for (size_t i = 0; i < in.distortion.size(); ++i) sd_distortion.push_back(std::sqrt(k(4 + i, 4 + i)));
+      e["sigma"] = {{"fx_px", std::sqrt(k(0, 0))},
+                    {"fy_px", std::sqrt(k(1, 1))},
+                    {"cx_px", std::sqrt(k(2, 2))},
+                    {"cy_px", std::sqrt(k(3, 3))},
+                    {"distortion", sd_distortion}};
+    }
+    j.push_back(e);
+  }
+  return j;
+}
+
 nlohmann::json ModelCheckJson(const ModelCheck& m) {
   nlohmann::json j = {{"run", m.run},
                       {"note", m.note},
@@ -156,6 +214,13 @@ nlohmann::json ModelCheckJson(const ModelCheck& m) {
 
 }  // namespace
 
+std::vector<const Frame*> CalibratedFrames(const SolveResult& result) {
+  std::vector<const Frame*> out;
+  for (const Frame& f : result.frames.frames)
+    if (f.kind != FrameKind::kFlange && f.kind != FrameKind::kBoard) out.push_back(&f);
+  return out;
+}
+
 nlohmann::json SolveSummaryJson(const CellSolution& s,
                                 const std::string& dataset,
                                 const std::string& result_file) {
@@ -177,6 +242,8 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["dropped"] = DroppedJson(r, s.drops);
   j["residual_structure"] = ResidualStructureJson(r);
   j["clock_offsets"] = ClockOffsetsJson(r, s.covariance ? &*s.covariance : nullptr);
+  j["frames"] = FramesJson(r);
+  j["intrinsics"] = IntrinsicsJson(r, s.covariance ? &*s.covariance : nullptr);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr, s.model_check);
   j["model_check"] = ModelCheckJson(s.model_check);
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);

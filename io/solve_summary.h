@@ -1,14 +1,20 @@
 // The summary of `cellcal solve --json` for scripts (docs/cli.md): the verdict, the solver's figures, the
 // reprojection RMS per camera and per target, the noise groups (declared, estimated, used), what was
-// dropped, the uncertainty of every static frame, the cross-validation and where the time went.
+// dropped, the calibrated value and uncertainty of every static frame (and of refined intrinsics), the
+// cross-validation and where the time went.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "solver/solve_cell.h"
 
 namespace cellcal {
+
+// The frames a calibration hands on: every frame that is not one snapshot's (cameras, hand-eye transforms,
+// targets, objects), in the result's order.
+std::vector<const Frame*> CalibratedFrames(const SolveResult& result);
 
 // `dataset` and `result_file` as the command was given them.
 nlohmann::json SolveSummaryJson(const CellSolution& solution,

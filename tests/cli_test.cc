@@ -6,6 +6,8 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -170,6 +172,57 @@ TEST(Cli, SolveJsonSummaryMatchesTheResultFile) {
   bool hand_eye = false;
   for (const auto& u : j["uncertainty"]) hand_eye |= u["frame"].get<std::string>() == "camera/arm";
   EXPECT_TRUE(hand_eye);
+  // The calibrated values (issue 24): every static frame of the result file, with its value and sigmas, and
+  // no per-snapshot frame; the rotation vector is the quaternion's.
+  std::map<std::string, YAML::Node> in_result;
+  const YAML::Node frames = result["frames"];
+  for (size_t i = 0; i < frames.size(); ++i) in_result[frames[i]["name"].as<std::string>()] = frames[i];
+  size_t static_frames = 0;
+  for (const auto& [name, f] : in_result)
+    static_frames += name.find('@') == std::string::npos || name.rfind("object/", 0) == 0;
+  ASSERT_EQ(j["frames"].size(), static_frames);
+  for (const auto& f : j["frames"]) {
+    const std::string name = f["frame"].get<std::string>();
+    ASSERT_TRUE(in_result.count(name)) << name;
+    const YAML::Node& y = in_result[name];
+    EXPECT_EQ(f["parent"].get<std::string>(), y["parent"].as<std::string>()) << name;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_DOUBLE_EQ(f["translation_m"][i].get<double>(), y["pose"]["translation_m"][i].as<double>())
+          << name;
+      EXPECT_DOUBLE_EQ(f["sigma_translation_mm"][i].get<double>(), y["sigma_translation_mm"][i].as<double>())
+          << name;
+      EXPECT_NEAR(f["sigma_rotation_deg"][i].get<double>(), y["sigma_rotation_deg"][i].as<double>(), 1e-12)
+          << name;
+    }
+    const YAML::Node q = y["pose"]["quaternion_wxyz"];
+    const Eigen::Quaterniond quat(q[0].as<double>(), q[1].as<double>(), q[2].as<double>(), q[3].as<double>());
+    const Eigen::AngleAxisd aa(quat.normalized());
+    const Eigen::Vector3d w = aa.axis() * aa.angle() * 180.0 / M_PI;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(f["rotation_vector_deg"][i].get<double>(), w[i], 1e-9) << name;
+  }
+  EXPECT_TRUE(j["intrinsics"].empty()) << "nothing refined";
+}
+
+// With --refine_intrinsics the refined values and their sigmas are in --json, and printed.
+TEST(Cli, SolveShowsTheCalibratedFramesAndRefinedIntrinsics) {
+  test::TempDir tmp;
+  const std::string args =
+      "solve --quiet --refine_intrinsics --model_check=off --dataset=" + std::string(CELLCAL_SOURCE_DIR) +
+      "/datasets/eye_in_hand --out=" + (tmp / "result.yaml");
+  const test::RunResult r = test::RunCellcal(args + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["intrinsics"].size(), 1u);
+  const auto& k = j["intrinsics"][0];
+  EXPECT_EQ(k["camera"].get<std::string>(), "arm");
+  EXPECT_NEAR(k["fx_px"].get<double>(), 595.5, 10) << "the scenario's arm camera";
+  EXPECT_GT(k["sigma"]["fx_px"].get<double>(), 0);
+  EXPECT_EQ(k["sigma"]["distortion"].size(), k["distortion"].size());
+  const test::RunResult text = test::RunCellcal(args);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("calibrated frames"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("camera/arm"), std::string::npos);
+  EXPECT_NE(text.out.find("intrinsics/arm"), std::string::npos);
 }
 
 // Output files get the user's umask (a result handed to a colleague or a ROS node must be readable by them),

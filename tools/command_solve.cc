@@ -234,6 +234,32 @@ void PrintSolve(const SolveResult& r) {
   std::printf("\ndropped as outliers: %zu points\n", r.dropped_observations.size());
 }
 
+// The calibrated frames, parent_from_frame (docs/conventions.md): translation in mm and rotation vector in
+// degrees, each +- its 1-sigma per axis of the parent frame. Targets beyond a dozen are left to the result.
+void PrintFrames(const SolveResult& r) {
+  constexpr int kMaxTargets = 12;
+  const std::vector<const Frame*> frames = CalibratedFrames(r);
+  int targets = 0;
+  for (const Frame* f : frames) targets += f->kind == FrameKind::kTarget;
+  std::printf(
+      "calibrated frames (parent_from_frame; translation mm and rotation vector deg, +- 1 sigma per axis of "
+      "the "
+      "parent):\n");
+  for (const Frame* f : frames) {
+    if (f->kind == FrameKind::kTarget && targets > kMaxTargets) continue;
+    const Eigen::Vector3d t = 1e3 * f->parent_from_frame.translation,
+                          w = (180.0 / kPi) * RotationVectorFromQuaternion(f->parent_from_frame.rotation);
+    Vector6d sd = Vector6d::Constant(NAN);
+    if (f->covariance) sd = f->covariance->diagonal().cwiseMax(0).cwiseSqrt();
+    const Eigen::Vector3d st = 1e3 * sd.tail<3>(), sw = (180.0 / kPi) * sd.head<3>();
+    std::printf("  %-26s in %-14s t (%9.2f %9.2f %9.2f) +- (%.2f %.2f %.2f) mm\n", f->name.c_str(),
+                f->parent.c_str(), t.x(), t.y(), t.z(), st.x(), st.y(), st.z());
+    std::printf("  %-26s    %-14s r (%9.3f %9.3f %9.3f) +- (%.3f %.3f %.3f) deg\n", "", "", w.x(), w.y(),
+                w.z(), sw.x(), sw.y(), sw.z());
+  }
+  if (targets > kMaxTargets) std::printf("  (%d target frames: in the result file and in --json)\n", targets);
+}
+
 void PrintIntrinsics(const SolveResult& r, const CovarianceReport& cov) {
   for (size_t c = 0; c < r.intrinsics.size(); ++c)
     if (cov.Find(kIntrinsicsKind, static_cast<int>(c))) {
@@ -377,6 +403,7 @@ int Run() {
     return kExitOk;
   }
   PrintSolve(s.result);
+  PrintFrames(s.result);
   if (s.covariance) PrintUncertainty(s);
   if (s.cross_validation) PrintCrossValidation(*s.cross_validation, s.covariance_inflation);
   if (const auto& c = s.noise_choice)
