@@ -17,7 +17,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config ccache clang-format clang
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev
   libjs-three libjs-chart.js  # inlined into the HTML report
-  liburdfdom-dev chromium)    # the tests read the URDF export with urdfdom and open the report in Chromium
+  liburdfdom-dev chromium     # the tests read the URDF export with urdfdom and open the report in Chromium
+  python3-yaml)               # and the Kalibr export as Kalibr reads it (PyYAML)
 
 install_missing() {
   local missing=()

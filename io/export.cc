@@ -18,6 +18,17 @@ namespace {
 
 std::string Fmt(double v) { return FormatDouble(v == 0 ? 0.0 : v); }  // no "-0"
 
+// A number YAML 1.1 readers (PyYAML's safe_load, as Kalibr uses) take as a float: with a decimal point in the
+// mantissa ("525.0", "1.0e-05"); "525" would be an integer and "1e-05" a string.
+std::string FmtYaml11Float(double v) {
+  std::string s = Fmt(v);
+  if (s.find_first_of("ni") != std::string::npos) return s;  // nan, inf: not written for a valid result
+  const size_t e = s.find_first_of("eE");
+  const std::string mantissa = s.substr(0, e);
+  if (mantissa.find('.') == std::string::npos) s.insert(e == std::string::npos ? s.size() : e, ".0");
+  return s;
+}
+
 // The part of a frame name after its kind: camera/NAME -> NAME, object/NAME@SESSION -> NAME, SESSION.
 std::pair<std::string, std::string> NameAndSession(const std::string& frame) {
   std::string rest = frame.substr(frame.find('/') + 1);
@@ -190,8 +201,8 @@ std::string Matrix4Rows(const Pose& p, const std::string& indent) {
   const Eigen::Matrix4d m = p.Matrix();
   std::ostringstream o;
   for (int r = 0; r < 4; ++r)
-    o << indent << "- [" << Fmt(m(r, 0)) << ", " << Fmt(m(r, 1)) << ", " << Fmt(m(r, 2)) << ", "
-      << Fmt(m(r, 3)) << "]\n";
+    o << indent << "- [" << FmtYaml11Float(m(r, 0)) << ", " << FmtYaml11Float(m(r, 1)) << ", "
+      << FmtYaml11Float(m(r, 2)) << ", " << FmtYaml11Float(m(r, 3)) << "]\n";
   return o.str();
 }
 
@@ -214,16 +225,18 @@ std::string Kalibr(const std::vector<ExportFrame>& frames,
       if (in.distortion[i] != 0)
         throw InputError("export --format=kalibr: camera " + name + ": distortion coefficient " +
                          std::to_string(i + 1) + " is " + Fmt(in.distortion[i]) +
-                         ", and Kalibr's radtan model holds 4 (k1, k2, p1, p2)");
+                         ", and Kalibr's radtan model holds 4 (k1, k2, p1, p2): calibrate the camera with "
+                         "4 coefficients (cellcal intrinsics --distortion=4) and solve again, or export it "
+                         "with --format=camera_info");
     std::vector<double> d = in.distortion;
     d.resize(4, 0.0);
     o << "cam" << n << ":\n"
       << "  camera_model: pinhole\n"
-      << "  intrinsics: [" << Fmt(in.fx_px) << ", " << Fmt(in.fy_px) << ", " << Fmt(in.cx_px) << ", "
-      << Fmt(in.cy_px) << "]\n"
+      << "  intrinsics: [" << FmtYaml11Float(in.fx_px) << ", " << FmtYaml11Float(in.fy_px) << ", "
+      << FmtYaml11Float(in.cx_px) << ", " << FmtYaml11Float(in.cy_px) << "]\n"
       << "  distortion_model: radtan\n"
-      << "  distortion_coeffs: [" << Fmt(d[0]) << ", " << Fmt(d[1]) << ", " << Fmt(d[2]) << ", " << Fmt(d[3])
-      << "]\n"
+      << "  distortion_coeffs: [" << FmtYaml11Float(d[0]) << ", " << FmtYaml11Float(d[1]) << ", "
+      << FmtYaml11Float(d[2]) << ", " << FmtYaml11Float(d[3]) << "]\n"
       << "  resolution: [" << in.width_px << ", " << in.height_px << "]\n"
       << "  rostopic: /" << name << "/image_raw\n"
       << "  cam_overlaps: []\n";

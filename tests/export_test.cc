@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -191,6 +192,49 @@ TEST_F(Export, KalibrCamchainComposesToTheCameras) {
   ExpectPose(world_from_cam0 * cam1_from_cam0.Inverse(),
              frames.at("global_1_optical_frame").parent_from_child, "cam1");
   EXPECT_DOUBLE_EQ(chain["cam0"]["intrinsics"][0].as<double>(), 525.0);
+}
+
+// The camchain passes the checks of Kalibr's own reader (tests/kalibr_camchain_check.py, run with Debian's
+// python3 and PyYAML as Kalibr reads it): the paper cell's 525 px focal lengths must be written as floats.
+// A fifth distortion coefficient is refused, naming the cure.
+TEST_F(Export, KalibrCamchainPassesKalibrsReaderChecks) {
+  const std::string python = "/usr/bin/python3";
+  if (std::system((python + " -c 'import yaml' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << python
+                 << " with PyYAML (Debian's python3-yaml) is needed to read the file as Kalibr does";
+  test::TempDir tmp;
+  const test::RunResult r =
+      test::RunCellcal("export --result=" + Result() + " --format=kalibr --out=" + (tmp / "camchain.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string check =
+      python + " " + std::string(CELLCAL_SOURCE_DIR) + "/tests/kalibr_camchain_check.py ";
+  const std::string out = tmp / "check.txt";
+  const int status = std::system((check + (tmp / "camchain.yaml") + " >" + out).c_str());
+  std::ifstream f(out);
+  const std::string said((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(status, 0) << said;
+  EXPECT_EQ(said, "ok 2 cameras\n");
+  // The checker itself refuses what Kalibr refuses: integer focal lengths.
+  {
+    std::ofstream bad(tmp / "integers.yaml");
+    bad << "cam0:\n  camera_model: pinhole\n  intrinsics: [525, 525, 319.5, 239.5]\n  distortion_model: "
+           "radtan\n"
+           "  distortion_coeffs: [0.0, 0.0, 0.0, 0.0]\n  resolution: [640, 480]\n  rostopic: /a\n";
+  }
+  EXPECT_NE(std::system((check + (tmp / "integers.yaml") + " >/dev/null").c_str()), 0);
+  // A k3 Kalibr's radtan cannot hold: refused, naming the camera and the cure, nothing written.
+  std::ifstream in(Result());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string lens = "distortion: [0.02, -0.06, 0, 0, 0]";
+  ASSERT_NE(text.find(lens), std::string::npos);
+  text.replace(text.find(lens), lens.size(), "distortion: [0.02, -0.06, 0, 0, 0.01]");
+  std::ofstream(tmp / "k3.yaml") << text;
+  const test::RunResult k3 = test::RunCellcal("export --result=" + (tmp / "k3.yaml") +
+                                              " --format=kalibr --out=" + (tmp / "k3_chain.yaml"));
+  EXPECT_EQ(k3.exit_code, 2);
+  EXPECT_NE(k3.err.find("global_0"), std::string::npos) << k3.err;
+  EXPECT_NE(k3.err.find("--distortion=4"), std::string::npos) << k3.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "k3_chain.yaml"));
 }
 
 // The controllers: numbers parsed back into poses in each one's convention.
