@@ -11,6 +11,7 @@
 
 #include "io/frame_file.h"
 #include "io/text_format.h"
+#include "io/version.h"
 #include "problems/errors.h"
 #include "solver/coverage.h"
 
@@ -282,6 +283,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   Truth t;
   t.frames = r.frames;
   t.provenance["dataset"] = dataset_dir;
+  t.provenance["cellcal_version"] = CellcalVersion();
   std::string text = TruthYamlText(t, "result");
   // TruthYamlText ends with the (empty) outliers list; the solver's report follows.
   std::ostringstream o;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -51,6 +52,59 @@ TEST(Cli, BadCommandsAndFlagsExitWith2) {
   const auto missing = RunCellcal("validate");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("--dataset"), std::string::npos);
+}
+
+// What a user of other command lines types (issue 24): --version, `help CMD`, "--flag value", a suggestion
+// for a mistyped command or flag, and with --json an error object on stdout for scripts.
+TEST(Cli, VersionHelpSpacedValuesSuggestionsAndJsonErrors) {
+  const auto version = RunCellcal("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_TRUE(std::regex_search(version.out, std::regex("^cellcal [0-9]+\\.[0-9]+\\.[0-9]+"))) << version.out;
+  const auto help = RunCellcal("help solve");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_EQ(help.out, RunCellcal("solve --help").out);
+  EXPECT_EQ(RunCellcal("help no_such_command").exit_code, 2);
+
+  TempDir tmp;
+  ASSERT_EQ(RunCellcal("simulate --scenario eye_in_hand --seed 5 --out " + (tmp / "spaced")).exit_code, 0);
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=5 --out=" + (tmp / "equals")).exit_code, 0);
+  for (const char* file : {"cell.yaml", "snapshots.csv", "observations.csv", "truth.yaml"}) {
+    std::ifstream a(tmp / ("spaced/" + std::string(file))), b(tmp / ("equals/" + std::string(file)));
+    std::stringstream sa, sb;
+    sa << a.rdbuf(), sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str()) << file;
+  }
+  // A negative value is a value, and is then judged as one.
+  const auto negative = RunCellcal("simulate --pixel_noise -1 --out " + (tmp / "never"));
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("--pixel_noise=-1"), std::string::npos) << negative.err;
+  EXPECT_EQ(RunCellcal("simulate --out --seed=1").exit_code, 2) << "a flag is not a value";
+
+  const auto command = RunCellcal("slove --dataset=x");
+  EXPECT_EQ(command.exit_code, 2);
+  EXPECT_NE(command.err.find("did you mean solve?"), std::string::npos) << command.err;
+  const auto flag = RunCellcal("solve --datset=x --out=y");
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_NE(flag.err.find("did you mean --dataset?"), std::string::npos) << flag.err;
+  EXPECT_EQ(RunCellcal("solve --zzzzzz=1").err.find("did you mean"), std::string::npos);
+
+  const auto json = RunCellcal("solve --json --dataset=" + (tmp / "missing") + " --out=" + (tmp / "r.yaml"));
+  EXPECT_EQ(json.exit_code, 2);
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j["error"]["exit_code"].get<int>(), 2);
+  EXPECT_EQ(j["error"]["kind"].get<std::string>(), "bad input");
+  ASSERT_EQ(j["error"]["messages"].size(), 1u);
+  EXPECT_NE(j["error"]["messages"][0].get<std::string>().find(tmp / "missing"), std::string::npos);
+  EXPECT_TRUE(RunCellcal("solve --dataset=" + (tmp / "missing") + " --out=" + (tmp / "r.yaml")).out.empty())
+      << "without --json, errors stay on stderr";
+
+  // The result file says which build made it.
+  ASSERT_EQ(
+      RunCellcal("solve --quiet --dataset=" + (tmp / "equals") + " --out=" + (tmp / "r.yaml")).exit_code, 0);
+  const YAML::Node result = YAML::LoadFile(tmp / "r.yaml");
+  std::string printed = version.out.substr(std::string("cellcal ").size());
+  printed.erase(printed.find_last_not_of('\n') + 1);
+  EXPECT_EQ(result["provenance"]["cellcal_version"].as<std::string>(), printed);
 }
 
 TEST(Cli, SimulateRefusesBadInputAndWritesNothing) {

@@ -3,6 +3,7 @@
 // (InputError, exit 2) with a message, never an exit(1) from inside gflags.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -104,7 +105,40 @@ const FlagUse* Find(const Command& c, const std::string& name) {
   return nullptr;
 }
 
+// The flag of the command closest to a mistyped one, as " (did you mean --NAME?)", or "".
+std::string FlagSuggestion(const Command& c, const std::string& name) {
+  std::vector<std::string> names;
+  for (const FlagUse& f : c.flags) names.push_back(f.name);
+  const std::string best = ClosestName(name, names);
+  return best.empty() ? "" : " (did you mean --" + best + "?)";
+}
+
 }  // namespace
+
+std::string ClosestName(const std::string& typed, const std::vector<std::string>& names) {
+  // Edits between the two (insertions, deletions, substitutions, and swaps of neighbours: "slove" is one
+  // from "solve"); a suggestion only within a third of the word (at least 1, at most 3 edits).
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+      for (size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  };
+  const size_t limit = std::min<size_t>(3, std::max<size_t>(1, typed.size() / 3));
+  std::string best;
+  size_t best_distance = limit + 1;
+  for (const std::string& n : names) {
+    const size_t d = distance(typed, n);
+    if (d < best_distance) best = n, best_distance = d;
+  }
+  return best;
+}
 
 std::string Usage(const Command& c) {
   std::string usage = UsageLineText(c, "", false);
@@ -149,13 +183,17 @@ bool ParseCommandLine(const Command& c, int argc, char** argv) {
       name = name.substr(2);
       value = "false";
     } else if (!use) {
-      throw InputError(who + "unknown flag --" + name + " (see cellcal " + c.name + " --help)");
+      throw InputError(who + "unknown flag --" + name + FlagSuggestion(c, name) + " (see cellcal " + c.name +
+                       " --help)");
     } else if (eq == std::string::npos && !use->alone.empty()) {
       value = use->alone;
-    } else if (eq == std::string::npos) {
-      if (Info(name).type != "bool")
-        throw InputError(who + "--" + name + " needs a value (--" + name + "=...)");
+    } else if (eq == std::string::npos && Info(name).type == "bool") {
       value = "true";
+    } else if (eq == std::string::npos) {
+      // "--name value", as most command lines take it; the value may be negative ("-0.5"), not a flag.
+      if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
+        throw InputError(who + "--" + name + " needs a value (--" + name + "=... or --" + name + " ...)");
+      value = argv[++i];
     }
     if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty())
       throw InputError(who + "--" + name + "=" + value + ": expected a value of type " + Info(name).type);

@@ -62,6 +62,8 @@ std::string CommandHelp(const Command& command);
 // Sets the flags of `argv[2..argc)` for the command; false after printing its help (--help among them).
 // Throws InputError for a flag of another command, a value that does not parse or a required flag missing.
 bool ParseCommandLine(const Command& command, int argc, char** argv);
+// The name among `names` closest to a mistyped one (within a third of its length in edits), or "".
+std::string ClosestName(const std::string& typed, const std::vector<std::string>& names);
 
 // JSON for stdout: indented, and a byte that is not UTF-8 (a Latin-1 name in a message) replaced by U+FFFD
 // instead of aborting the output.
