@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs cellcal on Debian 12 (as root, or with sudo):
-#   ./setup.sh demo   install what is missing, build, run the main job on the bundled paper cell
+#   ./setup.sh demo   install what building and running need, build the engine, run the main job on the
+#                     bundled paper cell (no test tool: no clang, Chromium or GoogleTest)
 #   ./setup.sh test   install what is missing, build, run the test suite, then the sanitizer builds: the suite
 #                     under AddressSanitizer + UndefinedBehaviorSanitizer with the readers' fuzzers, the
 #                     threaded paths under ThreadSanitizer (CI runs exactly this)
@@ -11,18 +12,22 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config ccache clang-format clang libclang-rt-14-dev
+# What building and running cellcal needs (the demo installs only these) ...
+RUN_PACKAGES=(build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
-  libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libgflags-dev libgoogle-glog-dev
   libyaml-cpp-dev nlohmann-json3-dev
-  libjs-three libjs-chart.js  # inlined into the HTML report
-  liburdfdom-dev chromium     # the tests read the URDF export with urdfdom and open the report in Chromium
-  python3-yaml)               # and the Kalibr export as Kalibr reads it (PyYAML)
+  libjs-three libjs-chart.js)  # inlined into the HTML report
+# ... and what the tests need besides: GoogleTest, Google Benchmark, clang with its sanitizer runtimes and
+# clang-format, urdfdom to read the URDF export, Chromium to open the report, PyYAML to read the Kalibr export
+# as Kalibr reads it.
+TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
+  liburdfdom-dev chromium python3-yaml)
 
-install_missing() {
+install_missing() {  # install_missing PACKAGE...
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -54,10 +59,13 @@ check_format() {
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 launcher() { command -v ccache >/dev/null && echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache" || true; }
 
-build() {
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(launcher) >/dev/null
+build() {  # build [cmake flags...]
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(launcher) "$@" >/dev/null
   cmake --build build -j"$(nproc)"
 }
+
+# Everything, tests included (a build directory the demo configured without them is switched back).
+build_all() { build -DCELLCAL_BUILD_TESTS=ON -DCELLCAL_BUILD_BENCHMARKS=ON; }
 
 # The sanitizer builds use clang (libFuzzer and the sanitizer runtimes come with it) with line tables, so that
 # reports name the source line (-O2 where tests run long, -O1 where the build dominates); Ceres, OpenCV and the
@@ -135,14 +143,15 @@ demo() {
 }
 
 case "${1:-}" in
-  demo) install_missing; build; demo ;;
+  # The demo needs no test tool: the engine alone, without the tests and the micro-benchmarks.
+  demo) install_missing "${RUN_PACKAGES[@]}"; build -DCELLCAL_BUILD_TESTS=OFF -DCELLCAL_BUILD_BENCHMARKS=OFF; demo ;;
   test)
     # Each phase's wall time, so that CI's budget (25 minutes on 2 cores) can be kept.
     phase() { local t=$SECONDS; "$@"; echo "setup: $1 took $((SECONDS - t)) s"; }
-    phase install_missing; phase check_format; phase build
+    phase install_missing "${RUN_PACKAGES[@]}" "${TEST_PACKAGES[@]}"; phase check_format; phase build_all
     phase ctest --test-dir build --output-on-failure -j"$(nproc)" -LE slow
     phase asan "${ASAN_TESTS[@]}"; phase tsan ;;
-  sanitize) install_missing; asan "${ALL_TESTS[@]}"; tsan ;;
-  build) install_missing; build ;;
+  sanitize) install_missing "${RUN_PACKAGES[@]}" "${TEST_PACKAGES[@]}"; asan "${ALL_TESTS[@]}"; tsan ;;
+  build) install_missing "${RUN_PACKAGES[@]}" "${TEST_PACKAGES[@]}"; build_all ;;
   *) echo "usage: ./setup.sh demo|test|build|sanitize" >&2; exit 2 ;;
 esac
