@@ -20,10 +20,10 @@ RUN_PACKAGES=(build-essential cmake ninja-build pkg-config ccache
   libyaml-cpp-dev nlohmann-json3-dev
   libjs-three libjs-chart.js)  # inlined into the HTML report
 # ... and what the tests need besides: GoogleTest, Google Benchmark, clang with its sanitizer runtimes and
-# clang-format, urdfdom to read the URDF export, Chromium to open the report, PyYAML to read the Kalibr export
+# clang-format, urdfdom and check_urdf to read the URDF export, Chromium to open the report, PyYAML to read the Kalibr export
 # as Kalibr reads it.
 TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
-  liburdfdom-dev chromium python3-yaml)
+  liburdfdom-dev liburdfdom-tools chromium python3-yaml)
 
 install_missing() {  # install_missing PACKAGE...
   local missing=()

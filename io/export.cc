@@ -63,12 +63,16 @@ std::string Json(const std::vector<ExportFrame>& frames, const ExportOptions& op
   nlohmann::json j;
   j["format"] = "cellcal frames";
   j["version"] = 1;
-  j["conventions"] = {{"pose", "parent_from_child: p_parent = R p_child + t"},
-                      {"translation", "metres"},
-                      {"quaternion_wxyz", "Hamilton, unit, w first"},
-                      {"covariance_rad_m",
-                       "6x6 row-major over [rotation (rad); translation (m)] in the parent frame, "
-                       "R' = Exp(theta) R, t' = t + dt (docs/uncertainty.md §2); null when not computed"}};
+  j["conventions"] = {
+      {"pose", "parent_from_child: p_parent = R p_child + t"},
+      {"translation", "metres"},
+      {"quaternion_wxyz", "Hamilton, unit, w first"},
+      {"covariance_rad_m",
+       "6x6 row-major over [rotation (rad); translation (m)] in the parent frame, "
+       "R' = Exp(theta) R, t' = t + dt (docs/uncertainty.md §2); null when not computed"},
+      {"covariance_ros",
+       "the same covariance in ROS geometry_msgs/PoseWithCovariance order: 6x6 row-major over "
+       "[x, y, z (m); rotation about the parent's fixed x, y, z (rad)]"}};
   j["base_link"] = opt.base_link;
   j["flange_link"] = opt.flange_link;
   j["frames"] = nlohmann::json::array();
@@ -82,11 +86,15 @@ std::string Json(const std::vector<ExportFrame>& frames, const ExportOptions& op
         {"translation_m", {p.translation.x(), p.translation.y(), p.translation.z()}},
         {"quaternion_wxyz", {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}}};
     if (f.covariance) {
-      std::vector<double> c(36);
+      std::vector<double> c(36), ros(36);
       for (int i = 0; i < 36; ++i) c[i] = (*f.covariance)(i / 6, i % 6);
+      // ROS PoseWithCovariance: [x, y, z, rotation about the fixed x, y, z], translation first.
+      for (int i = 0; i < 36; ++i) ros[i] = (*f.covariance)((i / 6 + 3) % 6, (i % 6 + 3) % 6);
       e["covariance_rad_m"] = c;
+      e["covariance_ros"] = ros;
     } else {
       e["covariance_rad_m"] = nullptr;
+      e["covariance_ros"] = nullptr;
     }
     j["frames"].push_back(e);
   }
@@ -100,33 +108,127 @@ std::string Json(const std::vector<ExportFrame>& frames, const ExportOptions& op
   return j.dump(2) + "\n";
 }
 
-std::string Urdf(const std::vector<ExportFrame>& frames, const std::string& source) {
+// The rotation from a camera's optical frame (z forward, x right, y down) to its body link (x forward, y
+// left, z up; REP 103): body x = optical z, body y = -optical x, body z = -optical y.
+Eigen::Quaterniond BodyFromOptical() {
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return Eigen::Quaterniond(r);
+}
+
+// The frames as URDF and tf carry them: with camera_body_links, each camera NAME_optical_frame becomes
+// NAME_link below its mount (at the same origin, turned to body axes) and NAME_optical_frame below that by
+// the fixed optical rotation, so that the chain composes to the calibrated optical frame.
+std::vector<ExportFrame> TfFrames(const std::vector<ExportFrame>& frames, const ExportOptions& opt) {
+  if (!opt.camera_body_links) return frames;
+  std::vector<ExportFrame> out;
+  const Pose body_from_optical(BodyFromOptical(), Eigen::Vector3d::Zero());
+  for (const ExportFrame& f : frames) {
+    if (f.kind != FrameKind::kCamera && f.kind != FrameKind::kHandEye) {
+      out.push_back(f);
+      continue;
+    }
+    const std::string name = f.link.substr(0, f.link.size() - std::string("_optical_frame").size());
+    ExportFrame body = f, optical = f;
+    body.link = name + "_link";
+    body.parent_from_child = f.parent_from_child * body_from_optical.Inverse();
+    body.covariance.reset();
+    optical.parent_link = body.link;
+    optical.parent_from_child = body_from_optical;
+    optical.covariance.reset();
+    optical.name = "";  // the fixed optical rotation, not a calibrated frame
+    out.push_back(body);
+    out.push_back(optical);
+  }
+  return out;
+}
+
+std::string JointComment(const ExportFrame& f) {
+  return f.name.empty() ? f.parent_link + " -> " + f.link + " (the optical frame: z forward, x right, y down)"
+                        : Comment(f);
+}
+
+// The links and fixed joints, indented for a <robot> or a xacro macro; a parent link in `rename` is written
+// under its new name (xacro: the base and tool frames as "${base_frame}", "${tool_frame}").
+std::string UrdfJoints(const std::vector<ExportFrame>& frames,
+                       const std::map<std::string, std::string>& rename,
+                       const std::string& indent) {
+  auto named = [&](const std::string& link) {
+    const auto it = rename.find(link);
+    return it == rename.end() ? link : it->second;
+  };
   std::ostringstream o;
-  o << "<?xml version=\"1.0\"?>\n"
-    << "<!-- cellcal export of " << source << ": the calibrated frames as fixed joints, parent -> child.\n"
-    << "     Merge the links and joints into the robot's URDF, which defines the parent links. origin: xyz "
-       "in\n"
-    << "     metres, rpy = roll about x, pitch about y, yaw about z, fixed axes (R = Rz(yaw) Ry(pitch) "
-       "Rx(roll)).\n"
-    << "     Camera links are optical frames: z forward, x right, y down. -->\n"
-    << "<robot name=\"cellcal_frames\">\n";
   for (const ExportFrame& f : frames) {
     const Eigen::Vector3d ypr = ZyxAngles(f.parent_from_child.rotation);
     const Eigen::Vector3d& t = f.parent_from_child.translation;
-    o << "  <!-- " << Comment(f) << " -->\n"
-      << "  <link name=\"" << f.link << "\"/>\n"
-      << "  <joint name=\"" << f.link << "_joint\" type=\"fixed\">\n"
-      << "    <parent link=\"" << f.parent_link << "\"/>\n"
-      << "    <child link=\"" << f.link << "\"/>\n"
-      << "    <origin xyz=\"" << Fmt(t.x()) << " " << Fmt(t.y()) << " " << Fmt(t.z()) << "\" rpy=\""
+    o << indent << "<!-- " << JointComment(f) << " -->\n"
+      << indent << "<link name=\"" << f.link << "\"/>\n"
+      << indent << "<joint name=\"" << f.link << "_joint\" type=\"fixed\">\n"
+      << indent << "  <parent link=\"" << named(f.parent_link) << "\"/>\n"
+      << indent << "  <child link=\"" << f.link << "\"/>\n"
+      << indent << "  <origin xyz=\"" << Fmt(t.x()) << " " << Fmt(t.y()) << " " << Fmt(t.z()) << "\" rpy=\""
       << Fmt(ypr[2]) << " " << Fmt(ypr[1]) << " " << Fmt(ypr[0]) << "\"/>\n"
-      << "  </joint>\n";
+      << indent << "</joint>\n";
   }
-  o << "</robot>\n";
   return o.str();
 }
 
-std::map<std::string, std::string> Ros(const std::vector<ExportFrame>& frames, const std::string& source) {
+bool UsesLink(const std::vector<ExportFrame>& frames, const std::string& link) {
+  for (const ExportFrame& f : frames)
+    if (f.parent_link == link) return true;
+  return false;
+}
+
+// A complete URDF (check_urdf accepts it): the base frame is its root, the tool frame hangs from it by a
+// floating joint that stands for the arm. For the robot's own URDF, use the xacro macro instead.
+std::string Urdf(const std::vector<ExportFrame>& frames,
+                 const ExportOptions& opt,
+                 const std::string& source) {
+  const std::vector<ExportFrame> tf = TfFrames(frames, opt);
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n"
+    << "<!-- cellcal export of " << source << ": the calibrated frames as fixed joints, parent -> child.\n"
+    << "     A whole URDF: " << opt.base_link
+    << " is the root and the joint cellcal_arm (floating) stands for "
+    << "the arm\n     up to " << opt.flange_link << ". To add the frames to the robot's URDF, use "
+    << "--format=xacro. origin: xyz in metres,\n     rpy = roll about x, pitch about y, yaw about z, fixed "
+    << "axes (R = Rz(yaw) Ry(pitch) Rx(roll)). -->\n"
+    << "<robot name=\"cellcal_frames\">\n"
+    << "  <link name=\"" << opt.base_link << "\"/>\n";
+  if (UsesLink(tf, opt.flange_link))
+    o << "  <link name=\"" << opt.flange_link << "\"/>\n"
+      << "  <joint name=\"cellcal_arm\" type=\"floating\">\n"
+      << "    <parent link=\"" << opt.base_link << "\"/>\n"
+      << "    <child link=\"" << opt.flange_link << "\"/>\n"
+      << "  </joint>\n";
+  o << UrdfJoints(tf, {}, "  ") << "</robot>\n";
+  return o.str();
+}
+
+// A xacro macro to include in the robot's URDF: <xacro:cellcal_frames base_frame="..." tool_frame="..."/>
+// attaches every calibrated frame to the robot's own links.
+std::string Xacro(const std::vector<ExportFrame>& frames,
+                  const ExportOptions& opt,
+                  const std::string& source) {
+  const std::vector<ExportFrame> tf = TfFrames(frames, opt);
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n"
+    << "<!-- cellcal export of " << source << ": the calibrated frames as a xacro macro. In the robot's "
+    << "xacro:\n       <xacro:include filename=\"THIS_FILE\"/>\n       <xacro:cellcal_frames base_frame=\""
+    << opt.base_link << "\" tool_frame=\"" << opt.flange_link << "\"/>\n     base_frame is the link the "
+    << "controller reports flange poses in, tool_frame the flange. -->\n"
+    << "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n"
+    << "  <xacro:macro name=\"cellcal_frames\" params=\"base_frame:=" << opt.base_link
+    << " tool_frame:=" << opt.flange_link << "\">\n"
+    << UrdfJoints(tf, {{opt.base_link, "${base_frame}"}, {opt.flange_link, "${tool_frame}"}}, "    ")
+    << "  </xacro:macro>\n</robot>\n";
+  return o.str();
+}
+
+std::map<std::string, std::string> Ros(const std::vector<ExportFrame>& calibrated,
+                                       const ExportOptions& opt,
+                                       const std::string& source) {
+  const std::vector<ExportFrame> frames = TfFrames(calibrated, opt);
   std::ostringstream py, xml, tf;
   py << "# cellcal export of " << source
      << ": static transforms parent -> child (tf2: frame_id is the parent).\n"
@@ -141,7 +243,7 @@ std::map<std::string, std::string> Ros(const std::vector<ExportFrame>& frames, c
   for (const ExportFrame& f : frames) {
     const Eigen::Vector3d& t = f.parent_from_child.translation;
     const Eigen::Quaterniond& q = f.parent_from_child.rotation;
-    py << "        # " << Comment(f) << "\n"
+    py << "        # " << JointComment(f) << "\n"
        << "        Node(package=\"tf2_ros\", executable=\"static_transform_publisher\", name=\"cellcal_"
        << f.link << "\",\n             arguments=[\"--x\", \"" << Fmt(t.x()) << "\", \"--y\", \""
        << Fmt(t.y()) << "\", \"--z\", \"" << Fmt(t.z()) << "\",\n                        \"--qx\", \""
@@ -149,7 +251,7 @@ std::map<std::string, std::string> Ros(const std::vector<ExportFrame>& frames, c
        << "\", \"--qw\", \"" << Fmt(q.w()) << "\",\n"
        << "                        \"--frame-id\", \"" << f.parent_link << "\", \"--child-frame-id\", \""
        << f.link << "\"]),\n";
-    xml << "  <!-- " << Comment(f) << " -->\n"
+    xml << "  <!-- " << JointComment(f) << " -->\n"
         << "  <node pkg=\"tf2_ros\" type=\"static_transform_publisher\" name=\"cellcal_" << f.link << "\"\n"
         << "        args=\"" << Fmt(t.x()) << " " << Fmt(t.y()) << " " << Fmt(t.z()) << " " << Fmt(q.x())
         << " " << Fmt(q.y()) << " " << Fmt(q.z()) << " " << Fmt(q.w()) << " " << f.parent_link << " "
@@ -442,8 +544,8 @@ std::vector<ExportFrame> ExportFrames(const std::string& result_path, const Expo
 }
 
 const std::vector<std::string>& ExportFormats() {
-  static const std::vector<std::string> f = {"json", "urdf", "ros", "camera_info", "kalibr",
-                                             "abb",  "kuka", "ur",  "fanuc"};
+  static const std::vector<std::string> f = {"json",   "urdf", "xacro", "ros", "camera_info",
+                                             "kalibr", "abb",  "kuka",  "ur",  "fanuc"};
   return f;
 }
 
@@ -453,8 +555,9 @@ std::map<std::string, std::string> ExportFiles(const std::string& result_path,
                                                const std::string& format,
                                                const ExportOptions& opt) {
   const std::vector<ExportFrame> frames = ExportFrames(result_path, opt);
-  if (format == "ros") return Ros(frames, result_path);
-  if (format == "urdf") return {{"", Urdf(frames, result_path)}};
+  if (format == "ros") return Ros(frames, opt, result_path);
+  if (format == "urdf") return {{"", Urdf(frames, opt, result_path)}};
+  if (format == "xacro") return {{"", Xacro(frames, opt, result_path)}};
   if (format == "abb") return {{"", Abb(frames, opt, result_path)}};
   if (format == "kuka") return {{"", Kuka(frames, opt, result_path)}};
   if (format == "fanuc") return {{"", Fanuc(frames, opt, result_path)}};

@@ -14,8 +14,13 @@
 namespace cellcal {
 
 struct ExportOptions {
-  std::string base_link = "base_link";  // the link of `world` (the robot base)
-  std::string flange_link = "tool0";    // the link of `flange` (ROS-Industrial's name for the flange)
+  // The link of `world`: the frame the controller reports flange poses in, ROS-Industrial's `base` (REP 199;
+  // on a UR, ur_description's base_link is rotated by pi about z from it).
+  std::string base_link = "base";
+  std::string flange_link = "tool0";  // the link of `flange` (ROS-Industrial's name for the flange)
+  // URDF, xacro and ROS: a camera as the chain drivers publish, NAME_link (x forward, y left, z up; REP 103)
+  // with NAME_optical_frame below it; false: the optical frame alone, below its mount.
+  bool camera_body_links = true;
 };
 
 // One frame of the result as it is exported: a link below its parent link.

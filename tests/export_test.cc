@@ -59,8 +59,8 @@ TEST_F(Export, FramesAreTheResultsStaticFrames) {
   ASSERT_EQ(frames.size(), 3u + 6u + 1u + 1u);  // 3 cameras, 6 markers, the tool grid, the object
   ASSERT_TRUE(frames.count("arm_optical_frame"));
   EXPECT_EQ(frames.at("arm_optical_frame").parent_link, "tool0");
-  EXPECT_EQ(frames.at("global_0_optical_frame").parent_link, "base_link");
-  EXPECT_EQ(frames.at("box").parent_link, "base_link");
+  EXPECT_EQ(frames.at("global_0_optical_frame").parent_link, "base") << "REP 199's controller frame";
+  EXPECT_EQ(frames.at("box").parent_link, "base");
   EXPECT_EQ(frames.at("box_m0").parent_link, "box");
   ExpectPose(frames.at("box").parent_from_child, t.frames.Find("object/box@session_0")->parent_from_frame,
              "box");
@@ -80,38 +80,124 @@ TEST_F(Export, JsonRoundTripsWithCovariances) {
     ASSERT_TRUE(f->covariance);
     const auto c = e["covariance_rad_m"].get<std::vector<double>>();
     for (int i = 0; i < 36; ++i) EXPECT_DOUBLE_EQ(c[i], (*f->covariance)(i / 6, i % 6));
+    // ROS order: translation first. The variance of x is the covariance's (3, 3), of the rotation about x (0,
+    // 0).
+    const auto ros = e["covariance_ros"].get<std::vector<double>>();
+    EXPECT_DOUBLE_EQ(ros[0], (*f->covariance)(3, 3));
+    EXPECT_DOUBLE_EQ(ros[3 * 6 + 3], (*f->covariance)(0, 0));
+    EXPECT_DOUBLE_EQ(ros[0 * 6 + 3], (*f->covariance)(3, 0)) << "x with the rotation about x";
+    EXPECT_DOUBLE_EQ(ros[1 * 6 + 5], (*f->covariance)(4, 2)) << "y with the rotation about z";
   }
   EXPECT_DOUBLE_EQ(j["cameras"]["arm"]["fx_px"].get<double>(), 595.4996);
 }
 
 #ifdef CELLCAL_HAVE_URDFDOM
-TEST_F(Export, UrdfReadsBackThroughUrdfdom) {
-  // The robot's URDF defines base_link and tool0; here a floating joint stands for the arm.
-  std::string xml = Text("urdf");
-  xml.replace(
-      xml.find("<robot name=\"cellcal_frames\">") + 29, 0,
-      "\n  <link name=\"base_link\"/>\n  <link name=\"tool0\"/>\n  <joint name=\"arm\" type=\"floating\">"
-      "<parent link=\"base_link\"/><child link=\"tool0\"/></joint>");
+// The pose of `link` in `ancestor` through the model's joints.
+Pose ThroughJoints(const urdf::ModelInterface& model, std::string link, const std::string& ancestor) {
+  Pose p;
+  while (link != ancestor) {
+    const auto joint = model.getJoint(link + "_joint");
+    if (!joint) ADD_FAILURE() << "no joint above " << link;
+    if (!joint) return p;
+    const urdf::Pose& o = joint->parent_to_joint_origin_transform;
+    p = Pose(Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z),
+             Eigen::Vector3d(o.position.x, o.position.y, o.position.z)) *
+        p;
+    link = joint->parent_link_name;
+  }
+  return p;
+}
+
+// Every calibrated frame comes back through urdfdom; a camera through its body link, whose axes are REP 103's
+// (x forward = the optical z). The file is whole: check_urdf accepts it (liburdfdom-tools, where installed).
+TEST_F(Export, UrdfIsWholeAndReadsBackThroughUrdfdom) {
+  const std::string xml = Text("urdf");
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   ASSERT_TRUE(model);
-  const auto frames = Frames();
-  int joints = 0;
-  for (const auto& [link, f] : frames) {
-    const auto joint = model->getJoint(link + "_joint");
-    ASSERT_TRUE(joint) << link;
-    EXPECT_EQ(joint->parent_link_name, f.parent_link);
-    const urdf::Pose& p = joint->parent_to_joint_origin_transform;
-    ExpectPose(Pose(Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z),
-                    Eigen::Vector3d(p.position.x, p.position.y, p.position.z)),
-               f.parent_from_child, link);
-    ++joints;
+  EXPECT_EQ(model->getRoot()->name, "base");
+  ASSERT_TRUE(model->getJoint("cellcal_arm"));
+  EXPECT_EQ(model->getJoint("cellcal_arm")->type, urdf::Joint::FLOATING);
+  for (const auto& [link, f] : Frames())
+    ExpectPose(ThroughJoints(*model, link, f.parent_link), f.parent_from_child, link);
+  const auto body = model->getJoint("global_0_link_joint");
+  ASSERT_TRUE(body);
+  EXPECT_EQ(body->parent_link_name, "base");
+  const Pose world_from_body = ThroughJoints(*model, "global_0_link", "base"),
+             world_from_optical = Frames().at("global_0_optical_frame").parent_from_child;
+  EXPECT_LT((world_from_body.rotation * Eigen::Vector3d::UnitX() -
+             world_from_optical.rotation * Eigen::Vector3d::UnitZ())
+                .norm(),
+            1e-12)
+      << "the body link's x is the optical axis";
+  if (std::system("command -v check_urdf >/dev/null 2>&1") != 0) {
+    std::printf("check_urdf not installed (Debian's liburdfdom-tools): the whole-file check is skipped\n");
+    return;
   }
-  EXPECT_EQ(joints, 11);
+  test::TempDir tmp;
+  std::ofstream(tmp / "cell.urdf") << xml;
+  EXPECT_EQ(std::system(("check_urdf " + (tmp / "cell.urdf") + " >/dev/null").c_str()), 0);
+}
+
+// The xacro macro, expanded as xacro would (its two parameters replaced), inside a robot that defines its
+// base frame and flange under other names: every frame hangs from the robot's own links.
+TEST_F(Export, XacroMacroAttachesToTheRobotsLinks) {
+  std::string xml = Text("xacro");
+  ASSERT_NE(xml.find("<xacro:macro name=\"cellcal_frames\" params=\"base_frame:=base tool_frame:=tool0\">"),
+            std::string::npos)
+      << xml;
+  const size_t begin = xml.find('>', xml.find("<xacro:macro")) + 1, end = xml.find("</xacro:macro>");
+  std::string body = xml.substr(begin, end - begin);
+  for (const auto& [param, link] :
+       {std::make_pair("${base_frame}", "robot_base"), std::make_pair("${tool_frame}", "robot_flange")})
+    for (size_t at = body.find(param); at != std::string::npos; at = body.find(param))
+      body.replace(at, std::string(param).size(), link);
+  const std::string robot =
+      "<robot name=\"arm\"><link name=\"robot_base\"/><link name=\"robot_flange\"/>"
+      "<joint name=\"j\" type=\"floating\"><parent link=\"robot_base\"/>"
+      "<child link=\"robot_flange\"/></joint>" +
+      body + "</robot>";
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(robot);
+  ASSERT_TRUE(model);
+  EXPECT_EQ(model->getJoint("arm_link_joint")->parent_link_name, "robot_flange");
+  EXPECT_EQ(model->getJoint("box_joint")->parent_link_name, "robot_base");
+  for (const auto& [link, f] : Frames()) {
+    const std::string parent = f.parent_link == "base"    ? "robot_base"
+                               : f.parent_link == "tool0" ? "robot_flange"
+                                                          : f.parent_link;
+    ExpectPose(ThroughJoints(*model, link, parent), f.parent_from_child, link);
+  }
 }
 #endif
 
+// With the camera body links, tf holds each camera twice (NAME_link below its mount, the optical frame below
+// that), and the chain composes to the calibrated optical frame.
+TEST_F(Export, RosCameraChainComposesToTheOpticalFrame) {
+  const YAML::Node tf =
+      YAML::Load(ExportFiles(Result(), "ros", ExportOptions()).at("cellcal_frames_tf2.yaml"));
+  std::map<std::string, std::pair<std::string, Pose>> parent_of;
+  for (const YAML::Node& e : tf["transforms"]) {
+    const YAML::Node t = e["transform"]["translation"], r = e["transform"]["rotation"];
+    parent_of[e["child_frame_id"].as<std::string>()] = {
+        e["header"]["frame_id"].as<std::string>(),
+        Pose(Eigen::Quaterniond(r["w"].as<double>(), r["x"].as<double>(), r["y"].as<double>(),
+                                r["z"].as<double>()),
+             Eigen::Vector3d(t["x"].as<double>(), t["y"].as<double>(), t["z"].as<double>()))};
+  }
+  const auto frames = Frames();
+  EXPECT_EQ(parent_of.size(), frames.size() + 3) << "three cameras, each with its body link";
+  for (const char* camera : {"arm", "global_0", "global_1"}) {
+    const std::string optical = std::string(camera) + "_optical_frame", body = std::string(camera) + "_link";
+    ASSERT_EQ(parent_of.at(optical).first, body);
+    EXPECT_EQ(parent_of.at(body).first, frames.at(optical).parent_link);
+    ExpectPose(parent_of.at(body).second * parent_of.at(optical).second, frames.at(optical).parent_from_child,
+               optical);
+  }
+}
+
 TEST_F(Export, RosLaunchFilesAndTf2YamlRoundTrip) {
-  const auto files = ExportFiles(Result(), "ros", ExportOptions());
+  ExportOptions optical_only;
+  optical_only.camera_body_links = false;
+  const auto files = ExportFiles(Result(), "ros", optical_only);
   const auto frames = Frames();
   // tf2 YAML: geometry_msgs/TransformStamped, parent in header.frame_id.
   const YAML::Node tf = YAML::Load(files.at("cellcal_frames_tf2.yaml"));
@@ -317,6 +403,23 @@ TEST_F(Export, CommandWritesFilesAndRefusesBadInput) {
   EXPECT_EQ(test::RunCellcal("export --result=" + (*dir_ / "none.yaml") + " --format=json").exit_code, 2);
   EXPECT_EQ(test::RunCellcal("export --result=" + Result() + " --format=json --base_link='a b'").exit_code,
             2);
+  // --base_frame / --tool_frame name the links (UR users: base_link is turned by pi about z from base);
+  // the former names still work, and the two given differently are refused.
+  const test::RunResult named = test::RunCellcal("export --result=" + Result() +
+                                                 " --format=urdf --base_frame=base_link --tool_frame=flange");
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_NE(named.out.find("<link name=\"base_link\"/>"), std::string::npos);
+  EXPECT_NE(named.out.find("<parent link=\"flange\"/>"), std::string::npos);
+  EXPECT_EQ(named.out.find("\"base\""), std::string::npos);
+  const test::RunResult both =
+      test::RunCellcal("export --result=" + Result() + " --format=urdf --base_frame=a --base_link=b");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("--base_link=b and --base_frame=a"), std::string::npos) << both.err;
+  const test::RunResult optical =
+      test::RunCellcal("export --result=" + Result() + " --format=urdf --nocamera_links");
+  ASSERT_EQ(optical.exit_code, 0);
+  EXPECT_EQ(optical.out.find("global_0_link"), std::string::npos);
+  EXPECT_NE(optical.out.find("<child link=\"global_0_optical_frame\"/>"), std::string::npos);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // `cellcal export --result=FILE --format=F [--out=FILE_OR_DIR]`: the frames of a result in the formats where
-// they are used (docs/export.md): json, urdf, ros, camera_info, kalibr, abb, kuka, ur, fanuc.
+// they are used (docs/export.md): json, urdf, xacro, ros, camera_info, kalibr, abb, kuka, ur, fanuc.
 #include <filesystem>
 #include <iostream>
 
@@ -9,19 +9,41 @@
 #include "tools/commands.h"
 #include "tools/flags.h"
 
-DEFINE_string(format, "", "json, urdf, ros, camera_info, kalibr, abb, kuka, ur or fanuc");
-DEFINE_string(base_link, "base_link", "the link (ROS frame) of the robot base, cellcal's world");
-DEFINE_string(flange_link, "tool0", "the link (ROS frame) of the flange (ROS-Industrial's tool0)");
+DEFINE_string(format, "", "json, urdf, xacro, ros, camera_info, kalibr, abb, kuka, ur or fanuc");
+DEFINE_string(base_frame,
+              "base",
+              "the link (ROS frame) of cellcal's world: the frame the controller reports flange poses in "
+              "(ROS-Industrial's base, REP 199; on a UR, base_link is rotated by pi about z from it)");
+DEFINE_string(tool_frame, "tool0", "the link (ROS frame) of the flange (ROS-Industrial's tool0)");
+DEFINE_string(base_link, "", "the same as --base_frame (its former name)");
+DEFINE_string(flange_link, "", "the same as --tool_frame (its former name)");
+DEFINE_bool(camera_links,
+            true,
+            "URDF, xacro and ROS: each camera as NAME_link (x forward, y left, z up) with NAME_optical_frame "
+            "below it, the chain camera drivers publish (--nocamera_links: the optical frame alone)");
 
 namespace cellcal {
 namespace {
 
+// A frame name from its flag or its former name; both given and different is refused.
+std::string FrameFlag(const char* flag,
+                      const std::string& value,
+                      const char* former,
+                      const std::string& old) {
+  if (!FlagGiven(former)) return value;
+  if (FlagGiven(flag) && value != old)
+    throw InputError(std::string("--") + former + "=" + old + " and --" + flag + "=" + value +
+                     ": give one (--" + former + " is the former name of --" + flag + ")");
+  return old;
+}
+
 ExportOptions OptionsFromFlags() {
   ExportOptions opt;
-  opt.base_link = FLAGS_base_link;
-  opt.flange_link = FLAGS_flange_link;
+  opt.base_link = FrameFlag("base_frame", FLAGS_base_frame, "base_link", FLAGS_base_link);
+  opt.flange_link = FrameFlag("tool_frame", FLAGS_tool_frame, "flange_link", FLAGS_flange_link);
+  opt.camera_body_links = FLAGS_camera_links;
   for (const auto& [flag, value] :
-       {std::make_pair("base_link", opt.base_link), std::make_pair("flange_link", opt.flange_link)})
+       {std::make_pair("base_frame", opt.base_link), std::make_pair("tool_frame", opt.flange_link)})
     if (value.empty() || value.find_first_of(" \t\"<>&'") != std::string::npos)
       throw InputError(std::string("--") + flag + "=" + value +
                        ": expected a link name without spaces, quotes or <>&");
@@ -62,12 +84,14 @@ Command ExportCommand() {
       "export",
       "the frames of a result for URDF, ROS, camera drivers, Kalibr and robot controllers, or as JSON",
       {ResultFlag("the result file of cellcal solve"),
-       Flag("format", "=json|urdf|ros|camera_info|kalibr|abb|kuka|ur|fanuc").Required(),
-       OutFlag("=FILE_OR_DIR",
-               "the file to write (json, urdf, kalibr, abb, kuka, ur, fanuc; printed to stdout without it) "
-               "or the folder (ros, camera_info)",
-               /*optional=*/true),
-       Flag("base_link", "=NAME"), Flag("flange_link", "=NAME")},
+       Flag("format", "=json|urdf|xacro|ros|camera_info|kalibr|abb|kuka|ur|fanuc").Required(),
+       OutFlag(
+           "=FILE_OR_DIR",
+           "the file to write (json, urdf, xacro, kalibr, abb, kuka, ur, fanuc; printed to stdout without "
+           "it) or the folder (ros, camera_info)",
+           /*optional=*/true),
+       Flag("base_frame", "=NAME"), Flag("tool_frame", "=NAME"), Flag("camera_links"),
+       Flag("base_link", "=NAME").Placeholder(), Flag("flange_link", "=NAME").Placeholder()},
       Run};
 }
 
