@@ -365,7 +365,10 @@ std::vector<const ExportFrame*> WorkObjects(const std::vector<ExportFrame>& fram
                                             const ExportOptions& opt) {
   std::vector<const ExportFrame*> out;
   for (const ExportFrame& f : frames)
-    if (f.kind == FrameKind::kObject || (f.kind == FrameKind::kTarget && f.parent_link == opt.base_link))
+    // Objects, targets fixed in the world, and the fixed cameras (a vision frame in the robot's base: a
+    // camera's measurements turned into robot coordinates through it).
+    if (f.kind == FrameKind::kObject ||
+        ((f.kind == FrameKind::kTarget || f.kind == FrameKind::kCamera) && f.parent_link == opt.base_link))
       out.push_back(&f);
   return out;
 }

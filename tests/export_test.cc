@@ -336,7 +336,9 @@ std::vector<std::vector<double>> Numbers(const std::string& text, const std::reg
 
 TEST_F(Export, ControllerFramesRoundTrip) {
   const auto frames = Frames();
-  const std::vector<const ExportFrame*> wobj = {&frames.at("box")};
+  // Work objects: the fixed cameras (their optical frames) and the object.
+  const std::vector<const ExportFrame*> wobj = {&frames.at("global_0_optical_frame"),
+                                                &frames.at("global_1_optical_frame"), &frames.at("box")};
   const std::vector<const ExportFrame*> tools = {&frames.at("arm_optical_frame"), &frames.at("tool_grid")};
   const std::string num = "(-?[0-9.eE+-]+)";
   auto expect = [&](const std::vector<std::vector<double>>& got, const std::vector<const ExportFrame*>& want,
