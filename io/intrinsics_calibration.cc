@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/image_source.h"
 #include "problems/errors.h"
+#include "problems/parallel.h"
 #include "solver/conventions.h"
 
 namespace cellcal {
@@ -53,16 +54,32 @@ cv::Mat Row(const std::vector<double>& v) { return cv::Mat(v).reshape(1, 1); }
 CalibrationImages FindCalibrationViews(const std::vector<std::string>& images,
                                        const TargetGeometry& target,
                                        const std::string& flag,
-                                       const std::string& spec) {
+                                       const std::string& spec,
+                                       int threads) {
   CalibrationImages out;
   out.tried = images.size();
+  // Read and searched in parallel, then taken in the images' order. OpenCV's own threads are off meanwhile
+  // (one thread per image is the parallelism). On one thread the corners are the same every run; on two,
+  // 2 of 6 runs differed in the 12th digit, a cause inside the detection under concurrency not found.
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  struct Restore {
+    int n;
+    ~Restore() { cv::setNumThreads(n); }
+  } restore{opencv_threads};
+  std::vector<ImageDetections> found(images.size());
+  std::vector<std::string> whys(images.size());
+  std::vector<char> ok(images.size(), 0);
+  ParallelFor(images.size(), threads, [&](size_t i) {
+    const cv::Mat grey = ReadImage(images[i], /*colour=*/false, &whys[i]);
+    ok[i] = !grey.empty() && DetectInImage(grey, {target}, &found[i], &whys[i]);
+  });
   std::vector<ImageDetections> all;
-  for (const std::string& path : images) {
-    std::string why;
-    ImageDetections det;
-    const cv::Mat grey = ReadImage(path, /*colour=*/false, &why);
-    if (grey.empty() || !DetectInImage(grey, {target}, &det, &why)) {
-      out.failed.push_back(path + ": " + why);
+  for (size_t i = 0; i < images.size(); ++i) {
+    const std::string& path = images[i];
+    const ImageDetections& det = found[i];
+    if (!ok[i]) {
+      out.failed.push_back(path + ": " + whys[i]);
       continue;
     }
     all.push_back(det);

@@ -24,11 +24,13 @@ struct CalibrationImages {
 };
 
 // Throws InputError for an image of another size than the first, or (naming `flag`, that gave `spec`) a board
-// whose markers fit the layout with its axes swapped far better than the declared one.
+// whose markers fit the layout with its axes swapped far better than the declared one. Images are read and
+// searched on `threads` threads (0: every core); on one, the result is the same every run.
 CalibrationImages FindCalibrationViews(const std::vector<std::string>& images,
                                        const TargetGeometry& target,
                                        const std::string& flag,
-                                       const std::string& spec);
+                                       const std::string& spec,
+                                       int threads = 1);
 
 struct IntrinsicsCalibration {
   IntrinsicsResult result;

@@ -109,6 +109,9 @@ SolveOptions RefineOptions(const IntrinsicsOptions& opt) {
   // Uniform weights, the estimator of calibrateCamera (whose answer it reproduces); s0^2 scales the
   // covariance.
   so.noise = SolveOptions::Noise::kDeclared;
+  // One thread: a threaded Schur complement sums in the order the threads finish, which moved the last
+  // digits of the written file from run to run; the solve of a calibration takes milliseconds.
+  so.threads = 1;
   so.fix_aspect_ratio = opt.fix_aspect_ratio;
   if (opt.fix_principal_point) so.held_intrinsics.insert(so.held_intrinsics.end(), {2, 3});
   if (opt.zero_tangential) so.held_intrinsics.insert(so.held_intrinsics.end(), {6, 7});

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -52,6 +53,34 @@ TEST(Command, ByDefaultTheOutlierImageIsLeftOutSayingSo) {
   EXPECT_NE(r.out.find("left02.jpg"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("still used"), std::string::npos) << r.out;
   EXPECT_TRUE(ReadFlaggedImages(tmp / "c.yml").empty());
+}
+
+// The same images give the same bytes (issue 24: the last ~9 digits moved between runs, even on one core),
+// run after run, with the thread count left out or given as 1; --threads=2 reads the images in parallel to
+// the same calibration within 1e-8 px.
+TEST(Command, TheSameImagesGiveTheSameBytes) {
+  if (!std::filesystem::exists(kReal + "/opencv_chessboard"))
+    GTEST_SKIP() << "shared real data not found at " << kReal;
+  test::TempDir tmp;
+  const std::string args =
+      "intrinsics '--images=" + kReal + "/opencv_chessboard/left*.jpg' --target=chessboard:9x6:0.025 --out=";
+  auto bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  std::string first;
+  for (int run = 0; run < 4; ++run) {
+    const std::string out = tmp / ("run" + std::to_string(run) + ".yml");
+    ASSERT_EQ(test::RunCellcal(args + out + (run % 2 ? " --threads=1" : "")).exit_code, 0);
+    if (run == 0) first = bytes(out);
+    EXPECT_EQ(bytes(out), first) << "run " << run;
+  }
+  const std::string parallel = tmp / "parallel.yml";
+  ASSERT_EQ(test::RunCellcal(args + parallel + " --threads=2").exit_code, 0);
+  const CameraIntrinsics a = ReadIntrinsicsFile(tmp / "run0.yml", IntrinsicsFormat::kAuto, "a"),
+                         b = ReadIntrinsicsFile(parallel, IntrinsicsFormat::kAuto, "b");
+  EXPECT_NEAR(a.fx_px, b.fx_px, 1e-8);
+  EXPECT_NEAR(a.cy_px, b.cy_px, 1e-8);
 }
 
 TEST(Command, MaxViewsKeepsTheChosenViewsSayingSo) {

@@ -86,7 +86,9 @@ int Run() {
   if (!FLAGS_ros_out.empty()) CheckOutputFile(FLAGS_ros_out, "--ros_out");
   const std::vector<std::string> paths = ListImages(FLAGS_images, "--images", FLAGS_frame_step);
   const IntrinsicsOptions opt = OptionsFromFlags();
-  CalibrationImages images = FindCalibrationViews(paths, target, "--target", FLAGS_target);
+  // One thread unless asked: the same bytes every run (docs/intrinsics.md).
+  const int threads = FlagGiven("threads") ? ThreadsFromFlag() : 1;
+  CalibrationImages images = FindCalibrationViews(paths, target, "--target", FLAGS_target, threads);
   for (const auto& f : images.failed) std::cerr << "skipped " << f << "\n";
   if (FLAGS_max_views > 0 && static_cast<int>(images.views.size()) > FLAGS_max_views) {
     std::vector<int> chosen =
@@ -133,7 +135,10 @@ Command IntrinsicsCommand() {
        OutFlag("=FILE", "the intrinsics file to write (OpenCV FileStorage YAML)"), Flag("ros_out", "=FILE"),
        Flag("distortion", "=N"), Flag("fix_aspect_ratio"), Flag("fix_principal_point"), Flag("zero_tangent"),
        Flag("drop_outliers"), Flag("frame_step", "=N"), Flag("max_views", "=N"),
-       JsonFlag("print the result as JSON instead of text")},
+       JsonFlag("print the result as JSON instead of text"),
+       ThreadsFlag("images read and searched in parallel (if not given: 1, which writes the same bytes every "
+                   "run; 0 = all cores, whose corners can differ in the 12th digit from run to run)")
+           .Placeholder()},
       Run};
 }
 
