@@ -453,4 +453,14 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
   return cell;
 }
 
+Cell ReadCellRobot(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "cell.yaml").string();
+  const YamlField root = YamlField::Load(path, path);
+  Cell cell;
+  cell.sessions = ReadNameList(root, "sessions", {"default"});
+  if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
+  if (auto r = root.Find("robot")) cell.robot = ReadRobot(*r);
+  return cell;
+}
+
 }  // namespace cellcal

@@ -23,4 +23,8 @@ CameraIntrinsics ReadInlineIntrinsics(const YamlField& f);
 // Reads DIR/cell.yaml; throws InputError or InputErrors.
 Cell ReadCell(const std::string& dir, CellFiles* files);
 
+// Only the sessions and the robot section of DIR/cell.yaml (what writing the snapshots file needs: cameras'
+// intrinsics files need not exist yet); throws InputError naming the field.
+Cell ReadCellRobot(const std::string& dir);
+
 }  // namespace cellcal

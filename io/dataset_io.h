@@ -25,7 +25,10 @@ void WriteDataset(const std::string& dir, const Dataset& dataset, const Truth* t
 
 // Text of each file, for writers that want them separately (and for tests).
 std::string CellYamlText(const Dataset& dataset);
-std::string SnapshotsCsvText(const Dataset& dataset);
+// `as_read`: the robot's values written with 15 significant digits where that is the computed value to a
+// few units in the last place (an imported "-2.69624" stays that, not -2.6962400000000004 from its unit
+// conversion); otherwise every value's shortest exact form.
+std::string SnapshotsCsvText(const Dataset& dataset, bool as_read = false);
 std::string ObservationsCsvText(const Dataset& dataset);
 
 }  // namespace cellcal

@@ -1,5 +1,9 @@
 // The dataset writers (docs/format.md): cell.yaml, snapshots.csv in the robot's declared units and rotation
 // convention, observations.csv, and a whole dataset directory written atomically with its truth.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -126,12 +130,27 @@ std::string CellYamlText(const Dataset& d) {
   return o.str();
 }
 
-std::string SnapshotsCsvText(const Dataset& d) {
+namespace {
+
+// 15 significant digits where they give `v` back within 4 units in the last place, else the shortest exact
+// form.
+std::string FormatAsRead(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  const double back = std::strtod(buf, nullptr);
+  const double ulp = std::abs(std::nextafter(v, INFINITY) - v);
+  return std::abs(back - v) <= 4 * ulp ? std::string(buf) : FormatDouble(v);
+}
+
+}  // namespace
+
+std::string SnapshotsCsvText(const Dataset& d, bool as_read) {
   const Robot& r = d.cell.robot;
   std::string s;
   if (r.present) {
-    s += std::string("# measured world_from_flange: tx,ty,tz in ") +
-         (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm") + ", r1.. as " +
+    s += std::string("# measured ") +
+         (r.pose_direction == PoseDirection::kWorldFromFlange ? "world_from_flange" : "flange_from_world") +
+         ": tx,ty,tz in " + (r.pose_length_unit == LengthUnit::kMetre ? "m" : "mm") + ", r1.. as " +
          RotationTypeName(r.pose_rotation.type);
     if (r.pose_rotation.type == RotationType::kEulerDeg || r.pose_rotation.type == RotationType::kEulerRad)
       s += " " + r.pose_rotation.euler_sequence +
@@ -147,7 +166,8 @@ std::string SnapshotsCsvText(const Dataset& d) {
   for (const Snapshot& snap : d.snapshots) {
     s += std::to_string(snap.id) + "," + d.cell.sessions[snap.session];
     if (r.present)
-      for (double v : ReportedValuesFromPose(r, *snap.measured_world_from_flange)) s += "," + FormatDouble(v);
+      for (double v : ReportedValuesFromPose(r, *snap.measured_world_from_flange))
+        s += "," + (as_read ? FormatAsRead(v) : FormatDouble(v));
     if (timed) s += "," + FormatDouble(*snap.time_s);
     s += "\n";
   }

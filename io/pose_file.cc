@@ -114,6 +114,29 @@ std::optional<YamlField> TextKeyValues(const std::string& path) {
   return YamlField(map, path, "");
 }
 
+// A row-major 3x4 or 4x4 transform of `n` (12 or 16) values, its translation in the declared length unit;
+// `fail` throws with the message.
+template <typename Fail>
+Pose MatrixPose(const double* v, int n, const Robot& robot, const Fail& fail) {
+  const double unit = MetresPerUnit(robot.pose_length_unit);
+  Eigen::Matrix3d r;
+  r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
+    fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
+  // A homogeneous 4x4 ends in 0 0 0 1; a column-major one carries its translation there instead.
+  if (n == 16 && (std::abs(v[12]) > 1e-9 || std::abs(v[13]) > 1e-9 || std::abs(v[14]) > 1e-9 ||
+                  std::abs(v[15] - 1) > 1e-9)) {
+    const bool column_major = std::abs(v[3]) < 1e-12 && std::abs(v[7]) < 1e-12 && std::abs(v[11]) < 1e-12 &&
+                              std::abs(v[15] - 1) < 1e-9;
+    fail("the bottom row of the 4x4 transform must be 0 0 0 1, got " + FormatDouble(v[12]) + " " +
+         FormatDouble(v[13]) + " " + FormatDouble(v[14]) + " " + FormatDouble(v[15]) +
+         (column_major
+              ? " (the matrix looks column-major: write it row by row, translation in the last column)"
+              : ""));
+  }
+  return AsDeclared(Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit), robot);
+}
+
 }  // namespace
 
 std::vector<double> PoseFileNumbers(const std::string& path) {
@@ -141,25 +164,8 @@ Pose ReadPoseFile(const std::string& path, const Robot& robot) {
     if (data) data->Fail(m);
     throw InputError(path, 0, "", m);
   };
+  if (v.size() == 12 || v.size() == 16) return MatrixPose(v.data(), static_cast<int>(v.size()), robot, fail);
   const double unit = MetresPerUnit(robot.pose_length_unit);
-  if (v.size() == 12 || v.size() == 16) {
-    Eigen::Matrix3d r;
-    r << v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10];
-    if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-5 || r.determinant() < 0)
-      fail("the 3x3 part is not a rotation matrix (row-major transform expected)");
-    // A homogeneous 4x4 ends in 0 0 0 1; a column-major one carries its translation there instead.
-    if (v.size() == 16 && (std::abs(v[12]) > 1e-9 || std::abs(v[13]) > 1e-9 || std::abs(v[14]) > 1e-9 ||
-                           std::abs(v[15] - 1) > 1e-9)) {
-      const bool column_major = std::abs(v[3]) < 1e-12 && std::abs(v[7]) < 1e-12 && std::abs(v[11]) < 1e-12 &&
-                                std::abs(v[15] - 1) < 1e-9;
-      fail("the bottom row of the 4x4 transform must be 0 0 0 1, got " + FormatDouble(v[12]) + " " +
-           FormatDouble(v[13]) + " " + FormatDouble(v[14]) + " " + FormatDouble(v[15]) +
-           (column_major
-                ? " (the matrix looks column-major: write it row by row, translation in the last column)"
-                : ""));
-    }
-    return AsDeclared(Pose(r, Eigen::Vector3d(v[3], v[7], v[11]) * unit), robot);
-  }
   RotationConvention c = robot.pose_rotation;
   if (v.size() == 7 && c.NumValues() != 4) c.type = RotationType::kQuaternionWxyz;
   if (v.size() != static_cast<size_t>(3 + c.NumValues()))
@@ -171,6 +177,28 @@ Pose ReadPoseFile(const std::string& path, const Robot& robot) {
   const auto q = RotationFromValues(c, v.data() + 3, &error);
   if (!q) fail(error);
   return AsDeclared(Pose(*q, Eigen::Vector3d(v[0], v[1], v[2]) * unit), robot);
+}
+
+std::vector<Pose> ReadCountedPoseFile(const std::string& path, const Robot& robot) {
+  const std::vector<double> v = TextValues(path);
+  const std::string expected =
+      "expected a count N, then N row-major transforms of 16 (4x4) or 12 (3x4) numbers each";
+  if (v.empty() || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > kMaxId)
+    throw InputError(
+        path, 0, "",
+        expected + (v.empty() ? ", got an empty file" : ", got a first number " + FormatDouble(v[0])));
+  const size_t n = static_cast<size_t>(v[0]), rest = v.size() - 1;
+  if (rest != 16 * n && rest != 12 * n)
+    throw InputError(path, 0, "",
+                     expected + ": the count is " + std::to_string(n) + ", so 16 x " + std::to_string(n) +
+                         " or 12 x " + std::to_string(n) + " numbers, got " + std::to_string(rest));
+  const int per = static_cast<int>(rest / n);
+  std::vector<Pose> out;
+  for (size_t k = 0; k < n; ++k)
+    out.push_back(MatrixPose(v.data() + 1 + k * per, per, robot, [&](const std::string& m) {
+      throw InputError(path, 0, "", "transform " + std::to_string(k) + " of " + std::to_string(n) + ": " + m);
+    }));
+  return out;
 }
 
 }  // namespace cellcal

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/cell_reader.h"
 #include "io/dataset_io.h"
 #include "io/pose_file.h"
 #include "io/text_format.h"
@@ -56,17 +57,38 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
                           const std::string& pattern,
                           const std::string& flag) {
   namespace fs = std::filesystem;
-  if (pattern.find("{snapshot}") == std::string::npos)
-    throw InputError(flag + "=" + pattern + ": expected a file pattern containing {snapshot}");
-  // The cell only: the snapshots file is what this writes.
+  if (!fs::is_directory(dataset_dir))
+    throw InputError(dataset_dir, 0, "", "not a directory (expected a dataset directory holding cell.yaml)");
+  // The robot section only: the snapshots file is what this writes, and the cameras' files may come later.
   Dataset d;
-  d.cell = ReadCellOnly(dataset_dir);
+  d.cell = ReadCellRobot(dataset_dir);
   if (!d.cell.robot.present)
     throw InputError(dataset_dir + "/cell.yaml", 0, "robot",
                      "missing field (the robot section declares how the pose files are written)");
+  ImportedPoses out;
+  out.snapshots_file = (fs::path(dataset_dir) / "snapshots.csv").string();
+  if (pattern.find("{snapshot}") == std::string::npos) {
+    // One file of many poses: a count, then that many transforms; snapshot ids 0, 1, ... in its order.
+    std::string file = pattern;
+    if (fs::path(pattern).is_relative() && fs::is_regular_file(fs::path(dataset_dir) / pattern))
+      file = (fs::path(dataset_dir) / pattern).string();
+    if (!fs::is_regular_file(file))
+      throw InputError(flag + "=" + pattern +
+                       ": expected a file pattern containing {snapshot} (one pose file per snapshot), or one "
+                       "file holding a count and that many transforms; no such file");
+    const std::vector<Pose> poses = ReadCountedPoseFile(file, d.cell.robot);
+    for (size_t k = 0; k < poses.size(); ++k)
+      d.snapshots.push_back({static_cast<int>(k), 0, poses[k], {}, std::nullopt});
+    WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d, /*as_read=*/true));
+    out.poses = poses.size();
+    out.first_snapshot = 0;
+    out.last_snapshot = static_cast<int>(poses.size()) - 1;
+    out.note = file + ": one file of " + std::to_string(poses.size()) +
+               " transforms, taken as snapshots 0.." + std::to_string(poses.size() - 1) + " in its order";
+    return out;
+  }
   // A relative pattern is relative to the dataset directory, as cell.yaml's image pattern is; where nothing
   // matches there but something does from the current directory, that is used, and said.
-  ImportedPoses out;
   std::string used = pattern;
   if (fs::path(pattern).is_relative()) {
     const std::string in_dataset = (fs::path(dataset_dir) / pattern).string();
@@ -84,8 +106,7 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
   }
   for (const auto& [id, path] : files)
     d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt});
-  out.snapshots_file = (fs::path(dataset_dir) / "snapshots.csv").string();
-  WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d));
+  WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d, /*as_read=*/true));
   out.poses = files.size();
   out.first_snapshot = files.begin()->first;
   out.last_snapshot = files.rbegin()->first;

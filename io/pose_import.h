@@ -17,7 +17,9 @@ struct ImportedPoses {
 // Every file matching `pattern` becomes a snapshot with the id where {snapshot} stands, in the first session;
 // a relative pattern is relative to the dataset directory (else to the current directory, when only that
 // matches: said in `note`). Throws InputError(s) naming `flag` (the flag that gave the pattern) or the file:
-// no {snapshot}, no file matching, an id that is not an integer, two files for one id, a bad pose file.
+// no file matching, an id that is not an integer, two files for one id, a bad pose file. A pattern without
+// {snapshot} is one counted file (io/pose_file.h ReadCountedPoseFile): snapshots 0..N-1, said in `note`.
+// Reads only cell.yaml's sessions and robot section.
 ImportedPoses ImportPoses(const std::string& dataset_dir,
                           const std::string& pattern,
                           const std::string& flag);

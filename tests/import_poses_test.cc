@@ -1,5 +1,6 @@
 // `cellcal import-poses`: robot poses from one file per snapshot, in each form controllers and tools write,
-// read to the same pose; a bad number and a quaternion that is not a unit one refused naming the file.
+// read to the same pose; a bad number and a quaternion that is not a unit one refused naming the file; one
+// counted file of many transforms, the direction in the header, the numbers as written.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,6 +64,62 @@ TEST(ImportPoses, EveryFileFormReadsToTheSamePose) {
   EXPECT_EQ(norm.exit_code, 2);
   EXPECT_NE(norm.err.find("p_9.yaml"), std::string::npos) << norm.err;
   EXPECT_NE(norm.err.find("expected a unit quaternion"), std::string::npos) << norm.err;
+}
+
+// Real sets as they ship (issue 24): one counted file of 4x4 matrices (a count, then the matrices, row by
+// row) becomes snapshots 0..N-1; only cell.yaml's robot section is read (a camera's intrinsics file may not
+// exist yet); the header says the direction the values are in; and a value comes back as it was written.
+TEST(ImportPoses, ACountedFileTheDirectionInTheHeaderAndTheNumbersAsWritten) {
+  TempDir tmp;
+  const std::string robot =
+      "format: 1\nrobot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, "
+      "rotation: quaternion_wxyz, direction: flange_from_world}\n";
+  const std::string targets =
+      "targets:\n  - {name: board, kind: chessboard, cols: 9, rows: 6, square_mm: 25, mount: world}\n";
+  test::WriteFile(tmp / "cell.yaml", robot +
+                                         "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3, "
+                                         "intrinsics_file: {path: arm.yml}}\n" +
+                                         targets);
+  // Three transforms: 90 deg about z at (100, 200, 300) mm; the identity; 180 deg about x at (-2.69624, 0,
+  // 5).
+  test::WriteFile(tmp / "RobotPoses.txt",
+                  "3\n0 -1 0 100\n1 0 0 200\n0 0 1 300\n0 0 0 1\n"
+                  "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"
+                  "1 0 0 -2.69624\n0 -1 0 0\n0 0 -1 5\n0 0 0 1\n");
+  const auto r = RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=RobotPoses.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.err << " (the intrinsics file does not exist yet: not needed here)";
+  EXPECT_NE(r.out.find("imported 3 robot poses (snapshots 0..2)"), std::string::npos) << r.out;
+  const std::string csv = test::ReadFile(tmp / "snapshots.csv");
+  EXPECT_EQ(csv.rfind("# measured flange_from_world", 0), 0u) << csv;
+  EXPECT_NE(csv.find(",-2.69624,"), std::string::npos) << "the number as written: " << csv;
+  // Read back (now with a cell whose camera reads): each snapshot is the inverse of its flange_from_world.
+  test::WriteFile(tmp / "cell.yaml",
+                  robot +
+                      "cameras:\n  - {name: arm, mount: flange, pixel_noise_px: 0.3,\n"
+                      "     intrinsics: {width_px: 640, height_px: 480, fx_px: 600, fy_px: "
+                      "600, cx_px: 320, cy_px: 240}}\n" +
+                      targets);
+  test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n");
+  const Dataset d = ReadDataset(tmp.path());
+  ASSERT_EQ(d.snapshots.size(), 3u);
+  const Pose first(QuaternionFromRotationVector({0, 0, kPi / 2}), Eigen::Vector3d(0.1, 0.2, 0.3));
+  test::ExpectPoseNear(*d.snapshots[0].measured_world_from_flange, first.Inverse(), 1e-12, "snapshot 0");
+  EXPECT_EQ(d.snapshots[2].id, 2);
+  // A count that does not fit the numbers, and a 3x3 part that is not a rotation, are refused naming the
+  // file.
+  test::WriteFile(tmp / "short.txt", "2\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+  const auto bad = RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=short.txt");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("short.txt"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("the count is 2"), std::string::npos) << bad.err;
+  test::WriteFile(tmp / "skew.txt", "1\n1 1 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+  const auto skew = RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=skew.txt");
+  EXPECT_EQ(skew.exit_code, 2);
+  EXPECT_NE(skew.err.find("transform 0 of 1: the 3x3 part is not a rotation matrix"), std::string::npos)
+      << skew.err;
+  const auto none = RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=missing.txt");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("{snapshot}"), std::string::npos) << none.err;
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // rotation as cell.yaml robot.poses declares, 7 values translation + quaternion, 12 (3x4) or 16 (4x4) values
 // of a row-major transform; or flat key-value files x, y, z, qx, qy, qz, qw as ROS tools write them), into
 // the dataset's snapshots.csv (io/pose_import.h). PATTERN contains {snapshot} and is relative to the dataset
-// directory unless absolute; every matching file becomes a snapshot with that id, in the first session.
+// directory unless absolute; every matching file becomes a snapshot with that id, in the first session. A
+// pattern without {snapshot} is one counted file of transforms (snapshots 0..N-1).
 #include <cstdio>
 
 #include "io/pose_import.h"
@@ -13,7 +14,7 @@
 DEFINE_string(pattern,
               "",
               "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. "
-              "poses/pose_{snapshot}.yaml)");
+              "poses/pose_{snapshot}.yaml); or one file holding a count and that many 4x4 transforms");
 
 namespace cellcal {
 namespace {
