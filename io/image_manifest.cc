@@ -80,15 +80,17 @@ std::vector<ImageEntry> ReadImageManifest(const std::string& dir, const Dataset&
   } else if (images->Has("pattern")) {
     const YamlField pf = images->Get("pattern");
     const std::string pattern = pf.AsString();
-    if (pattern.find("{snapshot}") == std::string::npos)
-      pf.Fail("expected a file name pattern containing {snapshot}");
+    const SnapshotField field = FindSnapshotField(pattern);
+    if (field.at == std::string::npos)
+      pf.Fail(
+          "expected a file name pattern containing {snapshot} (or {snapshot:0Nd} for ids zero-padded to N "
+          "digits, e.g. image{snapshot:02d}.png for image00.png)");
     const YamlField cf = images->Get("camera");
     const int camera = d.cell.CameraIndex(cf.AsString());
     if (camera < 0) cf.Fail("unknown camera '" + cf.AsString() + "'");
     for (size_t k = 0; k < d.snapshots.size(); ++k) {
-      std::string f = pattern;
-      f.replace(f.find("{snapshot}"), 10, std::to_string(d.snapshots[k].id));
-      out.push_back({static_cast<int>(k), camera, resolve(f)});
+      out.push_back(
+          {static_cast<int>(k), camera, resolve(WithSnapshotId(pattern, field, d.snapshots[k].id))});
     }
   } else {
     const YamlField mf = images->Get("manifest");

@@ -18,12 +18,11 @@
 namespace cellcal {
 namespace {
 
-// The files matching the pattern with {snapshot} as "*".
+// The files matching the pattern with its snapshot field as "*".
 std::vector<std::string> Matches(const std::string& pattern) {
-  const size_t at = pattern.find("{snapshot}");
   glob_t g;
   std::vector<std::string> out;
-  if (::glob((pattern.substr(0, at) + "*" + pattern.substr(at + 10)).c_str(), 0, nullptr, &g) == 0)
+  if (::glob(ReplaceSnapshotField(pattern, FindSnapshotField(pattern), "*").c_str(), 0, nullptr, &g) == 0)
     for (size_t i = 0; i < g.gl_pathc; ++i) out.push_back(g.gl_pathv[i]);
   ::globfree(&g);
   return out;
@@ -32,7 +31,7 @@ std::vector<std::string> Matches(const std::string& pattern) {
 // Snapshot id -> file. The id is the run of digits where {snapshot} stands (the rest of the pattern may hold
 // glob characters); p_3 and p_03 name the same snapshot: refused, never one silently replacing the other.
 std::map<int, std::string> FilesById(const std::string& pattern) {
-  const size_t prefix = pattern.find("{snapshot}");
+  const size_t prefix = FindSnapshotField(pattern).at;
   std::map<int, std::string> files;
   std::vector<std::string> bad;
   for (const std::string& p : Matches(pattern)) {
@@ -67,7 +66,7 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
                      "missing field (the robot section declares how the pose files are written)");
   ImportedPoses out;
   out.snapshots_file = (fs::path(dataset_dir) / "snapshots.csv").string();
-  if (pattern.find("{snapshot}") == std::string::npos) {
+  if (FindSnapshotField(pattern).at == std::string::npos) {
     // One file of many poses: a count, then that many transforms; snapshot ids 0, 1, ... in its order.
     std::string file = pattern;
     if (fs::path(pattern).is_relative() && fs::is_regular_file(fs::path(dataset_dir) / pattern))
@@ -100,9 +99,8 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
   }
   const std::map<int, std::string> files = FilesById(used);
   if (files.empty()) {
-    const size_t at = used.find("{snapshot}");
-    throw InputError(flag + "=" + pattern + ": no file matches (looked for " + used.substr(0, at) + "*" +
-                     used.substr(at + 10) + ")");
+    throw InputError(flag + "=" + pattern + ": no file matches (looked for " +
+                     ReplaceSnapshotField(used, FindSnapshotField(used), "*") + ")");
   }
   for (const auto& [id, path] : files)
     d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt});

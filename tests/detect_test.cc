@@ -40,7 +40,8 @@ TEST(Detect, RealCharucoImagesDetectValidateAndSolve) {
   test::TempDir tmp;
   test::WriteFile(
       tmp / "cell.yaml",
-      CharucoCell("images: {pattern: \"" + kCharuco + "/img_0{snapshot}.jpg\", camera: cam}\n", 640));
+      // OpenCV's img_00.jpg .. img_03.jpg: ids zero-padded to two digits.
+      CharucoCell("images: {pattern: \"" + kCharuco + "/img_{snapshot:02d}.jpg\", camera: cam}\n", 640));
   test::WriteFile(tmp / "snapshots.csv", "snapshot,session\n0,default\n1,default\n2,default\n3,default\n");
   const auto det = test::RunCellcal("detect --quiet --dataset=" + tmp.path());
   ASSERT_EQ(det.exit_code, 0) << det.err;

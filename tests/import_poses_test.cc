@@ -117,6 +117,13 @@ TEST(ImportPoses, ACountedFileTheDirectionInTheHeaderAndTheNumbersAsWritten) {
   EXPECT_EQ(skew.exit_code, 2);
   EXPECT_NE(skew.err.find("transform 0 of 1: the 3x3 part is not a rotation matrix"), std::string::npos)
       << skew.err;
+  // Zero-padded names: {snapshot:03d} stands for p_001, p_010.
+  test::WriteFile(tmp / "p_001.csv", "100, 200, 300, 1, 0, 0, 0\n");
+  test::WriteFile(tmp / "p_010.csv", "100, 200, 300, 1, 0, 0, 0\n");
+  const auto padded =
+      RunCellcal("import-poses --dataset=" + tmp.path() + " '--pattern=p_{snapshot:03d}.csv'");
+  ASSERT_EQ(padded.exit_code, 0) << padded.err;
+  EXPECT_NE(padded.out.find("imported 2 robot poses (snapshots 1..10)"), std::string::npos) << padded.out;
   const auto none = RunCellcal("import-poses --dataset=" + tmp.path() + " --pattern=missing.txt");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("{snapshot}"), std::string::npos) << none.err;
