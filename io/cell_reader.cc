@@ -82,14 +82,17 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
         format = IntrinsicsFormat::kOpenCv;
       else if (s == "ros")
         format = IntrinsicsFormat::kRos;
+      else if (s == "visp")
+        format = IntrinsicsFormat::kVisp;
       else
-        fmt->Fail("expected opencv or ros, got '" + s + "'");
+        fmt->Fail("expected opencv, ros or visp, got '" + s + "'");
     }
     const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(dir) / rel;
     if (!fs::exists(p)) fi.Get("path").Fail("file '" + p.string() + "' does not exist");
     c.intrinsics = ReadIntrinsicsFile(p.string(), format, p.string(), &c.intrinsics_covariance);
     c.intrinsics_file = p.string();
-    if (format != IntrinsicsFormat::kRos) c.intrinsics_flagged_images = ReadFlaggedImages(p.string());
+    if (format == IntrinsicsFormat::kOpenCv || format == IntrinsicsFormat::kAuto)
+      c.intrinsics_flagged_images = ReadFlaggedImages(p.string());
   }
   c.pixel_noise_px = ReadSigma(f.Get("pixel_noise_px"), 1e-3, 1e3, false, "px");
   if (auto s = f.Find("intrinsics_sigma")) {

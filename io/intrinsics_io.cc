@@ -206,6 +206,84 @@ std::vector<std::string> ReadFlaggedImages(const std::string& path) {
   return out;
 }
 
+namespace {
+
+// The text of the first <tag>...</tag> within [begin, end) of `xml`, trimmed; none when absent.
+std::optional<std::string> XmlElement(const std::string& xml,
+                                      const std::string& tag,
+                                      size_t begin,
+                                      size_t end) {
+  const size_t open = xml.find("<" + tag + ">", begin);
+  if (open == std::string::npos || open >= end) return std::nullopt;
+  const size_t from = open + tag.size() + 2, close = xml.find("</" + tag + ">", from);
+  if (close == std::string::npos || close > end) return std::nullopt;
+  std::string v = xml.substr(from, close - from);
+  const size_t a = v.find_first_not_of(" \t\r\n"), b = v.find_last_not_of(" \t\r\n");
+  return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+}
+
+int LineOf(const std::string& text, size_t at) {
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + std::min(at, text.size()), '\n'));
+}
+
+// ViSP's camera XML (vpXmlParserCamera): the first <camera>, its model with distortion when it has one.
+// ViSP's perspective projection with distortion is u = u0 + px x (1 + kud r^2), v = v0 + py y (1 + kud r^2):
+// OpenCV's with k1 = kud and the other coefficients 0 (kdu, the inverse mapping's, is not needed).
+CameraIntrinsics ReadVisp(const std::string& path, const std::string& name) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string xml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const size_t camera = xml.find("<camera>");
+  if (camera == std::string::npos) throw InputError(name, 0, "camera", "missing element (ViSP camera XML)");
+  const size_t camera_end = std::min(xml.find("</camera>", camera), xml.size());
+  auto number = [&](const std::string& tag, size_t begin, size_t end) {
+    const auto text = XmlElement(xml, tag, begin, end);
+    if (!text) throw InputError(name, LineOf(xml, begin), tag, "missing element (ViSP camera XML)");
+    const auto v = ParseDouble(*text);
+    if (!v || !std::isfinite(*v))
+      throw InputError(name, LineOf(xml, xml.find("<" + tag + ">", begin)), tag,
+                       "expected a number, got '" + *text + "'");
+    return *v;
+  };
+  // Of its models, the one with distortion, else the first.
+  size_t model = std::string::npos, model_end = std::string::npos;
+  for (size_t at = xml.find("<model>", camera); at != std::string::npos && at < camera_end;
+       at = xml.find("<model>", at + 1)) {
+    const size_t end = std::min(xml.find("</model>", at), camera_end);
+    const auto type = XmlElement(xml, "type", at, end);
+    if (model == std::string::npos || (type && *type == "perspectiveProjWithDistortion"))
+      model = at, model_end = end;
+  }
+  if (model == std::string::npos)
+    throw InputError(name, LineOf(xml, camera), "model", "missing element (ViSP camera XML)");
+  const auto type = XmlElement(xml, "type", model, model_end).value_or("");
+  if (type != "perspectiveProjWithDistortion" && type != "perspectiveProjWithoutDistortion")
+    throw InputError(name, LineOf(xml, model), "type",
+                     "expected perspectiveProjWithoutDistortion or perspectiveProjWithDistortion, got '" +
+                         type + "' (ViSP's other models have no OpenCV equivalent)");
+  CameraIntrinsics in;
+  in.width_px = static_cast<int>(number("image_width", camera, camera_end));
+  in.height_px = static_cast<int>(number("image_height", camera, camera_end));
+  in.fx_px = number("px", model, model_end);
+  in.fy_px = number("py", model, model_end);
+  in.cx_px = number("u0", model, model_end);
+  in.cy_px = number("v0", model, model_end);
+  in.distortion = {type == "perspectiveProjWithDistortion" ? number("kud", model, model_end) : 0.0, 0, 0, 0,
+                   0};
+  if (in.distortion[0] == 0) in.distortion[0] = 0.0;  // "-0" as ViSP writes it
+  if (!(in.width_px > 0 && in.height_px > 0 && in.fx_px > 0 && in.fy_px > 0))
+    throw InputError(name, LineOf(xml, camera), "",
+                     "expected a positive image size and focal lengths (px, py)");
+  return in;
+}
+
+bool LooksLikeVisp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string head((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return head.find("<opencv_storage>") == std::string::npos && head.find("<camera>") != std::string::npos;
+}
+
+}  // namespace
+
 CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,
                                     const std::string& name,
@@ -230,7 +308,9 @@ CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
     std::getline(f, first);
     format = (first.rfind("%YAML", 0) == 0 || first.rfind("<?xml", 0) == 0) ? IntrinsicsFormat::kOpenCv
                                                                             : IntrinsicsFormat::kRos;
+    if (first.rfind("<?xml", 0) == 0 && LooksLikeVisp(path)) format = IntrinsicsFormat::kVisp;
   }
+  if (format == IntrinsicsFormat::kVisp) return ReadVisp(path, name);
   return format == IntrinsicsFormat::kOpenCv ? ReadOpenCv(path, name, covariance) : ReadRos(path, name);
 }
 

@@ -12,10 +12,11 @@
 
 namespace cellcal {
 
-enum class IntrinsicsFormat { kAuto, kOpenCv, kRos };
+enum class IntrinsicsFormat { kAuto, kOpenCv, kRos, kVisp };
 
 // `display_name` is how the file is named in error messages. kAuto: a file starting with "%YAML:1.0" or
-// "<?xml" is OpenCV FileStorage, anything else ROS camera_info. `covariance`, when given, receives the
+// "<?xml" is OpenCV FileStorage, or ViSP's camera XML (vpXmlParserCamera: <root><camera>) when it holds a
+// <camera> element; anything else ROS camera_info. `covariance`, when given, receives the
 // file's `intrinsics_covariance` (OpenCV files written by cellcal intrinsics) or nothing.
 CameraIntrinsics ReadIntrinsicsFile(const std::string& path,
                                     IntrinsicsFormat format,

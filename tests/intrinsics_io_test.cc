@@ -78,6 +78,70 @@ TEST(IntrinsicsFile, PublishedOpenCvSampleCalibration) {
   EXPECT_NEAR(in.distortion[4], 0.23839153, 1e-7);
 }
 
+// ViSP's camera XML (vpXmlParserCamera), read by its form or declared `format: visp`: the model with
+// distortion preferred, kud as OpenCV's k1 (ViSP's u = u0 + px x (1 + kud r^2)); a model ViSP has and OpenCV
+// not, a bad number or a missing element refused naming the file, the line and the element.
+std::string VispXml(const std::string& models) {
+  return "<?xml version=\"1.0\"?>\n<root>\n  <camera>\n    <name>Camera</name>\n"
+         "    <image_width>640</image_width>\n    <image_height>480</image_height>\n" +
+         models + "  </camera>\n</root>\n";
+}
+
+TEST(IntrinsicsFile, VispCameraXml) {
+  TempDir tmp;
+  const std::string without =
+      "    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n      <px>600.5</px>\n"
+      "      <py>601.5</py>\n      <u0>320.25</u0>\n      <v0>240.75</v0>\n    </model>\n";
+  const std::string with =
+      "    <model>\n      <type>perspectiveProjWithDistortion</type>\n      <px>598</px>\n      "
+      "<py>599</py>\n"
+      "      <u0>321</u0>\n      <v0>241</v0>\n      <kud>-0.125</kud>\n      <kdu>0.13</kdu>\n    "
+      "</model>\n";
+  test::WriteFile(tmp / "both.xml", VispXml(without + with));
+  for (IntrinsicsFormat f : {IntrinsicsFormat::kAuto, IntrinsicsFormat::kVisp}) {
+    const CameraIntrinsics in = ReadIntrinsicsFile(tmp / "both.xml", f, "both.xml");
+    EXPECT_EQ(in.width_px, 640);
+    EXPECT_EQ(in.height_px, 480);
+    EXPECT_EQ(in.fx_px, 598);
+    EXPECT_EQ(in.fy_px, 599);
+    EXPECT_EQ(in.cx_px, 321);
+    EXPECT_EQ(in.cy_px, 241);
+    ASSERT_EQ(in.distortion.size(), 5u);
+    EXPECT_EQ(in.distortion[0], -0.125);
+    for (int i = 1; i < 5; ++i) EXPECT_EQ(in.distortion[i], 0.0);
+  }
+  test::WriteFile(tmp / "plain.xml", VispXml(without));
+  const CameraIntrinsics plain = ReadIntrinsicsFile(tmp / "plain.xml", IntrinsicsFormat::kAuto, "plain.xml");
+  EXPECT_EQ(plain.fx_px, 600.5);
+  EXPECT_EQ(plain.distortion, std::vector<double>(5, 0.0));
+  auto refused = [&](const std::string& text, const std::string& expected) {
+    test::WriteFile(tmp / "bad.xml", text);
+    try {
+      ReadIntrinsicsFile(tmp / "bad.xml", IntrinsicsFormat::kAuto, "bad.xml");
+      ADD_FAILURE() << "accepted: " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  std::string bad_px = without;
+  bad_px.replace(bad_px.find("600.5"), 5, "six");
+  refused(VispXml(bad_px), "bad.xml:9: px: expected a number, got 'six'");
+  std::string no_v0 = without;
+  no_v0.erase(no_v0.find("      <v0>"), std::string("      <v0>240.75</v0>\n").size());
+  refused(VispXml(no_v0), "v0: missing element");
+  std::string kannala = without;
+  kannala.replace(kannala.find("perspectiveProjWithoutDistortion"), 32, "ProjWithKannalaBrandtDistortion");
+  refused(VispXml(kannala), "expected perspectiveProjWithoutDistortion or perspectiveProjWithDistortion");
+  // The published ViSP eye-in-hand set's camera file, in place.
+  const std::string franka =
+      std::string(CELLCAL_SHARED_DIR) + "/datasets/real/visp_eye_in_hand/franka_camera.xml";
+  if (!std::filesystem::exists(franka)) GTEST_SKIP() << "shared real data not found: " << franka;
+  const CameraIntrinsics f = ReadIntrinsicsFile(franka, IntrinsicsFormat::kAuto, franka);
+  EXPECT_EQ(f.fx_px, 607.5931396484375);
+  EXPECT_EQ(f.cy_px, 243.25529479980469);
+  EXPECT_EQ(f.distortion[0], 0.0);
+}
+
 TEST(IntrinsicsFile, MalformedFilesNameFileAndField) {
   TempDir tmp;
   const std::string bad_count = tmp / "six.yml";
