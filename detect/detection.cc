@@ -216,13 +216,12 @@ void DetectDictionary(const cv::Mat& image,
                       const std::vector<TargetGeometry>& targets,
                       std::map<int, TargetDetection>* found,
                       std::vector<LayoutEvidence>* layouts,
-                      int* unconfigured,
-                      std::vector<std::pair<std::string, int>>* unconfigured_ids) {
+                      ImageDetections* out) {
   auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(dict_name));
   std::vector<std::vector<cv::Point2f>> corners;
   std::vector<int> ids;
   FindMarkers(image, intrinsics, dict, &corners, &ids);
-  // The same id twice in one image cannot be told apart: drop it (counted as unconfigured).
+  // The same id twice in one image cannot be told apart: drop every copy (counted as duplicated).
   std::map<int, int> id_count;
   for (int id : ids) ++id_count[id];
   std::vector<bool> used(ids.size(), false);
@@ -251,8 +250,16 @@ void DetectDictionary(const cv::Mat& image,
     }
     if (!d.ids.empty()) (*found)[d.target] = d;
   }
-  for (size_t i = 0; i < used.size(); ++i)
-    if (!used[i]) ++*unconfigured, unconfigured_ids->emplace_back(dict_name, ids[i]);
+  std::set<int> duplicates;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (used[i]) continue;
+    if (id_count[ids[i]] > 1) {
+      ++out->duplicated_markers;
+      if (duplicates.insert(ids[i]).second) out->duplicated_ids.emplace_back(dict_name, ids[i]);
+    } else {
+      ++out->unconfigured_markers, out->unconfigured_ids.emplace_back(dict_name, ids[i]);
+    }
+  }
 }
 
 // The dark area (px) of the dot centred at `centre`: pixels darker than the midpoint of the window's
@@ -284,8 +291,7 @@ ImageDetections DetectTargets(const cv::Mat& image,
   for (const TargetGeometry& g : targets)
     if (!g.dictionary.empty()) dictionaries.insert(g.dictionary);
   for (const std::string& dict : dictionaries)
-    DetectDictionary(image, intrinsics, dict, targets, &found, &out.layouts, &out.unconfigured_markers,
-                     &out.unconfigured_ids);
+    DetectDictionary(image, intrinsics, dict, targets, &found, &out.layouts, &out);
   for (size_t t = 0; t < targets.size(); ++t) {
     const TargetGeometry& g = targets[t];
     std::vector<cv::Point2f> c;

@@ -41,8 +41,12 @@ struct LayoutEvidence {
 struct ImageDetections {
   std::vector<TargetDetection> targets;  // targets ascending; those not found are absent
   std::vector<LayoutEvidence> layouts;   // boards of cols != rows with at least 4 markers found
-  int unconfigured_markers = 0;          // markers whose id no target carries (or seen twice)
+  int unconfigured_markers = 0;          // markers whose id no target carries
   std::vector<std::pair<std::string, int>> unconfigured_ids;  // their (dictionary, id)
+  // Markers whose id is seen more than once in the image: which is the target's cannot be told, so every
+  // copy is left out. Their (dictionary, id), once per image.
+  int duplicated_markers = 0;
+  std::vector<std::pair<std::string, int>> duplicated_ids;
   int width_px = 0, height_px = 0;
 };
 

@@ -205,6 +205,8 @@ DatasetDetection DetectDataset(const std::string& dir, const DatasetDetectionOpt
   for (const ImageDetections& f : r.found) {
     r.unconfigured_markers += f.unconfigured_markers;
     for (const auto& [dict, id] : f.unconfigured_ids) ++r.unconfigured_ids[dict][id];
+    r.duplicated_markers += f.duplicated_markers;
+    for (const auto& [dict, id] : f.duplicated_ids) ++r.duplicated_ids[dict][id];
   }
   return r;
 }

@@ -32,6 +32,8 @@ struct DatasetDetection {
   int renumbered_chessboard_views = 0;  // numbered from the other end to agree with the rest
   int unconfigured_markers = 0;         // markers whose id no target carries
   std::map<std::string, std::map<int, int>> unconfigured_ids;  // dictionary -> id -> images
+  int duplicated_markers = 0;  // markers whose id was seen more than once in their image (all left out)
+  std::map<std::string, std::map<int, int>> duplicated_ids;  // dictionary -> id -> images
 };
 
 // Throws InputError(s), nothing found or written: no image in the manifest, an image that cannot be read or

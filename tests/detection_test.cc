@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -118,6 +119,36 @@ TEST(Detection, AnAsymmetricChessboardKeepsItsNumberingUpsideDown) {
     ++compared;
   }
   EXPECT_GE(compared, 5);
+}
+
+// A marker id printed twice in one image (issue 24: reported as an id "no target in cell.yaml has"): both
+// copies left out and counted as duplicated, the other marker found, nothing called unconfigured.
+TEST(Detection, AnIdSeenTwiceIsCountedAsADuplicate) {
+  cv::Mat image(480, 640, CV_8U, cv::Scalar(255));
+  const auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  auto place = [&](int id, int x, int y) {
+    cv::Mat m;
+    cv::aruco::drawMarker(dict, id, 120, m, 1);
+    m.copyTo(image(cv::Rect(x, y, 120, 120)));
+  };
+  place(5, 40, 60);
+  place(5, 240, 60);
+  place(7, 440, 60);
+  auto marker = [](int id) {
+    TargetGeometry g;
+    g.kind = TargetKind::kMarker;
+    g.dictionary = "DICT_4X4_50";
+    g.marker_id = id;
+    g.marker_side_m = 0.05;
+    return g;
+  };
+  const ImageDetections d = DetectTargets(image, {marker(5), marker(7)});
+  ASSERT_EQ(d.targets.size(), 1u);
+  EXPECT_EQ(d.targets[0].target, 1) << "the marker with id 7";
+  EXPECT_EQ(d.duplicated_markers, 2);
+  ASSERT_EQ(d.duplicated_ids.size(), 1u);
+  EXPECT_EQ(d.duplicated_ids[0], std::make_pair(std::string("DICT_4X4_50"), 5));
+  EXPECT_EQ(d.unconfigured_markers, 0);
 }
 
 TEST(Detection, AnImageTooSmallForTheDetectorsIsAnErrorNotACrash) {

@@ -1,6 +1,7 @@
 // `cellcal detect --dataset=DIR`: finds every configured target in every image of the dataset's image
 // manifest (in parallel, with a progress line on a terminal; io/dataset_detection.h) and writes the
-// observations file; images that fail are named, marker ids no target carries are counted.
+// observations file; images that fail are named, marker ids no target carries are counted, and so are
+// ids seen twice in one image.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -62,6 +63,11 @@ int Run() {
   if (r.unconfigured_markers > 0)
     std::printf("  %d detected markers carry ids no target in cell.yaml has (ignored): %s\n",
                 r.unconfigured_markers, UnconfiguredIds(r.unconfigured_ids).c_str());
+  if (r.duplicated_markers > 0)
+    std::printf(
+        "  %d detected markers share their id with another marker in the same image (every copy left out: "
+        "which one is the target's cannot be told; cover or remove the duplicate print): %s\n",
+        r.duplicated_markers, UnconfiguredIds(r.duplicated_ids).c_str());
   return kExitOk;
 }
 
