@@ -77,7 +77,7 @@ bool SecondOpinionOn(SolveState* s, const NoiseModel& noise, const std::vector<P
           << " deg, " << distance << " m away: solving from there";
   ParameterTable trial = s->values;
   for (FrameId f : again) SetPose(&trial, f, *init.poses[f.index()]);
-  const Round r = SolveOnce(cp, s->robust, noise, &trial, s->dropped, s->round);
+  const Round r = SolveOnce(cp, s->robust, noise, &trial, s->dropped, kTrialSolve);
   double& cost = s->result.final_cost;
   if (!r.summary.IsSolutionUsable() || !(r.summary.final_cost < cost * (1 - 1e-6))) return false;
   s->result.initialization_log.push_back(

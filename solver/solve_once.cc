@@ -16,20 +16,35 @@ namespace cellcal {
 namespace {
 
 // One line per solver iteration, to the options' progress callback.
+// Progress that fits the run: an iteration line only once a second (a 0.2 s solve prints none), and a line
+// when the solve ends.
 class ProgressLine : public ceres::IterationCallback {
  public:
-  ProgressLine(int round, const std::function<void(const std::string&)>& line) : round_(round), line_(line) {}
+  ProgressLine(int round, const std::function<void(const std::string&)>& line)
+      : name_(round == kTrialSolve ? std::string("trial solve") : "round " + std::to_string(round)),
+        line_(line) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    char text[160];
-    std::snprintf(text, sizeof(text), "round %d  iter %3d  cost %.6e  step %.3e  %.2f s", round_, s.iteration,
-                  s.cost, s.step_norm, s.cumulative_time_in_seconds);
-    line_(text);
+    if (s.cumulative_time_in_seconds >= next_s_) {
+      next_s_ = s.cumulative_time_in_seconds + 1.0;
+      if (s.iteration > 0) Print("iter " + std::to_string(s.iteration), s.cost, s.cumulative_time_in_seconds);
+    }
     return ceres::SOLVER_CONTINUE;
+  }
+  void Done(const ceres::Solver::Summary& s) const {
+    Print(std::to_string(s.iterations.size() > 0 ? s.iterations.size() - 1 : 0) + " iterations, done",
+          s.final_cost, s.total_time_in_seconds);
   }
 
  private:
-  int round_;
+  void Print(const std::string& what, double cost, double seconds) const {
+    char text[200];
+    std::snprintf(text, sizeof(text), "%s  %s  cost %.6e  %.2f s", name_.c_str(), what.c_str(), cost,
+                  seconds);
+    line_(text);
+  }
+  std::string name_;
   const std::function<void(const std::string&)>& line_;
+  double next_s_ = 1.0;
 };
 
 }  // namespace
@@ -84,6 +99,7 @@ Round SolveOnce(const CellProblem& cp,
   const auto solve_start = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &r.summary);
   r.solve_seconds = SecondsSince(solve_start);
+  if (opt.progress && opt.progress_line) progress.Done(r.summary);
   VLOG(2) << r.summary.FullReport();
   // The measurements' rows (a robust view's block holds a third, zero row per point for its model).
   for (const BlockRows& rows : built.rows) r.residuals += static_cast<long>(rows.group.size());

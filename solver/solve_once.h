@@ -24,8 +24,12 @@ struct Round {
 
 double SecondsSince(std::chrono::steady_clock::time_point t);
 
+// The `round` of a solve outside the counted rounds (a trial whose answer is kept only when it is better).
+constexpr int kTrialSolve = -1;
+
 // Solves from `values` (which it moves to the solution) under `noise`, `dropped` observations left out;
-// `round` numbers the progress lines.
+// `round` numbers the progress lines ("trial" for kTrialSolve): one line when the solve ends, and one a
+// second while a long one runs.
 Round SolveOnce(const CellProblem& problem,
                 const SolveOptions& options,
                 const NoiseModel& noise,

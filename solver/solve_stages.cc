@@ -177,7 +177,7 @@ bool NextOutlierSet(SolveState* s) {
   if (s->estimate && s->options.loss == SolveOptions::Loss::kNone) {
     ParameterTable trial = s->values;
     const Round r =
-        SolveOnce(cp, s->robust, s->noise, &trial, std::vector<char>(cp.num_observations(), 0), s->round);
+        SolveOnce(cp, s->robust, s->noise, &trial, std::vector<char>(cp.num_observations(), 0), kTrialSolve);
     if (!r.summary.IsSolutionUsable()) return false;
     next = Outliers(cp, trial, s->noise, s->options.outlier_sigma);
     if (next == s->dropped) return false;  // the plain solution on the same points stands

@@ -3,6 +3,7 @@
 // usable solution (else exit 4); an ill-posed problem is refused (exit 3) with reasons.
 #include <glog/logging.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -127,7 +128,14 @@ CellSolveOptions OptionsFromFlags() {
   s.max_iterations = FLAGS_max_iterations;
   s.threads = ThreadsFromFlag();
   s.progress = !FLAGS_quiet;
-  s.progress_line = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  // Progress that fits the run's length: nothing for a solve under a second, then at most a line a second.
+  s.progress_line = [start = std::chrono::steady_clock::now(),
+                     last = std::chrono::steady_clock::time_point()](const std::string& line) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start < std::chrono::seconds(1) || now - last < std::chrono::seconds(1)) return;
+    last = now;
+    std::fprintf(stderr, "%s\n", line.c_str());
+  };
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   s.view_effect = ViewEffectFromFlag();
   s.clock_offsets = ClockOffsetsFromFlag();

@@ -13,9 +13,15 @@
 namespace cellcal {
 namespace {
 
-// The errors for --json: the lines of several, or the one.
+// The errors for --json: the lines of several, or the one; with the {"error": ...} object every command
+// prints for an error under --json (docs/cli.md).
 void PrintInvalidJson(const std::vector<std::string>& errors) {
-  std::cout << JsonText(nlohmann::json{{"valid", false}, {"errors", errors}}) << "\n";
+  std::cout << JsonText(nlohmann::json{
+                   {"valid", false},
+                   {"errors", errors},
+                   {"error", {{"exit_code", kExitBadInput}, {"kind", "bad input"}, {"messages", errors}}}})
+            << "\n";
+  MarkJsonErrorPrinted();
 }
 
 int Run() {

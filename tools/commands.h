@@ -62,6 +62,10 @@ std::string CommandHelp(const Command& command);
 // Sets the flags of `argv[2..argc)` for the command; false after printing its help (--help among them).
 // Throws InputError for a flag of another command, a value that does not parse or a required flag missing.
 bool ParseCommandLine(const Command& command, int argc, char** argv);
+// A command that printed its own JSON for an error (validate's {"valid": false, ...}) says so, and the
+// generic {"error": ...} object is not printed after it.
+void MarkJsonErrorPrinted();
+
 // The name among `names` closest to a mistyped one (within a third of its length in edits), or "".
 std::string ClosestName(const std::string& typed, const std::vector<std::string>& names);
 

@@ -37,6 +37,14 @@ void PrintMainHelp(std::ostream& o) {
        "as posed, 4 no usable solution.\n";
 }
 
+bool json_error_printed = false;
+
+}  // namespace
+
+void MarkJsonErrorPrinted() { json_error_printed = true; }
+
+namespace {
+
 // A command that takes --json and was given it: its errors go to stdout as JSON too.
 bool WantsJson(const Command& command) {
   bool has = false;
@@ -79,7 +87,7 @@ int Run(const Command& command, int argc, char** argv) {
     std::cerr << "internal error: " << e.what() << "\n";
     code = kExitInternal, kind = "internal error", messages = {e.what()};
   }
-  if (WantsJson(command)) PrintJsonError(code, kind, messages);
+  if (WantsJson(command) && !json_error_printed) PrintJsonError(code, kind, messages);
   return code;
 }
 
