@@ -94,7 +94,12 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     if (format == IntrinsicsFormat::kOpenCv || format == IntrinsicsFormat::kAuto)
       c.intrinsics_flagged_images = ReadFlaggedImages(p.string());
   }
-  c.pixel_noise_px = ReadSigma(f.Get("pixel_noise_px"), 1e-3, 1e3, false, "px");
+  if (const YamlField noise = f.Get("pixel_noise_px"); noise.IsScalar() && noise.node().Scalar() == "learn") {
+    c.pixel_noise_px = kLearnedPixelNoiseStartPx;
+    c.pixel_noise_learned = true;
+  } else {
+    c.pixel_noise_px = ReadSigma(noise, 1e-3, 1e3, false, "px");
+  }
   if (auto s = f.Find("intrinsics_sigma")) {
     s->CheckKeys({"focal_px", "center_px", "distortion"});
     Camera::IntrinsicsSigma sig;

@@ -190,7 +190,7 @@ void WriteCameras(const CellSkeleton& k, std::ostream& cell) {
          << "    intrinsics: {width_px: " << c.width << ", height_px: " << c.height << ", fx_px: " << c.width
          << ", fy_px: " << c.width << ", cx_px: " << FormatDouble((c.width - 1) / 2.0)
          << ", cy_px: " << FormatDouble((c.height - 1) / 2.0) << "}\n"
-         << "    pixel_noise_px: 0.5  # CONFIRM (estimated by solve anyway)\n";
+         << "    pixel_noise_px: learn  # solve learns it; declare a value (px) to have it checked\n";
     if (!robot && i == 0)
       cell << "    extrinsics: {translation_m: [0, 0, 0], quaternion_wxyz: [1, 0, 0, 0]}\n    fixed: true  # "
               "this camera "

@@ -47,7 +47,8 @@ void WriteCamera(const Camera& cam, std::ostringstream& o) {
     << ", fx_px: " << FormatDouble(in.fx_px) << ", fy_px: " << FormatDouble(in.fy_px)
     << ", cx_px: " << FormatDouble(in.cx_px) << ", cy_px: " << FormatDouble(in.cy_px)
     << ", distortion: " << Vec(in.distortion.data(), static_cast<int>(in.distortion.size())) << "}\n";
-  o << "    pixel_noise_px: " << FormatDouble(cam.pixel_noise_px) << "\n";
+  o << "    pixel_noise_px: " << (cam.pixel_noise_learned ? "learn" : FormatDouble(cam.pixel_noise_px))
+    << "\n";
   if (cam.intrinsics_sigma)
     o << "    intrinsics_sigma: {focal_px: " << FormatDouble(cam.intrinsics_sigma->focal_px)
       << ", center_px: " << FormatDouble(cam.intrinsics_sigma->center_px) << ", distortion: "

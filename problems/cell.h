@@ -30,11 +30,17 @@ struct Mount {
   bool IsStatic() const { return kind == MountKind::kWorld || kind == MountKind::kObject; }
 };
 
+// Where the noise of a camera that declares none (`pixel_noise_px: learn`) starts from, px.
+constexpr double kLearnedPixelNoiseStartPx = 0.5;
+
 struct Camera {
   std::string name;
   Mount mount;  // world (a global camera) or flange (the arm camera)
   CameraIntrinsics intrinsics;
   double pixel_noise_px = 1.0;  // 1-sigma per image axis
+  // `pixel_noise_px: learn`: no value declared; the solve learns it from the data, starting from
+  // pixel_noise_px (kLearnedPixelNoiseStartPx), and the verdict has no declaration to compare it with.
+  bool pixel_noise_learned = false;
   // Prior on the intrinsics when they are refined jointly (--refine_intrinsics): 1-sigma of fx and fy, of cx
   // and cy (px), and of each distortion coefficient (empty: no prior, the intrinsics are free when refined).
   struct IntrinsicsSigma {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "problems/errors.h"
 #include "solver/problem_builder.h"
 #include "solver/solve_once.h"
 #include "solver/solve_stages.h"
@@ -19,6 +20,13 @@ SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& op
 SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                                   const SolveOptions& options,
                                   const std::vector<Pose>* start) {
+  if (options.noise == SolveOptions::Noise::kDeclared)
+    for (const Camera& c : problem->cell().cameras)
+      if (c.pixel_noise_learned)
+        throw InputError("cameras: " + c.name +
+                         ": pixel_noise_px: learn declares no noise, and --noise=declared "
+                         "uses the declared noise: declare a value in px, or let the noise be learned "
+                         "(--noise=estimate, the default)");
   SolveState state(std::move(problem), options, start);
   CheckSolvable(&state);
   Start(&state);

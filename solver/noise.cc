@@ -24,7 +24,8 @@ double CameraNoise::MeanVariance(int n, double w) const {
 
 NoiseModel NoiseModel::Declared(const Cell& cell) {
   NoiseModel m;
-  for (const Camera& c : cell.cameras) m.cameras.push_back({c.pixel_noise_px, 0.0, 0.0, std::nullopt, 0.0});
+  for (const Camera& c : cell.cameras)
+    m.cameras.push_back({c.pixel_noise_px, 0.0, 0.0, std::nullopt, 0.0, c.pixel_noise_learned});
   if (cell.robot.present) m.robot_covariance = cell.robot.NoiseCovariance();
   return m;
 }

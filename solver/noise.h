@@ -29,6 +29,7 @@ struct CameraNoise {
   // Static scenes' persistent part (and its oblique part), once estimated; until then image^2 - frame^2.
   std::optional<double> static_persistent_px;
   double static_oblique_px = 0.0;
+  bool undeclared = false;  // the camera declares no noise (pixel_noise_px: learn): image_px is a start only
   double persistent_px() const;
   // Variance (px^2) of one detection in a view of its own, and of the mean of n detections of a static
   // corner, with w the foreshortening factor 1 / cos^2 of the view angle (1 for a target seen head-on, or
@@ -84,6 +85,7 @@ struct NoiseGroupEstimate {
   // then confirm.
   double used = 0;
   bool agrees_with_declared = false;
+  bool undeclared = false;     // a camera that declares no noise: `declared` is where learning started
   double estimated_sigma = 0;  // 1-sigma of the estimate itself
   double redundancy = 0;       // sum of the redundancy numbers of its residuals
   long residuals = 0;

@@ -144,6 +144,7 @@ void CameraStep(
   e.name = group.name;
   e.unit = group.unit;
   e.declared = group.declared_sigma(in.declared);
+  e.undeclared = in.declared.cameras[group.camera].undeclared;
   e.frame_px = scenes ? n.frame_px : 0.0;
   double& base_px = scenes ? n.static_persistent_px.emplace(n.persistent_px()) : n.image_px;
   double& oblique_px = scenes ? n.static_oblique_px : n.oblique_px;
@@ -242,7 +243,7 @@ VarianceStep EstimateVarianceComponents(const BuiltProblem& built,
 }
 
 bool ConfirmsDeclared(const NoiseGroupEstimate& e) {
-  if (!e.estimable || e.oblique_px > 0 || !(e.declared > 0)) return false;
+  if (!e.estimable || e.oblique_px > 0 || !(e.declared > 0) || e.undeclared) return false;
   const double factor = (e.estimated / e.declared) * (e.estimated / e.declared);
   // The estimate's own degrees of freedom: 2 / var(factor), from its sigma (which counts what the group
   // trades with others, e.g. the robot's rotation with its translation), never more than its redundancy.

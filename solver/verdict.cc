@@ -42,7 +42,8 @@ void NoiseReasons(const SolveResult& r, Verdict* v) {
     return;
   }
   for (const NoiseGroupEstimate& g : r.noise_estimates) {
-    if (!g.estimable || g.agrees_with_declared || !(g.declared > 0)) continue;
+    // A camera that declares no noise has nothing for the estimate to disagree with.
+    if (!g.estimable || g.agrees_with_declared || !(g.declared > 0) || g.undeclared) continue;
     const double ratio = g.estimated / g.declared;
     if (ratio <= kNoiseRatioNoted && ratio >= 1.0 / kNoiseRatioNoted) continue;
     const bool larger = ratio > 1;

@@ -51,6 +51,48 @@ TEST(SolveAndCompare, ResultFileAndJsonContract) {
   EXPECT_NE(table.out.find("camera/arm"), std::string::npos);
 }
 
+// `pixel_noise_px: learn` (what init writes, issue 24): the camera declares no noise, the solve learns it and
+// uses the estimate, and the verdict has nothing to compare it with; a wrong guess declared as a value is
+// named instead. --noise=declared with nothing declared is refused naming the camera and the field.
+TEST(SolveAndCompare, ANoiseLeftToBeLearnedDoesNotLowerTheVerdict) {
+  TempDir tmp;
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=2 --out=" + (tmp / "ds")).exit_code, 0);
+  std::string cell = test::ReadFile(tmp / "ds/cell.yaml");
+  const std::string declared = "pixel_noise_px: 0.3";
+  ASSERT_NE(cell.find(declared), std::string::npos);
+  auto solve = [&](const std::string& value, const std::string& flags) {
+    std::string c = cell;
+    c.replace(c.find(declared), declared.size(), "pixel_noise_px: " + value);
+    test::WriteFile(tmp / "ds/cell.yaml", c);
+    return RunCellcal("solve --quiet --json " + flags + " --dataset=" + (tmp / "ds") +
+                      " --out=" + (tmp / "r.yaml"));
+  };
+  auto noise_reason = [](const nlohmann::json& j) {
+    for (const auto& r : j["verdict"]["reasons"])
+      if (r["finding"].get<std::string>().find("camera/arm pixels") != std::string::npos) return true;
+    return false;
+  };
+  const auto guessed = solve("1.5", "");  // a guess five times the simulated 0.3 px, declared as a value
+  ASSERT_EQ(guessed.exit_code, 0) << guessed.err;
+  EXPECT_TRUE(noise_reason(nlohmann::json::parse(guessed.out))) << guessed.out;
+  const auto learned = solve("learn", "");
+  ASSERT_EQ(learned.exit_code, 0) << learned.err;
+  const auto j = nlohmann::json::parse(learned.out);
+  EXPECT_FALSE(noise_reason(j)) << learned.out;
+  bool found = false;
+  for (const auto& g : j["noise"]["groups"])
+    if (g["name"].get<std::string>() == "camera/arm pixels") {
+      found = true;
+      EXPECT_NEAR(g["used"].get<double>(), 0.3, 0.06) << "the learned value is used";
+      EXPECT_DOUBLE_EQ(g["used"].get<double>(), g["estimated"].get<double>());
+    }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(RunCellcal("validate --dataset=" + (tmp / "ds")).exit_code, 0);
+  const auto refused = solve("learn", "--noise=declared");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("arm: pixel_noise_px: learn"), std::string::npos) << refused.err;
+}
+
 TEST(SolveAndCompare, IllPosedProblemExits3AndWritesNothing) {
   TempDir tmp;
   const std::string ds = tmp / "one", result = tmp / "result.yaml";
