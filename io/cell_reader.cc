@@ -52,6 +52,16 @@ double ReadSigma(const YamlField& v, double low, double high, bool zero_allowed,
   return x;
 }
 
+// pixel_noise_px: a sigma in px, or `learn` (none declared: learned by the solve from a start value).
+void ReadPixelNoise(const YamlField& noise, Camera* c) {
+  if (noise.IsScalar() && noise.node().Scalar() == "learn") {
+    c->pixel_noise_px = kLearnedPixelNoiseStartPx;
+    c->pixel_noise_learned = true;
+  } else {
+    c->pixel_noise_px = ReadSigma(noise, 1e-3, 1e3, false, "px");
+  }
+}
+
 Camera ReadCamera(const YamlField& f, const std::string& dir) {
   f.CheckKeys({"name", "mount", "intrinsics", "intrinsics_file", "intrinsics_sigma", "intrinsics_covariance",
                "pixel_noise_px", "extrinsics", "fixed"});
@@ -94,12 +104,7 @@ Camera ReadCamera(const YamlField& f, const std::string& dir) {
     if (format == IntrinsicsFormat::kOpenCv || format == IntrinsicsFormat::kAuto)
       c.intrinsics_flagged_images = ReadFlaggedImages(p.string());
   }
-  if (const YamlField noise = f.Get("pixel_noise_px"); noise.IsScalar() && noise.node().Scalar() == "learn") {
-    c.pixel_noise_px = kLearnedPixelNoiseStartPx;
-    c.pixel_noise_learned = true;
-  } else {
-    c.pixel_noise_px = ReadSigma(noise, 1e-3, 1e3, false, "px");
-  }
+  ReadPixelNoise(f.Get("pixel_noise_px"), &c);
   if (auto s = f.Find("intrinsics_sigma")) {
     s->CheckKeys({"focal_px", "center_px", "distortion"});
     Camera::IntrinsicsSigma sig;
