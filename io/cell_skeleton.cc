@@ -278,9 +278,17 @@ std::map<std::string, std::string> CellSkeletonFiles(const CellSkeleton& k,
                                                      const std::string& out_dir) {
   std::ostringstream manifest, snapshots;
   manifest << "snapshot,camera,file\n";
+  // Paths relative to the new dataset (as the manifest reads them), so that the two folders can move
+  // together; absolute where no relative path leads there.
+  const fs::path base = fs::absolute(out_dir).lexically_normal();
+  auto path_in_manifest = [&](const std::string& image) {
+    const fs::path absolute = fs::absolute(image).lexically_normal();
+    const fs::path relative = absolute.lexically_relative(base);
+    return relative.empty() ? absolute.string() : relative.string();
+  };
   for (size_t i = 0; i < k.snapshot_ids.size(); ++i)
     for (const SkeletonCamera& c : k.cameras)
-      manifest << k.snapshot_ids[i] << "," << c.name << "," << fs::absolute(c.images[i]).string() << "\n";
+      manifest << k.snapshot_ids[i] << "," << c.name << "," << path_in_manifest(c.images[i]) << "\n";
   snapshots << "snapshot,session\n";
   for (int id : k.snapshot_ids) snapshots << id << ",session_0\n";
   return {{"cell.yaml", CellYaml(k, images, out_dir)},

@@ -387,6 +387,17 @@ TEST(Init, RenderedPaperCellFindsEveryCameraAndMarker) {
   EXPECT_NE(init.out.find("10 DICT_ARUCO_ORIGINAL markers"), std::string::npos) << init.out;
   // The skeleton reads as a cell (every CONFIRM is a valid value).
   EXPECT_EQ(ReadDataset(tmp / "skeleton", false).cell.targets.size(), 10u);
+  // Its manifest names the images relative to it (issue 24: absolute paths), and still finds them when the
+  // two folders move together.
+  const std::string manifest = test::ReadFile(tmp / "skeleton/images.csv");
+  EXPECT_NE(manifest.find(",../views/" + d.cell.cameras[0].name + "/frame_"), std::string::npos) << manifest;
+  EXPECT_EQ(manifest.find("," + tmp.path()), std::string::npos) << manifest;
+  test::TempDir moved;
+  std::filesystem::rename(tmp / "skeleton", moved / "skeleton");
+  std::filesystem::rename(tmp / "views", moved / "views");
+  EXPECT_EQ(test::RunCellcal("detect --quiet --dataset=" + (moved / "skeleton")).exit_code, 0);
+  std::filesystem::rename(moved / "skeleton", tmp / "skeleton");
+  std::filesystem::rename(moved / "views", tmp / "views");
   // Bad input: no folder, a folder with a cell.yaml already.
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "x") + " --images=" + (tmp / "none")).exit_code, 2);
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "skeleton") + " --images=" + (tmp / "views")).exit_code,
