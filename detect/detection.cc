@@ -16,6 +16,10 @@
 #include "problems/images/image_codecs.h"
 
 namespace cellcal {
+
+OpenCvThreadsOff::OpenCvThreadsOff() : threads_(cv::getNumThreads()) { cv::setNumThreads(0); }
+OpenCvThreadsOff::~OpenCvThreadsOff() { cv::setNumThreads(threads_); }
+
 namespace {
 
 // Mean grey level in a square window around p; nullopt when the window leaves the image.

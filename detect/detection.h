@@ -38,6 +38,21 @@ struct LayoutEvidence {
   double declared_px = 0, swapped_px = 0;
 };
 
+// While one lives, OpenCV's own threads are off: callers that search many images on threads of their own
+// use it. OpenCV's pool, nested in them, split some sums over as many stripes as it had free threads (the
+// last digits of the corners moved from run to run), and ThreadSanitizer cannot see its (uninstrumented
+// TBB) synchronisation.
+class OpenCvThreadsOff {
+ public:
+  OpenCvThreadsOff();
+  ~OpenCvThreadsOff();
+  OpenCvThreadsOff(const OpenCvThreadsOff&) = delete;
+  OpenCvThreadsOff& operator=(const OpenCvThreadsOff&) = delete;
+
+ private:
+  int threads_;
+};
+
 struct ImageDetections {
   std::vector<TargetDetection> targets;  // targets ascending; those not found are absent
   std::vector<LayoutEvidence> layouts;   // boards of cols != rows with at least 4 markers found

@@ -26,6 +26,7 @@ std::vector<ImageDetections> DetectImages(const Dataset& d,
   for (const Target& t : d.cell.targets) targets.push_back(t.geometry);
   std::vector<ImageDetections> found(images.size());
   errors->assign(images.size(), "");
+  const OpenCvThreadsOff serial_opencv;  // the images are the parallelism
   ParallelFor(
       images.size(), opt.threads,
       [&](size_t i) {

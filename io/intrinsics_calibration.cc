@@ -58,15 +58,10 @@ CalibrationImages FindCalibrationViews(const std::vector<std::string>& images,
                                        int threads) {
   CalibrationImages out;
   out.tried = images.size();
-  // Read and searched in parallel, then taken in the images' order. OpenCV's own threads are off meanwhile
-  // (one thread per image is the parallelism). On one thread the corners are the same every run; on two,
-  // 2 of 6 runs differed in the 12th digit, a cause inside the detection under concurrency not found.
-  const int opencv_threads = cv::getNumThreads();
-  cv::setNumThreads(0);
-  struct Restore {
-    int n;
-    ~Restore() { cv::setNumThreads(n); }
-  } restore{opencv_threads};
+  // Read and searched in parallel, then taken in the images' order, OpenCV's own threads off meanwhile. On
+  // one thread the corners are the same every run; on two, 2 of 6 runs differed in the 12th digit, a cause
+  // inside the detection under concurrency not found.
+  const OpenCvThreadsOff serial_opencv;
   std::vector<ImageDetections> found(images.size());
   std::vector<std::string> whys(images.size());
   std::vector<char> ok(images.size(), 0);
