@@ -162,6 +162,39 @@ std::string ReadDictionary(const YamlField& f) {
   return name;
 }
 
+// A points target's points: unique ids >= 0, each at position_m or position_mm.
+std::vector<TargetPoint> ReadPoints(const YamlField& pts) {
+  std::vector<TargetPoint> points;
+  std::set<int> ids;
+  for (const YamlField& p : pts.Elements()) {
+    p.CheckKeys({"id", "position_m", "position_mm"});
+    TargetPoint tp;
+    const YamlField id = p.Get("id");
+    tp.id = id.AsInt();
+    if (tp.id < 0) id.Fail("expected an id >= 0");
+    if (!ids.insert(tp.id).second) id.Fail("duplicate point id " + std::to_string(tp.id));
+    const bool m = p.Has("position_m"), mm = p.Has("position_mm");
+    if (m == mm)
+      p.Fail(m ? "give position_m or position_mm, not both" : "missing field position_m (or position_mm)");
+    const auto v = p.Get(m ? "position_m" : "position_mm").AsDoubles(3);
+    tp.position_m = Eigen::Vector3d(v[0], v[1], v[2]) * (m ? 1.0 : 1e-3);
+    points.push_back(tp);
+  }
+  if (points.empty()) pts.Fail("expected at least one point");
+  return points;
+}
+
+// The target's marker ids within its dictionary.
+void CheckIdsInDictionary(const YamlField& f, const TargetGeometry& g) {
+  if (g.dictionary.empty()) return;
+  const int size = *DictionarySize(g.dictionary);
+  const auto ids = g.MarkerIds();
+  if (!ids.empty() && ids.back() >= size)
+    f.Get(g.kind == TargetKind::kMarker ? "id" : "first_id")
+        .Fail("marker id " + std::to_string(ids.back()) + " is beyond " + g.dictionary +
+              ", which has ids 0.." + std::to_string(size - 1));
+}
+
 TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
   TargetGeometry g;
   g.kind = kind;
@@ -216,38 +249,13 @@ TargetGeometry ReadGeometry(const YamlField& f, TargetKind kind) {
           od->Fail("an origin dot resolves a half turn only: give a grid with cols != rows");
       }
       break;
-    case TargetKind::kPoints: {
+    case TargetKind::kPoints:
       allow({"points"});
-      std::set<int> ids;
-      const YamlField pts = f.Get("points");
-      for (const YamlField& p : pts.Elements()) {
-        p.CheckKeys({"id", "position_m", "position_mm"});
-        TargetPoint tp;
-        const YamlField id = p.Get("id");
-        tp.id = id.AsInt();
-        if (tp.id < 0) id.Fail("expected an id >= 0");
-        if (!ids.insert(tp.id).second) id.Fail("duplicate point id " + std::to_string(tp.id));
-        const bool m = p.Has("position_m"), mm = p.Has("position_mm");
-        if (m == mm)
-          p.Fail(m ? "give position_m or position_mm, not both"
-                   : "missing field position_m (or position_mm)");
-        const auto v = p.Get(m ? "position_m" : "position_mm").AsDoubles(3);
-        tp.position_m = Eigen::Vector3d(v[0], v[1], v[2]) * (m ? 1.0 : 1e-3);
-        g.points.push_back(tp);
-      }
-      if (g.points.empty()) pts.Fail("expected at least one point");
+      g.points = ReadPoints(f.Get("points"));
       break;
-    }
   }
   f.CheckKeys(keys);
-  if (!g.dictionary.empty()) {
-    const int size = *DictionarySize(g.dictionary);
-    const auto ids = g.MarkerIds();
-    if (!ids.empty() && ids.back() >= size)
-      f.Get(kind == TargetKind::kMarker ? "id" : "first_id")
-          .Fail("marker id " + std::to_string(ids.back()) + " is beyond " + g.dictionary +
-                ", which has ids 0.." + std::to_string(size - 1));
-  }
+  CheckIdsInDictionary(f, g);
   return g;
 }
 
@@ -381,6 +389,70 @@ Robot ReadRobot(const YamlField& f) {
   return r;
 }
 
+std::vector<std::string> ReadSessions(const YamlField& root) {
+  std::vector<std::string> sessions = ReadNameList(root, "sessions", {"default"});
+  if (sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
+  return sessions;
+}
+
+// The image manifest is read by detect (image_manifest.cc); its form is checked with the rest of the cell.
+void CheckImagesField(const YamlField& root) {
+  const auto im = root.Find("images");
+  if (!im) return;
+  if (!im->IsMap()) im->Fail("expected {manifest: FILE}, {pattern: P, camera: NAME} or {per_camera: DIR}");
+  im->CheckKeys({"manifest", "pattern", "camera", "per_camera", "frame_step"});
+  if (im->Has("manifest") + im->Has("pattern") + im->Has("per_camera") != 1)
+    im->Fail("give exactly one of manifest, pattern (with camera) or per_camera");
+  if (im->Has("pattern") != im->Has("camera")) im->Fail("pattern and camera go together");
+}
+
+// Every camera into cell->cameras (each one's errors collected apart); after the robot section.
+void ReadCameras(const YamlField& root, const std::string& dir, Cell* cell_out, ErrorCollector* errors_out) {
+  Cell& cell = *cell_out;
+  ErrorCollector& errors = *errors_out;
+  const YamlField cams = root.Get("cameras");
+  const auto elems = cams.Elements();
+  if (elems.empty()) cams.Fail("expected at least one camera");
+  for (const YamlField& c : elems)
+    errors.Try([&] {
+      Camera cam = ReadCamera(c, dir);
+      if (cell.CameraIndex(cam.name) >= 0) c.Get("name").Fail("duplicate camera name '" + cam.name + "'");
+      // A robot section that failed to read has its own error: no second, wrong one here.
+      if (cam.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
+        c.Get("mount").Fail(
+            "a camera on the flange needs a robot: add a robot section with the flange poses");
+      cell.cameras.push_back(cam);
+    });
+}
+
+// Every target into cell->targets, no marker id of a dictionary carried twice; after the cameras.
+void ReadTargets(const YamlField& root, Cell* cell_out, ErrorCollector* errors_out) {
+  Cell& cell = *cell_out;
+  ErrorCollector& errors = *errors_out;
+  const YamlField tgts = root.Get("targets");
+  const auto elems = tgts.Elements();
+  if (elems.empty()) tgts.Fail("expected at least one target");
+  std::map<std::pair<std::string, int>, std::string> marker_owner;
+  for (const YamlField& t : elems)
+    errors.Try([&] {
+      Target tg = ReadTarget(t, cell);
+      if (cell.TargetIndex(tg.name) >= 0) t.Get("name").Fail("duplicate target name '" + tg.name + "'");
+      if (tg.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
+        t.Get("mount").Fail(
+            "a target on the flange needs a robot: add a robot section with the flange poses");
+      for (int id : tg.geometry.MarkerIds()) {
+        auto [it, inserted] = marker_owner.emplace(std::make_pair(tg.geometry.dictionary, id), tg.name);
+        if (!inserted)
+          t.Get(tg.geometry.kind == TargetKind::kMarker ? "id"
+                : t.Has("first_id")                     ? "first_id"
+                                                        : "dictionary")
+              .Fail("duplicate marker id " + std::to_string(id) + " of " + tg.geometry.dictionary +
+                    ": target '" + it->second + "' carries it too, so a detection could not tell them apart");
+      }
+      cell.targets.push_back(tg);
+    });
+}
+
 }  // namespace
 
 Cell ReadCell(const std::string& dir, CellFiles* files) {
@@ -395,66 +467,15 @@ Cell ReadCell(const std::string& dir, CellFiles* files) {
   if (cell.format_version != kFormatVersion)
     ver.Fail("unsupported format version " + std::to_string(cell.format_version) +
              " (this cellcal reads version " + std::to_string(kFormatVersion) + ")");
-  errors.Try([&] {
-    cell.sessions = ReadNameList(root, "sessions", {"default"});
-    if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
-  });
-  // The image manifest is read by detect (image_manifest.cc); its form is checked with the rest of the cell.
-  errors.Try([&] {
-    if (auto im = root.Find("images")) {
-      if (!im->IsMap())
-        im->Fail("expected {manifest: FILE}, {pattern: P, camera: NAME} or {per_camera: DIR}");
-      im->CheckKeys({"manifest", "pattern", "camera", "per_camera", "frame_step"});
-      if (im->Has("manifest") + im->Has("pattern") + im->Has("per_camera") != 1)
-        im->Fail("give exactly one of manifest, pattern (with camera) or per_camera");
-      if (im->Has("pattern") != im->Has("camera")) im->Fail("pattern and camera go together");
-    }
-  });
+  errors.Try([&] { cell.sessions = ReadSessions(root); });
+  errors.Try([&] { CheckImagesField(root); });
   errors.Try([&] { cell.objects = ReadNameList(root, "objects", {}); });
   errors.Try([&] { cell.boards = ReadNameList(root, "boards", {}); });
   errors.Try([&] {
     if (auto r = root.Find("robot")) cell.robot = ReadRobot(*r);
   });
-  errors.Try([&] {
-    const YamlField cams = root.Get("cameras");
-    const auto elems = cams.Elements();
-    if (elems.empty()) cams.Fail("expected at least one camera");
-    for (const YamlField& c : elems)
-      errors.Try([&] {
-        Camera cam = ReadCamera(c, dir);
-        if (cell.CameraIndex(cam.name) >= 0) c.Get("name").Fail("duplicate camera name '" + cam.name + "'");
-        // A robot section that failed to read has its own error: no second, wrong one here.
-        if (cam.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
-          c.Get("mount").Fail(
-              "a camera on the flange needs a robot: add a robot section with the flange poses");
-        cell.cameras.push_back(cam);
-      });
-  });
-  errors.Try([&] {
-    const YamlField tgts = root.Get("targets");
-    const auto elems = tgts.Elements();
-    if (elems.empty()) tgts.Fail("expected at least one target");
-    std::map<std::pair<std::string, int>, std::string> marker_owner;
-    for (const YamlField& t : elems)
-      errors.Try([&] {
-        Target tg = ReadTarget(t, cell);
-        if (cell.TargetIndex(tg.name) >= 0) t.Get("name").Fail("duplicate target name '" + tg.name + "'");
-        if (tg.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
-          t.Get("mount").Fail(
-              "a target on the flange needs a robot: add a robot section with the flange poses");
-        for (int id : tg.geometry.MarkerIds()) {
-          auto [it, inserted] = marker_owner.emplace(std::make_pair(tg.geometry.dictionary, id), tg.name);
-          if (!inserted)
-            t.Get(tg.geometry.kind == TargetKind::kMarker ? "id"
-                  : t.Has("first_id")                     ? "first_id"
-                                                          : "dictionary")
-                .Fail("duplicate marker id " + std::to_string(id) + " of " + tg.geometry.dictionary +
-                      ": target '" + it->second +
-                      "' carries it too, so a detection could not tell them apart");
-        }
-        cell.targets.push_back(tg);
-      });
-  });
+  errors.Try([&] { ReadCameras(root, dir, &cell, &errors); });
+  errors.Try([&] { ReadTargets(root, &cell, &errors); });
   errors.Try([&] {
     if (auto f = root.Find("files")) {
       f->CheckKeys({"snapshots", "observations"});
@@ -470,8 +491,7 @@ Cell ReadCellRobot(const std::string& dir) {
   const std::string path = (fs::path(dir) / "cell.yaml").string();
   const YamlField root = YamlField::Load(path, path);
   Cell cell;
-  cell.sessions = ReadNameList(root, "sessions", {"default"});
-  if (cell.sessions.empty()) root.Get("sessions").Fail("expected at least one session name");
+  cell.sessions = ReadSessions(root);
   if (auto r = root.Find("robot")) cell.robot = ReadRobot(*r);
   return cell;
 }
