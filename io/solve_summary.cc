@@ -2,11 +2,14 @@
 #include "io/solve_summary.h"
 
 #include <cmath>
+#include <limits>
 
 #include "solver/clock_offsets.h"
 
 namespace cellcal {
 namespace {
+
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 nlohmann::json VerdictJson(const Verdict& verdict) {
   nlohmann::json j = {{"rating", RatingName(verdict.rating)},
@@ -118,15 +121,29 @@ nlohmann::json UncertaintyJson(const CovarianceReport* cov, const ModelCheck& ch
     const Eigen::Vector3d t = b.sigma_translation_mm(), q = b.sigma_rotation_deg();
     const FrameShift m = check.ModelTerm(b.name);
     j.push_back({{"frame", b.name},
-                 {"sigma_translation_mm", {t.x(), t.y(), t.z()}},
-                 {"sigma_rotation_deg", {q.x(), q.y(), q.z()}},
-                 {"model_translation_mm", {m.translation_mm.x(), m.translation_mm.y(), m.translation_mm.z()}},
-                 {"model_rotation_deg", {m.rotation_deg.x(), m.rotation_deg.y(), m.rotation_deg.z()}}});
+                 {"sigma_translation_mm", Vector(t)},
+                 {"sigma_rotation_deg", Vector(q)},
+                 {"model_translation_mm", Vector(m.translation_mm)},
+                 {"model_rotation_deg", Vector(m.rotation_deg)}});
   }
   return j;
 }
 
-nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+FrameReading ReadingOf(const Frame& f) {
+  constexpr double kDegPerRad = 180.0 / kPi;
+  FrameReading r;
+  r.translation_mm = 1e3 * f.parent_from_frame.translation;
+  r.rotation_vector_deg = kDegPerRad * RotationVectorFromQuaternion(f.parent_from_frame.rotation);
+  const Vector6d sd = f.covariance ? Vector6d(f.covariance->diagonal().cwiseMax(0).cwiseSqrt())
+                                   : Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  r.sigma_translation_mm = 1e3 * sd.tail<3>();
+  r.sigma_rotation_deg = kDegPerRad * sd.head<3>();
+  return r;
+}
+
+namespace {
 
 // Every calibrated frame's value (translation in m, rotation as a quaternion w, x, y, z and as a rotation
 // vector in degrees, parent_from_frame: docs/conventions.md) and its 1-sigma per axis of the parent frame
@@ -136,18 +153,18 @@ nlohmann::json FramesJson(const SolveResult& r) {
   for (const Frame* f : CalibratedFrames(r)) {
     const Pose& p = f->parent_from_frame;
     const Eigen::Quaterniond& q = p.rotation;
+    const FrameReading v = ReadingOf(*f);
     nlohmann::json e = {{"frame", f->name},
                         {"kind", FrameKindName(f->kind)},
                         {"parent", f->parent},
                         {"translation_m", Vector(p.translation)},
                         {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                        {"rotation_vector_deg", Vector((180.0 / kPi) * RotationVectorFromQuaternion(q))},
+                        {"rotation_vector_deg", Vector(v.rotation_vector_deg)},
                         {"sigma_translation_mm", nullptr},
                         {"sigma_rotation_deg", nullptr}};
     if (f->covariance) {
-      const Vector6d sd = f->covariance->diagonal().cwiseMax(0).cwiseSqrt();
-      e["sigma_translation_mm"] = Vector(1e3 * sd.tail<3>());
-      e["sigma_rotation_deg"] = Vector((180.0 / kPi) * sd.head<3>());
+      e["sigma_translation_mm"] = Vector(v.sigma_translation_mm);
+      e["sigma_rotation_deg"] = Vector(v.sigma_rotation_deg);
     }
     j.push_back(e);
   }
@@ -200,12 +217,11 @@ nlohmann::json ModelCheckJson(const ModelCheck& m) {
                         {"largest_shift", nullptr}};
     if (!c.frames.empty()) {
       const FrameShift& f = c.frames.front();
-      e["largest_shift"] = {
-          {"frame", f.frame},
-          {"translation_mm", {f.translation_mm.x(), f.translation_mm.y(), f.translation_mm.z()}},
-          {"rotation_deg", {f.rotation_deg.x(), f.rotation_deg.y(), f.rotation_deg.z()}},
-          {"sigmas", f.sigmas},
-          {"axis", f.axis}};
+      e["largest_shift"] = {{"frame", f.frame},
+                            {"translation_mm", Vector(f.translation_mm)},
+                            {"rotation_deg", Vector(f.rotation_deg)},
+                            {"sigmas", f.sigmas},
+                            {"axis", f.axis}};
     }
     j["intrinsics"].push_back(e);
   }

@@ -16,6 +16,13 @@ namespace cellcal {
 // targets, objects), in the result's order.
 std::vector<const Frame*> CalibratedFrames(const SolveResult& result);
 
+// A calibrated frame as people read it: translation in mm and rotation vector in degrees (parent_from_frame),
+// and the 1-sigma per axis of the parent frame (NaN without a covariance).
+struct FrameReading {
+  Eigen::Vector3d translation_mm, rotation_vector_deg, sigma_translation_mm, sigma_rotation_deg;
+};
+FrameReading ReadingOf(const Frame& frame);
+
 // `dataset` and `result_file` as the command was given them.
 nlohmann::json SolveSummaryJson(const CellSolution& solution,
                                 const std::string& dataset,

@@ -255,11 +255,9 @@ void PrintFrames(const SolveResult& r) {
       "parent):\n");
   for (const Frame* f : frames) {
     if (f->kind == FrameKind::kTarget && targets > kMaxTargets) continue;
-    const Eigen::Vector3d t = 1e3 * f->parent_from_frame.translation,
-                          w = (180.0 / kPi) * RotationVectorFromQuaternion(f->parent_from_frame.rotation);
-    Vector6d sd = Vector6d::Constant(NAN);
-    if (f->covariance) sd = f->covariance->diagonal().cwiseMax(0).cwiseSqrt();
-    const Eigen::Vector3d st = 1e3 * sd.tail<3>(), sw = (180.0 / kPi) * sd.head<3>();
+    const FrameReading v = ReadingOf(*f);
+    const Eigen::Vector3d &t = v.translation_mm, &w = v.rotation_vector_deg, &st = v.sigma_translation_mm,
+                          &sw = v.sigma_rotation_deg;
     std::printf("  %-26s in %-14s t (%9.2f %9.2f %9.2f) +- (%.2f %.2f %.2f) mm\n", f->name.c_str(),
                 f->parent.c_str(), t.x(), t.y(), t.z(), st.x(), st.y(), st.z());
     std::printf("  %-26s    %-14s r (%9.3f %9.3f %9.3f) +- (%.3f %.3f %.3f) deg\n", "", "", w.x(), w.y(),
