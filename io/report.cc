@@ -19,6 +19,7 @@
 #include "io/dataset_io.h"
 #include "io/frame_file.h"
 #include "io/localisation_io.h"
+#include "io/solve_summary.h"
 #include "io/text_format.h"
 #include "problems/cell_problem.h"
 #include "problems/errors.h"
@@ -90,8 +91,9 @@ th{background:#f3f3f3} td.l,th.l{text-align:left}
 <h1>cellcal report</h1>
 <div class="small" id="source"></div>
 <h2 id="verdict-heading">Verdict</h2><div id="verdict"></div>
+<h2 id="results-heading">Results</h2><div class="small">Every calibrated frame, parent_from_frame (docs/conventions.md): translation in mm and rotation vector in degrees, each &plusmn; its 1-sigma per axis of the parent frame. The intrinsics as the solve used them.</div><div id="results"></div><div id="intrinsics"></div>
 <h2>Summary</h2><div id="summary"></div>
-<h2>Reprojection RMS</h2><div class="small">RMS per image axis of the kept points, px.</div>
+<h2>Reprojection RMS</h2><div class="small">RMS per image axis of the kept points, in units of each camera's pixel noise as the solve used it (1 = as large as that noise; cameras of different noise compare only so). Hover a bar for the value in px.</div>
 <div class="charts"><div class="chart"><canvas id="rms-camera"></canvas></div><div class="chart"><canvas id="rms-target"></canvas></div>
 <div class="chart" style="width:1140px"><canvas id="rms-snapshot"></canvas></div></div>
 <h2>Residuals over each image</h2><div class="small">Every kept corner where it was seen (grey: the coverage), its residual drawn as a line scaled up (the scale in the title); dropped points red.</div>
@@ -106,12 +108,13 @@ th{background:#f3f3f3} td.l,th.l{text-align:left}
 <h2>Observability</h2><div class="small">Directions the data determine poorly (from the verdict's analysis of the covariance: a frame much less certain along one direction than across it, or not determined at all).</div><div id="observability"></div>
 <h2>Strong correlations</h2><div id="correlations"></div>
 <h2>The cell in 3-D</h2><div class="small">World axes at the robot base (x red, y green, z blue); fixed cameras as frusta, the arm camera at every snapshot (thin), the flange poses as small axes, objects as axes, markers as squares; 95 % ellipsoids of the points scaled up (the factor in the caption). Drag to turn, scroll to zoom.</div>
-<div id="view3d-caption" class="small"></div><div id="view3d"></div>
+<div id="view3d-caption" class="small"></div>
+<div class="small">Show: <label><input type="checkbox" id="show-labels" checked> names</label> <label><input type="checkbox" id="show-ellipsoids" checked> ellipsoids</label> <label><input type="checkbox" id="show-arm" checked> the arm camera and flange at every snapshot</label></div><div id="view3d"></div>
 <script>
 (function(){
 const D=JSON.parse(document.getElementById('data').textContent);
 const R=D.result, esc=s=>String(s).replace(/[&<>]/g,c=>({'&':'&amp;','<':'&lt;','>':'&gt;'}[c]));
-const num=c=>typeof c==='number'||/^[-+0-9.eE, ]+$/.test(String(c));
+const num=c=>typeof c==='number'||/^[-+0-9.eE, \u00b1]+$/.test(String(c));
 const table=(head,rows)=>'<table><tr>'+head.map((h,i)=>'<th'+(i&&rows.length&&num(rows[0][i])?'':' class="l"')+'>'+esc(h)+'</th>').join('')+'</tr>'+rows.map(r=>'<tr>'+r.map((c,i)=>'<td'+(i&&num(c)?'':' class="l"')+'>'+esc(c)+'</td>').join('')+'</tr>').join('')+'</table>';
 const f=(x,d)=>typeof x==='number'?x.toFixed(d===undefined?3:d):String(x);
 document.getElementById('source').textContent='result '+D.result_path+', dataset '+D.dataset;
@@ -120,18 +123,27 @@ const v=R.verdict||{rating:'(none)',reasons:[]};
 const cls=v.rating==='good'?'good':(v.rating==='not trustworthy'?'bad':'caution');
 document.getElementById('verdict').innerHTML='<div class="rating '+cls+'" id="rating">'+esc(v.rating)+(v.suspect?' (suspect)':'')+'</div>'+
   table(['severity','finding','what to do'],(v.reasons||[]).map(r=>[r.severity,r.finding,r.advice||'']));
+// The calibrated values, then the intrinsics.
+const pm=(v,sd,d)=>v?v.map((x,i)=>f(x,d)+(sd?' \u00b1 '+f(sd[i],d):'')).join(', '):'-';
+document.getElementById('results').innerHTML=table(['frame','in','translation (mm)','rotation vector (deg)'],
+  D.frames.map(x=>[x.name,x.parent,pm(x.translation_mm,x.sigma_translation_mm,2),pm(x.rotation_vector_deg,x.sigma_rotation_deg,3)]));
+const ic=((R.intrinsics||{}).cameras)||{};
+const ip=(c,k,d)=>f(c[k],d)+(c.sigma&&c.sigma[k]!==undefined?' \u00b1 '+f(c.sigma[k],d):'');
+document.getElementById('intrinsics').innerHTML=table(['camera','intrinsics','fx (px)','fy (px)','cx (px)','cy (px)','distortion'],
+  Object.keys(ic).map(n=>{const c=ic[n];return [n,(R.intrinsics.refined&&c.sigma&&c.sigma.source==='estimated')?'refined in this solve':'held as declared'+(c.sigma?' ('+c.sigma.source+' sigma)':''),
+    ip(c,'fx_px',2),ip(c,'fy_px',2),ip(c,'cx_px',2),ip(c,'cy_px',2),(c.distortion||[]).map(x=>f(x,5)).join(', ')];}));
 const s=R.solver||{};
 document.getElementById('summary').innerHTML=table(['','value'],[['rounds',s.rounds],['iterations',s.iterations],['residuals',s.residuals],['parameters',s.parameters],
   ['sigma0',f(s.sigma0)],['overall RMS (px)',f(((R.reprojection_rms_px||{}).overall||{}).rms_px)],['dropped fraction',f(R.dropped_fraction,4)],['solve time (s)',f(s.seconds,2)]])+
   table(['noise group','unit','declared','estimated','used','agrees'],(((R.noise||{}).groups)||[]).map(g=>[g.name,g.unit,f(g.declared,4),f(g.estimated,4),f(g.used,4),g.agrees_with_declared]));
 const charts=[];
-const bar=(id,labels,sets,ytitle)=>charts.push(new Chart(document.getElementById(id),{type:'bar',data:{labels:labels,datasets:sets},
-  options:{animation:false,maintainAspectRatio:false,plugins:{title:{display:true,text:ytitle}},scales:{y:{beginAtZero:true}}}}));
-const rms=(R.reprojection_rms_px||{});
-const pc=rms.per_camera||{}, pt=rms.per_target||{}, ps=rms.per_snapshot||{};
-bar('rms-camera',Object.keys(pc),[{label:'RMS px',data:Object.values(pc).map(x=>x.rms_px),backgroundColor:'#4c78a8'}],'per camera (px)');
-bar('rms-target',Object.keys(pt),[{label:'RMS px',data:Object.values(pt).map(x=>x.rms_px),backgroundColor:'#f58518'}],'per target (px)');
-bar('rms-snapshot',Object.keys(ps),[{label:'RMS px',data:Object.values(ps).map(x=>x.rms_px),backgroundColor:'#54a24b'}],'per snapshot (px)');
+const bar=(id,labels,sets,ytitle,tip)=>charts.push(new Chart(document.getElementById(id),{type:'bar',data:{labels:labels,datasets:sets},
+  options:{animation:false,maintainAspectRatio:false,plugins:{title:{display:true,text:ytitle},tooltip:tip?{callbacks:{label:tip}}:{}},scales:{y:{beginAtZero:true}}}}));
+const rmsBar=(id,rows,color,what)=>bar(id,rows.map(x=>x.name),[{label:'RMS / noise',data:rows.map(x=>x.rms_sigma),backgroundColor:color}],
+  'per '+what+' (units of the pixel noise)',t=>{const x=rows[t.dataIndex];return f(x.rms_sigma,2)+' x noise, '+f(x.rms_px,3)+' px RMS, '+x.points+' points';});
+rmsBar('rms-camera',D.rms.per_camera,'#4c78a8','camera');
+rmsBar('rms-target',D.rms.per_target,'#f58518','target');
+rmsBar('rms-snapshot',D.rms.per_snapshot,'#54a24b','snapshot');
 // Residual vectors and coverage, one chart per camera.
 const rc=document.getElementById('residual-charts'), hc=document.getElementById('histogram-charts');
 D.cameras.forEach(function(c,ci){
@@ -146,9 +158,9 @@ D.cameras.forEach(function(c,ci){
     else drop.push({x:c.u[i],y:c.v[i]});
   }
   charts.push(new Chart(cv,{type:'scatter',data:{datasets:[
-    {label:'corners seen',data:cover,pointRadius:1.2,backgroundColor:'#bbb'},
-    {label:'residual x '+k.toFixed(0),data:seg,showLine:true,spanGaps:false,pointRadius:0,borderColor:'#1f5fa8',borderWidth:1},
-    {label:'dropped',data:drop,pointRadius:3,backgroundColor:'#d62728'}]},
+    {label:'corners seen',data:cover,pointRadius:1.8,backgroundColor:'rgba(60,60,60,0.55)',borderWidth:0,order:1},
+    {label:'residual x '+k.toFixed(0),data:seg,showLine:true,spanGaps:false,pointRadius:0,borderColor:'rgba(31,95,168,0.8)',borderWidth:1,order:2},
+    {label:'dropped',data:drop,pointRadius:3.5,backgroundColor:'#d62728',order:0}]},
     options:{animation:false,maintainAspectRatio:false,plugins:{title:{display:true,text:'camera '+c.name+': residuals x '+k.toFixed(0)+' (median '+med.toFixed(2)+' px)'}},
       scales:{x:{min:-0.5,max:c.width-0.5,title:{display:true,text:'u (px)'}},y:{min:-0.5,max:c.height-0.5,reverse:true,title:{display:true,text:'v (px)'}}}}}));
   // Histogram of the normalised residuals.
@@ -189,28 +201,47 @@ renderer.setSize(host.clientWidth,host.clientHeight);renderer.setClearColor(0xff
 const scene=new THREE.Scene();
 const cam=new THREE.PerspectiveCamera(45,host.clientWidth/host.clientHeight,0.01,100);cam.up.set(0,0,1);
 const M=p=>{const m=new THREE.Matrix4();const r=p.r,t=p.t;m.set(r[0],r[1],r[2],t[0],r[3],r[4],r[5],t[1],r[6],r[7],r[8],t[2],0,0,0,1);return m;};
-const lines=(pts,color,opacity)=>{const g=new THREE.BufferGeometry();g.setAttribute('position',new THREE.Float32BufferAttribute(pts,3));
-  const l=new THREE.LineSegments(g,new THREE.LineBasicMaterial({color:color,transparent:opacity<1,opacity:opacity}));scene.add(l);return l;};
-const axes=(pose,size)=>{const a=new THREE.AxesHelper(size);a.applyMatrix(M(pose));scene.add(a);};
-const frustum=(c,pose,depth,color,opacity)=>{const w=c.width/(2*c.fx)*depth,h=c.height/(2*c.fy)*depth;
+const lines=(pts,color,opacity,parent)=>{const g=new THREE.BufferGeometry();g.setAttribute('position',new THREE.Float32BufferAttribute(pts,3));
+  const l=new THREE.LineSegments(g,new THREE.LineBasicMaterial({color:color,transparent:opacity<1,opacity:opacity}));(parent||scene).add(l);return l;};
+const axes=(pose,size,parent)=>{const a=new THREE.AxesHelper(size);a.applyMatrix(M(pose));(parent||scene).add(a);};
+const frustum=(c,pose,depth,color,opacity,parent)=>{const w=c.width/(2*c.fx)*depth,h=c.height/(2*c.fy)*depth;
   const P=[[0,0,0],[-w,-h,depth],[w,-h,depth],[w,h,depth],[-w,h,depth]];const E=[[0,1],[0,2],[0,3],[0,4],[1,2],[2,3],[3,4],[4,1]];
-  const pts=[];E.forEach(e=>{pts.push(...P[e[0]],...P[e[1]]);});const l=lines(pts,color,opacity);l.applyMatrix(M(pose));};
+  const pts=[];E.forEach(e=>{pts.push(...P[e[0]],...P[e[1]]);});const l=lines(pts,color,opacity,parent);l.applyMatrix(M(pose));};
 axes({t:[0,0,0],r:[1,0,0,0,1,0,0,0,1]},0.3);
 const grid=new THREE.GridHelper(2,20,0xcccccc,0xeeeeee);grid.rotation.x=Math.PI/2;scene.add(grid);
-D.scene.fixed_cameras.forEach(c=>frustum(D.cameras[c.camera],c.pose,0.25,0x1f5fa8,1));
-D.scene.arm_cameras.forEach(c=>frustum(D.cameras[c.camera],c.pose,0.08,0x9467bd,0.35));
-D.scene.flanges.forEach(p=>axes(p,0.04));
-D.scene.objects.forEach(p=>axes(p,0.15));
-const mk=[];D.scene.markers.forEach(q=>{for(let i=0;i<q.length;i++){mk.push(...q[i],...q[(i+1)%q.length]);}});if(mk.length)lines(mk,0x222222,1);
-const scale=D.scene.ellipsoid_scale;
-D.scene.ellipsoids.forEach(e=>{const g=new THREE.SphereBufferGeometry(1,16,12);const m=new THREE.Mesh(g,new THREE.MeshBasicMaterial({color:0xe45756,wireframe:true,transparent:true,opacity:0.5}));
-  const r=e.axes;const mat=new THREE.Matrix4();mat.set(r[0]*scale*e.semi_m[0],r[1]*scale*e.semi_m[1],r[2]*scale*e.semi_m[2],e.center[0],r[3]*scale*e.semi_m[0],r[4]*scale*e.semi_m[1],r[5]*scale*e.semi_m[2],e.center[1],
-  r[6]*scale*e.semi_m[0],r[7]*scale*e.semi_m[1],r[8]*scale*e.semi_m[2],e.center[2],0,0,0,1);m.applyMatrix(mat);scene.add(m);});
-document.getElementById('view3d-caption').textContent='95 % ellipsoids of '+D.scene.ellipsoids.length+' points, scaled x '+scale.toFixed(0)+'.';
+const group=()=>{const g=new THREE.Group();scene.add(g);return g;};
+const G={labels:group(),ellipsoids:group(),arm:group()};
 const b=D.scene.bounds;const c0=new THREE.Vector3((b[0]+b[3])/2,(b[1]+b[4])/2,(b[2]+b[5])/2);const ext=Math.max(b[3]-b[0],b[4]-b[1],b[5]-b[2],0.5);
-cam.position.set(c0.x+0.7*ext,c0.y-1.0*ext,c0.z+0.6*ext);cam.lookAt(c0);
+// A name drawn on a sprite, always in front, its height a fixed share of the scene.
+const label=(text,p,color)=>{const cv=document.createElement('canvas');const ctx=cv.getContext('2d');ctx.font='bold 40px sans-serif';
+  const w=Math.ceil(ctx.measureText(text).width)+16;cv.width=w;cv.height=56;ctx.font='bold 40px sans-serif';ctx.fillStyle='rgba(255,255,255,0.8)';ctx.fillRect(0,0,w,56);
+  ctx.fillStyle=color||'#222';ctx.textBaseline='middle';ctx.fillText(text,8,28);
+  const sp=new THREE.Sprite(new THREE.SpriteMaterial({map:new THREE.CanvasTexture(cv),depthTest:false,transparent:true,sizeAttenuation:false}));
+  const h=0.03;sp.center.set(0,0);sp.scale.set(h*w/56,h,1);sp.position.set(p[0],p[1],p[2]);sp.renderOrder=20;G.labels.add(sp);D.labels=(D.labels||[]).concat([text]);};
+const short=n=>n.replace(/^(camera|target|object)\//,'').replace(/@.*/,'');
+label('world (robot base)',[0,0,0]);
+D.scene.fixed_cameras.forEach(c=>{frustum(D.cameras[c.camera],c.pose,0.25,0x1f5fa8,1);label('camera '+D.cameras[c.camera].name,c.pose.t,'#1f5fa8');});
+D.scene.arm_cameras.forEach((c,i)=>{frustum(D.cameras[c.camera],c.pose,0.08,0x9467bd,0.35,G.arm);
+  if(i===0)label('camera '+D.cameras[c.camera].name+' (on the arm)',c.pose.t,'#9467bd');});
+D.scene.flanges.forEach(p=>axes(p,0.04,G.arm));
+D.scene.objects.forEach(o=>{axes(o.pose,0.15);label(short(o.name),o.pose.t,'#2a7a2a');});
+// Markers: a filled square with its outline, drawn over the ellipsoids.
+const mk=[],tri=[];D.scene.markers.forEach(m=>{const q=m.corners;for(let i=0;i<q.length;i++){mk.push(...q[i],...q[(i+1)%q.length]);}
+  tri.push(...q[0],...q[1],...q[2],...q[0],...q[2],...q[3]);
+  const cx=[0,1,2].map(k=>(q[0][k]+q[1][k]+q[2][k]+q[3][k])/4);if(D.scene.markers.length<=40)label(short(m.name),cx,'#444');});
+if(mk.length){const l=lines(mk,0x222222,1);l.material.depthTest=false;l.renderOrder=10;
+  const g=new THREE.BufferGeometry();g.setAttribute('position',new THREE.Float32BufferAttribute(tri,3));
+  scene.add(new THREE.Mesh(g,new THREE.MeshBasicMaterial({color:0x999999,side:THREE.DoubleSide,transparent:true,opacity:0.45})));}
+const scale=D.scene.ellipsoid_scale;
+D.scene.ellipsoids.forEach(e=>{const g=new THREE.SphereBufferGeometry(1,16,12);const m=new THREE.Mesh(g,new THREE.MeshBasicMaterial({color:0xe45756,wireframe:true,transparent:true,opacity:0.35}));
+  const r=e.axes;const mat=new THREE.Matrix4();mat.set(r[0]*scale*e.semi_m[0],r[1]*scale*e.semi_m[1],r[2]*scale*e.semi_m[2],e.center[0],r[3]*scale*e.semi_m[0],r[4]*scale*e.semi_m[1],r[5]*scale*e.semi_m[2],e.center[1],
+  r[6]*scale*e.semi_m[0],r[7]*scale*e.semi_m[1],r[8]*scale*e.semi_m[2],e.center[2],0,0,0,1);m.applyMatrix(mat);G.ellipsoids.add(m);});
+document.getElementById('view3d-caption').textContent='95 % ellipsoids of '+D.scene.ellipsoids.length+' points, scaled x '+scale.toFixed(0)+'.';
+cam.position.set(c0.x+0.55*ext,c0.y-0.8*ext,c0.z+0.5*ext);cam.lookAt(c0);
 const controls=new THREE.OrbitControls(cam,renderer.domElement);controls.target.copy(c0);controls.update();
 const draw=()=>renderer.render(scene,cam);controls.addEventListener('change',draw);draw();
+Object.keys(G).forEach(k=>{const box=document.getElementById('show-'+k);box.addEventListener('change',()=>{G[k].visible=box.checked;draw();});});
+document.getElementById('view3d').setAttribute('data-labels',(D.labels||[]).join('|'));
 document.body.setAttribute('data-rendered',String(charts.length)+' charts, 3-D view');
 })();
 </script></body></html>
@@ -263,6 +294,12 @@ DroppedKeys DroppedFrom(const YAML::Node& result) {
   return dropped;
 }
 
+bool Kept(const Dataset& dataset, const DroppedKeys& dropped, const Observation& o) {
+  const Cell& cell = dataset.cell;
+  return !dropped.count(
+      {dataset.snapshots[o.snapshot].id, cell.cameras[o.camera].name, cell.targets[o.target].name, o.point});
+}
+
 // Per camera its model and, for every observation, the pixel, the residual and whether the solve kept it.
 nlohmann::json CamerasJson(const Dataset& dataset,
                            const std::vector<CameraIntrinsics>& intrinsics,
@@ -291,8 +328,7 @@ nlohmann::json CamerasJson(const Dataset& dataset,
     // observed - predicted, drawn from the prediction to the observation; NaN (behind) as null.
     c["du"].push_back(finite ? nlohmann::json(errors[i].x()) : nlohmann::json(nullptr));
     c["dv"].push_back(finite ? nlohmann::json(errors[i].y()) : nlohmann::json(nullptr));
-    c["kept"].push_back(!dropped.count({dataset.snapshots[o.snapshot].id, cell.cameras[o.camera].name,
-                                        cell.targets[o.target].name, o.point}));
+    c["kept"].push_back(Kept(dataset, dropped, o));
   }
   return cameras;
 }
@@ -315,7 +351,7 @@ void AddSceneFrames(const Cell& cell, const FrameSet& frames, nlohmann::json& sc
     } else if (f.kind == FrameKind::kHandEye) {
       hand_eye = &f, arm_camera = cell.CameraIndex(f.name.substr(7));
     } else if (f.kind == FrameKind::kObject) {
-      scene["objects"].push_back(PoseJson(f.parent_from_frame));
+      scene["objects"].push_back({{"name", f.name}, {"pose", PoseJson(f.parent_from_frame)}});
       bounds.Grow(f.parent_from_frame.translation);
     }
   }
@@ -358,10 +394,18 @@ void AddScenePoints(const YAML::Node& result, nlohmann::json& scene, Bounds& bou
            {"axes", {a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), a(2, 0), a(2, 1), a(2, 2)}}});
       bounds.Grow(Eigen::Vector3d(x[0], x[1], x[2]));
     }
+  double smallest_side_m = 0.1;
   for (const auto& [marker, q] : corners)
-    if (q.size() == 4) scene["markers"].push_back(q);
+    if (q.size() == 4) {
+      scene["markers"].push_back({{"name", marker}, {"corners", q}});
+      smallest_side_m = std::min(
+          smallest_side_m, (Eigen::Vector3d::Map(q[0].data()) - Eigen::Vector3d::Map(q[1].data())).norm());
+    }
   scene["ellipsoids"] = ellipsoids;
-  scene["ellipsoid_scale"] = largest_axis_m > 0 ? std::max(1.0, 0.03 / largest_axis_m) : 1.0;
+  // The largest ellipsoid a few centimetres across, but no wider than a fifth of the smallest marker, whose
+  // square it would hide.
+  const double shown_m = std::min(0.015, 0.1 * smallest_side_m);
+  scene["ellipsoid_scale"] = largest_axis_m > 0 ? std::max(1.0, shown_m / largest_axis_m) : 1.0;
 }
 
 // The scene: every frame's world pose from the result, its points and the box they span.
@@ -376,20 +420,63 @@ nlohmann::json SceneJson(const Cell& cell, const Truth& truth, const YAML::Node&
   return scene;
 }
 
-// 1-sigma per axis of every frame with a covariance, flanges and boards left out.
+// Every calibrated frame (flanges and boards left out): parent, value (translation mm, rotation vector deg,
+// parent_from_frame) and 1-sigma per axis of the parent (null without a covariance), as `solve` prints them.
 nlohmann::json FramesJson(const FrameSet& frames) {
   nlohmann::json out = nlohmann::json::array();
+  const auto vec = [](const Eigen::Vector3d& v) {
+    return std::isfinite(v.sum()) ? nlohmann::json{v.x(), v.y(), v.z()} : nlohmann::json(nullptr);
+  };
   for (const Frame& f : frames.frames) {
-    if (f.kind == FrameKind::kFlange || f.kind == FrameKind::kBoard || !f.covariance) continue;
-    nlohmann::json e = {{"name", f.name}};
-    Eigen::Vector3d sr, st;
-    for (int i = 0; i < 3; ++i)
-      sr[i] = std::sqrt(std::max(0.0, (*f.covariance)(i, i))) * 180.0 / kPi,
-      st[i] = 1e3 * std::sqrt(std::max(0.0, (*f.covariance)(3 + i, 3 + i)));
-    e["sigma_rotation_deg"] = {sr[0], sr[1], sr[2]};
-    e["sigma_translation_mm"] = {st[0], st[1], st[2]};
-    out.push_back(e);
+    if (f.kind == FrameKind::kFlange || f.kind == FrameKind::kBoard) continue;
+    const FrameReading r = ReadingOf(f);
+    out.push_back({{"name", f.name},
+                   {"kind", FrameKindName(f.kind)},
+                   {"parent", f.parent},
+                   {"translation_mm", vec(r.translation_mm)},
+                   {"rotation_vector_deg", vec(r.rotation_vector_deg)},
+                   {"sigma_translation_mm", vec(r.sigma_translation_mm)},
+                   {"sigma_rotation_deg", vec(r.sigma_rotation_deg)}});
   }
+  return out;
+}
+
+// The RMS per axis of the kept residuals per camera, target and snapshot, in px and in units of each
+// camera's noise (the bars: a snapshot seen by a 1 px camera and one seen by a 0.3 px camera compare only
+// so).
+nlohmann::json RmsJson(const Dataset& dataset,
+                       const std::vector<double>& sigma,
+                       const std::vector<Eigen::Vector2d>& errors,
+                       const DroppedKeys& dropped) {
+  struct Sum {
+    double px2 = 0, z2 = 0;
+    int points = 0;
+  };
+  std::map<std::string, Sum> by_camera, by_target;
+  std::map<int, Sum> by_snapshot;
+  for (size_t i = 0; i < dataset.observations.size(); ++i) {
+    const Observation& o = dataset.observations[i];
+    if (!std::isfinite(errors[i].x()) || !Kept(dataset, dropped, o)) continue;
+    const double e2 = errors[i].squaredNorm(), s = sigma[o.camera];
+    for (Sum* sum :
+         {&by_camera[dataset.cell.cameras[o.camera].name], &by_target[dataset.cell.targets[o.target].name],
+          &by_snapshot[dataset.snapshots[o.snapshot].id]})
+      sum->px2 += e2, sum->z2 += e2 / (s * s), ++sum->points;
+  }
+  const auto row = [](const std::string& name, const Sum& s) {
+    return nlohmann::json{{"name", name},
+                          {"points", s.points},
+                          {"rms_px", std::sqrt(s.px2 / (2.0 * s.points))},
+                          {"rms_sigma", std::sqrt(s.z2 / (2.0 * s.points))}};
+  };
+  nlohmann::json out = {{"per_camera", nlohmann::json::array()},
+                        {"per_target", nlohmann::json::array()},
+                        {"per_snapshot", nlohmann::json::array()}};
+  for (const Camera& c : dataset.cell.cameras)
+    if (by_camera.count(c.name)) out["per_camera"].push_back(row(c.name, by_camera[c.name]));
+  for (const Target& t : dataset.cell.targets)
+    if (by_target.count(t.name)) out["per_target"].push_back(row(t.name, by_target[t.name]));
+  for (const auto& [id, s] : by_snapshot) out["per_snapshot"].push_back(row(std::to_string(id), s));
   return out;
 }
 
@@ -457,6 +544,7 @@ std::string ReportHtml(const std::string& dataset_dir, const std::string& result
   data["cameras"] = CamerasJson(problem->dataset(), intrinsics, sigma, errors, dropped);
   data["scene"] = SceneJson(dataset.cell, truth, result);
   data["frames"] = FramesJson(truth.frames);
+  data["rms"] = RmsJson(problem->dataset(), sigma, errors, dropped);
   return FillPage(data, libs);
 }
 

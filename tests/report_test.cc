@@ -3,6 +3,7 @@
 // error, with its plots and the 3-D view in the DOM, and a screenshot is kept as a build artefact
 // (report_screenshot.png in the test's working directory). Bad input is refused.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -29,6 +30,21 @@ std::string Chromium(const std::string& args) {
 std::string RenderedDom(const std::string& html, const std::string& dom_file) {
   if (std::system((Chromium("--dump-dom file://" + html) + " > " + dom_file).c_str()) != 0) return "";
   return test::ReadFile(dom_file);
+}
+
+// The report's data: the JSON it embeds.
+nlohmann::json ReportData(const std::string& html_path) {
+  const std::string html = test::ReadFile(html_path);
+  const std::string open = "id=\"data\">";
+  const size_t from = html.find(open) + open.size(), to = html.find("</script>", from);
+  return nlohmann::json::parse(html.substr(from, to - from));
+}
+
+// The frame `name` of a result file.
+YAML::Node FrameOf(const std::string& result, const std::string& name) {
+  for (const YAML::Node& f : YAML::LoadFile(result)["frames"])
+    if (f["name"].as<std::string>() == name) return f;
+  return YAML::Node();
 }
 
 TEST(Report, PaperCellRendersInHeadlessChromium) {
@@ -63,6 +79,22 @@ TEST(Report, PaperCellRendersInHeadlessChromium) {
   for (const char* text :
        {"camera/arm pixels", "Dropped observations", "Strong correlations", "object/box@session_0"})
     EXPECT_NE(dom.find(text), std::string::npos) << text;
+  // The results right after the verdict: the hand-eye's value and sigma as the result file holds them.
+  const size_t results = dom.find("id=\"results-heading\"");
+  ASSERT_NE(results, std::string::npos);
+  EXPECT_LT(verdict, results);
+  EXPECT_LT(results, dom.find(">Summary<"));
+  const YAML::Node arm = FrameOf(tmp / "result.yaml", "camera/arm");
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f \u00b1 %.2f", 1e3 * arm["pose"]["translation_m"][0].as<double>(),
+                arm["sigma_translation_mm"][0].as<double>());
+  EXPECT_NE(dom.find(text, results), std::string::npos) << text;
+  EXPECT_NE(dom.find("held as declared", results), std::string::npos) << "no intrinsics table";
+  // The 3-D view names what it draws.
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-labels=\"([^\"]*)\""))) << "no labels";
+  for (const char* name : {"world (robot base)", "camera global_0", "camera global_1",
+                           "camera arm (on the arm)", "|box|", "box_m5"})
+    EXPECT_NE(m[1].str().find(name), std::string::npos) << name << " not in " << m[1];
   // The screenshot, kept next to the test binary's run.
   const std::string png = (std::filesystem::current_path() / "report_screenshot.png").string();
   ASSERT_EQ(std::system(Chromium("--window-size=1250,5200 --screenshot=" + png + " file://" + html).c_str()),
@@ -113,14 +145,6 @@ TEST(Report, RefusesAResultOfAnotherDataset) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.html"));
 }
 
-// The report's data: the JSON it embeds.
-nlohmann::json ReportData(const std::string& html_path) {
-  const std::string html = test::ReadFile(html_path);
-  const std::string open = "id=\"data\">";
-  const size_t from = html.find(open) + open.size(), to = html.find("</script>", from);
-  return nlohmann::json::parse(html.substr(from, to - from));
-}
-
 // Each camera's (u, v, du, dv) of every observation, sorted.
 std::vector<std::vector<double>> Residuals(const nlohmann::json& camera) {
   std::vector<std::vector<double>> out;
@@ -129,6 +153,54 @@ std::vector<std::vector<double>> Residuals(const nlohmann::json& camera) {
                    camera["dv"][i].get<double>()});
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// On the paper cell the fixed cameras' 1 px and the arm camera's 0.3 px noise alternate by snapshot: the bars
+// are in units of each camera's noise, so a snapshot stands out only where its residuals are large for its
+// cameras. The px values are the result's own; the ellipsoids stay smaller than the markers they sit on.
+TEST(Report, BarsAreInUnitsOfEachCamerasNoise) {
+  test::TempDir tmp;
+  const auto r =
+      test::RunCellcal("solve --quiet --dataset=" + std::string(CELLCAL_SOURCE_DIR) +
+                       "/datasets/paper_cell --out=" + (tmp / "r.yaml") + " --report=" + (tmp / "a.html"));
+  if (r.exit_code != 0 && r.err.find("librar") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json data = ReportData(tmp / "a.html");
+  const YAML::Node result = YAML::LoadFile(tmp / "r.yaml");
+  const auto spread = [](const nlohmann::json& rows, const char* key) {
+    double lo = 1e300, hi = 0;
+    for (const auto& x : rows)
+      lo = std::min(lo, x[key].get<double>()), hi = std::max(hi, x[key].get<double>());
+    return hi / lo;
+  };
+  const nlohmann::json& snapshots = data["rms"]["per_snapshot"];
+  ASSERT_EQ(snapshots.size(), 30u);
+  EXPECT_GT(spread(snapshots, "rms_px"), 3.0);  // the cameras' noise, not the snapshots
+  EXPECT_LT(spread(snapshots, "rms_sigma"), 2.0);
+  EXPECT_LT(spread(data["rms"]["per_camera"], "rms_sigma"), 1.3);
+  for (const auto& x : snapshots)
+    EXPECT_NEAR(
+        x["rms_px"].get<double>(),
+        result["reprojection_rms_px"]["per_snapshot"][x["name"].get<std::string>()]["rms_px"].as<double>(),
+        1e-9)
+        << "snapshot " << x["name"];
+  for (const auto& x : data["rms"]["per_camera"]) {
+    const std::string name = x["name"];
+    double used = 0;  // the camera's pixel noise as the solve used it
+    for (const YAML::Node& g : result["noise"]["groups"])
+      if (g["name"].as<std::string>() == "camera/" + name + " pixels") used = g["used"].as<double>();
+    ASSERT_GT(used, 0) << name;
+    EXPECT_NEAR(x["rms_sigma"].get<double>(), x["rms_px"].get<double>() / used, 1e-9) << name;
+  }
+  const nlohmann::json& scene = data["scene"];
+  double largest = 0;
+  for (const auto& e : scene["ellipsoids"])
+    for (const auto& a : e["semi_m"]) largest = std::max(largest, a.get<double>());
+  const auto& q = scene["markers"][0]["corners"];
+  const double side =
+      std::hypot(q[0][0].get<double>() - q[1][0].get<double>(), q[0][1].get<double>() - q[1][1].get<double>(),
+                 q[0][2].get<double>() - q[1][2].get<double>());
+  EXPECT_LT(largest * scene["ellipsoid_scale"].get<double>(), 0.2 * side);
 }
 
 // observations.csv in any row order: every pixel keeps its own residual.
