@@ -299,6 +299,65 @@ std::map<std::string, std::string> CameraInfo(const Calibration& cal) {
   return files;
 }
 
+// The marker frame easy_handeye's tracker would publish: a target that does not move with the camera (on the
+// flange for a camera fixed in the world, elsewhere for one on the flange); "marker" when there is none.
+std::string MarkerLink(const std::vector<ExportFrame>& frames, bool eye_on_hand, const ExportOptions& opt) {
+  for (const ExportFrame& f : frames)
+    if (f.kind == FrameKind::kTarget && (f.parent_link == opt.flange_link) != eye_on_hand) return f.link;
+  return "marker";
+}
+
+// easy_handeye's calibration files, one pair per camera (docs/export.md): ROS 1 easy_handeye's
+// NAMESPACE.yaml, read by HandeyeCalibration.from_dict (parameters and x, y, z, qx, qy, qz, qw), and
+// easy_handeye2's NAME.calib, a HandeyeCalibration message (parameters and a geometry_msgs/Transform). The
+// transform is robot_effector_frame -> tracking_base_frame (eye on hand) or robot_base_frame ->
+// tracking_base_frame (eye on base): cellcal's flange_from_camera or world_from_camera, the camera's optical
+// frame being the tracking base. Numbers are YAML 1.1 floats: both read them with PyYAML, and ROS 2 message
+// fields refuse an integer for a float64.
+std::map<std::string, std::string> EasyHandeye(const std::vector<ExportFrame>& frames,
+                                               const ExportOptions& opt,
+                                               const std::string& source) {
+  std::map<std::string, std::string> files;
+  for (const ExportFrame& f : frames) {
+    if (f.kind != FrameKind::kCamera && f.kind != FrameKind::kHandEye) continue;
+    const bool on_hand = f.kind == FrameKind::kHandEye;
+    const std::string camera = NameAndSession(f.name).first, marker = MarkerLink(frames, on_hand, opt);
+    const std::string ros1 = camera + (on_hand ? "_eye_on_hand" : "_eye_on_base");
+    const std::string ros2 = camera + (on_hand ? "_eye_in_hand" : "_eye_on_base");
+    const Eigen::Vector3d& t = f.parent_from_child.translation;
+    const Eigen::Quaterniond& q = f.parent_from_child.rotation;
+    const std::string frames_yaml =
+        "  robot_base_frame: " + opt.base_link + "\n  robot_effector_frame: " + opt.flange_link +
+        "\n  tracking_base_frame: " + f.link + "\n  tracking_marker_frame: " + marker + "\n";
+    std::ostringstream a, b;
+    a << "# cellcal export of " << source << " for easy_handeye (ROS 1): " << Comment(f)
+      << ".\n# Copy to ~/.ros/easy_handeye/ and run: roslaunch easy_handeye publish.launch namespace_prefix:="
+      << camera << " eye_on_hand:=" << (on_hand ? "true" : "false") << "\nparameters:\n  namespace: /" << ros1
+      << "/\n  move_group_namespace: /\n  move_group: manipulator\n  eye_on_hand: "
+      << (on_hand ? "true" : "false") << "\n"
+      << frames_yaml << "transformation:\n  x: " << FmtYaml11Float(t.x())
+      << "\n  y: " << FmtYaml11Float(t.y()) << "\n  z: " << FmtYaml11Float(t.z())
+      << "\n  qx: " << FmtYaml11Float(q.x()) << "\n  qy: " << FmtYaml11Float(q.y())
+      << "\n  qz: " << FmtYaml11Float(q.z()) << "\n  qw: " << FmtYaml11Float(q.w()) << "\n";
+    b << "# cellcal export of " << source << " for easy_handeye2 (ROS 2): " << Comment(f)
+      << ".\n# Copy to ~/.ros2/easy_handeye2/calibrations/ and run: ros2 launch easy_handeye2 "
+         "publish.launch.py name:="
+      << ros2 << "\nparameters:\n  name: " << ros2
+      << "\n  calibration_type: " << (on_hand ? "eye_in_hand" : "eye_on_base") << "\n"
+      << frames_yaml
+      << "  freehand_robot_movement: false\n  move_group_namespace: /\n  move_group: manipulator\n"
+      << "transform:\n  translation:\n    x: " << FmtYaml11Float(t.x())
+      << "\n    y: " << FmtYaml11Float(t.y()) << "\n    z: " << FmtYaml11Float(t.z())
+      << "\n  rotation:\n    x: " << FmtYaml11Float(q.x()) << "\n    y: " << FmtYaml11Float(q.y())
+      << "\n    z: " << FmtYaml11Float(q.z()) << "\n    w: " << FmtYaml11Float(q.w()) << "\n";
+    files[ros1 + ".yaml"] = a.str();
+    files[ros2 + ".calib"] = b.str();
+  }
+  if (files.empty())
+    throw InputError("export --format=easy_handeye: " + source + ": the result has no camera");
+  return files;
+}
+
 std::string Matrix4Rows(const Pose& p, const std::string& indent) {
   const Eigen::Matrix4d m = p.Matrix();
   std::ostringstream o;
@@ -547,18 +606,21 @@ std::vector<ExportFrame> ExportFrames(const std::string& result_path, const Expo
 }
 
 const std::vector<std::string>& ExportFormats() {
-  static const std::vector<std::string> f = {"json",   "urdf", "xacro", "ros", "camera_info",
-                                             "kalibr", "abb",  "kuka",  "ur",  "fanuc"};
+  static const std::vector<std::string> f = {"json",         "urdf", "xacro", "ros", "camera_info", "kalibr",
+                                             "easy_handeye", "abb",  "kuka",  "ur",  "fanuc"};
   return f;
 }
 
-bool ExportWritesDirectory(const std::string& format) { return format == "ros" || format == "camera_info"; }
+bool ExportWritesDirectory(const std::string& format) {
+  return format == "ros" || format == "camera_info" || format == "easy_handeye";
+}
 
 std::map<std::string, std::string> ExportFiles(const std::string& result_path,
                                                const std::string& format,
                                                const ExportOptions& opt) {
   const std::vector<ExportFrame> frames = ExportFrames(result_path, opt);
   if (format == "ros") return Ros(frames, opt, result_path);
+  if (format == "easy_handeye") return EasyHandeye(frames, opt, result_path);
   if (format == "urdf") return {{"", Urdf(frames, opt, result_path)}};
   if (format == "xacro") return {{"", Xacro(frames, opt, result_path)}};
   if (format == "abb") return {{"", Abb(frames, opt, result_path)}};

@@ -1,9 +1,10 @@
 // The report of a solve (docs/report.md): one self-contained HTML file, every script and datum inlined, made
 // from Debian's Chart.js (plots) and three.js (the 3-D view of the cell): the verdict and its reasons first,
-// reprojection RMS per camera, target and snapshot, residual vectors over each camera's image with the
-// corners' coverage, residual histograms against the noise used, robot pose corrections, dropped observations
-// by image, strong correlations and the frames' sigmas, and the cell in 3-D with 95 % ellipsoids scaled up to
-// be seen.
+// the calibrated frames and intrinsics with their sigmas,
+// reprojection RMS per camera, target and snapshot (in units of each camera's noise), residual vectors over
+// each camera's image with the corners' coverage, residual histograms against the noise used, robot pose
+// corrections, dropped observations by image, strong correlations and the frames' sigmas, and the cell in 3-D
+// with 95 % ellipsoids scaled up to be seen.
 #pragma once
 
 #include <string>

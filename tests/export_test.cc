@@ -243,6 +243,37 @@ TEST_F(Export, RosLaunchFilesAndTf2YamlRoundTrip) {
   EXPECT_EQ(n, static_cast<int>(frames.size()));
 }
 
+// A camera_info YAML read as camera_calibration_parsers' readCalibrationYml reads it (yaml-cpp; camera_name
+// optional; image_width and image_height as unsigned integers; camera_matrix and rectification_matrix 3x3
+// and projection_matrix 3x4, asserting rows and cols; distortion_coefficients rows x cols of data; a missing
+// distortion_model taken as plumb_bob). Throws where it would fail.
+struct ParsedCameraInfo {
+  std::string camera_name, distortion_model;
+  uint32_t width = 0, height = 0;
+  std::vector<double> k, r, p, d;
+};
+ParsedCameraInfo ReadAsCameraCalibrationParsers(const std::string& path) {
+  const YAML::Node doc = YAML::LoadFile(path);
+  ParsedCameraInfo c;
+  c.camera_name = doc["camera_name"] ? doc["camera_name"].as<std::string>() : "unknown";
+  c.width = doc["image_width"].as<uint32_t>(), c.height = doc["image_height"].as<uint32_t>();
+  const auto matrix = [&](const char* key, int rows, int cols) {
+    const YAML::Node m = doc[key];
+    if (m["rows"].as<int>() != rows || m["cols"].as<int>() != cols)
+      throw std::runtime_error(std::string(key) + ": the parser asserts its size");
+    std::vector<double> v;
+    for (int i = 0; i < rows * cols; ++i) v.push_back(m["data"][i].as<double>());
+    return v;
+  };
+  c.k = matrix("camera_matrix", 3, 3), c.r = matrix("rectification_matrix", 3, 3);
+  c.p = matrix("projection_matrix", 3, 4);
+  c.distortion_model = doc["distortion_model"] ? doc["distortion_model"].as<std::string>() : "plumb_bob";
+  const YAML::Node d = doc["distortion_coefficients"];
+  for (int i = 0; i < d["rows"].as<int>() * d["cols"].as<int>(); ++i)
+    c.d.push_back(d["data"][i].as<double>());
+  return c;
+}
+
 TEST_F(Export, CameraInfoAndOpenCvFilesReadBack) {
   const auto files = ExportFiles(Result(), "camera_info", ExportOptions());
   const Calibration cal = ReadCalibration(Result());
@@ -254,6 +285,24 @@ TEST_F(Export, CameraInfoAndOpenCvFilesReadBack) {
     CameraIntrinsics want = c.intrinsics;
     want.distortion.resize(5, 0.0);  // plumb_bob
     EXPECT_EQ(ReadIntrinsicsFile(ros, IntrinsicsFormat::kRos, ros), want) << c.name;
+    // As ROS's own parser reads it: K, P = [K | 0], R = I, the 5 plumb_bob coefficients, the camera's name.
+    const ParsedCameraInfo parsed = ReadAsCameraCalibrationParsers(ros);
+    const CameraIntrinsics& in = c.intrinsics;
+    EXPECT_EQ(parsed.camera_name, c.name);
+    EXPECT_EQ(parsed.width, static_cast<uint32_t>(in.width_px));
+    EXPECT_EQ(parsed.height, static_cast<uint32_t>(in.height_px));
+    EXPECT_EQ(parsed.k, (std::vector<double>{in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1}))
+        << c.name;
+    EXPECT_EQ(parsed.p,
+              (std::vector<double>{in.fx_px, 0, in.cx_px, 0, 0, in.fy_px, in.cy_px, 0, 0, 0, 1, 0}));
+    EXPECT_EQ(parsed.r, (std::vector<double>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
+    EXPECT_EQ(parsed.distortion_model, "plumb_bob");
+    EXPECT_EQ(parsed.d, want.distortion) << c.name;
+    std::string text = files.at(c.name + "_camera_info.yaml");  // the parser's rules can fail
+    text.replace(text.find("projection_matrix: {rows: 3, cols: 4"), 36,
+                 "projection_matrix: {rows: 4, cols: 3");
+    std::ofstream(*dir_ / "bad_camera_info.yaml") << text;
+    EXPECT_THROW(ReadAsCameraCalibrationParsers(*dir_ / "bad_camera_info.yaml"), std::runtime_error);
     EXPECT_EQ(ReadIntrinsicsFile(ocv, IntrinsicsFormat::kOpenCv, ocv), c.intrinsics) << c.name;
     cv::FileStorage fs(ocv, cv::FileStorage::READ);
     cv::Mat k;
@@ -321,6 +370,54 @@ TEST_F(Export, KalibrCamchainPassesKalibrsReaderChecks) {
   EXPECT_NE(k3.err.find("global_0"), std::string::npos) << k3.err;
   EXPECT_NE(k3.err.find("--distortion=4"), std::string::npos) << k3.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "k3_chain.yaml"));
+}
+
+// easy_handeye (ROS 1) and easy_handeye2 (ROS 2): a file pair per camera that passes the checks of their
+// readers (tests/easy_handeye_check.py, run with Debian's python3 and PyYAML) and holds each camera's pose in
+// its parent, the robot's effector or base frame.
+TEST_F(Export, EasyHandeyeFilesPassTheirReadersChecks) {
+  test::TempDir tmp;
+  const test::RunResult r =
+      test::RunCellcal("export --result=" + Result() + " --format=easy_handeye --out=" + (tmp / "eh"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto frames = Frames();
+  // A pose from the named fields of a translation and a quaternion (x, y, z, w order of names).
+  const auto pose = [](const YAML::Node& t, std::vector<const char*> tk, const YAML::Node& q,
+                       std::vector<const char*> qk) {
+    const auto v = [](const YAML::Node& n, const char* k) { return n[k].as<double>(); };
+    return Pose(Eigen::Quaterniond(v(q, qk[3]), v(q, qk[0]), v(q, qk[1]), v(q, qk[2])),
+                Eigen::Vector3d(v(t, tk[0]), v(t, tk[1]), v(t, tk[2])));
+  };
+  const YAML::Node hand = YAML::LoadFile(tmp / "eh/arm_eye_on_hand.yaml");
+  EXPECT_TRUE(hand["parameters"]["eye_on_hand"].as<bool>());
+  EXPECT_EQ(hand["parameters"]["robot_effector_frame"].as<std::string>(), "tool0");
+  EXPECT_EQ(hand["parameters"]["tracking_base_frame"].as<std::string>(), "arm_optical_frame");
+  const YAML::Node& ht = hand["transformation"];
+  ExpectPose(pose(ht, {"x", "y", "z"}, ht, {"qx", "qy", "qz", "qw"}),
+             frames.at("arm_optical_frame").parent_from_child, "arm (ROS 1)");
+  const YAML::Node base = YAML::LoadFile(tmp / "eh/global_0_eye_on_base.calib");
+  EXPECT_EQ(base["parameters"]["calibration_type"].as<std::string>(), "eye_on_base");
+  EXPECT_EQ(base["parameters"]["robot_base_frame"].as<std::string>(), "base");
+  ExpectPose(pose(base["transform"]["translation"], {"x", "y", "z"}, base["transform"]["rotation"],
+                  {"x", "y", "z", "w"}),
+             frames.at("global_0_optical_frame").parent_from_child, "global_0 (ROS 2)");
+  const std::string python = "/usr/bin/python3";
+  if (std::system((python + " -c 'import yaml' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << python << " with PyYAML (Debian's python3-yaml) is needed to read the files as they do";
+  const std::string check = python + " " + std::string(CELLCAL_SOURCE_DIR) + "/tests/easy_handeye_check.py ";
+  std::string all;
+  for (const char* f :
+       {"arm_eye_on_hand.yaml", "arm_eye_in_hand.calib", "global_0_eye_on_base.yaml",
+        "global_0_eye_on_base.calib", "global_1_eye_on_base.yaml", "global_1_eye_on_base.calib"})
+    all += (tmp / "eh") + "/" + f + " ";
+  EXPECT_EQ(std::system((check + all + " >" + (tmp / "said.txt")).c_str()), 0)
+      << test::ReadFile(tmp / "said.txt");
+  EXPECT_EQ(test::ReadFile(tmp / "said.txt"), "ok 6 files\n");
+  // The checker refuses what the readers refuse: an integer where a float64 goes.
+  std::string text = test::ReadFile(tmp / "eh/arm_eye_in_hand.calib");
+  text.replace(text.find("    x: "), 7, "    x: 0\n    unused: ");
+  test::WriteFile(tmp / "eh/arm_eye_in_hand.calib", text);
+  EXPECT_NE(std::system((check + (tmp / "eh/arm_eye_in_hand.calib") + " >/dev/null").c_str()), 0);
 }
 
 // The controllers: numbers parsed back into poses in each one's convention.

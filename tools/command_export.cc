@@ -1,5 +1,6 @@
 // `cellcal export --result=FILE --format=F [--out=FILE_OR_DIR]`: the frames of a result in the formats where
-// they are used (docs/export.md): json, urdf, xacro, ros, camera_info, kalibr, abb, kuka, ur, fanuc.
+// they are used (docs/export.md): json, urdf, xacro, ros, camera_info, kalibr, easy_handeye, abb, kuka,
+// ur, fanuc.
 #include <filesystem>
 #include <iostream>
 
@@ -9,7 +10,9 @@
 #include "tools/commands.h"
 #include "tools/flags.h"
 
-DEFINE_string(format, "", "json, urdf, xacro, ros, camera_info, kalibr, abb, kuka, ur or fanuc");
+DEFINE_string(format,
+              "",
+              "json, urdf, xacro, ros, camera_info, kalibr, easy_handeye, abb, kuka, ur or fanuc");
 DEFINE_string(base_frame,
               "base",
               "the link (ROS frame) of cellcal's world: the frame the controller reports flange poses in "
@@ -84,11 +87,11 @@ Command ExportCommand() {
       "export",
       "the frames of a result for URDF, ROS, camera drivers, Kalibr and robot controllers, or as JSON",
       {ResultFlag("the result file of cellcal solve"),
-       Flag("format", "=json|urdf|xacro|ros|camera_info|kalibr|abb|kuka|ur|fanuc").Required(),
+       Flag("format", "=json|urdf|xacro|ros|camera_info|kalibr|easy_handeye|abb|kuka|ur|fanuc").Required(),
        OutFlag(
            "=FILE_OR_DIR",
            "the file to write (json, urdf, xacro, kalibr, abb, kuka, ur, fanuc; printed to stdout without "
-           "it) or the folder (ros, camera_info)",
+           "it) or the folder (ros, camera_info, easy_handeye)",
            /*optional=*/true),
        Flag("base_frame", "=NAME"), Flag("tool_frame", "=NAME"), Flag("camera_links"),
        Flag("base_link", "=NAME").Placeholder(), Flag("flange_link", "=NAME").Placeholder()},
