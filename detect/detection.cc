@@ -412,15 +412,19 @@ bool WriteAnnotatedImage(cv::Mat image,
   }
 }
 
-std::map<std::string, std::set<int>> MarkersOfEveryDictionary(const cv::Mat& grey) {
-  std::map<std::string, std::set<int>> out;
+std::map<std::string, std::map<int, Eigen::Vector2d>> MarkersOfEveryDictionary(const cv::Mat& grey) {
+  std::map<std::string, std::map<int, Eigen::Vector2d>> out;
   auto params = cv::aruco::DetectorParameters::create();
   for (const std::string& name : DictionaryNames()) {
     const auto dict = cv::aruco::getPredefinedDictionary(DictionaryIndex(name));
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<int> ids;
     cv::aruco::detectMarkers(grey, dict, corners, ids, params);
-    if (!ids.empty()) out[name].insert(ids.begin(), ids.end());
+    for (size_t i = 0; i < ids.size(); ++i) {
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const cv::Point2f& p : corners[i]) centre += 0.25 * Eigen::Vector2d(p.x, p.y);
+      out[name].emplace(ids[i], centre);
+    }
   }
   return out;
 }

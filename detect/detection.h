@@ -89,9 +89,10 @@ bool DetectInImageFile(const std::string& path,
 // (medians over the images; the same test as the solver's convention check): empty when every layout fits.
 std::vector<LayoutEvidence> SwappedBoardLayouts(const std::vector<ImageDetections>& images);
 
-// What an image shows when a configured target is found in none (for the message that says why): the ids of
-// the markers of every predefined dictionary, by dictionary (dictionaries with none left out).
-std::map<std::string, std::set<int>> MarkersOfEveryDictionary(const cv::Mat& grey);
+// What an image shows when a configured target is found in none (for the message that says why), and what
+// `init` starts a cell from: the markers of every predefined dictionary, by dictionary (dictionaries with
+// none left out), each id with the centre of its first copy in the image (px).
+std::map<std::string, std::map<int, Eigen::Vector2d>> MarkersOfEveryDictionary(const cv::Mat& grey);
 // The largest chessboard layout (inner corners, cols x rows) within 2 of the declared one, its swap included,
 // that OpenCV finds in the image; empty when none.
 std::vector<std::pair<int, int>> ChessboardLayoutsFound(const cv::Mat& grey, const TargetGeometry& declared);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "detect/detection.h"
@@ -86,6 +87,8 @@ std::vector<int> SnapshotIds(const std::vector<SkeletonCamera>& cameras) {
 struct Sightings {
   std::map<std::string, std::map<int, int>> markers;  // dictionary -> id -> images
   std::map<std::pair<int, int>, int> boards;          // chessboard layout -> images
+  // dictionary -> camera -> id -> its centre in each image tried that shows it (px)
+  std::map<std::string, std::map<int, std::map<int, std::vector<Eigen::Vector2d>>>> centres;
 };
 
 // What the images show, from up to 8 images per camera spread over the sequence.
@@ -94,14 +97,18 @@ Sightings Survey(const std::vector<SkeletonCamera>& cameras) {
                                                            {9, 6},  {8, 6},  {7, 6},  {8, 5},  {7, 5},
                                                            {6, 5},  {6, 4},  {5, 4}};
   Sightings s;
-  for (const SkeletonCamera& c : cameras) {
+  for (size_t ci = 0; ci < cameras.size(); ++ci) {
+    const SkeletonCamera& c = cameras[ci];
     const size_t tries = std::min<size_t>(8, c.images.size());
     for (size_t k = 0; k < tries; ++k) {
       std::string why;
       const cv::Mat grey = ReadImage(c.images[k * c.images.size() / tries], false, &why);
       if (grey.empty()) continue;
       for (const auto& [dict, found] : MarkersOfEveryDictionary(grey))
-        for (int id : found) ++s.markers[dict][id];
+        for (const auto& [id, centre] : found) {
+          ++s.markers[dict][id];
+          s.centres[dict][static_cast<int>(ci)][id].push_back(centre);
+        }
       // The largest found: a board shows every smaller one inside it.
       if (const auto board = FirstChessboardFound(grey, layouts)) ++s.boards[*board];
     }
@@ -128,6 +135,77 @@ void ChooseMarkers(const Sightings& s, CellSkeleton* out) {
   for (const auto& [id, n] : seen) most = std::max(most, n);
   for (const auto& [id, n] : seen)
     if (n >= std::max(2.0, 0.25 * most)) out->marker_ids.insert(id);
+}
+
+// Whether a marker keeps its place in a camera's images (seen in two or more of the images tried, its centre
+// within 1 % of the image width of its mean in all of them) or moves; none when seen once.
+std::optional<bool> StaysStill(const std::vector<Eigen::Vector2d>& centres, int width_px) {
+  if (centres.size() < 2) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& c : centres) mean += c / static_cast<double>(centres.size());
+  double largest = 0;
+  for (const Eigen::Vector2d& c : centres) largest = std::max(largest, (c - mean).norm());
+  return largest < std::max(3.0, 0.01 * width_px);
+}
+
+// With a robot, the mounts the markers' motion shows. A camera in which some marker keeps its place is fixed;
+// a marker that moves in a fixed camera's images moves with the robot (on the flange). A camera in which
+// every marker moves is on the flange when one of them keeps its place in a fixed camera (the camera moves,
+// not the marker), or when no camera is fixed (one camera and a robot: the eye on the hand, the usual case;
+// a camera fixed before a board on the flange looks the same); else it is fixed, looking at markers on the
+// flange. A marker that keeps its place in a camera on the flange is on the flange too.
+void GuessMounts(const Sightings& s, CellSkeleton* k) {
+  const size_t n = k->cameras.size();
+  k->camera_on_flange.assign(n, false);
+  k->camera_reason.assign(n, "");
+  const auto dict = s.centres.find(k->dictionary);
+  std::map<int, std::map<int, bool>> still;  // camera -> marker -> keeps its place
+  if (dict != s.centres.end())
+    for (const auto& [c, markers] : dict->second)
+      for (const auto& [id, centres] : markers)
+        if (k->marker_ids.count(id))
+          if (const auto v = StaysStill(centres, k->cameras[c].width)) still[c][id] = *v;
+  std::vector<int> fixed_by(n, -1);  // a marker that keeps its place in the camera
+  for (const auto& [c, m] : still)
+    for (const auto& [id, v] : m)
+      if (v && fixed_by[c] < 0) fixed_by[c] = id;
+  const bool any_fixed = std::any_of(fixed_by.begin(), fixed_by.end(), [](int id) { return id >= 0; });
+  for (size_t c = 0; c < n; ++c) {
+    if (fixed_by[c] >= 0) {
+      k->camera_reason[c] = "marker " + std::to_string(fixed_by[c]) + " keeps its place in its images";
+      continue;
+    }
+    if (!any_fixed) {
+      k->camera_on_flange[c] = true;
+      k->camera_reason[c] =
+          "no marker keeps its place in any camera: taken as the eye on the hand (a fixed camera before "
+          "markers on the flange looks the same)";
+      continue;
+    }
+    for (const auto& [id, v] : still[static_cast<int>(c)])
+      for (size_t f = 0; f < n && !k->camera_on_flange[c]; ++f)
+        if (fixed_by[f] >= 0 && still[static_cast<int>(f)].count(id) && still[static_cast<int>(f)][id]) {
+          k->camera_on_flange[c] = true;
+          k->camera_reason[c] = "marker " + std::to_string(id) +
+                                " moves in its images and keeps its place in " + k->cameras[f].name +
+                                "'s: this camera moves with the robot";
+        }
+    if (!k->camera_on_flange[c]) k->camera_reason[c] = "every marker it sees moves in the fixed cameras too";
+  }
+  for (const auto& [c, m] : still)
+    for (const auto& [id, v] : m) {
+      const std::string& name = k->cameras[c].name;
+      if (!v && !k->camera_on_flange[c] && !k->flange_markers.count(id)) {
+        k->flange_markers.insert(id);
+        k->marker_reason[id] = "moves in the images of the fixed camera " + name;
+      } else if (v && k->camera_on_flange[c] && !k->flange_markers.count(id)) {
+        k->flange_markers.insert(id);
+        k->marker_reason[id] = "keeps its place in the images of " + name + ", on the flange";
+      }
+    }
+  for (int id : k->marker_ids)
+    if (!k->flange_markers.count(id) && !k->marker_reason.count(id))
+      k->marker_reason[id] = "keeps its place in the world as far as the images tell";
 }
 
 // A guess of robot.poses from the first pose file: the count of values, the size of the translation (above
@@ -181,10 +259,11 @@ void WriteCameras(const CellSkeleton& k, std::ostream& cell) {
   cell << "cameras:\n";
   for (size_t i = 0; i < k.cameras.size(); ++i) {
     const SkeletonCamera& c = k.cameras[i];
-    const bool on_flange = robot && k.cameras.size() == 1;
+    const bool on_flange = robot && k.camera_on_flange[i];
     cell << "  - name: " << c.name << "\n"
          << "    mount: " << (on_flange ? "flange" : "world")
-         << "  # CONFIRM: flange (on the robot) or world (fixed)\n"
+         << "  # CONFIRM: flange (on the robot) or world (fixed)" << (robot ? ": " + k.camera_reason[i] : "")
+         << "\n"
          << "    # CONFIRM: a guess from the image size; calibrate with cellcal intrinsics, or give "
             "intrinsics_file\n"
          << "    intrinsics: {width_px: " << c.width << ", height_px: " << c.height << ", fx_px: " << c.width
@@ -219,7 +298,8 @@ void WriteTargets(const CellSkeleton& k, std::ostream& cell) {
   for (int id : k.marker_ids)
     cell << "  - name: marker_" << id << "\n    kind: marker\n    dictionary: " << k.dictionary
          << "\n    id: " << id << "\n    side_m: 0.05  # CONFIRM: the printed marker's side, metres\n"
-         << "    mount: " << mount << "  # CONFIRM\n";
+         << "    mount: " << (k.flange_markers.count(id) ? "flange" : mount) << "  # CONFIRM"
+         << (k.marker_reason.count(id) ? ": " + k.marker_reason.at(id) : "") << "\n";
 }
 
 std::string CellYaml(const CellSkeleton& k, const std::string& images, const std::string& out_dir) {
@@ -269,6 +349,7 @@ CellSkeleton SurveyCell(const std::string& images, const std::string& poses) {
     out.poses = fs::absolute(poses).string();
     if (out.poses.find("{snapshot}") == std::string::npos)
       throw InputError("--poses=" + poses + ": expected a file pattern containing {snapshot}");
+    GuessMounts(s, &out);
   }
   return out;
 }

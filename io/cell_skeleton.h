@@ -2,7 +2,8 @@
 // size, the markers (every predefined dictionary tried) and chessboards (the common layouts tried) seen in a
 // sample of its images with their ids, the robot pose files and the convention guessed from their numbers,
 // written as a commented cell.yaml with every value the user must confirm marked CONFIRM, an image manifest
-// and snapshots.csv. It reads images and finds targets in them: it lives in io/, which depends on detect/
+// and snapshots.csv; with a robot, the mounts of cameras and markers told from how the markers move in the
+// images. It reads images and finds targets in them: it lives in io/, which depends on detect/
 // (docs/architecture.md). Messages name init's flags (--images, --poses).
 #pragma once
 
@@ -28,6 +29,12 @@ struct CellSkeleton {
   std::pair<int, int> board{0, 0};  // chessboard inner corners, cols x rows
   int board_images = 0;             // images it was seen in (0: no chessboard)
   std::string poses;                // the robot's pose files, absolute, with {snapshot}; empty: no robot
+  // With a robot, what the markers' motion in the images says (see GuessMounts in the .cc): per camera
+  // whether it moves with the robot, the markers that do, and why, for the comments.
+  std::vector<bool> camera_on_flange;
+  std::vector<std::string> camera_reason;
+  std::set<int> flange_markers;
+  std::map<int, std::string> marker_reason;
 };
 
 // What `images` (a folder of camera folders or videos, a folder of images, or a video) shows; `poses` (may be

@@ -126,8 +126,8 @@ std::string MarkersSeen(const std::vector<cv::Mat>& tried) {
   std::map<std::string, std::set<int>> markers;
   std::map<std::string, int> marker_images;
   for (const cv::Mat& grey : tried)
-    for (const auto& [dict, ids] : MarkersOfEveryDictionary(grey)) {
-      markers[dict].insert(ids.begin(), ids.end());
+    for (const auto& [dict, found] : MarkersOfEveryDictionary(grey)) {
+      for (const auto& [id, centre] : found) markers[dict].insert(id);
       ++marker_images[dict];
     }
   std::vector<std::pair<std::string, std::set<int>>> by_count(markers.begin(), markers.end());

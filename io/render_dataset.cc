@@ -73,12 +73,17 @@ RenderedImages RenderDataset(const std::string& dataset_dir, uint64_t seed, int 
   RenderOptions opt;
   opt.seed = seed;
   const Renderer renderer(problem, problem.PosesFrom(ReadTruth(truth_path).frames), opt);
-  fs::create_directories(dir / "images");
+  // A folder per camera, as `init` and `images: {per_camera: ...}` read them; the names sort in snapshot
+  // order.
   std::vector<ImageJob> jobs;
-  for (size_t k = 0; k < d.snapshots.size(); ++k)
-    for (size_t c = 0; c < d.cell.cameras.size(); ++c)
-      jobs.push_back({static_cast<int>(k), static_cast<int>(c),
-                      "images/" + d.cell.cameras[c].name + "_" + std::to_string(d.snapshots[k].id) + ".png"});
+  for (size_t c = 0; c < d.cell.cameras.size(); ++c) {
+    fs::create_directories(dir / "images" / d.cell.cameras[c].name);
+    for (size_t k = 0; k < d.snapshots.size(); ++k) {
+      char name[40];
+      std::snprintf(name, sizeof(name), "/snapshot_%04d.png", d.snapshots[k].id);
+      jobs.push_back({static_cast<int>(k), static_cast<int>(c), "images/" + d.cell.cameras[c].name + name});
+    }
+  }
   std::atomic<bool> failed{false};
   ParallelFor(jobs.size(), threads, [&](size_t i) {
     const CameraIntrinsics& in = d.cell.cameras[jobs[i].camera].intrinsics;

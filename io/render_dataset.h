@@ -16,8 +16,8 @@ struct RenderedImages {
   std::string directory;  // where they were written
 };
 
-// DIR/images/CAMERA_SNAPSHOT.png for every camera and snapshot (targets at their true poses of truth.yaml),
-// the manifest DIR/images.csv, and cell.yaml's `images` pointed at it when it names none. Throws InputError
+// DIR/images/CAMERA/snapshot_NNNN.png for every camera and snapshot id (targets at their true poses of
+// truth.yaml; a folder per camera, as `init` reads them), the manifest DIR/images.csv, and cell.yaml's `images` pointed at it when it names none. Throws InputError
 // without truth.yaml or when an image cannot be written.
 RenderedImages RenderDataset(const std::string& dir, uint64_t seed, int threads);
 

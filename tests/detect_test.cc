@@ -216,13 +216,13 @@ TEST(ImageLayouts, PerCameraFoldersNeedNoManifest) {
   const Dataset d = ReadDataset(ds);
   std::filesystem::create_directories(ds + "/views/arm");
   for (const Snapshot& s : d.snapshots)
-    std::filesystem::copy_file(ds + "/images/arm_" + std::to_string(s.id) + ".png",
+    std::filesystem::copy_file(test::RenderedImage(ds, "arm", s.id),
                                ds + "/views/arm/frame_" + std::to_string(s.id) + ".png");
   test::EditFile(ds + "/cell.yaml", "images: {manifest: images.csv}", "images: {per_camera: views}");
   const auto det = test::RunCellcal("detect --quiet --dataset=" + ds);
   ASSERT_EQ(det.exit_code, 0) << det.err;
   EXPECT_EQ(test::ReadFile(ds + "/observations.csv"), by_manifest);
-  std::filesystem::copy_file(ds + "/images/arm_0.png", ds + "/views/arm/frame_99.png");
+  std::filesystem::copy_file(test::RenderedImage(ds, "arm", 0), ds + "/views/arm/frame_99.png");
   const auto extra = test::RunCellcal("detect --quiet --dataset=" + ds);
   EXPECT_EQ(extra.exit_code, 2);
   EXPECT_NE(extra.err.find("camera 'arm' has 21 images"), std::string::npos) << extra.err;
@@ -234,7 +234,7 @@ TEST(ImageLayouts, PerCameraFoldersNeedNoManifest) {
                       false);
     ASSERT_TRUE(w.isOpened());
     for (const Snapshot& s : d.snapshots)
-      w.write(cv::imread(ds + "/images/arm_" + std::to_string(s.id) + ".png", cv::IMREAD_GRAYSCALE));
+      w.write(cv::imread(test::RenderedImage(ds, "arm", s.id), cv::IMREAD_GRAYSCALE));
   }
   const auto video = test::RunCellcal("detect --quiet --dataset=" + ds);
   ASSERT_EQ(video.exit_code, 0) << video.err;
@@ -359,23 +359,16 @@ TEST(Init, VispImagesAndPosesGiveASkeletonThatSolves) {
   EXPECT_LT(RadToDeg(e.head<3>().norm()), 0.2);
 }
 
-// On the rendered paper cell, one folder of images per camera: every camera with its size, and every marker
-// id of the box and of the tool grid in the right dictionary.
+// On the rendered paper cell, render's folder of images per camera: every camera with its size, and every
+// marker id of the box and of the tool grid in the right dictionary.
 TEST(Init, RenderedPaperCellFindsEveryCameraAndMarker) {
   test::TempDir tmp;
   const std::string ds = tmp / "pc";
   ASSERT_EQ(test::RunCellcal("simulate --scenario=paper_cell --seed=2 --out=" + ds).exit_code, 0);
   ASSERT_EQ(test::RunCellcal("render --dataset=" + ds).exit_code, 0);
   const Dataset d = ReadDataset(ds);
-  for (const Camera& c : d.cell.cameras) {
-    std::filesystem::create_directories(tmp / ("views/" + c.name));
-    for (const Snapshot& s : d.snapshots) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "/frame_%03d.png", s.id);
-      std::filesystem::copy_file(ds + "/images/" + c.name + "_" + std::to_string(s.id) + ".png",
-                                 tmp / ("views/" + c.name + name));
-    }
-  }
+  // render's folder of images per camera is what init reads (issue 24: a flat folder was one camera).
+  std::filesystem::rename(ds + "/images", tmp / "views");
   const auto init = test::RunCellcal("init --out=" + (tmp / "skeleton") + " --images=" + (tmp / "views"));
   ASSERT_EQ(init.exit_code, 0) << init.err;
   const std::string cell = test::ReadFile(tmp / "skeleton/cell.yaml");
@@ -390,7 +383,8 @@ TEST(Init, RenderedPaperCellFindsEveryCameraAndMarker) {
   // Its manifest names the images relative to it (issue 24: absolute paths), and still finds them when the
   // two folders move together.
   const std::string manifest = test::ReadFile(tmp / "skeleton/images.csv");
-  EXPECT_NE(manifest.find(",../views/" + d.cell.cameras[0].name + "/frame_"), std::string::npos) << manifest;
+  EXPECT_NE(manifest.find(",../views/" + d.cell.cameras[0].name + "/snapshot_"), std::string::npos)
+      << manifest;
   EXPECT_EQ(manifest.find("," + tmp.path()), std::string::npos) << manifest;
   test::TempDir moved;
   std::filesystem::rename(tmp / "skeleton", moved / "skeleton");
@@ -402,6 +396,67 @@ TEST(Init, RenderedPaperCellFindsEveryCameraAndMarker) {
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "x") + " --images=" + (tmp / "none")).exit_code, 2);
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "skeleton") + " --images=" + (tmp / "views")).exit_code,
             2);
+}
+
+// With the robot's pose files, init tells the mounts from how the markers move: on the rendered paper cell
+// the fixed cameras see the box's markers keep their place and the tool grid's move, the arm camera sees the
+// box's move. With the sizes and intrinsics marked CONFIRM filled in, the skeleton detects and solves, the
+// hand-eye within 0.5 mm and 0.05 deg of the truth (issue 24: every camera and marker was put on the world,
+// and solve refused the cell with 13 reasons).
+TEST(Init, RenderedRobotCellPutsTheArmCameraOnTheFlange) {
+  test::TempDir tmp;
+  const std::string ds = tmp / "pc";
+  ASSERT_EQ(test::RunCellcal("simulate --scenario=paper_cell --seed=2 --out=" + ds).exit_code, 0);
+  ASSERT_EQ(test::RunCellcal("render --dataset=" + ds).exit_code, 0);
+  const Dataset d = ReadDataset(ds);
+  std::filesystem::create_directories(tmp / "poses");
+  for (const Snapshot& s : d.snapshots) {  // as a controller writes them: x y z (mm) qw qx qy qz
+    const Pose& p = *s.measured_world_from_flange;
+    const Eigen::Quaterniond& q = p.rotation;
+    test::WriteFile(tmp / ("poses/pose_" + std::to_string(s.id) + ".txt"),
+                    FormatDouble(1e3 * p.translation.x()) + " " + FormatDouble(1e3 * p.translation.y()) +
+                        " " + FormatDouble(1e3 * p.translation.z()) + " " + FormatDouble(q.w()) + " " +
+                        FormatDouble(q.x()) + " " + FormatDouble(q.y()) + " " + FormatDouble(q.z()) + "\n");
+  }
+  const std::string sk = tmp / "skeleton";
+  const auto init = test::RunCellcal("init --out=" + sk + " --images=" + ds +
+                                     "/images '--poses=" + (tmp / "poses") + "/pose_{snapshot}.txt'");
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  std::string cell = test::ReadFile(sk + "/cell.yaml");
+  const Dataset skeleton = ReadDataset(sk, false);
+  for (const Camera& c : skeleton.cell.cameras)
+    EXPECT_EQ(c.mount.kind, c.name == "arm" ? MountKind::kFlange : MountKind::kWorld) << c.name << "\n"
+                                                                                      << cell;
+  for (const Target& t : skeleton.cell.targets) {
+    const int id = std::stoi(t.name.substr(t.name.find('_') + 1));  // marker_ID
+    EXPECT_EQ(t.mount.kind, id >= 10 ? MountKind::kFlange : MountKind::kWorld) << t.name << "\n" << cell;
+  }
+  EXPECT_NE(cell.find("keeps its place in global_"), std::string::npos) << cell;  // the reason, for the user
+  // The user's part: the intrinsics and the markers' sides.
+  for (const Camera& c : d.cell.cameras) {
+    const size_t at = cell.find("intrinsics: {", cell.find("- name: " + c.name + "\n"));
+    const size_t end = cell.find('}', at);
+    const CameraIntrinsics& in = c.intrinsics;
+    std::string k = "intrinsics: {width_px: 640, height_px: 480, fx_px: " + FormatDouble(in.fx_px) +
+                    ", fy_px: " + FormatDouble(in.fy_px) + ", cx_px: " + FormatDouble(in.cx_px) +
+                    ", cy_px: " + FormatDouble(in.cy_px) + ", distortion: [";
+    for (size_t i = 0; i < in.distortion.size(); ++i) k += (i ? ", " : "") + FormatDouble(in.distortion[i]);
+    cell.replace(at, end + 1 - at, k + "]}");
+  }
+  for (int id : {10, 11, 12, 13}) {
+    const size_t at = cell.find("side_m: 0.05", cell.find("name: marker_" + std::to_string(id) + "\n"));
+    cell.replace(at, 12, "side_m: 0.1");
+  }
+  test::WriteFile(sk + "/cell.yaml", cell);
+  ASSERT_EQ(test::RunCellcal("detect --quiet --dataset=" + sk).exit_code, 0);
+  const auto solve = test::RunCellcal("solve --quiet --dataset=" + sk + " --out=" + (tmp / "result.yaml"));
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  const Frame* he = ReadTruth(tmp / "result.yaml").frames.Find("camera/arm");
+  const Frame* truth = ReadTruth(ds + "/truth.yaml").frames.Find("camera/arm");
+  ASSERT_TRUE(he && truth);
+  const Vector6d e = TangentError(truth->parent_from_frame, he->parent_from_frame);
+  EXPECT_LT(e.tail<3>().norm() * 1e3, 0.5);
+  EXPECT_LT(RadToDeg(e.head<3>().norm()), 0.05);
 }
 
 }  // namespace

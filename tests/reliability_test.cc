@@ -166,10 +166,10 @@ TEST(Hostile, ImagesAreCheckedFromTheirHeaderAndTooSmallOnesNamed) {
   // A PNG header that claims 20000 x 20000 px (no pixel data: it must not be needed).
   const unsigned char png[] = {0x89, 'P', 'N', 'G',  '\r', '\n', 0x1a, '\n', 0,    0, 0, 13, 'I', 'H', 'D',
                                'R',  0,   0,   0x4e, 0x20, 0,    0,    0x4e, 0x20, 8, 0, 0,  0,   0};
-  std::ofstream(ds + "/images/arm_1.png", std::ios::binary)
+  std::ofstream(test::RenderedImage(ds, "arm", 1), std::ios::binary)
       .write(reinterpret_cast<const char*>(png), sizeof(png));
   const auto r = test::RunCellcal("detect --quiet --threads=1 --dataset=" + ds);
-  ExpectRefused(r, "arm_1.png: image is 20000x20000 px, camera 'arm' is 640x480");
+  ExpectRefused(r, "arm/snapshot_0001.png: image is 20000x20000 px, camera 'arm' is 640x480");
   EXPECT_EQ(test::ReadFile(ds + "/observations.csv"), before);
   // A header-only manifest: nothing detected, nothing replaced.
   test::WriteFile(ds + "/images.csv", "snapshot,camera,file\n");

@@ -81,6 +81,13 @@ inline void WriteFile(const std::string& path, const std::string& text) {
   f << text;
 }
 
+// The image `cellcal render` writes of `camera` at snapshot `id` of dataset `ds` (a folder per camera).
+inline std::string RenderedImage(const std::string& ds, const std::string& camera, int id) {
+  char name[40];
+  std::snprintf(name, sizeof(name), "/snapshot_%04d.png", id);
+  return ds + "/images/" + camera + name;
+}
+
 // Replaces the one occurrence of `from` in the file; false when it is absent or not unique.
 inline bool EditFile(const std::string& path, const std::string& from, const std::string& to) {
   std::string text = ReadFile(path);
