@@ -48,6 +48,7 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "drop_influence",
                                                 "residual_structure",
                                                 "model_check",
+                                                "target_scale",
                                                 "unknowns",
                                                 "uncertainty",
                                                 "points",

@@ -25,6 +25,7 @@
 #include "problems/errors.h"
 #include "problems/pose_block.h"
 #include "solver/model_residuals.h"
+#include "solver/target_scale.h"
 
 namespace cellcal {
 namespace {
@@ -189,7 +190,10 @@ const rs=R.residual_structure||[];
 document.getElementById('model').innerHTML=
   (rs.length?table(['camera','views','shared error (1 = noise)','threshold','shared RMS (px)','next-snapshot correlation','modelled as a per-view effect'],rs.map(c=>[c.camera,c.views,f(c.ratio,2),f(c.threshold_ratio,2),f(c.shared_rms_px,3),c.temporal_correlation===null?'-':f(c.temporal_correlation,2),c.modelled?'yes':'no'])):'<div class="small">No camera with views of a moving target that other cameras see too.</div>')+
   (mc.length?table(['camera','refined in the test','chi-square','threshold (99.9 %)','held intrinsics','largest shift'],mc.map(c=>[c.camera,c.model,f(c.statistic,1),f(c.threshold,1),c.rejected?'rejected':'fit',
-    c.rejected&&(c.frames||[]).length?c.frames[0].frame+': '+f(Math.hypot(...c.frames[0].translation_mm),2)+' mm, '+f(c.frames[0].sigmas,1)+' sigma':'-'])):'<div class="small">The held intrinsics were not checked.</div>');
+    c.rejected&&(c.frames||[]).length?c.frames[0].frame+': '+f(Math.hypot(...c.frames[0].translation_mm),2)+' mm, '+f(c.frames[0].sigmas,1)+' sigma':'-'])):'<div class="small">The held intrinsics were not checked.</div>')+
+  (R.target_scale?table(['targets\' size against the robot\'s translations','true / declared','sigma','from 1 (sigma)','declared sizes','largest shift'],[[R.target_scale.determined?'determined':R.target_scale.note,
+    f(R.target_scale.scale,4),f(R.target_scale.sigma,4),f(Math.abs(R.target_scale.z),1),R.target_scale.estimated?'replaced by the estimate':(R.target_scale.rejected?'rejected':'fit'),
+    (R.target_scale.frames||[]).length?R.target_scale.frames[0].frame+': '+f(Math.hypot(...R.target_scale.frames[0].translation_mm),2)+' mm, '+f(R.target_scale.frames[0].sigmas,1)+' sigma':'-']]):'');
 const weak=(v.reasons||[]).filter(r=>/certain|observ|determin|rank/i.test(r.finding));
 document.getElementById('observability').innerHTML=weak.length?table(['severity','finding','what to do'],weak.map(r=>[r.severity,r.finding,r.advice||''])):'<div class="small">Every frame is determined about equally well in every direction.</div>';
 const sc=((R.uncertainty||{}).strong_correlations)||[];
@@ -519,7 +523,13 @@ ReportLibraries FindReportLibraries() {
 
 std::string ReportHtml(const std::string& dataset_dir, const std::string& result_path) {
   const ReportLibraries libs = FindReportLibraries();
-  const Dataset dataset = ReadDataset(dataset_dir);
+  const YAML::Node result = YAML::LoadFile(result_path);
+  // A solve at an estimated print scale drew its residuals with every target at that size.
+  const YAML::Node scale = result["target_scale"];
+  const Dataset dataset =
+      scale && scale["estimated"] && scale["estimated"].as<bool>()
+          ? WithTargetsScaled(ReadDataset(dataset_dir), scale["solved_scale"].as<double>())
+          : ReadDataset(dataset_dir);
   const auto problem = CellProblem::Make(dataset, CellProblem::Frames::kAll);
   const Truth truth = ReadTruth(result_path);
   std::vector<Pose> poses;
@@ -532,7 +542,6 @@ std::string ReportHtml(const std::string& dataset_dir, const std::string& result
   std::vector<CameraIntrinsics> intrinsics;
   std::vector<double> sigma;
   ResultCameras(dataset.cell, cal, result_path, &intrinsics, &sigma);
-  const YAML::Node result = YAML::LoadFile(result_path);
   const DroppedKeys dropped = DroppedFrom(result);
   const std::vector<Eigen::Vector2d> errors =
       ModelReprojectionErrors(*problem, WithClocks(*problem, poses, result), intrinsics, false);

@@ -59,6 +59,22 @@ void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
   }
 }
 
+// The target_scale section (solver/target_scale.h): the print scale the data prefer, and the frames' shift.
+void WriteTargetScale(const TargetScale& t, std::ostringstream& o) {
+  auto vec = [](const Eigen::Vector3d& v) {
+    return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
+  };
+  o << "target_scale:\n  determined: " << (t.determined ? "true" : "false") << "\n  note: " << Quote(t.note)
+    << "\n  estimated: " << (t.estimated ? "true" : "false")
+    << "\n  solved_scale: " << FormatDouble(t.solved_scale) << "\n  scale: " << FormatDouble(t.scale)
+    << "\n  sigma: " << FormatDouble(t.sigma) << "\n  z: " << FormatDouble(t.z)
+    << "\n  rejected: " << (t.rejected ? "true" : "false") << "\n  solves: " << t.solves
+    << "\n  frames:" << (t.frames.empty() ? " []" : "") << "\n";
+  for (const FrameShift& f : t.frames)
+    o << "    - {frame: " << f.frame << ", translation_mm: " << vec(f.translation_mm)
+      << ", rotation_deg: " << vec(f.rotation_deg) << ", sigmas: " << FormatDouble(f.sigmas) << "}\n";
+}
+
 // The uncertainty section: how the covariance was scaled and widened, the strong correlations, the part of
 // the fixed intrinsics.
 void WriteUncertainty(const CovarianceReport* cov, const ResultExtras& extras, std::ostringstream& o) {
@@ -296,6 +312,7 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   WriteCorrectionsAndDrops(r, o);
   if (extras.drops && extras.drops->weighed) WriteDropInfluence(*extras.drops, o);
   if (extras.model_check && extras.model_check->run) WriteModelCheck(*extras.model_check, o);
+  if (extras.target_scale && extras.target_scale->run) WriteTargetScale(*extras.target_scale, o);
   WriteResidualStructure(r, o);
   if (cov) WriteUncertainty(cov, extras, o);
   if (extras.points) WritePoints(*extras.points, o);

@@ -20,8 +20,9 @@ struct ResultExtras {
   const CrossValidationResult* cross_validation = nullptr;
   double covariance_inflation = 1.0;  // the factor the covariance was scaled by (--inflate_covariance)
   const Verdict* verdict = nullptr;
-  const DropInfluence* drops = nullptr;     // the weight of what was dropped (written when weighed)
-  const ModelCheck* model_check = nullptr;  // the held intrinsics against refining them (written when run)
+  const DropInfluence* drops = nullptr;       // the weight of what was dropped (written when weighed)
+  const ModelCheck* model_check = nullptr;    // the held intrinsics against refining them (written when run)
+  const TargetScale* target_scale = nullptr;  // the targets' sizes against the robot (written when run)
 };
 
 // The frames of `result` carry their covariance when set.

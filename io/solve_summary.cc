@@ -262,6 +262,22 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["intrinsics"] = IntrinsicsJson(r, s.covariance ? &*s.covariance : nullptr);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr, s.model_check);
   j["model_check"] = ModelCheckJson(s.model_check);
+  const TargetScale& ts = s.target_scale;
+  j["target_scale"] = {{"run", ts.run},
+                       {"note", ts.note},
+                       {"determined", ts.determined},
+                       {"estimated", ts.estimated},
+                       {"solved_scale", ts.solved_scale},
+                       {"scale", ts.scale},
+                       {"sigma", ts.sigma},
+                       {"z", ts.z},
+                       {"rejected", ts.rejected},
+                       {"largest_shift", nullptr}};
+  if (!ts.frames.empty())
+    j["target_scale"]["largest_shift"] = {{"frame", ts.frames.front().frame},
+                                          {"translation_mm", Vector(ts.frames.front().translation_mm)},
+                                          {"rotation_deg", Vector(ts.frames.front().rotation_deg)},
+                                          {"sigmas", ts.frames.front().sigmas}};
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())
     j["cross_validation"] = {{"folds", cv->folds},

@@ -21,6 +21,28 @@ CovarianceReport Covariance(const CellSolveOptions& opt, double inflation, Solve
   return cov;
 }
 
+// The cell solved again with every target `scale` times its declared size; its own check gives the scale
+// left over (about 1) and its sigma, and the frames' covariance takes the scale's part, J J^T sigma^2 with J
+// their change per unit of scale.
+CellSolution WithEstimatedScale(const CellProblem& problem, CellSolveOptions opt, double scale) {
+  opt.estimate_target_scale = false;
+  CellSolution s = SolveCell(CellProblem::Make(WithTargetsScaled(problem.dataset(), scale)), opt);
+  TargetScale& t = s.target_scale;
+  if (!t.determined || !s.covariance) return s;
+  t.scale *= scale, t.sigma *= scale, t.z = 0, t.rejected = false, t.estimated = true;
+  t.solved_scale = scale;
+  for (BlockCovariance& b : s.covariance->blocks) {
+    if (b.per_snapshot) continue;
+    for (int i = 0; i < s.result.problem->num_frames(); ++i)
+      if (s.result.problem->frames()[i].name == b.name) {
+        const Vector6d j = t.per_unit_scale[i] / scale;  // per unit of the print scale
+        b.covariance += j * j.transpose() * t.sigma * t.sigma;
+      }
+  }
+  AttachFrameCovariances(*s.covariance, &s.result);
+  return s;
+}
+
 }  // namespace
 
 CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSolveOptions& opt) {
@@ -44,10 +66,17 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
     check.threads = opt.solve.threads;
     s.model_check = CheckModel(s.result, *s.covariance, check);
   }
+  if (opt.target_scale && s.covariance) {
+    TargetScaleOptions check = *opt.target_scale;
+    check.threads = opt.solve.threads;
+    s.target_scale = CheckTargetScale(s.result, *s.covariance, check);
+  }
   if (cv && opt.compare_noise_models && s.covariance)
     s.noise_choice = CompareNoiseModels(s.result, *cv, *opt.cross_validation);
+  if (opt.estimate_target_scale && s.target_scale.determined)
+    return WithEstimatedScale(*problem, opt, s.target_scale.scale);
   s.verdict = AssessSolution(s.result, s.covariance ? &*s.covariance : nullptr, cv, &s.drops, &s.model_check,
-                             s.noise_choice ? &*s.noise_choice : nullptr);
+                             s.noise_choice ? &*s.noise_choice : nullptr, &s.target_scale);
   return s;
 }
 

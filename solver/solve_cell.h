@@ -16,6 +16,7 @@
 #include "solver/drop_influence.h"
 #include "solver/held_out_choice.h"
 #include "solver/model_check.h"
+#include "solver/target_scale.h"
 #include "solver/verdict.h"
 
 namespace cellcal {
@@ -34,6 +35,12 @@ struct CellSolveOptions {
   // Check the held intrinsics against refining them (solver/model_check.h); none: not checked. Needs
   // `covariance`.
   std::optional<ModelCheckOptions> model_check = ModelCheckOptions();
+  // Check the targets' declared sizes against the robot's translations (solver/target_scale.h); none: not
+  // checked. Needs `covariance`.
+  std::optional<TargetScaleOptions> target_scale = TargetScaleOptions();
+  // Solve again with every target at the print scale the check found (when the data determine it), the
+  // frames' covariance widened by the scale's sigma.
+  bool estimate_target_scale = false;
   // With `cross_validation` and the noise learned: the noise as declared solved and cross-validated too
   // (solver/held_out_choice.h).
   bool compare_noise_models = true;
@@ -47,6 +54,7 @@ struct CellSolution {
   double covariance_inflation = 1.0;  // the factor the sigmas were scaled by
   DropInfluence drops;                // the weight of what was dropped (not weighed: drops.weighed false)
   ModelCheck model_check;             // not run: model_check.run false, with its note
+  TargetScale target_scale;           // not run: target_scale.run false, with its note
   std::optional<HeldOutCandidate> noise_choice;  // the noise as declared, judged by held-out prediction
   Verdict verdict;
 };

@@ -233,6 +233,29 @@ void ModelCheckReasons(const ModelCheck* check, Verdict* v) {
   }
 }
 
+// The targets' declared sizes against the robot's translations (solver/target_scale.h).
+void TargetScaleReasons(const TargetScale* t, Verdict* v) {
+  if (!t || !t->run || !t->determined || !t->rejected || t->frames.empty()) return;
+  const FrameShift& f = t->frames.front();
+  const bool far = f.sigmas > kModelShiftSigmas;
+  const std::string finding =
+      Format(
+          "the targets' declared sizes and the robot's translations disagree: the data prefer every target "
+          "%.4f +- %.4f times its declared size (%.1f sigma from 1), at which ",
+          t->scale, t->sigma, std::abs(t->z)) +
+      f.frame +
+      Format(" moves by %.3g mm / %.3g deg, %.1f sigma (", f.translation_mm.norm(), f.rotation_deg.norm(),
+             f.sigmas) +
+      f.axis + ")" +
+      (far ? ": the answer depends on the declared sizes" : ", within its reported uncertainty");
+  const std::string cure =
+      "measure a printed square or marker and correct its size in cell.yaml (a print scaled by the printer, "
+      "a size in the wrong unit), or estimate the print scale with --estimate_target_scale; where the sizes "
+      "are right, the robot's translations or the camera model are off (a rejected intrinsics check above "
+      "says which)";
+  v->reasons.push_back({far ? Rating::kNotTrustworthy : Rating::kGood, finding, far ? cure : ""});
+}
+
 // The noise as declared against the noise learned, by held-out prediction, and how far the answer moves.
 void NoiseChoiceReasons(const CrossValidationResult* cv, const HeldOutCandidate* c, Verdict* v) {
   if (!cv || !c) return;
@@ -535,10 +558,12 @@ Verdict AssessSolution(const SolveResult& r,
                        const CrossValidationResult* cv,
                        const DropInfluence* drops,
                        const ModelCheck* model_check,
-                       const HeldOutCandidate* noise_choice) {
+                       const HeldOutCandidate* noise_choice,
+                       const TargetScale* target_scale) {
   Verdict v;
   if (drops) MisfitReasons(*drops, &v);
   ModelCheckReasons(model_check, &v);
+  TargetScaleReasons(target_scale, &v);
   IntrinsicsProvenanceReasons(r, &v);
   NoiseReasons(r, &v);
   CameraMisfitReasons(r, &v);

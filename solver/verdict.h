@@ -15,6 +15,7 @@
 #include "solver/drop_influence.h"
 #include "solver/held_out_choice.h"
 #include "solver/model_check.h"
+#include "solver/target_scale.h"
 
 namespace cellcal {
 
@@ -34,14 +35,15 @@ struct Verdict {
   std::vector<VerdictReason> reasons;
 };
 
-// `covariance`, `cross_validation`, `drops`, `model_check` and `noise_choice` may be null (not computed, not
-// run).
+// `covariance`, `cross_validation`, `drops`, `model_check`, `noise_choice` and `target_scale` may be null
+// (not computed, not run).
 Verdict AssessSolution(const SolveResult& solution,
                        const CovarianceReport* covariance,
                        const CrossValidationResult* cross_validation,
                        const DropInfluence* drops = nullptr,
                        const ModelCheck* model_check = nullptr,
-                       const HeldOutCandidate* noise_choice = nullptr);
+                       const HeldOutCandidate* noise_choice = nullptr,
+                       const TargetScale* target_scale = nullptr);
 
 // The thresholds, written once (docs/solver.md).
 constexpr double kNoiseRatioNoted = 2.0;          // estimated vs declared noise

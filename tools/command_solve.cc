@@ -65,6 +65,15 @@ DEFINE_string(model_check,
               "it would cause; a rejected camera's shift is a model term of the uncertainty): auto up to 500 "
               "snapshots, on always, off never");
 DEFINE_string(
+    target_scale_check,
+    "auto",
+    "check the targets' declared sizes against the robot's translations (a profile of the cost over "
+    "one print scale of every target): auto up to 500 snapshots with a robot, on always, off never");
+DEFINE_bool(estimate_target_scale,
+            false,
+            "solve with every target at the print scale the robot's translations give (its sigma in the "
+            "frames' covariance), where the data determine it");
+DEFINE_string(
     clock_offsets,
     "auto",
     "each camera's clock offset from a board seen moving by several cameras: auto where snapshots.csv "
@@ -156,6 +165,15 @@ CellSolveOptions OptionsFromFlags() {
     throw InputError("--model_check=" + FLAGS_model_check + ": expected auto, on or off");
   if (FLAGS_model_check == "off") opt.model_check.reset();
   if (opt.model_check) opt.model_check->always = FLAGS_model_check == "on";
+  if (FLAGS_target_scale_check != "auto" && FLAGS_target_scale_check != "on" &&
+      FLAGS_target_scale_check != "off")
+    throw InputError("--target_scale_check=" + FLAGS_target_scale_check + ": expected auto, on or off");
+  if (FLAGS_target_scale_check == "off") opt.target_scale.reset();
+  if (opt.target_scale) opt.target_scale->always = FLAGS_target_scale_check == "on";
+  opt.estimate_target_scale = FLAGS_estimate_target_scale;
+  if (opt.estimate_target_scale && !opt.target_scale)
+    throw InputError(
+        "--estimate_target_scale needs the target scale check (--target_scale_check=auto or on)");
   opt.points_in_object = PointsInObject();
   return opt;
 }
@@ -314,6 +332,32 @@ void PrintModelCheck(const ModelCheck& m) {
   }
 }
 
+// The targets' declared size against the robot's translations.
+void PrintTargetScale(const TargetScale& t) {
+  if (!t.run) return;
+  if (!t.determined) {
+    std::printf("  targets' size against the robot's translations: %s\n", t.note.c_str());
+    return;
+  }
+  if (t.estimated) {
+    std::printf(
+        "  targets' print scale, estimated from the robot's translations: true/declared = %.4f +- %.4f "
+        "(every "
+        "target solved at that size; its sigma in the frames')\n",
+        t.scale, t.sigma);
+    return;
+  }
+  std::printf(
+      "  targets' size against the robot's translations: true/declared = %.4f +- %.4f (%.1f sigma from 1): "
+      "%s",
+      t.scale, t.sigma, std::abs(t.z), t.rejected ? "rejected" : "fits");
+  if (t.rejected && !t.frames.empty())
+    std::printf(", %s %.3g mm / %.3g deg (%.1f sigma)", t.frames.front().frame.c_str(),
+                t.frames.front().translation_mm.norm(), t.frames.front().rotation_deg.norm(),
+                t.frames.front().sigmas);
+  std::printf("\n");
+}
+
 void PrintUncertainty(const CellSolution& s) {
   const CovarianceReport& cov = *s.covariance;
   std::printf("uncertainty (1 sigma, largest axis; %s):\n",
@@ -334,6 +378,7 @@ void PrintUncertainty(const CellSolution& s) {
                 w.group.c_str(), w.dof, w.factor);
   if (s.result.intrinsics_refined) PrintIntrinsics(s.result, cov);
   PrintModelCheck(s.model_check);
+  PrintTargetScale(s.target_scale);
   PrintClockOffsets(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
@@ -402,6 +447,7 @@ int Run() {
   extras.verdict = &s.verdict;
   extras.drops = &s.drops;
   extras.model_check = &s.model_check;
+  extras.target_scale = &s.target_scale;
   WriteFileAtomically(FLAGS_out, ResultYamlText(s.result, FLAGS_dataset, extras));
   if (!FLAGS_report.empty()) WriteFileAtomically(FLAGS_report, ReportHtml(FLAGS_dataset, FLAGS_out));
   if (FLAGS_json) {
@@ -441,6 +487,8 @@ Command SolveCommand() {
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
            Flag("model_check", "=auto|on|off"),
+           Flag("target_scale_check", "=auto|on|off"),
+           Flag("estimate_target_scale"),
            Flag("refine_intrinsics_of", "=CAMERA[,CAMERA]"),
            Flag("rolling_shutter", "=auto|off"),
            ThreadsFlag("threads (0 = all cores)"),

@@ -1,0 +1,134 @@
+// Implementation of the target scale check (see target_scale.h).
+#include "solver/target_scale.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "solver/problem_builder.h"
+#include "solver/solve_once.h"
+
+namespace cellcal {
+namespace {
+
+// The cell re-solved with every target `scale` times its declared size, from the solution.
+struct Refit {
+  double cost = 0;
+  std::vector<Pose> poses;
+  bool usable = false;
+};
+
+class Profile {
+ public:
+  Profile(const SolveResult& r, int threads) : r_(r) {
+    options_ = r.options;
+    // The solve's own cost: its loss, the dropped points left out (a robust loss that keeps outliers in,
+    // --outlier_sigma=0, keeps them from deciding the scale).
+    options_.progress = false;
+    options_.threads = threads;
+  }
+  const Refit& At(double scale) {
+    const auto key = static_cast<long>(std::lround(scale * 1e9));
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    const auto problem = CellProblem::Make(WithTargetsScaled(r_.problem->dataset(), scale));
+    ParameterTable values = RegisterUnknowns(*problem, options_, r_.poses, r_.intrinsics, &r_.parameters);
+    const Round round = SolveOnce(*problem, options_, r_.noise, &values, r_.dropped, kTrialSolve);
+    Refit f;
+    f.usable = round.summary.IsSolutionUsable();
+    f.cost = round.summary.final_cost;
+    f.poses = values.Poses();
+    ++solves_;
+    return cache_.emplace(key, std::move(f)).first->second;
+  }
+  int solves() const { return solves_; }
+
+ private:
+  const SolveResult& r_;
+  SolveOptions options_;
+  std::map<long, Refit> cache_;
+  int solves_ = 0;
+};
+
+}  // namespace
+
+Dataset WithTargetsScaled(Dataset d, double s) {
+  for (Target& t : d.cell.targets) {
+    TargetGeometry& g = t.geometry;
+    g.marker_side_m *= s, g.square_m *= s, g.separation_m *= s;
+    for (TargetPoint& p : g.points) p.position_m *= s;
+  }
+  return d;
+}
+
+TargetScale CheckTargetScale(const SolveResult& r,
+                             const CovarianceReport& cov,
+                             const TargetScaleOptions& opt) {
+  TargetScale out;
+  if (!r.problem || !r.usable || !cov.observable) {
+    out.note = "not checked: no solution with a covariance";
+    return out;
+  }
+  if (!r.problem->cell().robot.present) {
+    out.note = "not checked: without a robot the targets' sizes are the cell's only scale";
+    return out;
+  }
+  const int snapshots = r.problem->num_snapshots();
+  if (!opt.always && snapshots > opt.max_snapshots) {
+    out.note = "not checked: " + std::to_string(snapshots) + " snapshots (more than " +
+               std::to_string(opt.max_snapshots) + ")";
+    return out;
+  }
+  out.run = true;
+  Profile profile(r, opt.threads);
+  const double h = opt.step;
+  // A parabola through three re-solves around the centre, moved to its minimum until that lies within the
+  // step (a print several percent off needs two or three moves).
+  double centre = 1.0, a = 0, best = 1.0;
+  const Refit* ends[2] = {nullptr, nullptr};  // the last re-solves at centre -+ h
+  for (int move = 0; move < 5; ++move) {
+    const Refit &lo = profile.At(centre - h), &mid = profile.At(centre), &hi = profile.At(centre + h);
+    if (!lo.usable || !mid.usable || !hi.usable) {
+      char text[96];
+      std::snprintf(text, sizeof text, "not checked: the re-solves around s = %.4f did not converge", centre);
+      out.note = text;
+      out.solves = profile.solves();
+      return out;
+    }
+    a = (hi.cost + lo.cost - 2.0 * mid.cost) / (2.0 * h * h);
+    ends[0] = &lo, ends[1] = &hi;
+    if (!(a > 0)) break;
+    best = centre - (hi.cost - lo.cost) / (2.0 * h) / (2.0 * a);
+    if (std::abs(best - centre) <= h) break;
+    centre = std::clamp(best, centre - 0.1, centre + 0.1);
+  }
+  out.solves = profile.solves();
+  // Cost = chi-square / 2: one sigma where it rises by 1/2.
+  const double sigma = a > 0 ? std::max(1.0, r.sigma0) / std::sqrt(2.0 * a) : 0.0;
+  if (!(a > 0) || sigma > 0.2 || std::abs(best - 1.0) > 0.5) {
+    out.note =
+        "the data do not determine the targets' scale (the robot's translations are too small or "
+        "absent from the views)";
+    return out;
+  }
+  out.determined = true;
+  out.scale = best, out.sigma = sigma, out.z = (best - 1.0) / sigma;
+  out.rejected = std::abs(out.z) > kScaleRejectZ;
+  const Refit &declared = profile.At(1.0), &preferred = profile.At(best);
+  out.solves = profile.solves();
+  for (int i = 0; i < r.problem->num_frames(); ++i) {
+    const FrameInfo& f = r.problem->frames()[i];
+    const BlockCovariance* b = cov.Find(f.name);
+    if (f.per_snapshot() || f.constant || !b || !preferred.usable) continue;
+    out.frames.push_back(
+        ShiftInSigmas(f.name, TangentError(declared.poses[i], preferred.poses[i]), b->covariance));
+  }
+  for (int i = 0; i < r.problem->num_frames(); ++i)
+    out.per_unit_scale.push_back(TangentError(ends[0]->poses[i], ends[1]->poses[i]) / (2.0 * h));
+  std::stable_sort(out.frames.begin(), out.frames.end(),
+                   [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
+  return out;
+}
+
+}  // namespace cellcal
