@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -28,6 +29,31 @@ std::string CameraName(const std::string& stem) {
   return s.empty() ? "camera" : s;
 }
 
+// A folder of images is one camera; names that fall into several numbered series of two or more images
+// each ("arm_0.png", "global_0_0.png", ...: the flat layout of several cameras) are refused, naming them.
+void RefuseSeveralCamerasInOneFolder(const std::string& folder, const std::vector<std::string>& images) {
+  std::map<std::string, int> series;
+  for (const std::string& image : images) {
+    std::string stem = fs::path(image).stem().string();
+    // The last number (the snapshot's) and the separator before it go; the rest names the series.
+    while (!stem.empty() && std::isdigit(static_cast<unsigned char>(stem.back()))) stem.pop_back();
+    if (!stem.empty() && (stem.back() == '_' || stem.back() == '-' || stem.back() == '.')) stem.pop_back();
+    ++series[stem];
+  }
+  std::string names;
+  int several = 0;
+  for (const auto& [prefix, n] : series)
+    if (n >= 2)
+      names += (several++ ? ", " : "") + (prefix.empty() ? std::string("(numbers)") : prefix) + "_*";
+  if (several >= 2)
+    throw InputError(
+        "--images=" + folder + ": the image names fall into " + std::to_string(several) +
+        " numbered series (" + names +
+        "), and a folder of images is one camera: put each camera's images in a folder of its own "
+        "(" +
+        folder + "/CAMERA/...), as cellcal render writes them");
+}
+
 // One camera per sub-folder with images or per video; a folder of images alone is one camera.
 std::vector<SkeletonCamera> FindCameras(const std::string& images) {
   std::vector<SkeletonCamera> out;
@@ -45,7 +71,10 @@ std::vector<SkeletonCamera> FindCameras(const std::string& images) {
         out.push_back({CameraName(p.stem().string()), VideoFrameRefs(p.string(), 1)});
       }
     }
-    if (out.empty()) out.push_back({"camera", ListImages(images, "--images")});
+    if (out.empty()) {
+      out.push_back({"camera", ListImages(images, "--images")});
+      RefuseSeveralCamerasInOneFolder(images, out.front().images);
+    }
   } else if (IsVideoFile(images)) {
     out.push_back({CameraName(fs::path(images).stem().string()), VideoFrameRefs(images, 1)});
   } else {

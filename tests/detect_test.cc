@@ -392,6 +392,17 @@ TEST(Init, RenderedPaperCellFindsEveryCameraAndMarker) {
   EXPECT_EQ(test::RunCellcal("detect --quiet --dataset=" + (moved / "skeleton")).exit_code, 0);
   std::filesystem::rename(moved / "skeleton", tmp / "skeleton");
   std::filesystem::rename(moved / "views", tmp / "views");
+  // The flat layout of several cameras in one folder (CAMERA_SNAPSHOT.png) is refused, naming the series,
+  // rather than read as one camera (issue 24: one camera of 90 snapshots, a false marker id).
+  std::filesystem::create_directories(tmp / "flat");
+  for (const Camera& c : d.cell.cameras)
+    for (int id : {0, 1, 2})
+      std::filesystem::copy_file(tmp / ("views/" + c.name + "/snapshot_000" + std::to_string(id) + ".png"),
+                                 tmp / ("flat/" + c.name + "_" + std::to_string(id) + ".png"));
+  const auto flat = test::RunCellcal("init --out=" + (tmp / "flat_cell") + " --images=" + (tmp / "flat"));
+  EXPECT_EQ(flat.exit_code, 2);
+  EXPECT_NE(flat.err.find("fall into 3 numbered series (arm_*, global_0_*, global_1_*)"), std::string::npos)
+      << flat.err;
   // Bad input: no folder, a folder with a cell.yaml already.
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "x") + " --images=" + (tmp / "none")).exit_code, 2);
   EXPECT_EQ(test::RunCellcal("init --out=" + (tmp / "skeleton") + " --images=" + (tmp / "views")).exit_code,
