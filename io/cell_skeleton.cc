@@ -219,7 +219,10 @@ void GuessMounts(const Sightings& s, CellSkeleton* k) {
                                 " moves in its images and keeps its place in " + k->cameras[f].name +
                                 "'s: this camera moves with the robot";
         }
-    if (!k->camera_on_flange[c]) k->camera_reason[c] = "every marker it sees moves in the fixed cameras too";
+    if (!k->camera_on_flange[c])
+      k->camera_reason[c] = still[static_cast<int>(c)].empty()
+                                ? "no marker seen in two of its images tried: guessed fixed"
+                                : "every marker it sees moves in the fixed cameras too";
   }
   for (const auto& [c, m] : still)
     for (const auto& [id, v] : m) {

@@ -17,8 +17,9 @@ struct RenderedImages {
 };
 
 // DIR/images/CAMERA/snapshot_NNNN.png for every camera and snapshot id (targets at their true poses of
-// truth.yaml; a folder per camera, as `init` reads them), the manifest DIR/images.csv, and cell.yaml's `images` pointed at it when it names none. Throws InputError
-// without truth.yaml or when an image cannot be written.
+// truth.yaml; a folder per camera, as `init` reads them), the manifest DIR/images.csv, and cell.yaml's
+// `images` pointed at it when it names none. Throws InputError without truth.yaml or when an image cannot be
+// written.
 RenderedImages RenderDataset(const std::string& dir, uint64_t seed, int threads);
 
 // DIR/images/CAMERA/frame_NNNN.png: the ball where camera_frames_truth.csv has it in that camera's frame,

@@ -216,7 +216,7 @@ const grid=new THREE.GridHelper(2,20,0xcccccc,0xeeeeee);grid.rotation.x=Math.PI/
 const group=()=>{const g=new THREE.Group();scene.add(g);return g;};
 const G={labels:group(),ellipsoids:group(),arm:group()};
 const b=D.scene.bounds;const c0=new THREE.Vector3((b[0]+b[3])/2,(b[1]+b[4])/2,(b[2]+b[5])/2);const ext=Math.max(b[3]-b[0],b[4]-b[1],b[5]-b[2],0.5);
-// A name drawn on a sprite, always in front, its height a fixed share of the scene.
+// A name drawn on a sprite, always in front, its height a fixed share of the view.
 const label=(text,p,color)=>{const cv=document.createElement('canvas');const ctx=cv.getContext('2d');ctx.font='bold 40px sans-serif';
   const w=Math.ceil(ctx.measureText(text).width)+16;cv.width=w;cv.height=56;ctx.font='bold 40px sans-serif';ctx.fillStyle='rgba(255,255,255,0.8)';ctx.fillRect(0,0,w,56);
   ctx.fillStyle=color||'#222';ctx.textBaseline='middle';ctx.fillText(text,8,28);
@@ -406,7 +406,7 @@ void AddScenePoints(const YAML::Node& result, nlohmann::json& scene, Bounds& bou
           smallest_side_m, (Eigen::Vector3d::Map(q[0].data()) - Eigen::Vector3d::Map(q[1].data())).norm());
     }
   scene["ellipsoids"] = ellipsoids;
-  // The largest ellipsoid a few centimetres across, but no wider than a fifth of the smallest marker, whose
+  // The largest ellipsoid 3 cm across at most, and no wider than a fifth of the smallest marker, whose
   // square it would hide.
   const double shown_m = std::min(0.015, 0.1 * smallest_side_m);
   scene["ellipsoid_scale"] = largest_axis_m > 0 ? std::max(1.0, shown_m / largest_axis_m) : 1.0;
