@@ -6,6 +6,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -59,9 +60,52 @@ void LogStep(const SolveState& s, const HeldGroups& groups) {
             << (groups.held[g.group] ? " (held)" : "");
 }
 
+// A group whose estimate lies within one of its own sigmas of its declared value, and would still lie there
+// where the iteration is heading, is held now rather than once every group has settled: on the paper cell the
+// robot's translation creeps towards its fixed point at a ratio of about 0.93 per step, and is held at its
+// declared value at the end either way (15 steps before, 7 now; every frame the same to 6e-6 of its sigma on
+// the regression cases). Where it is heading: from its last three steps (log sigma), three times the
+// geometric remainder of the last step at their ratio q, taken only where 0 < q < 0.8 (a steady approach).
+// The held group reports its estimate at the step it was held.
+class EarlyHolds {
+ public:
+  // Returns whether any group was held.
+  bool Step(const std::vector<NoiseGroupEstimate>& estimates, HeldGroups* groups) {
+    bool held = false;
+    for (const NoiseGroupEstimate& e : estimates) {
+      std::vector<double>& x = history_[e.group];
+      if (groups->held[e.group] || !e.estimable || !(e.estimated > 0)) {
+        x.clear();
+        continue;
+      }
+      x.push_back(std::log(e.estimated));
+      if (x.size() < 3 || !Near(e.estimated, e)) continue;
+      const double d1 = x[x.size() - 2] - x[x.size() - 3], d2 = x.back() - x[x.size() - 2];
+      const double q = d1 != 0 ? d2 / d1 : -1.0;
+      if (!(q > 0 && q < 0.8)) continue;
+      NoiseGroupEstimate heading = e;
+      heading.estimated = std::exp(x.back() + 3.0 * d2 * q / (1.0 - q));
+      if (!Near(heading.estimated, e)) continue;
+      VLOG(1) << e.name << ": confirms its declared value at " << e.estimated << " and where it is heading ("
+              << heading.estimated << "): held";
+      groups->Hold(e, e.group);
+      held = true;
+    }
+    return held;
+  }
+
+ private:
+  // Within one of the estimate's own sigmas of the declared value: far inside the confirming band.
+  static bool Near(double sigma, const NoiseGroupEstimate& e) {
+    return e.estimated_sigma > 0 && std::abs(sigma - e.declared) <= e.estimated_sigma && ConfirmsDeclared(e);
+  }
+  std::map<int, std::vector<double>> history_;  // per group: log of its estimate after each step
+};
+
 // Every group not held estimated until the estimates settle (or the step cap), a re-solve after each step.
 void VarianceIterations(SolveState* s, HeldGroups* groups) {
   const VarianceOptions& opt = s->options.variance;
+  EarlyHolds early;
   for (int it = 0; it < opt.max_steps && s->usable(); ++it) {
     // The analysis problem and its normal equations are freed before the solve builds its own.
     auto built =
@@ -88,6 +132,7 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
     ++s->result.variance_iterations;
     LogStep(*s, *groups);
     if (settled && !collapsed) break;
+    if (!settled && opt.early_holds) early.Step(s->result.noise_estimates, groups);
     normal.reset();
     built.reset();
     s->Solve(s->plain, s->noise, "plain", "variance components");

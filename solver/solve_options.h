@@ -34,6 +34,9 @@ struct VarianceOptions {
   int max_helmert_parameters = 600;
   // The robot's noise is learned from above: its variance starts this many times the declared one.
   double robot_start_factor = 100.0;
+  // Hold a group at its declared value as soon as its estimate, and where its last steps head, lie within one
+  // of its sigmas of it (learn_noise.cc EarlyHolds), instead of once every group has settled.
+  bool early_holds = true;
   std::string Check() const;
 };
 

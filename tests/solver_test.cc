@@ -262,6 +262,40 @@ TEST(NoiseEstimation, SettlesBeforeItsCapAndEndsOnTheConfirmedDeclaredNoise) {
   EXPECT_GT(compared, 10);
 }
 
+// Holding a group as soon as it and where it heads lie within a sigma of its declared value (learn_noise.cc
+// EarlyHolds) takes fewer steps to the same answer: on the paper cell and eye_to_hand the same groups end
+// held, every static frame within 1e-3 of its sigma of the answer without early holds, in at most half the
+// steps.
+TEST(NoiseEstimation, EarlyHoldsReachTheSameAnswerInFewerSteps) {
+  for (const char* scenario : {"paper_cell", "eye_to_hand"}) {
+    const Simulation sim = Simulate(scenario, 1, {});
+    SolveOptions late = Quiet();
+    late.variance.early_holds = false;
+    const SolveResult early = SolveBundleAdjustment(sim.dataset, Quiet());
+    const SolveResult slow = SolveBundleAdjustment(sim.dataset, late);
+    ASSERT_TRUE(early.usable && slow.usable) << scenario;
+    EXPECT_LE(2 * early.variance_iterations, slow.variance_iterations + 1) << scenario;
+    ASSERT_EQ(early.noise_estimates.size(), slow.noise_estimates.size());
+    for (size_t g = 0; g < early.noise_estimates.size(); ++g) {
+      const NoiseGroupEstimate &a = early.noise_estimates[g], &b = slow.noise_estimates[g];
+      EXPECT_EQ(a.agrees_with_declared, b.agrees_with_declared) << scenario << " " << a.name;
+      EXPECT_NEAR(a.used, b.used, 1e-6 * b.used) << scenario << " " << a.name;
+      if (b.estimated_sigma > 0) {
+        EXPECT_LT(std::abs(a.estimated - b.estimated), b.estimated_sigma) << scenario << " " << a.name;
+      }
+    }
+    const CovarianceReport cov = ComputeCovariance(slow, CovarianceOptions());
+    for (const BlockCovariance& b : cov.blocks) {
+      if (b.per_snapshot) continue;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_LT(std::abs(early.poses[b.frame.index()].translation[k] -
+                           slow.poses[b.frame.index()].translation[k]),
+                  1e-3 * std::sqrt(b.covariance(3 + k, 3 + k)))
+            << scenario << " " << b.name;
+    }
+  }
+}
+
 // Intrinsics declared a few pixels off: refined jointly under their prior, they come back towards the truth
 // and the object pose error falls back to that of exact intrinsics.
 TEST(RefineIntrinsics, RecoversPerturbedIntrinsics) {
