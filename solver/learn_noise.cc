@@ -63,14 +63,19 @@ void LogStep(const SolveState& s, const HeldGroups& groups) {
 // A group whose estimate lies within one of its own sigmas of its declared value, and would still lie there
 // where the iteration is heading, is held now rather than once every group has settled: on the paper cell the
 // robot's translation creeps towards its fixed point at a ratio of about 0.93 per step, and is held at its
-// declared value at the end either way (15 steps before, 7 now; every frame the same to 6e-6 of its sigma on
+// declared value at the end either way (15 steps before, 7 now; every frame the same to 8e-6 of its sigma on
 // the regression cases). Where it is heading: from its last three steps (log sigma), three times the
 // geometric remainder of the last step at their ratio q, taken only where 0 < q < 0.8 (a steady approach).
 // The held group reports its estimate at the step it was held.
 class EarlyHolds {
  public:
-  // Returns whether any group was held.
-  bool Step(const std::vector<NoiseGroupEstimate>& estimates, HeldGroups* groups) {
+  // Holds them, their noise set to the declared value for the solve that follows (the answer is solved under
+  // the noise it reports as used). Returns whether any group was held.
+  bool Step(const std::vector<NoiseGroupEstimate>& estimates,
+            const BuiltProblem& built,
+            const NoiseModel& declared,
+            HeldGroups* groups,
+            NoiseModel* noise) {
     bool held = false;
     for (const NoiseGroupEstimate& e : estimates) {
       std::vector<double>& x = history_[e.group];
@@ -89,12 +94,26 @@ class EarlyHolds {
       VLOG(1) << e.name << ": confirms its declared value at " << e.estimated << " and where it is heading ("
               << heading.estimated << "): held";
       groups->Hold(e, e.group);
+      SetDeclared(built.groups[e.group], declared, noise);
       held = true;
     }
     return held;
   }
 
  private:
+  // As a held group's step sets it: a factor of 1, or a camera's declared sigma without an oblique part.
+  static void SetDeclared(const NoiseGroup& g, const NoiseModel& declared, NoiseModel* noise) {
+    if (g.model == NoiseGroup::Model::kFactor) {
+      g.apply(1.0, declared, noise);
+      return;
+    }
+    CameraNoise& n = noise->cameras[g.camera];
+    const double sigma = g.declared_sigma(declared);
+    if (g.kind == NoiseGroupKind::kCameraStaticScenes)
+      n.static_persistent_px = sigma, n.static_oblique_px = 0.0;
+    else
+      n.image_px = sigma, n.oblique_px = 0.0;
+  }
   // Within one of the estimate's own sigmas of the declared value: far inside the confirming band.
   static bool Near(double sigma, const NoiseGroupEstimate& e) {
     return e.estimated_sigma > 0 && std::abs(sigma - e.declared) <= e.estimated_sigma && ConfirmsDeclared(e);
@@ -132,7 +151,8 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
     ++s->result.variance_iterations;
     LogStep(*s, *groups);
     if (settled && !collapsed) break;
-    if (!settled && opt.early_holds) early.Step(s->result.noise_estimates, groups);
+    if (!settled && opt.early_holds)
+      early.Step(s->result.noise_estimates, *built, s->declared, groups, &s->noise);
     normal.reset();
     built.reset();
     s->Solve(s->plain, s->noise, "plain", "variance components");
