@@ -406,6 +406,18 @@ void CheckImagesField(const YamlField& root) {
   if (im->Has("pattern") != im->Has("camera")) im->Fail("pattern and camera go together");
 }
 
+// A camera or target (`what`) on the flange needs a robot. A robot section that failed to read has its own
+// error: no second, wrong one here.
+void RequireRobotForFlange(const YamlField& root,
+                           const YamlField& element,
+                           const Mount& mount,
+                           const Cell& cell,
+                           const std::string& what) {
+  if (mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
+    element.Get("mount").Fail("a " + what +
+                              " on the flange needs a robot: add a robot section with the flange poses");
+}
+
 // Every camera into cell->cameras (each one's errors collected apart); after the robot section.
 void ReadCameras(const YamlField& root, const std::string& dir, Cell* cell_out, ErrorCollector* errors_out) {
   Cell& cell = *cell_out;
@@ -417,10 +429,7 @@ void ReadCameras(const YamlField& root, const std::string& dir, Cell* cell_out, 
     errors.Try([&] {
       Camera cam = ReadCamera(c, dir);
       if (cell.CameraIndex(cam.name) >= 0) c.Get("name").Fail("duplicate camera name '" + cam.name + "'");
-      // A robot section that failed to read has its own error: no second, wrong one here.
-      if (cam.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
-        c.Get("mount").Fail(
-            "a camera on the flange needs a robot: add a robot section with the flange poses");
+      RequireRobotForFlange(root, c, cam.mount, cell, "camera");
       cell.cameras.push_back(cam);
     });
 }
@@ -437,9 +446,7 @@ void ReadTargets(const YamlField& root, Cell* cell_out, ErrorCollector* errors_o
     errors.Try([&] {
       Target tg = ReadTarget(t, cell);
       if (cell.TargetIndex(tg.name) >= 0) t.Get("name").Fail("duplicate target name '" + tg.name + "'");
-      if (tg.mount.kind == MountKind::kFlange && !cell.robot.present && !root.Has("robot"))
-        t.Get("mount").Fail(
-            "a target on the flange needs a robot: add a robot section with the flange poses");
+      RequireRobotForFlange(root, t, tg.mount, cell, "target");
       for (int id : tg.geometry.MarkerIds()) {
         auto [it, inserted] = marker_owner.emplace(std::make_pair(tg.geometry.dictionary, id), tg.name);
         if (!inserted)

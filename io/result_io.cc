@@ -39,11 +39,20 @@ void WriteDropInfluence(const DropInfluence& d, std::ostringstream& o) {
       << ", at_edge: " << (s.at_edge ? "true" : "false") << "}\n";
 }
 
-// The model_check section (solver/model_check.h): per camera the test, and the shift of every frame.
-void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
+// Frame shifts as a YAML list, one flow map per frame (model_check, target_scale).
+void WriteFrameShifts(const std::vector<FrameShift>& frames,
+                      const std::string& indent,
+                      std::ostringstream& o) {
   auto vec = [](const Eigen::Vector3d& v) {
     return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
   };
+  for (const FrameShift& f : frames)
+    o << indent << "- {frame: " << f.frame << ", translation_mm: " << vec(f.translation_mm)
+      << ", rotation_deg: " << vec(f.rotation_deg) << ", sigmas: " << FormatDouble(f.sigmas) << "}\n";
+}
+
+// The model_check section (solver/model_check.h): per camera the test, and the shift of every frame.
+void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
   o << "model_check:\n  intrinsics_refined: " << (m.intrinsics_refined ? "true" : "false")
     << "\n  intrinsics:" << (m.intrinsics.empty() ? " []" : "") << "\n";
   for (const IntrinsicsCandidate& c : m.intrinsics) {
@@ -53,26 +62,19 @@ void WriteModelCheck(const ModelCheck& m, std::ostringstream& o) {
       << "\n      rejected: " << (c.rejected ? "true" : "false")
       << "\n      intrinsics_shift: " << Quote(c.intrinsics_shift)
       << "\n      frames:" << (c.frames.empty() ? " []" : "") << "\n";
-    for (const FrameShift& f : c.frames)
-      o << "        - {frame: " << f.frame << ", translation_mm: " << vec(f.translation_mm)
-        << ", rotation_deg: " << vec(f.rotation_deg) << ", sigmas: " << FormatDouble(f.sigmas) << "}\n";
+    WriteFrameShifts(c.frames, "        ", o);
   }
 }
 
 // The target_scale section (solver/target_scale.h): the print scale the data prefer, and the frames' shift.
 void WriteTargetScale(const TargetScale& t, std::ostringstream& o) {
-  auto vec = [](const Eigen::Vector3d& v) {
-    return "[" + FormatDouble(v.x()) + ", " + FormatDouble(v.y()) + ", " + FormatDouble(v.z()) + "]";
-  };
   o << "target_scale:\n  determined: " << (t.determined ? "true" : "false") << "\n  note: " << Quote(t.note)
     << "\n  estimated: " << (t.estimated ? "true" : "false")
     << "\n  solved_scale: " << FormatDouble(t.solved_scale) << "\n  scale: " << FormatDouble(t.scale)
     << "\n  sigma: " << FormatDouble(t.sigma) << "\n  z: " << FormatDouble(t.z)
     << "\n  rejected: " << (t.rejected ? "true" : "false") << "\n  solves: " << t.solves
     << "\n  frames:" << (t.frames.empty() ? " []" : "") << "\n";
-  for (const FrameShift& f : t.frames)
-    o << "    - {frame: " << f.frame << ", translation_mm: " << vec(f.translation_mm)
-      << ", rotation_deg: " << vec(f.rotation_deg) << ", sigmas: " << FormatDouble(f.sigmas) << "}\n";
+  WriteFrameShifts(t.frames, "    ", o);
 }
 
 // The uncertainty section: how the covariance was scaled and widened, the strong correlations, the part of

@@ -201,6 +201,17 @@ nlohmann::json IntrinsicsJson(const SolveResult& r, const CovarianceReport* cov)
   return j;
 }
 
+// The first (largest) of a list of frame shifts; null when there is none.
+nlohmann::json LargestShiftJson(const std::vector<FrameShift>& frames) {
+  if (frames.empty()) return nullptr;
+  const FrameShift& f = frames.front();
+  return {{"frame", f.frame},
+          {"translation_mm", Vector(f.translation_mm)},
+          {"rotation_deg", Vector(f.rotation_deg)},
+          {"sigmas", f.sigmas},
+          {"axis", f.axis}};
+}
+
 nlohmann::json ModelCheckJson(const ModelCheck& m) {
   nlohmann::json j = {{"run", m.run},
                       {"note", m.note},
@@ -214,18 +225,23 @@ nlohmann::json ModelCheckJson(const ModelCheck& m) {
                         {"threshold", c.threshold},
                         {"rejected", c.rejected},
                         {"intrinsics_shift", c.intrinsics_shift},
-                        {"largest_shift", nullptr}};
-    if (!c.frames.empty()) {
-      const FrameShift& f = c.frames.front();
-      e["largest_shift"] = {{"frame", f.frame},
-                            {"translation_mm", Vector(f.translation_mm)},
-                            {"rotation_deg", Vector(f.rotation_deg)},
-                            {"sigmas", f.sigmas},
-                            {"axis", f.axis}};
-    }
+                        {"largest_shift", LargestShiftJson(c.frames)}};
     j["intrinsics"].push_back(e);
   }
   return j;
+}
+
+nlohmann::json TargetScaleJson(const TargetScale& t) {
+  return {{"run", t.run},
+          {"note", t.note},
+          {"determined", t.determined},
+          {"estimated", t.estimated},
+          {"solved_scale", t.solved_scale},
+          {"scale", t.scale},
+          {"sigma", t.sigma},
+          {"z", t.z},
+          {"rejected", t.rejected},
+          {"largest_shift", LargestShiftJson(t.frames)}};
 }
 
 }  // namespace
@@ -262,22 +278,7 @@ nlohmann::json SolveSummaryJson(const CellSolution& s,
   j["intrinsics"] = IntrinsicsJson(r, s.covariance ? &*s.covariance : nullptr);
   j["uncertainty"] = UncertaintyJson(s.covariance ? &*s.covariance : nullptr, s.model_check);
   j["model_check"] = ModelCheckJson(s.model_check);
-  const TargetScale& ts = s.target_scale;
-  j["target_scale"] = {{"run", ts.run},
-                       {"note", ts.note},
-                       {"determined", ts.determined},
-                       {"estimated", ts.estimated},
-                       {"solved_scale", ts.solved_scale},
-                       {"scale", ts.scale},
-                       {"sigma", ts.sigma},
-                       {"z", ts.z},
-                       {"rejected", ts.rejected},
-                       {"largest_shift", nullptr}};
-  if (!ts.frames.empty())
-    j["target_scale"]["largest_shift"] = {{"frame", ts.frames.front().frame},
-                                          {"translation_mm", Vector(ts.frames.front().translation_mm)},
-                                          {"rotation_deg", Vector(ts.frames.front().rotation_deg)},
-                                          {"sigmas", ts.frames.front().sigmas}};
+  j["target_scale"] = TargetScaleJson(s.target_scale);
   j["learned_noise"] = LearnedNoiseJson(s.covariance ? &*s.covariance : nullptr);
   if (const auto& cv = s.cross_validation; cv && cv->applicable())
     j["cross_validation"] = {{"folds", cv->folds},

@@ -33,11 +33,8 @@ CellSolution WithEstimatedScale(const CellProblem& problem, CellSolveOptions opt
   t.solved_scale = scale;
   for (BlockCovariance& b : s.covariance->blocks) {
     if (b.per_snapshot) continue;
-    for (int i = 0; i < s.result.problem->num_frames(); ++i)
-      if (s.result.problem->frames()[i].name == b.name) {
-        const Vector6d j = t.per_unit_scale[i] / scale;  // per unit of the print scale
-        b.covariance += j * j.transpose() * t.sigma * t.sigma;
-      }
+    const Vector6d j = t.per_unit_scale[b.frame.index()] / scale;  // per unit of the print scale
+    b.covariance += j * j.transpose() * t.sigma * t.sigma;
   }
   AttachFrameCovariances(*s.covariance, &s.result);
   return s;

@@ -119,7 +119,7 @@ TargetScale CheckTargetScale(const SolveResult& r,
   out.solves = profile.solves();
   for (int i = 0; i < r.problem->num_frames(); ++i) {
     const FrameInfo& f = r.problem->frames()[i];
-    const BlockCovariance* b = cov.Find(f.name);
+    const BlockCovariance* b = cov.Find(FrameId(i));
     if (f.per_snapshot() || f.constant || !b || !preferred.usable) continue;
     out.frames.push_back(
         ShiftInSigmas(f.name, TangentError(declared.poses[i], preferred.poses[i]), b->covariance));

@@ -314,6 +314,14 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
   }
 }
 
+// ", FRAME 2.19 mm / 0.44 deg (3.4 sigma)": the first (largest) of a model check's or scale check's shifts.
+void PrintLargestShift(const std::vector<FrameShift>& frames) {
+  if (frames.empty()) return;
+  const FrameShift& f = frames.front();
+  std::printf(", %s %.3g mm / %.3g deg (%.1f sigma)", f.frame.c_str(), f.translation_mm.norm(),
+              f.rotation_deg.norm(), f.sigmas);
+}
+
 void PrintModelCheck(const ModelCheck& m) {
   if (!m.run) {
     if (m.note_for_user) std::printf("  held intrinsics %s\n", m.note.c_str());
@@ -324,10 +332,7 @@ void PrintModelCheck(const ModelCheck& m) {
   for (const IntrinsicsCandidate& c : m.intrinsics) {
     std::printf("    %-20s chi-square %8.3g against %6.3g on %d directions: %s", c.camera.c_str(),
                 c.statistic, c.threshold, c.dof, c.rejected ? "rejected" : "fits");
-    if (c.rejected && !c.frames.empty())
-      std::printf(", %s %.3g mm / %.3g deg (%.1f sigma)", c.frames.front().frame.c_str(),
-                  c.frames.front().translation_mm.norm(), c.frames.front().rotation_deg.norm(),
-                  c.frames.front().sigmas);
+    if (c.rejected) PrintLargestShift(c.frames);
     std::printf("\n");
   }
 }
@@ -351,10 +356,7 @@ void PrintTargetScale(const TargetScale& t) {
       "  targets' size against the robot's translations: true/declared = %.4f +- %.4f (%.1f sigma from 1): "
       "%s",
       t.scale, t.sigma, std::abs(t.z), t.rejected ? "rejected" : "fits");
-  if (t.rejected && !t.frames.empty())
-    std::printf(", %s %.3g mm / %.3g deg (%.1f sigma)", t.frames.front().frame.c_str(),
-                t.frames.front().translation_mm.norm(), t.frames.front().rotation_deg.norm(),
-                t.frames.front().sigmas);
+  if (t.rejected) PrintLargestShift(t.frames);
   std::printf("\n");
 }
 
