@@ -56,8 +56,8 @@ void LogStep(const SolveState& s, const HeldGroups& groups) {
   if (!VLOG_IS_ON(1)) return;
   for (const NoiseGroupEstimate& g : s.result.noise_estimates)
     VLOG(1) << "variance step " << s.result.variance_iterations << " " << g.name << ": estimated "
-            << g.estimated << " used " << g.used << " redundancy " << g.redundancy
-            << (groups.held[g.group] ? " (held)" : "");
+            << g.estimated << " used " << g.used << " oblique " << g.oblique_px << " redundancy "
+            << g.redundancy << (groups.held[g.group] ? " (held)" : "");
 }
 
 // A group whose estimate lies within one of its own sigmas of its declared value, and would still lie there
@@ -134,8 +134,9 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
     if (!normal->observable()) break;  // refused by Finish, with the reason
     const std::vector<NoiseGroupEstimate> previous = s->result.noise_estimates;
     const NoiseModel before = s->noise;
-    VarianceStep step =
-        EstimateVarianceComponents(*built, *normal, s->declared, opt, {groups->held, false}, &s->noise);
+    VarianceStep step = EstimateVarianceComponents(*built, *normal, s->declared, opt,
+                                                   {groups->held, false, s->without_oblique}, &s->noise);
+    s->without_oblique.insert(step.oblique_dropped.begin(), step.oblique_dropped.end());
     // Settled: the step is a small fraction of the estimates' own uncertainty, or of the variance.
     const bool settled =
         it > 0 && (step.max_change < opt.settle_relative || step.max_change_in_sigmas < opt.settle_sigmas);
@@ -144,7 +145,8 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
     if (settled || it == opt.max_steps - 1) {
       s->noise = before;
       s->result.noise_estimates =
-          EstimateVarianceComponents(*built, *normal, s->declared, opt, {groups->held, true}, &s->noise)
+          EstimateVarianceComponents(*built, *normal, s->declared, opt,
+                                     {groups->held, true, s->without_oblique}, &s->noise)
               .estimates;
     }
     const bool collapsed = it > 0 && HoldCollapsed(previous, s->result.noise_estimates, groups);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct SolveState {
   std::vector<CameraIntrinsics> start_intrinsics;
   ParameterTable values;
   NoiseModel declared, noise;
+  // Camera noise groups (by name) whose oblique part the noise learning left out once: never taken again.
+  std::set<std::string> without_oblique;
   // What the data do not determine at the first values (the reasons given if the first solution agrees).
   std::vector<std::string> unobservable_at_start;
   int round = 0;

@@ -108,9 +108,12 @@ void Finish(const StepInput& in,
 
 // One Fisher-scoring step on (theta_a, theta_b), theta the variances of the base and the oblique part, exact
 // when every w_i and n_i is 1 (theta_a = sum e^2 / sum r); the oblique part only where the views' angles
-// differ enough to tell it from the base and it is significant, never below 0. Returns the new (theta_a,
-// theta_b).
-Eigen::Vector2d CameraScoring(const GroupSums& g, const Eigen::Vector2d& theta, bool obliquity) {
+// differ enough to tell it from the base, it is significant and `oblique_allowed`, never below 0. Returns the
+// new (theta_a, theta_b).
+Eigen::Vector2d CameraScoring(const GroupSums& g,
+                              const Eigen::Vector2d& theta,
+                              bool obliquity,
+                              bool oblique_allowed) {
   Eigen::Vector2d next = theta;
   const double det = g.information.determinant();
   const bool two =
@@ -118,7 +121,7 @@ Eigen::Vector2d CameraScoring(const GroupSums& g, const Eigen::Vector2d& theta, 
   // The oblique part is kept only where the data tell it from the base: above twice its own standard
   // deviation, sqrt(2 (H^-1)_bb); a group of few points, or of points seen alike, has one component.
   bool oblique_significant = false;
-  if (two) {
+  if (two && oblique_allowed) {
     const Eigen::Matrix2d inverse = g.information.inverse();
     next = theta + inverse * g.score;
     oblique_significant = next[1] > 2.0 * std::sqrt(std::max(0.0, 2.0 * inverse(1, 1)));
@@ -151,7 +154,12 @@ void CameraStep(
   double change = 0;
   if (g.r >= in.options.min_redundancy && g.information(0, 0) > 0) {
     const Eigen::Vector2d theta(base_px * base_px, oblique_px * oblique_px);
-    Eigen::Vector2d next = CameraScoring(g, theta, noise->obliquity);
+    // A part near the significance threshold can be significant when absent and not when present (the
+    // weights change with it), and the steps would alternate between the two for ever (large_cell at 200
+    // snapshots: 0.469 and 0.495 px to the 20-step cap): once left out, it stays out.
+    const bool allowed = in.step.without_oblique.count(group.name) == 0;
+    Eigen::Vector2d next = CameraScoring(g, theta, noise->obliquity, allowed);
+    if (allowed && theta[1] > 0 && next[1] == 0) out->oblique_dropped.push_back(group.name);
     e.estimated = std::sqrt(next[0]);
     e.oblique_px = std::sqrt(next[1]);
     if (in.held(index)) next = Eigen::Vector2d(e.declared * e.declared, 0.0);

@@ -5,6 +5,8 @@
 // group's factor is 1 (solve_stages.h).
 #pragma once
 
+#include <set>
+#include <string>
 #include <vector>
 
 #include "solver/noise.h"
@@ -24,6 +26,9 @@ struct VarianceStepOptions {
   // redundancy numbers alone: a lower bound on the sigmas, and shorter steps). The cameras' two-part steps
   // always take the diagonal part.
   bool exact_information = true;
+  // Camera groups (by name) whose oblique part a step of this solve found no longer significant: they keep
+  // one component from then on (see CameraScoring).
+  std::set<std::string> without_oblique;
 };
 
 // What one step found.
@@ -31,6 +36,7 @@ struct VarianceStep {
   std::vector<NoiseGroupEstimate> estimates;  // every group with rows, in the table's order
   double max_change = 0;                      // the largest relative change of an estimable group's variance
   double max_change_in_sigmas = 0;            // the same in the estimates' own sigmas (groups not held)
+  std::vector<std::string> oblique_dropped;   // camera groups whose oblique part this step left out
 };
 
 // Re-estimates `noise` from the residuals and redundancy numbers of `normal` (evaluated on `built`, a problem

@@ -74,13 +74,51 @@ TEST(VarianceComponents, OneGroupsStepIsTheAPosterioriFactorOnTheDeclaredSigma) 
   // Held: the declared value stays, the estimate is still reported.
   NoiseModel held_noise = g.solved.noise;
   const VarianceStep held =
-      EstimateVarianceComponents(g.built, normal, declared, VarianceOptions(), {{1}, true}, &held_noise);
+      EstimateVarianceComponents(g.built, normal, declared, VarianceOptions(), {{1}, true, {}}, &held_noise);
   ASSERT_EQ(held.estimates.size(), 1u);
   EXPECT_NEAR(held.estimates[0].estimated, e.estimated, 1e-12);
   EXPECT_EQ(held.estimates[0].used, declared_px);
   EXPECT_TRUE(held.estimates[0].agrees_with_declared);
   EXPECT_EQ(held_noise.cameras[0].image_px, declared_px);
   EXPECT_EQ(held.max_change_in_sigmas, 0.0);
+}
+
+// An oblique part the pixels do not show is left out and reported so (the solve then never takes it again,
+// which ends the 2-cycle of a part near its significance threshold); a group named in without_oblique gets
+// one component whatever its current oblique part.
+TEST(VarianceComponents, AnObliquePartLeftOutIsReportedAndStaysOut) {
+  OneGroup g = SolvedWithOneGroup();
+  ASSERT_TRUE(g.solved.usable);
+  const CellProblem& cp = *g.solved.problem;
+  const NoiseModel declared = NoiseModel::Declared(cp.cell());
+  NoiseModel noise = g.solved.noise;
+  noise.obliquity = true;
+  noise.cameras[0].oblique_px = 0.3 * noise.cameras[0].image_px;  // the data have none
+  const NoiseModel oblique = noise;
+  BuiltProblem built = BuildProblem(cp, g.solved.options, noise, &g.values, g.solved.dropped);
+  const NormalEquations normal(cp, &built, &g.values, 1e-9, 1);
+  const VarianceStep step =
+      EstimateVarianceComponents(built, normal, declared, VarianceOptions(), {}, &noise);
+  ASSERT_EQ(step.estimates.size(), 1u);
+  EXPECT_EQ(step.estimates[0].oblique_px, 0.0);
+  EXPECT_EQ(noise.cameras[0].oblique_px, 0.0);
+  ASSERT_EQ(step.oblique_dropped.size(), 1u);
+  EXPECT_EQ(step.oblique_dropped[0], step.estimates[0].name);
+  // Absent and not allowed: nothing to report, and no oblique part even where one would be proposed.
+  NoiseModel again = noise;
+  VarianceStepOptions out;
+  out.without_oblique = {step.estimates[0].name};
+  const VarianceStep next =
+      EstimateVarianceComponents(built, normal, declared, VarianceOptions(), out, &again);
+  EXPECT_TRUE(next.oblique_dropped.empty());
+  EXPECT_EQ(again.cameras[0].oblique_px, 0.0);
+  // Present but not allowed: set to zero, the base taking the whole variance (not reported: already out).
+  NoiseModel present = oblique;
+  const VarianceStep forced =
+      EstimateVarianceComponents(built, normal, declared, VarianceOptions(), out, &present);
+  EXPECT_TRUE(forced.oblique_dropped.empty());
+  EXPECT_EQ(present.cameras[0].oblique_px, 0.0);
+  EXPECT_NEAR(forced.estimates[0].estimated, step.estimates[0].estimated, 0.02 * step.estimates[0].estimated);
 }
 
 }  // namespace
