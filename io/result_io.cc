@@ -221,8 +221,12 @@ void WriteReprojectionRms(const SolveResult& r, std::ostringstream& o) {
 // The noise section: every noise group, declared against estimated.
 void WriteNoise(const SolveResult& r, std::ostringstream& o) {
   o << "noise:\n  mode: " << (r.options.noise == SolveOptions::Noise::kEstimate ? "estimated" : "declared")
-    << "\n  variance_iterations: " << r.variance_iterations
-    << "\n  groups:" << (r.noise_estimates.empty() ? " []" : "") << "\n";
+    << "\n  variance_iterations: " << r.variance_iterations;
+  // A large cell's noise, first outliers and view effects learned on a subset of its snapshots.
+  if (const auto& on = r.learned_on)
+    o << "\n  learned_on: {snapshots: " << on->snapshots << ", of_snapshots: " << on->of_snapshots
+      << ", observations: " << on->observations << ", of_observations: " << on->of_observations << "}";
+  o << "\n  groups:" << (r.noise_estimates.empty() ? " []" : "") << "\n";
   for (const NoiseGroupEstimate& g : r.noise_estimates) {
     o << "    - {name: " << Quote(g.name) << ", unit: " << Quote(g.unit)
       << ", declared: " << FormatDouble(g.declared) << ", estimated: " << FormatDouble(g.estimated)

@@ -47,6 +47,11 @@ nlohmann::json NoiseJson(const SolveResult& r) {
                            {"sigma_of_estimate", g.estimated_sigma},
                            {"redundancy", g.redundancy},
                            {"estimable", g.estimable}});
+  if (const auto& on = r.learned_on)
+    j["learned_on"] = {{"snapshots", on->snapshots},
+                       {"of_snapshots", on->of_snapshots},
+                       {"observations", on->observations},
+                       {"of_observations", on->of_observations}};
   return j;
 }
 

@@ -29,11 +29,13 @@ SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                          "(--noise=estimate, the default)");
   SolveState state(std::move(problem), options, start);
   CheckSolvable(&state);
+  ChooseLearningSubset(&state);
   Start(&state);
   CheckObservability(&state);
   RobustPass(&state);
   SettleNoiseAndOutliers(&state);
   ModelSharedErrors(&state);
+  FinishOnEverySnapshot(&state);
   Finish(&state);
   return std::move(state.result);
 }

@@ -122,7 +122,9 @@ class EarlyHolds {
 };
 
 // Every group not held estimated until the estimates settle (or the step cap), a re-solve after each step.
-void VarianceIterations(SolveState* s, HeldGroups* groups) {
+// `warm`: the noise is already near its estimate (learned on a subset), so the first step may find it
+// settled.
+void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
   const VarianceOptions& opt = s->options.variance;
   EarlyHolds early;
   for (int it = 0; it < opt.max_steps && s->usable(); ++it) {
@@ -138,8 +140,8 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
                                                    {groups->held, false, s->without_oblique}, &s->noise);
     s->without_oblique.insert(step.oblique_dropped.begin(), step.oblique_dropped.end());
     // Settled: the step is a small fraction of the estimates' own uncertainty, or of the variance.
-    const bool settled =
-        it > 0 && (step.max_change < opt.settle_relative || step.max_change_in_sigmas < opt.settle_sigmas);
+    const bool settled = (it > 0 || warm) && (step.max_change < opt.settle_relative ||
+                                              step.max_change_in_sigmas < opt.settle_sigmas);
     s->result.noise_estimates = std::move(step.estimates);
     // The last step's estimates carry their sigmas from the Helmert matrix (the same step again).
     if (settled || it == opt.max_steps - 1) {
@@ -163,17 +165,12 @@ void VarianceIterations(SolveState* s, HeldGroups* groups) {
   }
 }
 
-}  // namespace
-
-// Every group estimated until the estimates settle; then the groups whose declared value the data confirm go
-// back to it, and the others are estimated again with those held, until no more is confirmed (the held set
-// only grows). A held group reports what the data said of it when free.
-void LearnNoise(SolveState* s) {
-  MeasureFrameNoise(s->problem, s->dropped, &s->noise);
-  HeldGroups groups;
-  groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
+// Every group not held estimated until the estimates settle; then the groups whose declared value the data
+// confirm go back to it, and the others are estimated again with those held, until no more is confirmed (the
+// held set only grows). A held group reports what the data said of it when free.
+void Learn(SolveState* s, HeldGroups groups, bool warm) {
   for (bool more = true; more && s->usable();) {
-    VarianceIterations(s, &groups);
+    VarianceIterations(s, &groups, warm);
     more = false;
     for (const NoiseGroupEstimate& g : s->result.noise_estimates) {
       if (groups.held[g.group] || !ConfirmsDeclared(g)) continue;
@@ -187,6 +184,25 @@ void LearnNoise(SolveState* s) {
     g.estimated = f->second.estimated, g.estimated_sigma = f->second.estimated_sigma;
     g.redundancy = f->second.redundancy;
   }
+}
+
+}  // namespace
+
+void LearnNoise(SolveState* s) {
+  MeasureFrameNoise(s->problem, s->dropped, &s->noise);
+  HeldGroups groups;
+  groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
+  Learn(s, std::move(groups), false);
+}
+
+void RefineNoise(SolveState* s) {
+  MeasureFrameNoise(s->problem, s->dropped, &s->noise);
+  HeldGroups groups;
+  groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
+  for (const NoiseGroupEstimate& g : s->result.noise_estimates)
+    if (g.agrees_with_declared) groups.Hold(g, g.group);
+  if (groups.AllHeld(s->result.noise_estimates)) return;
+  Learn(s, std::move(groups), true);
 }
 
 }  // namespace cellcal

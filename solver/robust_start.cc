@@ -118,7 +118,10 @@ std::vector<char> Outliers(const CellProblem& cp,
 bool SecondOpinionOnCameras(SolveState* s, const NoiseModel& noise) {
   const CellProblem& cp = s->problem;
   // The images' PnP of the initialisation when it measured these observations, else measured again.
-  const bool none_dropped = std::find(s->dropped.begin(), s->dropped.end(), 1) == s->dropped.end();
+  // (Snapshots outside a learning subset are left out of the solve, not of the measurements.)
+  bool none_dropped = true;
+  for (size_t i = 0; i < s->dropped.size() && none_dropped; ++i)
+    none_dropped = !s->dropped[i] || (!s->subsample.excluded.empty() && s->subsample.excluded[i]);
   const std::vector<PnpMeasurement> ms = none_dropped && !s->measured.empty()
                                              ? s->measured
                                              : MeasureImages(cp, s->dropped, s->InitOptionsOfSolve());

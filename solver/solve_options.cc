@@ -25,6 +25,13 @@ std::string VarianceOptions::Check() const {
   return "";
 }
 
+std::string SubsampleOptions::Check() const {
+  if (min_corners_per_camera < 0 || min_snapshots < 1 || min_views_per_frame < 1)
+    return "subsample.min_corners_per_camera must be >= 0, min_snapshots and min_views_per_frame >= 1";
+  if (!Positive(max_fraction) || max_fraction > 1) return "subsample.max_fraction must be in (0, 1]";
+  return "";
+}
+
 std::string RobustStartOptions::Check() const {
   if (!Positive(cauchy_scale_sigmas)) return "robust_start.cauchy_scale_sigmas must be positive";
   if (!Positive(tolerance) || tolerance >= 1) return "robust_start.tolerance must be in (0, 1)";
@@ -62,6 +69,7 @@ std::string SolveOptions::Check() const {
   if (!view_effects.empty() && formulation == Formulation::kReference)
     return "view_effects are not part of the reference formulation";
   if (std::string e = variance.Check(); !e.empty()) return e;
+  if (std::string e = subsample.Check(); !e.empty()) return e;
   return robust_start.Check();
 }
 

@@ -60,6 +60,20 @@ struct RobustStartOptions {
   std::string Check() const;
 };
 
+// A large cell's noise, first outlier set and model (view effects) learned on an evenly spread subset of its
+// snapshots, then one finish over every observation (solver/subsample.h, docs/solver.md §7.1).
+struct SubsampleOptions {
+  bool enabled = true;
+  // The subset keeps at least this many corners of every camera (all of a camera that has fewer), this many
+  // snapshots, and this many views of every estimated frame (all of a frame seen less often).
+  long min_corners_per_camera = 4000;
+  int min_snapshots = 150;
+  int min_views_per_frame = 4;
+  // A subset of more than this fraction of the snapshots is not worth it: every snapshot is used.
+  double max_fraction = 0.5;
+  std::string Check() const;
+};
+
 struct SolveOptions {
   // The noise: estimated from the data (variance components, the declared values as the start), or as
   // declared.
@@ -109,6 +123,7 @@ struct SolveOptions {
   double eigen_threshold = 1e-9;
   VarianceOptions variance;
   RobustStartOptions robust_start;
+  SubsampleOptions subsample;
   // Errors shared by all corners of a view (a camera that saw a moving target at another moment, a rolling
   // shutter, a wrong intrinsic): kAuto models them, with the noise learned, for the cameras whose residual
   // structure shows them (residual_structure.h) as a per-view random effect, a perturbation of the target's

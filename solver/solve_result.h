@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,14 @@ struct SolveResult {
   NoiseModel noise;
   std::vector<NoiseGroupEstimate> noise_estimates;
   int variance_iterations = 0;
+  // Where the noise, the first outlier set and the view effects were learned on a subset of the snapshots
+  // (a large cell, SolveOptions::subsample): its size. The final solve, the outliers and the covariance are
+  // of every observation.
+  struct LearnedOn {
+    int snapshots = 0, of_snapshots = 0;
+    long observations = 0, of_observations = 0;
+  };
+  std::optional<LearnedOn> learned_on;
   // The errors shared within views, per camera with views of a moving target seen by other cameras too, as
   // measured before they were modelled (`modelled`: by a per-view effect, options.view_effects).
   std::vector<CameraResidualStructure> residual_structure;

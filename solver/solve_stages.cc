@@ -31,11 +31,22 @@ std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
   // A frame whose every observation was dropped is not in the problem at all.
+  const std::vector<char>& learned =
+      s->subsample.excluded.empty() ? std::vector<char>() : s->subsample.snapshot_in;
   for (int i = 0; i < cp.num_frames(); ++i)
-    if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant)
+    if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant &&
+        (learned.empty() || !cp.frame(FrameId(i)).per_snapshot() || learned[cp.frame(FrameId(i)).snapshot]))
       reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
                         " is not determined: none of its observations is left");
   return reasons;
+}
+
+// The points beyond k sigma at `values`; while the noise is learned on a subset, those outside it too.
+std::vector<char> OutliersAt(const SolveState& s, const ParameterTable& values) {
+  std::vector<char> out = Outliers(s.problem, values, s.noise, s.options.outlier_sigma);
+  const std::vector<char>& excluded = s.subsample.excluded;
+  for (size_t i = 0; i < excluded.size(); ++i) out[i] |= excluded[i];
+  return out;
 }
 
 }  // namespace
@@ -73,8 +84,16 @@ std::vector<Pose> InitialPoses(SolveState* s) {
     started = CellProblem::Make(std::move(d));
   }
   const bool same = started == s->problem_ptr;
+  // Learning on a subset: the snapshots outside it are placed by the chain alone (their flange poses as the
+  // robot reports them) where every frame of theirs has such a value; else every image is measured.
+  bool chain = !s->subsample.excluded.empty();
+  for (int i = 0; i < cp.num_frames() && chain; ++i) {
+    const FrameInfo& f = cp.frame(FrameId(i));
+    chain = !f.per_snapshot() || s->subsample.snapshot_in[f.snapshot] || f.given.has_value();
+  }
+  const std::vector<char> left_out = chain ? s->dropped : std::vector<char>(cp.num_observations(), 0);
   Initialization init =
-      same && s->checked ? std::move(*s->checked) : Initialize(*started, s->dropped, s->InitOptionsOfSolve());
+      same && s->checked ? std::move(*s->checked) : Initialize(*started, left_out, s->InitOptionsOfSolve());
   s->Mark("initialization");
   // Measured with the declared intrinsics: reusable where those are the problem's.
   if (same) s->measured = std::move(init.measurements);
@@ -159,7 +178,7 @@ void RobustPass(SolveState* s) {
     if (s->usable() && SecondOpinionOnCameras(s, s->noise)) ++s->round;
     s->Mark("second opinion");
   }
-  if (s->usable()) s->dropped = Outliers(s->problem, s->values, s->noise, s->options.outlier_sigma);
+  if (s->usable()) s->dropped = OutliersAt(*s, s->values);
   CheckFirstSolution(s);  // on the points that fit it: a gross outlier's gradient means nothing
   s->Mark("outliers");
 }
@@ -176,14 +195,15 @@ bool NextOutlierSet(SolveState* s) {
   std::vector<char> next;
   if (s->estimate && s->options.loss == SolveOptions::Loss::kNone) {
     ParameterTable trial = s->values;
-    const Round r =
-        SolveOnce(cp, s->robust, s->noise, &trial, std::vector<char>(cp.num_observations(), 0), kTrialSolve);
+    const std::vector<char> every =
+        s->subsample.excluded.empty() ? std::vector<char>(cp.num_observations(), 0) : s->subsample.excluded;
+    const Round r = SolveOnce(cp, s->robust, s->noise, &trial, every, kTrialSolve);
     if (!r.summary.IsSolutionUsable()) return false;
-    next = Outliers(cp, trial, s->noise, s->options.outlier_sigma);
+    next = OutliersAt(*s, trial);
     if (next == s->dropped) return false;  // the plain solution on the same points stands
     s->values = std::move(trial);
   } else {
-    next = Outliers(cp, s->values, s->noise, s->options.outlier_sigma);
+    next = OutliersAt(*s, s->values);
     if (next == s->dropped) return false;
   }
   s->dropped = std::move(next);
@@ -276,6 +296,56 @@ void ModelSharedErrors(SolveState* s) {
     for (const CameraResidualStructure& m : modelled)
       if (c.camera == m.camera) c = m;
   s->result.residual_structure = std::move(structure);
+}
+
+// A large cell's noise is learned on a subset of its snapshots (subsample.h); the rest stay out of the
+// problem until FinishOnEverySnapshot, their poses where the chain puts them (the robot's flange poses), or
+// where the initialisation of every image does.
+void ChooseLearningSubset(SolveState* s) {
+  if (s->options.formulation == SolveOptions::Formulation::kReference) return;
+  s->subsample = ChooseSubsample(s->problem, s->options);
+  if (!s->subsample.used()) return;
+  for (size_t i = 0; i < s->dropped.size(); ++i) s->dropped[i] |= s->subsample.excluded[i];
+  SolveResult::LearnedOn& on = s->result.learned_on.emplace();
+  on.snapshots = s->subsample.snapshots, on.of_snapshots = s->problem.num_snapshots();
+  on.observations = s->subsample.observations, on.of_observations = s->problem.num_observations();
+  s->Mark("learning subset");
+}
+
+// Everything learned on the subset, the solve over every observation with the learned noise: a robust
+// solve of the snapshots' poses (the new snapshots' start from the initialisation, and their outliers are not
+// known yet), the points within k sigma kept, a plain solve of everything; the groups the subset did not hold
+// estimated again from there on every observation (their estimates' sigmas then those of all the data, and
+// the per-snapshot frames, which trade the robot's noise against the pixels', where the whole pipeline puts
+// them); then plain solves until the kept set stops changing.
+void FinishOnEverySnapshot(SolveState* s) {
+  if (s->subsample.excluded.empty()) return;
+  for (size_t i = 0; i < s->dropped.size(); ++i)
+    if (s->subsample.excluded[i]) s->dropped[i] = 0;
+  s->subsample.excluded.clear();
+  if (!s->usable()) return;
+  if (s->reject && s->options.loss == SolveOptions::Loss::kNone) {
+    // The shared unknowns held where the subset put them (within a few of their final sigmas): only the
+    // snapshots' own poses move, each on its own, which costs a fraction of a solve of everything.
+    ParameterTable held = s->values;
+    for (int i = 0; i < held.size(); ++i)
+      if (held.block(i).snapshot < 0) held.SetConstant(i, true);
+    s->Record(SolveOnce(s->problem, s->robust, s->noise, &held, s->dropped, s->round), s->round,
+              "robust, the snapshots' poses", "every snapshot");
+    ++s->round;
+    s->values.CopyValuesFrom(held);
+    if (s->usable()) s->dropped = OutliersAt(*s, s->values);
+  }
+  if (s->usable()) s->Solve(s->plain, s->noise, "plain, every snapshot", "every snapshot");
+  if (s->usable() && s->estimate) RefineNoise(s);
+  for (int rejection = 0; s->usable() && s->reject && rejection < s->options.max_rejection_rounds;
+       ++rejection) {
+    std::vector<char> next = OutliersAt(*s, s->values);
+    if (next == s->dropped) break;
+    s->dropped = std::move(next);
+    s->Solve(s->plain, s->noise, "plain, every snapshot", "every snapshot");
+  }
+  s->Mark("every snapshot");
 }
 
 void Finish(SolveState* s) {

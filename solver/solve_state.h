@@ -13,6 +13,7 @@
 #include "solver/initialize.h"
 #include "solver/solve_once.h"
 #include "solver/solve_result.h"
+#include "solver/subsample.h"
 
 namespace cellcal {
 
@@ -32,7 +33,10 @@ struct SolveState {
   // tolerances (it only has to find which points fit; the plain rounds after it converge tightly).
   SolveOptions robust;
 
-  std::vector<char> dropped;              // per observation: left out as an outlier
+  // per observation: left out as an outlier, or (while the noise is learned on a subset) of a snapshot
+  // outside it
+  std::vector<char> dropped;
+  Subsample subsample;  // the subset the noise is being learned on (its `excluded` cleared once finished)
   std::optional<Initialization> checked;  // the declared reading's, when the convention check made it
   std::vector<PnpMeasurement> measured;   // the initialisation's PnP of the images
   std::vector<CameraIntrinsics> start_intrinsics;

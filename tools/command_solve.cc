@@ -55,6 +55,12 @@ DEFINE_string(view_effect,
               "rolling shutter): auto models them as a per-view effect for the cameras whose residuals show "
               "them (with the noise estimated), on for every camera with such views, off never");
 DEFINE_string(
+    learn_on_subset,
+    "auto",
+    "auto: a large cell's noise, first outliers and view effects are learned on an evenly spread "
+    "subset of its snapshots (every camera keeps 4000 corners, at least 150 snapshots, every frame 4 "
+    "views), then solved once more over every observation; off: learned on every snapshot");
+DEFINE_string(
     refine_intrinsics_of,
     "",
     "refine the intrinsics of these cameras only (names, comma-separated; implies --refine_intrinsics); "
@@ -148,6 +154,9 @@ CellSolveOptions OptionsFromFlags() {
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   s.view_effect = ViewEffectFromFlag();
   s.clock_offsets = ClockOffsetsFromFlag();
+  if (FLAGS_learn_on_subset != "auto" && FLAGS_learn_on_subset != "off")
+    throw InputError("--learn_on_subset=" + FLAGS_learn_on_subset + ": expected auto or off");
+  s.subsample.enabled = FLAGS_learn_on_subset == "auto";
   if (FLAGS_rolling_shutter != "auto" && FLAGS_rolling_shutter != "off")
     throw InputError("--rolling_shutter=" + FLAGS_rolling_shutter + ": expected auto or off");
   s.rolling_shutter = FLAGS_rolling_shutter == "off" ? SolveOptions::RollingShutter::kOff
@@ -203,6 +212,11 @@ std::vector<int> RefinedCameras(const Cell& cell) {
 
 void PrintNoise(const SolveResult& r) {
   std::printf("\nnoise (declared -> estimated from the data, 1 sigma):");
+  if (const auto& on = r.learned_on)
+    std::printf(
+        "\n  learned, with the first outliers and the view effects, on %d of the %d snapshots (%ld of %ld "
+        "observations); the final solve, outliers and covariance on all of them",
+        on->snapshots, on->of_snapshots, on->observations, on->of_observations);
   for (const NoiseGroupEstimate& g : r.noise_estimates) {
     std::printf("\n  %-58s %10.4g -> ", g.name.c_str(), g.declared);
     if (g.estimable) {
@@ -493,6 +507,7 @@ Command SolveCommand() {
            Flag("estimate_target_scale"),
            Flag("refine_intrinsics_of", "=CAMERA[,CAMERA]"),
            Flag("rolling_shutter", "=auto|off"),
+           Flag("learn_on_subset", "=auto|off"),
            ThreadsFlag("threads (0 = all cores)"),
            RefineIntrinsicsFlag(),
            Flag("noise_known"),
