@@ -29,6 +29,18 @@ std::vector<CameraIntrinsics> IntrinsicsStart(const CellProblem& cp, std::vector
       op.push_back(o), ip.push_back(i);
     }
     if (op.size() < 3) continue;
+    // A start needs no more than a few dozen views spread over the run: OpenCV's calibration solves a dense
+    // system of 6 unknowns per view (600 views took minutes).
+    constexpr size_t kMaxViews = 40;
+    if (op.size() > kMaxViews) {
+      std::vector<std::vector<cv::Point3f>> o;
+      std::vector<std::vector<cv::Point2f>> i;
+      for (size_t k = 0; k < kMaxViews; ++k) {
+        const size_t v = k * op.size() / kMaxViews;
+        o.push_back(std::move(op[v])), i.push_back(std::move(ip[v]));
+      }
+      op.swap(o), ip.swap(i);
+    }
     const CameraIntrinsics& declared = out[c];
     const int nd = static_cast<int>(declared.distortion.size());
     int model = 0;

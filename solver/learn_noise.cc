@@ -167,20 +167,36 @@ void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
 
 // Every group not held estimated until the estimates settle; then the groups whose declared value the data
 // confirm go back to it, and the others are estimated again with those held, until no more is confirmed (the
-// held set only grows). A held group reports what the data said of it when free.
-void Learn(SolveState* s, HeldGroups groups, bool warm) {
+// held set only grows, but for `retest`: groups held by an earlier decision on fewer data, tested again on
+// these, released once where these refute their declared value). A held group reports what the data said of
+// it when free.
+void Learn(SolveState* s, HeldGroups* groups, bool warm, std::vector<char> retest) {
   for (bool more = true; more && s->usable();) {
-    VarianceIterations(s, &groups, warm);
+    VarianceIterations(s, groups, warm);
     more = false;
     for (const NoiseGroupEstimate& g : s->result.noise_estimates) {
-      if (groups.held[g.group] || !ConfirmsDeclared(g)) continue;
-      groups.Hold(g, g.group);
+      const bool again = g.group < static_cast<int>(retest.size()) && retest[g.group];
+      if (again) {
+        retest[g.group] = 0;
+        if (ConfirmsDeclared(g)) {
+          groups->Hold(g, g.group);  // what these data say of it
+        } else {
+          VLOG(1) << g.name
+                  << ": every observation refutes the declared value the subset confirmed: released";
+          groups->held[g.group] = 0;
+          groups->when_free.erase(g.group);
+          more = true;
+        }
+        continue;
+      }
+      if (groups->held[g.group] || !ConfirmsDeclared(g)) continue;
+      groups->Hold(g, g.group);
       more = true;
     }
   }
   for (NoiseGroupEstimate& g : s->result.noise_estimates) {
-    const auto f = groups.when_free.find(g.group);
-    if (f == groups.when_free.end()) continue;
+    const auto f = groups->when_free.find(g.group);
+    if (f == groups->when_free.end()) continue;
     g.estimated = f->second.estimated, g.estimated_sigma = f->second.estimated_sigma;
     g.redundancy = f->second.redundancy;
   }
@@ -192,17 +208,18 @@ void LearnNoise(SolveState* s) {
   MeasureFrameNoise(s->problem, s->dropped, &s->noise);
   HeldGroups groups;
   groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
-  Learn(s, std::move(groups), false);
+  Learn(s, &groups, false, {});
 }
 
+// The subset's held groups start held and are tested again on every observation (one normal-equation pass
+// where every group was held).
 void RefineNoise(SolveState* s) {
   MeasureFrameNoise(s->problem, s->dropped, &s->noise);
   HeldGroups groups;
   groups.held.assign(RegisterNoiseGroups(s->problem, s->plain).size(), 0);
   for (const NoiseGroupEstimate& g : s->result.noise_estimates)
     if (g.agrees_with_declared) groups.Hold(g, g.group);
-  if (groups.AllHeld(s->result.noise_estimates)) return;
-  Learn(s, std::move(groups), true);
+  Learn(s, &groups, true, groups.held);
 }
 
 }  // namespace cellcal

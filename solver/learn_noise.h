@@ -9,9 +9,9 @@ namespace cellcal {
 // at their declared values and the others estimated again, until no more is confirmed.
 void LearnNoise(SolveState* state);
 
-// The same from the noise learned so far (on a subset of the snapshots): the groups it held stay held, the
-// others are estimated again on every observation until they settle. Nothing is done when every group is
-// held.
+// The same from the noise learned so far (on a subset of the snapshots), on every observation: the groups it
+// held start held and are tested again (released where all the data refute their declared value), the others
+// are estimated from where they are until they settle.
 void RefineNoise(SolveState* state);
 
 }  // namespace cellcal

@@ -74,14 +74,21 @@ Round SolveOnce(const CellProblem& cp,
   so.minimizer_progress_to_stdout = false;
   so.logging_type = ceres::SILENT;
   // Eliminate the per-snapshot blocks (flange and board poses) by the Schur complement when they are
-  // independent of each other.
+  // independent of each other. With every shared block held (only the snapshots' own poses free), the normal
+  // equations are block diagonal already: Ceres' Schur solvers would fall back to a dense factorisation.
   std::vector<double*> e_group;
-  for (int i = 0; i < values->size(); ++i)
-    if (built.in_problem[i] && values->block(i).snapshot >= 0) e_group.push_back(values->data(i));
+  bool shared_free = false;  // a free block every snapshot shares: what the Schur complement reduces to
+  for (int i = 0; i < values->size(); ++i) {
+    if (!built.in_problem[i]) continue;
+    if (values->block(i).snapshot >= 0)
+      e_group.push_back(values->data(i));
+    else
+      shared_free = shared_free || !values->block(i).constant;
+  }
   if (reference) {
     // Ceres' defaults (SPARSE_NORMAL_CHOLESKY with SuiteSparse, one thread) but the tolerances.
     so.num_threads = 1;
-  } else if (!e_group.empty() && !built.shared_elimination) {
+  } else if (!e_group.empty() && !built.shared_elimination && shared_free) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> all;
     problem.GetParameterBlocks(&all);
