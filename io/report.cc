@@ -136,7 +136,8 @@ document.getElementById('intrinsics').innerHTML=table(['camera','intrinsics','fx
 const s=R.solver||{};
 document.getElementById('summary').innerHTML=table(['','value'],[['rounds',s.rounds],['iterations',s.iterations],['residuals',s.residuals],['parameters',s.parameters],
   ['sigma0',f(s.sigma0)],['overall RMS (px)',f(((R.reprojection_rms_px||{}).overall||{}).rms_px)],['dropped fraction',f(R.dropped_fraction,4)],['solve time (s)',f(s.seconds,2)]])+
-  table(['noise group','unit','declared','estimated','used','agrees'],(((R.noise||{}).groups)||[]).map(g=>[g.name,g.unit,f(g.declared,4),f(g.estimated,4),f(g.used,4),g.agrees_with_declared]));
+  table(['noise group','unit','declared','estimated','used','agrees'],(((R.noise||{}).groups)||[]).map(g=>[g.name,g.unit,f(g.declared,4),f(g.estimated,4),f(g.used,4),g.agrees_with_declared]))+
+  ((R.noise||{}).learned_on?(lo=>'<div class="small">The noise, the first outliers and the view effects were learned on '+lo.snapshots+' of the '+lo.of_snapshots+' snapshots ('+lo.observations+' of '+lo.of_observations+' observations); the final solve, the outliers and the covariance are of all of them.</div>')(R.noise.learned_on):'');
 const charts=[];
 const bar=(id,labels,sets,ytitle,tip)=>charts.push(new Chart(document.getElementById(id),{type:'bar',data:{labels:labels,datasets:sets},
   options:{animation:false,maintainAspectRatio:false,plugins:{title:{display:true,text:ytitle},tooltip:tip?{callbacks:{label:tip}}:{}},scales:{y:{beginAtZero:true}}}}));

@@ -4,10 +4,14 @@
 #include "solver/subsample.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
+#include "io/result_io.h"
+#include "io/solve_summary.h"
 #include "problems/simulation/simulator.h"
 #include "solver/covariance.h"
 #include "solver/solve_cell.h"
@@ -87,6 +91,14 @@ TEST(Subsample, LearningOnASubsetFindsTheAnswerOfEverySnapshot) {
   EXPECT_FALSE(every.result.learned_on.has_value());
   EXPECT_LE(subset.result.learned_on->snapshots, 80);
   EXPECT_EQ(subset.result.learned_on->of_snapshots, 160);
+  // Said in the result file and in --json, as the result has it.
+  const YAML::Node file = YAML::Load(ResultYamlText(subset.result, "dataset", {}))["noise"]["learned_on"];
+  ASSERT_TRUE(file.IsMap());
+  EXPECT_EQ(file["snapshots"].as<int>(), subset.result.learned_on->snapshots);
+  EXPECT_EQ(file["of_observations"].as<long>(), cp->num_observations());
+  const nlohmann::json json = SolveSummaryJson(subset, "dataset", "result.yaml")["noise"]["learned_on"];
+  EXPECT_EQ(json["observations"].get<long>(), subset.result.learned_on->observations);
+  EXPECT_LT(json["observations"].get<long>(), cp->num_observations());
   // The learned noise within its own (the subset's) sigma of the one learned on everything.
   ASSERT_EQ(subset.result.noise_estimates.size(), every.result.noise_estimates.size());
   for (size_t k = 0; k < every.result.noise_estimates.size(); ++k) {
