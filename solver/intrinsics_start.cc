@@ -8,39 +8,47 @@
 
 namespace cellcal {
 
+namespace {
+
+// One camera's views of planar targets (object points, pixels), at most kMaxViews of them spread over the
+// run: a start needs no more than a few dozen, and OpenCV's calibration solves a dense system of 6 unknowns
+// per view (600 views took minutes).
+constexpr size_t kMaxViews = 40;
+void PlanarViews(const CellProblem& cp,
+                 int camera,
+                 std::vector<std::vector<cv::Point3f>>* op,
+                 std::vector<std::vector<cv::Point2f>>* ip) {
+  std::vector<int> views;
+  for (int v = 0; v < static_cast<int>(cp.views().size()); ++v) {
+    const TargetView& view = cp.views()[v];
+    if (cp.images()[view.image].camera == camera && view.size() >= 6 &&
+        cp.cell().targets[view.target].geometry.kind != TargetKind::kPoints)
+      views.push_back(v);
+  }
+  const size_t n = std::min(views.size(), kMaxViews);
+  for (size_t k = 0; k < n; ++k) {
+    const TargetView& view = cp.views()[views[k * views.size() / n]];
+    std::vector<cv::Point3f> o;
+    std::vector<cv::Point2f> i;
+    for (int j = view.first; j < view.end; ++j) {
+      const Eigen::Vector3d& p = cp.PointInTarget(j);
+      o.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      i.emplace_back(static_cast<float>(cp.observations()[j].u_px),
+                     static_cast<float>(cp.observations()[j].v_px));
+    }
+    op->push_back(std::move(o)), ip->push_back(std::move(i));
+  }
+}
+
+}  // namespace
+
 std::vector<CameraIntrinsics> IntrinsicsStart(const CellProblem& cp, std::vector<std::string>* log) {
   std::vector<CameraIntrinsics> out = DeclaredIntrinsics(cp.cell());
   for (int c = 0; c < cp.num_cameras(); ++c) {
     std::vector<std::vector<cv::Point3f>> op;
     std::vector<std::vector<cv::Point2f>> ip;
-    for (const TargetView& view : cp.views()) {
-      const Target& target = cp.cell().targets[view.target];
-      if (cp.images()[view.image].camera != c || view.size() < 6 ||
-          target.geometry.kind == TargetKind::kPoints)
-        continue;
-      std::vector<cv::Point3f> o;
-      std::vector<cv::Point2f> i;
-      for (int k = view.first; k < view.end; ++k) {
-        const Eigen::Vector3d& p = cp.PointInTarget(k);
-        o.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-        i.emplace_back(static_cast<float>(cp.observations()[k].u_px),
-                       static_cast<float>(cp.observations()[k].v_px));
-      }
-      op.push_back(o), ip.push_back(i);
-    }
+    PlanarViews(cp, c, &op, &ip);
     if (op.size() < 3) continue;
-    // A start needs no more than a few dozen views spread over the run: OpenCV's calibration solves a dense
-    // system of 6 unknowns per view (600 views took minutes).
-    constexpr size_t kMaxViews = 40;
-    if (op.size() > kMaxViews) {
-      std::vector<std::vector<cv::Point3f>> o;
-      std::vector<std::vector<cv::Point2f>> i;
-      for (size_t k = 0; k < kMaxViews; ++k) {
-        const size_t v = k * op.size() / kMaxViews;
-        o.push_back(std::move(op[v])), i.push_back(std::move(ip[v]));
-      }
-      op.swap(o), ip.swap(i);
-    }
     const CameraIntrinsics& declared = out[c];
     const int nd = static_cast<int>(declared.distortion.size());
     int model = 0;
