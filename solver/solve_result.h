@@ -35,6 +35,13 @@ struct RobotCorrection {
   double translation_mm = 0, rotation_deg = 0;  // estimated vs reported flange pose
 };
 
+// The subset of snapshots a large cell's noise, first outlier set and view effects were learned on
+// (SolveOptions::subsample); the final solve, the outliers and the covariance are of every observation.
+struct LearnedOn {
+  int snapshots = 0, of_snapshots = 0;
+  long observations = 0, of_observations = 0;
+};
+
 struct SolveResult {
   // What was solved and how: the covariance is computed against exactly this problem and these options.
   std::shared_ptr<const CellProblem> problem;
@@ -67,13 +74,8 @@ struct SolveResult {
   NoiseModel noise;
   std::vector<NoiseGroupEstimate> noise_estimates;
   int variance_iterations = 0;
-  // Where the noise, the first outlier set and the view effects were learned on a subset of the snapshots
-  // (a large cell, SolveOptions::subsample): its size. The final solve, the outliers and the covariance are
-  // of every observation.
-  struct LearnedOn {
-    int snapshots = 0, of_snapshots = 0;
-    long observations = 0, of_observations = 0;
-  };
+  // Where the noise, the first outlier set and the view effects were learned on a subset of the snapshots:
+  // its size.
   std::optional<LearnedOn> learned_on;
   // The errors shared within views, per camera with views of a moving target seen by other cameras too, as
   // measured before they were modelled (`modelled`: by a per-view effect, options.view_effects).

@@ -306,7 +306,7 @@ void ChooseLearningSubset(SolveState* s) {
   s->subsample = ChooseSubsample(s->problem, s->options);
   if (!s->subsample.used()) return;
   for (size_t i = 0; i < s->dropped.size(); ++i) s->dropped[i] |= s->subsample.excluded[i];
-  SolveResult::LearnedOn& on = s->result.learned_on.emplace();
+  LearnedOn& on = s->result.learned_on.emplace();
   on.snapshots = s->subsample.snapshots, on.of_snapshots = s->problem.num_snapshots();
   on.observations = s->subsample.observations, on.of_observations = s->problem.num_observations();
   s->Mark("learning subset");
