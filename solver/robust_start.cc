@@ -121,7 +121,7 @@ bool SecondOpinionOnCameras(SolveState* s, const NoiseModel& noise) {
   // (Snapshots outside a learning subset are left out of the solve, not of the measurements.)
   bool none_dropped = true;
   for (size_t i = 0; i < s->dropped.size() && none_dropped; ++i)
-    none_dropped = !s->dropped[i] || (!s->subsample.excluded.empty() && s->subsample.excluded[i]);
+    none_dropped = !s->dropped[i] || s->subsample.Excludes(static_cast<int>(i));
   const std::vector<PnpMeasurement> ms = none_dropped && !s->measured.empty()
                                              ? s->measured
                                              : MeasureImages(cp, s->dropped, s->InitOptionsOfSolve());

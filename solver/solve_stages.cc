@@ -31,11 +31,9 @@ std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
   // A frame whose every observation was dropped is not in the problem at all.
-  const std::vector<char>& learned =
-      s->subsample.excluded.empty() ? std::vector<char>() : s->subsample.snapshot_in;
   for (int i = 0; i < cp.num_frames(); ++i)
     if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant &&
-        (learned.empty() || !cp.frame(FrameId(i)).per_snapshot() || learned[cp.frame(FrameId(i)).snapshot]))
+        !s->subsample.Excludes(cp.frame(FrameId(i))))
       reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
                         " is not determined: none of its observations is left");
   return reasons;
@@ -44,8 +42,7 @@ std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
 // The points beyond k sigma at `values`; while the noise is learned on a subset, those outside it too.
 std::vector<char> OutliersAt(const SolveState& s, const ParameterTable& values) {
   std::vector<char> out = Outliers(s.problem, values, s.noise, s.options.outlier_sigma);
-  const std::vector<char>& excluded = s.subsample.excluded;
-  for (size_t i = 0; i < excluded.size(); ++i) out[i] |= excluded[i];
+  for (size_t i = 0; i < out.size(); ++i) out[i] |= s.subsample.Excludes(static_cast<int>(i));
   return out;
 }
 
@@ -87,10 +84,8 @@ std::vector<Pose> InitialPoses(SolveState* s) {
   // Learning on a subset: the snapshots outside it are placed by the chain alone (their flange poses as the
   // robot reports them) where every frame of theirs has such a value; else every image is measured.
   bool chain = !s->subsample.excluded.empty();
-  for (int i = 0; i < cp.num_frames() && chain; ++i) {
-    const FrameInfo& f = cp.frame(FrameId(i));
-    chain = !f.per_snapshot() || s->subsample.snapshot_in[f.snapshot] || f.given.has_value();
-  }
+  for (int i = 0; i < cp.num_frames() && chain; ++i)
+    chain = !s->subsample.Excludes(cp.frame(FrameId(i))) || cp.frame(FrameId(i)).given.has_value();
   const std::vector<char> left_out = chain ? s->dropped : std::vector<char>(cp.num_observations(), 0);
   Initialization init =
       same && s->checked ? std::move(*s->checked) : Initialize(*started, left_out, s->InitOptionsOfSolve());
@@ -330,9 +325,7 @@ void FinishOnEverySnapshot(SolveState* s) {
     ParameterTable held = s->values;
     for (int i = 0; i < held.size(); ++i)
       if (held.block(i).snapshot < 0) held.SetConstant(i, true);
-    s->Record(SolveOnce(s->problem, s->robust, s->noise, &held, s->dropped, s->round), s->round,
-              "robust, the snapshots' poses", "every snapshot");
-    ++s->round;
+    s->Solve(s->robust, s->noise, "robust, the snapshots' poses", "every snapshot", &held);
     s->values.CopyValuesFrom(held);
     if (s->usable()) s->dropped = OutliersAt(*s, s->values);
   }

@@ -53,8 +53,9 @@ void SolveState::Record(const Round& r, int number, const char* kind, const char
   result.rounds = number + 1;
 }
 
-void SolveState::Solve(const SolveOptions& o, const NoiseModel& n, const char* kind, const char* before) {
-  Record(SolveOnce(problem, o, n, &values, dropped, round), round, kind, before);
+void SolveState::Solve(
+    const SolveOptions& o, const NoiseModel& n, const char* kind, const char* before, ParameterTable* on) {
+  Record(SolveOnce(problem, o, n, on ? on : &values, dropped, round), round, kind, before);
   ++round;
 }
 

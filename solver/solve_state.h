@@ -54,8 +54,12 @@ struct SolveState {
   // A round's figures in the result: its build and solve times (the time before it under `before`), costs,
   // iterations and termination.
   void Record(const Round& r, int number, const char* kind, const char* before);
-  // One solve from the current values under `noise`, recorded as the next round.
-  void Solve(const SolveOptions& options, const NoiseModel& noise, const char* kind, const char* before);
+  // One solve from the current values (or those of `on`) under `noise`, recorded as the next round.
+  void Solve(const SolveOptions& options,
+             const NoiseModel& noise,
+             const char* kind,
+             const char* before,
+             ParameterTable* on = nullptr);
   bool usable() const { return result.usable; }
   // The initialisation's options on the solve's threads.
   InitOptions InitOptionsOfSolve() const;

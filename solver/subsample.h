@@ -16,6 +16,12 @@ struct Subsample {
   int snapshots = 0;              // snapshots learned on
   long observations = 0;          // observations learned on
   bool used() const { return !snapshot_in.empty(); }
+  // While learning (`excluded` not yet cleared): a frame of a snapshot outside the subset, an observation of
+  // one.
+  bool Excludes(const FrameInfo& frame) const {
+    return !excluded.empty() && frame.per_snapshot() && !snapshot_in[frame.snapshot];
+  }
+  bool Excludes(int observation) const { return !excluded.empty() && excluded[observation]; }
 };
 
 // The subset, taken along a golden-ratio sequence through the snapshots (every prefix spread over the whole
