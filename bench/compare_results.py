@@ -51,10 +51,11 @@ def main():
         static = not (f['name'].startswith('flange@') or f['name'].startswith('board/'))
         if static and shifts and max(shifts) > worst_static:
             worst_static, worst_static_name = max(shifts), f['name']
-    print('frames compared: %d; largest shift %.4f sigma (%s); of the static frames %.4f sigma (%s)' %
+    print('frames compared: %d; largest shift %.3g sigma (%s); of the static frames %.3g sigma (%s)' %
           (count, worst, worst_name, worst_static, worst_static_name))
-    gb = {g['name']: g for g in b['noise']['groups']}
-    for g in a['noise']['groups']:
+    # A result solved with --noise=declared has no noise section.
+    gb = {g['name']: g for g in (b.get('noise') or {}).get('groups', [])}
+    for g in (a.get('noise') or {}).get('groups', []):
         h = gb.get(g['name'])
         if h is None:
             print('noise group %s: only in the first' % g['name'])
@@ -64,11 +65,11 @@ def main():
               (g['name'], g['used'], h['used'], (h['used'] - g['used']) / s, g['agrees_with_declared'],
                h['agrees_with_declared']))
     key = lambda d: (d['snapshot'], d['camera'], d['target'], d['point'])
-    da = set(map(key, a['dropped'] or []))
-    db = set(map(key, b['dropped'] or []))
+    da = set(map(key, a.get('dropped') or []))
+    db = set(map(key, b.get('dropped') or []))
     print('dropped: %d and %d, %d in both, %d only in the first, %d only in the second' %
           (len(da), len(db), len(da & db), len(da - db), len(db - da)))
-    print('verdict: %s -> %s' % (a['verdict']['rating'], b['verdict']['rating']))
+    print('verdict: %s -> %s' % ((a.get('verdict') or {}).get('rating'), (b.get('verdict') or {}).get('rating')))
 
 
 main()

@@ -4,6 +4,8 @@
 #include <ceres/jet.h>
 #include <ceres/rotation.h>
 
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -279,6 +281,53 @@ std::string DegenerateMotion(const std::vector<Pose>& poses) {
   return buf;
 }
 
+bool MotionPairsHandEye(const std::vector<Pose>& base_from_gripper,
+                        const std::vector<Pose>& camera_from_target,
+                        Pose* x,
+                        const InitOptions& opt) {
+  // Each pair of snapshots i < j gives A X = X B with A = G_i^-1 G_j and B = C_i C_j^-1. The rotation: the
+  // one taking B's rotation vectors onto A's (Procrustes by SVD, which also takes two motions); then the
+  // translation from (R_A - I) t = R t_B - t_A, stacked.
+  const size_t n = base_from_gripper.size();
+  if (n < 3 || camera_from_target.size() != n) return false;
+  const size_t stride = std::max<size_t>(1, n / opt.hand_eye_max_poses);
+  std::vector<std::pair<Pose, Pose>> pairs;
+  for (size_t i = 0; i < n; i += stride)
+    for (size_t j = i + stride; j < n; j += stride)
+      pairs.emplace_back(base_from_gripper[i].Inverse() * base_from_gripper[j],
+                         camera_from_target[i] * camera_from_target[j].Inverse());
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (const auto& [a, b] : pairs)
+    h += RotationVectorFromQuaternion(b.rotation) * RotationVectorFromQuaternion(a.rotation).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.singularValues()(1) < 1e-9 * std::max(1.0, svd.singularValues()(0))) return false;
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+  Eigen::MatrixXd lhs(3 * pairs.size(), 3);
+  Eigen::VectorXd rhs(3 * pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto& [a, b] = pairs[k];
+    lhs.block<3, 3>(3 * k, 0) = a.rotation.toRotationMatrix() - Eigen::Matrix3d::Identity();
+    rhs.segment<3>(3 * k) = r * b.translation - a.translation;
+  }
+  const Eigen::Vector3d t = lhs.colPivHouseholderQr().solve(rhs);
+  if (!t.allFinite() || !r.allFinite()) return false;
+  *x = Pose(r, t);
+  return true;
+}
+
+namespace {
+
+// The motion pairs' closed form; OpenCV's four methods only where it fails. Those cost more than the rest of
+// the initialisation (all pairs of snapshots, each through small cv::Mat products), and the bundle adjustment
+// refines the start either way.
+bool FastHandEye(const std::vector<Pose>& a, const std::vector<Pose>& b, Pose* x, const InitOptions& opt) {
+  return MotionPairsHandEye(a, b, x, opt) || ClosedFormHandEye(a, b, x, opt);
+}
+
+}  // namespace
+
 bool RansacHandEye(const std::vector<Pose>& base_from_gripper,
                    const std::vector<std::vector<Pose>>& camera_from_target,
                    Pose* x,
@@ -328,7 +377,7 @@ bool RansacHandEye(const std::vector<Pose>& base_from_gripper,
             b.push_back(camera_from_target[i][next() % camera_from_target[i].size()]);
     }
     Pose cand;
-    if (!ClosedFormHandEye(a, b, &cand, opt)) continue;
+    if (!FastHandEye(a, b, &cand, opt)) continue;
     std::vector<Pose> chosen;
     const auto in = inliers_of(cand, &chosen);
     if (in.size() > best_in.size()) best_in = in, best_chosen = chosen, *x = cand;
@@ -338,7 +387,7 @@ bool RansacHandEye(const std::vector<Pose>& base_from_gripper,
   std::vector<Pose> a, b;
   for (size_t i : best_in) a.push_back(base_from_gripper[i]), b.push_back(best_chosen[i]);
   Pose refit;
-  if (ClosedFormHandEye(a, b, &refit, opt)) *x = refit;
+  if (FastHandEye(a, b, &refit, opt)) *x = refit;
   return true;
 }
 

@@ -83,8 +83,18 @@ bool ClosedFormHandEye(const std::vector<Pose>& base_from_gripper,
                        Pose* x,
                        const InitOptions& options = InitOptions());
 
+// The same from the pairs of snapshots (Park and Martin's AX = XB, the rotation by Procrustes over the pairs'
+// rotation vectors, then the translation by least squares; at most hand_eye_max_poses snapshots, spread):
+// microseconds where OpenCV's four methods take milliseconds. False with fewer than three snapshots or
+// rotations about one axis only.
+bool MotionPairsHandEye(const std::vector<Pose>& base_from_gripper,
+                        const std::vector<Pose>& camera_from_target,
+                        Pose* x,
+                        const InitOptions& options = InitOptions());
+
 // The same robust to outliers and planar flips: each snapshot may offer several PnP solutions. RANSAC over
-// triples of snapshots, refitted on the inliers with each snapshot's most consistent solution. Deterministic.
+// triples of snapshots, refitted on the inliers with each snapshot's most consistent solution, each fit by
+// the motion pairs (OpenCV's methods where they fail). Deterministic.
 bool RansacHandEye(const std::vector<Pose>& base_from_gripper,
                    const std::vector<std::vector<Pose>>& camera_from_target,
                    Pose* x,

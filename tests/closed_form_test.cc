@@ -144,6 +144,28 @@ TEST(ClosedFormHandEye, ExactPosesGiveTheTrueTransform) {
   ExpectPoseEq(x, c.x, 1e-7, 1e-7, "hand-eye");
 }
 
+TEST(ClosedFormHandEye, MotionPairsGiveTheTrueTransformFromThreeSnapshotsOn) {
+  for (int n : {3, 8}) {
+    const HandEyeCase c(n);
+    Pose x;
+    ASSERT_TRUE(MotionPairsHandEye(c.base_from_gripper, c.camera_from_target, &x)) << n;
+    ExpectPoseEq(x, c.x, 1e-9, 1e-9, "hand-eye from motion pairs");
+  }
+}
+
+TEST(ClosedFormHandEye, MotionPairsRefuseRotationsAboutOneAxis) {
+  const Pose x = RotVec(0.2, -0.4, 1.1, {0.03, -0.05, 0.12}),
+             world_from_target = RotVec(0, 0, 0, {0.6, 0.1, 0});
+  std::vector<Pose> g, c;
+  for (int i = 0; i < 5; ++i) {
+    g.push_back(RotVec(0, 0, 0.3 * i, {0.5, 0.1 * i, 0.5}));
+    c.push_back(x.Inverse() * g.back().Inverse() * world_from_target);
+  }
+  Pose out;
+  EXPECT_FALSE(MotionPairsHandEye(g, c, &out));
+  EXPECT_FALSE(MotionPairsHandEye({g[0], g[1]}, {c[0], c[1]}, &out)) << "two snapshots are one motion";
+}
+
 // Two snapshots whose best PnP solution is a flip (the true one second) and one whose only solution is wrong:
 // RANSAC finds the inliers, picks each one's consistent solution and refits to the truth.
 TEST(ClosedFormHandEye, RansacIgnoresOutliersAndPicksTheConsistentFlip) {
