@@ -432,46 +432,86 @@ std::vector<double> NormalEquations::Redundancy() const {
 std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<int>& row_group,
                                                               int num_groups,
                                                               int max_parameters) const {
-  const int n = jacobian_.num_cols;
-  if (n > max_parameters || !observable()) return std::nullopt;
-  CHECK_EQ(static_cast<int>(row_group.size()), jacobian_.num_rows);
-  Eigen::MatrixXd all = Eigen::MatrixXd::Zero(n, n);
-  for (int r = 0; r < jacobian_.num_rows; ++r)
-    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i)
-      for (int j = jacobian_.rows[r]; j < jacobian_.rows[r + 1]; ++j)
-        all(jacobian_.cols[i], jacobian_.cols[j]) += jacobian_.values[i] * jacobian_.values[j];
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(all);
-  if (ldlt.info() != Eigen::Success) return std::nullopt;
-  const Eigen::MatrixXd sigma = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
-  // With G = J Sigma J^T: R_ij^2 = delta_ij (1 - 2 G_ii) + G_ij^2, and the sum of G_ij^2 over rows i of group
-  // k and j of group l is tr(M_k M_l) with M_k = Sigma N_k, N_k = sum_i j_i j_i^T, built row by row as (Sigma
-  // j_i) j_i^T: never the rows x rows matrix G, never a dense solve per group.
-  std::vector<Eigen::MatrixXd> M(num_groups);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(num_groups, num_groups);
-  Eigen::VectorXd u(n);
-  for (int r = 0; r < jacobian_.num_rows; ++r) {
-    const int k = row_group[r];
-    if (k < 0) continue;
-    CHECK_LT(k, num_groups);
-    u.setZero();
-    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i)
-      u += jacobian_.values[i] * sigma.col(jacobian_.cols[i]);
-    double g = 0;
-    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i)
-      g += jacobian_.values[i] * u[jacobian_.cols[i]];
-    if (M[k].size() == 0) M[k] = Eigen::MatrixXd::Zero(n, n);
-    for (int j = jacobian_.rows[r]; j < jacobian_.rows[r + 1]; ++j)
-      M[k].col(jacobian_.cols[j]) += jacobian_.values[j] * u;
-    H(k, k) += 1.0 - 2.0 * g;
+  if (jacobian_.num_cols > max_parameters || !observable()) return std::nullopt;
+  const int rows = jacobian_.num_rows;
+  CHECK_EQ(static_cast<int>(row_group.size()), rows);
+  for (int k : row_group) CHECK_LT(k, num_groups);
+  // In the Schur structure, with w_i = s_i - B_g C_g^-1 c_i the reduced static Jacobian of row i (s_i its
+  // static part, c_i its part on snapshot g's columns): G = J Sigma J^T has G_ij = w_i^T Sigma_s w_j + (for
+  // two rows of one snapshot) c_i^T C_g^-1 c_j. R_ij^2 = delta_ij (1 - 2 G_ii) + G_ij^2. The first term of
+  // G has rank ns: its squares over rows of groups k and l sum to tr(Y_k Y_l), Y_k = Sigma_s sum_{i in k}
+  // w_i w_i^T; the pairs within one snapshot are corrected to the whole G_ij. Linear in the snapshots: never
+  // the n x n inverse, nor a rows x rows matrix.
+  const auto row_cols = [&](int r) { return jacobian_.rows[r + 1] - jacobian_.rows[r]; };
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(rows, ns_);
+  std::vector<std::vector<int>> rows_of_snapshot(groups_.size());
+  for (int r = 0; r < rows; ++r) {
+    int g = -1;
+    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i) {
+      const int c = jacobian_.cols[i];
+      if (c < ns_)
+        W(r, c) = jacobian_.values[i];
+      else
+        g = col_group_[c - ns_];
+    }
+    if (g >= 0) rows_of_snapshot[g].push_back(r);
   }
-  for (int k = 0; k < num_groups; ++k) {
-    if (M[k].size() == 0) continue;
-    for (int l = k; l < num_groups; ++l) {
-      if (M[l].size() == 0) continue;
-      H(k, l) += (M[k].array() * M[l].transpose().array()).sum();
+  // Per snapshot: its rows' parts on its own columns, and w_i of its rows.
+  std::vector<Eigen::MatrixXd> C(groups_.size());
+  ParallelFor(groups_.size(), threads_, [&](size_t g) {
+    const std::vector<int>& in = rows_of_snapshot[g];
+    if (in.empty()) return;
+    const Eliminated& e = eliminated_[g];
+    C[g] = Eigen::MatrixXd::Zero(in.size(), group_columns_[g]);
+    for (size_t a = 0; a < in.size(); ++a)
+      for (int i = jacobian_.rows[in[a]]; i < jacobian_.rows[in[a] + 1]; ++i)
+        if (jacobian_.cols[i] >= ns_) C[g](a, col_local_[jacobian_.cols[i] - ns_]) = jacobian_.values[i];
+    const Eigen::MatrixXd reduced = C[g] * (e.B * e.C_inv).transpose();  // rows x touched
+    for (size_t a = 0; a < in.size(); ++a)
+      for (size_t t = 0; t < e.touched.size(); ++t) W(in[a], e.touched[t]) -= reduced(a, t);
+  });
+  const Eigen::MatrixXd WS = W * sigma_;
+  Eigen::VectorXd g_ii = (WS.array() * W.array()).rowwise().sum();
+  // The pairs within each snapshot: (P + Q)_ij^2 - P_ij^2 per pair of groups, and Q's diagonal.
+  std::vector<Eigen::MatrixXd> within(groups_.size());
+  ParallelFor(groups_.size(), threads_, [&](size_t g) {
+    const std::vector<int>& in = rows_of_snapshot[g];
+    if (in.empty()) return;
+    Eigen::MatrixXd w(in.size(), ns_), ws(in.size(), ns_);
+    for (size_t a = 0; a < in.size(); ++a) w.row(a) = W.row(in[a]), ws.row(a) = WS.row(in[a]);
+    const Eigen::MatrixXd P = ws * w.transpose(), Q = C[g] * eliminated_[g].C_inv * C[g].transpose();
+    within[g] = Eigen::MatrixXd::Zero(num_groups, num_groups);
+    for (size_t a = 0; a < in.size(); ++a) {
+      g_ii[in[a]] += Q(a, a);  // rows of different snapshots are written apart
+      const int k = row_group[in[a]];
+      if (k < 0) continue;
+      for (size_t b = 0; b < in.size(); ++b)
+        if (const int l = row_group[in[b]]; l >= 0)
+          within[g](k, l) += (P(a, b) + Q(a, b)) * (P(a, b) + Q(a, b)) - P(a, b) * P(a, b);
+    }
+  });
+  std::vector<Eigen::MatrixXd> Y(num_groups);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(num_groups, num_groups);
+  std::vector<std::vector<int>> rows_of_group(num_groups);
+  for (int r = 0; r < rows; ++r)
+    if (row_group[r] >= 0 && row_cols(r) > 0) rows_of_group[row_group[r]].push_back(r);
+  for (int r = 0; r < rows; ++r)
+    if (row_group[r] >= 0) H(row_group[r], row_group[r]) += 1.0 - 2.0 * g_ii[r];
+  ParallelFor(num_groups, threads_, [&](size_t k) {
+    const std::vector<int>& in = rows_of_group[k];
+    if (in.empty()) return;
+    Eigen::MatrixXd w(in.size(), ns_);
+    for (size_t a = 0; a < in.size(); ++a) w.row(a) = W.row(in[a]);
+    Y[k] = sigma_ * (w.transpose() * w);
+  });
+  for (int k = 0; k < num_groups; ++k)
+    for (int l = k; l < num_groups && Y[k].size() > 0; ++l) {
+      if (Y[l].size() == 0) continue;
+      H(k, l) += (Y[k].array() * Y[l].transpose().array()).sum();
       H(l, k) = H(k, l);
     }
-  }
+  for (const Eigen::MatrixXd& m : within)
+    if (m.size() > 0) H += m;
   return H;
 }
 

@@ -73,11 +73,14 @@ INSTANTIATE_TEST_SUITE_P(Scenarios,
                          ::testing::Values("eye_in_hand", "eye_to_hand", "paper_cell", "multi_camera"));
 
 // The Helmert matrix against its definition, H_kl = sum over rows i of group k and j of group l of R_ij^2
-// with R = I - J (J^T J)^-1 J^T from the dense Jacobian.
-TEST(Covariance, HelmertMatrixMatchesItsDefinition) {
+// with R = I - J (J^T J)^-1 J^T from the dense Jacobian: static rows, rows of one snapshot in different
+// groups, per-snapshot flanges (paper_cell) and boards (eye_to_hand, multi_camera).
+class HelmertMatrix : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HelmertMatrix, MatchesItsDefinition) {
   SimulationOverrides ov;
   ov.snapshots = 8;
-  const Simulation sim = Simulate("paper_cell", 3, ov);
+  const Simulation sim = Simulate(GetParam(), 3, ov);
   const SolveOptions sopt = Quiet();
   const SolveResult r = SolveBundleAdjustment(sim.dataset, sopt);
   ASSERT_TRUE(r.usable);
@@ -86,6 +89,8 @@ TEST(Covariance, HelmertMatrixMatchesItsDefinition) {
   BuiltProblem bp = BuildProblem(cp, sopt, r.noise, &values, r.dropped);
   const NormalEquations normal(cp, &bp, &values, 1e-9);
   ASSERT_TRUE(normal.observable());
+  ASSERT_GT(normal.static_columns(), 0);
+  ASSERT_LT(normal.static_columns(), normal.jacobian().num_cols) << "some per-snapshot columns";
   const ceres::CRSMatrix& crs = normal.jacobian();
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int i = 0; i < crs.num_rows; ++i)
@@ -108,6 +113,10 @@ TEST(Covariance, HelmertMatrixMatchesItsDefinition) {
   EXPECT_LT((*got - expected).norm(), 1e-8 * expected.norm()) << *got << "\n\n" << expected;
   EXPECT_FALSE(normal.HelmertMatrix(group, kGroups, crs.num_cols - 1).has_value());
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenarios,
+                         HelmertMatrix,
+                         ::testing::Values("paper_cell", "eye_to_hand", "multi_camera", "eye_in_hand"));
 
 TEST(Covariance, VarianceFactorScalesByS0Squared) {
   const Simulation sim = Simulate("eye_in_hand", 3, {});
