@@ -73,6 +73,7 @@ void WriteTargetScale(const TargetScale& t, std::ostringstream& o) {
     << "\n  solved_scale: " << FormatDouble(t.solved_scale) << "\n  scale: " << FormatDouble(t.scale)
     << "\n  sigma: " << FormatDouble(t.sigma) << "\n  z: " << FormatDouble(t.z)
     << "\n  rejected: " << (t.rejected ? "true" : "false") << "\n  solves: " << t.solves
+    << "\n  linearised: " << (t.linearised ? "true" : "false")
     << "\n  frames:" << (t.frames.empty() ? " []" : "") << "\n";
   WriteFrameShifts(t.frames, "    ", o);
 }

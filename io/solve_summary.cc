@@ -246,6 +246,7 @@ nlohmann::json TargetScaleJson(const TargetScale& t) {
           {"sigma", t.sigma},
           {"z", t.z},
           {"rejected", t.rejected},
+          {"linearised", t.linearised},
           {"largest_shift", LargestShiftJson(t.frames)}};
 }
 

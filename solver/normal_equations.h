@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/geometry.h"
 #include "solver/observability.h"
 #include "solver/problem_builder.h"
 
@@ -50,6 +51,11 @@ class NormalEquations {
   // per snapshot as jacobian()), the per-snapshot blocks re-estimated along (unscaled; requires
   // observable()).
   Eigen::VectorXd StaticStep(const Eigen::VectorXd& gradient) const;
+  // The whole step -(J^T J)^-1 g, every column (requires observable()).
+  Eigen::VectorXd Step(const Eigen::VectorXd& gradient) const;
+  // What a step over every column does to each estimated pose: [rotation rad; translation m] in the
+  // covariance's tangent (TangentError's), static frames first.
+  std::vector<std::pair<FrameId, Vector6d>> PoseChanges(const Eigen::VectorXd& step) const;
   // Per residual row, in the order of built->blocks: the whitened residual and its redundancy number.
   const std::vector<double>& residuals() const { return residuals_; }
   std::vector<double> Redundancy() const;

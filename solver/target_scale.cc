@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 
+#include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
 #include "solver/solve_once.h"
 
@@ -51,6 +53,61 @@ class Profile {
   int solves_ = 0;
 };
 
+// The profile linearised at the solution: the cell with the print scale as one more unknown, one
+// Gauss-Newton step from s = 1. The residuals' derivative in s, J_s, by central differences of two
+// evaluations at the solved poses; the other unknowns re-estimated along it through the normal equations:
+// cost(1 + d) = cost(1) + d J_s^T r + d^2 a / 2, a = |R J_s|^2 = J_s^T J_s - b^T (J^T J)^-1 b, b = J^T J_s.
+struct Linearised {
+  double scale = 1;
+  double curvature = 0;                  // a = cost'' (cost = chi-square / 2)
+  std::vector<Vector6d> per_unit_scale;  // per frame of the problem
+};
+
+std::optional<Linearised> Linearise(const SolveResult& r, int threads, double h) {
+  if (r.options.loss != SolveOptions::Loss::kNone) return std::nullopt;
+  const CellProblem& cp = *r.problem;
+  SolveOptions plain = r.options;
+  plain.progress = false;
+  plain.threads = threads;
+  ParameterTable values = RegisterUnknowns(cp, plain, r.poses, r.intrinsics, &r.parameters);
+  BuiltProblem built = BuildProblem(cp, plain, r.noise, &values, r.dropped);
+  const NormalEquations normal(cp, &built, &values, plain.eigen_threshold, threads);
+  if (!normal.observable()) return std::nullopt;
+  const std::vector<double>& residuals = normal.residuals();
+  // The same rows (the same blocks in the same order) with every target s times its declared size.
+  auto residuals_at = [&](double s) -> std::optional<std::vector<double>> {
+    const auto scaled = CellProblem::Make(WithTargetsScaled(cp.dataset(), s));
+    ParameterTable v = RegisterUnknowns(*scaled, plain, r.poses, r.intrinsics, &r.parameters);
+    BuiltProblem b = BuildProblem(*scaled, plain, r.noise, &v, r.dropped);
+    ceres::Problem::EvaluateOptions eval;
+    eval.residual_blocks = b.blocks;
+    eval.apply_loss_function = false;
+    eval.num_threads = std::max(1, threads);
+    std::vector<double> out;
+    if (!b.problem->Evaluate(eval, nullptr, &out, nullptr, nullptr) || out.size() != residuals.size())
+      return std::nullopt;
+    return out;
+  };
+  const auto above = residuals_at(1.0 + h), below = residuals_at(1.0 - h);
+  if (!above || !below) return std::nullopt;
+  const ceres::CRSMatrix& jac = normal.jacobian();
+  Eigen::VectorXd js(residuals.size()), b = Eigen::VectorXd::Zero(jac.num_cols);
+  double g = 0;
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    js[i] = ((*above)[i] - (*below)[i]) / (2.0 * h);
+    g += js[i] * residuals[i];
+    for (int k = jac.rows[i]; k < jac.rows[i + 1]; ++k) b[jac.cols[k]] += jac.values[k] * js[i];
+  }
+  const Eigen::VectorXd step = normal.Step(b);  // the unknowns' change per unit of scale
+  Linearised out;
+  out.curvature = js.squaredNorm() + b.dot(step);
+  if (!(out.curvature > 0)) return std::nullopt;
+  out.scale = 1.0 - g / out.curvature;
+  out.per_unit_scale.assign(cp.num_frames(), Vector6d::Zero());
+  for (const auto& [frame, change] : normal.PoseChanges(step)) out.per_unit_scale[frame.index()] = change;
+  return out;
+}
+
 }  // namespace
 
 Dataset WithTargetsScaled(Dataset d, double s) {
@@ -81,6 +138,25 @@ TargetScale CheckTargetScale(const SolveResult& r,
     return out;
   }
   out.run = true;
+  if (const auto lin = Linearise(r, opt.threads, opt.linear_step); lin && opt.linear_max_z > 0) {
+    const double sigma = std::max(1.0, r.sigma0) / std::sqrt(lin->curvature);
+    const double z = (lin->scale - 1.0) / sigma;
+    if (sigma <= 0.2 && std::abs(z) <= opt.linear_max_z) {
+      out.determined = true, out.linearised = true;
+      out.scale = lin->scale, out.sigma = sigma, out.z = z;
+      out.per_unit_scale = lin->per_unit_scale;
+      for (int i = 0; i < r.problem->num_frames(); ++i) {
+        const FrameInfo& f = r.problem->frames()[i];
+        const BlockCovariance* b = cov.Find(FrameId(i));
+        if (f.per_snapshot() || f.constant || !b) continue;
+        out.frames.push_back(
+            ShiftInSigmas(f.name, lin->per_unit_scale[i] * (lin->scale - 1.0), b->covariance));
+      }
+      std::stable_sort(out.frames.begin(), out.frames.end(),
+                       [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
+      return out;
+    }
+  }
   Profile profile(r, opt.threads);
   const double h = opt.step;
   // A parabola through three re-solves around the centre, moved to its minimum until that lies within the

@@ -25,6 +25,12 @@ struct TargetScaleOptions {
   bool always = false;
   double step = 0.01;  // the profile's spacing in s
   int threads = 0;
+  // The profile linearised at the solution first (one normal-equation pass and two evaluations, no
+  // re-solve); taken as the answer where its scale lies within linear_max_z of its sigmas from 1 (the
+  // declared size fits, and a linearisation error cannot change that), else the re-solved profile decides.
+  // 0: always the re-solved profile.
+  double linear_max_z = 2.0;
+  double linear_step = 1e-4;  // the central differences' step in s
 };
 
 struct TargetScale {
@@ -36,6 +42,7 @@ struct TargetScale {
   double z = 0;             // (scale - 1) / sigma
   bool rejected = false;    // |z| > kScaleRejectZ
   int solves = 0;           // re-solves of the profile
+  bool linearised = false;  // from the linearised profile (no re-solve: the declared size fits)
   // The result was solved with every target `scale` times its declared size (--estimate_target_scale):
   // the frames' covariance carries the scale's sigma.
   bool estimated = false;

@@ -82,6 +82,36 @@ TEST(TargetScale, TheRightSizeFitsAndNoRobotIsNotChecked) {
   EXPECT_NE(rig.target_scale.note.find("without a robot"), std::string::npos) << rig.target_scale.note;
 }
 
+// Where the declared size fits, the profile linearised at the solution is the answer (no re-solve); it
+// agrees with the re-solved profile (a parabola through re-solves 1 % apart): the scale within 0.1 of its
+// sigma, the sigma within 2 %, each static frame's change per unit of scale within 2 % of the largest (the
+// right size, and a print 0.05 % off).
+TEST(TargetScale, TheLinearisedProfileAgreesWithTheResolvedOne) {
+  for (double declared_over_true : {1.0, 1.0005}) {
+    const Simulation sim = Declared("eye_in_hand", 2, declared_over_true);
+    const CellSolution s = Solve(sim);
+    const TargetScale& lin = s.target_scale;
+    ASSERT_TRUE(lin.determined) << lin.note;
+    ASSERT_TRUE(lin.linearised) << "z " << lin.z;
+    EXPECT_EQ(lin.solves, 0);
+    TargetScaleOptions resolved;
+    resolved.linear_max_z = 0;
+    const TargetScale full = CheckTargetScale(s.result, *s.covariance, resolved);
+    ASSERT_TRUE(full.determined && !full.linearised) << full.note;
+    EXPECT_GT(full.solves, 2);
+    EXPECT_NEAR(lin.scale, full.scale, 0.1 * full.sigma) << declared_over_true;
+    EXPECT_NEAR(lin.sigma, full.sigma, 0.02 * full.sigma) << declared_over_true;
+    double largest = 0;
+    for (const Vector6d& d : full.per_unit_scale) largest = std::max(largest, d.norm());
+    ASSERT_GT(largest, 0);
+    for (int i = 0; i < s.result.problem->num_frames(); ++i) {
+      if (s.result.problem->frames()[i].per_snapshot()) continue;
+      EXPECT_LT((lin.per_unit_scale[i] - full.per_unit_scale[i]).norm(), 0.02 * largest)
+          << s.result.problem->frames()[i].name;
+    }
+  }
+}
+
 // Through the binary: the flags, the summary's line, the result file's section and --json.
 TEST(TargetScale, CommandReportsAndEstimatesTheScale) {
   test::TempDir tmp;
