@@ -130,28 +130,30 @@ std::vector<std::pair<Pose, double>> SolvePnp(const CameraIntrinsics& in,
   const cv::Matx33d k(in.fx_px, 0, in.cx_px, 0, in.fy_px, in.cy_px, 0, 0, 1);
   const cv::Mat dist(in.distortion, true);
   // One method alone fails on some inputs (SQPnP on a few non-coplanar points under strong distortion, for
-  // one): take the candidates of several and keep the best after refinement.
-  std::vector<cv::Mat> rvecs, tvecs;
+  // one): take the candidates of several and keep the best after refinement. On a planar target the
+  // iterative method (OpenCV's old Levenberg-Marquardt from a homography, six times IPPE's cost) only finds
+  // one of IPPE's again: it runs where their refined best does not explain the pixels.
   const std::vector<int> methods =
       planar ? std::vector<int>{cv::SOLVEPNP_IPPE, cv::SOLVEPNP_ITERATIVE}
              : std::vector<int>{cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_EPNP, cv::SOLVEPNP_ITERATIVE};
   for (int method : methods) {
-    std::vector<cv::Mat> r, t;
+    if (planar && method == cv::SOLVEPNP_ITERATIVE &&
+        std::any_of(out.begin(), out.end(), [&](const auto& s) { return s.second <= opt.planar_fit_rms_px; }))
+      break;
+    std::vector<cv::Mat> rvecs, tvecs;
     try {
-      cv::solvePnPGeneric(op, ip, k, dist, r, t, false, static_cast<cv::SolvePnPMethod>(method));
+      cv::solvePnPGeneric(op, ip, k, dist, rvecs, tvecs, false, static_cast<cv::SolvePnPMethod>(method));
     } catch (const cv::Exception&) {
       continue;
     }
-    rvecs.insert(rvecs.end(), r.begin(), r.end());
-    tvecs.insert(tvecs.end(), t.begin(), t.end());
-  }
-  for (size_t i = 0; i < rvecs.size(); ++i) {
-    const Pose start = FromRvecTvec(rvecs[i], tvecs[i]);
-    if (!start.translation.allFinite() || !start.rotation.coeffs().allFinite()) continue;
-    const Pose pose = RefinePose(in, obj, img, start);
-    bool in_front = true;
-    for (const auto& p : obj) in_front = in_front && (pose * p).z() > 0;
-    if (in_front) out.emplace_back(pose, ReprojectionRms(in, pose, obj, img));
+    for (size_t i = 0; i < rvecs.size(); ++i) {
+      const Pose start = FromRvecTvec(rvecs[i], tvecs[i]);
+      if (!start.translation.allFinite() || !start.rotation.coeffs().allFinite()) continue;
+      const Pose pose = RefinePose(in, obj, img, start);
+      bool in_front = true;
+      for (const auto& p : obj) in_front = in_front && (pose * p).z() > 0;
+      if (in_front) out.emplace_back(pose, ReprojectionRms(in, pose, obj, img));
+    }
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   // The same minimum found by several methods counts once.

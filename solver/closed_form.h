@@ -24,6 +24,9 @@ struct InitOptions {
   // flip_rms_offset_px: far away, both explain the pixels alike and only the other views can tell.
   double flip_rms_factor = 3.0;
   double flip_rms_offset_px = 1.0;
+  // A planar target's PnP tries OpenCV's iterative method too only where IPPE's refined best leaves an RMS
+  // above this (px).
+  double planar_fit_rms_px = 3.0;
   // Solutions closer than this are one minimum found by several PnP methods.
   double same_solution_deg = 0.5;
   double same_solution_relative = 1e-3;

@@ -53,6 +53,10 @@ double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+namespace {
+constexpr int kDenseSchurMaxColumns = 200;
+}  // namespace
+
 Round SolveOnce(const CellProblem& cp,
                 const SolveOptions& opt,
                 const NoiseModel& noise,
@@ -78,12 +82,15 @@ Round SolveOnce(const CellProblem& cp,
   // equations are block diagonal already: Ceres' Schur solvers would fall back to a dense factorisation.
   std::vector<double*> e_group;
   bool shared_free = false;  // a free block every snapshot shares: what the Schur complement reduces to
+  int shared_columns = 0;    // its tangent dimensions
   for (int i = 0; i < values->size(); ++i) {
     if (!built.in_problem[i]) continue;
-    if (values->block(i).snapshot >= 0)
+    if (values->block(i).snapshot >= 0) {
       e_group.push_back(values->data(i));
-    else
-      shared_free = shared_free || !values->block(i).constant;
+    } else if (!values->block(i).constant) {
+      shared_free = true;
+      shared_columns += problem.ParameterBlockTangentSize(values->data(i));
+    }
   }
   if (reference) {
     // Ceres' defaults (SPARSE_NORMAL_CHOLESKY with SuiteSparse, one thread) but the tolerances.
@@ -95,7 +102,10 @@ Round SolveOnce(const CellProblem& cp,
     for (double* b : all) ordering->AddElementToGroup(b, 1);
     for (double* b : e_group) ordering->AddElementToGroup(b, 0);
     so.linear_solver_ordering = ordering;
-    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    // A small reduced system is factored densely: SuiteSparse's symbolic analysis in every solve costs more
+    // than the factorisation (the paper cell's 66 columns: 3 % of its process).
+    so.linear_solver_type =
+        shared_columns <= kDenseSchurMaxColumns ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
   } else {
     so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   }
