@@ -127,6 +127,9 @@ class EarlyHolds {
 void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
   const VarianceOptions& opt = s->options.variance;
   EarlyHolds early;
+  SolveOptions between = s->plain;
+  if (opt.iterations_between_steps > 0) between.max_iterations = opt.iterations_between_steps;
+  bool partial = false;  // the last re-solve stopped before convergence
   for (int it = 0; it < opt.max_steps && s->usable(); ++it) {
     // The analysis problem and its normal equations are freed before the solve builds its own.
     auto built =
@@ -159,10 +162,12 @@ void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
       early.Step(s->result.noise_estimates, *built, s->declared, groups, &s->noise);
     normal.reset();
     built.reset();
-    s->Solve(s->plain, s->noise, "plain", "variance components");
+    s->Solve(between, s->noise, "plain", "variance components");
+    partial = opt.iterations_between_steps > 0;
     // Every group held at its declared value: that solve is the answer, nothing is left to estimate.
     if (groups->AllHeld(s->result.noise_estimates)) break;
   }
+  if (partial && s->usable()) s->Solve(s->plain, s->noise, "plain", "variance components");
 }
 
 // Every group not held estimated until the estimates settle; then the groups whose declared value the data

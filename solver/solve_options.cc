@@ -20,6 +20,7 @@ std::string VarianceOptions::Check() const {
   if (!(max_loosening >= 1) || !std::isfinite(max_loosening)) return "variance.max_loosening must be >= 1";
   if (!Positive(max_step_down) || max_step_down > 1) return "variance.max_step_down must be in (0, 1]";
   if (max_helmert_parameters < 0) return "variance.max_helmert_parameters must be >= 0";
+  if (iterations_between_steps < 0) return "variance.iterations_between_steps must be >= 0";
   if (!(robot_start_factor >= 1) || !std::isfinite(robot_start_factor))
     return "variance.robot_start_factor must be >= 1";
   return "";

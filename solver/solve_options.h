@@ -29,14 +29,18 @@ struct VarianceOptions {
   double max_loosening = 100.0;
   // Fisher scoring moves a factor down by at most this much in one step (a multiplier on the variance).
   double max_step_down = 0.25;
-  // The Helmert matrix (the estimates' own covariance) costs a dense inverse of every free parameter: beyond
-  // this many parameters the estimates' sigmas take its diagonal part.
+  // The Helmert matrix (the estimates' own covariance) costs a pass over the rows for every static column
+  // squared: beyond this many free parameters the estimates' sigmas take its diagonal part.
   int max_helmert_parameters = 600;
   // The robot's noise is learned from above: its variance starts this many times the declared one.
   double robot_start_factor = 100.0;
   // Hold a group at its declared value as soon as its estimate, and where its last steps head, lie within one
   // of its sigmas of it (learn_noise.cc EarlyHolds), instead of once every group has settled.
   bool early_holds = true;
+  // Between two steps the cell is re-solved by this many Levenberg-Marquardt iterations only (the noise moves
+  // on, and the next step starts from there); once the steps settle, to convergence. 0: every re-solve to
+  // convergence.
+  int iterations_between_steps = 1;
   std::string Check() const;
 };
 

@@ -269,9 +269,14 @@ TEST(NoiseEstimation, SettlesBeforeItsCapAndEndsOnTheConfirmedDeclaredNoise) {
 TEST(NoiseEstimation, EarlyHoldsReachTheSameAnswerInFewerSteps) {
   for (const char* scenario : {"paper_cell", "eye_to_hand"}) {
     const Simulation sim = Simulate(scenario, 1, {});
-    SolveOptions late = Quiet();
+    // Both re-solved to convergence between steps: without early holds, one iteration between steps lets
+    // eye_to_hand's robot rotation (0.020 +- 0.023 deg, the data cannot tell) collapse at its declared value
+    // instead of being confirmed there.
+    SolveOptions converged = Quiet();
+    converged.variance.iterations_between_steps = 0;
+    SolveOptions late = converged;
     late.variance.early_holds = false;
-    const SolveResult early = SolveBundleAdjustment(sim.dataset, Quiet());
+    const SolveResult early = SolveBundleAdjustment(sim.dataset, converged);
     const SolveResult slow = SolveBundleAdjustment(sim.dataset, late);
     ASSERT_TRUE(early.usable && slow.usable) << scenario;
     EXPECT_LE(2 * early.variance_iterations, slow.variance_iterations + 1) << scenario;
@@ -292,6 +297,40 @@ TEST(NoiseEstimation, EarlyHoldsReachTheSameAnswerInFewerSteps) {
                            slow.poses[b.frame.index()].translation[k]),
                   1e-3 * std::sqrt(b.covariance(3 + k, 3 + k)))
             << scenario << " " << b.name;
+    }
+  }
+}
+
+// One Levenberg-Marquardt iteration between variance steps, then a solve to convergence once they settle: the
+// same held groups and steps as re-solving to convergence after every step, the noise within the steps'
+// settle tolerance (0.1 of its own sigma), every static frame within 0.05 of its sigma, and fewer iterations
+// in all.
+TEST(NoiseEstimation, OneIterationBetweenStepsReachesTheConvergedAnswer) {
+  for (const char* scenario : {"paper_cell", "eye_to_hand", "eye_in_hand"}) {
+    const Simulation sim = Simulate(scenario, 2, {});
+    SolveOptions full = Quiet();
+    full.variance.iterations_between_steps = 0;
+    const SolveResult quick = SolveBundleAdjustment(sim.dataset, Quiet());
+    const SolveResult slow = SolveBundleAdjustment(sim.dataset, full);
+    ASSERT_TRUE(quick.usable && slow.usable) << scenario;
+    EXPECT_EQ(quick.variance_iterations, slow.variance_iterations) << scenario;
+    EXPECT_LT(quick.iterations, slow.iterations) << scenario;
+    ASSERT_EQ(quick.noise_estimates.size(), slow.noise_estimates.size());
+    for (size_t g = 0; g < quick.noise_estimates.size(); ++g) {
+      const NoiseGroupEstimate &a = quick.noise_estimates[g], &b = slow.noise_estimates[g];
+      EXPECT_EQ(a.agrees_with_declared, b.agrees_with_declared) << scenario << " " << a.name;
+      if (b.estimated_sigma > 0) {
+        EXPECT_LT(std::abs(a.estimated - b.estimated), 0.1 * b.estimated_sigma) << scenario << " " << a.name;
+        EXPECT_LT(std::abs(a.used - b.used), 0.1 * b.estimated_sigma) << scenario << " " << a.name;
+      }
+    }
+    const CovarianceReport cov = ComputeCovariance(slow, CovarianceOptions());
+    for (const BlockCovariance& b : cov.blocks) {
+      if (b.per_snapshot) continue;
+      const Vector6d e = TangentError(slow.poses[b.frame.index()], quick.poses[b.frame.index()]);
+      for (int k = 0; k < 6; ++k)
+        EXPECT_LT(std::abs(e[k]), 0.05 * std::sqrt(b.covariance(k, k)))
+            << scenario << " " << b.name << " " << k;
     }
   }
 }
