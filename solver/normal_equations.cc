@@ -429,6 +429,39 @@ std::vector<double> NormalEquations::Redundancy() const {
   return out;
 }
 
+NormalEquations::ReducedRows NormalEquations::ReduceRows() const {
+  const int rows = jacobian_.num_rows;
+  ReducedRows rr;
+  rr.W = Eigen::MatrixXd::Zero(rows, ns_);
+  rr.rows_of_snapshot.resize(groups_.size());
+  rr.C.resize(groups_.size());
+  for (int r = 0; r < rows; ++r) {
+    int g = -1;
+    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i) {
+      const int c = jacobian_.cols[i];
+      if (c < ns_)
+        rr.W(r, c) = jacobian_.values[i];
+      else
+        g = col_group_[c - ns_];
+    }
+    if (g >= 0) rr.rows_of_snapshot[g].push_back(r);
+  }
+  // Per snapshot: its rows' parts on its own columns, and w_i of its rows.
+  ParallelFor(groups_.size(), threads_, [&](size_t g) {
+    const std::vector<int>& in = rr.rows_of_snapshot[g];
+    if (in.empty()) return;
+    const Eliminated& e = eliminated_[g];
+    rr.C[g] = Eigen::MatrixXd::Zero(in.size(), group_columns_[g]);
+    for (size_t a = 0; a < in.size(); ++a)
+      for (int i = jacobian_.rows[in[a]]; i < jacobian_.rows[in[a] + 1]; ++i)
+        if (jacobian_.cols[i] >= ns_) rr.C[g](a, col_local_[jacobian_.cols[i] - ns_]) = jacobian_.values[i];
+    const Eigen::MatrixXd reduced = rr.C[g] * (e.B * e.C_inv).transpose();  // rows x touched
+    for (size_t a = 0; a < in.size(); ++a)
+      for (size_t t = 0; t < e.touched.size(); ++t) rr.W(in[a], e.touched[t]) -= reduced(a, t);
+  });
+  return rr;
+}
+
 std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<int>& row_group,
                                                               int num_groups,
                                                               int max_parameters) const {
@@ -443,33 +476,11 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   // w_i w_i^T; the pairs within one snapshot are corrected to the whole G_ij. Linear in the snapshots: never
   // the n x n inverse, nor a rows x rows matrix.
   const auto row_cols = [&](int r) { return jacobian_.rows[r + 1] - jacobian_.rows[r]; };
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(rows, ns_);
-  std::vector<std::vector<int>> rows_of_snapshot(groups_.size());
-  for (int r = 0; r < rows; ++r) {
-    int g = -1;
-    for (int i = jacobian_.rows[r]; i < jacobian_.rows[r + 1]; ++i) {
-      const int c = jacobian_.cols[i];
-      if (c < ns_)
-        W(r, c) = jacobian_.values[i];
-      else
-        g = col_group_[c - ns_];
-    }
-    if (g >= 0) rows_of_snapshot[g].push_back(r);
-  }
-  // Per snapshot: its rows' parts on its own columns, and w_i of its rows.
-  std::vector<Eigen::MatrixXd> C(groups_.size());
-  ParallelFor(groups_.size(), threads_, [&](size_t g) {
-    const std::vector<int>& in = rows_of_snapshot[g];
-    if (in.empty()) return;
-    const Eliminated& e = eliminated_[g];
-    C[g] = Eigen::MatrixXd::Zero(in.size(), group_columns_[g]);
-    for (size_t a = 0; a < in.size(); ++a)
-      for (int i = jacobian_.rows[in[a]]; i < jacobian_.rows[in[a] + 1]; ++i)
-        if (jacobian_.cols[i] >= ns_) C[g](a, col_local_[jacobian_.cols[i] - ns_]) = jacobian_.values[i];
-    const Eigen::MatrixXd reduced = C[g] * (e.B * e.C_inv).transpose();  // rows x touched
-    for (size_t a = 0; a < in.size(); ++a)
-      for (size_t t = 0; t < e.touched.size(); ++t) W(in[a], e.touched[t]) -= reduced(a, t);
-  });
+  const ReducedRows reduced = ReduceRows();
+  const Eigen::MatrixXd& W =
+      reduced.W;  // references, not structured bindings: the lambdas below capture them
+  const std::vector<std::vector<int>>& rows_of_snapshot = reduced.rows_of_snapshot;
+  const std::vector<Eigen::MatrixXd>& C = reduced.C;
   const Eigen::MatrixXd WS = W * sigma_;
   Eigen::VectorXd g_ii = (WS.array() * W.array()).rowwise().sum();
   // The pairs within each snapshot: (P + Q)_ij^2 - P_ij^2 per pair of groups, and Q's diagonal.

@@ -89,6 +89,14 @@ class NormalEquations {
                         const std::vector<ceres::ResidualBlockId>& blocks,
                         const std::vector<double*>& order);
   void Eliminate(double eigen_threshold);
+  // Every row's reduced static Jacobian w_i = s_i - B_g C_g^-1 c_i (rows x static columns), the rows of each
+  // snapshot, and their parts c_i on its columns (the Helmert matrix's pieces).
+  struct ReducedRows {
+    Eigen::MatrixXd W;
+    std::vector<std::vector<int>> rows_of_snapshot;
+    std::vector<Eigen::MatrixXd> C;
+  };
+  ReducedRows ReduceRows() const;
   void Invert(const CellProblem& problem, double eigen_threshold);
 
   int threads_ = 0;

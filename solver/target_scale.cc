@@ -108,6 +108,32 @@ std::optional<Linearised> Linearise(const SolveResult& r, int threads, double h)
   return out;
 }
 
+// The linearised profile as the check's answer, where its scale lies within opt.linear_max_z of its sigmas
+// from 1 (false: the re-solved profile decides).
+bool LinearisedAnswer(const SolveResult& r,
+                      const CovarianceReport& cov,
+                      const TargetScaleOptions& opt,
+                      TargetScale* out) {
+  if (!(opt.linear_max_z > 0)) return false;
+  const auto lin = Linearise(r, opt.threads, opt.linear_step);
+  if (!lin) return false;
+  const double sigma = std::max(1.0, r.sigma0) / std::sqrt(lin->curvature);
+  const double z = (lin->scale - 1.0) / sigma;
+  if (sigma > 0.2 || std::abs(z) > opt.linear_max_z) return false;
+  out->determined = true, out->linearised = true;
+  out->scale = lin->scale, out->sigma = sigma, out->z = z;
+  out->per_unit_scale = lin->per_unit_scale;
+  for (int i = 0; i < r.problem->num_frames(); ++i) {
+    const FrameInfo& f = r.problem->frames()[i];
+    const BlockCovariance* b = cov.Find(FrameId(i));
+    if (f.per_snapshot() || f.constant || !b) continue;
+    out->frames.push_back(ShiftInSigmas(f.name, lin->per_unit_scale[i] * (lin->scale - 1.0), b->covariance));
+  }
+  std::stable_sort(out->frames.begin(), out->frames.end(),
+                   [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
+  return true;
+}
+
 }  // namespace
 
 Dataset WithTargetsScaled(Dataset d, double s) {
@@ -138,25 +164,7 @@ TargetScale CheckTargetScale(const SolveResult& r,
     return out;
   }
   out.run = true;
-  if (const auto lin = Linearise(r, opt.threads, opt.linear_step); lin && opt.linear_max_z > 0) {
-    const double sigma = std::max(1.0, r.sigma0) / std::sqrt(lin->curvature);
-    const double z = (lin->scale - 1.0) / sigma;
-    if (sigma <= 0.2 && std::abs(z) <= opt.linear_max_z) {
-      out.determined = true, out.linearised = true;
-      out.scale = lin->scale, out.sigma = sigma, out.z = z;
-      out.per_unit_scale = lin->per_unit_scale;
-      for (int i = 0; i < r.problem->num_frames(); ++i) {
-        const FrameInfo& f = r.problem->frames()[i];
-        const BlockCovariance* b = cov.Find(FrameId(i));
-        if (f.per_snapshot() || f.constant || !b) continue;
-        out.frames.push_back(
-            ShiftInSigmas(f.name, lin->per_unit_scale[i] * (lin->scale - 1.0), b->covariance));
-      }
-      std::stable_sort(out.frames.begin(), out.frames.end(),
-                       [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
-      return out;
-    }
-  }
+  if (LinearisedAnswer(r, cov, opt, &out)) return out;
   Profile profile(r, opt.threads);
   const double h = opt.step;
   // A parabola through three re-solves around the centre, moved to its minimum until that lies within the
