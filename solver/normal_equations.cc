@@ -476,9 +476,9 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   // w_i w_i^T; the pairs within one snapshot are corrected to the whole G_ij. Linear in the snapshots: never
   // the n x n inverse, nor a rows x rows matrix.
   const auto row_cols = [&](int r) { return jacobian_.rows[r + 1] - jacobian_.rows[r]; };
+  // References, not structured bindings: the lambdas below capture them.
   const ReducedRows reduced = ReduceRows();
-  const Eigen::MatrixXd& W =
-      reduced.W;  // references, not structured bindings: the lambdas below capture them
+  const Eigen::MatrixXd& W = reduced.W;
   const std::vector<std::vector<int>>& rows_of_snapshot = reduced.rows_of_snapshot;
   const std::vector<Eigen::MatrixXd>& C = reduced.C;
   const Eigen::MatrixXd WS = W * sigma_;

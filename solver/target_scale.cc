@@ -53,6 +53,22 @@ class Profile {
   int solves_ = 0;
 };
 
+// Every static frame's shift from the declared size to the preferred one (`shift(i)` for frame i), in its
+// sigmas, largest first.
+template <typename Shift>
+std::vector<FrameShift> StaticShifts(const SolveResult& r, const CovarianceReport& cov, const Shift& shift) {
+  std::vector<FrameShift> out;
+  for (int i = 0; i < r.problem->num_frames(); ++i) {
+    const FrameInfo& f = r.problem->frames()[i];
+    const BlockCovariance* b = cov.Find(FrameId(i));
+    if (f.per_snapshot() || f.constant || !b) continue;
+    out.push_back(ShiftInSigmas(f.name, shift(i), b->covariance));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
+  return out;
+}
+
 // The profile linearised at the solution: the cell with the print scale as one more unknown, one
 // Gauss-Newton step from s = 1. The residuals' derivative in s, J_s, by central differences of two
 // evaluations at the solved poses; the other unknowns re-estimated along it through the normal equations:
@@ -123,14 +139,8 @@ bool LinearisedAnswer(const SolveResult& r,
   out->determined = true, out->linearised = true;
   out->scale = lin->scale, out->sigma = sigma, out->z = z;
   out->per_unit_scale = lin->per_unit_scale;
-  for (int i = 0; i < r.problem->num_frames(); ++i) {
-    const FrameInfo& f = r.problem->frames()[i];
-    const BlockCovariance* b = cov.Find(FrameId(i));
-    if (f.per_snapshot() || f.constant || !b) continue;
-    out->frames.push_back(ShiftInSigmas(f.name, lin->per_unit_scale[i] * (lin->scale - 1.0), b->covariance));
-  }
-  std::stable_sort(out->frames.begin(), out->frames.end(),
-                   [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
+  out->frames =
+      StaticShifts(r, cov, [&](int i) { return Vector6d(lin->per_unit_scale[i] * (lin->scale - 1.0)); });
   return true;
 }
 
@@ -201,17 +211,11 @@ TargetScale CheckTargetScale(const SolveResult& r,
   out.rejected = std::abs(out.z) > kScaleRejectZ;
   const Refit &declared = profile.At(1.0), &preferred = profile.At(best);
   out.solves = profile.solves();
-  for (int i = 0; i < r.problem->num_frames(); ++i) {
-    const FrameInfo& f = r.problem->frames()[i];
-    const BlockCovariance* b = cov.Find(FrameId(i));
-    if (f.per_snapshot() || f.constant || !b || !preferred.usable) continue;
-    out.frames.push_back(
-        ShiftInSigmas(f.name, TangentError(declared.poses[i], preferred.poses[i]), b->covariance));
-  }
+  if (preferred.usable)
+    out.frames =
+        StaticShifts(r, cov, [&](int i) { return TangentError(declared.poses[i], preferred.poses[i]); });
   for (int i = 0; i < r.problem->num_frames(); ++i)
     out.per_unit_scale.push_back(TangentError(ends[0]->poses[i], ends[1]->poses[i]) / (2.0 * h));
-  std::stable_sort(out.frames.begin(), out.frames.end(),
-                   [](const FrameShift& x, const FrameShift& y) { return x.sigmas > y.sigmas; });
   return out;
 }
 
