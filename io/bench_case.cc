@@ -162,7 +162,8 @@ void BenchFullSolve(const std::shared_ptr<const CellProblem>& cp, int reps, int 
     full = SolveBundleAdjustment(cp, opt);
     solve_times.push_back(Since(t));
     const auto tc = Clock::now();
-    const CovarianceReport cov = ComputeCovariance(full, CovarianceOptions());
+    const CovarianceReport cov =
+        ComputeCovariance(full, CovarianceOptions(), std::move(full.normal_equations));
     covariance_times.push_back(Since(tc));
     total_times.push_back(Since(t));
   }

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "solver/families/families.h"
@@ -196,15 +197,22 @@ CovarianceReport Compute(const CellProblem& cp,
                          ParameterTable* values,
                          const std::vector<char>& dropped,
                          const CovarianceOptions& copt,
-                         double variance_factor) {
+                         double variance_factor,
+                         std::shared_ptr<NormalEquations> given = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   CovarianceReport report;
   report.variance_factor = variance_factor;
-  BuiltProblem built = BuildProblem(cp, sopt, noise, values, dropped);
-  const NormalEquations normal(cp, &built, values, copt.eigen_threshold, sopt.threads);
+  std::shared_ptr<NormalEquations> at = std::move(given);
+  if (at) {
+    at->Rebind(values);
+  } else {
+    BuiltProblem built = BuildProblem(cp, sopt, noise, values, dropped);
+    at = std::make_shared<NormalEquations>(cp, &built, values, copt.eigen_threshold, sopt.threads);
+  }
+  const NormalEquations& normal = *at;
   VLOG(1) << "covariance: normal equations at " << elapsed() << " s";
   report.unobservable = normal.unobservable();
   report.observable = normal.observable();
@@ -351,11 +359,16 @@ std::optional<double> Nees(const Vector6d& error, const Matrix6d& covariance) {
   return e.dot(ldlt.solve(e));
 }
 
-CovarianceReport ComputeCovariance(const SolveResult& r, const CovarianceOptions& copt) {
+CovarianceReport ComputeCovariance(const SolveResult& r,
+                                   const CovarianceOptions& copt,
+                                   std::shared_ptr<NormalEquations> at_answer) {
   CHECK(r.problem) << "a solve result without its problem";
   ParameterTable values = RegisterUnknowns(*r.problem, r.options, r.poses, r.intrinsics, &r.parameters);
   const double factor = copt.noise_known ? 1.0 : r.sigma0 * r.sigma0;
-  CovarianceReport report = Compute(*r.problem, r.options, r.noise, &values, r.dropped, copt, factor);
+  if (r.options.loss != SolveOptions::Loss::kNone || copt.eigen_threshold != r.options.eigen_threshold)
+    at_answer.reset();
+  CovarianceReport report =
+      Compute(*r.problem, r.options, r.noise, &values, r.dropped, copt, factor, std::move(at_answer));
   if (copt.learned_noise_uncertainty && report.observable)
     WidenForLearnedNoise(r, &values, copt, factor, &report);
   return report;

@@ -112,8 +112,12 @@ struct CovarianceReport {
 // the block's tangent space.
 Eigen::MatrixXd TangentCovariance(const CovarianceBlock& block, const Eigen::MatrixXd& ambient);
 
-// Covariance at a solution, against the problem and with the options it was solved with.
-CovarianceReport ComputeCovariance(const SolveResult& result, const CovarianceOptions& options);
+// Covariance at a solution, against the problem and with the options it was solved with. `at_answer`: the
+// normal equations the solve built at its answer (SolveResult::normal_equations), taken instead of evaluating
+// them again where they hold what this covariance needs (no robust loss, the same eigenvalue threshold).
+CovarianceReport ComputeCovariance(const SolveResult& result,
+                                   const CovarianceOptions& options,
+                                   std::shared_ptr<NormalEquations> at_answer = nullptr);
 
 // The same information evaluated at given frame poses (e.g. the truth, for the Cramer-Rao bound), with the
 // noise as declared and the dataset's intrinsics; no observation dropped, no robust loss.

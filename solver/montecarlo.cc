@@ -189,7 +189,7 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   copt.noise_known = true;  // the simulated noise is the declared one: test the covariance itself, not s0
   copt.per_snapshot = false;
   copt.consider_intrinsics = opt.consider_intrinsics;
-  const CovarianceReport cov = ComputeCovariance(r, copt);
+  const CovarianceReport cov = ComputeCovariance(r, copt, r.normal_equations);
   const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
   const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise);
   if (!cov.observable || !crlb.observable) return out;

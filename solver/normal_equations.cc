@@ -369,7 +369,12 @@ Eigen::MatrixXd NormalEquations::GroupCovariance(int g) const {
   return e.C_inv + K * sub * K.transpose();
 }
 
-std::vector<double> NormalEquations::Redundancy() const {
+const std::vector<double>& NormalEquations::Redundancy() const {
+  std::call_once(redundancy_once_, [this] { redundancy_ = ComputeRedundancy(); });
+  return redundancy_;
+}
+
+std::vector<double> NormalEquations::ComputeRedundancy() const {
   CHECK(observable()) << "redundancy numbers of an unobservable problem";
   // Per group: its covariance, and the cross covariance with the static columns it touches,
   // Sigma_se = -Sigma(touched, touched) B_g C_g^-1.
@@ -429,6 +434,25 @@ std::vector<double> NormalEquations::Redundancy() const {
   return out;
 }
 
+void NormalEquations::Rebind(ParameterTable* values) {
+  for (CovarianceBlock& b : statics_) b.data = values->data(b.block);
+  for (std::vector<CovarianceBlock>& group : groups_)
+    for (CovarianceBlock& b : group) b.data = values->data(b.block);
+}
+
+namespace {
+
+// L with L L^T = m, m symmetric positive semi-definite: its Cholesky factor, or where that fails (a
+// direction of no variance) from its eigenvalues, negative ones taken as 0.
+Eigen::MatrixXd SquareRoot(const Eigen::MatrixXd& m) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(m);
+  if (llt.info() == Eigen::Success) return llt.matrixL();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+}  // namespace
+
 NormalEquations::ReducedRows NormalEquations::ReduceRows() const {
   const int rows = jacobian_.num_rows;
   ReducedRows rr;
@@ -472,25 +496,25 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   // In the Schur structure, with w_i = s_i - B_g C_g^-1 c_i the reduced static Jacobian of row i (s_i its
   // static part, c_i its part on snapshot g's columns): G = J Sigma J^T has G_ij = w_i^T Sigma_s w_j + (for
   // two rows of one snapshot) c_i^T C_g^-1 c_j. R_ij^2 = delta_ij (1 - 2 G_ii) + G_ij^2. The first term of
-  // G has rank ns: its squares over rows of groups k and l sum to tr(Y_k Y_l), Y_k = Sigma_s sum_{i in k}
-  // w_i w_i^T; the pairs within one snapshot are corrected to the whole G_ij. Linear in the snapshots: never
-  // the n x n inverse, nor a rows x rows matrix.
+  // G has rank ns: with Sigma_s = L L^T and v_i = L^T w_i, it is v_i^T v_j, and its squares over rows of
+  // groups k and l sum to <N_k, N_l> (Frobenius), N_k = sum_{i in k} v_i v_i^T; the pairs within one
+  // snapshot are corrected to the whole G_ij. Linear in the snapshots: never the n x n inverse, nor a rows x
+  // rows matrix.
   const auto row_cols = [&](int r) { return jacobian_.rows[r + 1] - jacobian_.rows[r]; };
   // References, not structured bindings: the lambdas below capture them.
   const ReducedRows reduced = ReduceRows();
-  const Eigen::MatrixXd& W = reduced.W;
   const std::vector<std::vector<int>>& rows_of_snapshot = reduced.rows_of_snapshot;
   const std::vector<Eigen::MatrixXd>& C = reduced.C;
-  const Eigen::MatrixXd WS = W * sigma_;
-  Eigen::VectorXd g_ii = (WS.array() * W.array()).rowwise().sum();
+  const Eigen::MatrixXd V = reduced.W * SquareRoot(sigma_);
+  Eigen::VectorXd g_ii = V.rowwise().squaredNorm();
   // The pairs within each snapshot: (P + Q)_ij^2 - P_ij^2 per pair of groups, and Q's diagonal.
   std::vector<Eigen::MatrixXd> within(groups_.size());
   ParallelFor(groups_.size(), threads_, [&](size_t g) {
     const std::vector<int>& in = rows_of_snapshot[g];
     if (in.empty()) return;
-    Eigen::MatrixXd w(in.size(), ns_), ws(in.size(), ns_);
-    for (size_t a = 0; a < in.size(); ++a) w.row(a) = W.row(in[a]), ws.row(a) = WS.row(in[a]);
-    const Eigen::MatrixXd P = ws * w.transpose(), Q = C[g] * eliminated_[g].C_inv * C[g].transpose();
+    Eigen::MatrixXd v(in.size(), ns_);
+    for (size_t a = 0; a < in.size(); ++a) v.row(a) = V.row(in[a]);
+    const Eigen::MatrixXd P = v * v.transpose(), Q = C[g] * eliminated_[g].C_inv * C[g].transpose();
     within[g] = Eigen::MatrixXd::Zero(num_groups, num_groups);
     for (size_t a = 0; a < in.size(); ++a) {
       g_ii[in[a]] += Q(a, a);  // rows of different snapshots are written apart
@@ -501,7 +525,7 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
           within[g](k, l) += (P(a, b) + Q(a, b)) * (P(a, b) + Q(a, b)) - P(a, b) * P(a, b);
     }
   });
-  std::vector<Eigen::MatrixXd> Y(num_groups);
+  std::vector<Eigen::MatrixXd> N(num_groups);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(num_groups, num_groups);
   std::vector<std::vector<int>> rows_of_group(num_groups);
   for (int r = 0; r < rows; ++r)
@@ -511,14 +535,16 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   ParallelFor(num_groups, threads_, [&](size_t k) {
     const std::vector<int>& in = rows_of_group[k];
     if (in.empty()) return;
-    Eigen::MatrixXd w(in.size(), ns_);
-    for (size_t a = 0; a < in.size(); ++a) w.row(a) = W.row(in[a]);
-    Y[k] = sigma_ * (w.transpose() * w);
+    Eigen::MatrixXd v(in.size(), ns_);
+    for (size_t a = 0; a < in.size(); ++a) v.row(a) = V.row(in[a]);
+    N[k] = Eigen::MatrixXd::Zero(ns_, ns_);
+    N[k].selfadjointView<Eigen::Lower>().rankUpdate(v.transpose());
+    N[k].triangularView<Eigen::StrictlyUpper>() = N[k].transpose();
   });
   for (int k = 0; k < num_groups; ++k)
-    for (int l = k; l < num_groups && Y[k].size() > 0; ++l) {
-      if (Y[l].size() == 0) continue;
-      H(k, l) += (Y[k].array() * Y[l].transpose().array()).sum();
+    for (int l = k; l < num_groups && N[k].size() > 0; ++l) {
+      if (N[l].size() == 0) continue;
+      H(k, l) += (N[k].array() * N[l].array()).sum();
       H(l, k) = H(k, l);
     }
   for (const Eigen::MatrixXd& m : within)

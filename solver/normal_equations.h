@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ class NormalEquations {
                   ParameterTable* values,
                   double eigen_threshold,
                   int threads = 0);
+
+  // Points the blocks at `values` (a copy of the table these were built on, e.g. a result's).
+  void Rebind(ParameterTable* values);
 
   bool observable() const { return unobservable_.empty(); }
   // What is not determined, and why, in words.
@@ -58,7 +62,8 @@ class NormalEquations {
   std::vector<std::pair<FrameId, Vector6d>> PoseChanges(const Eigen::VectorXd& step) const;
   // Per residual row, in the order of built->blocks: the whitened residual and its redundancy number.
   const std::vector<double>& residuals() const { return residuals_; }
-  std::vector<double> Redundancy() const;
+  // Computed once (the variance step asks again for the Helmert matrix's sigmas).
+  const std::vector<double>& Redundancy() const;
   // First row of each residual block.
   const std::vector<int>& block_rows() const { return block_first_row_; }
 
@@ -98,6 +103,7 @@ class NormalEquations {
   };
   ReducedRows ReduceRows() const;
   void Invert(const CellProblem& problem, double eigen_threshold);
+  std::vector<double> ComputeRedundancy() const;
 
   int threads_ = 0;
   std::vector<CovarianceBlock> statics_;
@@ -115,6 +121,8 @@ class NormalEquations {
   ceres::CRSMatrix jacobian_;
   std::vector<double> residuals_;
   std::vector<int> block_first_row_;
+  mutable std::once_flag redundancy_once_;
+  mutable std::vector<double> redundancy_;
 };
 
 }  // namespace cellcal

@@ -9,8 +9,11 @@ namespace {
 
 // The covariance at the solution, inflated as asked and attached to the result's frames; rank deficiency
 // is refused with what is not determined.
-CovarianceReport Covariance(const CellSolveOptions& opt, double inflation, SolveResult* r) {
-  CovarianceReport cov = ComputeCovariance(*r, opt.covariance_options);
+CovarianceReport Covariance(const CellSolveOptions& opt,
+                            double inflation,
+                            std::shared_ptr<NormalEquations> at_answer,
+                            SolveResult* r) {
+  CovarianceReport cov = ComputeCovariance(*r, opt.covariance_options, std::move(at_answer));
   if (!cov.observable) {
     std::vector<std::string> reasons = {"the problem is rank deficient (nothing written):"};
     reasons.insert(reasons.end(), cov.unobservable.begin(), cov.unobservable.end());
@@ -46,11 +49,15 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
   CellSolution s;
   s.result = SolveBundleAdjustment(problem, opt.solve);
   if (!s.result.usable) throw NotUsableError("the solver found no usable solution: " + s.result.termination);
+  // Taken out of the result, whose copies (the cross-validation's folds) must not use them; not held through
+  // a cross-validation's solves.
+  std::shared_ptr<NormalEquations> at_answer = std::move(s.result.normal_equations);
+  if (opt.cross_validation) at_answer.reset();
   if (opt.cross_validation) s.cross_validation = CrossValidate(s.result, *opt.cross_validation);
   const CrossValidationResult* cv = s.cross_validation ? &*s.cross_validation : nullptr;
   s.covariance_inflation = CovarianceInflation(cv, opt.inflate_covariance);
   if (opt.covariance) {
-    s.covariance = Covariance(opt, s.covariance_inflation, &s.result);
+    s.covariance = Covariance(opt, s.covariance_inflation, std::move(at_answer), &s.result);
     s.points = PropagateToPoints(*problem, s.result.poses, *s.covariance, opt.points_in_object);
   }
   if (opt.drop_influence) {

@@ -18,6 +18,8 @@
 
 namespace cellcal {
 
+class NormalEquations;
+
 struct DroppedObservation {
   int snapshot_id = 0;
   std::string camera, target;
@@ -65,6 +67,10 @@ struct SolveResult {
 
   // Every unknown of the solve at its final value (the frames' poses, refined intrinsics, the families' own).
   ParameterTable parameters;
+  // The normal equations at the answer, as the last observability check built them (no robust loss, the
+  // answer's noise and kept points): SolveCell's covariance takes them (ComputeCovariance's `at_answer`)
+  // instead of evaluating the same Jacobian again. Null where the solve used a robust loss.
+  std::shared_ptr<NormalEquations> normal_equations;
   std::vector<Pose> poses;                   // per frame of the problem (the constant ones too)
   std::vector<CameraIntrinsics> intrinsics;  // per camera: refined, or as declared when not refined
   bool intrinsics_refined = false;

@@ -21,13 +21,18 @@ namespace cellcal {
 namespace {
 
 // What the (kept) data do not determine at the current values, in the words of the observability analysis
-// (`when` prefixed); empty when they determine every frame.
-std::vector<std::string> Unobservable(SolveState* s, const std::string& when) {
+// (`when` prefixed); empty when they determine every frame. `keep`: where the normal equations built for it
+// go (the answer's, which the covariance takes).
+std::vector<std::string> Unobservable(SolveState* s,
+                                      const std::string& when,
+                                      std::shared_ptr<NormalEquations>* keep = nullptr) {
   const CellProblem& cp = s->problem;
   SolveOptions plain = s->options;
   plain.loss = SolveOptions::Loss::kNone;
   BuiltProblem built = BuildProblem(cp, plain, s->noise, &s->values, s->dropped);
-  const NormalEquations normal(cp, &built, &s->values, plain.eigen_threshold, plain.threads);
+  auto at = std::make_shared<NormalEquations>(cp, &built, &s->values, plain.eigen_threshold, plain.threads);
+  const NormalEquations& normal = *at;
+  if (keep) *keep = at;
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
   // A frame whose every observation was dropped is not in the problem at all.
@@ -347,9 +352,11 @@ void Finish(SolveState* s) {
   result.noise = s->noise;
   if (result.usable) {
     const long n = std::count(s->dropped.begin(), s->dropped.end(), 1);
+    std::shared_ptr<NormalEquations> normal;
     const auto reasons = Unobservable(
-        s, n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers");
+        s, n == 0 ? "" : "after " + std::to_string(n) + " observations were dropped as outliers", &normal);
     if (!reasons.empty()) throw UnsolvableError(reasons);
+    if (s->options.loss == SolveOptions::Loss::kNone) result.normal_equations = std::move(normal);
   }
   result.dropped = s->dropped;
   result.poses = s->values.Poses();

@@ -40,7 +40,7 @@ std::vector<GroupSums> SumGroups(const BuiltProblem& built,
                                  const NormalEquations& normal,
                                  std::vector<int>* row_group) {
   std::vector<GroupSums> sums(built.groups.size());
-  const std::vector<double> redundancy = normal.Redundancy();
+  const std::vector<double>& redundancy = normal.Redundancy();
   const std::vector<double>& residuals = normal.residuals();
   row_group->assign(residuals.size(), -1);
   for (size_t b = 0; b < built.rows.size(); ++b) {

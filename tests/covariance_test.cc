@@ -130,6 +130,29 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
               r.sigma0 * r.sigma0, 1e-9);
 }
 
+// The normal equations the solve built at its answer give the covariance built afresh from the result (the
+// same Jacobian at the same values), every static and per-snapshot block; a robust solve keeps none (its
+// observability check is not the covariance's problem).
+TEST(Covariance, TheAnswersNormalEquationsGiveTheSameCovariance) {
+  const Simulation sim = Simulate("paper_cell", 2, {});
+  SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
+  ASSERT_NE(r.normal_equations, nullptr);
+  const CovarianceReport fresh = ComputeCovariance(r, CovarianceOptions());
+  const CovarianceReport taken = ComputeCovariance(r, CovarianceOptions(), std::move(r.normal_equations));
+  ASSERT_TRUE(fresh.observable && taken.observable);
+  ASSERT_EQ(fresh.blocks.size(), taken.blocks.size());
+  for (size_t i = 0; i < fresh.blocks.size(); ++i) {
+    const Eigen::MatrixXd& a = fresh.blocks[i].covariance;
+    const Eigen::VectorXd s = a.diagonal().cwiseSqrt();
+    const Eigen::MatrixXd in_sigmas =
+        s.cwiseInverse().asDiagonal() * (taken.blocks[i].covariance - a) * s.cwiseInverse().asDiagonal();
+    EXPECT_LT(in_sigmas.cwiseAbs().maxCoeff(), 1e-10) << fresh.blocks[i].name;
+  }
+  SolveOptions robust = Quiet();
+  robust.loss = SolveOptions::Loss::kHuber;
+  EXPECT_EQ(SolveBundleAdjustment(sim.dataset, robust).normal_equations, nullptr);
+}
+
 // Sigmas of a hand-eye's rotation (first) and translation along its principal axes, smallest first, and the
 // axes (columns), in the flange frame.
 struct Principal {
