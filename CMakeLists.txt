@@ -30,6 +30,11 @@ if(CELLCAL_SANITIZE)
   add_compile_options(-fsanitize=${CELLCAL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CELLCAL_SANITIZE})
 endif()
+# The binary's allocator (tools/allocator.cc): jemalloc with transparent huge pages, not in the sanitizer
+# builds, whose runtimes replace malloc themselves.
+if(NOT CELLCAL_SANITIZE)
+  find_library(CELLCAL_JEMALLOC NAMES jemalloc REQUIRED)
+endif()
 if(CELLCAL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CELLCAL_FUZZ needs clang (CXX=clang++)")

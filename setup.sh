@@ -18,6 +18,7 @@ RUN_PACKAGES=(build-essential cmake ninja-build pkg-config ccache
   libopencv-dev libopencv-contrib-dev
   libgflags-dev libgoogle-glog-dev
   libyaml-cpp-dev nlohmann-json3-dev
+  libjemalloc-dev  # the binary's allocator, with transparent huge pages (tools/allocator.cc)
   libjs-three libjs-chart.js)  # inlined into the HTML report
 # ... and what the tests need besides: GoogleTest, Google Benchmark, clang with its sanitizer runtimes and
 # clang-format, urdfdom and check_urdf to read the URDF export, Chromium to open the report, PyYAML to read the Kalibr export
