@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <optional>
+#include <memory>
 
 #include "solver/normal_equations.h"
 #include "solver/problem_builder.h"
@@ -17,33 +17,43 @@ struct Shift {
   std::string moved;
 };
 
-// Every dropped point taken back, evaluated once: each set's shift is then one Gauss-Newton step with the
-// gradient of its rows alone (to first order the same as with that set alone taken back: the information the
-// others add changes the step at second order).
+// Every dropped point evaluated once at the solution: each set's shift is then one Gauss-Newton step with
+// the gradient of its rows alone and the information of the points kept (the answer's normal equations, which
+// the solve built; to first order the same as with the set's own information added, which changes the step
+// at second order).
 class TakenBack {
  public:
-  TakenBack(const SolveResult& r, int threads) : problem_(*r.problem) {
+  TakenBack(const SolveResult& r, int threads, std::shared_ptr<NormalEquations> at_answer)
+      : problem_(*r.problem), normal_(std::move(at_answer)) {
     SolveOptions plain = r.options;
     plain.loss = SolveOptions::Loss::kNone;
     plain.threads = threads;
     values_ = RegisterUnknowns(problem_, plain, r.poses, r.intrinsics, &r.parameters);
-    built_ = BuildProblem(problem_, plain, r.noise, &values_, std::vector<char>(r.dropped.size(), 0));
-    normal_.emplace(problem_, &built_, &values_, plain.eigen_threshold, threads);
+    if (normal_ && r.options.loss == SolveOptions::Loss::kNone) {
+      normal_->Rebind(&values_);
+    } else {
+      BuiltProblem kept = BuildProblem(problem_, plain, r.noise, &values_, r.dropped);
+      normal_ = std::make_shared<NormalEquations>(problem_, &kept, &values_, plain.eigen_threshold, threads);
+    }
+    std::vector<char> only_dropped(r.dropped.size());
+    for (size_t i = 0; i < only_dropped.size(); ++i) only_dropped[i] = r.dropped[i] ? 0 : 1;
+    built_ = BuildProblem(problem_, plain, r.noise, &values_, only_dropped);
+    dropped_ = normal_->RowsOf(&built_);
   }
   bool observable() const { return normal_->observable(); }
 
   // The static estimates' largest shift, in their sigmas, when the observations marked in `back` are taken
   // back under a Cauchy loss of scale `scale` (in sigmas of the whitened residual).
   Shift ShiftOf(const std::vector<char>& back, double scale) const {
-    const ceres::CRSMatrix& J = normal_->jacobian();
-    const std::vector<double>& e = normal_->residuals();
+    const ceres::CRSMatrix& J = dropped_.jacobian;
+    const std::vector<double>& e = dropped_.residuals;
     Eigen::VectorXd g = Eigen::VectorXd::Zero(J.num_cols);
     for (size_t b = 0; b < built_.rows.size(); ++b) {
       const BlockRows& rows = built_.rows[b];
       for (size_t p = 0; p < rows.points.size(); ++p) {
         if (std::none_of(rows.points[p].begin(), rows.points[p].end(), [&](int o) { return back[o] != 0; }))
           continue;
-        const int first = normal_->block_rows()[b] + 2 * static_cast<int>(p);
+        const int first = dropped_.block_rows[b] + 2 * static_cast<int>(p);
         // Cauchy's IRLS weight 1 / (1 + s / c^2) on the point's two rows.
         const double w = 1.0 / (1.0 + (e[first] * e[first] + e[first + 1] * e[first + 1]) / (scale * scale));
         for (int row = first; row < first + 2; ++row)
@@ -68,9 +78,10 @@ class TakenBack {
 
  private:
   const CellProblem& problem_;
+  std::shared_ptr<NormalEquations> normal_;  // the information of the kept points
   ParameterTable values_;
-  BuiltProblem built_;
-  std::optional<NormalEquations> normal_;
+  BuiltProblem built_;  // the dropped points
+  NormalEquations::Rows dropped_;
 };
 
 // Mean distance of the observations from the image centre, as a fraction of the half diagonal.
@@ -98,15 +109,17 @@ int DropInfluence::misfits() const {
       std::count_if(sets.begin(), sets.end(), [](const DroppedSet& s) { return s.misfit; }));
 }
 
-DropInfluence WeighDrops(const SolveResult& r, const DropInfluenceOptions& opt) {
+DropInfluence WeighDrops(const SolveResult& r,
+                         const DropInfluenceOptions& opt,
+                         std::shared_ptr<NormalEquations> at_answer) {
   DropInfluence out;
   if (!r.problem || std::none_of(r.dropped.begin(), r.dropped.end(), [](char d) { return d != 0; }))
     return out;
   const CellProblem& cp = *r.problem;
   const double scale = r.options.outlier_sigma > 0 ? r.options.outlier_sigma : 5.0;
-  const TakenBack taken_back(r, opt.threads);
+  const TakenBack taken_back(r, opt.threads, std::move(at_answer));
   if (!taken_back.observable()) {
-    out.note = "not weighed: the problem with the dropped points taken back is not observable";
+    out.note = "not weighed: the problem without the dropped points is not observable";
     return out;
   }
   out.weighed = true;

@@ -1,11 +1,12 @@
 // The weight of what the solve dropped as outliers: for each dropped set (the dropped points of one image),
 // the shift that taking it back would cause in every static estimate, in that estimate's own sigma, from one
-// Gauss-Newton step at the solution with the set's rows under a Cauchy loss of scale outlier_sigma (so that a
-// gross outlier weighs almost nothing and a region the model misfits, a few sigmas off in a coherent
-// pattern, weighs what it pulls). A set that moves anything by more than a sigma is model misfit, not an
-// outlier: the verdict says where and what would cure it.
+// Gauss-Newton step at the solution (with the information of the points kept) with the set's rows under a
+// Cauchy loss of scale outlier_sigma (so that a gross outlier weighs almost nothing and a region the model
+// misfits, a few sigmas off in a coherent pattern, weighs what it pulls). A set that moves anything by more
+// than a sigma is model misfit, not an outlier: the verdict says where and what would cure it.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,10 @@ struct DropInfluence {
   int misfits() const;
 };
 
-DropInfluence WeighDrops(const SolveResult& result, const DropInfluenceOptions& options);
+// `at_answer`: the normal equations the solve built at its answer (SolveResult::normal_equations), taken
+// instead of building them again where the solve had no robust loss.
+DropInfluence WeighDrops(const SolveResult& result,
+                         const DropInfluenceOptions& options,
+                         std::shared_ptr<NormalEquations> at_answer = nullptr);
 
 }  // namespace cellcal

@@ -85,10 +85,17 @@ struct BlockLayout {
   int rows = 0, row_entries = 0;
 };
 
-std::map<const double*, Columns> ColumnsOf(ceres::Problem& problem, const std::vector<double*>& order) {
+// The columns of the blocks in `order` (each with its tangent size); a block absent from `problem` keeps its
+// columns, with no entries.
+std::map<const double*, Columns> ColumnsOf(ceres::Problem& problem,
+                                           const std::vector<std::pair<double*, int>>& order) {
   std::map<const double*, Columns> columns;
   int num_columns = 0;
-  for (double* p : order) {
+  for (const auto& [p, tangent] : order) {
+    if (!problem.HasParameterBlock(p)) {
+      num_columns += tangent;
+      continue;
+    }
     Columns c;
     c.first = num_columns;
     c.plus.resize(problem.ParameterBlockSize(p), problem.ParameterBlockTangentSize(p));
@@ -140,16 +147,19 @@ bool EvaluateInto(const ceres::CostFunction* cost,
   return true;
 }
 
-}  // namespace
-
-bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
-                                       const std::vector<ceres::ResidualBlockId>& blocks,
-                                       const std::vector<double*>& order) {
+// Residuals and Jacobian of `blocks` in the columns of `order` (each block evaluated on its own, on all
+// cores, straight into the row-compressed matrix); false (nothing done) when a block has a robust loss.
+bool EvaluateBlocks(ceres::Problem& problem,
+                    const std::vector<ceres::ResidualBlockId>& blocks,
+                    const std::vector<std::pair<double*, int>>& order,
+                    int threads,
+                    ceres::CRSMatrix* jacobian,
+                    std::vector<double>* residuals) {
   for (ceres::ResidualBlockId b : blocks)
     if (problem.GetLossFunctionForResidualBlock(b)) return false;
   const std::map<const double*, Columns> columns = ColumnsOf(problem, order);
   int num_columns = 0;
-  for (const auto& [p, c] : columns) num_columns += static_cast<int>(c.plus.cols());
+  for (const auto& [p, tangent] : order) num_columns += tangent;
   // Rows and entries per block, then every block evaluated on its own (in parallel) into its rows.
   std::vector<BlockLayout> info(blocks.size());
   long num_rows = 0, num_entries = 0;
@@ -166,35 +176,62 @@ bool NormalEquations::EvaluateDirectly(ceres::Problem& problem,
     num_rows += b.rows;
     num_entries += static_cast<long>(b.rows) * b.row_entries;
   }
-  jacobian_.num_rows = static_cast<int>(num_rows);
-  jacobian_.num_cols = num_columns;
-  jacobian_.rows.assign(num_rows + 1, 0);
-  jacobian_.cols.assign(num_entries, 0);
-  jacobian_.values.assign(num_entries, 0.0);
-  residuals_.assign(num_rows, 0.0);
+  jacobian->num_rows = static_cast<int>(num_rows);
+  jacobian->num_cols = num_columns;
+  jacobian->rows.assign(num_rows + 1, 0);
+  jacobian->cols.assign(num_entries, 0);
+  jacobian->values.assign(num_entries, 0.0);
+  residuals->assign(num_rows, 0.0);
   std::atomic<bool> failed{false};
-  ParallelFor(blocks.size(), threads_, [&](size_t i) {
-    if (!EvaluateInto(problem.GetCostFunctionForResidualBlock(blocks[i]), info[i], &jacobian_,
-                      residuals_.data()))
+  ParallelFor(blocks.size(), threads, [&](size_t i) {
+    if (!EvaluateInto(problem.GetCostFunctionForResidualBlock(blocks[i]), info[i], jacobian,
+                      residuals->data()))
       failed = true;
   });
   CHECK(!failed) << "a residual block failed to evaluate";
   return true;
 }
 
+// First row of each block.
+std::vector<int> FirstRows(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks) {
+  std::vector<int> first;
+  int row = 0;
+  for (ceres::ResidualBlockId b : blocks) {
+    first.push_back(row);
+    row += problem.GetCostFunctionForResidualBlock(b)->num_residuals();
+  }
+  return first;
+}
+
+}  // namespace
+
+std::vector<std::pair<double*, int>> NormalEquations::ColumnOrder() const {
+  std::vector<std::pair<double*, int>> order;
+  for (const CovarianceBlock& b : statics_) order.emplace_back(b.data, b.tangent);
+  for (const std::vector<CovarianceBlock>& group : groups_)
+    for (const CovarianceBlock& b : group) order.emplace_back(b.data, b.tangent);
+  return order;
+}
+
+NormalEquations::Rows NormalEquations::RowsOf(BuiltProblem* other) const {
+  Rows out;
+  CHECK(
+      EvaluateBlocks(*other->problem, other->blocks, ColumnOrder(), threads_, &out.jacobian, &out.residuals))
+      << "rows under a robust loss";
+  out.block_rows = FirstRows(*other->problem, other->blocks);
+  return out;
+}
+
 void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks) {
-  std::vector<double*> order;
-  for (const CovarianceBlock& b : statics_) order.push_back(b.data);
-  for (size_t g = 0; g < groups_.size(); ++g) {
-    for (const CovarianceBlock& b : groups_[g]) order.push_back(b.data);
+  for (size_t g = 0; g < groups_.size(); ++g)
     for (int i = 0; i < group_columns_[g]; ++i)
       col_group_.push_back(static_cast<int>(g)), col_local_.push_back(i);
-  }
+  const std::vector<std::pair<double*, int>> order = ColumnOrder();
   const auto t0 = std::chrono::steady_clock::now();
-  if (!EvaluateDirectly(problem, blocks, order)) {
+  if (!EvaluateBlocks(problem, blocks, order, threads_, &jacobian_, &residuals_)) {
     // A robust loss: Ceres applies it (with its corrected Jacobian).
     ceres::Problem::EvaluateOptions eo;
-    eo.parameter_blocks = order;
+    for (const auto& [p, tangent] : order) eo.parameter_blocks.push_back(p);
     eo.residual_blocks = blocks;
     eo.apply_loss_function = true;
     eo.num_threads = ThreadCount(threads_, blocks.size());
@@ -203,12 +240,7 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   }
   VLOG(1) << "normal equations: evaluate "
           << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
-  int row = 0;
-  block_first_row_.clear();
-  for (ceres::ResidualBlockId b : blocks) {
-    block_first_row_.push_back(row);
-    row += problem.GetCostFunctionForResidualBlock(b)->num_residuals();
-  }
+  block_first_row_ = FirstRows(problem, blocks);
   A_ = Eigen::MatrixXd::Zero(ns_, ns_);
   B_.resize(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g)

@@ -78,6 +78,16 @@ class NormalEquations {
   // The whitened Jacobian in the tangent spaces (rows as residuals(), columns static then per snapshot).
   const ceres::CRSMatrix& jacobian() const { return jacobian_; }
 
+  // The rows of another problem over the same table (rebound here), e.g. of the points a solve dropped, in
+  // these columns: its whitened residuals, Jacobian and each block's first row. A block these equations do
+  // not hold free contributes no entries. The problem must have no robust loss.
+  struct Rows {
+    ceres::CRSMatrix jacobian;
+    std::vector<double> residuals;
+    std::vector<int> block_rows;
+  };
+  Rows RowsOf(BuiltProblem* other) const;
+
  private:
   struct Eliminated {
     Eigen::MatrixXd C_inv, B;  // C_g^-1, and B_g on the static columns it touches
@@ -87,12 +97,8 @@ class NormalEquations {
   // J^T J of `blocks` (each snapshot's blocks in one part only): the static part into `static_part`, C_g and
   // B_g of their snapshots in place.
   void AccumulatePart(const std::vector<size_t>& blocks, Eigen::MatrixXd* static_part);
-  // Residuals and Jacobian (in the tangent spaces, columns in `order`) by evaluating each block's cost
-  // function on all cores, straight into the row-compressed matrix; false (nothing done) when a block has a
-  // robust loss.
-  bool EvaluateDirectly(ceres::Problem& problem,
-                        const std::vector<ceres::ResidualBlockId>& blocks,
-                        const std::vector<double*>& order);
+  // The free blocks in column order, each with its tangent size.
+  std::vector<std::pair<double*, int>> ColumnOrder() const;
   void Eliminate(double eigen_threshold);
   // Every row's reduced static Jacobian w_i = s_i - B_g C_g^-1 c_i (rows x static columns), the rows of each
   // snapshot, and their parts c_i on its columns (the Helmert matrix's pieces).

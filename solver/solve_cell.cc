@@ -57,14 +57,15 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
   const CrossValidationResult* cv = s.cross_validation ? &*s.cross_validation : nullptr;
   s.covariance_inflation = CovarianceInflation(cv, opt.inflate_covariance);
   if (opt.covariance) {
-    s.covariance = Covariance(opt, s.covariance_inflation, std::move(at_answer), &s.result);
+    s.covariance = Covariance(opt, s.covariance_inflation, at_answer, &s.result);
     s.points = PropagateToPoints(*problem, s.result.poses, *s.covariance, opt.points_in_object);
   }
   if (opt.drop_influence) {
     DropInfluenceOptions drops = *opt.drop_influence;
     drops.threads = opt.solve.threads;
-    s.drops = WeighDrops(s.result, drops);
+    s.drops = WeighDrops(s.result, drops, at_answer);
   }
+  at_answer.reset();  // before the checks below build problems of their own
   if (opt.model_check && s.covariance) {
     ModelCheckOptions check = *opt.model_check;
     check.threads = opt.solve.threads;
