@@ -19,6 +19,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
+# LAPACK (Debian's Ceres brings ATLAS's): the dense inverse of the normal equations' static part.
+find_package(LAPACK REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Werror)
 

@@ -4,5 +4,6 @@ add_library(cellcal_solver initialize.cc conventions.cc cross_validation.cc verd
                            covariance_scaling.cc solve_cell.cc subsample.cc)
 target_include_directories(cellcal_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cellcal_solver PUBLIC cellcal_problems cellcal_simulation Ceres::ceres opencv_calib3d opencv_core)
+target_link_libraries(cellcal_solver PRIVATE LAPACK::LAPACK)
 
 add_subdirectory(localise)
