@@ -130,11 +130,12 @@ void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
   SolveOptions between = s->plain;
   if (opt.iterations_between_steps > 0) between.max_iterations = opt.iterations_between_steps;
   bool partial = false;  // the last re-solve stopped before convergence
+  s->kept_normal.reset();
   for (int it = 0; it < opt.max_steps && s->usable(); ++it) {
     // The analysis problem and its normal equations are freed before the solve builds its own.
     auto built =
         std::make_unique<BuiltProblem>(BuildProblem(s->problem, s->plain, s->noise, &s->values, s->dropped));
-    auto normal = std::make_unique<NormalEquations>(s->problem, built.get(), &s->values,
+    auto normal = std::make_shared<NormalEquations>(s->problem, built.get(), &s->values,
                                                     s->options.eigen_threshold, s->options.threads);
     if (!normal->observable()) break;  // refused by Finish, with the reason
     const std::vector<NoiseGroupEstimate> previous = s->result.noise_estimates;
@@ -157,7 +158,11 @@ void VarianceIterations(SolveState* s, HeldGroups* groups, bool warm) {
     const bool collapsed = it > 0 && HoldCollapsed(previous, s->result.noise_estimates, groups);
     ++s->result.variance_iterations;
     LogStep(*s, *groups);
-    if (settled && !collapsed) break;
+    if (settled && !collapsed) {
+      if (!partial)
+        s->kept_normal = SolveState::KeptNormal{normal, built->in_problem, s->values, before, s->dropped};
+      break;
+    }
     if (!settled && opt.early_holds)
       early.Step(s->result.noise_estimates, *built, s->declared, groups, &s->noise);
     normal.reset();

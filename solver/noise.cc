@@ -36,6 +36,18 @@ double NoiseModel::Foreshortening(double c) const {
   return f * f;
 }
 
+bool CameraNoise::operator==(const CameraNoise& o) const {
+  return image_px == o.image_px && oblique_px == o.oblique_px && frame_px == o.frame_px &&
+         static_persistent_px == o.static_persistent_px && static_oblique_px == o.static_oblique_px &&
+         undeclared == o.undeclared;
+}
+
+bool NoiseModel::operator==(const NoiseModel& o) const {
+  return cameras == o.cameras && robot_covariance == o.robot_covariance &&
+         cad_rotation_scale == o.cad_rotation_scale && cad_translation_scale == o.cad_translation_scale &&
+         factors == o.factors && obliquity == o.obliquity;
+}
+
 double NoiseModel::Factor(const std::string& group) const {
   const auto f = factors.find(group);
   return f == factors.end() ? 1.0 : f->second;

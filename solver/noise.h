@@ -36,6 +36,7 @@ struct CameraNoise {
   // always 1 when the model has no obliquity).
   double ViewVariance(double w) const;
   double MeanVariance(int n, double w = 1.0) const;
+  bool operator==(const CameraNoise& o) const;
 };
 
 struct NoiseModel {
@@ -56,6 +57,8 @@ struct NoiseModel {
   // The dataset's declared noise.
   static NoiseModel Declared(const Cell& cell);
   Matrix6d CadCovariance(const Target& target) const;
+  bool operator==(const NoiseModel& o) const;
+  bool operator!=(const NoiseModel& o) const { return !(*this == o); }
 };
 
 // The noise groups of a problem.

@@ -47,6 +47,14 @@ std::vector<CameraIntrinsics> ParameterTable::Intrinsics(
   return out;
 }
 
+bool ParameterTable::SameValues(const ParameterTable& other) const {
+  if (blocks_.size() != other.blocks_.size() || values_ != other.values_) return false;
+  for (size_t i = 0; i < blocks_.size(); ++i)
+    if (blocks_[i].constant != other.blocks_[i].constant || blocks_[i].offset != other.blocks_[i].offset)
+      return false;
+  return true;
+}
+
 void ParameterTable::CopyValuesFrom(const ParameterTable& other) {
   for (int i = 0; i < size(); ++i)
     if (const auto j = other.Find(blocks_[i].kind, blocks_[i].owner))

@@ -77,6 +77,8 @@ class ParameterTable {
   std::vector<CameraIntrinsics> Intrinsics(const std::vector<CameraIntrinsics>& declared) const;
   // Values of every block registered in both tables are copied from `other`.
   void CopyValuesFrom(const ParameterTable& other);
+  // The same blocks, held alike, at the same values.
+  bool SameValues(const ParameterTable& other) const;
   // Holds a block at its values in the problems built on this table (or frees it again).
   void SetConstant(int index, bool constant) { blocks_[index].constant = constant; }
 

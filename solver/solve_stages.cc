@@ -1,6 +1,8 @@
 // The stages of the joint bundle adjustment (see solve_stages.h) and the bookkeeping of the solve's state.
 #include "solver/solve_stages.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -29,15 +31,28 @@ std::vector<std::string> Unobservable(SolveState* s,
   const CellProblem& cp = s->problem;
   SolveOptions plain = s->options;
   plain.loss = SolveOptions::Loss::kNone;
-  BuiltProblem built = BuildProblem(cp, plain, s->noise, &s->values, s->dropped);
-  auto at = std::make_shared<NormalEquations>(cp, &built, &s->values, plain.eigen_threshold, plain.threads);
+  std::shared_ptr<NormalEquations> at;
+  std::vector<bool> in_problem;
+  // A variance step's at these very values, noise and kept points are the same equations.
+  if (const auto& k = s->kept_normal; keep && k && s->options.loss == SolveOptions::Loss::kNone &&
+                                      k->noise == s->noise && k->dropped == s->dropped &&
+                                      k->values.SameValues(s->values)) {
+    at = k->normal, in_problem = k->in_problem;
+    at->Rebind(&s->values);
+    VLOG(1) << "the answer's observability: the last variance step's normal equations";
+  } else {
+    BuiltProblem built = BuildProblem(cp, plain, s->noise, &s->values, s->dropped);
+    at = std::make_shared<NormalEquations>(cp, &built, &s->values, plain.eigen_threshold, plain.threads);
+    in_problem = built.in_problem;
+  }
+  s->kept_normal.reset();
   const NormalEquations& normal = *at;
   if (keep) *keep = at;
   std::vector<std::string> reasons;
   for (const std::string& u : normal.unobservable()) reasons.push_back(when.empty() ? u : when + ": " + u);
   // A frame whose every observation was dropped is not in the problem at all.
   for (int i = 0; i < cp.num_frames(); ++i)
-    if (!built.FrameInProblem(FrameId(i)) && !cp.frame(FrameId(i)).constant &&
+    if (!in_problem[FrameId(i).index()] && !cp.frame(FrameId(i)).constant &&
         !s->subsample.Excludes(cp.frame(FrameId(i))))
       reasons.push_back((when.empty() ? "" : when + ": ") + cp.frame(FrameId(i)).name +
                         " is not determined: none of its observations is left");
@@ -312,12 +327,24 @@ void ChooseLearningSubset(SolveState* s) {
   s->Mark("learning subset");
 }
 
+// Plain solves until the points within k sigma of the solution stop changing.
+void RejectUntilStable(SolveState* s) {
+  for (int rejection = 0; s->usable() && s->reject && rejection < s->options.max_rejection_rounds;
+       ++rejection) {
+    std::vector<char> next = OutliersAt(*s, s->values);
+    if (next == s->dropped) break;
+    s->dropped = std::move(next);
+    s->Solve(s->plain, s->noise, "plain, every snapshot", "every snapshot");
+  }
+}
+
 // Everything learned on the subset, the solve over every observation with the learned noise: a robust
 // solve of the snapshots' poses (the new snapshots' start from the initialisation, and their outliers are not
-// known yet), the points within k sigma kept, a plain solve of everything; the groups the subset did not hold
-// estimated again from there on every observation (their estimates' sigmas then those of all the data, and
-// the per-snapshot frames, which trade the robot's noise against the pixels', where the whole pipeline puts
-// them); then plain solves until the kept set stops changing.
+// known yet), the points within k sigma kept, plain solves of everything until the kept set stops changing;
+// then the groups the subset did not hold estimated again from there on every observation (their estimates'
+// sigmas then those of all the data, and the per-snapshot frames, which trade the robot's noise against the
+// pixels', where the whole pipeline puts them), and where that moved the answer, the kept set checked again.
+// Where every group holds, the answer's observability takes that step's normal equations.
 void FinishOnEverySnapshot(SolveState* s) {
   if (s->subsample.excluded.empty()) return;
   for (size_t i = 0; i < s->dropped.size(); ++i)
@@ -335,13 +362,11 @@ void FinishOnEverySnapshot(SolveState* s) {
     if (s->usable()) s->dropped = OutliersAt(*s, s->values);
   }
   if (s->usable()) s->Solve(s->plain, s->noise, "plain, every snapshot", "every snapshot");
-  if (s->usable() && s->estimate) RefineNoise(s);
-  for (int rejection = 0; s->usable() && s->reject && rejection < s->options.max_rejection_rounds;
-       ++rejection) {
-    std::vector<char> next = OutliersAt(*s, s->values);
-    if (next == s->dropped) break;
-    s->dropped = std::move(next);
-    s->Solve(s->plain, s->noise, "plain, every snapshot", "every snapshot");
+  RejectUntilStable(s);
+  if (s->usable() && s->estimate) {
+    const int rounds = s->round;
+    RefineNoise(s);
+    if (s->round != rounds) RejectUntilStable(s);
   }
   s->Mark("every snapshot");
 }

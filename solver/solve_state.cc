@@ -55,6 +55,7 @@ void SolveState::Record(const Round& r, int number, const char* kind, const char
 
 void SolveState::Solve(
     const SolveOptions& o, const NoiseModel& n, const char* kind, const char* before, ParameterTable* on) {
+  kept_normal.reset();
   Record(SolveOnce(problem, o, n, on ? on : &values, dropped, round), round, kind, before);
   ++round;
 }

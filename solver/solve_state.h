@@ -48,6 +48,16 @@ struct SolveState {
   std::vector<std::string> unobservable_at_start;
   int round = 0;
   SolveResult result;
+  // The normal equations the last variance step built and the state they were built at: the answer's
+  // observability check takes them where nothing has changed since (nor a solve run: each one drops them).
+  struct KeptNormal {
+    std::shared_ptr<NormalEquations> normal;
+    std::vector<bool> in_problem;  // BuiltProblem::in_problem
+    ParameterTable values;
+    NoiseModel noise;
+    std::vector<char> dropped;
+  };
+  std::optional<KeptNormal> kept_normal;
 
   // Time since the last mark, under a name.
   void Mark(const std::string& name);

@@ -127,6 +127,34 @@ TEST(Subsample, LearningOnASubsetFindsTheAnswerOfEverySnapshot) {
   EXPECT_EQ(subset.verdict.rating, every.verdict.rating);
 }
 
+// Learned on a subset and finished on every snapshot with every group held, the answer's observability takes
+// the normal equations of the last variance step where nothing changed since: the covariance from them is the
+// one built afresh from the result.
+TEST(Subsample, TheAnswersNormalEquationsAreThoseOfTheAnswer) {
+  SimulationOverrides ov;
+  ov.snapshots = 160;
+  ov.outliers = 0.01;
+  const auto cp = CellProblem::Make(Simulate("eye_to_hand", 6, ov).dataset);
+  SolveOptions opt;
+  opt.threads = 2;
+  opt.subsample.min_snapshots = 40;
+  opt.subsample.min_corners_per_camera = 1000;
+  SolveResult r = SolveBundleAdjustment(cp, opt);
+  ASSERT_TRUE(r.learned_on.has_value());
+  ASSERT_NE(r.normal_equations, nullptr);
+  const CovarianceReport fresh = ComputeCovariance(r, CovarianceOptions());
+  const CovarianceReport taken = ComputeCovariance(r, CovarianceOptions(), std::move(r.normal_equations));
+  ASSERT_TRUE(fresh.observable && taken.observable);
+  ASSERT_EQ(fresh.blocks.size(), taken.blocks.size());
+  for (size_t i = 0; i < fresh.blocks.size(); ++i) {
+    const Eigen::MatrixXd& a = fresh.blocks[i].covariance;
+    const Eigen::VectorXd s = a.diagonal().cwiseSqrt().cwiseInverse();
+    EXPECT_LT((s.asDiagonal() * (taken.blocks[i].covariance - a) * s.asDiagonal()).cwiseAbs().maxCoeff(),
+              1e-9)
+        << fresh.blocks[i].name;
+  }
+}
+
 TEST(Subsample, TheFlagTakesAutoOrOff) {
   const std::string ds = std::string(CELLCAL_SOURCE_DIR) + "/datasets/paper_cell";
   const test::TempDir tmp;
