@@ -7,6 +7,7 @@
 #include <ceres/covariance.h>
 #include <gtest/gtest.h>
 
+#include "kept_covariance.h"
 #include "problems/simulation/simulator.h"
 #include "solver/initialize.h"
 #include "solver/normal_equations.h"
@@ -136,18 +137,7 @@ TEST(Covariance, VarianceFactorScalesByS0Squared) {
 TEST(Covariance, TheAnswersNormalEquationsGiveTheSameCovariance) {
   const Simulation sim = Simulate("paper_cell", 2, {});
   SolveResult r = SolveBundleAdjustment(sim.dataset, Quiet());
-  ASSERT_NE(r.normal_equations, nullptr);
-  const CovarianceReport fresh = ComputeCovariance(r, CovarianceOptions());
-  const CovarianceReport taken = ComputeCovariance(r, CovarianceOptions(), std::move(r.normal_equations));
-  ASSERT_TRUE(fresh.observable && taken.observable);
-  ASSERT_EQ(fresh.blocks.size(), taken.blocks.size());
-  for (size_t i = 0; i < fresh.blocks.size(); ++i) {
-    const Eigen::MatrixXd& a = fresh.blocks[i].covariance;
-    const Eigen::VectorXd s = a.diagonal().cwiseSqrt();
-    const Eigen::MatrixXd in_sigmas =
-        s.cwiseInverse().asDiagonal() * (taken.blocks[i].covariance - a) * s.cwiseInverse().asDiagonal();
-    EXPECT_LT(in_sigmas.cwiseAbs().maxCoeff(), 1e-10) << fresh.blocks[i].name;
-  }
+  test::ExpectKeptCovarianceIsFresh(&r, 1e-10);
   SolveOptions robust = Quiet();
   robust.loss = SolveOptions::Loss::kHuber;
   EXPECT_EQ(SolveBundleAdjustment(sim.dataset, robust).normal_equations, nullptr);

@@ -12,6 +12,7 @@
 
 #include "io/result_io.h"
 #include "io/solve_summary.h"
+#include "kept_covariance.h"
 #include "problems/simulation/simulator.h"
 #include "solver/covariance.h"
 #include "solver/solve_cell.h"
@@ -141,18 +142,7 @@ TEST(Subsample, TheAnswersNormalEquationsAreThoseOfTheAnswer) {
   opt.subsample.min_corners_per_camera = 1000;
   SolveResult r = SolveBundleAdjustment(cp, opt);
   ASSERT_TRUE(r.learned_on.has_value());
-  ASSERT_NE(r.normal_equations, nullptr);
-  const CovarianceReport fresh = ComputeCovariance(r, CovarianceOptions());
-  const CovarianceReport taken = ComputeCovariance(r, CovarianceOptions(), std::move(r.normal_equations));
-  ASSERT_TRUE(fresh.observable && taken.observable);
-  ASSERT_EQ(fresh.blocks.size(), taken.blocks.size());
-  for (size_t i = 0; i < fresh.blocks.size(); ++i) {
-    const Eigen::MatrixXd& a = fresh.blocks[i].covariance;
-    const Eigen::VectorXd s = a.diagonal().cwiseSqrt().cwiseInverse();
-    EXPECT_LT((s.asDiagonal() * (taken.blocks[i].covariance - a) * s.asDiagonal()).cwiseAbs().maxCoeff(),
-              1e-9)
-        << fresh.blocks[i].name;
-  }
+  test::ExpectKeptCovarianceIsFresh(&r, 1e-9);
 }
 
 TEST(Subsample, TheFlagTakesAutoOrOff) {
