@@ -427,6 +427,17 @@ Eigen::MatrixXd NormalEquations::GroupCovariance(int g) const {
   return e.C_inv + K * sub * K.transpose();
 }
 
+namespace {
+
+// A static column's index among those a group touches (it must be one of them).
+int TouchedIndex(const std::vector<int>& index, int column) {
+  const int i = column < static_cast<int>(index.size()) ? index[column] : -1;
+  CHECK_GE(i, 0) << "static column " << column << " is not one its snapshot touches";
+  return i;
+}
+
+}  // namespace
+
 const std::vector<double>& NormalEquations::Redundancy() const {
   std::call_once(redundancy_once_, [this] { redundancy_ = ComputeRedundancy(); });
   return redundancy_;
@@ -437,13 +448,15 @@ std::vector<double> NormalEquations::ComputeRedundancy() const {
   // Per group: its covariance, and the cross covariance with the static columns it touches,
   // Sigma_se = -Sigma(touched, touched) B_g C_g^-1.
   std::vector<Eigen::MatrixXd> group_cov(groups_.size()), cross(groups_.size());
-  std::vector<std::map<int, int>> touched_index(groups_.size());
+  // Per group, each static column's index among those it touches (-1: none), looked up for every entry.
+  std::vector<std::vector<int>> touched_index(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g) {
     const Eliminated& e = eliminated_[g];
     if (e.C_inv.size() == 0) continue;
     group_cov[g] = GroupCovariance(static_cast<int>(g));
     Eigen::MatrixXd sub(e.touched.size(), e.touched.size());
     for (size_t i = 0; i < e.touched.size(); ++i) {
+      if (touched_index[g].empty()) touched_index[g].assign(ns_, -1);
       touched_index[g][e.touched[i]] = static_cast<int>(i);
       for (size_t j = 0; j < e.touched.size(); ++j) sub(i, j) = sigma_(e.touched[i], e.touched[j]);
     }
@@ -480,9 +493,9 @@ std::vector<double> NormalEquations::ComputeRedundancy() const {
         } else if (!si && !sj) {
           sub(i, j) = group_cov[g](col_local_[cols[i] - ns_], col_local_[cols[j] - ns_]);
         } else if (si) {
-          sub(i, j) = cross[g](touched_index[g].at(cols[i]), col_local_[cols[j] - ns_]);
+          sub(i, j) = cross[g](TouchedIndex(touched_index[g], cols[i]), col_local_[cols[j] - ns_]);
         } else {
-          sub(i, j) = cross[g](touched_index[g].at(cols[j]), col_local_[cols[i] - ns_]);
+          sub(i, j) = cross[g](TouchedIndex(touched_index[g], cols[j]), col_local_[cols[i] - ns_]);
         }
       }
     }
