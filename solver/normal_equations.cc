@@ -513,6 +513,13 @@ void NormalEquations::Rebind(ParameterTable* values) {
 
 namespace {
 
+// The rows `rows` of `m`, in that order.
+Eigen::MatrixXd RowsAt(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
+  Eigen::MatrixXd out(rows.size(), m.cols());
+  for (size_t a = 0; a < rows.size(); ++a) out.row(a) = m.row(rows[a]);
+  return out;
+}
+
 // L with L L^T = m, m symmetric positive semi-definite: its Cholesky factor, or where that fails (a
 // direction of no variance) from its eigenvalues, negative ones taken as 0.
 Eigen::MatrixXd SquareRoot(const Eigen::MatrixXd& m) {
@@ -583,8 +590,7 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   ParallelFor(groups_.size(), threads_, [&](size_t g) {
     const std::vector<int>& in = rows_of_snapshot[g];
     if (in.empty()) return;
-    Eigen::MatrixXd v(in.size(), ns_);
-    for (size_t a = 0; a < in.size(); ++a) v.row(a) = V.row(in[a]);
+    const Eigen::MatrixXd v = RowsAt(V, in);
     const Eigen::MatrixXd P = v * v.transpose(), Q = C[g] * eliminated_[g].C_inv * C[g].transpose();
     within[g] = Eigen::MatrixXd::Zero(num_groups, num_groups);
     for (size_t a = 0; a < in.size(); ++a) {
@@ -606,8 +612,7 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   ParallelFor(num_groups, threads_, [&](size_t k) {
     const std::vector<int>& in = rows_of_group[k];
     if (in.empty()) return;
-    Eigen::MatrixXd v(in.size(), ns_);
-    for (size_t a = 0; a < in.size(); ++a) v.row(a) = V.row(in[a]);
+    const Eigen::MatrixXd v = RowsAt(V, in);
     N[k] = Eigen::MatrixXd::Zero(ns_, ns_);
     N[k].selfadjointView<Eigen::Lower>().rankUpdate(v.transpose());
     N[k].triangularView<Eigen::StrictlyUpper>() = N[k].transpose();

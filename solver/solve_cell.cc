@@ -52,8 +52,10 @@ CellSolution SolveCell(std::shared_ptr<const CellProblem> problem, const CellSol
   // Taken out of the result, whose copies (the cross-validation's folds) must not use them; not held through
   // a cross-validation's solves.
   std::shared_ptr<NormalEquations> at_answer = std::move(s.result.normal_equations);
-  if (opt.cross_validation) at_answer.reset();
-  if (opt.cross_validation) s.cross_validation = CrossValidate(s.result, *opt.cross_validation);
+  if (opt.cross_validation) {
+    at_answer.reset();
+    s.cross_validation = CrossValidate(s.result, *opt.cross_validation);
+  }
   const CrossValidationResult* cv = s.cross_validation ? &*s.cross_validation : nullptr;
   s.covariance_inflation = CovarianceInflation(cv, opt.inflate_covariance);
   if (opt.covariance) {
