@@ -243,7 +243,6 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
           << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
   block_first_row_ = FirstRows(problem, blocks);
   A_ = Eigen::MatrixXd::Zero(ns_, ns_);
-  B_.resize(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g)
     C_.push_back(Eigen::MatrixXd::Zero(group_columns_[g], group_columns_[g]));
   // Block by block: the rows of one residual block share their columns (contiguous in the compressed rows),
@@ -261,9 +260,21 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   };
   constexpr size_t kParts = 4;
   std::vector<std::vector<size_t>> part_blocks(kParts);
+  touched_.assign(groups_.size(), {});
   for (size_t b = 0; b < blocks.size(); ++b) {
     const int g = group_of(b);
     part_blocks[(g < 0 ? b : static_cast<size_t>(g)) % kParts].push_back(b);
+    if (g < 0) continue;
+    const int first = block_first_row_[b];
+    for (int i = jac.rows[first]; i < jac.rows[first + 1]; ++i)
+      if (jac.cols[i] < ns_) touched_[g].push_back(jac.cols[i]);
+  }
+  B_.resize(groups_.size());
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    std::vector<int>& t = touched_[g];
+    std::sort(t.begin(), t.end());
+    t.erase(std::unique(t.begin(), t.end()), t.end());
+    B_[g] = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(t.size()), group_columns_[g]);
   }
   std::vector<Eigen::MatrixXd> part_A(kParts);
   ParallelFor(kParts, threads_, [&](size_t part) { AccumulatePart(part_blocks[part], &part_A[part]); });
@@ -276,6 +287,7 @@ void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::M
   Eigen::MatrixXd& A = *static_part;
   A = Eigen::MatrixXd::Zero(ns_, ns_);
   std::vector<int> s_at, e_at;  // positions in the block's columns
+  Eigen::MatrixXd JtJ;
   for (size_t b : blocks) {
     const int first = block_first_row_[b];
     const int end = b + 1 < block_first_row_.size() ? block_first_row_[b + 1] : jac.num_rows;
@@ -283,7 +295,7 @@ void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::M
     const int k = jac.rows[first + 1] - jac.rows[first];
     if (k == 0) continue;
     const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    JtJ.noalias() = J.transpose() * J;
     const int* cols = jac.cols.data() + jac.rows[first];
     int g = -1;
     s_at.clear(), e_at.clear();
@@ -300,13 +312,34 @@ void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::M
     if (g < 0) continue;
     for (int a : e_at)
       for (int c : e_at) C_[g](col_local_[cols[a] - ns_], col_local_[cols[c] - ns_]) += JtJ(a, c);
+    const std::vector<int>& touched = touched_[g];
     for (int a : s_at) {
-      auto it = B_[g].find(cols[a]);
-      if (it == B_[g].end()) it = B_[g].emplace(cols[a], Eigen::VectorXd::Zero(group_columns_[g])).first;
-      for (int c : e_at) it->second[col_local_[cols[c] - ns_]] += JtJ(a, c);
+      const Eigen::Index row = std::lower_bound(touched.begin(), touched.end(), cols[a]) - touched.begin();
+      for (int c : e_at) B_[g](row, col_local_[cols[c] - ns_]) += JtJ(a, c);
     }
   }
 }
+
+namespace {
+
+// c^-1 through the eigenvalues of c scaled to a unit diagonal, where the smallest is at least `threshold` of
+// the largest; false otherwise. Fixed-size for the common block sizes (a pose, two poses).
+template <int N>
+bool ScaledInverse(const Eigen::MatrixXd& c, double threshold, Eigen::MatrixXd* inverse) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  const Matrix m = c;
+  const Eigen::Matrix<double, N, 1> d = m.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Matrix> es(d.asDiagonal() * m * d.asDiagonal());
+  const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
+  if (es.eigenvalues().minCoeff() < threshold * lmax) return false;
+  *inverse =
+      d.asDiagonal() *
+      (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *
+      d.asDiagonal();
+  return true;
+}
+
+}  // namespace
 
 void NormalEquations::Eliminate(double eigen_threshold) {
   eliminated_.resize(groups_.size());
@@ -315,23 +348,19 @@ void NormalEquations::Eliminate(double eigen_threshold) {
     if (group_columns_[g] == 0) continue;
     // Scaled to a unit diagonal, so that a block whose parameters are known on different scales (a flange
     // held by its prior, seen closely by one camera) is judged by what is missing, not by the spread.
-    const Eigen::VectorXd d = C_[g].diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(d.asDiagonal() * C_[g] * d.asDiagonal());
-    const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
-    if (es.eigenvalues().minCoeff() < eigen_threshold * lmax) {
+    Eliminated& e = eliminated_[g];
+    const bool determined = group_columns_[g] == 6 ? ScaledInverse<6>(C_[g], eigen_threshold, &e.C_inv)
+                            : group_columns_[g] == 12
+                                ? ScaledInverse<12>(C_[g], eigen_threshold, &e.C_inv)
+                                : ScaledInverse<Eigen::Dynamic>(C_[g], eigen_threshold, &e.C_inv);
+    if (!determined) {
       for (const CovarianceBlock& b : groups_[g])
         unobservable_.push_back(b.label +
                                 " is not determined by its observations (too few points in that snapshot)");
       continue;
     }
-    Eliminated& e = eliminated_[g];
-    e.C_inv =
-        d.asDiagonal() *
-        (es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose()) *
-        d.asDiagonal();
-    for (const auto& [c, v] : B_[g]) e.touched.push_back(c);
-    e.B.resize(e.touched.size(), group_columns_[g]);
-    for (size_t i = 0; i < e.touched.size(); ++i) e.B.row(i) = B_[g].at(e.touched[i]).transpose();
+    e.touched = std::move(touched_[g]);
+    e.B = std::move(B_[g]);
     const Eigen::MatrixXd update = e.B * e.C_inv * e.B.transpose();
     for (size_t i = 0; i < e.touched.size(); ++i)
       for (size_t j = 0; j < e.touched.size(); ++j) S_(e.touched[i], e.touched[j]) -= update(i, j);
@@ -468,39 +497,49 @@ std::vector<double> NormalEquations::ComputeRedundancy() const {
   std::vector<double> out(jac.num_rows, 1.0);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const size_t num_blocks = block_first_row_.size();
-  ParallelFor(num_blocks, threads_, [&](size_t b) {
-    Eigen::MatrixXd sub;
-    const int first = block_first_row_[b];
-    const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;
-    if (end == first) return;
-    const int k = jac.rows[first + 1] - jac.rows[first];
-    if (k == 0) return;
-    const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
-    const int* cols = jac.cols.data() + jac.rows[first];
-    int g = -1;
-    for (int i = 0; i < k; ++i)
-      if (cols[i] >= ns_) g = col_group_[cols[i] - ns_];
-    const bool with_group = g >= 0 && group_cov[g].size() > 0;
-    sub.setZero(k, k);
-    for (int i = 0; i < k; ++i) {
-      const bool si = cols[i] < ns_;
-      for (int j = 0; j < k; ++j) {
-        const bool sj = cols[j] < ns_;
-        if (si && sj) {
-          sub(i, j) = sigma_(cols[i], cols[j]);
-        } else if (!with_group) {
-          continue;
-        } else if (!si && !sj) {
-          sub(i, j) = group_cov[g](col_local_[cols[i] - ns_], col_local_[cols[j] - ns_]);
-        } else if (si) {
-          sub(i, j) = cross[g](TouchedIndex(touched_index[g], cols[i]), col_local_[cols[j] - ns_]);
-        } else {
-          sub(i, j) = cross[g](TouchedIndex(touched_index[g], cols[j]), col_local_[cols[i] - ns_]);
-        }
+  // Blocks in chunks, each with its own buffers (most blocks are a few rows: allocations would dominate).
+  constexpr size_t kChunk = 64;
+  ParallelFor((num_blocks + kChunk - 1) / kChunk, threads_, [&](size_t chunk) {
+    Eigen::MatrixXd sub, js;
+    std::vector<char> is_static;
+    std::vector<int> index, touched_row;
+    for (size_t b = chunk * kChunk; b < std::min(num_blocks, (chunk + 1) * kChunk); ++b) {
+      const int first = block_first_row_[b];
+      const int end = b + 1 < num_blocks ? block_first_row_[b + 1] : jac.num_rows;
+      if (end == first) continue;
+      const int k = jac.rows[first + 1] - jac.rows[first];
+      if (k == 0) continue;
+      const Eigen::Map<const RowMajor> J(jac.values.data() + jac.rows[first], end - first, k);
+      const int* cols = jac.cols.data() + jac.rows[first];
+      int g = -1;
+      for (int i = 0; i < k; ++i)
+        if (cols[i] >= ns_) g = col_group_[cols[i] - ns_];
+      const bool with_group = g >= 0 && group_cov[g].size() > 0;
+      // Each column once: static (its index, and its row among the snapshot's touched columns) or the
+      // snapshot's (its local index).
+      is_static.resize(k), index.resize(k), touched_row.resize(k);
+      for (int i = 0; i < k; ++i) {
+        is_static[i] = cols[i] < ns_;
+        index[i] = is_static[i] ? cols[i] : col_local_[cols[i] - ns_];
+        touched_row[i] = is_static[i] && with_group ? TouchedIndex(touched_index[g], cols[i]) : -1;
       }
+      sub.resize(k, k);
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+          if (is_static[i] && is_static[j])
+            sub(i, j) = sigma_(index[i], index[j]);
+          else if (!with_group)
+            sub(i, j) = 0.0;
+          else if (!is_static[i] && !is_static[j])
+            sub(i, j) = group_cov[g](index[i], index[j]);
+          else if (is_static[i])
+            sub(i, j) = cross[g](touched_row[i], index[j]);
+          else
+            sub(i, j) = cross[g](touched_row[j], index[i]);
+        }
+      js.noalias() = J * sub;
+      for (int r = first; r < end; ++r) out[r] = 1.0 - js.row(r - first).dot(J.row(r - first));
     }
-    const Eigen::VectorXd h = ((J * sub).array() * J.array()).rowwise().sum();
-    for (int r = first; r < end; ++r) out[r] = 1.0 - h[r - first];
   });
   return out;
 }
@@ -520,13 +559,21 @@ Eigen::MatrixXd RowsAt(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
   return out;
 }
 
-// L with L L^T = m, m symmetric positive semi-definite: its Cholesky factor, or where that fails (a
-// direction of no variance) from its eigenvalues, negative ones taken as 0.
-Eigen::MatrixXd SquareRoot(const Eigen::MatrixXd& m) {
+// w L with L L^T = m, m symmetric positive semi-definite: L its Cholesky factor (a triangular product, half
+// the flops of a dense one), or where that fails (a direction of no variance) from its eigenvalues, negative
+// ones taken as 0.
+Eigen::MatrixXd TimesSquareRoot(const Eigen::MatrixXd& w, const Eigen::MatrixXd& m) {
+  Eigen::MatrixXd out;
+  // (Eigen's triangular product divides by a zero size: no static columns, nothing to multiply.)
+  if (m.size() == 0) return Eigen::MatrixXd::Zero(w.rows(), 0);
   const Eigen::LLT<Eigen::MatrixXd> llt(m);
-  if (llt.info() == Eigen::Success) return llt.matrixL();
+  if (llt.info() == Eigen::Success) {
+    out.noalias() = w * llt.matrixL();
+    return out;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  out.noalias() = w * (es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal());
+  return out;
 }
 
 }  // namespace
@@ -583,7 +630,7 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
   const ReducedRows reduced = ReduceRows();
   const std::vector<std::vector<int>>& rows_of_snapshot = reduced.rows_of_snapshot;
   const std::vector<Eigen::MatrixXd>& C = reduced.C;
-  const Eigen::MatrixXd V = reduced.W * SquareRoot(sigma_);
+  const Eigen::MatrixXd V = TimesSquareRoot(reduced.W, sigma_);
   Eigen::VectorXd g_ii = V.rowwise().squaredNorm();
   // The pairs within each snapshot: (P + Q)_ij^2 - P_ij^2 per pair of groups, and Q's diagonal.
   std::vector<Eigen::MatrixXd> within(groups_.size());

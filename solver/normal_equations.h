@@ -10,7 +10,6 @@
 #include <ceres/problem.h>
 
 #include <Eigen/Core>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -117,10 +116,12 @@ class NormalEquations {
   int ns_ = 0;
   std::vector<int> group_columns_;
   std::vector<int> col_group_, col_local_;  // per column after the static ones
-  // J^T J by blocks: A (static x static), C_g (group x group), B_g (static column -> row of B_g).
+  // J^T J by blocks: A (static x static), C_g (group x group), B_g (touched static columns x group), the
+  // static columns each group's blocks touch ascending (B_g's rows).
   Eigen::MatrixXd A_;
   std::vector<Eigen::MatrixXd> C_;
-  std::vector<std::map<int, Eigen::VectorXd>> B_;
+  std::vector<Eigen::MatrixXd> B_;
+  std::vector<std::vector<int>> touched_;
   std::vector<Eliminated> eliminated_;
   Eigen::MatrixXd S_, sigma_;
   std::vector<std::string> unobservable_;

@@ -76,21 +76,26 @@ INSTANTIATE_TEST_SUITE_P(Scenarios,
 // The Helmert matrix against its definition, H_kl = sum over rows i of group k and j of group l of R_ij^2
 // with R = I - J (J^T J)^-1 J^T from the dense Jacobian: static rows, rows of one snapshot in different
 // groups, per-snapshot flanges (paper_cell) and boards (eye_to_hand, multi_camera).
-class HelmertMatrix : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(HelmertMatrix, MatchesItsDefinition) {
+// `hold_static`: every static block held, so that only per-snapshot columns are left.
+void ExpectHelmertMatrixMatchesDefinition(const char* scenario, bool hold_static) {
   SimulationOverrides ov;
   ov.snapshots = 8;
-  const Simulation sim = Simulate(GetParam(), 3, ov);
+  const Simulation sim = Simulate(scenario, 3, ov);
   const SolveOptions sopt = Quiet();
   const SolveResult r = SolveBundleAdjustment(sim.dataset, sopt);
   ASSERT_TRUE(r.usable);
   const CellProblem& cp = *r.problem;
   ParameterTable values = RegisterUnknowns(cp, sopt, r.poses, r.intrinsics);
+  if (hold_static)
+    for (int i = 0; i < values.size(); ++i)
+      if (values.block(i).snapshot < 0) values.SetConstant(i, true);
   BuiltProblem bp = BuildProblem(cp, sopt, r.noise, &values, r.dropped);
   const NormalEquations normal(cp, &bp, &values, 1e-9);
   ASSERT_TRUE(normal.observable());
-  ASSERT_GT(normal.static_columns(), 0);
+  if (hold_static)
+    ASSERT_EQ(normal.static_columns(), 0);
+  else
+    ASSERT_GT(normal.static_columns(), 0);
   ASSERT_LT(normal.static_columns(), normal.jacobian().num_cols) << "some per-snapshot columns";
   const ceres::CRSMatrix& crs = normal.jacobian();
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
@@ -113,6 +118,15 @@ TEST_P(HelmertMatrix, MatchesItsDefinition) {
   EXPECT_GT(std::abs(expected(0, 1)), 1e-6);  // rows of different groups do trade
   EXPECT_LT((*got - expected).norm(), 1e-8 * expected.norm()) << *got << "\n\n" << expected;
   EXPECT_FALSE(normal.HelmertMatrix(group, kGroups, crs.num_cols - 1).has_value());
+}
+
+class HelmertMatrix : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HelmertMatrix, MatchesItsDefinition) { ExpectHelmertMatrixMatchesDefinition(GetParam(), false); }
+
+// Every static block held (a fixed camera looking at free boards): the static part is empty.
+TEST_P(HelmertMatrix, MatchesItsDefinitionWithoutStaticColumns) {
+  ExpectHelmertMatrixMatchesDefinition(GetParam(), true);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios,

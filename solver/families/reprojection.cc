@@ -8,7 +8,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <map>
 #include <optional>
 
 #include "problems/reprojection_cost.h"
@@ -47,12 +46,22 @@ ViewPoints Gather(const CellProblem& cp,
                   double w,
                   const std::vector<char>& dropped) {
   const bool static_scene = cp.views()[views.front()].scene >= 0;
-  std::map<int, std::vector<int>> by_point;  // point id -> observations
+  // (point id, observation) in the order the views list them, then by point id (stable: a point's
+  // observations in that order), each point's run of observations one point of the block.
+  std::vector<std::pair<int, int>> by_point;
   for (int v : views)
     for (int i = cp.views()[v].first; i < cp.views()[v].end; ++i)
-      if (!dropped[i]) by_point[cp.observations()[i].point].push_back(i);
+      if (!dropped[i]) by_point.emplace_back(cp.observations()[i].point, i);
+  std::stable_sort(by_point.begin(), by_point.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   ViewPoints out;
-  for (const auto& [id, obs] : by_point) {
+  out.points.reserve(by_point.size()), out.pixels.reserve(by_point.size());
+  out.sigmas.reserve(by_point.size()), out.observations.reserve(by_point.size());
+  for (size_t first = 0, end = 0; first < by_point.size(); first = end) {
+    for (end = first; end < by_point.size() && by_point[end].first == by_point[first].first;) ++end;
+    std::vector<int> obs;
+    obs.reserve(end - first);
+    for (size_t k = first; k < end; ++k) obs.push_back(by_point[k].second);
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int i : obs) mean += Eigen::Vector2d(cp.observations()[i].u_px, cp.observations()[i].v_px);
     out.points.push_back(cp.PointInTarget(obs[0]));
@@ -60,7 +69,7 @@ ViewPoints Gather(const CellProblem& cp,
     const double variance =
         static_scene ? noise.MeanVariance(static_cast<int>(obs.size()), w) : noise.ViewVariance(w);
     out.sigmas.push_back(std::sqrt(variance));
-    out.observations.push_back(obs);
+    out.observations.push_back(std::move(obs));
   }
   return out;
 }
@@ -110,7 +119,7 @@ class Reprojection : public ResidualFamily {
     const int camera = cp.images()[v.image].camera;
     // How obliquely the camera sees the target now (the same in every view of a static scene).
     const double w = ViewForeshortening(cp, v, poses, ctx->noise);
-    const ViewPoints vp = Gather(cp, views, ctx->noise.cameras[camera], w, ctx->dropped);
+    ViewPoints vp = Gather(cp, views, ctx->noise.cameras[camera], w, ctx->dropped);
     if (vp.points.empty()) return;
     // A mount both sides share (the flange of one snapshot) cancels out.
     const bool cancels = v.SharesMount();
@@ -137,6 +146,8 @@ class Reprojection : public ResidualFamily {
         v.scene >= 0 ? NoiseGroupKind::kCameraStaticScenes : NoiseGroupKind::kCameraPixels, camera);
     auto rows_of = [&](size_t first, size_t count) {
       BlockRows rows;
+      rows.group.reserve(2 * count), rows.variance.reserve(2 * count), rows.oblique.reserve(2 * count);
+      rows.points.reserve(count);
       for (size_t k = first; k < first + count; ++k) {
         rows.group.insert(rows.group.end(), 2, group);
         rows.variance.insert(rows.variance.end(), 2, vp.sigmas[k] * vp.sigmas[k]);
@@ -159,8 +170,9 @@ class Reprojection : public ResidualFamily {
                                   opt.rolling_shutter != SolveOptions::RollingShutter::kOff);
     };
     if (opt.loss == SolveOptions::Loss::kNone && !reference) {
-      ctx->AddResidualBlock(cost_of(vp.sigmas, vp.points, vp.pixels, nullptr), nullptr, blocks,
-                            rows_of(0, vp.points.size()));
+      BlockRows rows = rows_of(0, vp.points.size());
+      ctx->AddResidualBlock(cost_of(vp.sigmas, std::move(vp.points), std::move(vp.pixels), nullptr), nullptr,
+                            blocks, std::move(rows));
       return;
     }
     // For the solve, a robust loss acts on each point inside the view's block (ReprojectionCost), when the
@@ -168,8 +180,9 @@ class Reprojection : public ResidualFamily {
     if (ctx->purpose == BuildPurpose::kSolve && !reference &&
         (opt.loss_scale_unit == SolveOptions::LossScaleUnit::kSigmas || OneSigma(vp.sigmas))) {
       std::shared_ptr<const ceres::LossFunction> loss(NewLoss(opt, vp.sigmas.front()));
-      ctx->AddResidualBlock(cost_of(vp.sigmas, vp.points, vp.pixels, loss), nullptr, blocks,
-                            rows_of(0, vp.points.size()));
+      BlockRows rows = rows_of(0, vp.points.size());
+      ctx->AddResidualBlock(cost_of(vp.sigmas, std::move(vp.points), std::move(vp.pixels), loss), nullptr,
+                            blocks, std::move(rows));
       return;
     }
     // Otherwise one block per point, so that one bad corner is down-weighted alone by Ceres' loss (whose
