@@ -347,10 +347,48 @@ Matrix6d ReadPoseCovariance(const YamlField& f) {
   return m;
 }
 
+// robot.kinematics: the arm's Denavit-Hartenberg model (problems/kinematics.h, docs/kinematics.md).
+KinematicModel ReadKinematics(const YamlField& f) {
+  f.CheckKeys({"convention", "base", "flange", "joints"});
+  KinematicModel m;
+  const YamlField c = f.Get("convention");
+  const std::string v = c.AsString();
+  if (v == "dh")
+    m.convention = DhConvention::kStandard;
+  else if (v == "modified_dh")
+    m.convention = DhConvention::kModified;
+  else
+    c.Fail(
+        "expected dh (standard Denavit-Hartenberg, as Universal Robots publish theirs) or modified_dh "
+        "(Craig's, as Franka publish theirs), got '" +
+        v + "'");
+  if (auto b = f.Find("base")) m.world_from_base = b->AsPose();
+  if (auto t = f.Find("flange")) m.last_from_flange = t->AsPose();
+  const YamlField joints = f.Get("joints");
+  const std::vector<YamlField> elements = joints.Elements();
+  if (elements.empty()) joints.Fail("expected at least one joint");
+  std::set<std::string> names;
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const YamlField& e = elements[i];
+    e.CheckKeys({"name", "a_m", "a_mm", "alpha_deg", "alpha_rad", "d_m", "d_mm", "theta_offset_deg",
+                 "theta_offset_rad"});
+    DhJoint j;
+    j.name = e.Has("name") ? e.Get("name").AsName() : "joint_" + std::to_string(i + 1);
+    if (!names.insert(j.name).second) e.Get("name").Fail("a second joint named '" + j.name + "'");
+    j.a_m = e.LengthField("a", false);
+    j.alpha_rad = e.AngleField("alpha");
+    j.d_m = e.LengthField("d", false);
+    j.theta_offset_rad = e.OptionalAngleField("theta_offset").value_or(0.0);
+    m.joints.push_back(j);
+  }
+  return m;
+}
+
 Robot ReadRobot(const YamlField& f) {
-  f.CheckKeys({"noise", "poses"});
+  f.CheckKeys({"noise", "poses", "kinematics"});
   Robot r;
   r.present = true;
+  if (auto k = f.Find("kinematics")) r.kinematics = ReadKinematics(*k);
   const YamlField noise = f.Get("noise");
   noise.CheckKeys({"translation_mm", "rotation_deg", "covariance_rad_m"});
   if (auto c = noise.Find("covariance_rad_m")) {

@@ -37,6 +37,15 @@ void WriteRobot(const Robot& r, std::ostringstream& o) {
       << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
   if (r.pose_direction == PoseDirection::kFlangeFromWorld) o << ", direction: flange_from_world";
   o << "}\n";
+  if (!r.kinematics) return;
+  const KinematicModel& k = *r.kinematics;
+  o << "  kinematics:\n    convention: " << (k.convention == DhConvention::kStandard ? "dh" : "modified_dh")
+    << "\n    base: " << PoseYaml(k.world_from_base) << "\n    flange: " << PoseYaml(k.last_from_flange)
+    << "\n    joints:\n";
+  for (const DhJoint& j : k.joints)
+    o << "      - {name: " << j.name << ", a_m: " << FormatDouble(j.a_m)
+      << ", alpha_rad: " << FormatDouble(j.alpha_rad) << ", d_m: " << FormatDouble(j.d_m)
+      << ", theta_offset_rad: " << FormatDouble(j.theta_offset_rad) << "}\n";
 }
 
 // One entry of the cameras list.

@@ -40,6 +40,10 @@ DatasetSummary Summarize(const CellProblem& problem) {
                          " snapshots of session '" + c.sessions[scene.session] +
                          "': the same scene, whose corner errors repeat; solve counts them once (the mean "
                          "of each corner, docs/solver.md), so they add little beyond the first");
+  if (c.robot.kinematics)
+    warnings.push_back(
+        "robot.kinematics: the arm's model is read and checked, but the solve does not use it yet: "
+        "the flange poses in snapshots.csv are the robot's measurements (docs/kinematics.md)");
   DatasetSummary s;
   nlohmann::json& j = s.json;
   j["valid"] = true;
@@ -52,6 +56,12 @@ DatasetSummary Summarize(const CellProblem& problem) {
   j["snapshots"] = d.snapshots.size();
   j["observations"] = d.observations.size();
   j["robot"] = c.robot.present;
+  if (const auto& k = c.robot.kinematics) {
+    nlohmann::json& kj = j["kinematics"];
+    kj["convention"] = k->convention == DhConvention::kStandard ? "dh" : "modified_dh";
+    kj["joints"] = nlohmann::json::array();
+    for (const DhJoint& joint : k->joints) kj["joints"].push_back(joint.name);
+  }
   for (size_t i = 0; i < c.cameras.size(); ++i)
     j["observations_per_camera"][c.cameras[i].name] = {{"mount", c.cameras[i].mount.ToString()},
                                                        {"points", per_camera[i]},

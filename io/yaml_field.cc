@@ -246,6 +246,22 @@ std::optional<double> YamlField::OptionalLengthField(const std::string& key, boo
   return m ? v : v * 1e-3;
 }
 
+double YamlField::AngleField(const std::string& key) const {
+  auto v = OptionalAngleField(key);
+  if (!v)
+    throw InputError(file_, line(), (path_.empty() ? "" : path_ + ".") + key + "_deg",
+                     "missing field (give " + key + "_deg in degrees or " + key + "_rad in radians)");
+  return *v;
+}
+
+std::optional<double> YamlField::OptionalAngleField(const std::string& key) const {
+  const bool deg = Has(key + "_deg"), rad = Has(key + "_rad");
+  if (deg && rad) Get(key + "_rad").Fail("give " + key + "_deg or " + key + "_rad, not both");
+  if (!deg && !rad) return std::nullopt;
+  const double v = Get(deg ? key + "_deg" : key + "_rad").AsDouble();
+  return deg ? DegToRad(v) : v;
+}
+
 std::optional<RotationType> RotationTypeFromName(const std::string& name) {
   for (RotationType t :
        {RotationType::kQuaternionWxyz, RotationType::kQuaternionXyzw, RotationType::kRotationVectorRad,

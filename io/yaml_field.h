@@ -63,6 +63,9 @@ class YamlField {
   // A length given as KEY_m or KEY_mm (exactly one); returns metres.
   double LengthField(const std::string& key, bool positive = true) const;
   std::optional<double> OptionalLengthField(const std::string& key, bool positive = true) const;
+  // An angle given as KEY_deg or KEY_rad (exactly one); returns radians.
+  double AngleField(const std::string& key) const;
+  std::optional<double> OptionalAngleField(const std::string& key) const;
 
  private:
   YAML::Node node_;

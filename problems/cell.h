@@ -10,6 +10,7 @@
 
 #include "problems/camera_model.h"
 #include "problems/geometry.h"
+#include "problems/kinematics.h"
 #include "problems/targets.h"
 
 namespace cellcal {
@@ -127,6 +128,8 @@ struct Robot {
   LengthUnit pose_length_unit = LengthUnit::kMetre;             // how snapshots.csv writes the flange poses
   RotationConvention pose_rotation;
   PoseDirection pose_direction = PoseDirection::kWorldFromFlange;
+  // The arm's kinematic model (cell.yaml robot.kinematics), where declared.
+  std::optional<KinematicModel> kinematics;
 };
 
 struct Cell {

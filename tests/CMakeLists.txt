@@ -27,6 +27,7 @@ function(cellcal_test name)
 endfunction()
 
 cellcal_test(geometry_test LABELS unit)
+cellcal_test(kinematics_test)
 cellcal_test(parallel_test LABELS unit)
 cellcal_test(layering_test LABELS unit)
 cellcal_test(solver_threads_test LABELS unit)
