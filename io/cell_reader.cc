@@ -348,9 +348,16 @@ Matrix6d ReadPoseCovariance(const YamlField& f) {
 }
 
 // robot.kinematics: the arm's Denavit-Hartenberg model (problems/kinematics.h, docs/kinematics.md).
-KinematicModel ReadKinematics(const YamlField& f) {
-  f.CheckKeys({"convention", "base", "flange", "joints"});
+KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit) {
+  f.CheckKeys({"convention", "joint_unit", "base", "flange", "joints"});
   KinematicModel m;
+  const YamlField u = f.Get("joint_unit");
+  if (u.AsString() == "deg")
+    *joint_unit = AngleUnit::kDegree;
+  else if (u.AsString() == "rad")
+    *joint_unit = AngleUnit::kRadian;
+  else
+    u.Fail("expected deg or rad (the unit of the joint columns in snapshots.csv), got '" + u.AsString() + "'");
   const YamlField c = f.Get("convention");
   const std::string v = c.AsString();
   if (v == "dh")
@@ -388,7 +395,7 @@ Robot ReadRobot(const YamlField& f) {
   f.CheckKeys({"noise", "poses", "kinematics"});
   Robot r;
   r.present = true;
-  if (auto k = f.Find("kinematics")) r.kinematics = ReadKinematics(*k);
+  if (auto k = f.Find("kinematics")) r.kinematics = ReadKinematics(*k, &r.joint_unit);
   const YamlField noise = f.Get("noise");
   noise.CheckKeys({"translation_mm", "rotation_deg", "covariance_rad_m"});
   if (auto c = noise.Find("covariance_rad_m")) {

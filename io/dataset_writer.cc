@@ -40,6 +40,7 @@ void WriteRobot(const Robot& r, std::ostringstream& o) {
   if (!r.kinematics) return;
   const KinematicModel& k = *r.kinematics;
   o << "  kinematics:\n    convention: " << (k.convention == DhConvention::kStandard ? "dh" : "modified_dh")
+    << "\n    joint_unit: " << (r.joint_unit == AngleUnit::kDegree ? "deg" : "rad")
     << "\n    base: " << PoseYaml(k.world_from_base) << "\n    flange: " << PoseYaml(k.last_from_flange)
     << "\n    joints:\n";
   for (const DhJoint& j : k.joints)
@@ -168,6 +169,13 @@ std::string SnapshotsCsvText(const Dataset& d, bool as_read) {
     s += " (cell.yaml robot.poses)\n";
   }
   auto header = SnapshotHeader(r);
+  const int joints = r.kinematics ? r.kinematics->num_joints() : 0;
+  const bool with_joints = joints > 0 && !d.snapshots.empty() &&
+                           std::all_of(d.snapshots.begin(), d.snapshots.end(), [&](const Snapshot& k) {
+                             return static_cast<int>(k.joint_angles_rad.size()) == joints;
+                           });
+  if (with_joints)
+    for (const std::string& c : JointColumns(*r.kinematics)) header.push_back(c);
   const bool timed =
       std::all_of(d.snapshots.begin(), d.snapshots.end(), [](const Snapshot& k) { return k.time_s; });
   if (timed && !d.snapshots.empty()) header.push_back("time_s");
@@ -178,6 +186,9 @@ std::string SnapshotsCsvText(const Dataset& d, bool as_read) {
     if (r.present)
       for (double v : ReportedValuesFromPose(r, *snap.measured_world_from_flange))
         s += "," + (as_read ? FormatAsRead(v) : FormatDouble(v));
+    if (with_joints)
+      for (double q : snap.joint_angles_rad)
+        s += "," + FormatDouble(r.joint_unit == AngleUnit::kDegree ? RadToDeg(q) : q);
     if (timed) s += "," + FormatDouble(*snap.time_s);
     s += "\n";
   }

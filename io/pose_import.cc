@@ -77,7 +77,7 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
                        "file holding a count and that many transforms; no such file");
     const std::vector<Pose> poses = ReadCountedPoseFile(file, d.cell.robot);
     for (size_t k = 0; k < poses.size(); ++k)
-      d.snapshots.push_back({static_cast<int>(k), 0, poses[k], {}, std::nullopt});
+      d.snapshots.push_back({static_cast<int>(k), 0, poses[k], {}, std::nullopt, {}});
     WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d, /*as_read=*/true));
     out.poses = poses.size();
     out.first_snapshot = 0;
@@ -103,7 +103,7 @@ ImportedPoses ImportPoses(const std::string& dataset_dir,
                      ReplaceSnapshotField(used, FindSnapshotField(used), "*") + ")");
   }
   for (const auto& [id, path] : files)
-    d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt});
+    d.snapshots.push_back({id, 0, ReadPoseFile(path, d.cell.robot), {}, std::nullopt, {}});
   WriteFileAtomically(out.snapshots_file, SnapshotsCsvText(d, /*as_read=*/true));
   out.poses = files.size();
   out.first_snapshot = files.begin()->first;

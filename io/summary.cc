@@ -61,6 +61,9 @@ DatasetSummary Summarize(const CellProblem& problem) {
     kj["convention"] = k->convention == DhConvention::kStandard ? "dh" : "modified_dh";
     kj["joints"] = nlohmann::json::array();
     for (const DhJoint& joint : k->joints) kj["joints"].push_back(joint.name);
+    kj["snapshots_with_joint_angles"] =
+        std::count_if(d.snapshots.begin(), d.snapshots.end(),
+                      [](const Snapshot& s) { return !s.joint_angles_rad.empty(); });
   }
   for (size_t i = 0; i < c.cameras.size(); ++i)
     j["observations_per_camera"][c.cameras[i].name] = {{"mount", c.cameras[i].mount.ToString()},

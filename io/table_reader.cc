@@ -38,19 +38,29 @@ std::vector<std::string> SnapshotHeader(const Robot& robot) {
   return h;
 }
 
+std::vector<std::string> JointColumns(const KinematicModel& model) {
+  std::vector<std::string> out;
+  for (const DhJoint& j : model.joints) out.push_back("q_" + j.name);
+  return out;
+}
+
 namespace {
 
-// Whether the file's header is `header` with the optional time_s column after it.
-bool HasTimeColumn(const CsvFile& file, const std::vector<std::string>& header) {
-  std::string want;
-  for (const auto& h : header) want += (want.empty() ? "" : ",") + h;
+std::string JoinColumns(const std::vector<std::string>& columns) {
+  std::string s;
+  for (const auto& c : columns) s += (s.empty() ? "" : ",") + c;
+  return s;
+}
+
+// The file's header line (the first line neither empty nor a comment).
+std::string HeaderLine(const CsvFile& file) {
   std::istringstream in(file.text);
   for (std::string line; std::getline(in, line);) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    return line == want + ",time_s";
+    return line;
   }
-  return false;
+  return "";
 }
 
 }  // namespace
@@ -58,7 +68,20 @@ bool HasTimeColumn(const CsvFile& file, const std::vector<std::string>& header) 
 std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
   const CsvFile file = LoadText(path);
   auto header = SnapshotHeader(cell.robot);
-  const bool timed = HasTimeColumn(file, header);
+  // The optional columns, in this order: the joints (where a kinematic model is declared), time_s.
+  const std::vector<std::string> joint_columns =
+      cell.robot.kinematics ? JointColumns(*cell.robot.kinematics) : std::vector<std::string>();
+  const std::string line = HeaderLine(file), base = JoinColumns(header);
+  const std::string with_joints = joint_columns.empty() ? "" : base + "," + JoinColumns(joint_columns);
+  const bool joints = !with_joints.empty() && (line == with_joints || line == with_joints + ",time_s");
+  const bool timed = line == (joints ? with_joints : base) + ",time_s";
+  if (!joints && !with_joints.empty() && !timed && line != base && !line.empty())
+    throw InputError(
+        file.name, 0, "header",
+        "expected '" + base + "', optionally followed by the joint columns '," + JoinColumns(joint_columns) +
+            "' (all of them, cell.yaml robot.kinematics) and then ',time_s'; got '" + line + "'");
+  const size_t first_joint = header.size();
+  if (joints) header.insert(header.end(), joint_columns.begin(), joint_columns.end());
   if (timed) header.push_back("time_s");
   ErrorCollector errors;
   std::vector<Snapshot> snaps;
@@ -84,8 +107,18 @@ std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell) {
         fail(f.size() - 1, "expected the snapshot's time in seconds, got '" + std::string(f.back()) + "'");
       s.time_s = *t;
     }
+    if (joints) {
+      const double scale = cell.robot.joint_unit == AngleUnit::kDegree ? kPi / 180.0 : 1.0;
+      for (size_t i = first_joint; i < first_joint + joint_columns.size(); ++i) {
+        const auto q = ParseDouble(f[i]);
+        if (!q || !std::isfinite(*q))
+          fail(i, "expected the joint's angle (a finite number, robot.kinematics.joint_unit), got '" +
+                      std::string(f[i]) + "'");
+        s.joint_angles_rad.push_back(*q * scale);
+      }
+    }
     if (cell.robot.present) {
-      for (size_t i = 2; i < f.size() - (timed ? 1 : 0); ++i) {
+      for (size_t i = 2; i < first_joint; ++i) {
         const auto d = ParseDouble(f[i]);
         if (!d || !std::isfinite(*d)) fail(i, "expected a finite number, got '" + std::string(f[i]) + "'");
         s.reported_values.push_back(*d);

@@ -11,6 +11,8 @@
 namespace cellcal {
 
 std::vector<std::string> SnapshotHeader(const Robot& robot);
+// The optional joint columns of snapshots.csv for a kinematic model: q_<joint name>, base to flange.
+std::vector<std::string> JointColumns(const KinematicModel& model);
 std::vector<Snapshot> ReadSnapshots(const std::string& path, const Cell& cell);
 std::vector<Observation> ReadObservations(const std::string& path, const Dataset& dataset);
 

@@ -92,6 +92,7 @@ struct Target {
 };
 
 enum class LengthUnit { kMetre, kMillimetre };
+enum class AngleUnit { kRadian, kDegree };
 inline double MetresPerUnit(LengthUnit u) { return u == LengthUnit::kMetre ? 1.0 : 1e-3; }
 
 // How rotations are written in a file.
@@ -128,8 +129,10 @@ struct Robot {
   LengthUnit pose_length_unit = LengthUnit::kMetre;             // how snapshots.csv writes the flange poses
   RotationConvention pose_rotation;
   PoseDirection pose_direction = PoseDirection::kWorldFromFlange;
-  // The arm's kinematic model (cell.yaml robot.kinematics), where declared.
+  // The arm's kinematic model (cell.yaml robot.kinematics), where declared, and the unit snapshots.csv writes
+  // its joint angles in (robot.kinematics.joint_unit).
   std::optional<KinematicModel> kinematics;
+  AngleUnit joint_unit = AngleUnit::kRadian;
 };
 
 struct Cell {
@@ -156,6 +159,9 @@ struct Snapshot {
   // When it was taken, s (snapshots.csv's optional time_s column): the clock a moving board's motion is
   // interpolated on to estimate the cameras' clock offsets.
   std::optional<double> time_s;
+  // The joint angles the controller reported (rad, one per joint of the kinematic model), where snapshots.csv
+  // has the joint columns; empty otherwise.
+  std::vector<double> joint_angles_rad;
 };
 
 struct Observation {

@@ -41,7 +41,7 @@ Dataset ViewsDataset(const std::vector<CalibrationView>& views,
   d.cell.boards = {"board"};
   d.cell.sessions = {"default"};
   for (size_t v = 0; v < views.size(); ++v) {
-    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt, {}, std::nullopt});
+    d.snapshots.push_back({static_cast<int>(v), 0, std::nullopt, {}, std::nullopt, {}});
     for (size_t q = 0; q < views[v].ids.size(); ++q)
       d.observations.push_back(
           {static_cast<int>(v), 0, 0, views[v].ids[q], views[v].pixels[q].x(), views[v].pixels[q].y()});

@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "io/dataset_io.h"
+#include "io/text_format.h"
 #include "problems/errors.h"
 #include "test_util.h"
 
@@ -137,6 +139,7 @@ TEST_F(KinematicsYaml, ReadsTheModelInDegreesMillimetresAndRadians) {
   WithKinematics(
       "  kinematics:\n"
       "    convention: modified_dh\n"
+      "    joint_unit: deg\n"
       "    base: {translation_m: [0, 0, 0.5], quaternion_wxyz: [1, 0, 0, 0]}\n"
       "    joints:\n"
       "      - {name: shoulder, a_m: 0, alpha_deg: 0, d_mm: 333, theta_offset_deg: 90}\n"
@@ -158,12 +161,14 @@ TEST_F(KinematicsYaml, ReadsTheModelInDegreesMillimetresAndRadians) {
 
 TEST_F(KinematicsYaml, ValidateListsTheModelAndSaysTheSolveDoesNotUseItYet) {
   WithKinematics(
-      "  kinematics: {convention: dh, joints: [{name: base, a_m: 0, alpha_deg: 90, d_m: 0.16}]}\n");
+      "  kinematics: {convention: dh, joint_unit: rad, joints: [{name: base, a_m: 0, alpha_deg: 90, d_m: "
+      "0.16}]}\n");
   const auto r = test::RunCellcal("validate --json --dataset=" + dir_.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kinematics"]["convention"], "dh");
   EXPECT_EQ(j["kinematics"]["joints"], nlohmann::json::array({"base"}));
+  EXPECT_EQ(j["kinematics"]["snapshots_with_joint_angles"], 0);
   bool warned = false;
   for (const auto& w : j["warnings"])
     warned = warned || w.get<std::string>().find("does not use it yet") != std::string::npos;
@@ -192,6 +197,90 @@ TEST_F(KinematicsYaml, WrittenAndReadAgainItIsTheSameModel) {
   EXPECT_LT((ForwardKinematics(read, q).translation - ForwardKinematics(m, q).translation).norm(), 1e-14);
 }
 
+// The UR5e's model under robot:, its six joint columns added to snapshots.csv: joint j at snapshot row k is
+// `value(j, k)` (degrees as written).
+class JointColumns : public KinematicsYaml {
+ protected:
+  void SetUp() override {
+    KinematicsYaml::SetUp();
+    std::string joints;
+    for (int j = 1; j <= 6; ++j)
+      joints += "      - {name: j" + std::to_string(j) + ", a_m: 0, alpha_deg: 90, d_m: 0.1}\n";
+    WithKinematics("  kinematics:\n    convention: dh\n    joint_unit: deg\n    joints:\n" + joints);
+  }
+  static double Value(int j, int k) { return 10.0 * j + 0.5 * k - 40.0; }
+  // Rewrites snapshots.csv with the joint columns `names` after the pose columns (time_s stays last).
+  void AddJoints(const std::vector<std::string>& names, const std::string& last_value = "") {
+    std::istringstream in(test::ReadFile(dir_ / "snapshots.csv"));
+    std::string out;
+    int row = -1;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') {
+        out += line + "\n";
+        continue;
+      }
+      std::string add;
+      for (size_t j = 0; j < names.size(); ++j)
+        add += "," + (row < 0 ? names[j]
+                      : (row == 0 && j + 1 == names.size() && !last_value.empty())
+                          ? last_value
+                          : FormatDouble(Value(static_cast<int>(j) + 1, row)));
+      out += line + add + "\n";
+      ++row;
+    }
+    test::WriteFile(dir_ / "snapshots.csv", out);
+  }
+  std::vector<std::string> Names() const { return {"q_j1", "q_j2", "q_j3", "q_j4", "q_j5", "q_j6"}; }
+};
+
+TEST_F(JointColumns, AreReadInRadians) {
+  AddJoints(Names());
+  const Dataset d = ReadDataset(dir_.path());
+  ASSERT_FALSE(d.snapshots.empty());
+  for (size_t k = 0; k < d.snapshots.size(); ++k) {
+    ASSERT_EQ(d.snapshots[k].joint_angles_rad.size(), 6u);
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(d.snapshots[k].joint_angles_rad[j], DegToRad(Value(j + 1, static_cast<int>(k))), 1e-15);
+    EXPECT_TRUE(d.snapshots[k].measured_world_from_flange.has_value());  // the flange poses stay
+  }
+}
+
+TEST_F(JointColumns, AreOptionalAndWrittenBackAsRead) {
+  EXPECT_TRUE(ReadDataset(dir_.path()).snapshots[0].joint_angles_rad.empty());
+  AddJoints(Names());
+  const Dataset d = ReadDataset(dir_.path());
+  test::TempDir again;
+  WriteDataset(again.path(), d, nullptr);
+  const Dataset e = ReadDataset(again.path());
+  ASSERT_EQ(e.snapshots.size(), d.snapshots.size());
+  for (size_t k = 0; k < d.snapshots.size(); ++k)
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(e.snapshots[k].joint_angles_rad[j], d.snapshots[k].joint_angles_rad[j], 1e-15);
+}
+
+TEST_F(JointColumns, MistakesNameTheColumn) {
+  const std::string original = test::ReadFile(dir_ / "snapshots.csv");
+  const auto error_of = [&]() -> std::string {
+    try {
+      ReadDataset(dir_.path());
+    } catch (const InputError& e) {
+      return e.what();
+    } catch (const InputErrors& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  AddJoints(Names(), "ninety");
+  std::string e = error_of();
+  EXPECT_NE(e.find("snapshots.csv"), std::string::npos) << e;
+  EXPECT_NE(e.find("column q_j6"), std::string::npos) << e;
+  EXPECT_NE(e.find("joint_unit"), std::string::npos) << e;
+  test::WriteFile(dir_ / "snapshots.csv", original);
+  AddJoints({"q_j1", "q_j2", "q_j3"});  // not every joint
+  e = error_of();
+  EXPECT_NE(e.find("header"), std::string::npos) << e;
+}
+
 TEST_F(KinematicsYaml, WithoutItTheRobotHasNoModel) {
   EXPECT_FALSE(ReadDataset(dir_.path()).cell.robot.kinematics.has_value());
 }
@@ -202,17 +291,22 @@ TEST_F(KinematicsYaml, MistakesNameTheField) {
     std::string block;
     std::vector<std::string> expect;
   } cases[] = {
-      {"  kinematics: {convention: hd, joints: [{a_m: 0, alpha_deg: 90, d_m: 0.1}]}\n",
+      {"  kinematics: {convention: hd, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 90, d_m: 0.1}]}\n",
        {"cell.yaml", "robot.kinematics.convention", "expected dh", "'hd'"}},
-      {"  kinematics: {convention: dh, joints: [{a_m: 0, alpha_deg: 90, d_m: 0.1}, {a_m: 0, d_m: 0}]}\n",
+      {"  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 90, d_m: 0.1}, {a_m: 0, "
+       "d_m: 0}]}\n",
        {"cell.yaml", "robot.kinematics.joints[1].alpha_deg", "missing field"}},
-      {"  kinematics: {convention: dh, joints: [{a_m: 0, alpha_deg: 90, alpha_rad: 1, d_m: 0.1}]}\n",
+      {"  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 90, alpha_rad: 1, d_m: "
+       "0.1}]}\n",
        {"robot.kinematics.joints[0].alpha_rad", "not both"}},
-      {"  kinematics: {convention: dh, joints: [{name: j, a_m: 0, alpha_deg: 0, d_m: 0}, {name: j, a_m: 0, "
+      {"  kinematics: {convention: dh, joint_unit: rad, joints: [{name: j, a_m: 0, alpha_deg: 0, d_m: 0}, "
+       "{name: j, a_m: 0, "
        "alpha_deg: 0, d_m: 0}]}\n",
        {"robot.kinematics.joints[1].name", "a second joint named 'j'"}},
-      {"  kinematics: {convention: dh, joints: []}\n", {"robot.kinematics.joints", "at least one joint"}},
-      {"  kinematics: {convention: dh, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, offset_deg: 3}]}\n",
+      {"  kinematics: {convention: dh, joint_unit: rad, joints: []}\n",
+       {"robot.kinematics.joints", "at least one joint"}},
+      {"  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, offset_deg: "
+       "3}]}\n",
        {"robot.kinematics.joints[0].offset_deg", "unknown field"}},
   };
   const std::string original = test::ReadFile(dir_ / "cell.yaml");
