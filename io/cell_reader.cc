@@ -357,7 +357,8 @@ KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit) {
   else if (u.AsString() == "rad")
     *joint_unit = AngleUnit::kRadian;
   else
-    u.Fail("expected deg or rad (the unit of the joint columns in snapshots.csv), got '" + u.AsString() + "'");
+    u.Fail("expected deg or rad (the unit of the joint columns in snapshots.csv), got '" + u.AsString() +
+           "'");
   const YamlField c = f.Get("convention");
   const std::string v = c.AsString();
   if (v == "dh")

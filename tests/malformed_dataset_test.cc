@@ -193,7 +193,8 @@ const std::vector<Case>& Cases() {
       {"kinematics_unknown_convention",
        "cell.yaml",
        "  noise: {",
-       "  kinematics: {convention: hd, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0}]}\n  noise: {",
+       "  kinematics: {convention: hd, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0}]}\n  noise: "
+       "{",
        {"cell.yaml", "robot.kinematics.convention", "expected dh"},
        true},
       {"kinematics_joint_without_alpha",
