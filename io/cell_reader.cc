@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "io/frame_file.h"
 #include "io/input_errors.h"
@@ -347,29 +349,29 @@ Matrix6d ReadPoseCovariance(const YamlField& f) {
   return m;
 }
 
+// The value a text field names among `choices`; fails "expected EXPECTED, got 'TEXT'" otherwise.
+template <typename E>
+E ReadChoice(const YamlField& f,
+             std::initializer_list<std::pair<const char*, E>> choices,
+             const std::string& expected) {
+  const std::string v = f.AsString();
+  for (const auto& choice : choices)
+    if (v == choice.first) return choice.second;
+  f.Fail("expected " + expected + ", got '" + v + "'");
+}
+
 // robot.kinematics: the arm's Denavit-Hartenberg model (problems/kinematics.h, docs/kinematics.md).
 KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit) {
   f.CheckKeys({"convention", "joint_unit", "base", "flange", "joints"});
   KinematicModel m;
-  const YamlField u = f.Get("joint_unit");
-  if (u.AsString() == "deg")
-    *joint_unit = AngleUnit::kDegree;
-  else if (u.AsString() == "rad")
-    *joint_unit = AngleUnit::kRadian;
-  else
-    u.Fail("expected deg or rad (the unit of the joint columns in snapshots.csv), got '" + u.AsString() +
-           "'");
-  const YamlField c = f.Get("convention");
-  const std::string v = c.AsString();
-  if (v == "dh")
-    m.convention = DhConvention::kStandard;
-  else if (v == "modified_dh")
-    m.convention = DhConvention::kModified;
-  else
-    c.Fail(
-        "expected dh (standard Denavit-Hartenberg, as Universal Robots publish theirs) or modified_dh "
-        "(Craig's, as Franka publish theirs), got '" +
-        v + "'");
+  *joint_unit =
+      ReadChoice<AngleUnit>(f.Get("joint_unit"), {{"deg", AngleUnit::kDegree}, {"rad", AngleUnit::kRadian}},
+                            "deg or rad (the unit of the joint columns in snapshots.csv)");
+  m.convention = ReadChoice<DhConvention>(
+      f.Get("convention"), {{"dh", DhConvention::kStandard}, {"modified_dh", DhConvention::kModified}},
+      "dh (standard Denavit-Hartenberg, as Universal Robots publish theirs) or modified_dh (Craig's, as "
+      "Franka "
+      "publish theirs)");
   if (auto b = f.Find("base")) m.world_from_base = b->AsPose();
   if (auto t = f.Find("flange")) m.last_from_flange = t->AsPose();
   const YamlField joints = f.Get("joints");
@@ -411,26 +413,14 @@ Robot ReadRobot(const YamlField& f) {
   }
   const YamlField poses = f.Get("poses");
   poses.CheckKeys({"length_unit", "rotation", "euler_sequence", "euler_frame", "direction"});
-  if (auto d = poses.Find("direction")) {
-    const std::string v = d->AsString();
-    if (v == "world_from_flange")
-      r.pose_direction = PoseDirection::kWorldFromFlange;
-    else if (v == "flange_from_world")
-      r.pose_direction = PoseDirection::kFlangeFromWorld;
-    else
-      d->Fail(
-          "expected world_from_flange (the flange in the robot base, as most controllers report it) or "
-          "flange_from_world, got '" +
-          v + "'");
-  }
-  const YamlField lu = poses.Get("length_unit");
-  const std::string u = lu.AsString();
-  if (u == "m")
-    r.pose_length_unit = LengthUnit::kMetre;
-  else if (u == "mm")
-    r.pose_length_unit = LengthUnit::kMillimetre;
-  else
-    lu.Fail("expected m or mm, got '" + u + "'");
+  if (auto d = poses.Find("direction"))
+    r.pose_direction = ReadChoice<PoseDirection>(*d,
+                                                 {{"world_from_flange", PoseDirection::kWorldFromFlange},
+                                                  {"flange_from_world", PoseDirection::kFlangeFromWorld}},
+                                                 "world_from_flange (the flange in the robot base, as most "
+                                                 "controllers report it) or flange_from_world");
+  r.pose_length_unit = ReadChoice<LengthUnit>(
+      poses.Get("length_unit"), {{"m", LengthUnit::kMetre}, {"mm", LengthUnit::kMillimetre}}, "m or mm");
   r.pose_rotation = poses.AsRotationConvention();
   return r;
 }

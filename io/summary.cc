@@ -8,18 +8,15 @@
 
 namespace cellcal {
 
-DatasetSummary Summarize(const CellProblem& problem) {
+namespace {
+
+// What validate warns of: snapshots no camera sees, cameras and targets without observations, repeated static
+// scenes, a kinematic model the solve does not use yet.
+std::vector<std::string> Warnings(const CellProblem& problem,
+                                  const std::vector<long>& per_camera,
+                                  const std::vector<long>& per_target) {
   const Dataset& d = problem.dataset();
   const Cell& c = d.cell;
-  std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0),
-      per_session(c.sessions.size(), 0);
-  std::vector<long> images_per_camera(c.cameras.size(), 0);
-  for (const Image& image : problem.images()) ++images_per_camera[image.camera];
-  for (const Observation& o : d.observations) {
-    ++per_camera[o.camera];
-    ++per_target[o.target];
-    ++per_session[d.snapshots[o.snapshot].session];
-  }
   std::vector<std::string> warnings;
   {
     std::vector<char> seen(d.snapshots.size(), 0);
@@ -44,6 +41,24 @@ DatasetSummary Summarize(const CellProblem& problem) {
     warnings.push_back(
         "robot.kinematics: the arm's model is read and checked, but the solve does not use it yet: "
         "the flange poses in snapshots.csv are the robot's measurements (docs/kinematics.md)");
+  return warnings;
+}
+
+}  // namespace
+
+DatasetSummary Summarize(const CellProblem& problem) {
+  const Dataset& d = problem.dataset();
+  const Cell& c = d.cell;
+  std::vector<long> per_camera(c.cameras.size(), 0), per_target(c.targets.size(), 0),
+      per_session(c.sessions.size(), 0);
+  std::vector<long> images_per_camera(c.cameras.size(), 0);
+  for (const Image& image : problem.images()) ++images_per_camera[image.camera];
+  for (const Observation& o : d.observations) {
+    ++per_camera[o.camera];
+    ++per_target[o.target];
+    ++per_session[d.snapshots[o.snapshot].session];
+  }
+  const std::vector<std::string> warnings = Warnings(problem, per_camera, per_target);
   DatasetSummary s;
   nlohmann::json& j = s.json;
   j["valid"] = true;
