@@ -555,6 +555,7 @@ namespace {
 // The rows `rows` of `m`, in that order.
 Eigen::MatrixXd RowsAt(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
   Eigen::MatrixXd out(rows.size(), m.cols());
+  if (m.cols() == 0) return out;  // (a row of no columns would offset a null pointer)
   for (size_t a = 0; a < rows.size(); ++a) out.row(a) = m.row(rows[a]);
   return out;
 }
@@ -658,7 +659,7 @@ std::optional<Eigen::MatrixXd> NormalEquations::HelmertMatrix(const std::vector<
     if (row_group[r] >= 0) H(row_group[r], row_group[r]) += 1.0 - 2.0 * g_ii[r];
   ParallelFor(num_groups, threads_, [&](size_t k) {
     const std::vector<int>& in = rows_of_group[k];
-    if (in.empty()) return;
+    if (in.empty() || ns_ == 0) return;  // no static columns: no N_k
     const Eigen::MatrixXd v = RowsAt(V, in);
     N[k] = Eigen::MatrixXd::Zero(ns_, ns_);
     N[k].selfadjointView<Eigen::Lower>().rankUpdate(v.transpose());
