@@ -260,26 +260,37 @@ void NormalEquations::Accumulate(ceres::Problem& problem, const std::vector<cere
   };
   constexpr size_t kParts = 4;
   std::vector<std::vector<size_t>> part_blocks(kParts);
-  touched_.assign(groups_.size(), {});
+  eliminated_.assign(groups_.size(), {});
   for (size_t b = 0; b < blocks.size(); ++b) {
     const int g = group_of(b);
     part_blocks[(g < 0 ? b : static_cast<size_t>(g)) % kParts].push_back(b);
     if (g < 0) continue;
     const int first = block_first_row_[b];
     for (int i = jac.rows[first]; i < jac.rows[first + 1]; ++i)
-      if (jac.cols[i] < ns_) touched_[g].push_back(jac.cols[i]);
+      if (jac.cols[i] < ns_) eliminated_[g].touched.push_back(jac.cols[i]);
   }
-  B_.resize(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g) {
-    std::vector<int>& t = touched_[g];
+    std::vector<int>& t = eliminated_[g].touched;
     std::sort(t.begin(), t.end());
     t.erase(std::unique(t.begin(), t.end()), t.end());
-    B_[g] = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(t.size()), group_columns_[g]);
+    eliminated_[g].B = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(t.size()), group_columns_[g]);
   }
   std::vector<Eigen::MatrixXd> part_A(kParts);
   ParallelFor(kParts, threads_, [&](size_t part) { AccumulatePart(part_blocks[part], &part_A[part]); });
   for (const Eigen::MatrixXd& A : part_A) A_ += A;
 }
+
+namespace {
+
+// A static column's row among those a snapshot touches (ascending; it must be one of them).
+int TouchedRow(const std::vector<int>& touched, int column) {
+  const auto at = std::lower_bound(touched.begin(), touched.end(), column);
+  CHECK(at != touched.end() && *at == column)
+      << "static column " << column << " is not one its snapshot touches";
+  return static_cast<int>(at - touched.begin());
+}
+
+}  // namespace
 
 void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::MatrixXd* static_part) {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -312,10 +323,10 @@ void NormalEquations::AccumulatePart(const std::vector<size_t>& blocks, Eigen::M
     if (g < 0) continue;
     for (int a : e_at)
       for (int c : e_at) C_[g](col_local_[cols[a] - ns_], col_local_[cols[c] - ns_]) += JtJ(a, c);
-    const std::vector<int>& touched = touched_[g];
+    Eliminated& e = eliminated_[g];
     for (int a : s_at) {
-      const Eigen::Index row = std::lower_bound(touched.begin(), touched.end(), cols[a]) - touched.begin();
-      for (int c : e_at) B_[g](row, col_local_[cols[c] - ns_]) += JtJ(a, c);
+      const int row = TouchedRow(e.touched, cols[a]);
+      for (int c : e_at) e.B(row, col_local_[cols[c] - ns_]) += JtJ(a, c);
     }
   }
 }
@@ -342,7 +353,6 @@ bool ScaledInverse(const Eigen::MatrixXd& c, double threshold, Eigen::MatrixXd* 
 }  // namespace
 
 void NormalEquations::Eliminate(double eigen_threshold) {
-  eliminated_.resize(groups_.size());
   S_ = A_;
   for (size_t g = 0; g < groups_.size(); ++g) {
     if (group_columns_[g] == 0) continue;
@@ -357,10 +367,9 @@ void NormalEquations::Eliminate(double eigen_threshold) {
       for (const CovarianceBlock& b : groups_[g])
         unobservable_.push_back(b.label +
                                 " is not determined by its observations (too few points in that snapshot)");
+      e = Eliminated();
       continue;
     }
-    e.touched = std::move(touched_[g]);
-    e.B = std::move(B_[g]);
     const Eigen::MatrixXd update = e.B * e.C_inv * e.B.transpose();
     for (size_t i = 0; i < e.touched.size(); ++i)
       for (size_t j = 0; j < e.touched.size(); ++j) S_(e.touched[i], e.touched[j]) -= update(i, j);
@@ -456,17 +465,6 @@ Eigen::MatrixXd NormalEquations::GroupCovariance(int g) const {
   return e.C_inv + K * sub * K.transpose();
 }
 
-namespace {
-
-// A static column's index among those a group touches (it must be one of them).
-int TouchedIndex(const std::vector<int>& index, int column) {
-  const int i = column < static_cast<int>(index.size()) ? index[column] : -1;
-  CHECK_GE(i, 0) << "static column " << column << " is not one its snapshot touches";
-  return i;
-}
-
-}  // namespace
-
 const std::vector<double>& NormalEquations::Redundancy() const {
   std::call_once(redundancy_once_, [this] { redundancy_ = ComputeRedundancy(); });
   return redundancy_;
@@ -477,16 +475,12 @@ std::vector<double> NormalEquations::ComputeRedundancy() const {
   // Per group: its covariance, and the cross covariance with the static columns it touches,
   // Sigma_se = -Sigma(touched, touched) B_g C_g^-1.
   std::vector<Eigen::MatrixXd> group_cov(groups_.size()), cross(groups_.size());
-  // Per group, each static column's index among those it touches (-1: none), looked up for every entry.
-  std::vector<std::vector<int>> touched_index(groups_.size());
   for (size_t g = 0; g < groups_.size(); ++g) {
     const Eliminated& e = eliminated_[g];
     if (e.C_inv.size() == 0) continue;
     group_cov[g] = GroupCovariance(static_cast<int>(g));
     Eigen::MatrixXd sub(e.touched.size(), e.touched.size());
     for (size_t i = 0; i < e.touched.size(); ++i) {
-      if (touched_index[g].empty()) touched_index[g].assign(ns_, -1);
-      touched_index[g][e.touched[i]] = static_cast<int>(i);
       for (size_t j = 0; j < e.touched.size(); ++j) sub(i, j) = sigma_(e.touched[i], e.touched[j]);
     }
     cross[g] = -sub * e.B * e.C_inv;
@@ -521,7 +515,7 @@ std::vector<double> NormalEquations::ComputeRedundancy() const {
       for (int i = 0; i < k; ++i) {
         is_static[i] = cols[i] < ns_;
         index[i] = is_static[i] ? cols[i] : col_local_[cols[i] - ns_];
-        touched_row[i] = is_static[i] && with_group ? TouchedIndex(touched_index[g], cols[i]) : -1;
+        touched_row[i] = is_static[i] && with_group ? TouchedRow(eliminated_[g].touched, cols[i]) : -1;
       }
       sub.resize(k, k);
       for (int i = 0; i < k; ++i)

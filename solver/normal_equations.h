@@ -89,7 +89,7 @@ class NormalEquations {
 
  private:
   struct Eliminated {
-    Eigen::MatrixXd C_inv, B;  // C_g^-1, and B_g on the static columns it touches
+    Eigen::MatrixXd C_inv, B;  // C_g^-1, and B_g on the static columns it touches (ascending)
     std::vector<int> touched;
   };
   void Accumulate(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks);
@@ -116,12 +116,10 @@ class NormalEquations {
   int ns_ = 0;
   std::vector<int> group_columns_;
   std::vector<int> col_group_, col_local_;  // per column after the static ones
-  // J^T J by blocks: A (static x static), C_g (group x group), B_g (touched static columns x group), the
-  // static columns each group's blocks touch ascending (B_g's rows).
+  // J^T J by blocks: A (static x static), C_g (group x group), and B_g with the static columns it touches in
+  // eliminated_ (accumulated there, then C_g^-1 beside them; nothing for a group not determined).
   Eigen::MatrixXd A_;
   std::vector<Eigen::MatrixXd> C_;
-  std::vector<Eigen::MatrixXd> B_;
-  std::vector<std::vector<int>> touched_;
   std::vector<Eliminated> eliminated_;
   Eigen::MatrixXd S_, sigma_;
   std::vector<std::string> unobservable_;
