@@ -26,6 +26,21 @@ void WriteList(const char* key, const std::vector<std::string>& v, std::ostrings
   o << "]\n";
 }
 
+// A joint's estimate list and prior sigmas, as ", estimate: [...], sigma_mm: S, sigma_deg: S" (what is set).
+std::string JointCalibrationYaml(const DhJoint& j) {
+  std::ostringstream o;
+  if (j.estimate) {
+    o << ", estimate: [";
+    bool first = true;
+    for (int p = 0; p < kDhParametersPerJoint; ++p)
+      if ((*j.estimate)[p]) o << (first ? "" : ", ") << kDhParameterNames[p], first = false;
+    o << "]";
+  }
+  if (j.prior_sigma[0] > 0) o << ", sigma_mm: " << FormatDouble(j.prior_sigma[0] * 1e3);
+  if (j.prior_sigma[1] > 0) o << ", sigma_deg: " << FormatDouble(RadToDeg(j.prior_sigma[1]));
+  return o.str();
+}
+
 // The robot section: its repeatability and how its poses are written.
 void WriteRobot(const Robot& r, std::ostringstream& o) {
   o << "robot:\n  noise: {translation_mm: " << FormatDouble(r.noise_translation_m * 1e3)
@@ -46,7 +61,7 @@ void WriteRobot(const Robot& r, std::ostringstream& o) {
   for (const DhJoint& j : k.joints)
     o << "      - {name: " << j.name << ", a_m: " << FormatDouble(j.a_m)
       << ", alpha_rad: " << FormatDouble(j.alpha_rad) << ", d_m: " << FormatDouble(j.d_m)
-      << ", theta_offset_rad: " << FormatDouble(j.theta_offset_rad) << "}\n";
+      << ", theta_offset_rad: " << FormatDouble(j.theta_offset_rad) << JointCalibrationYaml(j) << "}\n";
 }
 
 // One entry of the cameras list.

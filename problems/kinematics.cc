@@ -12,6 +12,35 @@ std::vector<double> KinematicModel::DhParameters() const {
   return out;
 }
 
+std::string KinematicModel::ParameterName(int i) const {
+  return joints[i / kDhParametersPerJoint].name + "." + kDhParameterNames[i % kDhParametersPerJoint];
+}
+
+KinematicModel KinematicModel::WithParameters(const std::vector<double>& dh) const {
+  CHECK_EQ(dh.size(), kDhParametersPerJoint * joints.size()) << "four parameters per joint";
+  KinematicModel out = *this;
+  for (int j = 0; j < num_joints(); ++j) {
+    const double* p = dh.data() + kDhParametersPerJoint * j;
+    out.joints[j].a_m = p[0], out.joints[j].alpha_rad = p[1], out.joints[j].d_m = p[2],
+    out.joints[j].theta_offset_rad = p[3];
+  }
+  return out;
+}
+
+KinematicModel Ur5eModel() {
+  KinematicModel m;
+  const char* names[6] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"};
+  const double a[6] = {0, -0.425, -0.3922, 0, 0, 0};
+  const double d[6] = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
+  const double alpha[6] = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
+  for (int i = 0; i < 6; ++i) {
+    DhJoint j;
+    j.name = names[i], j.a_m = a[i], j.alpha_rad = alpha[i], j.d_m = d[i];
+    m.joints.push_back(j);
+  }
+  return m;
+}
+
 Pose ForwardKinematics(const KinematicModel& model, const std::vector<double>& q) {
   CHECK_EQ(static_cast<int>(q.size()), model.num_joints()) << "one joint angle per joint";
   const std::vector<double> dh = model.DhParameters();

@@ -10,7 +10,9 @@
 #include <ceres/rotation.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,9 +30,18 @@ struct DhJoint {
   double alpha_rad = 0;
   double d_m = 0;
   double theta_offset_rad = 0;  // added to the joint angle: the angle at which the link is in its DH frame
+  // Which of the four parameters (a, alpha, d, theta offset) the user asks to estimate; none given: the
+  // engine's minimal identifiable set (kinematic_identifiability.h).
+  std::optional<std::array<bool, 4>> estimate;
+  // Prior 1-sigma of each parameter's correction (m for a and d, rad for alpha and theta offset); 0: none.
+  std::array<double, 4> prior_sigma{};
 };
 
 constexpr int kDhParametersPerJoint = 4;  // a (m), alpha (rad), d (m), theta offset (rad), in that order
+// The parameters' names in that order, as cell.yaml's `estimate` and the results spell them.
+inline const std::array<const char*, 4> kDhParameterNames = {"a", "alpha", "d", "theta_offset"};
+// Whether parameter p (in that order) is a length (m) rather than an angle (rad).
+constexpr bool IsDhLength(int p) { return p == 0 || p == 2; }
 
 struct KinematicModel {
   DhConvention convention = DhConvention::kStandard;
@@ -41,6 +52,10 @@ struct KinematicModel {
   int num_joints() const { return static_cast<int>(joints.size()); }
   // Every joint's parameters, kDhParametersPerJoint each in the order above.
   std::vector<double> DhParameters() const;
+  // "JOINT.a", "JOINT.alpha", "JOINT.d", "JOINT.theta_offset" of parameter i of DhParameters().
+  std::string ParameterName(int i) const;
+  // The model with DhParameters() replaced by `dh`.
+  KinematicModel WithParameters(const std::vector<double>& dh) const;
 };
 
 // The 7-value pose block (pose_block.h) of one link's transform, parent_from_child, for the joint's
@@ -86,6 +101,10 @@ void FlangeBlock(const KinematicModel& model, const T* dh, const T* q, T* out) {
   for (int i = 0; i < kPoseBlockSize; ++i) tool[i] = T(flange[i]);
   ComposePoses(pose, tool, out);
 }
+
+// Universal Robots' published nominal DH table of the UR5e (standard convention, joints shoulder_pan,
+// shoulder_lift, elbow, wrist_1, wrist_2, wrist_3), base and flange at the identity.
+KinematicModel Ur5eModel();
 
 // world_from_flange for joint angles q (rad) through the model's own parameters. Fails (CHECK) where q has
 // not one angle per joint.

@@ -152,6 +152,12 @@ struct SolveOptions {
   // of a view seen at its own row's time (kAuto), or every view at one time (kOff).
   enum class RollingShutter { kAuto, kOff };
   RollingShutter rolling_shutter = RollingShutter::kAuto;
+  // The arm's kinematic model (cell.yaml robot.kinematics) with every snapshot's joint angles
+  // (docs/kinematics.md): kAuto uses it where the cell declares it and every robot snapshot carries its
+  // angles, each flange pose then predicted by the model with its DH corrections estimated in place of the
+  // reported pose; kOn requires it (the solve is refused without); kOff keeps the reported poses.
+  enum class Kinematics { kAuto, kOn, kOff };
+  Kinematics kinematics = Kinematics::kAuto;
   // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
   // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
   // (residual_family.h).

@@ -26,7 +26,7 @@ KinematicModel Ur5e() {
   const double d[6] = {0.1625, 0, 0, 0.1333, 0.0997, 0.0996};
   const double alpha[6] = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
   for (int i = 0; i < 6; ++i)
-    m.joints.push_back({"joint_" + std::to_string(i + 1), a[i], alpha[i], d[i], 0.0});
+    m.joints.push_back({"joint_" + std::to_string(i + 1), a[i], alpha[i], d[i], 0.0, std::nullopt, {}});
   return m;
 }
 

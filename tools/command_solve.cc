@@ -88,6 +88,11 @@ DEFINE_string(rolling_shutter,
               "auto",
               "with the clock offsets: auto also estimates each camera's line time (a rolling shutter: every "
               "point seen at its row's time), off takes every view at one time");
+DEFINE_string(kinematics,
+              "auto",
+              "the arm's kinematic model (cell.yaml robot.kinematics) with the joint angles of snapshots.csv: "
+              "auto where both are given, each flange pose predicted by the model with its DH corrections "
+              "estimated; on requires them; off uses the reported flange poses");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -132,6 +137,13 @@ SolveOptions::ClockOffsets ClockOffsetsFromFlag() {
   throw InputError("--clock_offsets=" + FLAGS_clock_offsets + ": expected auto, on or off");
 }
 
+SolveOptions::Kinematics KinematicsFromFlag() {
+  if (FLAGS_kinematics == "auto") return SolveOptions::Kinematics::kAuto;
+  if (FLAGS_kinematics == "on") return SolveOptions::Kinematics::kOn;
+  if (FLAGS_kinematics == "off") return SolveOptions::Kinematics::kOff;
+  throw InputError("--kinematics=" + FLAGS_kinematics + ": expected auto, on or off");
+}
+
 CellSolveOptions OptionsFromFlags() {
   CellSolveOptions opt;
   SolveOptions& s = opt.solve;
@@ -154,6 +166,7 @@ CellSolveOptions OptionsFromFlags() {
   s.refine_intrinsics = FLAGS_refine_intrinsics;
   s.view_effect = ViewEffectFromFlag();
   s.clock_offsets = ClockOffsetsFromFlag();
+  s.kinematics = KinematicsFromFlag();
   if (FLAGS_learn_on_subset != "auto" && FLAGS_learn_on_subset != "off")
     throw InputError("--learn_on_subset=" + FLAGS_learn_on_subset + ": expected auto or off");
   s.subsample.enabled = FLAGS_learn_on_subset == "auto";
@@ -502,6 +515,7 @@ Command SolveCommand() {
            Flag("max_iterations", "=N"),
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
+           Flag("kinematics", "=auto|on|off"),
            Flag("model_check", "=auto|on|off"),
            Flag("target_scale_check", "=auto|on|off"),
            Flag("estimate_target_scale"),

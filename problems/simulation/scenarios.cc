@@ -9,6 +9,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "problems/kinematic_identifiability.h"
+#include "problems/kinematics.h"
 #include "problems/simulation/scene.h"
 
 namespace cellcal::simulation {
@@ -507,6 +509,75 @@ Scene BuildLargeCell(Rng* rng, const Settings& st) {
   return s;
 }
 
+// The kinematic_arm scenario's true model: the UR5e's nominal table with an error in every parameter the
+// analysis finds identifiable over generic poses `q` (the aliased ones are taken up by the world and the
+// flange mounts and stay nominal): theta offsets 0.1-0.5 deg, alphas 0.02-0.1 deg, a and d 0.5-2 mm, each
+// of a random sign.
+KinematicModel TrueArm(Rng* rng, const KinematicModel& nominal, const std::vector<std::vector<double>>& q) {
+  const KinematicIdentifiability id = AnalyseKinematics(nominal, q, true, true, DegToRad(0.01), 1e-4);
+  std::vector<double> dh = nominal.DhParameters();
+  for (size_t i = 0; i < dh.size(); ++i) {
+    const int p = static_cast<int>(i) % kDhParametersPerJoint;
+    const double size = p == 3   ? DegToRad(rng->Uniform(0.1, 0.5))
+                        : p == 1 ? DegToRad(rng->Uniform(0.02, 0.1))
+                                 : rng->Uniform(0.5e-3, 2e-3);
+    const double sign = rng->Uniform() < 0.5 ? -1.0 : 1.0;
+    if (id.parameters[i].estimated) dh[i] += sign * size;
+  }
+  return nominal.WithParameters(dh);
+}
+
+// Joint angles near the UR5e's pose over the board (flange pointing down at 0.49 m): shoulder and elbow
+// within 25 deg, the wrists within 35 deg.
+std::vector<double> ArmAngles(Rng* rng) {
+  const double home_deg[6] = {0, -90, 90, -90, -90, 0};
+  std::vector<double> q(6);
+  for (int j = 0; j < 6; ++j) {
+    const double spread = j < 3 ? 25.0 : 35.0;
+    q[j] = DegToRad(home_deg[j] + rng->Uniform(-spread, spread));
+  }
+  return q;
+}
+
+// A UR5e with the arm camera over a ChArUco board on the table and a fixed camera above that sees the tool
+// grid on the flange; the controller reports joint angles and its nominal model's flange pose, while the arm
+// moves by its true model (TrueArm) within its repeatability.
+Scene BuildKinematicArm(Rng* rng, const Settings& st) {
+  Scene s;
+  s.cell.sessions = {"session_0"};
+  SetRobot(&s, st, LengthUnit::kMetre,
+           RotationConvention{RotationType::kRotationVectorRad, "", EulerFrame::kIntrinsic});
+  s.cell.robot.kinematics = Ur5eModel();
+  s.cell.robot.joint_unit = AngleUnit::kRadian;
+  std::vector<std::vector<double>> generic;
+  for (int k = 0; k < 30; ++k) generic.push_back(ArmAngles(rng));
+  s.true_kinematics = TrueArm(rng, *s.cell.robot.kinematics, generic);
+  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
+  AddCamera(&s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), 1.0,
+            LookAt(Eigen::Vector3d(-0.5, -0.9, 1.4), Eigen::Vector3d(-0.5, -0.13, 0.45), Eigen::Vector3d::UnitZ()),
+            0.5, 3.5);
+  TargetGeometry g;
+  g.kind = TargetKind::kCharuco;
+  g.cols = 9, g.rows = 7, g.square_m = 0.04, g.marker_side_m = 0.03, g.dictionary = "DICT_5X5_100";
+  // Face up (seen from its -z side), its centre under the flange's home pose.
+  AddTarget(&s, "charuco", g, Mount{MountKind::kWorld, ""}, OffsetPrior::kFree, std::nullopt,
+            Translate(-0.67, 0.01, 0.0) * RotX(180));
+  AddToolGrid(&s, 40);
+  AddShots(&s, st.snapshots, "kinematic arm", [&](int k, int) -> std::optional<Scene::Shot> {
+    Scene::Shot shot;
+    shot.id = k;
+    shot.joint_angles_rad = ArmAngles(rng);
+    Vector6d e;
+    e.head<3>() = rng->Normal3(DegToRad(st.robot_noise_deg));
+    e.tail<3>() = rng->Normal3(st.robot_noise_mm * 1e-3);
+    shot.world_from_flange = ForwardKinematics(*s.true_kinematics, shot.joint_angles_rad) * ExpPose(e);
+    if (shot.world_from_flange.translation.z() < 0.2) return std::nullopt;  // clear of the table
+    if (SeenPoints(s, arm, shot, 0).size() < 20) return std::nullopt;
+    return shot;
+  });
+  return s;
+}
+
 }  // namespace
 
 const std::vector<ScenarioDef>& Scenarios() {
@@ -522,6 +593,7 @@ const std::vector<ScenarioDef>& Scenarios() {
       {"multi_camera_rolling", 50, BuildMultiCameraRolling},
       {"multi_object", 30, BuildMultiObject},
       {"large_cell", 2000, BuildLargeCell},
+      {"kinematic_arm", 40, BuildKinematicArm},
   };
   return defs;
 }

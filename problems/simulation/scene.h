@@ -29,6 +29,10 @@ struct Scene {
     Pose world_from_flange;              // true (robot scenarios)
     std::vector<Pose> world_from_board;  // true, per board
     double time_s = 0;                   // moving boards: when the shot is taken, on camera 0's clock
+    // kinematic_arm: the joint angles (rad) the controller reports; its reported flange pose is then the
+    // declared (nominal) model's forward kinematics of them, and world_from_flange the true model's
+    // with the repeatability.
+    std::vector<double> joint_angles_rad;
   };
   std::vector<Shot> shots;
   std::vector<double> pixel_noise_px;  // simulated, per camera
@@ -46,6 +50,8 @@ struct Scene {
   // camera's declared lens is the truth.
   std::map<int, CameraIntrinsics> true_lens;
   std::string model_error;  // what is wrong in such a scene, for the truth's provenance
+  // kinematic_arm: the arm's true kinematic model (cell.robot.kinematics declares the nominal one).
+  std::optional<KinematicModel> true_kinematics;
 };
 
 struct Settings {

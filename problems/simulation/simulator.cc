@@ -180,7 +180,11 @@ void AddSnapshots(const Scene& s, const Settings& st, uint64_t seed, Dataset* d)
     snap.id = shot.id;
     snap.session = shot.session;
     if (s.frame_interval_s > 0) snap.time_s = shot.time_s;  // a recording: every frame has its time
-    if (s.cell.robot.present) {
+    if (!shot.joint_angles_rad.empty()) {
+      // The controller reports its nominal model's pose; the repeatability is in the truth already.
+      snap.joint_angles_rad = shot.joint_angles_rad;
+      snap.measured_world_from_flange = ForwardKinematics(*s.cell.robot.kinematics, shot.joint_angles_rad);
+    } else if (s.cell.robot.present) {
       Vector6d e;
       e.head<3>() = robot_rng.Normal3(DegToRad(st.robot_noise_deg));
       e.tail<3>() = robot_rng.Normal3(st.robot_noise_mm * 1e-3);
@@ -272,6 +276,7 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   SettingsProvenance(scenario, seed, st, &truth);
   MotionProvenance(s, &truth);
   sim.world_from_board_at = s.world_from_board_at;
+  sim.true_kinematics = s.true_kinematics;
   return sim;
 }
 

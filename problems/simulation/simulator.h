@@ -1,6 +1,6 @@
 // The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand,
 // eye_in_hand_planar, eye_to_hand, multi_camera, multi_camera_focal, multi_camera_rational,
-// multi_camera_unsync, multi_camera_rolling, multi_object, large_cell), decides which points each camera
+// multi_camera_unsync, multi_camera_rolling, multi_object, large_cell, kinematic_arm), decides which points each camera
 // sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out; writing to
 // disk is io/'s job.
 #pragma once
@@ -39,6 +39,8 @@ struct Simulation {
   // cell.boards' order) at time t_s on camera 0's clock; snapshot id n is at n * frame_interval_s (in
   // truth.provenance). Empty for the others, whose boards stand still while a snapshot is exposed.
   std::function<std::vector<Pose>(double t_s)> world_from_board_at;
+  // kinematic_arm: the arm's true kinematic model; the dataset declares the nominal one.
+  std::optional<KinematicModel> true_kinematics;
 };
 
 const std::vector<std::string>& ScenarioNames();

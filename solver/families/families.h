@@ -30,6 +30,12 @@ std::string ViewTranslationGroupName(const Cell& cell, int camera);
 // The cameras' clock offsets (clock_offsets.h): their unknowns; the reprojection family uses them.
 std::shared_ptr<const ResidualFamily> ClockOffsetFamily();
 
+// The arm's forward kinematics of every snapshot's joint angles with DH corrections (SolveOptions::kinematics),
+// in place of the robot pose prior; UsesKinematics says whether a solve has it (throws InputError for
+// kinematics kOn where the cell lacks the model or a snapshot its joint angles).
+std::shared_ptr<const ResidualFamily> KinematicsFamily();
+bool UsesKinematics(const CellProblem& problem, const SolveOptions& options);
+
 // The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
 // pose prior, marker placement prior), then `options.families`.
 std::vector<std::shared_ptr<const ResidualFamily>> Families(const SolveOptions& options);

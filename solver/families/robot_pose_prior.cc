@@ -19,7 +19,8 @@ class RobotPosePrior : public ResidualFamily {
   }
 
   void AddResiduals(BuildContext* ctx) const override {
-    if (!ctx->problem.cell().robot.present) return;
+    // The kinematics family measures the flange frames instead.
+    if (!ctx->problem.cell().robot.present || UsesKinematics(ctx->problem, ctx->options)) return;
     const int rotation = *ctx->groups().Find(NoiseGroupKind::kRobotRotation),
               translation = *ctx->groups().Find(NoiseGroupKind::kRobotTranslation),
               whole = *ctx->groups().Find(NoiseGroupKind::kRobot);
