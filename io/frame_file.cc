@@ -15,7 +15,7 @@ namespace cellcal {
 namespace {
 
 // Indices into the key tables, in the order written.
-enum TopKey { kFormat, kKind, kProvenance, kPixelNoise, kFrames, kOutliers };
+enum TopKey { kFormat, kKind, kProvenance, kPixelNoise, kFrames, kOutliers, kKinematics };
 enum FrameKey { kName, kFrameKind, kParent, kPose, kSigmaRotation, kSigmaTranslation, kCovariance };
 enum OutlierKey { kSnapshot, kCamera, kTarget, kPoint, kOutlierKind };
 
@@ -32,7 +32,7 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
 
 const std::vector<std::string>& FrameFileSchema::TopKeys() {
   static const std::vector<std::string> keys = {"format",         "kind",   "provenance",
-                                                "pixel_noise_px", "frames", "outliers"};
+                                                "pixel_noise_px", "frames", "outliers", "kinematics"};
   return keys;
 }
 const std::vector<std::string>& FrameFileSchema::ResultKeys() {
@@ -50,6 +50,7 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "model_check",
                                                 "target_scale",
                                                 "unknowns",
+                                                "kinematic_calibration",
                                                 "uncertainty",
                                                 "points",
                                                 "baseline",
@@ -97,6 +98,10 @@ std::string TruthYamlText(const Truth& t, const std::string& kind) {
     o << "}\n";
   }
   o << Top(kOutliers) << ":" << (t.outliers.empty() ? " []" : "") << "\n";
+  if (!t.kinematics.empty()) {
+    o << Top(kKinematics) << ":\n";
+    for (const auto& [k, v] : t.kinematics) o << "  " << k << ": " << FormatDouble(v) << "\n";
+  }
   for (const auto& r : t.outliers)
     o << "  - {" << Out(kSnapshot) << ": " << r.snapshot_id << ", " << Out(kCamera) << ": " << r.camera
       << ", " << Out(kTarget) << ": " << r.target << ", " << Out(kPoint) << ": " << r.point << ", "
@@ -135,6 +140,8 @@ Truth ReadTruth(const std::string& path) {
     });
   if (auto p = root.Find(Top(kPixelNoise)))
     map_of(*p, [&](const std::string& k, const YamlField& v) { t.pixel_noise_px[k] = v.AsNonNegative(); });
+  if (auto p = root.Find(Top(kKinematics)))
+    map_of(*p, [&](const std::string& k, const YamlField& v) { t.kinematics[k] = v.AsDouble(); });
   std::set<std::string> names;
   for (const YamlField& f : root.Get(Top(kFrames)).Elements())
     errors.Try([&] {

@@ -13,7 +13,9 @@
 #include "io/text_format.h"
 #include "io/version.h"
 #include "problems/errors.h"
+#include "problems/kinematic_identifiability.h"
 #include "solver/coverage.h"
+#include "solver/families/families.h"
 
 namespace cellcal {
 namespace {
@@ -125,6 +127,32 @@ void WriteUnknowns(const SolveResult& r, const CovarianceReport* cov, std::ostri
         o << (i ? ", " : "") << FormatDouble(std::sqrt(std::max(0.0, c->covariance(i, i))));
       o << "]";
     }
+    o << "}\n";
+  }
+}
+
+// The kinematic_calibration section: every DH parameter's nominal and calibrated value, its correction and
+// sigma (mm for lengths, deg for angles), whether it was estimated and, where held, what it aliases.
+void WriteKinematicCalibration(const SolveResult& r,
+                               const KinematicModel& calibrated,
+                               const CovarianceReport* cov,
+                               std::ostringstream& o) {
+  const KinematicModel& nominal = *r.problem->cell().robot.kinematics;
+  const std::vector<double> before = nominal.DhParameters(), after = calibrated.DhParameters();
+  const std::optional<KinematicIdentifiability> id = AnalyseKinematics(*r.problem);
+  const ParameterCovariance* c = cov ? cov->Find(kKinematicsKind, 0) : nullptr;
+  o << "kinematic_calibration:\n";
+  for (size_t i = 0; i < before.size(); ++i) {
+    const bool length = IsDhLength(static_cast<int>(i) % kDhParametersPerJoint);
+    const double unit = length ? 1e3 : RadToDeg(1.0);
+    const KinematicParameter* p = id ? &id->parameters[i] : nullptr;
+    o << "  - {parameter: " << Quote(nominal.ParameterName(static_cast<int>(i)))
+      << ", unit: " << (length ? "mm" : "deg") << ", nominal: " << FormatDouble(before[i] * unit)
+      << ", calibrated: " << FormatDouble(after[i] * unit)
+      << ", correction: " << FormatDouble((after[i] - before[i]) * unit);
+    if (c) o << ", sigma: " << FormatDouble(std::sqrt(std::max(0.0, c->covariance(i, i))) * unit);
+    o << ", estimated: " << (p && p->estimated ? "true" : "false");
+    if (p && !p->aliases.empty()) o << ", aliases: " << Quote(p->aliases);
     o << "}\n";
   }
 }
@@ -307,12 +335,15 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   t.frames = r.frames;
   t.provenance["dataset"] = dataset_dir;
   t.provenance["cellcal_version"] = CellcalVersion();
+  const std::optional<KinematicModel> arm = CalibratedKinematics(*r.problem, r.parameters);
+  if (arm) t.kinematics = arm->LabelledParameters();
   std::string text = TruthYamlText(t, "result");
   // TruthYamlText ends with the (empty) outliers list; the solver's report follows.
   std::ostringstream o;
   WriteSolver(r, o);
   WriteIntrinsics(r, cov, o);
   WriteUnknowns(r, cov, o);
+  if (arm) WriteKinematicCalibration(r, *arm, cov, o);
   WriteCoverage(r, o);
   WriteReprojectionRms(r, o);
   WriteNoise(r, o);

@@ -225,6 +225,9 @@ struct Truth {
   std::map<std::string, std::string> provenance;  // scenario, seed, overrides ...
   std::map<std::string, double>
       pixel_noise_px;  // simulated noise per camera (may differ from the declared one)
+  // The arm's DH parameters by label (KinematicModel::ParameterLabel: JOINT.a_m, JOINT.alpha_rad, ...): the
+  // true ones of a simulation, the calibrated ones of a result; empty without a kinematic model.
+  std::map<std::string, double> kinematics;
 };
 
 }  // namespace cellcal

@@ -16,6 +16,17 @@ std::string KinematicModel::ParameterName(int i) const {
   return joints[i / kDhParametersPerJoint].name + "." + kDhParameterNames[i % kDhParametersPerJoint];
 }
 
+std::string KinematicModel::ParameterLabel(int i) const {
+  return ParameterName(i) + (IsDhLength(i % kDhParametersPerJoint) ? "_m" : "_rad");
+}
+
+std::map<std::string, double> KinematicModel::LabelledParameters() const {
+  std::map<std::string, double> out;
+  const std::vector<double> dh = DhParameters();
+  for (size_t i = 0; i < dh.size(); ++i) out[ParameterLabel(static_cast<int>(i))] = dh[i];
+  return out;
+}
+
 KinematicModel KinematicModel::WithParameters(const std::vector<double>& dh) const {
   CHECK_EQ(dh.size(), kDhParametersPerJoint * joints.size()) << "four parameters per joint";
   KinematicModel out = *this;

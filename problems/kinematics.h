@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,11 @@ struct KinematicModel {
   std::vector<double> DhParameters() const;
   // "JOINT.a", "JOINT.alpha", "JOINT.d", "JOINT.theta_offset" of parameter i of DhParameters().
   std::string ParameterName(int i) const;
+  // The same with its unit, as results and truth files label it: JOINT.a_m, JOINT.alpha_rad, JOINT.d_m,
+  // JOINT.theta_offset_rad.
+  std::string ParameterLabel(int i) const;
+  // Every parameter by its label.
+  std::map<std::string, double> LabelledParameters() const;
   // The model with DhParameters() replaced by `dh`.
   KinematicModel WithParameters(const std::vector<double>& dh) const;
 };

@@ -1,6 +1,8 @@
 // `cellcal compare --truth=FILE --result=FILE [--json]`: translation (mm) and rotation (degrees) error of
 // every frame found in both files; a table for people, JSON ({"frames":[{name, kind, translation_error_mm,
 // rotation_error_deg, nees}]}) for scripts; nees (e^T Sigma^-1 e, 6 dof) when the result carries covariances.
+// Where both files carry an arm's DH parameters (kinematics), each one's error too (mm or deg; JSON
+// "kinematics": [{parameter, error, unit}]).
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -17,7 +19,23 @@ DEFINE_string(truth, "", "the truth file (truth.yaml of a simulated dataset)");
 namespace cellcal {
 namespace {
 
-void PrintJson(const std::vector<FrameError>& rows) {
+// The error of every DH parameter both files have: (label, result - truth in mm or deg, unit).
+struct ParameterError {
+  std::string parameter, unit;
+  double error = 0;
+};
+std::vector<ParameterError> KinematicErrors(const Truth& truth, const Truth& result) {
+  std::vector<ParameterError> out;
+  for (const auto& [label, value] : result.kinematics) {
+    const auto t = truth.kinematics.find(label);
+    if (t == truth.kinematics.end()) continue;
+    const bool length = label.size() > 2 && label.compare(label.size() - 2, 2, "_m") == 0;
+    out.push_back({label, length ? "mm" : "deg", (value - t->second) * (length ? 1e3 : RadToDeg(1.0))});
+  }
+  return out;
+}
+
+void PrintJson(const std::vector<FrameError>& rows, const std::vector<ParameterError>& kinematics) {
   nlohmann::json j;
   j["frames"] = nlohmann::json::array();
   for (const auto& r : rows) {
@@ -28,10 +46,15 @@ void PrintJson(const std::vector<FrameError>& rows) {
     if (r.nees) f["nees"] = *r.nees;
     j["frames"].push_back(f);
   }
+  if (!kinematics.empty()) {
+    j["kinematics"] = nlohmann::json::array();
+    for (const ParameterError& e : kinematics)
+      j["kinematics"].push_back({{"parameter", e.parameter}, {"error", e.error}, {"unit", e.unit}});
+  }
   std::cout << JsonText(j) << "\n";
 }
 
-void PrintTable(const std::vector<FrameError>& rows) {
+void PrintTable(const std::vector<FrameError>& rows, const std::vector<ParameterError>& kinematics) {
   std::printf("%-32s %-9s %14s %14s %10s\n", "frame", "kind", "transl. (mm)", "rot. (deg)", "NEES (6)");
   struct Worst {
     double t = 0, r = 0;
@@ -49,15 +72,21 @@ void PrintTable(const std::vector<FrameError>& rows) {
   std::printf("\nworst per kind:\n");
   for (const auto& [k, w] : by_kind)
     std::printf("  %-9s %5d frames  %10.4f mm  %10.5f deg\n", k.c_str(), w.n, w.t, w.r);
+  if (kinematics.empty()) return;
+  std::printf("\nkinematic parameters (result - truth):\n");
+  for (const ParameterError& e : kinematics)
+    std::printf("  %-32s %10.4f %s\n", e.parameter.c_str(), e.error, e.unit.c_str());
 }
 
 int Run() {
-  const auto rows = CompareFrames(ReadTruth(FLAGS_truth).frames, ReadTruth(FLAGS_result).frames);
+  const Truth truth = ReadTruth(FLAGS_truth), result = ReadTruth(FLAGS_result);
+  const auto rows = CompareFrames(truth.frames, result.frames);
   if (rows.empty()) throw InputError(FLAGS_truth + " and " + FLAGS_result + " have no frame name in common");
+  const std::vector<ParameterError> kinematics = KinematicErrors(truth, result);
   if (FLAGS_json)
-    PrintJson(rows);
+    PrintJson(rows, kinematics);
   else
-    PrintTable(rows);
+    PrintTable(rows, kinematics);
   return kExitOk;
 }
 

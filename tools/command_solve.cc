@@ -15,7 +15,9 @@
 #include "io/solve_summary.h"
 #include "io/text_format.h"
 #include "problems/errors.h"
+#include "problems/kinematic_identifiability.h"
 #include "solver/clock_offsets.h"
+#include "solver/families/families.h"
 #include "solver/solve_cell.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
@@ -341,6 +343,30 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
   }
 }
 
+// The DH corrections of a solve with the arm's kinematics, each with its sigma, then what the
+// identifiability analysis held and why, and the high correlations.
+void PrintKinematics(const SolveResult& r, const CovarianceReport& cov) {
+  const std::optional<KinematicModel> arm = CalibratedKinematics(*r.problem, r.parameters);
+  if (!arm) return;
+  const KinematicModel& nominal = *r.problem->cell().robot.kinematics;
+  const std::vector<double> before = nominal.DhParameters(), after = arm->DhParameters();
+  const std::optional<KinematicIdentifiability> id = AnalyseKinematics(*r.problem);
+  const ParameterCovariance* c = cov.Find(kKinematicsKind, 0);
+  std::printf("  kinematic calibration (corrections to the declared DH parameters, +- 1 sigma; %d of %zu "
+              "estimated):\n",
+              id ? id->NumEstimated() : 0, before.size());
+  for (size_t i = 0; i < before.size(); ++i) {
+    if (!id || !id->parameters[i].estimated) continue;
+    const bool length = IsDhLength(static_cast<int>(i) % kDhParametersPerJoint);
+    const double unit = length ? 1e3 : RadToDeg(1.0);
+    const double sigma = c ? std::sqrt(std::max(0.0, c->covariance(i, i))) * unit : 0.0;
+    std::printf("    %-28s %+9.4f +- %.4f %s\n", nominal.ParameterName(static_cast<int>(i)).c_str(),
+                (after[i] - before[i]) * unit, sigma, length ? "mm" : "deg");
+  }
+  if (id)
+    for (const std::string& f : id->findings) std::printf("    %s\n", f.c_str());
+}
+
 // ", FRAME 2.19 mm / 0.44 deg (3.4 sigma)": the first (largest) of a model check's or scale check's shifts.
 void PrintLargestShift(const std::vector<FrameShift>& frames) {
   if (frames.empty()) return;
@@ -409,6 +435,7 @@ void PrintUncertainty(const CellSolution& s) {
   PrintModelCheck(s.model_check);
   PrintTargetScale(s.target_scale);
   PrintClockOffsets(s.result, cov);
+  PrintKinematics(s.result, cov);
   for (const PointUncertainty& p : s.points)
     if (p.name.find(":point") != std::string::npos && p.name.rfind("object/", 0) == 0) {
       const Eigen::Vector3d sd = p.sigma_mm(), e = p.ellipsoid95_semi_axes_mm();

@@ -277,6 +277,7 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   MotionProvenance(s, &truth);
   sim.world_from_board_at = s.world_from_board_at;
   sim.true_kinematics = s.true_kinematics;
+  if (s.true_kinematics) truth.kinematics = s.true_kinematics->LabelledParameters();
   return sim;
 }
 

@@ -35,6 +35,8 @@ std::shared_ptr<const ResidualFamily> ClockOffsetFamily();
 // kinematics kOn where the cell lacks the model or a snapshot its joint angles).
 std::shared_ptr<const ResidualFamily> KinematicsFamily();
 bool UsesKinematics(const CellProblem& problem, const SolveOptions& options);
+// The declared model with the solve's DH corrections applied; nullopt where the solve had no kinematics.
+std::optional<KinematicModel> CalibratedKinematics(const CellProblem& problem, const ParameterTable& values);
 
 // The built-in families, in the order their blocks enter the problem (intrinsics prior, reprojection, robot
 // pose prior, marker placement prior), then `options.families`.

@@ -102,7 +102,7 @@ class Kinematics : public ResidualFamily {
     std::vector<int> held;
     for (int i = 0; i < n; ++i) {
       if (!id.parameters[i].estimated) held.push_back(i);
-      b.row_names.push_back(model.ParameterName(i) + (IsDhLength(i % kDhParametersPerJoint) ? "_m" : "_rad"));
+      b.row_names.push_back(model.ParameterLabel(i));
     }
     if (static_cast<int>(held.size()) == n) {
       b.constant = true;
@@ -175,6 +175,15 @@ bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
     throw InputError("--kinematics=on: " + missing + "; the kinematic model needs every robot snapshot's joint "
                      "angles");
   return false;
+}
+
+std::optional<KinematicModel> CalibratedKinematics(const CellProblem& cp, const ParameterTable& values) {
+  const auto block = values.Find(kKinematicsKind, 0);
+  if (!block || !cp.cell().robot.kinematics) return std::nullopt;
+  const KinematicModel& nominal = *cp.cell().robot.kinematics;
+  std::vector<double> dh = nominal.DhParameters();
+  for (size_t i = 0; i < dh.size(); ++i) dh[i] += values.data(*block)[i];
+  return nominal.WithParameters(dh);
 }
 
 std::shared_ptr<const ResidualFamily> KinematicsFamily() { return std::make_shared<Kinematics>(); }

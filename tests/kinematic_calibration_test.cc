@@ -1,0 +1,189 @@
+// The arm's kinematics in the solve (issue 26): the identifiability analysis against what the geometry of
+// the UR5e says must alias (the first joint with the base, the last joint with the flange mounts, the d of
+// three parallel axes with each other), and the kinematic_arm scenario solved with and without the model,
+// its DH corrections checked against the simulated truth within their own sigmas.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "problems/kinematic_identifiability.h"
+#include "tests/test_util.h"
+
+namespace cellcal {
+namespace {
+
+using test::RunCellcal;
+using test::RunResult;
+using test::TempDir;
+
+std::vector<std::vector<double>> GenericAngles(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  std::vector<std::vector<double>> q(count, std::vector<double>(6));
+  for (auto& v : q)
+    for (double& a : v) a = u(rng);
+  return q;
+}
+
+const KinematicParameter& Find(const KinematicIdentifiability& id, const std::string& name) {
+  for (const KinematicParameter& p : id.parameters)
+    if (p.name == name) return p;
+  ADD_FAILURE() << "no parameter " << name;
+  return id.parameters.front();
+}
+
+TEST(KinematicIdentifiability, Ur5eAliasesAreTheOnesItsGeometryHas) {
+  const KinematicIdentifiability id =
+      AnalyseKinematics(Ur5eModel(), GenericAngles(30, 1), true, true, 1e-4, 1e-4);
+  // 24 DH parameters; the base's six and the tool's six directions take 2 + 4 of them, and the d of the
+  // three parallel axes (shoulder_lift, elbow, wrist_1) are seen only as their sum: 16 are left.
+  EXPECT_EQ(id.NumEstimated(), 16);
+  EXPECT_EQ(id.rank, 16);
+  for (const char* name : {"shoulder_pan.theta_offset", "shoulder_pan.d"}) {
+    EXPECT_FALSE(Find(id, name).estimated) << name;
+    EXPECT_NE(Find(id, name).aliases.find("world frame"), std::string::npos) << Find(id, name).aliases;
+  }
+  for (const char* name : {"wrist_3.theta_offset", "wrist_3.d", "wrist_3.a", "wrist_3.alpha"}) {
+    EXPECT_FALSE(Find(id, name).estimated) << name;
+    EXPECT_NE(Find(id, name).aliases.find("flange mounts"), std::string::npos) << Find(id, name).aliases;
+  }
+  for (const char* name : {"elbow.d", "wrist_1.d"}) {
+    EXPECT_FALSE(Find(id, name).estimated) << name;
+    EXPECT_NE(Find(id, name).aliases.find("shoulder_lift.d"), std::string::npos) << Find(id, name).aliases;
+  }
+  for (const char* name : {"shoulder_lift.theta_offset", "elbow.a", "wrist_2.alpha", "shoulder_pan.a"})
+    EXPECT_TRUE(Find(id, name).estimated) << name;
+  // Each held parameter is named in a finding.
+  int named = 0;
+  for (const std::string& f : id.findings) named += f.find("aliases") != std::string::npos;
+  EXPECT_EQ(named, 8);
+}
+
+TEST(KinematicIdentifiability, AWorldHeldByAFixedFrameFreesTheFirstJoint) {
+  const KinematicIdentifiability id =
+      AnalyseKinematics(Ur5eModel(), GenericAngles(30, 2), false, true, 1e-4, 1e-4);
+  EXPECT_TRUE(Find(id, "shoulder_pan.theta_offset").estimated);
+  EXPECT_TRUE(Find(id, "shoulder_pan.d").estimated);
+  EXPECT_FALSE(Find(id, "wrist_3.theta_offset").estimated);
+}
+
+TEST(KinematicIdentifiability, AJointThatNeverMovesCannotShowItsOffset) {
+  std::vector<std::vector<double>> q = GenericAngles(30, 3);
+  for (auto& v : q) v[4] = 0.3;  // wrist_2 held still
+  const KinematicIdentifiability id = AnalyseKinematics(Ur5eModel(), q, true, true, 1e-4, 1e-4);
+  EXPECT_LT(id.NumEstimated(), 16);
+}
+
+TEST(KinematicIdentifiability, APriorLetsAnAliasedParameterBeEstimated) {
+  KinematicModel m = Ur5eModel();
+  m.joints[2].prior_sigma = {1e-3, 0, 1e-3, 0};  // elbow: a and d
+  const KinematicIdentifiability id = AnalyseKinematics(m, GenericAngles(30, 4), true, true, 1e-4, 1e-4);
+  EXPECT_TRUE(Find(id, "elbow.d").estimated);
+  EXPECT_FALSE(Find(id, "elbow.d").aliases.empty());
+  bool said = false;
+  for (const std::string& f : id.findings)
+    said = said || (f.find("elbow.d aliases") != std::string::npos && f.find("prior") != std::string::npos);
+  EXPECT_TRUE(said);
+}
+
+TEST(KinematicIdentifiability, AParameterLeftOutOfEstimateIsHeld) {
+  KinematicModel m = Ur5eModel();
+  m.joints[1].estimate = std::array<bool, 4>{false, false, false, true};  // shoulder_lift: theta offset only
+  const KinematicIdentifiability id = AnalyseKinematics(m, GenericAngles(30, 5), true, true, 1e-4, 1e-4);
+  EXPECT_TRUE(Find(id, "shoulder_lift.theta_offset").estimated);
+  EXPECT_FALSE(Find(id, "shoulder_lift.a").estimated);
+  EXPECT_FALSE(Find(id, "shoulder_lift.d").requested);
+  // elbow.d no longer aliases the held shoulder_lift.d: it carries the parallel axes' sum now.
+  EXPECT_TRUE(Find(id, "elbow.d").estimated);
+}
+
+// The result's kinematic_calibration entries by parameter name.
+std::map<std::string, YAML::Node> Calibration(const std::string& result) {
+  std::map<std::string, YAML::Node> out;
+  for (const YAML::Node& e : YAML::LoadFile(result)["kinematic_calibration"])
+    out[e["parameter"].as<std::string>()] = e;
+  return out;
+}
+
+TEST(KinematicSolve, TheArmsDhErrorsAreFoundWithinTheirSigmas) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=3 --out=" + dir.path()).exit_code, 0);
+  const RunResult on = RunCellcal("solve --dataset=" + dir.path() + " --out=" + dir.path() + "/on.yaml");
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  const YAML::Node truth = YAML::LoadFile(dir.path() + "/truth.yaml")["kinematics"];
+  ASSERT_TRUE(truth.IsMap());
+  const auto calibration = Calibration(dir.path() + "/on.yaml");
+  ASSERT_EQ(calibration.size(), 24u);
+  int estimated = 0, moved = 0;
+  for (const auto& [name, e] : calibration) {
+    const bool length = e["unit"].as<std::string>() == "mm";
+    const double truth_value =
+        truth[name + (length ? "_m" : "_rad")].as<double>() * (length ? 1e3 : 180.0 / M_PI);
+    const double error = e["calibrated"].as<double>() - truth_value;
+    if (!e["estimated"].as<bool>()) {
+      EXPECT_TRUE(e["aliases"]) << name << " is held without a reason";
+      continue;
+    }
+    ++estimated;
+    const double sigma = e["sigma"].as<double>();
+    EXPECT_GT(sigma, 0) << name;
+    EXPECT_LT(std::abs(error), 4.5 * sigma) << name << ": error " << error << " sigma " << sigma;
+    // The nominal value was off by more than the sigma: the calibration moved it towards the truth.
+    const double nominal_error = e["nominal"].as<double>() - truth_value;
+    if (std::abs(nominal_error) > 5 * sigma) moved += std::abs(error) < std::abs(nominal_error);
+  }
+  EXPECT_EQ(estimated, 16);
+  EXPECT_GE(moved, 5);
+  EXPECT_EQ(YAML::LoadFile(dir.path() + "/on.yaml")["verdict"]["rating"].as<std::string>(), "good");
+  // compare reports each parameter's error.
+  const RunResult compare =
+      RunCellcal("compare --json --truth=" + dir.path() + "/truth.yaml --result=" + dir.path() + "/on.yaml");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_NE(compare.out.find("\"kinematics\""), std::string::npos);
+  EXPECT_NE(compare.out.find("shoulder_lift.theta_offset_rad"), std::string::npos);
+}
+
+TEST(KinematicSolve, WithoutTheModelTheRobotsErrorsPassForNoise) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=4 --out=" + dir.path()).exit_code, 0);
+  for (const char* mode : {"on", "off"}) {
+    const RunResult r = RunCellcal("solve --json --kinematics=" + std::string(mode) + " --dataset=" + dir.path() +
+                                " --out=" + dir.path() + "/" + mode + ".yaml");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  // The nominal model leaves millimetres in the reported poses: learned as robot noise several times the
+  // declared 0.1 mm without the model, about it with the model.
+  auto robot_translation_mm = [&](const std::string& file) {
+    for (const YAML::Node& g : YAML::LoadFile(file)["noise"]["groups"])
+      if (g["name"] && g["name"].as<std::string>() == "robot translation") return g["estimated"].as<double>();
+    ADD_FAILURE() << "no robot translation group in " << file;
+    return 0.0;
+  };
+  EXPECT_GT(robot_translation_mm(dir.path() + "/off.yaml"), 2.0 * 0.1);
+  EXPECT_LT(robot_translation_mm(dir.path() + "/on.yaml"), 1.3 * 0.1);
+  const RunResult compare_on =
+      RunCellcal("compare --json --truth=" + dir.path() + "/truth.yaml --result=" + dir.path() + "/on.yaml");
+  const RunResult compare_off =
+      RunCellcal("compare --json --truth=" + dir.path() + "/truth.yaml --result=" + dir.path() + "/off.yaml");
+  auto hand_eye_mm = [](const std::string& json) {
+    const YAML::Node j = YAML::Load(json);
+    for (const YAML::Node& f : j["frames"])
+      if (f["name"].as<std::string>() == "camera/global_0") return f["translation_error_mm"].as<double>();
+    return -1.0;
+  };
+  EXPECT_LT(hand_eye_mm(compare_on.out), hand_eye_mm(compare_off.out));
+}
+
+TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=1 --out=" + dir.path()).exit_code, 0);
+  const RunResult r = RunCellcal("solve --kinematics=on --dataset=" + dir.path() + " --out=" + dir.path() + "/r.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("robot.kinematics"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cellcal
