@@ -6,12 +6,14 @@
 #include <set>
 #include <sstream>
 
+#include "problems/kinematic_identifiability.h"
+
 namespace cellcal {
 
 namespace {
 
 // What validate warns of: snapshots no camera sees, cameras and targets without observations, repeated static
-// scenes, a kinematic model the solve does not use yet.
+// scenes, a kinematic model some snapshots have no joint angles for.
 std::vector<std::string> Warnings(const CellProblem& problem,
                                   const std::vector<long>& per_camera,
                                   const std::vector<long>& per_target) {
@@ -37,11 +39,30 @@ std::vector<std::string> Warnings(const CellProblem& problem,
                          " snapshots of session '" + c.sessions[scene.session] +
                          "': the same scene, whose corner errors repeat; solve counts them once (the mean "
                          "of each corner, docs/solver.md), so they add little beyond the first");
-  if (c.robot.kinematics)
-    warnings.push_back(
-        "robot.kinematics: the arm's model is read and checked, but the solve does not use it yet: "
-        "the flange poses in snapshots.csv are the robot's measurements (docs/kinematics.md)");
+  const long with_angles = std::count_if(d.snapshots.begin(), d.snapshots.end(),
+                                         [](const Snapshot& s) { return !s.joint_angles_rad.empty(); });
+  if (c.robot.kinematics && with_angles < static_cast<long>(d.snapshots.size()))
+    warnings.push_back("robot.kinematics: " + std::to_string(d.snapshots.size() - with_angles) + " of " +
+                       std::to_string(d.snapshots.size()) +
+                       " snapshots carry no joint angles (snapshots.csv's q_ columns): the solve uses the "
+                       "reported flange poses, not the model (docs/kinematics.md)");
   return warnings;
+}
+
+// validate --json's kinematics.identifiability: estimated, held (with what each aliases), correlations.
+nlohmann::json IdentifiabilityJson(const KinematicIdentifiability& id) {
+  nlohmann::json j;
+  j["estimated"] = nlohmann::json::array();
+  j["held"] = nlohmann::json::array();
+  for (const KinematicParameter& p : id.parameters) {
+    if (p.estimated) j["estimated"].push_back(p.name);
+    if (!p.estimated) j["held"].push_back({{"parameter", p.name}, {"aliases", p.aliases}});
+  }
+  j["correlations"] = nlohmann::json::array();
+  for (const KinematicCorrelation& c : id.correlations)
+    j["correlations"].push_back({{"first", c.first}, {"second", c.second}, {"value", c.value}});
+  j["findings"] = id.findings;
+  return j;
 }
 
 }  // namespace
@@ -59,6 +80,8 @@ DatasetSummary Summarize(const CellProblem& problem) {
     ++per_session[d.snapshots[o.snapshot].session];
   }
   const std::vector<std::string> warnings = Warnings(problem, per_camera, per_target);
+  // What the solve would estimate of the arm's model, and what it would hold (before any solve).
+  const std::optional<KinematicIdentifiability> identifiability = AnalyseKinematics(problem);
   DatasetSummary s;
   nlohmann::json& j = s.json;
   j["valid"] = true;
@@ -79,6 +102,7 @@ DatasetSummary Summarize(const CellProblem& problem) {
     kj["snapshots_with_joint_angles"] =
         std::count_if(d.snapshots.begin(), d.snapshots.end(),
                       [](const Snapshot& s) { return !s.joint_angles_rad.empty(); });
+    if (identifiability) kj["identifiability"] = IdentifiabilityJson(*identifiability);
   }
   for (size_t i = 0; i < c.cameras.size(); ++i)
     j["observations_per_camera"][c.cameras[i].name] = {{"mount", c.cameras[i].mount.ToString()},
@@ -111,6 +135,11 @@ DatasetSummary Summarize(const CellProblem& problem) {
   t << "sessions:\n";
   for (size_t i = 0; i < c.sessions.size(); ++i)
     t << "  " << c.sessions[i] << ": " << per_session[i] << " points\n";
+  if (identifiability) {
+    t << "kinematics: " << identifiability->NumEstimated() << " of " << identifiability->parameters.size()
+      << " DH parameters identifiable from these joint angles (the solve estimates them):\n";
+    for (const std::string& f : identifiability->findings) t << "  " << f << "\n";
+  }
   for (const auto& w : warnings) t << "warning: " << w << "\n";
   s.text = t.str();
   return s;

@@ -150,8 +150,9 @@ TEST(KinematicSolve, WithoutTheModelTheRobotsErrorsPassForNoise) {
   TempDir dir;
   ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=4 --out=" + dir.path()).exit_code, 0);
   for (const char* mode : {"on", "off"}) {
-    const RunResult r = RunCellcal("solve --json --kinematics=" + std::string(mode) + " --dataset=" + dir.path() +
-                                " --out=" + dir.path() + "/" + mode + ".yaml");
+    const RunResult r =
+        RunCellcal("solve --json --kinematics=" + std::string(mode) + " --dataset=" + dir.path() +
+                   " --out=" + dir.path() + "/" + mode + ".yaml");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   // The nominal model leaves millimetres in the reported poses: learned as robot noise several times the
@@ -177,10 +178,30 @@ TEST(KinematicSolve, WithoutTheModelTheRobotsErrorsPassForNoise) {
   EXPECT_LT(hand_eye_mm(compare_on.out), hand_eye_mm(compare_off.out));
 }
 
+TEST(KinematicSolve, ValidateNamesTheAliasesBeforeAnySolve) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=5 --out=" + dir.path()).exit_code, 0);
+  const RunResult r = RunCellcal("validate --json --dataset=" + dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node id = YAML::Load(r.out)["kinematics"]["identifiability"];
+  ASSERT_TRUE(id.IsMap()) << r.out;
+  EXPECT_EQ(id["estimated"].size(), 16u);
+  std::map<std::string, std::string> held;
+  for (const YAML::Node& h : id["held"])
+    held[h["parameter"].as<std::string>()] = h["aliases"].as<std::string>();
+  EXPECT_EQ(held.size(), 8u);
+  EXPECT_NE(held["shoulder_pan.theta_offset"].find("world frame"), std::string::npos);
+  EXPECT_NE(held["wrist_3.alpha"].find("flange mounts"), std::string::npos);
+  EXPECT_EQ(held["wrist_1.d"], "shoulder_lift.d");
+  const RunResult text = RunCellcal("validate --dataset=" + dir.path());
+  EXPECT_NE(text.out.find("16 of 24 DH parameters identifiable"), std::string::npos) << text.out;
+}
+
 TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {
   TempDir dir;
   ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=1 --out=" + dir.path()).exit_code, 0);
-  const RunResult r = RunCellcal("solve --kinematics=on --dataset=" + dir.path() + " --out=" + dir.path() + "/r.yaml");
+  const RunResult r =
+      RunCellcal("solve --kinematics=on --dataset=" + dir.path() + " --out=" + dir.path() + "/r.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("robot.kinematics"), std::string::npos) << r.err;
 }

@@ -159,7 +159,7 @@ TEST_F(KinematicsYaml, ReadsTheModelInDegreesMillimetresAndRadians) {
   EXPECT_NEAR(m.world_from_base.translation.z(), 0.5, 1e-15);
 }
 
-TEST_F(KinematicsYaml, ValidateListsTheModelAndSaysTheSolveDoesNotUseItYet) {
+TEST_F(KinematicsYaml, ValidateListsTheModelAndSaysSnapshotsWithoutAnglesKeepTheReportedPoses) {
   WithKinematics(
       "  kinematics: {convention: dh, joint_unit: rad, joints: [{name: base, a_m: 0, alpha_deg: 90, d_m: "
       "0.16}]}\n");
@@ -171,7 +171,8 @@ TEST_F(KinematicsYaml, ValidateListsTheModelAndSaysTheSolveDoesNotUseItYet) {
   EXPECT_EQ(j["kinematics"]["snapshots_with_joint_angles"], 0);
   bool warned = false;
   for (const auto& w : j["warnings"])
-    warned = warned || w.get<std::string>().find("does not use it yet") != std::string::npos;
+    warned =
+        warned || w.get<std::string>().find("30 of 30 snapshots carry no joint angles") != std::string::npos;
   EXPECT_TRUE(warned) << j["warnings"];
 }
 
