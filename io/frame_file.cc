@@ -31,8 +31,8 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
 }  // namespace
 
 const std::vector<std::string>& FrameFileSchema::TopKeys() {
-  static const std::vector<std::string> keys = {"format",         "kind",   "provenance",
-                                                "pixel_noise_px", "frames", "outliers", "kinematics"};
+  static const std::vector<std::string> keys = {"format", "kind",     "provenance", "pixel_noise_px",
+                                                "frames", "outliers", "kinematics"};
   return keys;
 }
 const std::vector<std::string>& FrameFileSchema::ResultKeys() {

@@ -89,7 +89,8 @@ std::string AliasNames(const KinematicModel& model,
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
   std::ostringstream o;
-  for (size_t i = 0; i < names.size(); ++i) o << (i ? (i + 1 == names.size() ? " and " : ", ") : "") << names[i];
+  for (size_t i = 0; i < names.size(); ++i)
+    o << (i ? (i + 1 == names.size() ? " and " : ", ") : "") << names[i];
   return o.str();
 }
 
@@ -159,8 +160,8 @@ KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
   // The kept columns' information: predicted sigmas and correlations.
   Eigen::MatrixXd A(J.rows(), accepted.size());
   for (size_t i = 0; i < accepted.size(); ++i) A.col(i) = J.col(accepted[i]);
-  const Eigen::MatrixXd covariance = (A.transpose() * A).ldlt().solve(
-      Eigen::MatrixXd::Identity(accepted.size(), accepted.size()));
+  const Eigen::MatrixXd covariance =
+      (A.transpose() * A).ldlt().solve(Eigen::MatrixXd::Identity(accepted.size(), accepted.size()));
   for (size_t i = 0; i < accepted.size(); ++i)
     if (accepted[i] >= 12) out.parameters[accepted[i] - 12].predicted_sigma = std::sqrt(covariance(i, i));
   for (size_t i = 0; i < accepted.size(); ++i) {
@@ -181,8 +182,8 @@ KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
   }
   for (const KinematicCorrelation& c : out.correlations) {
     std::ostringstream o;
-    o << c.first << " and " << c.second << " are correlated (" << std::fixed << std::setprecision(3) << c.value
-      << "): the poses hardly tell them apart";
+    o << c.first << " and " << c.second << " are correlated (" << std::fixed << std::setprecision(3)
+      << c.value << "): the poses hardly tell them apart";
     out.findings.push_back(o.str());
   }
   return out;

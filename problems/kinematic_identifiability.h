@@ -17,11 +17,11 @@
 namespace cellcal {
 
 struct KinematicParameter {
-  std::string name;        // JOINT.a, JOINT.alpha, JOINT.d, JOINT.theta_offset
-  bool requested = false;  // cell.yaml's estimate asks for it (or gives no estimate list)
-  bool has_prior = false;  // a prior sigma is declared: estimated even where the data alone cannot
-  bool estimated = false;  // an unknown of the solve
-  std::string aliases;     // where held for aliasing: what it aliases, in words ("" otherwise)
+  std::string name;            // JOINT.a, JOINT.alpha, JOINT.d, JOINT.theta_offset
+  bool requested = false;      // cell.yaml's estimate asks for it (or gives no estimate list)
+  bool has_prior = false;      // a prior sigma is declared: estimated even where the data alone cannot
+  bool estimated = false;      // an unknown of the solve
+  std::string aliases;         // where held for aliasing: what it aliases, in words ("" otherwise)
   double predicted_sigma = 0;  // from the kinematic part alone, in m or rad (0 where not estimated)
 };
 
@@ -31,10 +31,10 @@ struct KinematicCorrelation {
 };
 
 struct KinematicIdentifiability {
-  std::vector<KinematicParameter> parameters;  // in DhParameters() order
-  int rank = 0;                                // of the DH columns beside the absorbed directions
-  bool world_absorbs = false;                  // the world's pose is free: the base's six directions
-  bool mounts_absorb = false;                  // a flange mount is estimated: the tool's six directions
+  std::vector<KinematicParameter> parameters;      // in DhParameters() order
+  int rank = 0;                                    // of the DH columns beside the absorbed directions
+  bool world_absorbs = false;                      // the world's pose is free: the base's six directions
+  bool mounts_absorb = false;                      // a flange mount is estimated: the tool's six directions
   std::vector<KinematicCorrelation> correlations;  // |value| > 0.9 among the estimated and the mounts
   // One line per held parameter and per high correlation, for messages and the summary.
   std::vector<std::string> findings;

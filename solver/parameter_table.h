@@ -30,7 +30,7 @@ inline const ParameterKind kPoseKind = "pose";                 // a frame's pose
 inline const ParameterKind kIntrinsicsKind = "intrinsics";     // a camera's refined intrinsics, owner: camera
 inline const ParameterKind kViewEffectKind = "view_effect";    // a view's own pose error, owner: its view
 inline const ParameterKind kClockOffsetKind = "clock_offset";  // a camera's clock offset (s), owner: camera
-inline const ParameterKind kKinematicsKind = "kinematics";  // the arm's DH corrections (m, rad), owner: 0
+inline const ParameterKind kKinematicsKind = "kinematics";     // the arm's DH corrections (m, rad), owner: 0
 
 // One registered unknown.
 struct ParameterBlock {

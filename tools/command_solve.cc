@@ -90,11 +90,12 @@ DEFINE_string(rolling_shutter,
               "auto",
               "with the clock offsets: auto also estimates each camera's line time (a rolling shutter: every "
               "point seen at its row's time), off takes every view at one time");
-DEFINE_string(kinematics,
-              "auto",
-              "the arm's kinematic model (cell.yaml robot.kinematics) with the joint angles of snapshots.csv: "
-              "auto where both are given, each flange pose predicted by the model with its DH corrections "
-              "estimated; on requires them; off uses the reported flange poses");
+DEFINE_string(
+    kinematics,
+    "auto",
+    "the arm's kinematic model (cell.yaml robot.kinematics) with the joint angles of snapshots.csv: "
+    "auto where both are given, each flange pose predicted by the model with its DH corrections "
+    "estimated; on requires them; off uses the reported flange poses");
 DEFINE_string(report, "", "also write the HTML report of the solve to this file (docs/report.md)");
 
 namespace cellcal {
@@ -352,9 +353,10 @@ void PrintKinematics(const SolveResult& r, const CovarianceReport& cov) {
   const std::vector<double> before = nominal.DhParameters(), after = arm->DhParameters();
   const std::optional<KinematicIdentifiability> id = AnalyseKinematics(*r.problem);
   const ParameterCovariance* c = cov.Find(kKinematicsKind, 0);
-  std::printf("  kinematic calibration (corrections to the declared DH parameters, +- 1 sigma; %d of %zu "
-              "estimated):\n",
-              id ? id->NumEstimated() : 0, before.size());
+  std::printf(
+      "  kinematic calibration (corrections to the declared DH parameters, +- 1 sigma; %d of %zu "
+      "estimated):\n",
+      id ? id->NumEstimated() : 0, before.size());
   for (size_t i = 0; i < before.size(); ++i) {
     if (!id || !id->parameters[i].estimated) continue;
     const bool length = IsDhLength(static_cast<int>(i) % kDhParametersPerJoint);

@@ -553,9 +553,10 @@ Scene BuildKinematicArm(Rng* rng, const Settings& st) {
   for (int k = 0; k < 30; ++k) generic.push_back(ArmAngles(rng));
   s.true_kinematics = TrueArm(rng, *s.cell.robot.kinematics, generic);
   const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
-  AddCamera(&s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), 1.0,
-            LookAt(Eigen::Vector3d(-0.5, -0.9, 1.4), Eigen::Vector3d(-0.5, -0.13, 0.45), Eigen::Vector3d::UnitZ()),
-            0.5, 3.5);
+  AddCamera(
+      &s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), 1.0,
+      LookAt(Eigen::Vector3d(-0.5, -0.9, 1.4), Eigen::Vector3d(-0.5, -0.13, 0.45), Eigen::Vector3d::UnitZ()),
+      0.5, 3.5);
   TargetGeometry g;
   g.kind = TargetKind::kCharuco;
   g.cols = 9, g.rows = 7, g.square_m = 0.04, g.marker_side_m = 0.03, g.dictionary = "DICT_5X5_100";

@@ -1,8 +1,8 @@
 // The scenario simulator: builds a cell with known ground truth (paper_cell, eye_in_hand,
 // eye_in_hand_planar, eye_to_hand, multi_camera, multi_camera_focal, multi_camera_rational,
-// multi_camera_unsync, multi_camera_rolling, multi_object, large_cell, kinematic_arm), decides which points each camera
-// sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out; writing to
-// disk is io/'s job.
+// multi_camera_unsync, multi_camera_rolling, multi_object, large_cell, kinematic_arm), decides which points
+// each camera sees, and adds pixel, robot and marker-placement noise and outliers. Pure data in, data out;
+// writing to disk is io/'s job.
 #pragma once
 
 #include <cstdint>

@@ -5,8 +5,8 @@ namespace cellcal {
 
 std::vector<std::shared_ptr<const ResidualFamily>> Families(const SolveOptions& options) {
   static const std::vector<std::shared_ptr<const ResidualFamily>> built_in = {
-      IntrinsicsFamily(),           ReprojectionFamily(), RobotPosePriorFamily(),
-      MarkerPlacementPriorFamily(), ViewEffectFamily(),   ClockOffsetFamily(), KinematicsFamily()};
+      IntrinsicsFamily(), ReprojectionFamily(), RobotPosePriorFamily(), MarkerPlacementPriorFamily(),
+      ViewEffectFamily(), ClockOffsetFamily(),  KinematicsFamily()};
   std::vector<std::shared_ptr<const ResidualFamily>> out = built_in;
   out.insert(out.end(), options.families.begin(), options.families.end());
   return out;

@@ -30,9 +30,9 @@ std::string ViewTranslationGroupName(const Cell& cell, int camera);
 // The cameras' clock offsets (clock_offsets.h): their unknowns; the reprojection family uses them.
 std::shared_ptr<const ResidualFamily> ClockOffsetFamily();
 
-// The arm's forward kinematics of every snapshot's joint angles with DH corrections (SolveOptions::kinematics),
-// in place of the robot pose prior; UsesKinematics says whether a solve has it (throws InputError for
-// kinematics kOn where the cell lacks the model or a snapshot its joint angles).
+// The arm's forward kinematics of every snapshot's joint angles with DH corrections
+// (SolveOptions::kinematics), in place of the robot pose prior; UsesKinematics says whether a solve has it
+// (throws InputError for kinematics kOn where the cell lacks the model or a snapshot its joint angles).
 std::shared_ptr<const ResidualFamily> KinematicsFamily();
 bool UsesKinematics(const CellProblem& problem, const SolveOptions& options);
 // The declared model with the solve's DH corrections applied; nullopt where the solve had no kinematics.

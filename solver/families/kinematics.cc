@@ -9,9 +9,9 @@
 #include <ceres/manifold.h>
 
 #include "problems/errors.h"
+#include "problems/kinematic_identifiability.h"
 #include "solver/families/families.h"
 #include "solver/families/pose_priors.h"
-#include "problems/kinematic_identifiability.h"
 
 namespace cellcal {
 namespace {
@@ -143,11 +143,13 @@ class Kinematics : public ResidualFamily {
     for (int i = 0; i < kDhParametersPerJoint * model.num_joints(); ++i) {
       const DhJoint& j = model.joints[i / kDhParametersPerJoint];
       const int p = i % kDhParametersPerJoint;
-      if (j.prior_sigma[p] > 0 && (!j.estimate || (*j.estimate)[p])) index.push_back(i), sigma.push_back(j.prior_sigma[p]);
+      if (j.prior_sigma[p] > 0 && (!j.estimate || (*j.estimate)[p]))
+        index.push_back(i), sigma.push_back(j.prior_sigma[p]);
     }
     if (index.empty()) return;
     const int n = static_cast<int>(index.size());
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<CorrectionPrior, 8>(new CorrectionPrior(index, sigma));
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<CorrectionPrior, 8>(new CorrectionPrior(index, sigma));
     cost->AddParameterBlock(kDhParametersPerJoint * model.num_joints());
     cost->SetNumResiduals(n);
     ctx->AddResidualBlock(cost, nullptr, {block}, BlockRows::Uniform(n, -1, 1.0));
@@ -172,7 +174,8 @@ bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
   }
   if (missing.empty()) return true;
   if (opt.kinematics == SolveOptions::Kinematics::kOn)
-    throw InputError("--kinematics=on: " + missing + "; the kinematic model needs every robot snapshot's joint "
+    throw InputError("--kinematics=on: " + missing +
+                     "; the kinematic model needs every robot snapshot's joint "
                      "angles");
   return false;
 }
