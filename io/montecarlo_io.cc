@@ -72,6 +72,25 @@ nlohmann::json MonteCarloJson(const MonteCarloResult& r, bool baseline) {
                         {"mean_redundancy", n.mean_redundancy}};
   j["kinds"] = nlohmann::json::object();
   for (const auto& [k, s] : r.kinds) j["kinds"][k] = KindJson(s);
+  if (r.tool_point && j["kinds"].contains("kinematics")) {
+    nlohmann::json& k = j["kinds"]["kinematics"];
+    k["tool_point_mm_before"] = r.tool_point->before_mm;
+    k["tool_point_mm_after"] = r.tool_point->after_mm;
+    k["tool_rotation_deg_before"] = r.tool_point->before_deg;
+    k["tool_rotation_deg_after"] = r.tool_point->after_deg;
+    k["tool_point_samples"] = r.tool_point->samples;
+  }
+  if (!r.parameters.empty()) {
+    j["kinematic_parameters"] = nlohmann::json::array();
+    for (const auto& [name, p] : r.parameters)
+      j["kinematic_parameters"].push_back({{"parameter", name},
+                                           {"unit", p.unit},
+                                           {"samples", p.samples},
+                                           {"rmse", p.rmse},
+                                           {"predicted", p.predicted},
+                                           {"crlb", p.crlb},
+                                           {"rmse_over_crlb", p.rmse / p.crlb}});
+  }
   if (!r.verdicts.empty()) {
     j["verdicts"] = r.verdicts;
     j["kinds_trusted"] = nlohmann::json::object();

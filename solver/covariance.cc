@@ -377,8 +377,10 @@ CovarianceReport ComputeCovariance(const SolveResult& r,
 CovarianceReport CovarianceAtPoses(const CellProblem& cp,
                                    const std::vector<Pose>& poses,
                                    const SolveOptions& sopt,
-                                   const NoiseModel* noise) {
+                                   const NoiseModel* noise,
+                                   const std::function<void(ParameterTable*)>& set_unknowns) {
   ParameterTable values = RegisterUnknowns(cp, sopt, poses, DeclaredIntrinsics(cp.cell()));
+  if (set_unknowns) set_unknowns(&values);
   SolveOptions plain = sopt;
   plain.loss = SolveOptions::Loss::kNone;
   CovarianceOptions copt;

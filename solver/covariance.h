@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -120,11 +121,13 @@ CovarianceReport ComputeCovariance(const SolveResult& result,
                                    std::shared_ptr<NormalEquations> at_answer = nullptr);
 
 // The same information evaluated at given frame poses (e.g. the truth, for the Cramer-Rao bound), with the
-// noise as declared and the dataset's intrinsics; no observation dropped, no robust loss.
+// noise as declared and the dataset's intrinsics; no observation dropped, no robust loss. `set_unknowns`
+// may set the other unknowns' values (a simulated arm's true DH corrections) before the evaluation.
 CovarianceReport CovarianceAtPoses(const CellProblem& problem,
                                    const std::vector<Pose>& poses,
                                    const SolveOptions& solve_options,
-                                   const NoiseModel* noise = nullptr);
+                                   const NoiseModel* noise = nullptr,
+                                   const std::function<void(ParameterTable*)>& set_unknowns = nullptr);
 
 // Object origins, every corner of every target on an object or on world, and `points_in_object` (metres,
 // object frame, for every object and session), in world coordinates with their covariance.

@@ -18,6 +18,7 @@
 #include "problems/errors.h"
 #include "solver/bundle_adjustment.h"
 #include "solver/covariance.h"
+#include "solver/families/families.h"
 #include "solver/problem_builder.h"
 #include "solver/solve_cell.h"
 
@@ -29,6 +30,17 @@ struct Accumulator {
   double dof = 0;
   double nees = 0, err_t2 = 0, err_r2 = 0, pred_t2 = 0, pred_r2 = 0, crlb_t2 = 0, crlb_r2 = 0;
   std::vector<double> err_t, err_r;  // norms, for medians
+};
+
+struct ParameterAccumulator {
+  bool length = false;
+  long n = 0;
+  double err2 = 0, pred2 = 0, crlb2 = 0;
+};
+
+struct ToolAccumulator {
+  long n = 0;
+  double before_t2 = 0, after_t2 = 0, before_r2 = 0, after_r2 = 0;
 };
 
 struct BaselineAccumulator {
@@ -43,6 +55,8 @@ struct TrialResult {
   std::map<std::string, Accumulator> kinds;
   std::map<std::string, BaselineAccumulator> baseline;
   std::optional<Rating> rating;  // with MonteCarloOptions::verdicts
+  std::map<std::string, ParameterAccumulator> parameters;
+  ToolAccumulator tool;
 };
 
 double Median(std::vector<double> v) {
@@ -100,6 +114,71 @@ void AddPoses(const CovarianceReport& cov,
     a.crlb_t2 += bound->covariance.diagonal().tail<3>().sum();
     a.err_t.push_back(e.tail<3>().norm());
     a.err_r.push_back(e.head<3>().norm());
+  }
+}
+
+// The simulated arm's true DH corrections (true minus declared), where the replica has a kinematic model.
+std::optional<std::vector<double>> TrueCorrections(const Simulation& sim, const CellProblem& problem) {
+  if (!sim.true_kinematics || !problem.cell().robot.kinematics) return std::nullopt;
+  std::vector<double> delta = sim.true_kinematics->DhParameters();
+  const std::vector<double> nominal = problem.cell().robot.kinematics->DhParameters();
+  for (size_t i = 0; i < delta.size(); ++i) delta[i] -= nominal[i];
+  return delta;
+}
+
+// The estimated DH corrections against the truth: their NEES over the estimated ones (kind "kinematics",
+// lengths as translations, angles as rotations) and each one's error, predicted and bounded variance.
+void AddKinematics(const CovarianceReport& cov,
+                   const CovarianceReport& crlb,
+                   const SolveResult& r,
+                   const std::vector<double>& truth,
+                   TrialResult* out) {
+  const ParameterCovariance* c = cov.Find(kKinematicsKind, 0);
+  const ParameterCovariance* bound = crlb.Find(kKinematicsKind, 0);
+  const auto block = r.parameters.Find(kKinematicsKind, 0);
+  if (!c || !bound || !block) return;
+  const KinematicModel& model = *r.problem->cell().robot.kinematics;
+  std::vector<int> free;
+  for (int i = 0; i < c->covariance.rows(); ++i)
+    if (c->covariance(i, i) > 0 && bound->covariance(i, i) > 0) free.push_back(i);
+  if (free.empty()) return;
+  const int n = static_cast<int>(free.size());
+  Eigen::VectorXd e(n);
+  Eigen::MatrixXd k(n, n);
+  Accumulator& a = out->kinds["kinematics"];
+  double t2 = 0, r2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const int p = free[i];
+    e[i] = r.parameters.data(*block)[p] - truth[p];
+    for (int j = 0; j < n; ++j) k(i, j) = c->covariance(p, free[j]);
+    const bool length = IsDhLength(p % kDhParametersPerJoint);
+    (length ? t2 : r2) += e[i] * e[i];
+    (length ? a.pred_t2 : a.pred_r2) += c->covariance(p, p);
+    (length ? a.crlb_t2 : a.crlb_r2) += bound->covariance(p, p);
+    ParameterAccumulator& pa = out->parameters[model.ParameterName(p)];
+    pa.length = length, ++pa.n;
+    pa.err2 += e[i] * e[i], pa.pred2 += c->covariance(p, p), pa.crlb2 += bound->covariance(p, p);
+  }
+  a.n += 1;
+  a.dof += n;
+  a.nees += e.dot(k.ldlt().solve(e));
+  a.err_t2 += t2, a.err_r2 += r2;
+  a.err_t.push_back(std::sqrt(t2)), a.err_r.push_back(std::sqrt(r2));
+}
+
+// The declared and the calibrated model at the tool point of every held-out pose, against the true arm.
+void AddToolPoint(const Simulation& sim, const SolveResult& r, ToolAccumulator* tool) {
+  const std::optional<KinematicModel> calibrated = CalibratedKinematics(*r.problem, r.parameters);
+  if (!calibrated || !sim.true_kinematics) return;
+  const KinematicModel& nominal = *r.problem->cell().robot.kinematics;
+  const Pose tip(Eigen::Quaterniond::Identity(), sim.tool_point_in_flange);
+  for (const std::vector<double>& q : sim.held_out_joint_angles) {
+    const Pose truth = ForwardKinematics(*sim.true_kinematics, q) * tip;
+    const Vector6d before = TangentError(truth, ForwardKinematics(nominal, q) * tip),
+                   after = TangentError(truth, ForwardKinematics(*calibrated, q) * tip);
+    ++tool->n;
+    tool->before_t2 += before.tail<3>().squaredNorm(), tool->after_t2 += after.tail<3>().squaredNorm();
+    tool->before_r2 += before.head<3>().squaredNorm(), tool->after_r2 += after.head<3>().squaredNorm();
   }
 }
 
@@ -191,9 +270,17 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   copt.consider_intrinsics = opt.consider_intrinsics;
   const CovarianceReport cov = ComputeCovariance(r, copt, r.normal_equations);
   const std::vector<Pose> truth = problem->PosesFrom(sim.truth.frames);
-  const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise);
+  const std::optional<std::vector<double>> true_corrections = TrueCorrections(sim, *problem);
+  const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise, [&](ParameterTable* t) {
+    const auto block = t->Find(kKinematicsKind, 0);
+    if (block && true_corrections) std::copy(true_corrections->begin(), true_corrections->end(), t->data(*block));
+  });
   if (!cov.observable || !crlb.observable) return out;
   AddPoses(cov, crlb, truth, r, &out.kinds);
+  if (true_corrections) {
+    AddKinematics(cov, crlb, r, *true_corrections, &out);
+    AddToolPoint(sim, r, &out.tool);
+  }
   if (opt.refine_intrinsics)
     for (int c = 0; c < problem->num_cameras(); ++c) {
       const auto nees = IntrinsicsNees(cov.Intrinsics(c), r.intrinsics[c], sim.intrinsics[c]);
@@ -242,6 +329,22 @@ void AddTrial(const TrialResult& t,
     to.err_r.insert(to.err_r.end(), b.err_r.begin(), b.err_r.end());
   }
   AddKinds(t.kinds, total);
+  for (const auto& [name, a] : t.parameters) {
+    ParameterStatistics& p = res->parameters[name];
+    p.unit = a.length ? "mm" : "deg";
+    const double unit = a.length ? 1e3 : RadToDeg(1.0);
+    // Sums of squares in the display unit until the end (RunMonteCarlo takes the roots).
+    p.samples += a.n;
+    p.rmse += a.err2 * unit * unit, p.predicted += a.pred2 * unit * unit, p.crlb += a.crlb2 * unit * unit;
+  }
+  if (t.tool.n > 0) {
+    if (!res->tool_point) res->tool_point = ToolPointStatistics{};
+    ToolPointStatistics& tp = *res->tool_point;
+    // Sums of squares (m^2, rad^2) until the end.
+    tp.samples += t.tool.n;
+    tp.before_mm += t.tool.before_t2, tp.after_mm += t.tool.after_t2;
+    tp.before_deg += t.tool.before_r2, tp.after_deg += t.tool.after_r2;
+  }
   if (t.rating) {
     ++res->verdicts[RatingName(*t.rating)];
     if (*t.rating != Rating::kNotTrustworthy) AddKinds(t.kinds, trusted);
@@ -305,6 +408,16 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
     if (n.estimable == 0) continue;
     n.mean_estimated /= n.estimable, n.mean_redundancy /= n.estimable;
     n.rms_spread = std::sqrt(std::max(0.0, n.rms_spread / n.estimable - n.mean_estimated * n.mean_estimated));
+  }
+  for (auto& [name, p] : res.parameters) {
+    p.rmse = std::sqrt(p.rmse / p.samples), p.predicted = std::sqrt(p.predicted / p.samples);
+    p.crlb = std::sqrt(p.crlb / p.samples);
+  }
+  if (res.tool_point) {
+    ToolPointStatistics& tp = *res.tool_point;
+    tp.before_mm = std::sqrt(tp.before_mm / tp.samples) * 1e3, tp.after_mm = std::sqrt(tp.after_mm / tp.samples) * 1e3;
+    tp.before_deg = RadToDeg(std::sqrt(tp.before_deg / tp.samples));
+    tp.after_deg = RadToDeg(std::sqrt(tp.after_deg / tp.samples));
   }
   for (const auto& [k, s] : total) res.kinds[k] = Statistics(s);
   for (const auto& [k, s] : trusted) res.kinds_trusted[k] = Statistics(s);

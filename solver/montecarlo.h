@@ -71,6 +71,20 @@ struct KindStatistics {
   double baseline_median_translation_mm = 0, baseline_median_rotation_deg = 0;
 };
 
+// One estimated kinematic parameter over the trials (kind "kinematics"), in mm or deg.
+struct ParameterStatistics {
+  std::string unit;
+  long samples = 0;
+  double rmse = 0, predicted = 0, crlb = 0;  // RMS error, RMS predicted sigma, RMS Cramer-Rao bound
+};
+
+// A calibrated arm at a tool point on held-out poses (Simulation::held_out_joint_angles): the RMS position
+// error (mm) and the RMS orientation error (deg) of the declared model and of the calibrated one.
+struct ToolPointStatistics {
+  long samples = 0;  // poses x trials
+  double before_mm = 0, after_mm = 0, before_deg = 0, after_deg = 0;
+};
+
 struct MonteCarloResult {
   std::string scenario;
   int trials = 0, failed = 0, baseline_failed = 0;
@@ -82,6 +96,10 @@ struct MonteCarloResult {
   // kinds over the trials that were not rated "not trustworthy" (those a user would have used).
   std::map<std::string, int> verdicts;
   std::map<std::string, KindStatistics> kinds_trusted;
+  // With a kinematic model (kinematic_arm): every estimated DH parameter (kind "kinematics" has their NEES,
+  // lengths in its translation columns and angles in its rotation columns), and the tool point.
+  std::map<std::string, ParameterStatistics> parameters;
+  std::optional<ToolPointStatistics> tool_point;
 };
 
 // Throws InputError for a bad scenario or option.

@@ -552,7 +552,9 @@ Scene BuildKinematicArm(Rng* rng, const Settings& st) {
   std::vector<std::vector<double>> generic;
   for (int k = 0; k < 30; ++k) generic.push_back(ArmAngles(rng));
   s.true_kinematics = TrueArm(rng, *s.cell.robot.kinematics, generic);
-  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, ArmIntrinsics(), 0.3, ArmHandEye(), 0.1, 1.2);
+  // A 1.3 MP arm camera, as a cell built for calibrating the arm would carry.
+  const CameraIntrinsics arm_lens = MakeIntrinsics(1280, 1024, 1400, 1400, 640, 512, {-0.1, 0.05, 0, 0, 0});
+  const int arm = AddCamera(&s, st, "arm", MountKind::kFlange, arm_lens, 0.3, ArmHandEye(), 0.1, 1.2);
   AddCamera(
       &s, st, "global_0", MountKind::kWorld, KinectIntrinsics(), 1.0,
       LookAt(Eigen::Vector3d(-0.5, -0.9, 1.4), Eigen::Vector3d(-0.5, -0.13, 0.45), Eigen::Vector3d::UnitZ()),
@@ -576,6 +578,9 @@ Scene BuildKinematicArm(Rng* rng, const Settings& st) {
     if (SeenPoints(s, arm, shot, 0).size() < 20) return std::nullopt;
     return shot;
   });
+  // Held-out poses from the same workspace, and a tool point 150 mm out along the flange z.
+  for (int k = 0; k < 50; ++k) s.held_out_joint_angles.push_back(ArmAngles(rng));
+  s.tool_point_in_flange = Eigen::Vector3d(0, 0, 0.15);
   return s;
 }
 

@@ -50,8 +50,11 @@ struct Scene {
   // camera's declared lens is the truth.
   std::map<int, CameraIntrinsics> true_lens;
   std::string model_error;  // what is wrong in such a scene, for the truth's provenance
-  // kinematic_arm: the arm's true kinematic model (cell.robot.kinematics declares the nominal one).
+  // kinematic_arm: the arm's true kinematic model (cell.robot.kinematics declares the nominal one), held-out
+  // poses' joint angles and the tool point (Simulation's).
   std::optional<KinematicModel> true_kinematics;
+  std::vector<std::vector<double>> held_out_joint_angles;
+  Eigen::Vector3d tool_point_in_flange = Eigen::Vector3d::Zero();
 };
 
 struct Settings {

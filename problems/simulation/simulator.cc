@@ -277,6 +277,8 @@ Simulation Simulate(const std::string& scenario, uint64_t seed, const Simulation
   MotionProvenance(s, &truth);
   sim.world_from_board_at = s.world_from_board_at;
   sim.true_kinematics = s.true_kinematics;
+  sim.held_out_joint_angles = s.held_out_joint_angles;
+  sim.tool_point_in_flange = s.tool_point_in_flange;
   if (s.true_kinematics) truth.kinematics = s.true_kinematics->LabelledParameters();
   return sim;
 }

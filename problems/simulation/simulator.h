@@ -39,8 +39,12 @@ struct Simulation {
   // cell.boards' order) at time t_s on camera 0's clock; snapshot id n is at n * frame_interval_s (in
   // truth.provenance). Empty for the others, whose boards stand still while a snapshot is exposed.
   std::function<std::vector<Pose>(double t_s)> world_from_board_at;
-  // kinematic_arm: the arm's true kinematic model; the dataset declares the nominal one.
+  // kinematic_arm: the arm's true kinematic model (the dataset declares the nominal one), joint angles of
+  // further poses from the same workspace that no snapshot has (to test a calibrated model on), and a tool
+  // point on the flange (m) its accuracy is measured at.
   std::optional<KinematicModel> true_kinematics;
+  std::vector<std::vector<double>> held_out_joint_angles;
+  Eigen::Vector3d tool_point_in_flange = Eigen::Vector3d::Zero();
 };
 
 const std::vector<std::string>& ScenarioNames();
