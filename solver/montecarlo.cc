@@ -273,7 +273,8 @@ TrialResult RunTrial(const MonteCarloOptions& opt, int i) {
   const std::optional<std::vector<double>> true_corrections = TrueCorrections(sim, *problem);
   const CovarianceReport crlb = CovarianceAtPoses(*problem, truth, sopt, &r.noise, [&](ParameterTable* t) {
     const auto block = t->Find(kKinematicsKind, 0);
-    if (block && true_corrections) std::copy(true_corrections->begin(), true_corrections->end(), t->data(*block));
+    if (block && true_corrections)
+      std::copy(true_corrections->begin(), true_corrections->end(), t->data(*block));
   });
   if (!cov.observable || !crlb.observable) return out;
   AddPoses(cov, crlb, truth, r, &out.kinds);
@@ -415,7 +416,8 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& opt) {
   }
   if (res.tool_point) {
     ToolPointStatistics& tp = *res.tool_point;
-    tp.before_mm = std::sqrt(tp.before_mm / tp.samples) * 1e3, tp.after_mm = std::sqrt(tp.after_mm / tp.samples) * 1e3;
+    tp.before_mm = std::sqrt(tp.before_mm / tp.samples) * 1e3,
+    tp.after_mm = std::sqrt(tp.after_mm / tp.samples) * 1e3;
     tp.before_deg = RadToDeg(std::sqrt(tp.before_deg / tp.samples));
     tp.after_deg = RadToDeg(std::sqrt(tp.after_deg / tp.samples));
   }

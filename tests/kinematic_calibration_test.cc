@@ -206,5 +206,35 @@ TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {
   EXPECT_NE(r.err.find("robot.kinematics"), std::string::npos) << r.err;
 }
 
+// montecarlo --json on kinematic_arm: kind kinematics consistent (ANEES in its 99 % band, from its degrees
+// of freedom, 16 per trial), every parameter's RMSE near its Cramer-Rao bound, and the tool point on
+// held-out poses from millimetres with the declared model to under 0.5 mm and 0.05 deg calibrated.
+void CheckArmMonteCarlo(int trials, double max_rmse_over_crlb) {
+  const RunResult r =
+      RunCellcal("montecarlo --json --scenario=kinematic_arm --trials=" + std::to_string(trials));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node j = YAML::Load(r.out);
+  EXPECT_EQ(j["failed"].as<int>(), 0);
+  const YAML::Node k = j["kinds"]["kinematics"];
+  ASSERT_TRUE(k.IsMap()) << r.out;
+  const double dof = 16.0 * k["samples"].as<double>();
+  const double band = 2.576 * std::sqrt(2.0 / dof);
+  EXPECT_NEAR(k["anees_per_dof"].as<double>(), 1.0, band);
+  ASSERT_EQ(j["kinematic_parameters"].size(), 16u);
+  for (const YAML::Node& p : j["kinematic_parameters"]) {
+    EXPECT_LT(p["rmse_over_crlb"].as<double>(), max_rmse_over_crlb) << p["parameter"].as<std::string>();
+    EXPECT_GT(p["rmse_over_crlb"].as<double>(), 1.0 / max_rmse_over_crlb) << p["parameter"].as<std::string>();
+  }
+  EXPECT_GT(k["tool_point_mm_before"].as<double>(), 2.0);
+  EXPECT_LT(k["tool_point_mm_before"].as<double>(), 10.0);
+  EXPECT_LT(k["tool_point_mm_after"].as<double>(), 0.5);
+  EXPECT_LT(k["tool_rotation_deg_after"].as<double>(), 0.05);
+}
+
+// 100 trials: an RMSE's own spread is about 7 %, so the bar is 1.2 (the slow study holds 1.1 on 300).
+TEST(KinematicMonteCarlo, ConsistentNearTheBoundAndAccurateAtTheTool) { CheckArmMonteCarlo(100, 1.2); }
+
+TEST(SlowKinematicMonteCarlo, EveryParameterWithinTenPercentOfItsBound) { CheckArmMonteCarlo(300, 1.1); }
+
 }  // namespace
 }  // namespace cellcal

@@ -126,9 +126,27 @@ void PrintVerdicts(const MonteCarloResult& r) {
     PrintKinds(r.kinds_trusted);
 }
 
+// Every estimated DH parameter's RMSE against its predicted sigma and bound, and the tool point.
+void PrintKinematics(const MonteCarloResult& r) {
+  if (r.parameters.empty()) return;
+  std::printf("\nkinematic parameters (kind kinematics: lengths in mm, angles in deg):\n");
+  std::printf("  %-28s %5s %10s %10s %10s %10s\n", "parameter", "unit", "RMSE", "predicted", "CRLB",
+              "RMSE/CRLB");
+  for (const auto& [name, p] : r.parameters)
+    std::printf("  %-28s %5s %10.4f %10.4f %10.4f %10.3f\n", name.c_str(), p.unit.c_str(), p.rmse,
+                p.predicted, p.crlb, p.rmse / p.crlb);
+  if (r.tool_point)
+    std::printf(
+        "tool point on %ld held-out poses (RMS): declared model %.3f mm / %.4f deg, calibrated %.3f mm / "
+        "%.4f deg\n",
+        r.tool_point->samples, r.tool_point->before_mm, r.tool_point->before_deg, r.tool_point->after_mm,
+        r.tool_point->after_deg);
+}
+
 void PrintTable(const MonteCarloResult& r, bool baseline) {
   std::printf("%s: %d trials (%d failed), %.1f s\n", r.scenario.c_str(), r.trials, r.failed, r.seconds);
   PrintKinds(r.kinds);
+  PrintKinematics(r);
   if (!r.verdicts.empty()) PrintVerdicts(r);
   std::printf("\n%ld of %ld observations dropped as outliers\n", r.dropped, r.observations);
   if (!r.noise.empty()) PrintNoise(r);
