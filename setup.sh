@@ -24,7 +24,7 @@ RUN_PACKAGES=(build-essential cmake ninja-build pkg-config ccache
 # clang-format, urdfdom and check_urdf to read the URDF export, Chromium to open the report, PyYAML to read the Kalibr export
 # as Kalibr reads it.
 TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
-  liburdfdom-dev liburdfdom-tools chromium python3-yaml)
+  liburdfdom-dev liburdfdom-tools libkdl-parser-dev liborocos-kdl-dev chromium python3-yaml)
 
 install_missing() {  # install_missing PACKAGE...
   local missing=()

@@ -361,64 +361,6 @@ E ReadChoice(const YamlField& f,
 }
 
 // robot.kinematics: the arm's Denavit-Hartenberg model (problems/kinematics.h, docs/kinematics.md).
-// A joint's `estimate` list (which of a, alpha, d, theta_offset to estimate) and its prior sigmas on the
-// corrections: sigma_mm on a and d, sigma_deg on alpha and the theta offset.
-void ReadJointCalibration(const YamlField& e, DhJoint* j) {
-  if (auto list = e.Find("estimate")) {
-    if (!list->IsSequence()) list->Fail("expected a list of a, alpha, d, theta_offset");
-    std::array<bool, kDhParametersPerJoint> mask{};
-    for (const YamlField& item : list->Elements()) {
-      const std::string name = item.AsName();
-      const auto at = std::find(kDhParameterNames.begin(), kDhParameterNames.end(), name);
-      if (at == kDhParameterNames.end()) item.Fail("'" + name + "': expected a, alpha, d or theta_offset");
-      mask[at - kDhParameterNames.begin()] = true;
-    }
-    j->estimate = mask;
-  }
-  if (auto s = e.Find("sigma_mm")) {
-    const double sigma_m = ReadSigma(*s, 1e-6, 1e4, false, "mm") * 1e-3;
-    j->prior_sigma[0] = j->prior_sigma[2] = sigma_m;
-  }
-  if (auto s = e.Find("sigma_deg")) {
-    const double sigma_rad = DegToRad(ReadSigma(*s, 1e-6, 90, false, "degrees"));
-    j->prior_sigma[1] = j->prior_sigma[3] = sigma_rad;
-  }
-}
-
-KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit) {
-  f.CheckKeys({"convention", "joint_unit", "base", "flange", "joints"});
-  KinematicModel m;
-  *joint_unit =
-      ReadChoice<AngleUnit>(f.Get("joint_unit"), {{"deg", AngleUnit::kDegree}, {"rad", AngleUnit::kRadian}},
-                            "deg or rad (the unit of the joint columns in snapshots.csv)");
-  m.convention = ReadChoice<DhConvention>(
-      f.Get("convention"), {{"dh", DhConvention::kStandard}, {"modified_dh", DhConvention::kModified}},
-      "dh (standard Denavit-Hartenberg, as Universal Robots publish theirs) or modified_dh (Craig's, as "
-      "Franka "
-      "publish theirs)");
-  if (auto b = f.Find("base")) m.world_from_base = b->AsPose();
-  if (auto t = f.Find("flange")) m.last_from_flange = t->AsPose();
-  const YamlField joints = f.Get("joints");
-  const std::vector<YamlField> elements = joints.Elements();
-  if (elements.empty()) joints.Fail("expected at least one joint");
-  std::set<std::string> names;
-  for (size_t i = 0; i < elements.size(); ++i) {
-    const YamlField& e = elements[i];
-    e.CheckKeys({"name", "a_m", "a_mm", "alpha_deg", "alpha_rad", "d_m", "d_mm", "theta_offset_deg",
-                 "theta_offset_rad", "estimate", "sigma_mm", "sigma_deg"});
-    DhJoint j;
-    j.name = e.Has("name") ? e.Get("name").AsName() : "joint_" + std::to_string(i + 1);
-    if (!names.insert(j.name).second) e.Get("name").Fail("a second joint named '" + j.name + "'");
-    j.a_m = e.LengthField("a", false);
-    j.alpha_rad = e.AngleField("alpha");
-    j.d_m = e.LengthField("d", false);
-    j.theta_offset_rad = e.OptionalAngleField("theta_offset").value_or(0.0);
-    ReadJointCalibration(e, &j);
-    m.joints.push_back(j);
-  }
-  return m;
-}
-
 Robot ReadRobot(const YamlField& f) {
   f.CheckKeys({"noise", "poses", "kinematics"});
   Robot r;
@@ -522,6 +464,68 @@ void ReadTargets(const YamlField& root, Cell* cell_out, ErrorCollector* errors_o
 }
 
 }  // namespace
+
+namespace {
+
+// A joint's `estimate` list (which of a, alpha, d, theta_offset to estimate) and its prior sigmas on the
+// corrections: sigma_mm on a and d, sigma_deg on alpha and the theta offset.
+void ReadJointCalibration(const YamlField& e, DhJoint* j) {
+  if (auto list = e.Find("estimate")) {
+    if (!list->IsSequence()) list->Fail("expected a list of a, alpha, d, theta_offset");
+    std::array<bool, kDhParametersPerJoint> mask{};
+    for (const YamlField& item : list->Elements()) {
+      const std::string name = item.AsName();
+      const auto at = std::find(kDhParameterNames.begin(), kDhParameterNames.end(), name);
+      if (at == kDhParameterNames.end()) item.Fail("'" + name + "': expected a, alpha, d or theta_offset");
+      mask[at - kDhParameterNames.begin()] = true;
+    }
+    j->estimate = mask;
+  }
+  if (auto s = e.Find("sigma_mm")) {
+    const double sigma_m = ReadSigma(*s, 1e-6, 1e4, false, "mm") * 1e-3;
+    j->prior_sigma[0] = j->prior_sigma[2] = sigma_m;
+  }
+  if (auto s = e.Find("sigma_deg")) {
+    const double sigma_rad = DegToRad(ReadSigma(*s, 1e-6, 90, false, "degrees"));
+    j->prior_sigma[1] = j->prior_sigma[3] = sigma_rad;
+  }
+}
+
+}  // namespace
+
+KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit) {
+  f.CheckKeys({"convention", "joint_unit", "base", "flange", "joints"});
+  KinematicModel m;
+  *joint_unit =
+      ReadChoice<AngleUnit>(f.Get("joint_unit"), {{"deg", AngleUnit::kDegree}, {"rad", AngleUnit::kRadian}},
+                            "deg or rad (the unit of the joint columns in snapshots.csv)");
+  m.convention = ReadChoice<DhConvention>(
+      f.Get("convention"), {{"dh", DhConvention::kStandard}, {"modified_dh", DhConvention::kModified}},
+      "dh (standard Denavit-Hartenberg, as Universal Robots publish theirs) or modified_dh (Craig's, as "
+      "Franka "
+      "publish theirs)");
+  if (auto b = f.Find("base")) m.world_from_base = b->AsPose();
+  if (auto t = f.Find("flange")) m.last_from_flange = t->AsPose();
+  const YamlField joints = f.Get("joints");
+  const std::vector<YamlField> elements = joints.Elements();
+  if (elements.empty()) joints.Fail("expected at least one joint");
+  std::set<std::string> names;
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const YamlField& e = elements[i];
+    e.CheckKeys({"name", "a_m", "a_mm", "alpha_deg", "alpha_rad", "d_m", "d_mm", "theta_offset_deg",
+                 "theta_offset_rad", "estimate", "sigma_mm", "sigma_deg"});
+    DhJoint j;
+    j.name = e.Has("name") ? e.Get("name").AsName() : "joint_" + std::to_string(i + 1);
+    if (!names.insert(j.name).second) e.Get("name").Fail("a second joint named '" + j.name + "'");
+    j.a_m = e.LengthField("a", false);
+    j.alpha_rad = e.AngleField("alpha");
+    j.d_m = e.LengthField("d", false);
+    j.theta_offset_rad = e.OptionalAngleField("theta_offset").value_or(0.0);
+    ReadJointCalibration(e, &j);
+    m.joints.push_back(j);
+  }
+  return m;
+}
 
 Cell ReadCell(const std::string& dir, CellFiles* files) {
   const std::string path = (fs::path(dir) / "cell.yaml").string();

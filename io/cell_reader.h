@@ -20,6 +20,10 @@ struct CellFiles {
 // distortion.
 CameraIntrinsics ReadInlineIntrinsics(const YamlField& f);
 
+// An arm's kinematic model in cell.yaml's robot.kinematics form (docs/kinematics.md), and the unit its joint
+// angles are written in; a result's kinematic_model section has the same form.
+KinematicModel ReadKinematics(const YamlField& f, AngleUnit* joint_unit);
+
 // Reads DIR/cell.yaml; throws InputError or InputErrors.
 Cell ReadCell(const std::string& dir, CellFiles* files);
 

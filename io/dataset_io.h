@@ -25,6 +25,9 @@ void WriteDataset(const std::string& dir, const Dataset& dataset, const Truth* t
 
 // Text of each file, for writers that want them separately (and for tests).
 std::string CellYamlText(const Dataset& dataset);
+// An arm's kinematic model as cell.yaml's robot.kinematics holds it, each line after `indent` (lengths in
+// m, angles in rad; the estimate lists and prior sigmas where set).
+std::string KinematicsYaml(const KinematicModel& model, AngleUnit joint_unit, const std::string& indent);
 // `as_read`: the robot's values written with 15 significant digits where that is the computed value to a
 // few units in the last place (an imported "-2.69624" stays that, not -2.6962400000000004 from its unit
 // conversion); otherwise every value's shortest exact form.

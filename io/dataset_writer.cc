@@ -41,6 +41,24 @@ std::string JointCalibrationYaml(const DhJoint& j) {
   return o.str();
 }
 
+}  // namespace
+
+std::string KinematicsYaml(const KinematicModel& k, AngleUnit joint_unit, const std::string& indent) {
+  std::ostringstream o;
+  o << indent << "convention: " << (k.convention == DhConvention::kStandard ? "dh" : "modified_dh") << "\n"
+    << indent << "joint_unit: " << (joint_unit == AngleUnit::kDegree ? "deg" : "rad") << "\n"
+    << indent << "base: " << PoseYaml(k.world_from_base) << "\n"
+    << indent << "flange: " << PoseYaml(k.last_from_flange) << "\n"
+    << indent << "joints:\n";
+  for (const DhJoint& j : k.joints)
+    o << indent << "  - {name: " << j.name << ", a_m: " << FormatDouble(j.a_m)
+      << ", alpha_rad: " << FormatDouble(j.alpha_rad) << ", d_m: " << FormatDouble(j.d_m)
+      << ", theta_offset_rad: " << FormatDouble(j.theta_offset_rad) << JointCalibrationYaml(j) << "}\n";
+  return o.str();
+}
+
+namespace {
+
 // The robot section: its repeatability and how its poses are written.
 void WriteRobot(const Robot& r, std::ostringstream& o) {
   o << "robot:\n  noise: {translation_mm: " << FormatDouble(r.noise_translation_m * 1e3)
@@ -52,16 +70,7 @@ void WriteRobot(const Robot& r, std::ostringstream& o) {
       << (r.pose_rotation.euler_frame == EulerFrame::kIntrinsic ? "intrinsic" : "extrinsic");
   if (r.pose_direction == PoseDirection::kFlangeFromWorld) o << ", direction: flange_from_world";
   o << "}\n";
-  if (!r.kinematics) return;
-  const KinematicModel& k = *r.kinematics;
-  o << "  kinematics:\n    convention: " << (k.convention == DhConvention::kStandard ? "dh" : "modified_dh")
-    << "\n    joint_unit: " << (r.joint_unit == AngleUnit::kDegree ? "deg" : "rad")
-    << "\n    base: " << PoseYaml(k.world_from_base) << "\n    flange: " << PoseYaml(k.last_from_flange)
-    << "\n    joints:\n";
-  for (const DhJoint& j : k.joints)
-    o << "      - {name: " << j.name << ", a_m: " << FormatDouble(j.a_m)
-      << ", alpha_rad: " << FormatDouble(j.alpha_rad) << ", d_m: " << FormatDouble(j.d_m)
-      << ", theta_offset_rad: " << FormatDouble(j.theta_offset_rad) << JointCalibrationYaml(j) << "}\n";
+  if (r.kinematics) o << "  kinematics:\n" << KinematicsYaml(*r.kinematics, r.joint_unit, "    ");
 }
 
 // One entry of the cameras list.

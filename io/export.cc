@@ -1,17 +1,23 @@
 // Implementation of the exports (see export.h; the conventions of every format in docs/export.md).
 #include "io/export.h"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
+#include "io/cell_reader.h"
 #include "io/frame_file.h"
 #include "io/intrinsics_io.h"
 #include "io/localisation_io.h"
 #include "io/text_format.h"
+#include "io/yaml_field.h"
 #include "problems/errors.h"
+#include "problems/kinematics.h"
 
 namespace cellcal {
 namespace {
@@ -173,6 +179,102 @@ std::string UrdfJoints(const std::vector<ExportFrame>& frames,
   return o.str();
 }
 
+// The calibrated arm of a result (its kinematic_model section) and each theta offset's correction (rad,
+// from kinematic_calibration); nullopt for a result without kinematics.
+struct ResultArm {
+  KinematicModel model;
+  std::vector<double> theta_correction_rad;
+};
+std::optional<ResultArm> ReadResultArm(const std::string& result_path) {
+  const YamlField root = YamlField::Load(result_path, result_path);
+  const auto section = root.Find("kinematic_model");
+  if (!section) return std::nullopt;
+  ResultArm arm;
+  AngleUnit unit = AngleUnit::kRadian;
+  arm.model = ReadKinematics(*section, &unit);
+  arm.theta_correction_rad.assign(arm.model.num_joints(), 0.0);
+  if (const auto cal = root.Find("kinematic_calibration"))
+    for (const YamlField& e : cal->Elements()) {
+      const std::string name = e.Get("parameter").AsString();
+      for (int j = 0; j < arm.model.num_joints(); ++j)
+        if (name == arm.model.joints[j].name + ".theta_offset")
+          arm.theta_correction_rad[j] = DegToRad(e.Get("correction").AsDouble());
+    }
+  return arm;
+}
+
+// The arm as revolute joints from base_link to flange_link (JointOrigins: each joint's origin, z its axis),
+// every joint's theta offset correction in <calibration rising=...> (the origins already hold it).
+std::string UrdfArm(const ResultArm& arm, const ExportOptions& opt) {
+  const std::vector<Pose> origins = JointOrigins(arm.model);
+  std::ostringstream o;
+  std::string parent = opt.base_link;
+  for (size_t i = 0; i < origins.size(); ++i) {
+    const bool last = i + 1 == origins.size();
+    const std::string child = last ? opt.flange_link : arm.model.joints[i].name + "_link";
+    const Eigen::Vector3d ypr = ZyxAngles(origins[i].rotation);
+    const Eigen::Vector3d& t = origins[i].translation;
+    o << "  <link name=\"" << child << "\"/>\n"
+      << "  <joint name=\"" << (last ? "cellcal_flange" : arm.model.joints[i].name) << "\" type=\""
+      << (last ? "fixed" : "revolute") << "\">\n"
+      << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n"
+      << "    <origin xyz=\"" << Fmt(t.x()) << " " << Fmt(t.y()) << " " << Fmt(t.z()) << "\" rpy=\""
+      << Fmt(ypr[2]) << " " << Fmt(ypr[1]) << " " << Fmt(ypr[0]) << "\"/>\n";
+    if (!last)
+      o << "    <axis xyz=\"0 0 1\"/>\n"
+        << "    <limit lower=\"" << Fmt(-2 * kPi) << "\" upper=\"" << Fmt(2 * kPi)
+        << "\" effort=\"0\" velocity=\"0\"/>\n"
+        << "    <calibration rising=\"" << Fmt(arm.theta_correction_rad[i]) << "\"/>\n";
+    o << "  </joint>\n";
+    parent = child;
+  }
+  return o.str();
+}
+
+// The DH corrections as a UR controller's calibration holds them (delta_theta, delta_a, delta_d, delta_alpha
+// per joint, rad and m; ur_calibration reads the same four lists), with their sigmas.
+std::string DhDeltas(const std::string& result_path) {
+  const YamlField root = YamlField::Load(result_path, result_path);
+  const auto cal = root.Find("kinematic_calibration");
+  if (!cal)
+    throw InputError(result_path +
+                     ": kinematic_calibration: missing (the solve had no kinematic model; see "
+                     "docs/kinematics.md)");
+  std::vector<std::string> joints;
+  std::map<std::string, std::array<std::pair<double, double>, 4>> by_joint;  // (correction, sigma), SI
+  for (const YamlField& e : cal->Elements()) {
+    const std::string name = e.Get("parameter").AsString();
+    const size_t dot = name.rfind('.');
+    const std::string joint = name.substr(0, dot), parameter = name.substr(dot + 1);
+    const auto at = std::find(kDhParameterNames.begin(), kDhParameterNames.end(), parameter);
+    if (dot == std::string::npos || at == kDhParameterNames.end())
+      e.Get("parameter").Fail("expected JOINT.a, JOINT.alpha, JOINT.d or JOINT.theta_offset");
+    if (!by_joint.count(joint)) joints.push_back(joint);
+    const double unit = e.Get("unit").AsString() == "mm" ? 1e-3 : DegToRad(1.0);
+    by_joint[joint][at - kDhParameterNames.begin()] = {
+        e.Get("correction").AsDouble() * unit, e.Has("sigma") ? e.Get("sigma").AsDouble() * unit : 0.0};
+  }
+  std::ostringstream o;
+  o << "# cellcal export of " << result_path
+    << ": the arm's DH corrections from its declared model, per joint\n"
+    << "# in joint order, as a UR controller's calibration holds them (rad and m); sigma_*: 1-sigma of "
+       "each.\n"
+    << "joints: [";
+  for (size_t i = 0; i < joints.size(); ++i) o << (i ? ", " : "") << joints[i];
+  o << "]\n";
+  const std::pair<const char*, int> lists[4] = {{"theta", 3}, {"a", 0}, {"d", 2}, {"alpha", 1}};
+  for (const char* prefix : {"delta_", "sigma_"})
+    for (const auto& [name, p] : lists) {
+      o << prefix << name << ": [";
+      for (size_t i = 0; i < joints.size(); ++i) {
+        const auto& v = by_joint[joints[i]][p];
+        o << (i ? ", " : "") << Fmt(prefix[0] == 'd' ? v.first : v.second);
+      }
+      o << "]\n";
+    }
+  return o.str();
+}
+
 bool UsesLink(const std::vector<ExportFrame>& frames, const std::string& link) {
   for (const ExportFrame& f : frames)
     if (f.parent_link == link) return true;
@@ -185,7 +287,21 @@ std::string Urdf(const std::vector<ExportFrame>& frames,
                  const ExportOptions& opt,
                  const std::string& source) {
   const std::vector<ExportFrame> tf = TfFrames(frames, opt);
+  const std::optional<ResultArm> arm = ReadResultArm(source);
   std::ostringstream o;
+  if (arm) {
+    o << "<?xml version=\"1.0\"?>\n"
+      << "<!-- cellcal export of " << source << ": the calibrated arm and frames. The arm's joints from "
+      << opt.base_link << " to " << opt.flange_link << "\n     are revolute about their z, their origins the "
+      << "calibrated kinematics (theta offsets included; <calibration rising> repeats each joint's\n     "
+         "offset "
+      << "correction in rad, for the record: do not apply it twice). Joint limits are not calibrated: take "
+      << "the robot's own.\n     origin: xyz in metres, rpy = roll about x, pitch about y, yaw about z, "
+      << "fixed axes (R = Rz(yaw) Ry(pitch) Rx(roll)). -->\n"
+      << "<robot name=\"cellcal_arm\">\n  <link name=\"" << opt.base_link << "\"/>\n"
+      << UrdfArm(*arm, opt) << UrdfJoints(tf, {}, "  ") << "</robot>\n";
+    return o.str();
+  }
   o << "<?xml version=\"1.0\"?>\n"
     << "<!-- cellcal export of " << source << ": the calibrated frames as fixed joints, parent -> child.\n"
     << "     A whole URDF: " << opt.base_link
@@ -606,8 +722,9 @@ std::vector<ExportFrame> ExportFrames(const std::string& result_path, const Expo
 }
 
 const std::vector<std::string>& ExportFormats() {
-  static const std::vector<std::string> f = {"json",         "urdf", "xacro", "ros", "camera_info", "kalibr",
-                                             "easy_handeye", "abb",  "kuka",  "ur",  "fanuc"};
+  static const std::vector<std::string> f = {"json",        "urdf",   "xacro",        "ros",
+                                             "camera_info", "kalibr", "easy_handeye", "abb",
+                                             "kuka",        "ur",     "fanuc",        "dh_deltas"};
   return f;
 }
 
@@ -618,6 +735,7 @@ bool ExportWritesDirectory(const std::string& format) {
 std::map<std::string, std::string> ExportFiles(const std::string& result_path,
                                                const std::string& format,
                                                const ExportOptions& opt) {
+  if (format == "dh_deltas") return {{"", DhDeltas(result_path)}};
   const std::vector<ExportFrame> frames = ExportFrames(result_path, opt);
   if (format == "ros") return Ros(frames, opt, result_path);
   if (format == "easy_handeye") return EasyHandeye(frames, opt, result_path);

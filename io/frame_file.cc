@@ -51,6 +51,7 @@ const std::vector<std::string>& FrameFileSchema::ResultKeys() {
                                                 "target_scale",
                                                 "unknowns",
                                                 "kinematic_calibration",
+                                                "kinematic_model",
                                                 "uncertainty",
                                                 "points",
                                                 "baseline",

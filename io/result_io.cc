@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/dataset_io.h"
 #include "io/frame_file.h"
 #include "io/text_format.h"
 #include "io/version.h"
@@ -343,7 +344,10 @@ std::string ResultYamlText(const SolveResult& r, const std::string& dataset_dir,
   WriteSolver(r, o);
   WriteIntrinsics(r, cov, o);
   WriteUnknowns(r, cov, o);
-  if (arm) WriteKinematicCalibration(r, *arm, cov, o);
+  if (arm) {
+    WriteKinematicCalibration(r, *arm, cov, o);
+    o << "kinematic_model:\n" << KinematicsYaml(*arm, r.problem->cell().robot.joint_unit, "  ");
+  }
   WriteCoverage(r, o);
   WriteReprojectionRms(r, o);
   WriteNoise(r, o);

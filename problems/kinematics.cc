@@ -38,6 +38,30 @@ KinematicModel KinematicModel::WithParameters(const std::vector<double>& dh) con
   return out;
 }
 
+std::vector<Pose> JointOrigins(const KinematicModel& model) {
+  auto rz = [](double a) {
+    return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero());
+  };
+  auto rx = [](double a) {
+    return Pose(Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX())), Eigen::Vector3d::Zero());
+  };
+  auto shift = [](double x, double z) {
+    return Pose(Eigen::Quaterniond::Identity(), Eigen::Vector3d(x, 0, z));
+  };
+  std::vector<Pose> out;
+  Pose carried = model.world_from_base;
+  for (const DhJoint& j : model.joints) {
+    const bool standard = model.convention == DhConvention::kStandard;
+    const Pose before =
+        standard ? rz(j.theta_offset_rad) : rx(j.alpha_rad) * shift(j.a_m, 0) * rz(j.theta_offset_rad);
+    const Pose after = standard ? shift(0, j.d_m) * shift(j.a_m, 0) * rx(j.alpha_rad) : shift(0, j.d_m);
+    out.push_back(carried * before);
+    carried = after;
+  }
+  out.push_back(carried * model.last_from_flange);
+  return out;
+}
+
 KinematicModel Ur5eModel() {
   KinematicModel m;
   const char* names[6] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"};

@@ -108,6 +108,13 @@ void FlangeBlock(const KinematicModel& model, const T* dh, const T* q, T* out) {
   ComposePoses(pose, tool, out);
 }
 
+// The chain as a URDF writes it: n + 1 fixed transforms such that world_from_flange(q) = origin_0 Rz(q_1)
+// origin_1 Rz(q_2) ... Rz(q_n) origin_n. origin_0 is the base with the first joint's part before its
+// rotation, origin_i (0 < i < n) the rest of link i with link i+1's part before its rotation (standard DH:
+// before = Rz(theta offset), after = Tz(d) Tx(a) Rx(alpha); modified: before = Rx(alpha) Tx(a) Rz(theta
+// offset), after = Tz(d)), origin_n the last link's rest with the flange.
+std::vector<Pose> JointOrigins(const KinematicModel& model);
+
 // Universal Robots' published nominal DH table of the UR5e (standard convention, joints shoulder_pan,
 // shoulder_lift, elbow, wrist_1, wrist_2, wrist_3), base and flange at the identity.
 KinematicModel Ur5eModel();

@@ -10,9 +10,11 @@
 #include "tools/commands.h"
 #include "tools/flags.h"
 
-DEFINE_string(format,
-              "",
-              "json, urdf, xacro, ros, camera_info, kalibr, easy_handeye, abb, kuka, ur or fanuc");
+DEFINE_string(
+    format,
+    "",
+    "json, urdf, xacro, ros, camera_info, kalibr, easy_handeye, abb, kuka, ur, fanuc or dh_deltas (the "
+    "arm's DH corrections of a solve with its kinematic model)");
 DEFINE_string(base_frame,
               "base",
               "the link (ROS frame) of cellcal's world: the frame the controller reports flange poses in "
@@ -87,7 +89,8 @@ Command ExportCommand() {
       "export",
       "the frames of a result for URDF, ROS, camera drivers, Kalibr and robot controllers, or as JSON",
       {ResultFlag("the result file of cellcal solve"),
-       Flag("format", "=json|urdf|xacro|ros|camera_info|kalibr|easy_handeye|abb|kuka|ur|fanuc").Required(),
+       Flag("format", "=json|urdf|xacro|ros|camera_info|kalibr|easy_handeye|abb|kuka|ur|fanuc|dh_deltas")
+           .Required(),
        OutFlag(
            "=FILE_OR_DIR",
            "the file to write (json, urdf, xacro, kalibr, abb, kuka, ur, fanuc; printed to stdout without "
