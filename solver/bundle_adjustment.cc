@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "problems/errors.h"
+#include "solver/families/families.h"
 #include "solver/problem_builder.h"
 #include "solver/solve_once.h"
 #include "solver/solve_stages.h"
@@ -17,9 +18,39 @@ SolveResult SolveBundleAdjustment(const Dataset& dataset, const SolveOptions& op
   return SolveBundleAdjustment(CellProblem::Make(dataset), options);
 }
 
+namespace {
+
+// The second stage of a staged kinematic solve: the dataset with every camera and every observed target held
+// at the first stage's answer.
+Dataset HeldAtFirstStage(const CellProblem& cp, const SolveResult& first) {
+  Dataset d = cp.dataset();
+  for (int c = 0; c < cp.num_cameras(); ++c) {
+    d.cell.cameras[c].mount_from_camera = first.poses[cp.CameraFrame(c).index()];
+    d.cell.cameras[c].fixed = true;
+  }
+  for (int t = 0; t < cp.num_targets(); ++t)
+    if (const auto frame = cp.TargetFrame(t)) {
+      d.cell.targets[t].mount_from_target = first.poses[frame->index()];
+      d.cell.targets[t].prior = OffsetPrior::kFixed;
+    }
+  return d;
+}
+
+}  // namespace
+
 SolveResult SolveBundleAdjustment(std::shared_ptr<const CellProblem> problem,
                                   const SolveOptions& options,
                                   const std::vector<Pose>* start) {
+  if (options.kinematics_stages == SolveOptions::KinematicsStages::kStaged &&
+      UsesKinematics(*problem, options)) {
+    SolveOptions first = options, second = options;
+    first.kinematics = SolveOptions::Kinematics::kOff;
+    second.kinematics = SolveOptions::Kinematics::kOn;
+    second.kinematics_stages = SolveOptions::KinematicsStages::kJoint;
+    SolveResult cell = SolveBundleAdjustment(problem, first, start);
+    if (!cell.usable) return cell;
+    return SolveBundleAdjustment(CellProblem::Make(HeldAtFirstStage(*problem, cell)), second);
+  }
   if (options.noise == SolveOptions::Noise::kDeclared)
     for (const Camera& c : problem->cell().cameras)
       if (c.pixel_noise_learned)

@@ -88,6 +88,7 @@ SolveOptions TrialSolveOptions(const MonteCarloOptions& opt) {
   sopt.noise = opt.noise;
   sopt.check_conventions = false;  // simulated in memory: the conventions are right by construction
   sopt.refine_intrinsics = opt.refine_intrinsics;
+  sopt.kinematics_stages = opt.kinematics_stages;
   return sopt;
 }
 

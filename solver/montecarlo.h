@@ -44,6 +44,8 @@ struct MonteCarloOptions {
   // Every replica solved as `cellcal solve` solves it (the model check, the weight of what was dropped and
   // the verdict), its rating counted; the kinds also over the replicas not rated "not trustworthy".
   bool verdicts = false;
+  // With a kinematic model: the DH corrections with the rest of the cell (kJoint) or after it (kStaged).
+  SolveOptions::KinematicsStages kinematics_stages = SolveOptions::KinematicsStages::kJoint;
 };
 
 // One noise group over the trials: what was declared, and the mean and spread of what was estimated.

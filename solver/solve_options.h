@@ -158,6 +158,11 @@ struct SolveOptions {
   // reported pose; kOn requires it (the solve is refused without); kOff keeps the reported poses.
   enum class Kinematics { kAuto, kOn, kOff };
   Kinematics kinematics = Kinematics::kAuto;
+  // With the kinematics: kJoint estimates everything in one problem; kStaged solves the cell first from the
+  // reported flange poses, then the DH corrections with every camera and target held at that first answer
+  // (their uncertainty then does not reach the corrections' covariance; docs/kinematics.md §4.4).
+  enum class KinematicsStages { kJoint, kStaged };
+  KinematicsStages kinematics_stages = KinematicsStages::kJoint;
   // Families of residuals the problem holds beyond the built-in ones (reprojection, robot pose prior, marker
   // placement prior, intrinsics prior): each adds its unknowns, noise groups and residual blocks
   // (residual_family.h).

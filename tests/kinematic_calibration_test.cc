@@ -197,6 +197,27 @@ TEST(KinematicSolve, ValidateNamesTheAliasesBeforeAnySolve) {
   EXPECT_NE(text.out.find("16 of 24 DH parameters identifiable"), std::string::npos) << text.out;
 }
 
+TEST(KinematicSolve, StagedHoldsTheCellAndFreesWhatItAnchors) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=6 --out=" + dir.path()).exit_code, 0);
+  const RunResult r = RunCellcal("solve --kinematics_stages=staged --dataset=" + dir.path() +
+                                 " --out=" + dir.path() + "/staged.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("camera/global_0            in world          t ("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mm, held"), std::string::npos) << r.out;
+  // The first stage's cameras and targets anchor the world and the flange: the first joint's offset and the
+  // last joint's parameters are estimated in the second stage.
+  const auto calibration = Calibration(dir.path() + "/staged.yaml");
+  EXPECT_TRUE(calibration.at("shoulder_pan.theta_offset")["estimated"].as<bool>());
+  EXPECT_TRUE(calibration.at("wrist_3.theta_offset")["estimated"].as<bool>());
+  EXPECT_FALSE(calibration.at("elbow.d")["estimated"].as<bool>());
+  const RunResult bad = RunCellcal("solve --kinematics_stages=later --dataset=" + dir.path() +
+                                   " --out=" + dir.path() + "/x.yaml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--kinematics_stages=later: expected joint or staged"), std::string::npos)
+      << bad.err;
+}
+
 TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {
   TempDir dir;
   ASSERT_EQ(RunCellcal("simulate --scenario=eye_in_hand --seed=1 --out=" + dir.path()).exit_code, 0);

@@ -63,6 +63,7 @@ MonteCarloOptions OptionsFromFlags() {
   opt.baseline = FLAGS_baseline;
   opt.consider_intrinsics = FLAGS_consider_intrinsics;
   opt.refine_intrinsics = FLAGS_refine_intrinsics;
+  opt.kinematics_stages = KinematicsStagesFromFlag();
   opt.noise = NoiseFromFlag();
   opt.verdicts = FLAGS_verdicts;
   if (FLAGS_from_images) {
@@ -181,7 +182,8 @@ Command MonteCarloCommand() {
       {Flag("declare_pixel_noise", "=PX").Placeholder(), Flag("declare_robot_noise_mm", "=MM").Placeholder(),
        Flag("declare_robot_noise_deg", "=DEG").Placeholder(),
        ThreadsFlag("replicas solved in parallel (0 = all cores)"), QuietFlag(), Flag("from_images"),
-       NoiseFlag(), Flag("consider_intrinsics"), RefineIntrinsicsFlag(), Flag("verdicts")},
+       NoiseFlag(), Flag("consider_intrinsics"), RefineIntrinsicsFlag(), Flag("verdicts"),
+       Flag("kinematics_stages", "=joint|staged")},
       BallTrackingFlags(),
   });
   return {"montecarlo",

@@ -170,6 +170,7 @@ CellSolveOptions OptionsFromFlags() {
   s.view_effect = ViewEffectFromFlag();
   s.clock_offsets = ClockOffsetsFromFlag();
   s.kinematics = KinematicsFromFlag();
+  s.kinematics_stages = KinematicsStagesFromFlag();
   if (FLAGS_learn_on_subset != "auto" && FLAGS_learn_on_subset != "off")
     throw InputError("--learn_on_subset=" + FLAGS_learn_on_subset + ": expected auto or off");
   s.subsample.enabled = FLAGS_learn_on_subset == "auto";
@@ -306,6 +307,12 @@ void PrintFrames(const SolveResult& r) {
     const FrameReading v = ReadingOf(*f);
     const Eigen::Vector3d &t = v.translation_mm, &w = v.rotation_vector_deg, &st = v.sigma_translation_mm,
                           &sw = v.sigma_rotation_deg;
+    if (!f->covariance) {  // held (a fixed frame; a staged solve's first-stage answer)
+      std::printf("  %-26s in %-14s t (%9.2f %9.2f %9.2f) mm, held\n", f->name.c_str(), f->parent.c_str(),
+                  t.x(), t.y(), t.z());
+      std::printf("  %-26s    %-14s r (%9.3f %9.3f %9.3f) deg, held\n", "", "", w.x(), w.y(), w.z());
+      continue;
+    }
     std::printf("  %-26s in %-14s t (%9.2f %9.2f %9.2f) +- (%.2f %.2f %.2f) mm\n", f->name.c_str(),
                 f->parent.c_str(), t.x(), t.y(), t.z(), st.x(), st.y(), st.z());
     std::printf("  %-26s    %-14s r (%9.3f %9.3f %9.3f) +- (%.3f %.3f %.3f) deg\n", "", "", w.x(), w.y(),
@@ -545,6 +552,7 @@ Command SolveCommand() {
            Flag("view_effect", "=auto|on|off"),
            Flag("clock_offsets", "=auto|on|off"),
            Flag("kinematics", "=auto|on|off"),
+           Flag("kinematics_stages", "=joint|staged"),
            Flag("model_check", "=auto|on|off"),
            Flag("target_scale_check", "=auto|on|off"),
            Flag("estimate_target_scale"),

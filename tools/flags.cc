@@ -26,6 +26,12 @@ DEFINE_string(images,
               "the images: a directory of images or videos, a video, or a glob pattern (quote it)");
 DEFINE_string(result, "", "the result file written by cellcal solve");
 DEFINE_string(calibration, "", "the calibration, a result file of cellcal solve");
+DEFINE_string(
+    kinematics_stages,
+    "joint",
+    "with the arm's kinematic model: joint estimates the DH corrections with the rest of the cell in "
+    "one problem; staged solves the cell from the reported flange poses first, then the corrections "
+    "with the cameras and targets held (docs/kinematics.md)");
 DEFINE_string(time_offset, "", "CAMERA:SECONDS,... a clock offset per camera");
 DEFINE_string(
     noise,
@@ -218,6 +224,12 @@ SolveOptions::Noise NoiseFromFlag() {
   if (FLAGS_noise == "estimate") return SolveOptions::Noise::kEstimate;
   if (FLAGS_noise == "declared") return SolveOptions::Noise::kDeclared;
   throw InputError("--noise=" + FLAGS_noise + ": expected estimate or declared");
+}
+
+SolveOptions::KinematicsStages KinematicsStagesFromFlag() {
+  if (FLAGS_kinematics_stages == "joint") return SolveOptions::KinematicsStages::kJoint;
+  if (FLAGS_kinematics_stages == "staged") return SolveOptions::KinematicsStages::kStaged;
+  throw InputError("--kinematics_stages=" + FLAGS_kinematics_stages + ": expected joint or staged");
 }
 
 FlagUse MethodFlag() { return Flag("method", "=per_marker|per_image"); }

@@ -27,6 +27,7 @@ DECLARE_bool(quiet);
 DECLARE_string(images);
 DECLARE_string(result);
 DECLARE_string(calibration);
+DECLARE_string(kinematics_stages);
 DECLARE_string(time_offset);
 DECLARE_string(noise);
 DECLARE_bool(refine_intrinsics);
@@ -91,6 +92,8 @@ FlagUse TimeOffsetFlag(const std::string& value, const std::string& help);
 FlagUse NoiseFlag();
 FlagUse RefineIntrinsicsFlag(const std::string& help = "");
 SolveOptions::Noise NoiseFromFlag();
+// --kinematics_stages=joint|staged (solve, montecarlo).
+SolveOptions::KinematicsStages KinematicsStagesFromFlag();
 
 // --method=per_marker|per_image (baseline, montecarlo).
 FlagUse MethodFlag();
