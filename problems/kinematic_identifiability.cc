@@ -101,37 +101,21 @@ int KinematicIdentifiability::NumEstimated() const {
                                         [](const KinematicParameter& p) { return p.estimated; }));
 }
 
-KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
-                                           const std::vector<std::vector<double>>& q,
-                                           bool world_absorbs,
-                                           bool mounts_absorb,
-                                           double sigma_rotation_rad,
-                                           double sigma_translation_m) {
-  KinematicIdentifiability out;
-  out.world_absorbs = world_absorbs;
-  out.mounts_absorb = mounts_absorb;
-  const int n = kDhParametersPerJoint * model.num_joints();
-  for (int i = 0; i < n; ++i) {
-    const DhJoint& j = model.joints[i / kDhParametersPerJoint];
-    KinematicParameter p;
-    p.name = model.ParameterName(i);
-    p.requested = !j.estimate || (*j.estimate)[i % kDhParametersPerJoint];
-    p.has_prior = j.prior_sigma[i % kDhParametersPerJoint] > 0;
-    out.parameters.push_back(p);
-  }
-  if (q.empty()) return out;
-  const double sr = sigma_rotation_rad > 0 ? sigma_rotation_rad : 1.0,
-               st = sigma_translation_m > 0 ? sigma_translation_m : 1.0;
-  const Eigen::MatrixXd J = Columns(model, q, sr, st);
+namespace {
 
-  // Greedy choice: the absorbed directions first, then the parameters in order of preference.
+// Greedy choice of the columns of J: the absorbed directions first, then the requested parameters in order
+// of preference; a parameter that adds no direction is held (or kept for its prior), what it aliases named.
+// Returns the accepted columns.
+std::vector<int> ChooseColumns(const KinematicModel& model,
+                               const Eigen::MatrixXd& J,
+                               KinematicIdentifiability* out) {
   std::vector<int> candidates;
   for (int c = 0; c < 6; ++c)
-    if (world_absorbs) candidates.push_back(c);
+    if (out->world_absorbs) candidates.push_back(c);
   for (int c = 6; c < 12; ++c)
-    if (mounts_absorb) candidates.push_back(c);
+    if (out->mounts_absorb) candidates.push_back(c);
   for (int i : PreferenceOrder(model.num_joints()))
-    if (out.parameters[i].requested) candidates.push_back(12 + i);
+    if (out->parameters[i].requested) candidates.push_back(12 + i);
   std::vector<int> accepted;
   Eigen::MatrixXd basis(J.rows(), 0), accepted_unit(J.rows(), 0);
   for (int c : candidates) {
@@ -145,47 +129,78 @@ KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
       accepted_unit.conservativeResize(Eigen::NoChange, accepted_unit.cols() + 1);
       accepted_unit.col(accepted_unit.cols() - 1) = unit;
       accepted.push_back(c);
-      if (c >= 12) out.parameters[c - 12].estimated = true, ++out.rank;
+      if (c >= 12) out->parameters[c - 12].estimated = true, ++out->rank;
       continue;
     }
     if (c < 12) continue;
-    KinematicParameter& p = out.parameters[c - 12];
+    KinematicParameter& p = out->parameters[c - 12];
     p.aliases = AliasNames(model, accepted_unit, accepted, unit);
     p.estimated = p.has_prior;
-    out.findings.push_back(p.name + " aliases " + p.aliases +
-                           (p.has_prior ? ": estimated through its prior alone"
-                                        : ": only their combination is seen; held at its nominal value"));
+    out->findings.push_back(p.name + " aliases " + p.aliases +
+                            (p.has_prior ? ": estimated through its prior alone"
+                                         : ": only their combination is seen; held at its nominal value"));
   }
+  return accepted;
+}
 
-  // The kept columns' information: predicted sigmas and correlations.
+// The accepted columns' information: each kept parameter's predicted sigma, and its correlations above the
+// threshold with the other kept parameters and with the mounts (the largest over a mount's six directions).
+void AddCorrelations(const KinematicModel& model,
+                     const Eigen::MatrixXd& J,
+                     const std::vector<int>& accepted,
+                     KinematicIdentifiability* out) {
   Eigen::MatrixXd A(J.rows(), accepted.size());
   for (size_t i = 0; i < accepted.size(); ++i) A.col(i) = J.col(accepted[i]);
   const Eigen::MatrixXd covariance =
       (A.transpose() * A).ldlt().solve(Eigen::MatrixXd::Identity(accepted.size(), accepted.size()));
-  for (size_t i = 0; i < accepted.size(); ++i)
-    if (accepted[i] >= 12) out.parameters[accepted[i] - 12].predicted_sigma = std::sqrt(covariance(i, i));
   for (size_t i = 0; i < accepted.size(); ++i) {
     if (accepted[i] < 12) continue;
+    KinematicParameter& p = out->parameters[accepted[i] - 12];
+    p.predicted_sigma = std::sqrt(covariance(i, i));
     for (size_t k = 0; k < accepted.size(); ++k) {
       if (k == i || (accepted[k] >= 12 && k < i)) continue;
       const double rho = covariance(i, k) / std::sqrt(covariance(i, i) * covariance(k, k));
       if (std::abs(rho) <= kCorrelationThreshold) continue;
       const std::string other = SpanName(model, accepted[k]);
-      auto same = std::find_if(out.correlations.begin(), out.correlations.end(), [&](const auto& c) {
-        return c.first == out.parameters[accepted[i] - 12].name && c.second == other;
-      });
-      if (same == out.correlations.end())
-        out.correlations.push_back({out.parameters[accepted[i] - 12].name, other, rho});
+      auto same = std::find_if(out->correlations.begin(), out->correlations.end(),
+                               [&](const auto& c) { return c.first == p.name && c.second == other; });
+      if (same == out->correlations.end())
+        out->correlations.push_back({p.name, other, rho});
       else if (std::abs(rho) > std::abs(same->value))
         same->value = rho;
     }
   }
-  for (const KinematicCorrelation& c : out.correlations) {
+  for (const KinematicCorrelation& c : out->correlations) {
     std::ostringstream o;
     o << c.first << " and " << c.second << " are correlated (" << std::fixed << std::setprecision(3)
       << c.value << "): the poses hardly tell them apart";
-    out.findings.push_back(o.str());
+    out->findings.push_back(o.str());
   }
+}
+
+}  // namespace
+
+KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
+                                           const std::vector<std::vector<double>>& q,
+                                           bool world_absorbs,
+                                           bool mounts_absorb,
+                                           double sigma_rotation_rad,
+                                           double sigma_translation_m) {
+  KinematicIdentifiability out;
+  out.world_absorbs = world_absorbs;
+  out.mounts_absorb = mounts_absorb;
+  for (int i = 0; i < kDhParametersPerJoint * model.num_joints(); ++i) {
+    const DhJoint& j = model.joints[i / kDhParametersPerJoint];
+    KinematicParameter p;
+    p.name = model.ParameterName(i);
+    p.requested = !j.estimate || (*j.estimate)[i % kDhParametersPerJoint];
+    p.has_prior = j.prior_sigma[i % kDhParametersPerJoint] > 0;
+    out.parameters.push_back(p);
+  }
+  if (q.empty()) return out;
+  const Eigen::MatrixXd J = Columns(model, q, sigma_rotation_rad > 0 ? sigma_rotation_rad : 1.0,
+                                    sigma_translation_m > 0 ? sigma_translation_m : 1.0);
+  AddCorrelations(model, J, ChooseColumns(model, J, &out), &out);
   return out;
 }
 

@@ -174,6 +174,19 @@ ceres::CostFunction* CreateReprojectionCost(int camera_blocks,
 using PoseWhitening = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 PoseWhitening WhiteningOf(const Matrix6d& covariance);
 
+// r = W [rotation vector; translation] of the pose block `error` (measured^-1 * pose), one row per row of W.
+template <typename T>
+void WhitenPoseError(const PoseWhitening& whitening, const T* error, T* r) {
+  T e[6];
+  ceres::QuaternionToAngleAxis(error, e);
+  for (int i = 0; i < 3; ++i) e[3 + i] = error[4 + i];
+  for (int row = 0; row < whitening.rows(); ++row) {
+    r[row] = T(0);
+    for (int col = 0; col < 6; ++col)
+      if (whitening(row, col) != 0.0) r[row] += T(whitening(row, col)) * e[col];
+  }
+}
+
 // r = W [rotation vector of (measured^-1 * pose); its translation]: the error in the frame of the pose's
 // child, as the simulator applies robot and marker noise.
 class PosePriorResidual
@@ -190,14 +203,7 @@ class PosePriorResidual
     for (int i = 0; i < 7; ++i) m[i] = T(measured_inverse_[i]);
     T delta[7];
     ComposePoses(m, pose, delta);
-    T e[6];
-    ceres::QuaternionToAngleAxis(delta, e);
-    for (int i = 0; i < 3; ++i) e[3 + i] = delta[4 + i];
-    for (int row = 0; row < whitening_.rows(); ++row) {
-      r[row] = T(0);
-      for (int col = 0; col < 6; ++col)
-        if (whitening_(row, col) != 0.0) r[row] += T(whitening_(row, col)) * e[col];
-    }
+    WhitenPoseError(whitening_, delta, r);
     return true;
   }
 

@@ -77,6 +77,22 @@ TEST(KinematicIdentifiability, AJointThatNeverMovesCannotShowItsOffset) {
   EXPECT_LT(id.NumEstimated(), 16);
 }
 
+TEST(KinematicIdentifiability, AJointThatHardlyMovesNamesTheCorrelationsItLeaves) {
+  std::vector<std::vector<double>> q = GenericAngles(30, 6);
+  for (auto& v : q) v[1] *= 0.02;  // shoulder_lift within 1.4 deg
+  const KinematicIdentifiability id = AnalyseKinematics(Ur5eModel(), q, true, true, 1e-4, 1e-4);
+  ASSERT_FALSE(id.correlations.empty());
+  for (const KinematicCorrelation& c : id.correlations) EXPECT_GT(std::abs(c.value), 0.9);
+  bool said = false;
+  for (const std::string& f : id.findings)
+    said = said ||
+           f.find("shoulder_lift.theta_offset and elbow.theta_offset are correlated") != std::string::npos;
+  EXPECT_TRUE(said);
+  // Generic poses have none.
+  EXPECT_TRUE(
+      AnalyseKinematics(Ur5eModel(), GenericAngles(30, 6), true, true, 1e-4, 1e-4).correlations.empty());
+}
+
 TEST(KinematicIdentifiability, APriorLetsAnAliasedParameterBeEstimated) {
   KinematicModel m = Ur5eModel();
   m.joints[2].prior_sigma = {1e-3, 0, 1e-3, 0};  // elbow: a and d

@@ -37,14 +37,7 @@ class KinematicFlangeResidual {
     FlangeBlock(model_, dh.data(), q.data(), fk);
     InvertPose(fk, inverse);
     ComposePoses(inverse, flange, error);
-    T e[6];
-    ceres::QuaternionToAngleAxis(error, e);
-    for (int i = 0; i < 3; ++i) e[3 + i] = error[4 + i];
-    for (int row = 0; row < whitening_.rows(); ++row) {
-      r[row] = T(0);
-      for (int col = 0; col < 6; ++col)
-        if (whitening_(row, col) != 0.0) r[row] += T(whitening_(row, col)) * e[col];
-    }
+    WhitenPoseError(whitening_, error, r);
     return true;
   }
 
