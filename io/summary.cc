@@ -41,6 +41,15 @@ std::vector<std::string> Warnings(const CellProblem& problem,
                          "of each corner, docs/solver.md), so they add little beyond the first");
   const long with_angles = std::count_if(d.snapshots.begin(), d.snapshots.end(),
                                          [](const Snapshot& s) { return !s.joint_angles_rad.empty(); });
+  const KinematicAgreement agreement = CompareWithReportedPoses(problem);
+  if (agreement.Refused())
+    warnings.push_back("robot.kinematics: " + agreement.Describe() +
+                       ": the model, its convention, the joint order or joint_unit is not the robot's; solve "
+                       "refuses it (docs/kinematics.md)");
+  else if (agreement.Warned())
+    warnings.push_back("robot.kinematics: " + agreement.Describe() +
+                       ": the controller reports another model (a factory calibration?); the solve corrects "
+                       "the declared one");
   if (c.robot.kinematics && with_angles < static_cast<long>(d.snapshots.size()))
     warnings.push_back("robot.kinematics: " + std::to_string(d.snapshots.size() - with_angles) + " of " +
                        std::to_string(d.snapshots.size()) +

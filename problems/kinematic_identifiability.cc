@@ -204,6 +204,34 @@ KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
   return out;
 }
 
+std::string KinematicAgreement::Describe() const {
+  std::ostringstream o;
+  o << "the declared kinematics puts the flange " << std::fixed << std::setprecision(1)
+    << median_translation_m * 1e3 << " mm / " << std::setprecision(2) << median_rotation_rad * 180 / kPi
+    << " deg (median over " << snapshots << " snapshots) from the flange poses the controller reported";
+  return o.str();
+}
+
+KinematicAgreement CompareWithReportedPoses(const CellProblem& problem) {
+  KinematicAgreement out;
+  const auto& model = problem.cell().robot.kinematics;
+  if (!model) return out;
+  std::vector<double> t, r;
+  for (const Snapshot& s : problem.dataset().snapshots) {
+    if (s.joint_angles_rad.empty() || !s.measured_world_from_flange) continue;
+    const Pose d = s.measured_world_from_flange->Inverse() * ForwardKinematics(*model, s.joint_angles_rad);
+    t.push_back(d.translation.norm());
+    r.push_back(RotationAngle(d.rotation));
+  }
+  out.snapshots = static_cast<int>(t.size());
+  if (t.empty()) return out;
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  out.median_translation_m = t[t.size() / 2];
+  out.median_rotation_rad = r[r.size() / 2];
+  return out;
+}
+
 std::optional<KinematicIdentifiability> AnalyseKinematics(const CellProblem& problem) {
   const Robot& robot = problem.cell().robot;
   if (!robot.kinematics) return std::nullopt;

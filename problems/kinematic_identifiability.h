@@ -50,6 +50,30 @@ KinematicIdentifiability AnalyseKinematics(const KinematicModel& model,
                                            double sigma_rotation_rad,
                                            double sigma_translation_m);
 
+// How far the declared model's flange poses are from the ones the controller reported, over the snapshots
+// that have both: the median position (m) and rotation (rad) difference. A controller reports its own
+// model's forward kinematics, so the declared nominal model lands within millimetres (a factory calibration)
+// or exactly; metres or tens of degrees mean a wrong convention, joint unit, joint order or table.
+struct KinematicAgreement {
+  int snapshots = 0;
+  double median_translation_m = 0, median_rotation_rad = 0;
+  // Refused above these (a wrong model), warned of above kWarn*.
+  static constexpr double kRefuseTranslationM = 0.05, kRefuseRotationRad = 0.0873;  // 50 mm, 5 deg
+  static constexpr double kWarnTranslationM = 1e-3, kWarnRotationRad = 1.745e-3;    // 1 mm, 0.1 deg
+  bool Refused() const {
+    return snapshots > 0 &&
+           (median_translation_m > kRefuseTranslationM || median_rotation_rad > kRefuseRotationRad);
+  }
+  bool Warned() const {
+    return snapshots > 0 &&
+           (median_translation_m > kWarnTranslationM || median_rotation_rad > kWarnRotationRad);
+  }
+  // "the declared kinematics puts the flange 312.4 mm / 41.2 deg (median over 40 snapshots) from the reported
+  // poses"
+  std::string Describe() const;
+};
+KinematicAgreement CompareWithReportedPoses(const CellProblem& problem);
+
 // The same for a cell problem: its robot's model, its snapshots' joint angles, whether its world-mounted
 // frames are all estimated and whether a flange-mounted frame is. Nullopt without a model or joint angles.
 std::optional<KinematicIdentifiability> AnalyseKinematics(const CellProblem& problem);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "problems/kinematic_identifiability.h"
@@ -232,6 +233,28 @@ TEST(KinematicSolve, StagedHoldsTheCellAndFreesWhatItAnchors) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--kinematics_stages=later: expected joint or staged"), std::string::npos)
       << bad.err;
+}
+
+TEST(KinematicSolve, AModelThatIsNotTheRobotsIsRefusedAndAFactoryCalibrationNamed) {
+  TempDir dir;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=8 --out=" + dir.path()).exit_code, 0);
+  // The controller reports the declared model's poses: no warning.
+  const RunResult clean = RunCellcal("validate --dataset=" + dir.path());
+  EXPECT_EQ(clean.out.find("the declared kinematics puts the flange"), std::string::npos) << clean.out;
+  // A model 2 mm off the controller's: named, and solved.
+  ASSERT_TRUE(test::EditFile(dir / "cell.yaml", "d_m: 0.1333,", "d_m: 0.1353,"));
+  const RunResult off = RunCellcal("validate --dataset=" + dir.path());
+  EXPECT_NE(off.out.find("the controller reports another model"), std::string::npos) << off.out;
+  EXPECT_EQ(RunCellcal("solve --quiet --dataset=" + dir.path() + " --out=" + (dir / "r.yaml")).exit_code, 0);
+  // Radians read as degrees: refused, naming the field and the fixes.
+  ASSERT_TRUE(test::EditFile(dir / "cell.yaml", "joint_unit: rad", "joint_unit: deg"));
+  const RunResult refused =
+      RunCellcal("solve --quiet --dataset=" + dir.path() + " --out=" + (dir / "r2.yaml"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("robot.kinematics: the declared kinematics puts the flange"), std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("joint_unit"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "r2.yaml"));
 }
 
 TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {

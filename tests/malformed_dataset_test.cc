@@ -203,6 +203,20 @@ const std::vector<Case>& Cases() {
        "  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, d_m: 0}]}\n  noise: {",
        {"cell.yaml", "robot.kinematics.joints[0].alpha_deg", "missing field"},
        true},
+      {"kinematics_estimate_unknown_parameter",
+       "cell.yaml",
+       "  noise: {",
+       "  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, estimate: [a, "
+       "beta]}]}\n  noise: {",
+       {"cell.yaml", "robot.kinematics.joints[0].estimate", "'beta': expected a, alpha, d or theta_offset"},
+       true},
+      {"kinematics_negative_prior_sigma",
+       "cell.yaml",
+       "  noise: {",
+       "  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, sigma_mm: "
+       "-1}]}\n  noise: {",
+       {"cell.yaml", "robot.kinematics.joints[0].sigma_mm"},
+       true},
       {"flange_camera_without_robot",
        "cell.yaml",
        "robot:\n  noise: {translation_mm: 0.1, rotation_deg: 0.01}\n  poses: {length_unit: mm, rotation: "

@@ -165,7 +165,16 @@ bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
         missing = "snapshot " + std::to_string(cp.dataset().snapshots[k].id) +
                   " has no joint angles (snapshots.csv's q_ columns)";
   }
-  if (missing.empty()) return true;
+  if (missing.empty()) {
+    const KinematicAgreement agreement = CompareWithReportedPoses(cp);
+    if (agreement.Refused())
+      throw InputError(
+          "cell.yaml: robot.kinematics: " + agreement.Describe() +
+          ": the model, its convention (dh or modified_dh), the joint order or joint_unit is not "
+          "the robot's (a controller reports its own model's poses); fix it, or solve with "
+          "--kinematics=off");
+    return true;
+  }
   if (opt.kinematics == SolveOptions::Kinematics::kOn)
     throw InputError("--kinematics=on: " + missing +
                      "; the kinematic model needs every robot snapshot's joint "
