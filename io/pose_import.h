@@ -20,8 +20,14 @@ struct ImportedPoses {
 // no file matching, an id that is not an integer, two files for one id, a bad pose file. A pattern without
 // {snapshot} is one counted file (io/pose_file.h ReadCountedPoseFile): snapshots 0..N-1, said in `note`.
 // Reads only cell.yaml's sessions and robot section.
+// With `joint_states_pattern` (a pattern with {snapshot}; `joint_states_flag` names it), each snapshot's
+// joint angles too, from a joint-state file as ROS writes one (`name: [...]`, `position: [...]` in rad, a
+// sensor_msgs/JointState): every joint of cell.yaml's robot.kinematics found by its name or NAME_joint. Every
+// pose file needs its joint-state file of the same id; the angles go into the q_ columns.
 ImportedPoses ImportPoses(const std::string& dataset_dir,
                           const std::string& pattern,
-                          const std::string& flag);
+                          const std::string& flag,
+                          const std::string& joint_states_pattern = "",
+                          const std::string& joint_states_flag = "");
 
 }  // namespace cellcal

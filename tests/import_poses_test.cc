@@ -129,5 +129,58 @@ TEST(ImportPoses, ACountedFileTheDirectionInTheHeaderAndTheNumbersAsWritten) {
   EXPECT_NE(none.err.find("{snapshot}"), std::string::npos) << none.err;
 }
 
+// Joint angles from one ROS joint-state file per snapshot, found by the model's joint names (or NAME_joint),
+// next to the pose files: written into the q_ columns in the model's joint unit and read back as given.
+TEST(ImportPoses, JointStatesFillTheJointColumns) {
+  TempDir sim, tmp;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=2 --out=" + sim.path()).exit_code, 0);
+  const Dataset original = ReadDataset(sim.path());
+  test::WriteFile(tmp / "cell.yaml", test::ReadFile(sim / "cell.yaml"));
+  std::filesystem::create_directories(tmp / "joints");
+  for (const Snapshot& s : original.snapshots) {
+    const Pose& p = *s.measured_world_from_flange;
+    const Eigen::Quaterniond& q = p.rotation;
+    char pose[256];
+    std::snprintf(pose, sizeof(pose), "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", p.translation.x(),
+                  p.translation.y(), p.translation.z(), q.w(), q.x(), q.y(), q.z());
+    test::WriteFile(tmp / ("pose_" + std::to_string(s.id) + ".txt"), pose);
+    // ur_robot_driver's order and names, wrist_3 first: matched by name, not by position.
+    const std::vector<double>& a = s.joint_angles_rad;
+    char joints[512];
+    std::snprintf(
+        joints, sizeof(joints),
+        "header: {seq: %d}\nname: [wrist_3_joint, shoulder_pan_joint, shoulder_lift_joint, elbow_joint, "
+        "wrist_1_joint, wrist_2_joint]\nposition: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\nvelocity: "
+        "[]\n",
+        s.id, a[5], a[0], a[1], a[2], a[3], a[4]);
+    test::WriteFile(tmp / ("joints/state_" + std::to_string(s.id) + ".yaml"), joints);
+  }
+  const auto r = RunCellcal("import-poses --dataset=" + tmp.path() +
+                            " --pattern=pose_{snapshot}.txt --joint_states=joints/state_{snapshot}.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("with joint angles"), std::string::npos) << r.out;
+  test::WriteFile(tmp / "observations.csv", "snapshot,camera,target,point,u_px,v_px\n");
+  const Dataset d = ReadDataset(tmp.path());
+  ASSERT_EQ(d.snapshots.size(), original.snapshots.size());
+  for (size_t k = 0; k < d.snapshots.size(); ++k) {
+    ASSERT_EQ(d.snapshots[k].joint_angles_rad.size(), 6u);
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(d.snapshots[k].joint_angles_rad[j], original.snapshots[k].joint_angles_rad[j], 1e-12);
+  }
+  // A joint-state file without one of the model's joints names it; a pose without its joint-state file too.
+  ASSERT_TRUE(test::EditFile(tmp / "joints/state_3.yaml", "elbow_joint", "elbow_jnt"));
+  const auto bad = RunCellcal("import-poses --dataset=" + tmp.path() +
+                              " --pattern=pose_{snapshot}.txt --joint_states=joints/state_{snapshot}.yaml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("state_3.yaml"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("no joint named elbow or elbow_joint"), std::string::npos) << bad.err;
+  std::filesystem::remove(tmp / "joints/state_3.yaml");
+  const auto missing =
+      RunCellcal("import-poses --dataset=" + tmp.path() +
+                 " --pattern=pose_{snapshot}.txt --joint_states=joints/state_{snapshot}.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no joint-state file for snapshot 3"), std::string::npos) << missing.err;
+}
+
 }  // namespace
 }  // namespace cellcal

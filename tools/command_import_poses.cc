@@ -16,14 +16,23 @@ DEFINE_string(pattern,
               "robot pose files, one per snapshot, the snapshot id written {snapshot} (e.g. "
               "poses/pose_{snapshot}.yaml); or one file holding a count and that many 4x4 transforms");
 
+DEFINE_string(
+    joint_states,
+    "",
+    "also each snapshot's joint angles, one joint-state file per snapshot as ROS writes them (name: "
+    "[...], position: [...] in rad; e.g. joints/joint_states_{snapshot}.yaml), by the joint names of "
+    "cell.yaml's robot.kinematics");
+
 namespace cellcal {
 namespace {
 
 int Run() {
-  const ImportedPoses r = ImportPoses(FLAGS_dataset, FLAGS_pattern, "--pattern");
+  const ImportedPoses r =
+      ImportPoses(FLAGS_dataset, FLAGS_pattern, "--pattern", FLAGS_joint_states, "--joint_states");
   if (!r.note.empty()) std::fprintf(stderr, "note: %s\n", r.note.c_str());
-  std::printf("imported %zu robot poses (snapshots %d..%d) into %s\n", r.poses, r.first_snapshot,
-              r.last_snapshot, r.snapshots_file.c_str());
+  std::printf("imported %zu robot poses%s (snapshots %d..%d) into %s\n", r.poses,
+              FLAGS_joint_states.empty() ? "" : " with joint angles", r.first_snapshot, r.last_snapshot,
+              r.snapshots_file.c_str());
   return kExitOk;
 }
 
@@ -33,7 +42,8 @@ Command ImportPosesCommand() {
   return {
       "import-poses",
       "robot poses from one file per snapshot (OpenCV-style matrix YAML) into the dataset's snapshots.csv",
-      {DatasetFlag(), Flag("pattern", "=FILES_WITH_{snapshot}").Required()},
+      {DatasetFlag(), Flag("pattern", "=FILES_WITH_{snapshot}").Required(),
+       Flag("joint_states", "=FILES_WITH_{snapshot}")},
       Run};
 }
 
