@@ -83,7 +83,7 @@ sanitizer_build() {  # DIR SANITIZERS OPTIMIZATION [cmake flags...]
 # studies repeat the same code for minutes under the sanitizers); `./setup.sh sanitize` runs every default
 # test. Then every reader's fuzz harness for CELLCAL_FUZZ_SECONDS (default 15) from its corpus.
 ASAN_TESTS=(geometry_test camera_model_test targets_test residuals_test reprojection_cost_test intrinsics_io_test simulator_test
-  dataset_io_test malformed_dataset_test covariance_test reliability_test)
+  dataset_io_test malformed_dataset_test covariance_test reliability_test kinematics_test kinematic_calibration_test)
 ALL_TESTS=("${ASAN_TESTS[@]}" cli_test bundled_datasets_test solve_commands_test import_poses_test validation_test
   conventions_test detect_test detection_test intrinsics_test intrinsics_command_test intrinsics_through_solve_test
   rendered_boards_test coverage_test baseline_test regression_test guards_test solver_test montecarlo_test)
@@ -96,7 +96,7 @@ asan() {  # asan TEST...
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # Two binaries at a time; the reproducer of heavy pixel noise is an accuracy study, left to the full run.
   local filter='-Slow*:Slow/*'
-  [ "$#" -eq "${#ALL_TESTS[@]}" ] || filter="$filter:*HeavyPixelNoise*"
+  [ "$#" -eq "${#ALL_TESTS[@]}" ] || filter="$filter:*HeavyPixelNoise*:KinematicMonteCarlo.*"
   if ! printf '%s\n' "$@" | xargs -P"$(nproc)" -I{} sh -c \
     "build-asan/tests/{} --gtest_filter='$filter' --gtest_brief=1 >build-asan/logs/{}.log 2>&1 || { echo 'asan: {} FAILED' >&2; tail -40 build-asan/logs/{}.log >&2; exit 1; }"; then
     exit 1
