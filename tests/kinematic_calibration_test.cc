@@ -264,6 +264,19 @@ TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {
       RunCellcal("solve --kinematics=on --dataset=" + dir.path() + " --out=" + dir.path() + "/r.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("robot.kinematics"), std::string::npos) << r.err;
+  // A robot noise component declared exact would hold the flange at the reported pose: auto says it keeps
+  // the reported poses, on refuses.
+  TempDir arm;
+  ASSERT_EQ(RunCellcal("simulate --scenario=kinematic_arm --seed=9 --out=" + arm.path()).exit_code, 0);
+  ASSERT_TRUE(test::EditFile(arm / "cell.yaml", "rotation_deg: 0.01", "rotation_deg: 0"));
+  const RunResult kept = RunCellcal("solve --dataset=" + arm.path() + " --out=" + (arm / "r.yaml"));
+  EXPECT_NE(kept.out.find("the declared kinematic model is not used: robot.noise declares a component exact"),
+            std::string::npos)
+      << kept.out;
+  const RunResult on =
+      RunCellcal("solve --kinematics=on --dataset=" + arm.path() + " --out=" + (arm / "r.yaml"));
+  EXPECT_EQ(on.exit_code, 2);
+  EXPECT_NE(on.err.find("--kinematics=on: the kinematic model cannot be used"), std::string::npos) << on.err;
 }
 
 // montecarlo --json on kinematic_arm: kind kinematics consistent (ANEES in its 99 % band, from its degrees

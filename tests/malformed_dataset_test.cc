@@ -206,7 +206,8 @@ const std::vector<Case>& Cases() {
       {"kinematics_estimate_unknown_parameter",
        "cell.yaml",
        "  noise: {",
-       "  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, estimate: [a, "
+       "  kinematics: {convention: dh, joint_unit: rad, joints: [{a_m: 0, alpha_deg: 0, d_m: 0, estimate: "
+       "[a, "
        "beta]}]}\n  noise: {",
        {"cell.yaml", "robot.kinematics.joints[0].estimate", "'beta': expected a, alpha, d or theta_offset"},
        true},

@@ -355,7 +355,12 @@ void PrintClockOffsets(const SolveResult& r, const CovarianceReport& cov) {
 // identifiability analysis held and why, and the high correlations.
 void PrintKinematics(const SolveResult& r, const CovarianceReport& cov) {
   const std::optional<KinematicModel> arm = CalibratedKinematics(*r.problem, r.parameters);
-  if (!arm) return;
+  if (!arm) {
+    const std::string reason = KinematicsNotUsedReason(*r.problem);
+    if (r.problem->cell().robot.kinematics && !reason.empty())
+      std::printf("  the declared kinematic model is not used: %s\n", reason.c_str());
+    return;
+  }
   const KinematicModel& nominal = *r.problem->cell().robot.kinematics;
   const std::vector<double> before = nominal.DhParameters(), after = arm->DhParameters();
   const std::optional<KinematicIdentifiability> id = AnalyseKinematics(*r.problem);

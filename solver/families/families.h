@@ -35,6 +35,9 @@ std::shared_ptr<const ResidualFamily> ClockOffsetFamily();
 // (throws InputError for kinematics kOn where the cell lacks the model or a snapshot its joint angles).
 std::shared_ptr<const ResidualFamily> KinematicsFamily();
 bool UsesKinematics(const CellProblem& problem, const SolveOptions& options);
+// Why a cell's declared kinematic model cannot be used ("" when it can): no model, an exact robot, a snapshot
+// without joint angles.
+std::string KinematicsNotUsedReason(const CellProblem& problem);
 // The declared model with the solve's DH corrections applied; nullopt where the solve had no kinematics.
 std::optional<KinematicModel> CalibratedKinematics(const CellProblem& problem, const ParameterTable& values);
 

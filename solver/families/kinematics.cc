@@ -151,20 +151,23 @@ class Kinematics : public ResidualFamily {
 
 }  // namespace
 
+std::string KinematicsNotUsedReason(const CellProblem& cp) {
+  const Robot& robot = cp.cell().robot;
+  if (!robot.present || !robot.kinematics) return "the cell declares no robot.kinematics";
+  if (robot.IsExact()) return "the robot is declared exact (its flange poses are held)";
+  // An exact component would hold the flange at the reported pose, which the model replaces.
+  if (robot.NoiseCovariance().diagonal().minCoeff() <= 0)
+    return "robot.noise declares a component exact (0), which holds it at the reported flange pose";
+  for (int k = 0; k < cp.num_snapshots(); ++k)
+    if (cp.FlangeFrame(k) && cp.dataset().snapshots[k].joint_angles_rad.empty())
+      return "snapshot " + std::to_string(cp.dataset().snapshots[k].id) +
+             " has no joint angles (snapshots.csv's q_ columns)";
+  return "";
+}
+
 bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
   if (opt.kinematics == SolveOptions::Kinematics::kOff) return false;
-  const Robot& robot = cp.cell().robot;
-  std::string missing;
-  if (!robot.present || !robot.kinematics) {
-    missing = "the cell declares no robot.kinematics";
-  } else if (robot.IsExact()) {
-    missing = "the robot is declared exact (its flange poses are held)";
-  } else {
-    for (int k = 0; k < cp.num_snapshots() && missing.empty(); ++k)
-      if (cp.FlangeFrame(k) && cp.dataset().snapshots[k].joint_angles_rad.empty())
-        missing = "snapshot " + std::to_string(cp.dataset().snapshots[k].id) +
-                  " has no joint angles (snapshots.csv's q_ columns)";
-  }
+  const std::string missing = KinematicsNotUsedReason(cp);
   if (missing.empty()) {
     const KinematicAgreement agreement = CompareWithReportedPoses(cp);
     if (agreement.Refused())
@@ -176,9 +179,8 @@ bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
     return true;
   }
   if (opt.kinematics == SolveOptions::Kinematics::kOn)
-    throw InputError("--kinematics=on: " + missing +
-                     "; the kinematic model needs every robot snapshot's joint "
-                     "angles");
+    throw InputError("--kinematics=on: the kinematic model cannot be used: " + missing +
+                     " (docs/kinematics.md §4)");
   return false;
 }
 
