@@ -42,11 +42,7 @@ std::vector<std::string> Warnings(const CellProblem& problem,
   const long with_angles = std::count_if(d.snapshots.begin(), d.snapshots.end(),
                                          [](const Snapshot& s) { return !s.joint_angles_rad.empty(); });
   const KinematicAgreement agreement = CompareWithReportedPoses(problem);
-  if (agreement.Refused())
-    warnings.push_back("robot.kinematics: " + agreement.Describe() +
-                       ": the model, its convention, the joint order or joint_unit is not the robot's; solve "
-                       "refuses it (docs/kinematics.md)");
-  else if (agreement.Warned())
+  if (agreement.Warned() && !agreement.Refused())
     warnings.push_back("robot.kinematics: " + agreement.Describe() +
                        ": the controller reports another model (a factory calibration?); the solve corrects "
                        "the declared one");

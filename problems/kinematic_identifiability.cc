@@ -9,6 +9,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "problems/errors.h"
+
 namespace cellcal {
 namespace {
 
@@ -230,6 +232,15 @@ KinematicAgreement CompareWithReportedPoses(const CellProblem& problem) {
   out.median_translation_m = t[t.size() / 2];
   out.median_rotation_rad = r[r.size() / 2];
   return out;
+}
+
+void CheckKinematicsAgainstReportedPoses(const CellProblem& problem) {
+  const KinematicAgreement agreement = CompareWithReportedPoses(problem);
+  if (agreement.Refused())
+    throw InputError("cell.yaml: robot.kinematics: " + agreement.Describe() +
+                     ": the model, its convention (dh or modified_dh), the joint order or joint_unit is not "
+                     "the robot's (a controller reports its own model's poses); fix it, or solve with "
+                     "--kinematics=off");
 }
 
 std::optional<KinematicIdentifiability> AnalyseKinematics(const CellProblem& problem) {

@@ -73,6 +73,8 @@ struct KinematicAgreement {
   std::string Describe() const;
 };
 KinematicAgreement CompareWithReportedPoses(const CellProblem& problem);
+// Throws InputError naming robot.kinematics where the agreement is Refused() (solve and validate).
+void CheckKinematicsAgainstReportedPoses(const CellProblem& problem);
 
 // The same for a cell problem: its robot's model, its snapshots' joint angles, whether its world-mounted
 // frames are all estimated and whether a flange-mounted frame is. Nullopt without a model or joint angles.

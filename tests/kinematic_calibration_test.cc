@@ -255,6 +255,12 @@ TEST(KinematicSolve, AModelThatIsNotTheRobotsIsRefusedAndAFactoryCalibrationName
       << refused.err;
   EXPECT_NE(refused.err.find("joint_unit"), std::string::npos) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "r2.yaml"));
+  // validate refuses it as solve does.
+  const RunResult validated = RunCellcal("validate --dataset=" + dir.path());
+  EXPECT_EQ(validated.exit_code, 2);
+  EXPECT_NE(validated.err.find("robot.kinematics: the declared kinematics puts the flange"),
+            std::string::npos)
+      << validated.err;
 }
 
 TEST(KinematicSolve, OnWithoutJointAnglesIsRefusedNamingWhatIsMissing) {

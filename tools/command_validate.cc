@@ -7,6 +7,7 @@
 #include "io/dataset_io.h"
 #include "io/summary.h"
 #include "problems/errors.h"
+#include "problems/kinematic_identifiability.h"
 #include "tools/commands.h"
 #include "tools/flags.h"
 
@@ -26,7 +27,10 @@ void PrintInvalidJson(const std::vector<std::string>& errors) {
 
 int Run() {
   try {
-    const DatasetSummary s = Summarize(CellProblem(ReadDataset(FLAGS_dataset)));
+    const CellProblem problem(ReadDataset(FLAGS_dataset));
+    // What solve refuses before its first step, validate refuses too.
+    CheckKinematicsAgainstReportedPoses(problem);
+    const DatasetSummary s = Summarize(problem);
     std::cout << (FLAGS_json ? JsonText(s.json) + "\n" : s.text);
     return kExitOk;
   } catch (const InputErrors& e) {

@@ -169,13 +169,7 @@ bool UsesKinematics(const CellProblem& cp, const SolveOptions& opt) {
   if (opt.kinematics == SolveOptions::Kinematics::kOff) return false;
   const std::string missing = KinematicsNotUsedReason(cp);
   if (missing.empty()) {
-    const KinematicAgreement agreement = CompareWithReportedPoses(cp);
-    if (agreement.Refused())
-      throw InputError(
-          "cell.yaml: robot.kinematics: " + agreement.Describe() +
-          ": the model, its convention (dh or modified_dh), the joint order or joint_unit is not "
-          "the robot's (a controller reports its own model's poses); fix it, or solve with "
-          "--kinematics=off");
+    CheckKinematicsAgainstReportedPoses(cp);
     return true;
   }
   if (opt.kinematics == SolveOptions::Kinematics::kOn)
