@@ -19,8 +19,8 @@ class RobotPosePrior : public ResidualFamily {
   }
 
   void AddResiduals(BuildContext* ctx) const override {
-    // The kinematics family measures the flange frames instead.
-    if (!ctx->problem.cell().robot.present || UsesKinematics(ctx->problem, ctx->options)) return;
+    // Where the kinematics family registered its corrections, it measures the flange frames instead.
+    if (!ctx->problem.cell().robot.present || ctx->values.Find(kKinematicsKind, 0)) return;
     const int rotation = *ctx->groups().Find(NoiseGroupKind::kRobotRotation),
               translation = *ctx->groups().Find(NoiseGroupKind::kRobotTranslation),
               whole = *ctx->groups().Find(NoiseGroupKind::kRobot);
